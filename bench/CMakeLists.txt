@@ -1,0 +1,12 @@
+find_package(benchmark REQUIRED)
+
+# One executable for all Google Benchmark suites: bench/<area>_bench.cpp.
+file(GLOB MOVA_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
+if(NOT MOVA_BENCH_SOURCES)
+  return()
+endif()
+add_executable(mova_bench ${MOVA_BENCH_SOURCES})
+target_link_libraries(mova_bench PRIVATE mova::mova benchmark::benchmark_main)
+target_compile_definitions(mova_bench PRIVATE
+  MOVA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+mova_set_warnings(mova_bench)

@@ -1,0 +1,89 @@
+#pragma once
+/// @file
+/// @brief In-memory inertial recordings: time stamps, accelerometer, gyroscope, magnetometer.
+///
+/// Values are stored in SI units (design.md, convention 4) — acceleration in m/s², angular rate
+/// in rad/s, time in s — with two exceptions that cannot be converted without a calibration:
+/// raw sensor counts, and magnetometer readings in arbitrary units. The magnetic field is stored
+/// in µT, the unit every magnetometer reports and in which the geomagnetic field (25–65 µT)
+/// reads naturally. Each sample is one row of an N×3 matrix.
+
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mova {
+
+/// @brief N×3 matrix, one sample (x, y, z) per row.
+using Samples3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+
+/// @brief Unit of stored accelerometer values.
+enum class AccUnit {
+  kMetersPerSecond2,  ///< specific force in m/s² (g-units are converted on reading)
+  kCounts,            ///< raw ADC counts: needs a calibration (Paper I) before use
+};
+/// @brief Unit of stored gyroscope values.
+enum class GyrUnit {
+  kRadPerSecond,  ///< rad/s (deg/s are converted on reading)
+  kCounts,        ///< raw ADC counts
+};
+/// @brief Unit of stored magnetometer values.
+enum class MagUnit {
+  kMicroTesla,  ///< µT (nT and gauss are converted on reading)
+  kArbitrary,   ///< arbitrary units: only direction and relative norm are meaningful
+};
+
+[[nodiscard]] std::string_view unit_suffix(AccUnit unit);  ///< "m_s2" or "counts"
+[[nodiscard]] std::string_view unit_suffix(GyrUnit unit);  ///< "rad_s" or "counts"
+[[nodiscard]] std::string_view unit_suffix(MagUnit unit);  ///< "uT" or "au"
+
+/// @brief The samples of one IMU. A matrix with zero rows means the sensor is absent.
+struct ImuSamples {
+  Samples3 acc;  ///< accelerometer, specific force in the sensor frame (+|g| up at rest)
+  Samples3 gyr;  ///< gyroscope, angular rate of the sensor frame in the sensor frame
+  Samples3 mag;  ///< magnetometer, field in the sensor frame
+  AccUnit acc_unit = AccUnit::kMetersPerSecond2;
+  GyrUnit gyr_unit = GyrUnit::kRadPerSecond;
+  MagUnit mag_unit = MagUnit::kMicroTesla;
+
+  [[nodiscard]] bool has_acc() const { return acc.rows() > 0; }
+  [[nodiscard]] bool has_gyr() const { return gyr.rows() > 0; }
+  [[nodiscard]] bool has_mag() const { return mag.rows() > 0; }
+};
+
+/// @brief A named column that is not a sensor channel (e.g. BROAD's `opt_qw`, `movement`).
+struct ExtraColumn {
+  std::string name;        ///< header name, as in the file
+  Eigen::VectorXd values;  ///< one value per sample (NaN where the file says nan)
+};
+
+/// @brief Where a recording came from and what the reader assumed or changed.
+struct Provenance {
+  std::string source;               ///< file or folder it was read from, or "simulator: ..."
+  std::string format;               ///< "csv", "csv.gz", "phyphox", "sensor-logger", "simulated"
+  std::vector<std::string> notes;   ///< conversions, assumptions, resampling, in plain words
+};
+
+/// @brief A recording of one IMU (imus.size() == 1) or of two IMUs on two links
+///        (imus.size() == 2, Paper II), all sampled at the same time stamps.
+struct Recording {
+  Eigen::VectorXd t_s;              ///< time stamps [s], strictly increasing
+  std::vector<ImuSamples> imus;     ///< one entry per sensor; `acc1_…` is imus[0]
+  std::vector<ExtraColumn> extra;   ///< further numeric columns, in file order
+  double nominal_rate_hz = 0.0;     ///< stated rate, or the median rate of the time stamps
+  bool resampled = false;           ///< true when the samples were interpolated onto a grid
+  Provenance provenance;
+
+  /// @brief Number of samples.
+  [[nodiscard]] Eigen::Index size() const { return t_s.size(); }
+  /// @brief The i-th IMU; throws mova::Error when the recording has fewer sensors.
+  [[nodiscard]] const ImuSamples& imu(std::size_t i = 0) const;
+  [[nodiscard]] ImuSamples& imu(std::size_t i = 0);
+  /// @brief The extra column with this name, or nullptr.
+  [[nodiscard]] const ExtraColumn* find_extra(std::string_view name) const;
+  /// @brief Duration from the first to the last time stamp [s] (0 for fewer than 2 samples).
+  [[nodiscard]] double duration_s() const;
+};
+
+}  // namespace mova

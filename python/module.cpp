@@ -1,0 +1,13 @@
+#include <pybind11/pybind11.h>
+
+#include "bindings.hpp"
+#include "mova/version.hpp"
+
+PYBIND11_MODULE(_mova, m) {
+  m.doc() = "mova: inertial sensors for human movement analysis (NumPy in, NumPy out)";
+  m.attr("__version__") = mova::kVersion;
+  mova::python::bind_core(m);
+  mova::python::bind_io(m);
+  mova::python::bind_signal(m);
+  mova::python::bind_sim(m);
+}

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Install mova's build and test dependencies from Debian's packages. Idempotent: installs only
+# what is missing, so a second run costs a few seconds and needs no network.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ccache pkg-config
+  libeigen3-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
+  googletest libgtest-dev libbenchmark-dev
+  python3 python3-dev python3-numpy python3-scipy python3-pytest pybind11-dev python3-pybind11
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+echo "installing: ${missing[*]}"
+sudo_cmd=()
+if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
+"${sudo_cmd[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends \
+  "${missing[@]}"

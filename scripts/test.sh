@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Build everything and pass every test:
+#   1. Release build with warnings as errors: unit tests, SciPy oracle tests, benchmarks built
+#      (and smoke-run once), the CLI;
+#   2. the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer;
+#   3. install, then build and run examples/consumer against the installed package.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+"$repo_root/scripts/install-deps.sh"
+cd "$repo_root"
+
+echo "== Release build: tests, Python module, benchmarks, CLI"
+configure_and_build build/release -DCMAKE_BUILD_TYPE=Release -DMOVA_WERROR=ON
+ctest --test-dir build/release --output-on-failure -j "$jobs"
+if [[ -x build/release/bench/mova_bench ]]; then
+  build/release/bench/mova_bench --benchmark_min_time=0.01 >/dev/null
+fi
+
+echo "== ASan + UBSan build: unit tests"
+configure_and_build build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOVA_WERROR=ON \
+  -DMOVA_SANITIZE=ON -DMOVA_BUILD_BENCH=OFF -DMOVA_BUILD_PYTHON=OFF
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build/sanitize --output-on-failure -j "$jobs"
+
+echo "== Installed package: examples/consumer via find_package(mova)"
+rm -rf build/install build/consumer
+cmake --install build/release --prefix build/install >/dev/null
+cmake -S examples/consumer -B build/consumer -DCMAKE_PREFIX_PATH="$repo_root/build/install" \
+  >/dev/null
+cmake --build build/consumer -j "$jobs"
+build/consumer/mova_consumer
+echo "All tests passed."

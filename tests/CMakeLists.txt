@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable for all C++ tests: tests/<area>/<algorithm>_test.cpp.
+file(GLOB_RECURSE MOVA_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+add_executable(mova_tests ${MOVA_TEST_SOURCES})
+target_include_directories(mova_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(mova_tests PRIVATE mova::mova GTest::gtest_main)
+# The shared reference recordings live beside the repository (../shared/data); the environment
+# variable MOVA_DATA_DIR overrides this at run time.
+target_compile_definitions(mova_tests PRIVATE
+  MOVA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  MOVA_CLI_PATH="$<$<TARGET_EXISTS:mova_cli>:$<TARGET_FILE:mova_cli>>")
+mova_set_warnings(mova_tests)
+gtest_discover_tests(mova_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Oracle tests in Python: the module's results against SciPy.
+if(MOVA_BUILD_PYTHON AND Python3_Interpreter_FOUND)
+  add_test(NAME python_oracle_tests
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q "${CMAKE_CURRENT_SOURCE_DIR}/python"
+            -p no:cacheprovider)
+  set_tests_properties(python_oracle_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MOVA_CLI=$<$<TARGET_EXISTS:mova_cli>:$<TARGET_FILE:mova_cli>>"
+    TIMEOUT 600)
+endif()
