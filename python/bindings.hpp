@@ -5,6 +5,7 @@
 
 namespace mova::python {
 void bind_core(pybind11::module_& m);
+void bind_rotation(pybind11::module_& m);
 void bind_io(pybind11::module_& m);
 void bind_signal(pybind11::module_& m);
 void bind_sim(pybind11::module_& m);

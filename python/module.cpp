@@ -7,6 +7,7 @@ PYBIND11_MODULE(_mova, m) {
   m.doc() = "mova: inertial sensors for human movement analysis (NumPy in, NumPy out)";
   m.attr("__version__") = mova::kVersion;
   mova::python::bind_core(m);
+  mova::python::bind_rotation(m);
   mova::python::bind_io(m);
   mova::python::bind_signal(m);
   mova::python::bind_sim(m);
