@@ -1,5 +1,207 @@
+// Python bindings of the signal area: NumPy in, NumPy out; names and defaults follow SciPy.
+#include <pybind11/complex.h>
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
+
 #include "bindings.hpp"
+#include "mova/core/error.hpp"
+#include "mova/signal/derivative.hpp"
+#include "mova/signal/detrend.hpp"
+#include "mova/signal/integrate.hpp"
+#include "mova/signal/savgol.hpp"
+#include "mova/signal/welch.hpp"
 
 namespace mova::python {
-void bind_signal(pybind11::module_& m) { static_cast<void>(m); }
+namespace {
+
+namespace py = pybind11;
+using mova::signal::DetrendType;
+
+DetrendType parse_detrend(const std::string& name) {
+  if (name == "none" || name == "false") return DetrendType::kNone;
+  if (name == "constant") return DetrendType::kConstant;
+  if (name == "linear") return DetrendType::kLinear;
+  throw ConfigError("unknown detrend type '" + name + "'. Fix: use 'none', 'constant' or 'linear'");
+}
+
+signal::SavgolMode parse_savgol_mode(const std::string& name) {
+  if (name == "interp") return signal::SavgolMode::kInterp;
+  if (name == "mirror") return signal::SavgolMode::kMirror;
+  if (name == "nearest") return signal::SavgolMode::kNearest;
+  if (name == "constant") return signal::SavgolMode::kConstant;
+  if (name == "wrap") return signal::SavgolMode::kWrap;
+  throw ConfigError("unknown Savitzky-Golay mode '" + name +
+                    "'. Fix: use 'interp', 'mirror', 'nearest', 'constant' or 'wrap'");
+}
+
+signal::WindowType parse_window(const std::string& name) {
+  if (name == "hamming_symmetric") return signal::WindowType::kHammingSymmetric;
+  if (name == "hamming" || name == "hamming_periodic") return signal::WindowType::kHammingPeriodic;
+  if (name == "hann_symmetric") return signal::WindowType::kHannSymmetric;
+  if (name == "hann" || name == "hann_periodic") return signal::WindowType::kHannPeriodic;
+  if (name == "boxcar" || name == "rectangular") return signal::WindowType::kRectangular;
+  throw ConfigError("unknown window '" + name +
+                    "'. Fix: use 'hamming_symmetric', 'hamming' (periodic), 'hann_symmetric', "
+                    "'hann' (periodic) or 'boxcar'");
+}
+
+signal::WelchOptions welch_options(const std::string& window, Eigen::Index nperseg, double overlap,
+                                   Eigen::Index nfft, const std::string& detrend,
+                                   const std::string& signal_detrend, const std::string& scaling) {
+  signal::WelchOptions o;
+  o.window = parse_window(window);
+  o.segment_samples = nperseg;
+  o.overlap_fraction = overlap;
+  o.nfft = nfft;
+  o.segment_detrend = parse_detrend(detrend);
+  o.signal_detrend = parse_detrend(signal_detrend);
+  if (scaling == "density") {
+    o.scaling = signal::SpectralScaling::kDensity;
+  } else if (scaling == "spectrum") {
+    o.scaling = signal::SpectralScaling::kSpectrum;
+  } else {
+    throw ConfigError("unknown scaling '" + scaling + "'. Fix: use 'density' or 'spectrum'");
+  }
+  return o;
+}
+
+// 1-D in → 1-D out, 2-D (N×k) in → column-wise 2-D out.
+template <typename F>
+py::object columnwise(const Eigen::MatrixXd& x, bool one_dimensional, F&& f) {
+  Eigen::MatrixXd y(x.rows(), x.cols());
+  for (Eigen::Index c = 0; c < x.cols(); ++c) y.col(c) = f(Eigen::VectorXd(x.col(c)));
+  if (one_dimensional) return py::cast(Eigen::VectorXd(y.col(0)));
+  return py::cast(y);
+}
+
+bool is_1d(const py::array& a) { return a.ndim() == 1; }
+
+Eigen::MatrixXd as_matrix(const py::array& a) {
+  if (a.ndim() == 1) return py::cast<Eigen::VectorXd>(a);
+  if (a.ndim() == 2) return py::cast<Eigen::MatrixXd>(a);
+  throw ConfigError("expected a 1-D array or a 2-D array of N samples × k columns, got " +
+                    std::to_string(a.ndim()) + " dimensions. Fix: reshape the array");
+}
+
+}  // namespace
+
+void bind_signal(pybind11::module_& m) {
+  m.def(
+      "detrend",
+      [](const py::array& x, const std::string& type, const std::vector<Eigen::Index>& bp) {
+        const DetrendType t = parse_detrend(type);
+        return columnwise(as_matrix(x), is_1d(x),
+                          [&](const Eigen::VectorXd& c) { return signal::detrend(c, t, bp); });
+      },
+      py::arg("x"), py::arg("type") = "linear", py::arg("bp") = std::vector<Eigen::Index>{},
+      "Remove a constant or (piecewise) linear trend; as scipy.signal.detrend (axis 0).");
+  m.def(
+      "gradient",
+      [](const py::array& x, double dt, int edge_order) {
+        return columnwise(as_matrix(x), is_1d(x), [&](const Eigen::VectorXd& c) {
+          return signal::gradient(c, dt, edge_order);
+        });
+      },
+      py::arg("x"), py::arg("dt"), py::arg("edge_order") = 1,
+      "Numerical derivative on a uniform grid [unit/s]; as numpy.gradient(x, dt, axis=0).");
+  m.def(
+      "gradient_nonuniform",
+      [](const Eigen::VectorXd& x, const Eigen::VectorXd& t, int edge_order) {
+        return signal::gradient(x, t, edge_order);
+      },
+      py::arg("x"), py::arg("t"), py::arg("edge_order") = 1,
+      "Numerical derivative at sample times t [s]; as numpy.gradient(x, t).");
+  m.def(
+      "central_difference",
+      [](const py::array& x, double dt) {
+        return columnwise(as_matrix(x), is_1d(x), [&](const Eigen::VectorXd& c) {
+          return Eigen::VectorXd(signal::central_difference(c, dt).col(0));
+        });
+      },
+      py::arg("x"), py::arg("dt"), "Thesis (6.8) symmetric difference, one-sided at the ends.");
+  m.def(
+      "double_integrate",
+      [](const py::array& a, double dt) {
+        const bool one = is_1d(a);
+        const signal::DoubleIntegral r = signal::double_integrate(as_matrix(a), dt);
+        if (one) {
+          return py::make_tuple(Eigen::VectorXd(r.velocity.col(0)),
+                                Eigen::VectorXd(r.position.col(0)));
+        }
+        return py::make_tuple(r.velocity, r.position);
+      },
+      py::arg("acc"), py::arg("dt"),
+      "Thesis (8.5)-(8.6): (velocity, position) from acceleration, both zero at sample 0.");
+  m.def(
+      "cumulative_trapezoid",
+      [](const py::array& x, double dt) {
+        return columnwise(as_matrix(x), is_1d(x), [&](const Eigen::VectorXd& c) {
+          return signal::cumulative_trapezoid(c, dt);
+        });
+      },
+      py::arg("x"), py::arg("dt"),
+      "As scipy.integrate.cumulative_trapezoid(x, dx=dt, initial=0, axis=0).");
+  m.def(
+      "trapezoid",
+      [](const Eigen::VectorXd& y, const Eigen::VectorXd& x) { return signal::trapezoid(y, x); },
+      py::arg("y"), py::arg("x"), "As numpy.trapz(y, x).");
+  m.def(
+      "savgol_filter",
+      [](const py::array& x, int window_length, int polyorder, int deriv, double delta,
+         const std::string& mode) {
+        signal::SavgolOptions o;
+        o.window_length = window_length;
+        o.polyorder = polyorder;
+        o.deriv = deriv;
+        o.delta_s = delta;
+        o.mode = parse_savgol_mode(mode);
+        const signal::SavitzkyGolay filter(o);
+        return columnwise(as_matrix(x), is_1d(x),
+                          [&](const Eigen::VectorXd& c) { return filter.apply(c); });
+      },
+      py::arg("x"), py::arg("window_length"), py::arg("polyorder"), py::arg("deriv") = 0,
+      py::arg("delta") = 1.0, py::arg("mode") = "interp",
+      "As scipy.signal.savgol_filter(x, window_length, polyorder, deriv, delta, axis=0, mode).");
+  m.def(
+      "welch",
+      [](const Eigen::VectorXd& x, double fs, const std::string& window, Eigen::Index nperseg,
+         double overlap, Eigen::Index nfft, const std::string& detrend,
+         const std::string& signal_detrend, const std::string& scaling) {
+        const signal::PowerSpectrum r = signal::welch(
+            x, fs, welch_options(window, nperseg, overlap, nfft, detrend, signal_detrend, scaling));
+        return py::make_tuple(r.f_hz, r.psd);
+      },
+      py::arg("x"), py::arg("fs"), py::arg("window") = "hamming_symmetric", py::arg("nperseg") = 0,
+      py::arg("overlap") = 0.5, py::arg("nfft") = 0, py::arg("detrend") = "none",
+      py::arg("signal_detrend") = "none", py::arg("scaling") = "density",
+      "Welch PSD (f [Hz], P); defaults are MATLAB pwelch's (methods.md §10).");
+  m.def(
+      "csd",
+      [](const Eigen::VectorXd& x, const Eigen::VectorXd& y, double fs, const std::string& window,
+         Eigen::Index nperseg, double overlap, Eigen::Index nfft, const std::string& detrend,
+         const std::string& signal_detrend, const std::string& scaling) {
+        const signal::CrossSpectrum r = signal::csd(
+            x, y, fs,
+            welch_options(window, nperseg, overlap, nfft, detrend, signal_detrend, scaling));
+        return py::make_tuple(r.f_hz, r.csd);
+      },
+      py::arg("x"), py::arg("y"), py::arg("fs"), py::arg("window") = "hamming_symmetric",
+      py::arg("nperseg") = 0, py::arg("overlap") = 0.5, py::arg("nfft") = 0,
+      py::arg("detrend") = "none", py::arg("signal_detrend") = "none",
+      py::arg("scaling") = "density", "Welch cross spectral density (f [Hz], S_xy = E[conj(X)Y]).");
+  m.def(
+      "make_window",
+      [](const std::string& window, Eigen::Index n) {
+        return signal::make_window(parse_window(window), n);
+      },
+      py::arg("window"), py::arg("n"), "The segment window of the given name and length.");
+  m.def("band_power", &signal::band_power, py::arg("f"), py::arg("psd"), py::arg("f_lo"),
+        py::arg("f_hi"), "Thesis (8.1): numpy.trapz of psd over f_lo <= f <= f_hi.");
+  m.def("dominant_frequency", &signal::dominant_frequency, py::arg("f"), py::arg("psd"),
+        py::arg("f_lo"), py::arg("f_hi"), "Thesis (8.2): argmax of psd over f_lo <= f <= f_hi.");
+}
+
 }  // namespace mova::python

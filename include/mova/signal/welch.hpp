@@ -1,0 +1,111 @@
+#pragma once
+/// @file
+/// @brief Welch's averaged-periodogram estimates of power and cross spectral densities, band
+/// power (thesis (8.1)) and dominant frequency (thesis (8.2)); methods.md §10.
+
+#include <Eigen/Core>
+
+#include "mova/signal/detrend.hpp"
+
+namespace mova::signal {
+
+/// @brief Data window applied to each segment.
+enum class WindowType {
+  kHammingSymmetric,  ///< 0.54 − 0.46 cos(2πn/(L−1)); MATLAB `hamming(L)` (the thesis' window)
+  kHammingPeriodic,   ///< 0.54 − 0.46 cos(2πn/L); `scipy.signal.get_window('hamming', L)`
+  kHannSymmetric,     ///< 0.5 − 0.5 cos(2πn/(L−1)); MATLAB `hann(L)`
+  kHannPeriodic,      ///< 0.5 − 0.5 cos(2πn/L); SciPy's default for welch
+  kRectangular,       ///< all ones (boxcar)
+};
+
+/// @brief Normalisation of the spectral estimate.
+enum class SpectralScaling {
+  kDensity,   ///< power spectral density [unit²/Hz]
+  kSpectrum,  ///< power spectrum [unit²] (peak height of a sinusoid of amplitude A: A²/2)
+};
+
+/// @brief Options of Welch's method. The defaults are MATLAB `pwelch`'s, used by the thesis.
+struct WelchOptions {
+  WindowType window = WindowType::kHammingSymmetric;  ///< segment window
+  Eigen::Index segment_samples = 0;  ///< [samples] segment length L ≥ 1; 0 → round(2·fs) (2 s)
+  double overlap_fraction = 0.5;     ///< [-] in [0, 1); overlap = floor(fraction·L) samples
+  Eigen::Index nfft = 0;  ///< [samples] FFT length ≥ L; 0 → max(256, next power of two ≥ L)
+  DetrendType segment_detrend = DetrendType::kNone;     ///< trend removed from each segment
+  DetrendType signal_detrend = DetrendType::kNone;      ///< trend removed from the whole signal
+  SpectralScaling scaling = SpectralScaling::kDensity;  ///< density or spectrum
+
+  /// @brief Throws ConfigError naming the violated constraint.
+  void validate() const;
+};
+
+/// @brief One-sided power spectral density estimate.
+struct PowerSpectrum {
+  Eigen::VectorXd f_hz;       ///< nfft/2 + 1 frequencies k·fs/nfft [Hz]
+  Eigen::VectorXd psd;        ///< one-sided estimate at f_hz [unit²/Hz] or [unit²] (see scaling)
+  Eigen::Index segments = 0;  ///< number of averaged segments
+  Eigen::Index segment_samples = 0;  ///< segment length L used [samples]
+  Eigen::Index overlap_samples = 0;  ///< overlap used [samples]
+  Eigen::Index nfft = 0;             ///< FFT length used [samples]
+};
+
+/// @brief One-sided cross spectral density estimate S_xy (conj(X)·Y, SciPy's convention).
+struct CrossSpectrum {
+  Eigen::VectorXd f_hz;  ///< nfft/2 + 1 frequencies [Hz]
+  Eigen::VectorXcd csd;  ///< one-sided estimate at f_hz [unit_x·unit_y/Hz] or [unit_x·unit_y]
+  Eigen::Index segments = 0;         ///< number of averaged segments
+  Eigen::Index segment_samples = 0;  ///< segment length L used [samples]
+  Eigen::Index overlap_samples = 0;  ///< overlap used [samples]
+  Eigen::Index nfft = 0;             ///< FFT length used [samples]
+};
+
+/// @brief The window of a given type and length.
+/// @param type window type
+/// @param length number of samples L ≥ 1
+/// @return L window values (dimensionless)
+[[nodiscard]] Eigen::VectorXd make_window(WindowType type, Eigen::Index length);
+
+/// @brief Welch PSD estimate, thesis (8.3); equals `scipy.signal.welch(x, fs, window=w,
+/// nperseg=L, noverlap=floor(fraction·L), nfft=nfft, detrend=..., scaling=...)` with mean
+/// averaging (after `scipy.signal.detrend` of the whole signal if signal_detrend is set).
+/// @param x signal, N samples [unit]; finite; N ≥ segment length
+/// @param fs_hz sampling rate [Hz], > 0
+/// @param options Welch options
+/// @throws InputError for a signal shorter than one segment or non-finite samples
+[[nodiscard]] PowerSpectrum welch(const Eigen::Ref<const Eigen::VectorXd>& x, double fs_hz,
+                                  const WelchOptions& options = {});
+
+/// @brief Welch cross spectral density of x and y; equals `scipy.signal.csd(x, y, fs, ...)`
+/// with the same conventions as welch() (welch(x) is the real part of csd(x, x)).
+/// @param x first signal, N samples [unit_x]
+/// @param y second signal, N samples [unit_y]
+/// @param fs_hz sampling rate [Hz], > 0
+/// @param options Welch options
+[[nodiscard]] CrossSpectrum csd(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                const Eigen::Ref<const Eigen::VectorXd>& y, double fs_hz,
+                                const WelchOptions& options = {});
+
+/// @brief Power in a frequency band, thesis (8.1): trapezoidal integral of the PSD over the
+/// bins with f_lo ≤ f ≤ f_hi (= `numpy.trapz(P[mask], f[mask])`).
+/// @param f_hz frequencies, increasing [Hz]
+/// @param psd density at f_hz [unit²/Hz], same length
+/// @param f_lo_hz lower band edge [Hz]
+/// @param f_hi_hz upper band edge [Hz], > f_lo_hz
+/// @return band power [unit²]
+/// @throws InputError if fewer than two bins fall in the band (widen the band or raise nfft)
+[[nodiscard]] double band_power(const Eigen::Ref<const Eigen::VectorXd>& f_hz,
+                                const Eigen::Ref<const Eigen::VectorXd>& psd, double f_lo_hz,
+                                double f_hi_hz);
+
+/// @brief Dominant frequency, thesis (8.2): the bin frequency of the largest PSD value with
+/// f_lo ≤ f ≤ f_hi (the first one on ties).
+/// @param f_hz frequencies, increasing [Hz]
+/// @param psd density at f_hz, same length
+/// @param f_lo_hz lower band edge [Hz]
+/// @param f_hi_hz upper band edge [Hz], ≥ f_lo_hz
+/// @return the dominant frequency [Hz]
+/// @throws InputError if no bin falls in the band
+[[nodiscard]] double dominant_frequency(const Eigen::Ref<const Eigen::VectorXd>& f_hz,
+                                        const Eigen::Ref<const Eigen::VectorXd>& psd,
+                                        double f_lo_hz, double f_hi_hz);
+
+}  // namespace mova::signal

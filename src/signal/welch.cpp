@@ -1,0 +1,259 @@
+#include "mova/signal/welch.hpp"
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <string>
+#include <unsupported/Eigen/FFT>
+#include <vector>
+
+#include "checks.hpp"
+#include "mova/signal/integrate.hpp"
+
+namespace mova::signal {
+namespace {
+
+// Segment lengths, overlap and FFT size resolved from the options and the sampling rate.
+struct Plan {
+  Eigen::Index length = 0;
+  Eigen::Index overlap = 0;
+  Eigen::Index nfft = 0;
+  Eigen::Index segments = 0;
+  Eigen::VectorXd window;
+  double scale = 0.0;  // applied to conj(X)·Y of each windowed segment
+};
+
+Plan make_plan(Eigen::Index n, double fs_hz, const WelchOptions& o) {
+  o.validate();
+  if (!(std::isfinite(fs_hz) && fs_hz > 0.0)) {
+    throw ConfigError("the sampling rate fs_hz must be finite and > 0, got " +
+                      std::to_string(fs_hz) + ". Fix: pass the rate in Hz");
+  }
+  Plan p;
+  p.length = o.segment_samples > 0 ? o.segment_samples
+                                   : static_cast<Eigen::Index>(std::lround(2.0 * fs_hz));
+  p.length = std::max<Eigen::Index>(p.length, 1);
+  p.overlap =
+      static_cast<Eigen::Index>(std::floor(o.overlap_fraction * static_cast<double>(p.length)));
+  if (o.nfft > 0) {
+    p.nfft = o.nfft;
+  } else {
+    // MATLAB pwelch: max(256, next power of two >= segment length).
+    p.nfft = 256;
+    while (p.nfft < p.length) p.nfft *= 2;
+  }
+  if (p.nfft < p.length) {
+    throw ConfigError("Welch nfft (" + std::to_string(p.nfft) +
+                      ") must be at least the segment length (" + std::to_string(p.length) +
+                      "). Fix: raise nfft or set it to 0 for the default");
+  }
+  if (n < p.length) {
+    throw InputError("the signal has " + std::to_string(n) +
+                         " samples, shorter than one Welch segment of " + std::to_string(p.length) +
+                         " samples (" + std::to_string(static_cast<double>(p.length) / fs_hz) +
+                         " s)",
+                     Location{},
+                     "record for longer or choose a shorter segment_samples (the frequency "
+                     "resolution becomes fs/segment_samples)");
+  }
+  const Eigen::Index step = p.length - p.overlap;
+  p.segments = (n - p.length) / step + 1;
+  p.window = make_window(o.window, p.length);
+  p.scale = o.scaling == SpectralScaling::kDensity ? 1.0 / (fs_hz * p.window.squaredNorm())
+                                                   : 1.0 / (p.window.sum() * p.window.sum());
+  return p;
+}
+
+// Half spectrum (nfft/2 + 1 bins) of windowed segment s, zero-padded to nfft.
+class SegmentTransform {
+ public:
+  explicit SegmentTransform(const Plan& plan)
+      : plan_(plan), buffer_(static_cast<std::size_t>(plan.nfft), 0.0) {
+    fft_.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  }
+
+  const std::vector<std::complex<double>>& operator()(const Eigen::VectorXd& x, Eigen::Index s,
+                                                      DetrendType segment_detrend) {
+    Eigen::Map<Eigen::VectorXd> head(buffer_.data(), plan_.length);
+    const auto segment = x.segment(s * (plan_.length - plan_.overlap), plan_.length);
+    if (segment_detrend == DetrendType::kNone) {
+      head = segment.cwiseProduct(plan_.window);
+    } else {
+      head = detrend(segment, segment_detrend).cwiseProduct(plan_.window);
+    }
+    fft_.fwd(spectrum_, buffer_);
+    return spectrum_;
+  }
+
+ private:
+  const Plan& plan_;
+  Eigen::FFT<double> fft_;
+  std::vector<double> buffer_;
+  std::vector<std::complex<double>> spectrum_;
+};
+
+// Doubles every bin but DC and (for even nfft) Nyquist: one-sided from two-sided energy.
+template <typename Vec>
+void fold_one_sided(Vec& v, Eigen::Index nfft) {
+  const Eigen::Index last = nfft % 2 == 0 ? v.size() - 1 : v.size();
+  for (Eigen::Index k = 1; k < last; ++k) v(k) *= 2.0;
+}
+
+Eigen::VectorXd frequencies(const Plan& p, double fs_hz) {
+  const Eigen::Index bins = p.nfft / 2 + 1;
+  Eigen::VectorXd f(bins);
+  for (Eigen::Index k = 0; k < bins; ++k) {
+    f(k) = static_cast<double>(k) * fs_hz / static_cast<double>(p.nfft);
+  }
+  return f;
+}
+
+Eigen::VectorXd prepare(const Eigen::Ref<const Eigen::VectorXd>& x, DetrendType signal_detrend,
+                        const std::string& what) {
+  detail::require_finite(x, what);
+  return signal_detrend == DetrendType::kNone ? Eigen::VectorXd(x) : detrend(x, signal_detrend);
+}
+
+// Bins with f_lo ≤ f ≤ f_hi: first index and count (f is increasing).
+std::pair<Eigen::Index, Eigen::Index> band(const Eigen::Ref<const Eigen::VectorXd>& f_hz,
+                                           const Eigen::Ref<const Eigen::VectorXd>& psd,
+                                           double f_lo_hz, double f_hi_hz) {
+  if (f_hz.size() != psd.size()) {
+    throw InputError("there are " + std::to_string(f_hz.size()) + " frequencies but " +
+                         std::to_string(psd.size()) + " PSD values",
+                     Location{}, "pass the f_hz and psd of the same spectrum");
+  }
+  if (!(f_lo_hz <= f_hi_hz)) {
+    throw ConfigError("the band [" + std::to_string(f_lo_hz) + ", " + std::to_string(f_hi_hz) +
+                      "] Hz is empty. Fix: give f_lo_hz <= f_hi_hz");
+  }
+  Eigen::Index first = -1;
+  Eigen::Index count = 0;
+  for (Eigen::Index k = 0; k < f_hz.size(); ++k) {
+    if (f_hz(k) >= f_lo_hz && f_hz(k) <= f_hi_hz) {
+      if (first < 0) first = k;
+      ++count;
+    }
+  }
+  return {first, count};
+}
+
+}  // namespace
+
+void WelchOptions::validate() const {
+  if (segment_samples < 0) {
+    throw ConfigError("Welch segment_samples must be >= 0 (0 = round(2 fs)), got " +
+                      std::to_string(segment_samples) + ". Fix: pass a positive length");
+  }
+  if (!(overlap_fraction >= 0.0 && overlap_fraction < 1.0)) {
+    throw ConfigError("Welch overlap_fraction must be in [0, 1), got " +
+                      std::to_string(overlap_fraction) + ". Fix: use e.g. 0.5 for 50 %");
+  }
+  if (nfft < 0) {
+    throw ConfigError("Welch nfft must be >= 0 (0 = default), got " + std::to_string(nfft) +
+                      ". Fix: pass 0 or a length >= the segment length");
+  }
+}
+
+Eigen::VectorXd make_window(WindowType type, Eigen::Index length) {
+  if (length < 1) {
+    throw ConfigError("a window needs at least one sample, got " + std::to_string(length) +
+                      ". Fix: pass a positive length");
+  }
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(length);
+  if (type == WindowType::kRectangular || length == 1) return w;
+  const bool symmetric =
+      type == WindowType::kHammingSymmetric || type == WindowType::kHannSymmetric;
+  const double a0 =
+      (type == WindowType::kHammingSymmetric || type == WindowType::kHammingPeriodic) ? 0.54 : 0.5;
+  const double denominator = static_cast<double>(symmetric ? length - 1 : length);
+  for (Eigen::Index k = 0; k < length; ++k) {
+    w(k) =
+        a0 - (1.0 - a0) * std::cos(2.0 * std::numbers::pi * static_cast<double>(k) / denominator);
+  }
+  return w;
+}
+
+PowerSpectrum welch(const Eigen::Ref<const Eigen::VectorXd>& x, double fs_hz,
+                    const WelchOptions& options) {
+  const Plan p = make_plan(x.size(), fs_hz, options);
+  const Eigen::VectorXd xs = prepare(x, options.signal_detrend, "the signal for Welch's method");
+  SegmentTransform transform(p);
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(p.nfft / 2 + 1);
+  for (Eigen::Index s = 0; s < p.segments; ++s) {
+    const auto& spectrum = transform(xs, s, options.segment_detrend);
+    for (Eigen::Index k = 0; k < sum.size(); ++k)
+      sum(k) += std::norm(spectrum[static_cast<std::size_t>(k)]);
+  }
+  PowerSpectrum out;
+  out.psd = sum * (p.scale / static_cast<double>(p.segments));
+  fold_one_sided(out.psd, p.nfft);
+  out.f_hz = frequencies(p, fs_hz);
+  out.segments = p.segments;
+  out.segment_samples = p.length;
+  out.overlap_samples = p.overlap;
+  out.nfft = p.nfft;
+  return out;
+}
+
+CrossSpectrum csd(const Eigen::Ref<const Eigen::VectorXd>& x,
+                  const Eigen::Ref<const Eigen::VectorXd>& y, double fs_hz,
+                  const WelchOptions& options) {
+  if (x.size() != y.size()) {
+    throw InputError("the two signals have " + std::to_string(x.size()) + " and " +
+                         std::to_string(y.size()) + " samples",
+                     Location{}, "pass signals sampled at the same instants");
+  }
+  const Plan p = make_plan(x.size(), fs_hz, options);
+  const Eigen::VectorXd xs = prepare(x, options.signal_detrend, "the first signal for the CSD");
+  const Eigen::VectorXd ys = prepare(y, options.signal_detrend, "the second signal for the CSD");
+  SegmentTransform transform_x(p);
+  SegmentTransform transform_y(p);
+  Eigen::VectorXcd sum = Eigen::VectorXcd::Zero(p.nfft / 2 + 1);
+  for (Eigen::Index s = 0; s < p.segments; ++s) {
+    const auto& sx = transform_x(xs, s, options.segment_detrend);
+    const auto& sy = transform_y(ys, s, options.segment_detrend);
+    // SciPy's convention: S_xy = conj(X) · Y.
+    for (Eigen::Index k = 0; k < sum.size(); ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      sum(k) += std::conj(sx[i]) * sy[i];
+    }
+  }
+  CrossSpectrum out;
+  out.csd = sum * (p.scale / static_cast<double>(p.segments));
+  fold_one_sided(out.csd, p.nfft);
+  out.f_hz = frequencies(p, fs_hz);
+  out.segments = p.segments;
+  out.segment_samples = p.length;
+  out.overlap_samples = p.overlap;
+  out.nfft = p.nfft;
+  return out;
+}
+
+double band_power(const Eigen::Ref<const Eigen::VectorXd>& f_hz,
+                  const Eigen::Ref<const Eigen::VectorXd>& psd, double f_lo_hz, double f_hi_hz) {
+  const auto [first, count] = band(f_hz, psd, f_lo_hz, f_hi_hz);
+  if (count < 2) {
+    throw InputError("only " + std::to_string(count) + " spectral bin(s) lie in [" +
+                         std::to_string(f_lo_hz) + ", " + std::to_string(f_hi_hz) + "] Hz",
+                     Location{}, "widen the band or raise nfft for a finer frequency grid");
+  }
+  return trapezoid(psd.segment(first, count), f_hz.segment(first, count));  // thesis (8.1)
+}
+
+double dominant_frequency(const Eigen::Ref<const Eigen::VectorXd>& f_hz,
+                          const Eigen::Ref<const Eigen::VectorXd>& psd, double f_lo_hz,
+                          double f_hi_hz) {
+  const auto [first, count] = band(f_hz, psd, f_lo_hz, f_hi_hz);
+  if (count < 1) {
+    throw InputError("no spectral bin lies in [" + std::to_string(f_lo_hz) + ", " +
+                         std::to_string(f_hi_hz) + "] Hz",
+                     Location{}, "widen the band or raise nfft for a finer frequency grid");
+  }
+  detail::require_finite(psd.segment(first, count), "the PSD");
+  Eigen::Index best = 0;
+  psd.segment(first, count).maxCoeff(&best);  // thesis (8.2)
+  return f_hz(first + best);
+}
+
+}  // namespace mova::signal
