@@ -1,0 +1,161 @@
+#include "mova/sim/scenarios.hpp"
+
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <utility>
+
+#include "mova/core/error.hpp"
+#include "mova/core/rotation.hpp"
+#include "mova/sim/trajectory.hpp"
+
+namespace mova::sim {
+namespace {
+
+struct Entry {
+  std::string description;
+  ScenarioFunction fn;
+};
+
+/// Duration to use: the default when none was asked for, else at least the scenario's minimum.
+double pick_duration(const ScenarioOptions& o, std::string_view name, double default_s,
+                     double minimum_s) {
+  if (o.duration_s == 0.0) return default_s;
+  if (o.duration_s < minimum_s) {
+    throw ConfigError("scenario '" + std::string(name) +
+                      "': duration_s must be >= " + std::to_string(minimum_s) +
+                      " s (or 0 for the default " + std::to_string(default_s) + " s)");
+  }
+  return o.duration_s;
+}
+
+/// A structured trajectory followed by rest in its final pose until the requested duration.
+Trajectory pad_with_rest(Trajectory traj, double duration_s) {
+  if (duration_s <= traj.duration_s) return traj;
+  const double end = traj.duration_s;
+  auto inner = traj.state;
+  traj.state = [inner, end](double t) {
+    PoseState s = inner(std::min(t, end));
+    if (t > end) {
+      s.omega_s.setZero();
+      s.v_n.setZero();
+      s.a_n.setZero();
+    }
+    return s;
+  };
+  traj.duration_s = duration_s;
+  return traj;
+}
+
+// A tilted, turned starting pose, so that no test passes only because q0 = identity.
+Eigen::Quaterniond default_pose() {
+  return quat_from_euler<double>(Eigen::Vector3d(0.2, -0.15, 0.6));
+}
+
+SimulatedRecording run_static(const ScenarioOptions& o) {
+  const double d = pick_duration(o, "static", 60.0, 1.0 / o.rate_hz);
+  return simulate(static_pose(default_pose(), d), base_simulation_options(o));
+}
+
+SimulatedRecording run_rotations(const ScenarioOptions& o) {
+  Trajectory traj = axis_rotations(default_pose());
+  const double d = pick_duration(o, "rotations", traj.duration_s, traj.duration_s);
+  return simulate(pad_with_rest(std::move(traj), d), base_simulation_options(o));
+}
+
+SimulatedRecording run_poses(const ScenarioOptions& o) {
+  PoseSequenceOptions po;
+  const std::vector<Eigen::Quaterniond> cal = calibration_poses();
+  // The first pose twice: a long first hold for the noise and gyro-bias estimates of Paper I's
+  // stationary segment 1.
+  std::vector<Eigen::Quaterniond> poses{cal.front()};
+  poses.insert(poses.end(), cal.begin(), cal.end());
+  Trajectory traj = pose_sequence(poses, po);
+  const double d = pick_duration(o, "poses", traj.duration_s, traj.duration_s);
+  return simulate(pad_with_rest(std::move(traj), d), base_simulation_options(o));
+}
+
+SimulatedRecording run_random_motion(const ScenarioOptions& o) {
+  RandomMotionOptions ro;
+  ro.duration_s = pick_duration(o, "random-motion", 60.0, ro.initial_rest_s + ro.ramp_s);
+  // A different stream from the noise: the trajectory seed is derived, not shared.
+  return simulate(random_motion(default_pose(), ro, o.seed ^ 0x9e3779b97f4a7c15ULL),
+                  base_simulation_options(o));
+}
+
+std::map<std::string, Entry, std::less<>>& registry() {
+  static std::map<std::string, Entry, std::less<>> r{
+      {"static", {"sensor at rest in one tilted pose (default 60 s)", run_static}},
+      {"rotations",
+       {"Paper I: 10 s rest, then one smooth full turn about each sensor axis (31 s)",
+        run_rotations}},
+      {"poses",
+       {"calibration: 12 well-spread static poses held 5 s (the first 12 s), 2 s smooth rotations "
+        "between (89 s)",
+        run_poses}},
+      {"random-motion",
+       {"5 s rest, then smooth random rotation (~0.8 rad) and translation (~0.2 m) (default 60 s)",
+        run_random_motion}},
+  };
+  return r;
+}
+
+std::mutex& registry_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
+
+void ScenarioOptions::validate() const {
+  if (!(std::isfinite(rate_hz) && rate_hz > 0.0)) {
+    throw ConfigError("ScenarioOptions: rate_hz must be > 0");
+  }
+  if (!(std::isfinite(duration_s) && duration_s >= 0.0)) {
+    throw ConfigError("ScenarioOptions: duration_s must be >= 0 (0 = scenario default)");
+  }
+}
+
+SimulationOptions base_simulation_options(const ScenarioOptions& options) {
+  options.validate();
+  SimulationOptions s;
+  s.rate_hz = options.rate_hz;
+  s.frame = options.frame;
+  s.seed = options.seed;
+  s.sensor = options.ideal_sensor ? SensorModel::ideal() : SensorModel::mems();
+  return s;
+}
+
+std::vector<ScenarioInfo> scenario_names() {
+  const std::lock_guard lock(registry_mutex());
+  std::vector<ScenarioInfo> out;
+  for (const auto& [name, e] : registry()) out.push_back({name, e.description});
+  return out;
+}
+
+SimulatedRecording simulate_scenario(std::string_view name, const ScenarioOptions& options) {
+  ScenarioFunction fn;
+  {
+    const std::lock_guard lock(registry_mutex());
+    const auto it = registry().find(name);
+    if (it == registry().end()) {
+      std::string valid;
+      for (const auto& [n, e] : registry()) valid += (valid.empty() ? "" : ", ") + n;
+      throw ConfigError("unknown scenario '" + std::string(name) + "'. Fix: use one of: " + valid);
+    }
+    fn = it->second.fn;
+  }
+  options.validate();
+  return fn(options);
+}
+
+void register_scenario(std::string name, std::string description, ScenarioFunction fn) {
+  const std::lock_guard lock(registry_mutex());
+  if (name.empty() || !fn) throw ConfigError("register_scenario: name and function must be set");
+  if (registry().contains(name)) {
+    throw ConfigError("register_scenario: a scenario named '" + name + "' already exists");
+  }
+  registry().emplace(std::move(name), Entry{std::move(description), std::move(fn)});
+}
+
+}  // namespace mova::sim

@@ -1,0 +1,259 @@
+#include "mova/sim/simulator.hpp"
+
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "mova/core/error.hpp"
+#include "mova/core/rotation.hpp"
+
+namespace mova::sim {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw ConfigError(message);
+}
+
+bool in_any(const std::vector<TimeInterval>& intervals, double t) {
+  for (const TimeInterval& iv : intervals) {
+    if (t >= iv.start_s && t < iv.end_s) return true;
+  }
+  return false;
+}
+
+/// State of one sensor channel while sampling: current bias and the per-sample constants.
+struct Channel {
+  const TriadErrors& err;
+  Vector3d bias;
+  Vector3d noise_std;
+  Vector3d step_std;
+
+  Channel(const TriadErrors& e, double rate_hz)
+      : err(e),
+        bias(e.bias),
+        noise_std(e.noise_std(rate_hz)),
+        step_std(e.bias_random_walk / std::sqrt(rate_hz)) {}
+
+  /// y = D x + b + e, clipped; draws three normals for e and three for the bias step.
+  Vector3d measure(const Vector3d& x, std::mt19937_64& rng, std::normal_distribution<double>& n) {
+    Vector3d e;
+    for (int i = 0; i < 3; ++i) e(i) = noise_std(i) * n(rng);
+    const Vector3d y = (err.gain * x + bias + e).cwiseMax(-err.range).cwiseMin(err.range);
+    return y;
+  }
+  void step_bias(std::mt19937_64& rng, std::normal_distribution<double>& n) {
+    for (int i = 0; i < 3; ++i) bias(i) += step_std(i) * n(rng);
+  }
+};
+
+Matrix3d near_identity(double d0, double d1, double d2, double m01, double m02, double m12,
+                       bool symmetric) {
+  Matrix3d m;
+  m << d0, m01, m02, symmetric ? m01 : -m01, d1, m12, symmetric ? m02 : -m02,
+      symmetric ? m12 : -m12, d2;
+  return m;
+}
+
+}  // namespace
+
+Eigen::Vector3d TriadErrors::noise_std(double rate_hz) const {
+  // White noise of density N [unit/√Hz] sampled at fs has per-sample std N·√fs (the convention
+  // under which the Allan deviation at τ = 1 s equals N).
+  return noise_density * std::sqrt(rate_hz);
+}
+
+void TriadErrors::validate(std::string_view sensor) const {
+  const std::string s(sensor);
+  require(gain.allFinite() && std::abs(gain.determinant()) > 1e-6,
+          s + ": gain D must be finite and invertible (|det D| > 1e-6)");
+  require(bias.allFinite(), s + ": bias must be finite");
+  require(noise_density.allFinite() && (noise_density.array() >= 0.0).all(),
+          s + ": noise_density must be finite and >= 0 per axis");
+  require(bias_random_walk.allFinite() && (bias_random_walk.array() >= 0.0).all(),
+          s + ": bias_random_walk must be finite and >= 0 per axis");
+  require(range > 0.0, s + ": range must be > 0 (use infinity for no saturation)");
+}
+
+SensorModel SensorModel::ideal() { return {}; }
+
+SensorModel SensorModel::mems() {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  SensorModel m;
+  m.acc.gain = near_identity(1.008, 0.993, 1.004, 0.004, -0.003, 0.005, false);
+  m.acc.bias = Vector3d(0.08, -0.12, 0.15);                             // ~10 mg
+  m.acc.noise_density = Vector3d::Constant(300e-6 * kStandardGravity);  // 300 µg/√Hz
+  m.acc.bias_random_walk = Vector3d::Constant(5e-5);
+  m.acc.range = 16.0 * kStandardGravity;
+  m.gyr.gain = near_identity(1.003, 0.997, 1.002, 0.002, -0.001, 0.0015, false);
+  m.gyr.bias = Vector3d(0.012, -0.018, 0.008);            // ~1 °/s
+  m.gyr.noise_density = Vector3d::Constant(0.01 * kDeg);  // 0.01 °/s/√Hz
+  m.gyr.bias_random_walk = Vector3d::Constant(2e-5);
+  m.gyr.range = 2000.0 * kDeg;
+  m.mag.gain = near_identity(1.02, 0.98, 1.01, 0.01, -0.005, 0.008, true);  // soft iron
+  m.mag.bias = Vector3d(12.0, -8.0, 5.0);                                   // hard iron
+  m.mag.noise_density = Vector3d::Constant(0.015);
+  m.mag.range = 4900.0;
+  return m;
+}
+
+void SensorModel::validate() const {
+  acc.validate("sensor.acc");
+  gyr.validate("sensor.gyr");
+  mag.validate("sensor.mag");
+}
+
+void SimulationOptions::validate() const {
+  require(std::isfinite(rate_hz) && rate_hz > 0.0, "SimulationOptions: rate_hz must be > 0");
+  require(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0,
+          "SimulationOptions: gravity_m_s2 must be > 0");
+  require(std::isfinite(field_strength_uT) && field_strength_uT > 0.0,
+          "SimulationOptions: field_strength_uT must be > 0");
+  require(dip_deg >= -90.0 && dip_deg <= 90.0, "SimulationOptions: dip_deg must be in [-90, 90]");
+  require(dropout_probability >= 0.0 && dropout_probability < 1.0,
+          "SimulationOptions: dropout_probability must be in [0, 1)");
+  for (const TimeInterval& iv : dropouts) {
+    require(iv.end_s > iv.start_s, "SimulationOptions: each dropout needs end_s > start_s");
+  }
+  for (const MagneticDisturbance& d : disturbances) {
+    require(d.interval.end_s > d.interval.start_s && d.field_n_uT.allFinite(),
+            "SimulationOptions: each disturbance needs end_s > start_s and a finite field");
+  }
+  sensor.validate();
+}
+
+SimulatedRecording simulate(const Trajectory& trajectory, const SimulationOptions& options) {
+  options.validate();
+  require(static_cast<bool>(trajectory.state) && trajectory.duration_s > 0.0,
+          "simulate: the trajectory needs a state function and duration_s > 0");
+  const double dt = 1.0 / options.rate_hz;
+  // floor with a little slack so that durations that are whole multiples of T keep the last sample.
+  const auto n_total =
+      static_cast<Eigen::Index>(std::floor(trajectory.duration_s * options.rate_hz + 1e-9)) + 1;
+
+  SimulatedRecording out;
+  out.sensor = options.sensor;
+  out.frame = options.frame;
+  out.seed = options.seed;
+  out.g_up_n = g_up_n(options.frame, options.gravity_m_s2);
+  out.m_n = magnetic_field_n(options.frame, options.field_strength_uT, options.dip_deg);
+  out.acc_noise_std = options.sensor.acc.noise_std(options.rate_hz);
+  out.gyr_noise_std = options.sensor.gyr.noise_std(options.rate_hz);
+  out.mag_noise_std = options.sensor.mag.noise_std(options.rate_hz);
+
+  Recording& rec = out.recording;
+  GroundTruth& gt = out.truth;
+  rec.t_s.resize(n_total);
+  rec.imus.resize(1);
+  ImuSamples& imu = rec.imus[0];
+  imu.acc.resize(n_total, 3);
+  imu.gyr.resize(n_total, 3);
+  if (options.with_mag) imu.mag.resize(n_total, 3);
+  gt.q_ns.resize(n_total, 4);
+  gt.gyr.resize(n_total, 3);
+  gt.acc.resize(n_total, 3);
+  gt.mag.resize(n_total, 3);
+  gt.position.resize(n_total, 3);
+  gt.velocity.resize(n_total, 3);
+  gt.acc_bias.resize(n_total, 3);
+  gt.gyr_bias.resize(n_total, 3);
+  gt.mag_disturbed.resize(n_total);
+
+  std::mt19937_64 rng(options.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Channel acc(options.sensor.acc, options.rate_hz);
+  Channel gyr(options.sensor.gyr, options.rate_hz);
+  Channel mag(options.sensor.mag, options.rate_hz);
+
+  Eigen::Index kept = 0;
+  for (Eigen::Index k = 0; k < n_total; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const PoseState s = trajectory.state(t);
+    const Matrix3d r_sn = rotation_matrix(s.q_ns).transpose();
+    Vector3d field_n = out.m_n;
+    bool disturbed = false;
+    for (const MagneticDisturbance& d : options.disturbances) {
+      if (t >= d.interval.start_s && t < d.interval.end_s) {
+        field_n += d.field_n_uT;
+        disturbed = true;
+      }
+    }
+    // methods.md §0: f_s = R(q_ns)ᵀ (a_n + g_up).
+    const Vector3d f_s = r_sn * (s.a_n + out.g_up_n);
+    const Vector3d m_s = r_sn * field_n;
+    const Vector3d b_a = acc.bias, b_g = gyr.bias;
+    // thesis (3.31): y = D x + b + e. Draw order is fixed (acc, gyr, mag, bias steps, dropout).
+    const Vector3d y_a = acc.measure(f_s, rng, normal);
+    const Vector3d y_g = gyr.measure(s.omega_s, rng, normal);
+    const Vector3d y_m = mag.measure(m_s, rng, normal);
+    acc.step_bias(rng, normal);
+    gyr.step_bias(rng, normal);
+    mag.step_bias(rng, normal);
+    const bool lost_at_random = uniform(rng) < options.dropout_probability;
+    if (lost_at_random || in_any(options.dropouts, t)) continue;
+
+    rec.t_s(kept) = t;
+    imu.acc.row(kept) = y_a.transpose();
+    imu.gyr.row(kept) = y_g.transpose();
+    if (options.with_mag) imu.mag.row(kept) = y_m.transpose();
+    gt.q_ns.row(kept) = to_wxyz(normalize(s.q_ns)).transpose();
+    gt.gyr.row(kept) = s.omega_s.transpose();
+    gt.acc.row(kept) = f_s.transpose();
+    gt.mag.row(kept) = m_s.transpose();
+    gt.position.row(kept) = s.p_n.transpose();
+    gt.velocity.row(kept) = s.v_n.transpose();
+    gt.acc_bias.row(kept) = b_a.transpose();
+    gt.gyr_bias.row(kept) = b_g.transpose();
+    gt.mag_disturbed(kept) = disturbed ? 1.0 : 0.0;
+    ++kept;
+  }
+  MOVA_ENSURE(kept >= 0 && kept <= n_total, "simulate: sample count out of range");
+  rec.t_s.conservativeResize(kept);
+  imu.acc.conservativeResize(kept, 3);
+  imu.gyr.conservativeResize(kept, 3);
+  if (options.with_mag) imu.mag.conservativeResize(kept, 3);
+  gt.q_ns.conservativeResize(kept, 4);
+  for (Samples3* m :
+       {&gt.gyr, &gt.acc, &gt.mag, &gt.position, &gt.velocity, &gt.acc_bias, &gt.gyr_bias}) {
+    m->conservativeResize(kept, 3);
+  }
+  gt.mag_disturbed.conservativeResize(kept);
+
+  rec.nominal_rate_hz = options.rate_hz;
+  rec.resampled = false;
+  rec.provenance.source = "simulator: " + trajectory.description;
+  rec.provenance.format = "simulated";
+  std::ostringstream note;
+  note << "navigation frame " << to_string(options.frame) << ", |g| = " << options.gravity_m_s2
+       << " m/s^2, |m| = " << options.field_strength_uT << " uT, dip " << options.dip_deg
+       << " deg, seed " << options.seed;
+  rec.provenance.notes.push_back(note.str());
+  if (kept < n_total) {
+    rec.provenance.notes.push_back(std::to_string(n_total - kept) +
+                                   " samples dropped (gaps left in the time stamps)");
+  }
+  return out;
+}
+
+std::vector<ExtraColumn> truth_columns(const SimulatedRecording& sim) {
+  const GroundTruth& gt = sim.truth;
+  std::vector<ExtraColumn> cols;
+  const char* q_names[] = {"true_qw", "true_qx", "true_qy", "true_qz"};
+  for (int i = 0; i < 4; ++i) cols.push_back({q_names[i], gt.q_ns.col(i)});
+  const std::pair<const char*, const Samples3*> triads[] = {
+      {"true_gyr", &gt.gyr},          {"true_acc", &gt.acc},      {"true_mag", &gt.mag},
+      {"true_pos", &gt.position},     {"true_vel", &gt.velocity}, {"true_acc_bias", &gt.acc_bias},
+      {"true_gyr_bias", &gt.gyr_bias}};
+  const char* axes[] = {"_x", "_y", "_z"};
+  for (const auto& [name, m] : triads) {
+    for (int i = 0; i < 3; ++i) cols.push_back({std::string(name) + axes[i], m->col(i)});
+  }
+  cols.push_back({"true_mag_disturbed", gt.mag_disturbed});
+  return cols;
+}
+
+}  // namespace mova::sim

@@ -1,0 +1,328 @@
+// Simulator: ground truth against analytic values, sensor errors applied as stated, statistics
+// of the noise against their χ² bounds.
+
+#include "mova/sim/simulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "mova/core/error.hpp"
+#include "mova/core/rotation.hpp"
+#include "mova/sim/scenarios.hpp"
+#include "mova/sim/trajectory.hpp"
+
+namespace mova::sim {
+namespace {
+
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+constexpr double kPi = std::numbers::pi;
+
+Quaterniond row_quat(const GroundTruth& gt, Eigen::Index k) {
+  return from_wxyz<double>(gt.q_ns.row(k).transpose());
+}
+
+// Integrate the true gyro with the thesis increment q ← q ⊙ exp_q(T/2 · ω); ω over a step is
+// the mean of its end samples (second order in T). Returns the largest angle to the truth.
+double max_integration_error(const SimulatedRecording& sim) {
+  const GroundTruth& gt = sim.truth;
+  Quaterniond q = row_quat(gt, 0);
+  double worst = 0.0;
+  for (Eigen::Index k = 1; k < gt.gyr.rows(); ++k) {
+    const double dt = sim.recording.t_s(k) - sim.recording.t_s(k - 1);
+    const Vector3d w = 0.5 * (gt.gyr.row(k - 1) + gt.gyr.row(k)).transpose();
+    q = normalize(quat_mul(q, exp_q<double>(dt / 2 * w)));
+    worst = std::max(worst, angle_between(q, row_quat(gt, k)));
+  }
+  return worst;
+}
+
+SimulationOptions ideal_options(double rate_hz = 100.0) {
+  SimulationOptions o;
+  o.sensor = SensorModel::ideal();
+  o.rate_hz = rate_hz;
+  return o;
+}
+
+TEST(Simulator, SpecificForceAtRestIsGUpInEachFrame) {
+  const Quaterniond q = quat_from_euler<double>(Vector3d(0.3, -0.5, 1.1));
+  for (NavFrame f : {NavFrame::kEnu, NavFrame::kNwu, NavFrame::kNed}) {
+    SimulationOptions o = ideal_options();
+    o.frame = f;
+    o.sensor.acc.noise_density = SensorModel::mems().acc.noise_density;
+    const SimulatedRecording sim = simulate(static_pose(q, 60.0), o);
+    // methods.md §0: g_up = +|g| along up; up = +z in ENU/NWU, −z in NED.
+    const Vector3d g_up(0, 0, f == NavFrame::kNed ? -kStandardGravity : kStandardGravity);
+    const Vector3d expected = rotation_matrix(q).transpose() * g_up;
+    EXPECT_LT((sim.truth.acc.row(0).transpose() - expected).norm(), 1e-12);
+    const Vector3d mean = sim.recording.imu().acc.colwise().mean().transpose();
+    // 5σ of the mean of N = 6001 samples of std 0.0294 m/s²: 1.9e-3 m/s².
+    const double bound = 5.0 * sim.acc_noise_std(0) / std::sqrt(double(sim.recording.size()));
+    EXPECT_LT((mean - expected).cwiseAbs().maxCoeff(), bound) << to_string(f);
+    EXPECT_NEAR(sim.g_up_n.dot(g_up), kStandardGravity * kStandardGravity, 1e-9);
+  }
+}
+
+TEST(Simulator, IntegratedTrueGyroReproducesTrueOrientation) {
+  // Random motion has no closed-form q from ω, so the consistency of q and ω is the test: with
+  // the trapezoidal rate the integration error is O(T²), so halving T must quarter it.
+  RandomMotionOptions ro;
+  ro.duration_s = 20.0;
+  const Trajectory traj = random_motion(Quaterniond::Identity(), ro, 7);
+  const double e1000 = max_integration_error(simulate(traj, ideal_options(1000.0)));
+  const double e500 = max_integration_error(simulate(traj, ideal_options(500.0)));
+  EXPECT_LT(e1000, 2e-4);  // [rad] measured ~1e-5; a wrong-frame ω gives O(1) rad
+  EXPECT_NEAR(e500 / e1000, 4.0, 0.6);
+  // The piecewise rotations (Paper I) too, at the default 100 Hz.
+  const SimulatedRecording rot = simulate(axis_rotations(Quaterniond::Identity()), ideal_options());
+  EXPECT_LT(max_integration_error(rot), 2e-4);
+}
+
+TEST(Simulator, RotationScenarioEndsWhereItStarted) {
+  const SimulatedRecording sim = simulate_scenario("rotations", {.ideal_sensor = true});
+  const GroundTruth& gt = sim.truth;
+  const Eigen::Index n = gt.q_ns.rows();
+  EXPECT_LT(angle_between(row_quat(gt, 0), row_quat(gt, n - 1)), 1e-12);
+  EXPECT_EQ(n, 3101);  // 10 s rest + 3 × (4 s turn + 3 s pause) = 31 s at 100 Hz, both ends
+  // Each turn is 2π: the integral of |ω| over the run is 6π (trapezoid, smooth ⇒ ~1e-6).
+  double total = 0.0;
+  for (Eigen::Index k = 1; k < n; ++k) {
+    total += 0.5 * (gt.gyr.row(k).norm() + gt.gyr.row(k - 1).norm()) * 0.01;
+  }
+  EXPECT_NEAR(total, 6.0 * kPi, 1e-4);
+  // Zero rate at the ends of every segment: the first and last samples are at rest.
+  EXPECT_EQ(gt.gyr.row(0).norm(), 0.0);
+  EXPECT_LT(gt.gyr.row(n - 1).norm(), 1e-15);
+}
+
+TEST(Simulator, NoiseVarianceMatchesConfiguredWithinChiSquareBound) {
+  SimulationOptions o = ideal_options();
+  o.sensor.acc.noise_density = Vector3d(1e-3, 2e-3, 3e-3);
+  o.sensor.gyr.noise_density = Vector3d(1e-4, 2e-4, 3e-4);
+  o.sensor.mag.noise_density = Vector3d(0.01, 0.02, 0.03);
+  const SimulatedRecording sim = simulate(static_pose(Quaterniond::Identity(), 600.0), o);
+  const double n = double(sim.recording.size());
+  // (n−1) s²/σ² ~ χ²(n−1): s²/σ² within 1 ± 4.5 √(2/(n−1)) (a 4.5σ band, ±2.6 % for n = 60001).
+  const double band = 4.5 * std::sqrt(2.0 / (n - 1.0));
+  auto check = [&](const Samples3& y, const Samples3& truth, const Vector3d& std_used,
+                   const Vector3d& density) {
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(std_used(i), density(i) * 10.0, 1e-15);  // σ = N √fs, fs = 100 Hz
+      const Eigen::VectorXd e = y.col(i) - truth.col(i);
+      const double s2 = (e.array() - e.mean()).square().sum() / (n - 1.0);
+      EXPECT_NEAR(s2 / (std_used(i) * std_used(i)), 1.0, band) << i;
+    }
+  };
+  check(sim.recording.imu().acc, sim.truth.acc, sim.acc_noise_std, o.sensor.acc.noise_density);
+  check(sim.recording.imu().gyr, sim.truth.gyr, sim.gyr_noise_std, o.sensor.gyr.noise_density);
+  check(sim.recording.imu().mag, sim.truth.mag, sim.mag_noise_std, o.sensor.mag.noise_density);
+}
+
+TEST(Simulator, GainAndBiasAppliedAsStated) {
+  SimulationOptions o = ideal_options();
+  const SensorModel m = SensorModel::mems();
+  for (TriadErrors* t : {&o.sensor.acc, &o.sensor.gyr, &o.sensor.mag}) {
+    *t = TriadErrors{};
+  }
+  o.sensor.acc.gain = m.acc.gain;
+  o.sensor.acc.bias = m.acc.bias;
+  o.sensor.gyr.gain = m.gyr.gain;
+  o.sensor.gyr.bias = m.gyr.bias;
+  o.sensor.mag.gain = m.mag.gain;
+  o.sensor.mag.bias = m.mag.bias;
+  RandomMotionOptions ro;
+  ro.duration_s = 10.0;
+  const SimulatedRecording sim = simulate(random_motion(Quaterniond::Identity(), ro, 3), o);
+  const ImuSamples& imu = sim.recording.imu();
+  // thesis (3.31): y = D x + b row by row (rows are samples, so y = x Dᵀ + bᵀ).
+  auto err = [](const Samples3& y, const Samples3& x, const TriadErrors& t) {
+    return ((x * t.gain.transpose()).rowwise() + t.bias.transpose() - y).cwiseAbs().maxCoeff();
+  };
+  EXPECT_LT(err(imu.acc, sim.truth.acc, o.sensor.acc), 1e-13);
+  EXPECT_LT(err(imu.gyr, sim.truth.gyr, o.sensor.gyr), 1e-13);
+  EXPECT_LT(err(imu.mag, sim.truth.mag, o.sensor.mag), 1e-12);
+  EXPECT_GT((imu.acc - sim.truth.acc).cwiseAbs().maxCoeff(), 0.05);  // errors were applied
+}
+
+TEST(Simulator, BiasRandomWalkHasStatedIncrementVariance) {
+  SimulationOptions o = ideal_options();
+  o.sensor.gyr.bias_random_walk = Vector3d::Constant(1e-3);
+  const SimulatedRecording sim = simulate(static_pose(Quaterniond::Identity(), 600.0), o);
+  const Samples3& b = sim.truth.gyr_bias;
+  const Eigen::Index n = b.rows();
+  const Samples3 d = b.bottomRows(n - 1) - b.topRows(n - 1);
+  // Increment std = rw √T = 1e-4 rad/s; χ² band as above.
+  const double s2 = d.col(0).squaredNorm() / double(n - 1);
+  EXPECT_NEAR(s2 / 1e-8, 1.0, 4.5 * std::sqrt(2.0 / double(n - 1)));
+  // The measurement carries the bias of its own sample.
+  EXPECT_LT((sim.recording.imu().gyr - sim.truth.gyr - b).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+TEST(Simulator, SaturationClipsToRange) {
+  SimulationOptions o = ideal_options();
+  o.sensor.gyr.range = 1.0;  // [rad/s]; a 2π turn in 4 s peaks at 1.875 · 2π / 4 ≈ 2.95 rad/s
+  const SimulatedRecording sim = simulate(axis_rotations(Quaterniond::Identity()), o);
+  EXPECT_NEAR(sim.truth.gyr.cwiseAbs().maxCoeff(), 1.875 * 2 * kPi / 4, 1e-3);
+  EXPECT_EQ(sim.recording.imu().gyr.cwiseAbs().maxCoeff(), 1.0);
+  // Below the range nothing changes.
+  const Eigen::Array<bool, Eigen::Dynamic, 3> small = sim.truth.gyr.array().abs() < 1.0;
+  EXPECT_EQ((small && (sim.recording.imu().gyr.array() != sim.truth.gyr.array())).count(), 0);
+}
+
+TEST(Simulator, DropoutsLeaveGapsInTheTimeStamps) {
+  SimulationOptions o = ideal_options();
+  o.dropouts = {{1.0, 1.5}};
+  const SimulatedRecording sim = simulate(static_pose(Quaterniond::Identity(), 10.0), o);
+  const Eigen::VectorXd& t = sim.recording.t_s;
+  EXPECT_EQ(t.size(), 1001 - 50);  // samples at 1.00 … 1.49 s removed
+  Eigen::Index gaps = 0;
+  for (Eigen::Index k = 1; k < t.size(); ++k) {
+    if (t(k) - t(k - 1) > 0.015) {
+      ++gaps;
+      EXPECT_NEAR(t(k - 1), 0.99, 1e-12);
+      EXPECT_NEAR(t(k), 1.5, 1e-12);
+    }
+  }
+  EXPECT_EQ(gaps, 1);
+  EXPECT_EQ(sim.truth.q_ns.rows(), t.size());
+  // Random dropouts: the kept fraction is Binomial(n, 0.9): within 5σ.
+  o.dropouts.clear();
+  o.dropout_probability = 0.1;
+  const SimulatedRecording r = simulate(static_pose(Quaterniond::Identity(), 100.0), o);
+  const double n = 10001, lost = n - double(r.recording.size());
+  EXPECT_NEAR(lost, 0.1 * n, 5.0 * std::sqrt(n * 0.1 * 0.9));
+}
+
+TEST(Simulator, SameSeedIsBitIdenticalOtherSeedDiffers) {
+  const SimulatedRecording a = simulate_scenario("random-motion", {.seed = 42, .duration_s = 20});
+  const SimulatedRecording b = simulate_scenario("random-motion", {.seed = 42, .duration_s = 20});
+  const SimulatedRecording c = simulate_scenario("random-motion", {.seed = 43, .duration_s = 20});
+  EXPECT_TRUE(a.recording.imu().acc == b.recording.imu().acc);
+  EXPECT_TRUE(a.recording.imu().gyr == b.recording.imu().gyr);
+  EXPECT_TRUE(a.recording.imu().mag == b.recording.imu().mag);
+  EXPECT_TRUE(a.truth.q_ns == b.truth.q_ns);
+  EXPECT_FALSE(a.recording.imu().acc == c.recording.imu().acc);
+  EXPECT_FALSE(a.truth.q_ns == c.truth.q_ns);
+}
+
+TEST(Simulator, MagneticFieldStrengthDipAndDisturbance) {
+  SimulationOptions o = ideal_options();
+  o.field_strength_uT = 48.0;
+  o.dip_deg = 67.0;
+  o.disturbances = {{{2.0, 3.0}, Vector3d(20.0, 0.0, 0.0)}};
+  const SimulatedRecording sim = simulate(axis_rotations(Quaterniond::Identity()), o);
+  // The dip is the angle between the field and the horizontal, measured in the sensor frame via
+  // the true up direction R(q)ᵀ e_up: analytic 67° below horizontal.
+  const Eigen::Index k = 1500;  // t = 15 s, during the x-axis turn, no disturbance
+  const Vector3d up_s = rotation_matrix(row_quat(sim.truth, k)).transpose() * Vector3d::UnitZ();
+  const Vector3d m = sim.truth.mag.row(k).transpose();
+  EXPECT_NEAR(m.norm(), 48.0, 1e-12);
+  EXPECT_NEAR(std::asin(-m.normalized().dot(up_s)) * 180 / kPi, 67.0, 1e-10);
+  EXPECT_EQ(sim.truth.mag_disturbed(250), 1.0);
+  EXPECT_EQ(sim.truth.mag_disturbed(300), 0.0);  // interval is half-open
+  EXPECT_NEAR((sim.truth.mag.row(250).transpose() -
+               Vector3d(20, 48 * std::cos(67 * kPi / 180), -48 * std::sin(67 * kPi / 180)))
+                  .norm(),
+              0.0, 1e-12);  // q = identity at t = 2.5 s: the sensor frame is ENU
+}
+
+TEST(Simulator, NumericalDerivativesOfPoseFunctionsMatchAnalytic) {
+  RandomMotionOptions ro;
+  ro.duration_s = 10.0;
+  const Trajectory analytic = random_motion(Quaterniond::Identity(), ro, 11);
+  const Trajectory numeric =
+      from_pose_functions([&](double t) { return analytic.state(t).q_ns; },
+                          [&](double t) { return analytic.state(t).p_n; }, 10.0, "numeric");
+  double w_err = 0.0, a_err = 0.0, v_err = 0.0;
+  for (double t = 0.01; t < 10.0; t += 0.37) {
+    const PoseState x = analytic.state(t), y = numeric.state(t);
+    w_err = std::max(w_err, (x.omega_s - y.omega_s).norm());
+    v_err = std::max(v_err, (x.v_n - y.v_n).norm());
+    a_err = std::max(a_err, (x.a_n - y.a_n).norm());
+  }
+  // The documented accuracy: 1e-9 rad/s and 1e-8 m/s² truncation plus rounding.
+  EXPECT_LT(w_err, 1e-8);
+  EXPECT_LT(v_err, 1e-9);
+  EXPECT_LT(a_err, 1e-7);
+}
+
+TEST(Simulator, CalibrationPosesAreWellSpread) {
+  // Paper I needs ≥ 6 orientations with gravity along every sensor axis direction.
+  const std::vector<Quaterniond> poses = calibration_poses();
+  ASSERT_GE(poses.size(), 6U);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> ups(poses.size(), 3);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    ups.row(Eigen::Index(i)) =
+        (rotation_matrix(poses[i]).transpose() * Vector3d::UnitZ()).transpose();
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(ups.col(i).maxCoeff(), 1.0, 1e-12);
+    EXPECT_NEAR(ups.col(i).minCoeff(), -1.0, 1e-12);
+  }
+  // The poses scenario holds each of them: 13 holds (the first twice) of 5 s + 12 × 2 s.
+  const SimulatedRecording sim = simulate_scenario("poses", {.ideal_sensor = true});
+  EXPECT_NEAR(sim.recording.duration_s(), 89.0, 1e-9);
+  EXPECT_LT(angle_between(row_quat(sim.truth, 8800), poses.back()), 1e-9);
+}
+
+TEST(Simulator, BadOptionsThrowConfigErrorsNamingTheConstraint) {
+  SimulationOptions o;
+  o.rate_hz = -1.0;
+  EXPECT_THROW(
+      {
+        try {
+          static_cast<void>(simulate(static_pose(Quaterniond::Identity(), 1.0), o));
+        } catch (const ConfigError& e) {
+          EXPECT_NE(std::string(e.what()).find("rate_hz must be > 0"), std::string::npos);
+          throw;
+        }
+      },
+      ConfigError);
+  o = SimulationOptions{};
+  o.sensor.gyr.gain.setZero();
+  EXPECT_THROW(static_cast<void>(simulate(static_pose(Quaterniond::Identity(), 1.0), o)),
+               ConfigError);
+  EXPECT_THROW(static_cast<void>(simulate_scenario("rotations", {.duration_s = 5.0})), ConfigError);
+}
+
+TEST(Scenarios, RegistryListsBuiltInsAndRejectsUnknownNames) {
+  const std::vector<ScenarioInfo> names = scenario_names();
+  for (const char* n : {"static", "rotations", "poses", "random-motion"}) {
+    EXPECT_TRUE(std::any_of(names.begin(), names.end(), [&](const ScenarioInfo& s) {
+      return s.name == n && !s.description.empty();
+    })) << n;
+  }
+  try {
+    static_cast<void>(simulate_scenario("nope"));
+    FAIL() << "no exception";
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("unknown scenario 'nope'"), std::string::npos);
+    EXPECT_NE(msg.find("random-motion"), std::string::npos);
+  }
+  register_scenario("test-short-static", "2 s at rest", [](const ScenarioOptions& o) {
+    return simulate(static_pose(Quaterniond::Identity(), 2.0), base_simulation_options(o));
+  });
+  EXPECT_EQ(simulate_scenario("test-short-static", {.rate_hz = 50}).recording.size(), 101);
+  EXPECT_THROW(register_scenario("static", "dup",
+                                 [](const ScenarioOptions&) { return SimulatedRecording{}; }),
+               ConfigError);
+}
+
+TEST(Scenarios, DefaultSensorIsTheDocumentedMems) {
+  const SimulatedRecording sim = simulate_scenario("static", {.duration_s = 1.0});
+  // 300 µg/√Hz at 100 Hz → 2.94e-2 m/s²; 0.01 °/s/√Hz → 1.745e-3 rad/s.
+  EXPECT_NEAR(sim.acc_noise_std(0), 300e-6 * kStandardGravity * 10, 1e-15);
+  EXPECT_NEAR(sim.gyr_noise_std(0), 0.01 * kPi / 180 * 10, 1e-15);
+  EXPECT_EQ(sim.recording.provenance.format, "simulated");
+  const std::vector<ExtraColumn> cols = truth_columns(sim);
+  ASSERT_EQ(cols.size(), 4U + 7U * 3U + 1U);
+  EXPECT_EQ(cols[0].name, "true_qw");
+  EXPECT_EQ(cols[0].values.size(), sim.recording.size());
+  EXPECT_DOUBLE_EQ(cols[0].values(0), sim.truth.q_ns(0, 0));
+}
+
+}  // namespace
+}  // namespace mova::sim
