@@ -75,7 +75,8 @@ struct AxisRotationsOptions {
                                         const AxisRotationsOptions& options = {});
 
 /// @brief Twelve well-spread calibration orientations q_ns: each of the six sensor axes pointing
-///        up, and six poses tilted 45° between them (so that every pair of axes is excited).
+///        along navigation +z, and six poses tilted 45° between them (so that every pair of axes
+///        is excited). +z is up in ENU/NWU; in NED it is down, and the set is as well spread.
 [[nodiscard]] std::vector<Eigen::Quaterniond> calibration_poses();
 
 /// @brief Timing of pose_sequence().
