@@ -1,0 +1,83 @@
+#pragma once
+/// @file
+/// @brief Reading recordings: CSV (.csv, .csv.gz) with unit-suffixed column names, phyphox and
+///        Sensor Logger export folders. Values are converted to the stored units of
+///        mova::Recording on entry; every conversion and assumption is a provenance note.
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "mova/core/recording.hpp"
+
+namespace mova::io {
+
+/// @brief How to read a recording. The defaults read every file that follows the naming rules.
+struct ReadOptions {
+  /// File column name (matched case-insensitively, trimmed) → the name to use instead, e.g.
+  /// {"AccX", "acc_x_g"} or {"Zeit", "t_s"}. Applied before the columns are recognised.
+  std::map<std::string, std::string> rename;
+  /// Unit of every accelerometer column, overriding the header: "" (from the header), "m_s2",
+  /// "mps2", "g" (× 9.80665 m/s²) or "counts".
+  std::string acc_unit;
+  /// Unit of every gyroscope column: "" (from the header), "rad_s", "radps", "deg_s", "dps",
+  /// "counts".
+  std::string gyr_unit;
+  /// Unit of every magnetometer column: "" (from the header), "uT", "nT", "gauss", "au".
+  std::string mag_unit;
+  double rate_hz =
+      0.0;  ///< [Hz] rate for files without a time column (t = k / rate); 0 = none, > 0
+  bool allow_gaps = false;       ///< accept gaps longer than max_gap_periods (they are listed by
+                                 ///< analyse_timing); otherwise such a gap is an InputError
+  double max_gap_periods = 5.0;  ///< [median sample periods] longest accepted step, > 1
+  char delimiter = '\0';  ///< field separator; '\0' = ',' unless the header has only ';' or tab
+  bool decimal_comma = false;  ///< numbers are written "1,5" (needs a delimiter other than ',')
+
+  /// @brief Throws mova::ConfigError naming the violated constraint.
+  void validate() const;
+};
+
+/// @brief Read a recording, choosing the reader from the path: a `.csv` or `.csv.gz` file
+///        (read_csv), a phyphox export folder (read_phyphox) or a Sensor Logger export folder
+///        (read_sensor_logger).
+/// @param path file or folder
+/// @param options column names, units, rate, gap policy
+/// @return the recording in stored units, with time stamps [s] from 0 for epoch-based clocks
+/// @throws mova::InputError naming the file, line, column and a fix for malformed input
+[[nodiscard]] Recording read_recording(const std::filesystem::path& path,
+                                       const ReadOptions& options = {});
+
+/// @brief Read a CSV (or gzip-compressed CSV) file with one header line.
+///
+/// Columns recognised (case-insensitive): time `t`, `t_s`, `time_s` [s], `timestamp_ms`,
+/// `timestamp_ns` (made relative to the first sample); `acc[1|2]_{x,y,z}_{m_s2,mps2,g,counts}`,
+/// `gyr|gyro[1|2]_{x,y,z}_{rad_s,radps,deg_s,dps,counts}`,
+/// `mag[1|2]_{x,y,z}_{uT,nT,gauss,au}`. Every other numeric column is kept in
+/// Recording::extra (NaN allowed); an entirely non-numeric one is dropped with a note. A file
+/// without sensor columns loads as a recording with only extra columns (for system
+/// identification data).
+/// @param path `.csv` or `.csv.gz`
+/// @param options see ReadOptions
+[[nodiscard]] Recording read_csv(const std::filesystem::path& path,
+                                 const ReadOptions& options = {});
+
+/// @brief Read a phyphox export folder (one CSV per sensor: Accelerometer.csv,
+///        Gyroscope.csv, Magnetometer.csv; comma, tab or semicolon separated, decimal point or
+///        comma). Gyroscope and magnetometer are interpolated onto the accelerometer's time
+///        stamps within the common time span; samples outside it are trimmed (noted).
+/// @param folder the unzipped export
+/// @param options rate/gap/unit options (column names are phyphox's)
+[[nodiscard]] Recording read_phyphox(const std::filesystem::path& folder,
+                                     const ReadOptions& options = {});
+
+/// @brief Read a Sensor Logger export folder (TotalAcceleration.csv — the specific force,
+///        including gravity — Gyroscope.csv, Magnetometer.csv; columns `time` [ns, epoch],
+///        `seconds_elapsed`, `z`, `y`, `x`). Merged onto the accelerometer's time stamps as in
+///        read_phyphox. Accelerometer.csv (gravity removed) is used only when
+///        TotalAcceleration.csv is absent, with a note.
+/// @param folder the unzipped export
+/// @param options rate/gap/unit options
+[[nodiscard]] Recording read_sensor_logger(const std::filesystem::path& folder,
+                                           const ReadOptions& options = {});
+
+}  // namespace mova::io

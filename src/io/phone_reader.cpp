@@ -1,0 +1,297 @@
+// Phone-app exports: one CSV per sensor, each with its own time stamps, merged onto the
+// accelerometer's. Each file is read by the CSV reader after its columns are renamed to mova's
+// names, so that every check of read_csv applies to them too.
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "mova/core/error.hpp"
+#include "mova/io/reader.hpp"
+#include "text_table.hpp"
+
+namespace mova::io {
+
+namespace {
+
+enum class Sensor { kAcc, kGyr, kMag };
+
+struct SensorFile {
+  Sensor sensor;
+  std::filesystem::path path;
+  Recording recording;
+};
+
+std::string_view sensor_prefix(Sensor sensor) {
+  return sensor == Sensor::kAcc ? "acc" : sensor == Sensor::kGyr ? "gyr" : "mag";
+}
+
+const Samples3& channel(const Recording& recording, Sensor sensor) {
+  const ImuSamples& imu = recording.imu(0);
+  return sensor == Sensor::kAcc ? imu.acc : sensor == Sensor::kGyr ? imu.gyr : imu.mag;
+}
+
+// phyphox writes e.g. "Acceleration x (m/s^2)", "Gyroscope y (rad/s)", "Magnetic field z (µT)",
+// "Time (s)"; older versions "X (m/s^2)". The axis is the word before the unit in parentheses.
+std::map<std::string, std::string> phyphox_names(const std::vector<std::string>& names,
+                                                 Sensor sensor) {
+  std::map<std::string, std::string> rename;
+  for (const std::string& name : names) {
+    const std::string lower = detail::to_lower(name);
+    const std::size_t open = lower.find('(');
+    if (open == std::string::npos) continue;
+    const std::string unit = lower.substr(open + 1, lower.find(')', open) - open - 1);
+    std::string words = lower.substr(0, open);
+    while (!words.empty() && words.back() == ' ') words.pop_back();
+    if (words == "time" && unit == "s") {
+      rename[name] = "t_s";
+      continue;
+    }
+    if (words.empty() || words.find("absolute") != std::string::npos) continue;
+    const char axis = words.back();
+    if ((axis != 'x' && axis != 'y' && axis != 'z') ||
+        (words.size() > 1 && words[words.size() - 2] != ' ')) {
+      continue;
+    }
+    std::string suffix;
+    if (unit == "m/s^2" || unit == "m/s²") suffix = "m_s2";
+    if (unit == "rad/s") suffix = "rad_s";
+    if (unit == "deg/s" || unit == "°/s") suffix = "deg_s";
+    if (unit == "µt" || unit == "μt" || unit == "ut") suffix = "uT";
+    if (suffix.empty()) continue;  // an unknown unit stays an extra column
+    rename[name] = std::string(sensor_prefix(sensor)) + "_" + axis + "_" + suffix;
+  }
+  return rename;
+}
+
+// Sensor Logger writes "time" (ns since the epoch), "seconds_elapsed" (s since the start of the
+// recording, common to all its files) and the axes as "z", "y", "x".
+std::map<std::string, std::string> sensor_logger_names(Sensor sensor) {
+  const std::string unit = sensor == Sensor::kAcc   ? "m_s2"
+                           : sensor == Sensor::kGyr ? "rad_s"
+                                                    : "uT";
+  std::map<std::string, std::string> rename{{"seconds_elapsed", "t_s"}};
+  for (const char axis : {'x', 'y', 'z'}) {
+    rename[std::string(1, axis)] = std::string(sensor_prefix(sensor)) + "_" + axis + "_" + unit;
+  }
+  return rename;
+}
+
+SensorFile read_sensor_file(const std::filesystem::path& path, Sensor sensor, bool phyphox,
+                            const ReadOptions& options) {
+  const std::string text = detail::load_text(path);
+  ReadOptions file_options = options;
+  const detail::Table header = detail::read_header(text, path.string(), options.delimiter);
+  if (phyphox) {
+    file_options.rename = phyphox_names(header.names, sensor);
+    // phyphox's "semicolon" export is the one with decimal commas.
+    if (header.delimiter == ';' && options.delimiter == '\0') file_options.decimal_comma = true;
+  } else {
+    file_options.rename = sensor_logger_names(sensor);
+  }
+  file_options.delimiter = header.delimiter;
+  Recording recording = detail::read_csv_text(text, path.string(), "csv", file_options);
+  if (recording.imus.empty() || channel(recording, sensor).rows() == 0) {
+    throw InputError("no " + std::string(sensor_prefix(sensor)) + " x, y, z columns found",
+                     Location{path.string(), header.header_line, {}, {}, {}},
+                     phyphox ? "export the raw sensor data from phyphox as CSV (columns like "
+                               "\"Time (s)\", \"Acceleration x (m/s^2)\")"
+                             : "export from Sensor Logger as CSV (columns time, "
+                               "seconds_elapsed, z, y, x)");
+  }
+  return SensorFile{sensor, path, std::move(recording)};
+}
+
+std::string format_seconds(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f", value);
+  return buffer;
+}
+
+// Put every sensor onto the first file's time stamps (the accelerometer's when there is one),
+// keeping only the span that all files cover.
+Recording merge(std::vector<SensorFile> files, const std::filesystem::path& folder,
+                const std::string& format, std::vector<std::string> notes) {
+  MOVA_ENSURE(!files.empty(), "merge needs at least one sensor file");
+  const Recording& base = files.front().recording;
+  double lo = base.t_s(0);
+  double hi = base.t_s(base.size() - 1);
+  for (const SensorFile& file : files) {
+    lo = std::max(lo, file.recording.t_s(0));
+    hi = std::min(hi, file.recording.t_s(file.recording.size() - 1));
+  }
+  Eigen::Index first = 0;
+  while (first < base.size() && base.t_s(first) < lo) ++first;
+  Eigen::Index last = base.size() - 1;
+  while (last >= 0 && base.t_s(last) > hi) --last;
+  if (last - first + 1 < 2) {
+    throw InputError("the sensor files do not overlap in time",
+                     Location{folder.string(), {}, {}, {}, {}},
+                     "export all sensors from the same recording session");
+  }
+  Recording out;
+  out.provenance.source = folder.string();
+  out.provenance.format = format;
+  out.provenance.notes = std::move(notes);
+  out.t_s = base.t_s.segment(first, last - first + 1);
+  out.imus.resize(1);
+  for (const SensorFile& file : files) {
+    const Samples3& samples = channel(file.recording, file.sensor);
+    Samples3 merged =
+        &file == &files.front()
+            ? Samples3(samples.middleRows(first, out.size()))
+            : Samples3(detail::interpolate_rows(file.recording.t_s, samples, out.t_s));
+    ImuSamples& imu = out.imus[0];
+    const ImuSamples& from = file.recording.imu(0);
+    if (file.sensor == Sensor::kAcc) {
+      imu.acc = std::move(merged);
+      imu.acc_unit = from.acc_unit;
+    } else if (file.sensor == Sensor::kGyr) {
+      imu.gyr = std::move(merged);
+      imu.gyr_unit = from.gyr_unit;
+    } else {
+      imu.mag = std::move(merged);
+      imu.mag_unit = from.mag_unit;
+    }
+    for (const std::string& note : file.recording.provenance.notes) {
+      out.provenance.notes.push_back(file.path.filename().string() + ": " + note);
+    }
+    if (&file != &files.front()) {
+      out.provenance.notes.push_back(file.path.filename().string() +
+                                     " interpolated linearly onto the time stamps of " +
+                                     files.front().path.filename().string());
+    }
+  }
+  if (first > 0 || last < base.size() - 1) {
+    out.provenance.notes.push_back(
+        "trimmed to the time span all sensors cover, " + format_seconds(lo) + "–" +
+        format_seconds(hi) + " s: " + std::to_string(first) + " samples dropped at the start, " +
+        std::to_string(base.size() - 1 - last) + " at the end");
+  }
+  out.nominal_rate_hz = base.nominal_rate_hz;
+  return out;
+}
+
+std::optional<std::filesystem::path> find_file(const std::filesystem::path& folder,
+                                               std::string_view name) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    if (entry.is_regular_file() &&
+        detail::to_lower(entry.path().filename().string()) == detail::to_lower(name)) {
+      return entry.path();
+    }
+  }
+  return std::nullopt;
+}
+
+void require_folder(const std::filesystem::path& folder) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) {
+    throw InputError("not a folder", Location{folder.string(), {}, {}, {}, {}},
+                     "give the folder of the unzipped export");
+  }
+}
+
+}  // namespace
+
+Recording read_phyphox(const std::filesystem::path& folder, const ReadOptions& options) {
+  options.validate();
+  require_folder(folder);
+  std::vector<SensorFile> files;
+  const std::array<std::pair<std::string_view, Sensor>, 3> names{
+      {{"Accelerometer.csv", Sensor::kAcc},
+       {"Gyroscope.csv", Sensor::kGyr},
+       {"Magnetometer.csv", Sensor::kMag}}};
+  for (const auto& [name, sensor] : names) {
+    if (const auto path = find_file(folder, name)) {
+      files.push_back(read_sensor_file(*path, sensor, true, options));
+    }
+  }
+  if (files.empty()) {
+    throw InputError("no Accelerometer.csv, Gyroscope.csv or Magnetometer.csv in the folder",
+                     Location{folder.string(), {}, {}, {}, {}},
+                     "export the experiment's data from phyphox as CSV and unzip it; "
+                     "\"Acceleration with g\" writes Accelerometer.csv");
+  }
+  std::vector<std::string> notes{
+      "phyphox export: Accelerometer.csv is the acceleration with g (specific force), in m/s²"};
+  if (find_file(folder, "Linear Acceleration.csv")) {
+    notes.emplace_back("Linear Acceleration.csv (gravity removed) not used");
+  }
+  return merge(std::move(files), folder, "phyphox", std::move(notes));
+}
+
+Recording read_sensor_logger(const std::filesystem::path& folder, const ReadOptions& options) {
+  options.validate();
+  require_folder(folder);
+  std::vector<SensorFile> files;
+  std::vector<std::string> notes;
+  if (const auto total = find_file(folder, "TotalAcceleration.csv")) {
+    files.push_back(read_sensor_file(*total, Sensor::kAcc, false, options));
+    notes.emplace_back(
+        "Sensor Logger export: TotalAcceleration.csv (including gravity) is the specific force, "
+        "in m/s²; Accelerometer.csv (gravity removed) is not used");
+  } else if (find_file(folder, "Accelerometer.csv")) {
+    throw InputError(
+        "Accelerometer.csv of Sensor Logger has gravity removed and "
+        "TotalAcceleration.csv is missing",
+        Location{folder.string(), {}, {}, {}, {}},
+        "enable 'Total Acceleration' in Sensor Logger and record again; "
+        "orientation and calibration need the acceleration including gravity");
+  }
+  for (const auto& [name, sensor] :
+       {std::pair<std::string_view, Sensor>{"Gyroscope.csv", Sensor::kGyr},
+        std::pair<std::string_view, Sensor>{"Magnetometer.csv", Sensor::kMag}}) {
+    if (const auto path = find_file(folder, name)) {
+      files.push_back(read_sensor_file(*path, sensor, false, options));
+    }
+  }
+  if (files.empty()) {
+    throw InputError("no TotalAcceleration.csv, Gyroscope.csv or Magnetometer.csv in the folder",
+                     Location{folder.string(), {}, {}, {}, {}},
+                     "export the recording from Sensor Logger as CSV and unzip it");
+  }
+  notes.emplace_back(
+      "time stamps are Sensor Logger's seconds_elapsed (s since the start of the "
+      "recording); the epoch clock 'time' [ns] is not used");
+  return merge(std::move(files), folder, "sensor-logger", std::move(notes));
+}
+
+Recording read_recording(const std::filesystem::path& path, const ReadOptions& options) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    if (find_file(path, "TotalAcceleration.csv")) return read_sensor_logger(path, options);
+    for (const std::string_view name : {"Accelerometer.csv", "Gyroscope.csv", "Magnetometer.csv"}) {
+      if (const auto file = find_file(path, name)) {
+        const detail::Table header =
+            detail::read_header(detail::load_text(*file), file->string(), '\0');
+        const bool logger = std::any_of(
+            header.names.begin(), header.names.end(),
+            [](const std::string& n) { return detail::to_lower(n) == "seconds_elapsed"; });
+        return logger ? read_sensor_logger(path, options) : read_phyphox(path, options);
+      }
+    }
+    throw InputError("the folder is not a phyphox or Sensor Logger export",
+                     Location{path.string(), {}, {}, {}, {}},
+                     "give a .csv/.csv.gz file, or the unzipped export folder (with "
+                     "Accelerometer.csv / TotalAcceleration.csv, Gyroscope.csv, Magnetometer.csv)");
+  }
+  const std::string name = detail::to_lower(path.filename().string());
+  auto ends_with = [&](std::string_view suffix) {
+    return name.size() >= suffix.size() &&
+           name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  if (ends_with(".csv") || ends_with(".csv.gz") || ends_with(".txt") || ends_with(".txt.gz")) {
+    return read_csv(path, options);
+  }
+  if (ends_with(".zip")) {
+    throw InputError("zip archives are not read directly", Location{path.string(), {}, {}, {}, {}},
+                     "unzip the export and give the folder");
+  }
+  throw InputError(
+      "unknown recording format", Location{path.string(), {}, {}, {}, {}},
+      "give a .csv or .csv.gz file (rename a comma-separated text file to .csv), or an "
+      "unzipped phyphox / Sensor Logger export folder");
+}
+
+}  // namespace mova::io

@@ -1,0 +1,163 @@
+#include "mova/io/timing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "mova/core/error.hpp"
+#include "text_table.hpp"
+
+namespace mova::io {
+
+namespace {
+
+void require_two_samples(const Recording& recording) {
+  if (recording.size() < 2) {
+    throw InputError("the recording has " + std::to_string(recording.size()) + " sample(s)",
+                     Location{recording.provenance.source, {}, {}, {}, {}},
+                     "a time analysis needs at least two samples");
+  }
+}
+
+std::vector<double> steps(const Eigen::VectorXd& t) {
+  std::vector<double> dt(static_cast<std::size_t>(t.size() - 1));
+  for (Eigen::Index k = 1; k < t.size(); ++k) dt[static_cast<std::size_t>(k - 1)] = t(k) - t(k - 1);
+  return dt;
+}
+
+void find_saturation(const Samples3& samples, std::size_t imu, std::string_view sensor,
+                     std::size_t min_run, std::vector<SaturationRun>& out) {
+  if (samples.rows() == 0) return;
+  for (Eigen::Index axis = 0; axis < 3; ++axis) {
+    const auto column = samples.col(axis);
+    // Both rails: ADCs clip at +max and at −max (or −max − 1 count), not at the same |value|.
+    for (const double extreme : {column.maxCoeff(), column.minCoeff()}) {
+      if (extreme == 0.0) continue;
+      Eigen::Index k = 0;
+      while (k < column.size()) {
+        if (column(k) != extreme) {
+          ++k;
+          continue;
+        }
+        Eigen::Index end = k;
+        while (end < column.size() && column(end) == extreme) ++end;
+        if (static_cast<std::size_t>(end - k) >= min_run) {
+          out.push_back(SaturationRun{
+              imu, std::string(sensor) + "_" + static_cast<char>('x' + axis), k, end - k, extreme});
+        }
+        k = end;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void TimingOptions::validate() const {
+  if (!(regular_tolerance > 0.0 && regular_tolerance < 1.0)) {
+    throw ConfigError("TimingOptions::regular_tolerance must be in (0, 1), got " +
+                      std::to_string(regular_tolerance));
+  }
+  if (!(gap_periods > 1.0) || !std::isfinite(gap_periods)) {
+    throw ConfigError("TimingOptions::gap_periods must be finite and > 1, got " +
+                      std::to_string(gap_periods));
+  }
+  if (saturation_min_run < 2) {
+    throw ConfigError("TimingOptions::saturation_min_run must be >= 2, got " +
+                      std::to_string(saturation_min_run));
+  }
+}
+
+TimingReport analyse_timing(const Recording& recording, const TimingOptions& options) {
+  options.validate();
+  require_two_samples(recording);
+  detail::check_time_stamps(recording.t_s, recording.provenance.source, nullptr, "t_s",
+                            options.gap_periods, /*allow_gaps=*/true);
+  const std::vector<double> dt = steps(recording.t_s);
+  TimingReport report;
+  report.samples = recording.size();
+  report.median_dt_s = detail::median(dt);
+  report.min_dt_s = *std::min_element(dt.begin(), dt.end());
+  report.max_dt_s = *std::max_element(dt.begin(), dt.end());
+  report.median_rate_hz = 1.0 / report.median_dt_s;
+  report.regular = std::all_of(dt.begin(), dt.end(), [&](double d) {
+    return std::abs(d - report.median_dt_s) <= options.regular_tolerance * report.median_dt_s;
+  });
+  for (std::size_t k = 0; k < dt.size(); ++k) {
+    if (dt[k] > options.gap_periods * report.median_dt_s) {
+      report.gaps.push_back(TimeGap{static_cast<Eigen::Index>(k + 1), dt[k]});
+    }
+  }
+  for (std::size_t i = 0; i < recording.imus.size(); ++i) {
+    const ImuSamples& imu = recording.imus[i];
+    find_saturation(imu.acc, i, "acc", options.saturation_min_run, report.saturation);
+    find_saturation(imu.gyr, i, "gyr", options.saturation_min_run, report.saturation);
+    find_saturation(imu.mag, i, "mag", options.saturation_min_run, report.saturation);
+  }
+  return report;
+}
+
+std::string TimingReport::brief_report() const {
+  std::ostringstream out;
+  out.precision(6);
+  out << samples << " samples, median rate " << median_rate_hz << " Hz (dt " << median_dt_s * 1e3
+      << " ms, min " << min_dt_s * 1e3 << " ms, max " << max_dt_s * 1e3 << " ms), "
+      << (regular ? "regular" : "irregular") << "\n";
+  out << gaps.size() << " gap(s)";
+  for (const TimeGap& gap : gaps)
+    out << "\n  before sample " << gap.sample << ": " << gap.duration_s << " s";
+  out << "\n" << saturation.size() << " possible saturation run(s)";
+  for (const SaturationRun& run : saturation) {
+    out << "\n  imu " << run.imu << " " << run.channel << ": " << run.length << " samples at "
+        << run.value << " from sample " << run.first_sample;
+  }
+  out << "\n";
+  return out.str();
+}
+
+double default_resample_rate_hz(const Recording& recording) {
+  require_two_samples(recording);
+  return std::max(1.0, std::round(1.0 / detail::median(steps(recording.t_s))));
+}
+
+Recording resample(const Recording& recording, double rate_hz) {
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) {
+    throw ConfigError("the resampling rate must be finite and > 0 Hz, got " +
+                      std::to_string(rate_hz));
+  }
+  require_two_samples(recording);
+  detail::check_time_stamps(recording.t_s, recording.provenance.source, nullptr, "t_s", 5.0, true);
+  const double t0 = recording.t_s(0);
+  const double span = recording.duration_s();
+  // The grid stays inside the recording: no extrapolation. The tolerance keeps the last sample
+  // of a recording that is already on the grid despite rounding in span · rate.
+  const auto n = static_cast<Eigen::Index>(std::floor(span * rate_hz * (1.0 + 1e-12))) + 1;
+  Eigen::VectorXd t(n);
+  for (Eigen::Index k = 0; k < n; ++k)
+    t(k) = std::min(t0 + static_cast<double>(k) / rate_hz, recording.t_s(recording.size() - 1));
+
+  Recording out;
+  out.t_s = t;
+  out.imus = recording.imus;
+  for (ImuSamples& imu : out.imus) {
+    for (Samples3* samples : {&imu.acc, &imu.gyr, &imu.mag}) {
+      if (samples->rows() > 0) *samples = detail::interpolate_rows(recording.t_s, *samples, t);
+    }
+  }
+  for (const ExtraColumn& column : recording.extra) {
+    out.extra.push_back(
+        ExtraColumn{column.name, detail::interpolate_rows(recording.t_s, column.values, t).col(0)});
+  }
+  out.nominal_rate_hz = rate_hz;
+  out.resampled = true;
+  out.provenance = recording.provenance;
+  char note[160];
+  std::snprintf(note, sizeof note,
+                "resampled by linear interpolation onto t0 + k / %.6g Hz (%ld samples, from %ld)",
+                rate_hz, static_cast<long>(n), static_cast<long>(recording.size()));
+  out.provenance.notes.emplace_back(note);
+  return out;
+}
+
+}  // namespace mova::io
