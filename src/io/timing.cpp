@@ -31,6 +31,8 @@ void find_saturation(const Samples3& samples, std::size_t imu, std::string_view 
   if (samples.rows() == 0) return;
   for (Eigen::Index axis = 0; axis < 3; ++axis) {
     const auto column = samples.col(axis);
+    // A constant channel (a sensor at rest, an unused axis) says nothing about clipping.
+    if (column.maxCoeff() == column.minCoeff()) continue;
     // Both rails: ADCs clip at +max and at −max (or −max − 1 count), not at the same |value|.
     for (const double extreme : {column.maxCoeff(), column.minCoeff()}) {
       if (extreme == 0.0) continue;
