@@ -1,5 +1,177 @@
+// mova.read_recording / mova.write_recording_csv / timing helpers, and the mapping of
+// mova::Error to the Python exception mova.Error (a ValueError) for every area's bindings.
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
 #include "bindings.hpp"
+#include "mova/core/error.hpp"
+#include "mova/io/reader.hpp"
+#include "mova/io/timing.hpp"
+#include "mova/io/writer.hpp"
+
+namespace py = pybind11;
 
 namespace mova::python {
-void bind_io(pybind11::module_& m) { static_cast<void>(m); }
+
+namespace {
+
+py::object to_namespace(const Recording& recording) {
+  const py::object simple_namespace = py::module_::import("types").attr("SimpleNamespace");
+  py::list imus;
+  for (const ImuSamples& imu : recording.imus) {
+    imus.append(simple_namespace(
+        py::arg("acc") = imu.has_acc() ? py::cast(Eigen::MatrixXd(imu.acc)) : py::none(),
+        py::arg("gyr") = imu.has_gyr() ? py::cast(Eigen::MatrixXd(imu.gyr)) : py::none(),
+        py::arg("mag") = imu.has_mag() ? py::cast(Eigen::MatrixXd(imu.mag)) : py::none(),
+        py::arg("acc_unit") = std::string(unit_suffix(imu.acc_unit)),
+        py::arg("gyr_unit") = std::string(unit_suffix(imu.gyr_unit)),
+        py::arg("mag_unit") = std::string(unit_suffix(imu.mag_unit))));
+  }
+  py::dict extra;
+  for (const ExtraColumn& column : recording.extra) extra[py::str(column.name)] = column.values;
+  const py::object first = imus.empty() ? py::none() : py::object(imus[0]);
+  auto from_first = [&](const char* name) {
+    return first.is_none() ? py::none() : py::object(first.attr(name));
+  };
+  return simple_namespace(py::arg("t_s") = recording.t_s, py::arg("acc") = from_first("acc"),
+                          py::arg("gyr") = from_first("gyr"), py::arg("mag") = from_first("mag"),
+                          py::arg("imus") = imus, py::arg("extra") = extra,
+                          py::arg("nominal_rate_hz") = recording.nominal_rate_hz,
+                          py::arg("resampled") = recording.resampled,
+                          py::arg("source") = recording.provenance.source,
+                          py::arg("format") = recording.provenance.format,
+                          py::arg("notes") = recording.provenance.notes);
+}
+
+Samples3 to_samples(const py::handle& value, Eigen::Index n, const char* what) {
+  if (value.is_none()) return {};
+  const auto matrix = value.cast<Eigen::MatrixXd>();
+  if (matrix.cols() != 3 || matrix.rows() != n) {
+    throw ConfigError(std::string(what) +
+                      " must be an N×3 array with N = len(t_s) = " + std::to_string(n) + ", got " +
+                      std::to_string(matrix.rows()) + "×" + std::to_string(matrix.cols()));
+  }
+  return matrix;
+}
+
+// Accepts what read_recording returned, or any object with t_s and acc/gyr/mag (or imus) and
+// optionally extra (dict name → array) and *_unit strings.
+Recording from_object(const py::object& object) {
+  Recording recording;
+  recording.t_s = object.attr("t_s").cast<Eigen::VectorXd>();
+  const Eigen::Index n = recording.t_s.size();
+  auto get = [](const py::handle& o, const char* name) {
+    return py::hasattr(o, name) ? py::object(o.attr(name)) : py::object(py::none());
+  };
+  std::vector<py::object> imus;
+  if (const py::object list = get(object, "imus"); !list.is_none()) {
+    for (const py::handle item : list) imus.push_back(py::reinterpret_borrow<py::object>(item));
+  } else {
+    imus.push_back(object);
+  }
+  for (const py::object& item : imus) {
+    ImuSamples imu;
+    imu.acc = to_samples(get(item, "acc"), n, "acc");
+    imu.gyr = to_samples(get(item, "gyr"), n, "gyr");
+    imu.mag = to_samples(get(item, "mag"), n, "mag");
+    const py::object acc_unit = get(item, "acc_unit");
+    const py::object gyr_unit = get(item, "gyr_unit");
+    const py::object mag_unit = get(item, "mag_unit");
+    if (!acc_unit.is_none() && acc_unit.cast<std::string>() == "counts")
+      imu.acc_unit = AccUnit::kCounts;
+    if (!gyr_unit.is_none() && gyr_unit.cast<std::string>() == "counts")
+      imu.gyr_unit = GyrUnit::kCounts;
+    if (!mag_unit.is_none() && mag_unit.cast<std::string>() == "au")
+      imu.mag_unit = MagUnit::kArbitrary;
+    if (imu.has_acc() || imu.has_gyr() || imu.has_mag()) recording.imus.push_back(std::move(imu));
+  }
+  if (const py::object extra = get(object, "extra"); !extra.is_none()) {
+    for (const auto& [name, values] : extra.cast<py::dict>()) {
+      recording.extra.push_back(
+          ExtraColumn{name.cast<std::string>(), values.cast<Eigen::VectorXd>()});
+    }
+  }
+  return recording;
+}
+
+io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
+  io::ReadOptions options;
+  for (const auto& [key, value] : kwargs) {
+    const auto name = key.cast<std::string>();
+    if (name == "rename")
+      options.rename = value.cast<std::map<std::string, std::string>>();
+    else if (name == "acc_unit")
+      options.acc_unit = value.cast<std::string>();
+    else if (name == "gyr_unit")
+      options.gyr_unit = value.cast<std::string>();
+    else if (name == "mag_unit")
+      options.mag_unit = value.cast<std::string>();
+    else if (name == "rate_hz")
+      options.rate_hz = value.cast<double>();
+    else if (name == "allow_gaps")
+      options.allow_gaps = value.cast<bool>();
+    else if (name == "max_gap_periods")
+      options.max_gap_periods = value.cast<double>();
+    else if (name == "decimal_comma")
+      options.decimal_comma = value.cast<bool>();
+    else if (name == "delimiter") {
+      const auto text = value.cast<std::string>();
+      if (text.size() != 1)
+        throw ConfigError("delimiter must be one character, got '" + text + "'");
+      options.delimiter = text[0];
+    } else {
+      throw ConfigError("read_recording: unknown option '" + name +
+                        "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, allow_gaps, "
+                        "max_gap_periods, delimiter, decimal_comma");
+    }
+  }
+  return options;
+}
+
+}  // namespace
+
+void bind_io(pybind11::module_& m) {
+  // mova.Error: every mova::Error (InputError, ConfigError, …) raised from any binding.
+  py::register_exception<Error>(m, "Error", PyExc_ValueError);
+
+  m.def(
+      "read_recording",
+      [](const std::filesystem::path& path, const py::kwargs& kwargs) {
+        return to_namespace(io::read_recording(path, options_from_kwargs(kwargs)));
+      },
+      py::arg("path"),
+      "Read a .csv/.csv.gz file or a phyphox / Sensor Logger export folder.\n\n"
+      "Options (keywords): rename (dict), acc_unit, gyr_unit, mag_unit, rate_hz [Hz],\n"
+      "allow_gaps, max_gap_periods, delimiter, decimal_comma.\n"
+      "Returns a namespace: t_s (N,) [s]; acc, gyr, mag (N, 3) of the first IMU in m/s², rad/s,\n"
+      "µT (or None); imus (list, one per sensor, with *_unit); extra (dict name -> (N,));\n"
+      "nominal_rate_hz, resampled, source, format, notes. Raises mova.Error on bad input.");
+  m.def(
+      "write_recording_csv",
+      [](const std::filesystem::path& path, const py::object& recording) {
+        io::write_recording_csv(path, from_object(recording));
+      },
+      py::arg("path"), py::arg("recording"),
+      "Write a recording (as returned by read_recording, or any object with t_s and acc/gyr/mag\n"
+      "arrays and an optional extra dict) as CSV, atomically; read_recording reads it back "
+      "exactly.");
+  m.def(
+      "resample",
+      [](const py::object& recording, double rate_hz) {
+        return to_namespace(io::resample(from_object(recording), rate_hz));
+      },
+      py::arg("recording"), py::arg("rate_hz"),
+      "Linear interpolation of all channels and extra columns onto t0 + k / rate_hz.");
+  m.def(
+      "default_resample_rate_hz",
+      [](const Eigen::VectorXd& t_s) {
+        Recording recording;
+        recording.t_s = t_s;
+        return io::default_resample_rate_hz(recording);
+      },
+      py::arg("t_s"), "The median rate of the time stamps t_s [s], rounded to 1 Hz.");
+}
+
 }  // namespace mova::python

@@ -1,0 +1,92 @@
+"""mova's io functions against NumPy: resampling = numpy.interp, exact CSV round trip, errors."""
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import mova
+
+FIXTURES = Path(__file__).resolve().parent.parent / "io" / "data"
+
+
+def irregular_recording(rng, n=400):
+    # Phone-like jitter: dt = 10 ms ± 3 ms.
+    t = np.cumsum(rng.uniform(0.007, 0.013, n))
+    t -= t[0]
+    acc = rng.normal(size=(n, 3)) + [0.0, 0.0, 9.81]
+    gyr = rng.normal(scale=0.5, size=(n, 3))
+    extra = rng.normal(size=n)
+    extra[17] = np.nan  # occluded reference sample
+    return t, acc, gyr, extra
+
+
+def write_csv(path, t, acc, gyr, extra):
+    header = "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,ref"
+    table = np.column_stack([t, acc, gyr, extra])
+    np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.17g")
+
+
+def test_resample_matches_numpy_interp(tmp_path):
+    rng = np.random.default_rng(3)
+    t, acc, gyr, extra = irregular_recording(rng)
+    write_csv(tmp_path / "r.csv", t, acc, gyr, extra)
+    rec = mova.read_recording(tmp_path / "r.csv")
+    fs = mova.default_resample_rate_hz(rec.t_s)
+    assert fs == round(1.0 / np.median(np.diff(t)))  # oracle: NumPy's median rate, rounded
+    out = mova.resample(rec, fs)
+    grid = t[0] + np.arange(len(out.t_s)) / fs
+    assert grid[-1] <= t[-1] < grid[-1] + 1.0 / fs  # the grid covers the recording, no more
+    np.testing.assert_allclose(out.t_s, grid, rtol=0, atol=1e-12)
+    for axis in range(3):
+        # Oracle: numpy.interp on the same samples.
+        np.testing.assert_allclose(out.acc[:, axis], np.interp(grid, t, acc[:, axis]), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(out.gyr[:, axis], np.interp(grid, t, gyr[:, axis]), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(out.extra["ref"], np.interp(grid, t, extra), rtol=0, atol=1e-12)
+    assert np.isnan(out.extra["ref"]).sum() == np.isnan(np.interp(grid, t, extra)).sum() > 0
+    assert out.resampled and out.nominal_rate_hz == fs
+    assert any("resampled" in note for note in out.notes)
+
+
+def test_round_trip_is_exact(tmp_path):
+    rng = np.random.default_rng(5)
+    t, acc, gyr, extra = irregular_recording(rng, 100)
+    write_csv(tmp_path / "in.csv", t, acc, gyr, extra)
+    rec = mova.read_recording(tmp_path / "in.csv")
+    mova.write_recording_csv(tmp_path / "out.csv", rec)
+    back = mova.read_recording(tmp_path / "out.csv")
+    assert np.array_equal(back.t_s, t)
+    assert np.array_equal(back.acc, acc) and np.array_equal(back.gyr, gyr)
+    assert np.array_equal(back.extra["ref"], extra, equal_nan=True)
+    assert back.mag is None
+
+
+def test_options_and_units(tmp_path):
+    (tmp_path / "g.csv").write_text("AX,AY,AZ\n0,0,1\n0,0.5,1\n")
+    rec = mova.read_recording(tmp_path / "g.csv", rename={"AX": "acc_x", "AY": "acc_y", "AZ": "acc_z"},
+                              acc_unit="g", rate_hz=50.0)
+    np.testing.assert_array_equal(rec.t_s, [0.0, 0.02])
+    assert rec.acc[1, 1] == 0.5 * 9.80665  # standard gravity
+    with pytest.raises(mova.Error, match="unknown option 'speed'"):
+        mova.read_recording(tmp_path / "g.csv", speed=3)
+
+
+def test_phyphox_fixture_interpolates_lines():
+    rec = mova.read_recording(FIXTURES / "phyphox_comma")
+    assert rec.format == "phyphox" and rec.acc.shape == (17, 3)
+    # tests/io/data/README.md: gyr_x = 0.5 + 3 t, mag_z = -40 + 20 t.
+    np.testing.assert_allclose(rec.gyr[:, 0], 0.5 + 3 * rec.t_s, atol=1e-8)
+    np.testing.assert_allclose(rec.mag[:, 2], -40 + 20 * rec.t_s, atol=1e-8)
+
+
+def test_errors_are_value_errors_with_location(tmp_path):
+    assert issubclass(mova.Error, ValueError)
+    path = tmp_path / "bad.csv"
+    path.write_text("t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2\n0,1,2,3\n0.01,1,x,3\n")
+    with pytest.raises(mova.Error) as info:
+        mova.read_recording(path)
+    message = str(info.value)
+    assert f"{path}:3:3" in message and "non-numeric value 'x'" in message and "Fix:" in message
+    with pytest.raises(ValueError):
+        mova.resample(mova.read_recording(FIXTURES / "sensor_logger"), -1.0)
+    assert math.isfinite(mova.default_resample_rate_hz(np.array([0.0, 0.01, 0.02])))
