@@ -73,8 +73,8 @@ struct ReadOptions {
 /// @brief Read a Sensor Logger export folder (TotalAcceleration.csv — the specific force,
 ///        including gravity — Gyroscope.csv, Magnetometer.csv; columns `time` [ns, epoch],
 ///        `seconds_elapsed`, `z`, `y`, `x`). Merged onto the accelerometer's time stamps as in
-///        read_phyphox. Accelerometer.csv (gravity removed) is used only when
-///        TotalAcceleration.csv is absent, with a note.
+///        read_phyphox. A folder with only Accelerometer.csv (gravity removed) is an
+///        InputError: orientation and calibration need the specific force.
 /// @param folder the unzipped export
 /// @param options rate/gap/unit options
 [[nodiscard]] Recording read_sensor_logger(const std::filesystem::path& folder,
