@@ -26,7 +26,10 @@ MovingMeanStd moving_mean_std(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen:
   const Eigen::Index n = x.size();
   const Eigen::Index half = window / 2;
   MovingMeanStd out{Eigen::VectorXd(n), Eigen::VectorXd(n)};
-  double mean = 0.0;
+  // Welford's update works on x - ref, with ref the window mean at the last re-seed: a large
+  // common offset (gravity, 1e4 counts) then never enters the rounding of the running sums.
+  double ref = 0.0;
+  double mean = 0.0;  // mean of x - ref over the window
   double m2 = 0.0;
   Eigen::Index lo = 0;
   Eigen::Index hi = 0;  // current window is [lo, hi)
@@ -34,8 +37,10 @@ MovingMeanStd moving_mean_std(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen:
     lo = new_lo;
     hi = new_hi;
     const auto seg = x.segment(lo, hi - lo);
-    mean = seg.mean();
-    m2 = (seg.array() - mean).square().sum();
+    ref = seg.mean();
+    const double residual = (seg.array() - ref).sum() / static_cast<double>(hi - lo);
+    mean = residual;
+    m2 = (seg.array() - ref - residual).square().sum();
   };
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Index want_lo = std::max<Eigen::Index>(0, i - half);
@@ -44,20 +49,20 @@ MovingMeanStd moving_mean_std(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen:
       reseed(want_lo, want_hi);
     } else {
       while (hi < want_hi) {  // Welford add
-        const double v = x[hi++];
+        const double v = x[hi++] - ref;
         const double d = v - mean;
         mean += d / static_cast<double>(hi - lo);
         m2 += d * (v - mean);
       }
       while (lo < want_lo) {  // Welford remove (the add step run backwards)
-        const double v = x[lo++];
+        const double v = x[lo++] - ref;
         const double d = v - mean;
         mean -= d / static_cast<double>(hi - lo);
         m2 -= d * (v - mean);
       }
     }
     const auto count = static_cast<double>(hi - lo);
-    out.mean[i] = mean;
+    out.mean[i] = ref + mean;
     out.std[i] = count > 1.0 ? std::sqrt(std::max(m2, 0.0) / (count - 1.0)) : 0.0;
   }
   return out;
@@ -87,7 +92,7 @@ void StationaryOptions::validate() const {
   positive(window_s, "window_s");
   positive(gyr_norm_std_max_rad_s, "gyr_norm_std_max_rad_s");
   positive(gyr_norm_mean_max_rad_s, "gyr_norm_mean_max_rad_s");
-  positive(acc_norm_std_max_m_s2, "acc_norm_std_max_m_s2");
+  positive(acc_std_max_m_s2, "acc_std_max_m_s2");
   positive(min_duration_s, "min_duration_s");
   if (!(max_gap_s >= 0.0) || !std::isfinite(max_gap_s)) {
     throw ConfigError("StationaryOptions::max_gap_s must be finite and >= 0");
@@ -163,10 +168,15 @@ StationaryResult detect_stationary(const Eigen::VectorXd& t_s,
     }
   }
   if (r.used_acc) {
-    const MovingMeanStd a = moving_mean_std(acc.rowwise().norm(), r.window_samples);
-    r.acc_norm_std = a.std;
+    // The spread of the specific-force vector, √(Σ_axes moving variance): unlike the spread of
+    // |acc| it also sees a rotation, which turns gravity without changing its norm.
+    r.acc_std = Eigen::VectorXd::Zero(n);
+    for (int j = 0; j < 3; ++j) {
+      r.acc_std += moving_mean_std(acc.col(j), r.window_samples).std.array().square().matrix();
+    }
+    r.acc_std = r.acc_std.cwiseSqrt();
     for (Eigen::Index i = 0; i < n; ++i) {
-      rest[i] = rest[i] && a.std[i] < options.acc_norm_std_max_m_s2;
+      rest[i] = rest[i] && r.acc_std[i] < options.acc_std_max_m_s2;
     }
   }
 

@@ -3,9 +3,10 @@
 /// @brief Detection of stationary segments (sensor at rest) from the moving variance of the
 ///        accelerometer and gyroscope norms (methods.md §1).
 ///
-/// A sample is at rest when, over a centred window, the standard deviation of |gyr| and of
-/// |acc| stay below thresholds (and the mean |gyr| stays small, which catches a constant-rate
-/// rotation that leaves |gyr| steady). Runs of such samples separated by short gaps are merged,
+/// A sample is at rest when, over a centred window, the standard deviation of |gyr| and the
+/// spread of the accelerometer vector (√ of the summed per-axis variances) stay below
+/// thresholds, and the mean |gyr| stays small (which catches a constant-rate rotation that
+/// leaves |gyr| steady). Runs of such samples separated by short gaps are merged,
 /// and runs shorter than `min_duration_s` are dropped. Because the window is centred, a
 /// detected segment starts and ends about half a window inside the true rest period.
 ///
@@ -35,9 +36,12 @@ struct StationaryOptions {
   /// (≲ 0.1 rad/s uncalibrated), below a deliberate slow rotation; needed because a steady
   /// rotation has a steady |gyr|.
   double gyr_norm_mean_max_rad_s = 0.2;
-  /// [m/s²] max moving std of |acc|, > 0. Phone and low-cost IMU accelerometers show
-  /// 0.01–0.08 m/s² of noise (imu_tk Xsens 0.008, BROAD 0.07); hand-held motion gives ≥ 0.2.
-  double acc_norm_std_max_m_s2 = 0.12;
+  /// [m/s²] max moving spread of the accelerometer vector, √(σ²_x + σ²_y + σ²_z), > 0. Low-cost
+  /// IMU and phone accelerometers show 0.01–0.06 m/s² of noise per axis (imu_tk Xsens 0.008;
+  /// BROAD's spread at rest is 0.09–0.11), hand-held motion and re-orientation give ≥ 0.3.
+  /// The spread of the vector rather than of |acc| is used because a slow rotation by hand
+  /// turns gravity without changing |acc|, which matters when there is no gyroscope.
+  double acc_std_max_m_s2 = 0.2;
   /// [s] minimum duration of a segment, > 0; shorter runs are dropped.
   double min_duration_s = 1.0;
   /// [s] a disturbance of at most this length does not split a rest period, ≥ 0. A glitch of
@@ -66,7 +70,7 @@ struct StationarySegment {
 struct StationaryResult {
   std::vector<StationarySegment> segments;  ///< in time order, non-overlapping
   Eigen::VectorXd gyr_norm_std;  ///< [rad/s] N moving std of |gyr| (empty without gyroscope)
-  Eigen::VectorXd acc_norm_std;  ///< [m/s²] N moving std of |acc| (empty without accelerometer)
+  Eigen::VectorXd acc_std;  ///< [m/s²] N moving spread of the acc vector (empty without acc)
   Eigen::Index window_samples = 0;  ///< window length used, in samples (odd)
   double rate_hz = 0.0;             ///< [Hz] sample rate used to turn seconds into samples
   bool used_acc = false;            ///< accelerometer criterion applied
