@@ -137,10 +137,20 @@ AllanDeviation allan_deviation(const Eigen::Ref<const Eigen::VectorXd>& y, doubl
 
   // The derived figures need a positive curve; a constant input gives ADEV = 0 everywhere.
   if (kk == 0 || !(r.adev.minCoeff() > 0.0)) return r;
+  // The floor is the lowest point before the curve first rises again by more than twice its
+  // own scatter. Taking the global minimum instead would often pick one of the last few
+  // points, whose estimates have only a few degrees of freedom.
   Eigen::Index i_min = 0;
-  r.adev.minCoeff(&i_min);
+  bool floor_found = false;
+  for (Eigen::Index j = 1; j < kk && !floor_found; ++j) {
+    if (r.adev[j] - 2.0 * r.adev_sigma[j] > r.adev[i_min]) {
+      floor_found = true;
+    } else if (r.adev[j] < r.adev[i_min]) {
+      i_min = j;
+    }
+  }
   r.tau_at_minimum_s = r.tau_s[i_min];
-  if (i_min > 0 && i_min < kk - 1) r.bias_instability = r.adev[i_min] / 0.664;  // IEEE 952
+  if (floor_found && i_min > 0) r.bias_instability = r.adev[i_min] / 0.664;  // IEEE 952
 
   const Eigen::VectorXd slope = log_slopes(r.tau_s, r.adev);
   std::vector<Eigen::Index> white;

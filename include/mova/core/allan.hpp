@@ -42,10 +42,11 @@ struct AllanDeviation {
   /// [u·√s] white-noise coefficient N = ADEV at τ = 1 s of the least-squares −½ line fitted
   /// through the short-τ points with slope ≈ −½; nullopt when there are none.
   std::optional<double> noise_density;
-  /// [u] bias instability B = min ADEV / 0.664 (flicker floor, IEEE 952); nullopt when the
-  /// curve is still falling at its last point (no floor reached).
+  /// [u] bias instability B = ADEV floor / 0.664 (flicker floor, IEEE 952). The floor is the
+  /// lowest point before the curve first rises by more than 2·adev_sigma; nullopt when it
+  /// never does, or when the lowest point is the first (no −½ region before it).
   std::optional<double> bias_instability;
-  double tau_at_minimum_s = 0.0;  ///< [s] τ of the ADEV minimum
+  double tau_at_minimum_s = 0.0;  ///< [s] τ of the floor (or of the lowest point before it)
   /// [u/√s] rate-random-walk coefficient K = ADEV at τ = 3 s of the least-squares +½ line
   /// through the long-τ points with slope ≈ +½; nullopt when there are none.
   std::optional<double> rate_random_walk;
