@@ -1,5 +1,114 @@
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+
 #include "bindings.hpp"
+#include "mova/core/allan.hpp"
+#include "mova/core/statistics.hpp"
+#include "mova/core/stationary.hpp"
+
+namespace py = pybind11;
 
 namespace mova::python {
-void bind_core(pybind11::module_& m) { static_cast<void>(m); }
+void bind_core(py::module_& m) {
+  py::class_<AxisStatistics>(m, "AxisStatistics",
+                             "Per-axis sample statistics, thesis (3.10)-(3.12)")
+      .def_readonly("mean", &AxisStatistics::mean, "(3,) sample mean (3.10)")
+      .def_readonly("variance", &AxisStatistics::variance, "(3,) unbiased variance (3.12)")
+      .def_readonly("covariance", &AxisStatistics::covariance, "(3,3) diagonal Sigma (3.11)")
+      .def_readonly("std", &AxisStatistics::std, "(3,) standard deviation")
+      .def_readonly("count", &AxisStatistics::count)
+      .def_readonly("begin", &AxisStatistics::begin)
+      .def_readonly("end", &AxisStatistics::end)
+      .def("brief_report", &AxisStatistics::brief_report, py::arg("unit") = "");
+
+  m.def(
+      "axis_statistics",
+      [](const Samples3& samples, Eigen::Index begin, std::optional<Eigen::Index> end) {
+        return axis_statistics(samples, begin, end.value_or(samples.rows()));
+      },
+      py::arg("samples"), py::arg("begin") = 0, py::arg("end") = py::none(),
+      "Sample mean, unbiased variance and diagonal Sigma of rows [begin, end) of an (N,3) "
+      "array.");
+  m.def("gyroscope_bias", &gyroscope_bias, py::arg("gyr"), py::arg("begin"), py::arg("end"),
+        "Gyroscope bias (3.30): sample mean of gyr [rad/s] over the stationary rows "
+        "[begin, end).");
+
+  py::class_<StationaryOptions>(m, "StationaryOptions", "Options of detect_stationary (SI units)")
+      .def(py::init<>())
+      .def_readwrite("window_s", &StationaryOptions::window_s)
+      .def_readwrite("gyr_norm_std_max_rad_s", &StationaryOptions::gyr_norm_std_max_rad_s)
+      .def_readwrite("gyr_norm_mean_max_rad_s", &StationaryOptions::gyr_norm_mean_max_rad_s)
+      .def_readwrite("acc_std_max_m_s2", &StationaryOptions::acc_std_max_m_s2)
+      .def_readwrite("min_duration_s", &StationaryOptions::min_duration_s)
+      .def_readwrite("max_gap_s", &StationaryOptions::max_gap_s)
+      .def("validate", &StationaryOptions::validate);
+  py::class_<StationarySegment>(m, "StationarySegment", "Stationary samples [begin, end)")
+      .def_readonly("begin", &StationarySegment::begin)
+      .def_readonly("end", &StationarySegment::end)
+      .def_readonly("begin_s", &StationarySegment::begin_s)
+      .def_readonly("end_s", &StationarySegment::end_s)
+      .def_property_readonly("duration_s", &StationarySegment::duration_s)
+      .def("__repr__", [](const StationarySegment& s) {
+        return "StationarySegment(begin=" + std::to_string(s.begin) +
+               ", end=" + std::to_string(s.end) + ")";
+      });
+  py::class_<StationaryResult>(m, "StationaryResult")
+      .def_readonly("segments", &StationaryResult::segments)
+      .def_readonly("gyr_norm_std", &StationaryResult::gyr_norm_std)
+      .def_readonly("acc_std", &StationaryResult::acc_std)
+      .def_readonly("window_samples", &StationaryResult::window_samples)
+      .def_readonly("rate_hz", &StationaryResult::rate_hz)
+      .def_readonly("used_acc", &StationaryResult::used_acc)
+      .def_readonly("used_gyr", &StationaryResult::used_gyr)
+      .def_property_readonly("stationary_duration_s", &StationaryResult::stationary_duration_s)
+      .def("brief_report", &StationaryResult::brief_report);
+  m.def(
+      "detect_stationary",
+      [](const Eigen::VectorXd& t_s, const std::optional<Samples3>& acc,
+         const std::optional<Samples3>& gyr, const StationaryOptions& options) {
+        const Samples3 none(0, 3);
+        return detect_stationary(t_s, acc ? *acc : none, gyr ? *gyr : none, options);
+      },
+      py::arg("t_s"), py::arg("acc") = py::none(), py::arg("gyr") = py::none(),
+      py::arg("options") = StationaryOptions{},
+      "Stationary segments from t_s (N,) [s], acc (N,3) [m/s^2] and/or gyr (N,3) [rad/s].");
+  m.def("moving_std", &moving_std, py::arg("x"), py::arg("window_samples"),
+        "Centred moving (unbiased) standard deviation of x (N,), odd window >= 3.");
+
+  py::class_<AllanOptions>(m, "AllanOptions")
+      .def(py::init<>())
+      .def_readwrite("points_per_decade", &AllanOptions::points_per_decade)
+      .def_readwrite("max_cluster_fraction", &AllanOptions::max_cluster_fraction)
+      .def_readwrite("slope_tolerance", &AllanOptions::slope_tolerance)
+      .def("validate", &AllanOptions::validate);
+  py::class_<AllanDeviation>(m, "AllanDeviation", "Overlapping Allan deviation of one axis")
+      .def_readonly("tau_s", &AllanDeviation::tau_s)
+      .def_readonly("cluster_size", &AllanDeviation::cluster_size)
+      .def_readonly("adev", &AllanDeviation::adev)
+      .def_readonly("adev_sigma", &AllanDeviation::adev_sigma)
+      .def_readonly("noise_density", &AllanDeviation::noise_density)
+      .def_readonly("bias_instability", &AllanDeviation::bias_instability)
+      .def_readonly("tau_at_minimum_s", &AllanDeviation::tau_at_minimum_s)
+      .def_readonly("rate_random_walk", &AllanDeviation::rate_random_walk)
+      .def_readonly("rate_hz", &AllanDeviation::rate_hz)
+      .def_readonly("samples", &AllanDeviation::samples)
+      .def("brief_report", &AllanDeviation::brief_report, py::arg("unit") = "");
+  m.def(
+      "allan_deviation",
+      [](const Eigen::VectorXd& y, double rate_hz, const AllanOptions& options) {
+        return allan_deviation(y, rate_hz, options);
+      },
+      py::arg("y"), py::arg("rate_hz"), py::arg("options") = AllanOptions{},
+      "Overlapping Allan deviation of y (N,) sampled at rate_hz [Hz].");
+  m.def(
+      "allan_deviation_per_axis",
+      [](const Samples3& samples, double rate_hz, const AllanOptions& options) {
+        const auto a = allan_deviation_per_axis(samples, rate_hz, options);
+        return std::vector<AllanDeviation>(a.begin(), a.end());
+      },
+      py::arg("samples"), py::arg("rate_hz"), py::arg("options") = AllanOptions{},
+      "allan_deviation of each column of an (N,3) array; a list of three results.");
+}
 }  // namespace mova::python
