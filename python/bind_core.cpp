@@ -5,8 +5,8 @@
 
 #include "bindings.hpp"
 #include "mova/core/allan.hpp"
-#include "mova/core/statistics.hpp"
 #include "mova/core/stationary.hpp"
+#include "mova/core/statistics.hpp"
 
 namespace py = pybind11;
 

@@ -96,8 +96,8 @@ AllanDeviation allan_deviation(const Eigen::Ref<const Eigen::VectorXd>& y, doubl
   for (Eigen::Index i = 0; i < n; ++i) theta[i + 1] = theta[i] + (y[i] - mean) * tau0;
 
   const auto m_max = std::max<Eigen::Index>(
-      1, std::min<Eigen::Index>(n / 2, static_cast<Eigen::Index>(
-                                           std::floor(options.max_cluster_fraction * n))));
+      1, std::min<Eigen::Index>(
+             n / 2, static_cast<Eigen::Index>(std::floor(options.max_cluster_fraction * n))));
   std::vector<Eigen::Index> ms;
   for (int k = 0;; ++k) {
     const auto m = static_cast<Eigen::Index>(
@@ -167,7 +167,8 @@ AllanDeviation allan_deviation(const Eigen::Ref<const Eigen::VectorXd>& y, doubl
 }
 
 std::array<AllanDeviation, 3> allan_deviation_per_axis(const Eigen::Ref<const Samples3>& samples,
-                                                       double rate_hz, const AllanOptions& options) {
+                                                       double rate_hz,
+                                                       const AllanOptions& options) {
   return {allan_deviation(samples.col(0), rate_hz, options),
           allan_deviation(samples.col(1), rate_hz, options),
           allan_deviation(samples.col(2), rate_hz, options)};

@@ -33,6 +33,7 @@ MovingMeanStd moving_mean_std(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen:
   double m2 = 0.0;
   Eigen::Index lo = 0;
   Eigen::Index hi = 0;  // current window is [lo, hi)
+  const double inv_window = 1.0 / static_cast<double>(window);
   auto reseed = [&](Eigen::Index new_lo, Eigen::Index new_hi) {
     lo = new_lo;
     hi = new_hi;
@@ -47,6 +48,14 @@ MovingMeanStd moving_mean_std(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen:
     const Eigen::Index want_hi = std::min(n, i + half + 1);
     if (i % kReseedInterval == 0) {
       reseed(want_lo, want_hi);
+    } else if (want_lo == lo + 1 && want_hi == hi + 1) {
+      // Interior: one sample in, one out, the count stays; the combined Welford step needs a
+      // multiplication instead of two divisions.
+      const double v_in = x[hi++] - ref;
+      const double v_out = x[lo++] - ref;
+      const double old_mean = mean;
+      mean += (v_in - v_out) * inv_window;
+      m2 += (v_in - v_out) * (v_in - mean + v_out - old_mean);
     } else {
       while (hi < want_hi) {  // Welford add
         const double v = x[hi++] - ref;
@@ -181,8 +190,8 @@ StationaryResult detect_stationary(const Eigen::VectorXd& t_s,
   }
 
   // A disturbance of d samples leaves a gap of d + window - 1 samples in the mask.
-  const auto max_gap = static_cast<Eigen::Index>(std::lround(options.max_gap_s * r.rate_hz)) +
-                       r.window_samples - 1;
+  const auto max_gap =
+      static_cast<Eigen::Index>(std::lround(options.max_gap_s * r.rate_hz)) + r.window_samples - 1;
   std::vector<StationarySegment> runs;
   for (Eigen::Index i = 0; i < n;) {
     if (!rest[i]) {
@@ -237,7 +246,8 @@ std::optional<StationarySegment> StationaryResult::longest() const {
 
 std::string StationaryResult::brief_report() const {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%zu stationary segment(s), %.2f s in total (window %lld samples at %.4g Hz)\n",
+  std::snprintf(buf, sizeof buf,
+                "%zu stationary segment(s), %.2f s in total (window %lld samples at %.4g Hz)\n",
                 segments.size(), stationary_duration_s(), static_cast<long long>(window_samples),
                 rate_hz);
   std::string out = buf;
@@ -255,7 +265,8 @@ std::optional<AxisStatistics> estimate_gyroscope_bias(const Recording& rec,
                                                       std::size_t imu_index) {
   const ImuSamples& imu = rec.imu(imu_index);
   if (!imu.has_gyr()) {
-    throw InputError("the recording has no gyroscope", Location{rec.provenance.source, {}, {}, "gyr", {}},
+    throw InputError("the recording has no gyroscope",
+                     Location{rec.provenance.source, {}, {}, "gyr", {}},
                      "use a recording with gyroscope columns");
   }
   const auto seg = detect_stationary(rec, options, imu_index).longest();

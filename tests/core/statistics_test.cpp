@@ -89,7 +89,7 @@ TEST(AxisStatistics, GyroscopeBiasIsTheSampleMean) {
 
 TEST(AxisStatistics, RejectsBadRangeAndNonFiniteValues) {
   Samples3 x = Samples3::Ones(5, 3);
-  EXPECT_THROW((void)axis_statistics(x, 3, 4), InputError);   // one sample: no variance
+  EXPECT_THROW((void)axis_statistics(x, 3, 4), InputError);  // one sample: no variance
   EXPECT_THROW((void)axis_statistics(x, -1, 4), InputError);
   EXPECT_THROW((void)axis_statistics(x, 0, 6), InputError);
   x(3, 1) = std::numeric_limits<double>::quiet_NaN();

@@ -50,7 +50,7 @@ struct AllanDeviation {
   /// [u/√s] rate-random-walk coefficient K = ADEV at τ = 3 s of the least-squares +½ line
   /// through the long-τ points with slope ≈ +½; nullopt when there are none.
   std::optional<double> rate_random_walk;
-  double rate_hz = 0.0;     ///< [Hz] sample rate of the input
+  double rate_hz = 0.0;      ///< [Hz] sample rate of the input
   Eigen::Index samples = 0;  ///< N
 
   /// @brief One line: N, B (with τ), K, e.g. for `mova stats --allan`.

@@ -70,7 +70,7 @@ struct StationarySegment {
 struct StationaryResult {
   std::vector<StationarySegment> segments;  ///< in time order, non-overlapping
   Eigen::VectorXd gyr_norm_std;  ///< [rad/s] N moving std of |gyr| (empty without gyroscope)
-  Eigen::VectorXd acc_std;  ///< [m/s²] N moving spread of the acc vector (empty without acc)
+  Eigen::VectorXd acc_std;       ///< [m/s²] N moving spread of the acc vector (empty without acc)
   Eigen::Index window_samples = 0;  ///< window length used, in samples (odd)
   double rate_hz = 0.0;             ///< [Hz] sample rate used to turn seconds into samples
   bool used_acc = false;            ///< accelerometer criterion applied

@@ -17,10 +17,10 @@ struct AxisStatistics {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();      ///< sample mean µ̄, thesis (3.10)
   Eigen::Vector3d variance = Eigen::Vector3d::Zero();  ///< unbiased sample variance σ̄², (3.12)
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< diagonal Σ = diag(σ̄²), (3.11)
-  Eigen::Vector3d std = Eigen::Vector3d::Zero();       ///< √σ̄² per axis
-  Eigen::Index count = 0;                              ///< number of samples N used
-  Eigen::Index begin = 0;                              ///< first sample index used
-  Eigen::Index end = 0;                                ///< one past the last sample index used
+  Eigen::Vector3d std = Eigen::Vector3d::Zero();         ///< √σ̄² per axis
+  Eigen::Index count = 0;                                ///< number of samples N used
+  Eigen::Index begin = 0;                                ///< first sample index used
+  Eigen::Index end = 0;                                  ///< one past the last sample index used
 
   /// @brief One line: count, mean and std per axis, e.g. for `mova stats`.
   /// @param unit unit label printed after the numbers, e.g. "rad/s"
