@@ -21,8 +21,7 @@ inline std::filesystem::path shared_data_dir() {
 class TempDir {
  public:
   TempDir() {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "mova-test-XXXXXX").string();
+    std::string pattern = (std::filesystem::temp_directory_path() / "mova-test-XXXXXX").string();
     path_ = mkdtemp(pattern.data());
   }
   ~TempDir() {
@@ -43,9 +42,9 @@ class TempDir {
 }  // namespace mova::test
 
 /// Skip the current test, with a message, when the shared data folder (or a subfolder) is absent.
-#define MOVA_REQUIRE_DATA(subdir)                                                        \
-  const std::filesystem::path data_dir = ::mova::test::shared_data_dir() / (subdir);     \
-  if (::mova::test::shared_data_dir().empty() || !std::filesystem::exists(data_dir)) {   \
-    GTEST_SKIP() << "shared reference data not found (" << (subdir)                      \
-                 << "); set MOVA_DATA_DIR to the shared/data folder to run this test";   \
+#define MOVA_REQUIRE_DATA(subdir)                                                      \
+  const std::filesystem::path data_dir = ::mova::test::shared_data_dir() / (subdir);   \
+  if (::mova::test::shared_data_dir().empty() || !std::filesystem::exists(data_dir)) { \
+    GTEST_SKIP() << "shared reference data not found (" << (subdir)                    \
+                 << "); set MOVA_DATA_DIR to the shared/data folder to run this test"; \
   }

@@ -16,9 +16,9 @@ namespace mova::cli {
 /// Exit codes of the mova command (also listed in `mova --help`).
 enum ExitCode : int {
   kExitOk = 0,
-  kExitFailure = 1,     ///< the method ran but could not give a trustworthy result
-  kExitBadInput = 2,    ///< bad input file, bad option or usage error: nothing was written
-  kExitInternal = 3,    ///< a bug in mova
+  kExitFailure = 1,   ///< the method ran but could not give a trustworthy result
+  kExitBadInput = 2,  ///< bad input file, bad option or usage error: nothing was written
+  kExitInternal = 3,  ///< a bug in mova
 };
 
 /// Thrown by a command whose method ran but could not give a trustworthy result (exit code 1).

@@ -11,7 +11,8 @@ std::string Location::to_string() const {
   if (column) out << ":" << *column;
   std::string extra;
   if (!column_name.empty()) extra += "column '" + column_name + "'";
-  if (sample) extra += (extra.empty() ? "" : ", ") + std::string("sample ") + std::to_string(*sample);
+  if (sample)
+    extra += (extra.empty() ? "" : ", ") + std::string("sample ") + std::to_string(*sample);
   if (!extra.empty()) out << (out.tellp() > 0 ? " " : "") << "(" << extra << ")";
   return out.str();
 }
@@ -30,8 +31,7 @@ InputError::InputError(const std::string& what, Location where, std::string fix)
     : Error(format_input_error(what, where, fix)), where_(std::move(where)), fix_(std::move(fix)) {}
 
 namespace detail {
-void ensure_failed(const char* condition, const std::string& message, const char* file,
-                   int line) {
+void ensure_failed(const char* condition, const std::string& message, const char* file, int line) {
   // Report the path inside the source tree only, not where it was built.
   std::string path = file;
   for (const char* root : {"/src/", "/include/"}) {

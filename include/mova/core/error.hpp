@@ -23,11 +23,11 @@ class Error : public std::runtime_error {
 
 /// @brief Where in an input a problem was found. Every field is optional.
 struct Location {
-  std::string file;                   ///< path of the file as given by the user
-  std::optional<std::int64_t> line;   ///< 1-based line number in the file
-  std::optional<std::int64_t> column; ///< 1-based column number (field index)
-  std::string column_name;            ///< header name of the column, if known
-  std::optional<std::int64_t> sample; ///< 0-based sample index in the recording
+  std::string file;                    ///< path of the file as given by the user
+  std::optional<std::int64_t> line;    ///< 1-based line number in the file
+  std::optional<std::int64_t> column;  ///< 1-based column number (field index)
+  std::string column_name;             ///< header name of the column, if known
+  std::optional<std::int64_t> sample;  ///< 0-based sample index in the recording
 
   /// @brief "file:line:column (column 'name', sample k)", leaving out what is unknown.
   [[nodiscard]] std::string to_string() const;
@@ -68,9 +68,9 @@ namespace detail {
 }  // namespace mova
 
 /// @brief Check an internal invariant; throws mova::InternalError naming the condition.
-#define MOVA_ENSURE(condition, message)                                            \
-  do {                                                                             \
-    if (!(condition)) {                                                            \
-      ::mova::detail::ensure_failed(#condition, (message), __FILE__, __LINE__);    \
-    }                                                                              \
+#define MOVA_ENSURE(condition, message)                                         \
+  do {                                                                          \
+    if (!(condition)) {                                                         \
+      ::mova::detail::ensure_failed(#condition, (message), __FILE__, __LINE__); \
+    }                                                                           \
   } while (false)

@@ -60,19 +60,19 @@ struct ExtraColumn {
 
 /// @brief Where a recording came from and what the reader assumed or changed.
 struct Provenance {
-  std::string source;               ///< file or folder it was read from, or "simulator: ..."
-  std::string format;               ///< "csv", "csv.gz", "phyphox", "sensor-logger", "simulated"
-  std::vector<std::string> notes;   ///< conversions, assumptions, resampling, in plain words
+  std::string source;              ///< file or folder it was read from, or "simulator: ..."
+  std::string format;              ///< "csv", "csv.gz", "phyphox", "sensor-logger", "simulated"
+  std::vector<std::string> notes;  ///< conversions, assumptions, resampling, in plain words
 };
 
 /// @brief A recording of one IMU (imus.size() == 1) or of two IMUs on two links
 ///        (imus.size() == 2, Paper II), all sampled at the same time stamps.
 struct Recording {
-  Eigen::VectorXd t_s;              ///< time stamps [s], strictly increasing
-  std::vector<ImuSamples> imus;     ///< one entry per sensor; `acc1_…` is imus[0]
-  std::vector<ExtraColumn> extra;   ///< further numeric columns, in file order
-  double nominal_rate_hz = 0.0;     ///< stated rate, or the median rate of the time stamps
-  bool resampled = false;           ///< true when the samples were interpolated onto a grid
+  Eigen::VectorXd t_s;             ///< time stamps [s], strictly increasing
+  std::vector<ImuSamples> imus;    ///< one entry per sensor; `acc1_…` is imus[0]
+  std::vector<ExtraColumn> extra;  ///< further numeric columns, in file order
+  double nominal_rate_hz = 0.0;    ///< stated rate, or the median rate of the time stamps
+  bool resampled = false;          ///< true when the samples were interpolated onto a grid
   Provenance provenance;
 
   /// @brief Number of samples.

@@ -1,0 +1,187 @@
+// mova demo: every stage that exists, on simulated recordings (whose truth is known) and on the
+// bundled phone recording. Each later capability adds its stage here.
+
+#include <filesystem>
+#include <iostream>
+#include <system_error>
+
+#include "command.hpp"
+#include "mova/core/allan.hpp"
+#include "mova/core/error.hpp"
+#include "mova/core/stationary.hpp"
+#include "mova/core/statistics.hpp"
+#include "mova/io/reader.hpp"
+#include "mova/io/timing.hpp"
+#include "mova/io/writer.hpp"
+#include "mova/signal/detrend.hpp"
+#include "mova/signal/welch.hpp"
+#include "mova/sim/scenarios.hpp"
+#include "report.hpp"
+
+namespace mova::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kPhoneRecording = "phone_rest_tremor_right_hand.csv";
+
+// The bundled sample data: --data-dir, else the installed share/mova/data beside the binary,
+// else the source tree's data/ folder the binary was built from.
+fs::path find_sample_data(const std::optional<fs::path>& given) {
+  if (given) return *given;
+  std::error_code error;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "mova" / "data";
+    if (fs::exists(installed / kPhoneRecording)) return installed;
+  }
+  return MOVA_SOURCE_SAMPLE_DIR;
+}
+
+void heading(const std::string& title) { std::cout << "\n== " << title << "\n"; }
+
+std::string vec3(const Eigen::Vector3d& v, int digits) {
+  return "[" + fixed(v(0), digits) + ", " + fixed(v(1), digits) + ", " + fixed(v(2), digits) + "]";
+}
+
+// Stage 1: noise and bias of a resting IMU, against the simulator's truth.
+nlohmann::json sensor_noise_stage(std::uint64_t seed) {
+  heading("1. Sensor noise and gyroscope bias: simulated IMU at rest, 10 min at 100 Hz");
+  sim::ScenarioOptions options;
+  options.seed = seed;
+  options.duration_s = 600.0;
+  const sim::SimulatedRecording sim = sim::simulate_scenario("static", options);
+  const Recording& rec = sim.recording;
+  const AxisStatistics gyr = axis_statistics(rec.imu().gyr);
+  const Eigen::Vector3d true_bias = sim.truth.gyr_bias.colwise().mean();
+  std::cout << "  gyroscope bias (3.30)  estimated " << vec3(gyr.mean, 5) << " rad/s\n"
+            << "                         true mean " << vec3(true_bias, 5) << " rad/s\n"
+            << "  gyroscope noise std    estimated " << vec3(gyr.std, 5) << " rad/s, true "
+            << vec3(sim.gyr_noise_std, 5) << "\n";
+  const auto adev = allan_deviation_per_axis(rec.imu().gyr, rec.nominal_rate_hz);
+  const double true_density = sim.sensor.gyr.noise_density(0);
+  std::cout << "  Allan deviation, gyr x: " << adev[0].brief_report("rad/s") << "\n"
+            << "  true white-noise density " << fixed(true_density * 1e4, 3)
+            << "e-4 rad/s/sqrt(Hz)";
+  nlohmann::json out = {{"gyr_bias_estimated", to_json(gyr.mean)},
+                        {"gyr_bias_true", to_json(true_bias)},
+                        {"gyr_noise_std_estimated", to_json(gyr.std)},
+                        {"gyr_noise_std_true", to_json(sim.gyr_noise_std)},
+                        {"gyr_noise_density_true", true_density}};
+  if (adev[0].noise_density) {
+    const double ratio = *adev[0].noise_density / true_density;
+    std::cout << "; estimated/true = " << fixed(ratio, 3);
+    out["gyr_x_noise_density_estimated"] = *adev[0].noise_density;
+  }
+  std::cout << "\n";
+  return out;
+}
+
+// Stage 2: a simulated Paper I recording through the CSV writer and reader, then rest detection.
+nlohmann::json recording_stage(std::uint64_t seed, const fs::path& output_dir) {
+  heading("2. Recording round trip and stationary segments: Paper I rotations, simulated");
+  sim::ScenarioOptions options;
+  options.seed = seed;
+  sim::SimulatedRecording sim = sim::simulate_scenario("rotations", options);
+  for (auto& column : sim::truth_columns(sim)) sim.recording.extra.push_back(std::move(column));
+  const fs::path path = output_dir / "simulated_rotations.csv";
+  io::write_recording_csv(path, sim.recording);
+  const Recording rec = io::read_recording(path);
+  std::cout << "  wrote and read back " << path.string() << ": " << rec.size() << " samples, "
+            << fixed(rec.duration_s(), 2) << " s\n";
+  const StationaryResult rest = detect_stationary(rec);
+  // The truth: samples whose true angular rate is exactly zero.
+  Eigen::Index true_rest = 0;
+  Eigen::Index agree = 0;
+  Eigen::VectorXi detected = Eigen::VectorXi::Zero(rec.size());
+  for (const auto& segment : rest.segments)
+    detected.segment(segment.begin, segment.count()).setOnes();
+  for (Eigen::Index k = 0; k < rec.size(); ++k) {
+    const bool at_rest = sim.truth.gyr.row(k).norm() == 0.0;
+    true_rest += at_rest ? 1 : 0;
+    agree += (at_rest == (detected(k) == 1)) ? 1 : 0;
+  }
+  const double agreement = static_cast<double>(agree) / static_cast<double>(rec.size());
+  std::cout << "  stationary segments found: " << rest.segments.size() << ", "
+            << fixed(rest.stationary_duration_s(), 2)
+            << " s (truth: " << fixed(static_cast<double>(true_rest) / rec.nominal_rate_hz, 2)
+            << " s at rest); samples classified as the truth: " << fixed(100 * agreement, 1)
+            << " %\n"
+            << rest.brief_report();
+  auto segments = nlohmann::json::array();
+  for (const auto& segment : rest.segments) segments.push_back(to_json(segment));
+  return {{"file", path.string()},
+          {"samples", rec.size()},
+          {"stationary_segments", segments},
+          {"classification_agreement", agreement}};
+}
+
+// Stage 3: the bundled phone recording — irregular time stamps, resampling, tremor spectrum.
+nlohmann::json phone_stage(const fs::path& data_dir) {
+  heading("3. Bundled phone recording: rest tremor, right hand (MDS-UPDRS 3.17 score 2)");
+  const fs::path path = data_dir / kPhoneRecording;
+  const Recording raw = io::read_recording(path);
+  const io::TimingReport timing = io::analyse_timing(raw);
+  std::cout << "  " << path.filename().string() << ": " << raw.size() << " samples, "
+            << fixed(raw.duration_s(), 2) << " s\n"
+            << timing.brief_report();
+  const double rate_hz = io::default_resample_rate_hz(raw);
+  const Recording rec = io::resample(raw, rate_hz);
+  std::cout << "  resampled by linear interpolation onto a regular " << fixed(rate_hz, 0)
+            << " Hz grid (" << rec.size() << " samples)\n"
+            << "  Welch PSD (2 s Hamming, 50 % overlap, nfft 256, linear detrend), "
+               "band 3-12 Hz:\n";
+  nlohmann::json axes;
+  static constexpr const char* kAxes[] = {"acc_x", "acc_y", "acc_z"};
+  for (int a = 0; a < 3; ++a) {
+    const Eigen::VectorXd x = signal::detrend(rec.imu().acc.col(a), signal::DetrendType::kLinear);
+    const signal::PowerSpectrum psd = signal::welch(x, rate_hz);
+    const double power = signal::band_power(psd.f_hz, psd.psd, 3.0, 12.0);
+    const double peak = signal::dominant_frequency(psd.f_hz, psd.psd, 3.0, 12.0);
+    std::cout << "    " << kAxes[a] << ": tremor power " << fixed(power, 4)
+              << " (m/s^2)^2, dominant frequency " << fixed(peak, 2) << " Hz\n";
+    axes[kAxes[a]] = {{"power", power}, {"dominant_frequency_hz", peak}};
+  }
+  return {{"file", path.string()},
+          {"samples", raw.size()},
+          {"regular", timing.regular},
+          {"resampled_hz", rate_hz},
+          {"spectral", axes}};
+}
+
+struct DemoCommand {
+  fs::path output_dir = "mova-demo";
+  std::optional<fs::path> data_dir;
+  std::uint64_t seed = 2026;
+
+  void run() const {
+    std::error_code error;
+    fs::create_directories(output_dir, error);
+    if (error) {
+      throw ConfigError("cannot create the output folder '" + output_dir.string() +
+                        "': " + error.message() + ". Fix: choose another with --output-dir");
+    }
+    std::cout << "mova demo: simulated recordings (known truth) and a bundled phone recording\n";
+    nlohmann::json out;
+    out["sensor_noise"] = sensor_noise_stage(seed);
+    out["recording"] = recording_stage(seed, output_dir);
+    out["phone"] = phone_stage(find_sample_data(data_dir));
+    const fs::path summary = output_dir / "demo.json";
+    io::write_json(summary, out);
+    std::cout << "\nresults: " << summary.string() << "\n";
+  }
+};
+
+}  // namespace
+
+void add_demo_command(CLI::App& app) {
+  auto command = std::make_shared<DemoCommand>();
+  CLI::App* sub = app.add_subcommand("demo", "Run every stage on simulated and bundled recordings");
+  sub->add_option("--output-dir", command->output_dir,
+                  "folder for the demo's files (created if missing)");
+  sub->add_option("--data-dir", command->data_dir, "folder of the bundled sample recordings");
+  sub->add_option("--seed", command->seed, "random seed of the simulations");
+  sub->callback([command] { command->run(); });
+}
+
+}  // namespace mova::cli

@@ -1,0 +1,125 @@
+// mova info REC: what a recording holds and whether it is fit for analysis.
+
+#include <iostream>
+
+#include "command.hpp"
+#include "input_options.hpp"
+#include "mova/core/stationary.hpp"
+#include "mova/io/timing.hpp"
+#include "report.hpp"
+
+namespace mova::cli {
+namespace {
+
+struct InfoCommand {
+  InputOptions input;
+  std::optional<std::filesystem::path> json_path;
+
+  void run() const {
+    // Gaps are listed, not refused: saying where they are is the point of `info`.
+    InputOptions lenient = input;
+    lenient.allow_gaps = true;
+    const Recording rec = lenient.read();
+    const io::TimingReport timing = io::analyse_timing(rec);
+
+    nlohmann::json out;
+    out["file"] = rec.provenance.source;
+    out["format"] = rec.provenance.format;
+    out["samples"] = rec.size();
+    out["duration_s"] = rec.duration_s();
+    out["nominal_rate_hz"] = rec.nominal_rate_hz;
+    out["notes"] = rec.provenance.notes;
+
+    std::cout << rec.provenance.source << " (" << rec.provenance.format << ")\n"
+              << "  " << rec.size() << " samples over " << fixed(rec.duration_s(), 3) << " s\n";
+    auto sensors = nlohmann::json::array();
+    for (std::size_t i = 0; i < rec.imus.size(); ++i) {
+      const ImuSamples& imu = rec.imus[i];
+      nlohmann::json sensor;
+      std::cout << "  IMU " << i + 1 << ":";
+      if (imu.has_acc()) {
+        sensor["acc_unit"] = unit_suffix(imu.acc_unit);
+        std::cout << " accelerometer [" << unit_label(imu.acc_unit) << "]";
+      }
+      if (imu.has_gyr()) {
+        sensor["gyr_unit"] = unit_suffix(imu.gyr_unit);
+        std::cout << " gyroscope [" << unit_label(imu.gyr_unit) << "]";
+      }
+      if (imu.has_mag()) {
+        sensor["mag_unit"] = unit_suffix(imu.mag_unit);
+        std::cout << " magnetometer [" << unit_label(imu.mag_unit) << "]";
+      }
+      std::cout << "\n";
+      sensors.push_back(sensor);
+    }
+    out["imus"] = sensors;
+    auto extra = nlohmann::json::array();
+    for (const auto& column : rec.extra) extra.push_back(column.name);
+    out["extra_columns"] = extra;
+    if (!rec.extra.empty()) {
+      std::cout << "  other columns:";
+      for (const auto& column : rec.extra) std::cout << " " << column.name;
+      std::cout << "\n";
+    }
+
+    std::cout << timing.brief_report();
+    auto gaps = nlohmann::json::array();
+    for (const auto& gap : timing.gaps) {
+      gaps.push_back(
+          {{"sample", gap.sample}, {"t_s", rec.t_s(gap.sample)}, {"duration_s", gap.duration_s}});
+    }
+    auto saturation = nlohmann::json::array();
+    for (const auto& run : timing.saturation) {
+      saturation.push_back({{"imu", run.imu + 1},
+                            {"channel", run.channel},
+                            {"first_sample", run.first_sample},
+                            {"samples", run.length},
+                            {"value", run.value}});
+    }
+    out["timing"] = {{"median_dt_s", timing.median_dt_s}, {"min_dt_s", timing.min_dt_s},
+                     {"max_dt_s", timing.max_dt_s},       {"median_rate_hz", timing.median_rate_hz},
+                     {"regular", timing.regular},         {"gaps", gaps},
+                     {"saturation", saturation}};
+
+    auto segments_json = nlohmann::json::array();
+    for (std::size_t i = 0; i < rec.imus.size(); ++i) {
+      const ImuSamples& imu = rec.imus[i];
+      const bool counts = (imu.has_acc() && imu.acc_unit == AccUnit::kCounts) ||
+                          (imu.has_gyr() && imu.gyr_unit == GyrUnit::kCounts);
+      if (counts || (!imu.has_acc() && !imu.has_gyr())) {
+        const std::string why = counts ? "the sensor values are raw counts (calibrate first, "
+                                         "or give --acc-unit/--gyr-unit)"
+                                       : "there is no accelerometer or gyroscope";
+        std::cout << "  stationary segments of IMU " << i + 1 << ": not detected: " << why << "\n";
+        segments_json.push_back({{"imu", i + 1}, {"segments", nullptr}, {"reason", why}});
+        continue;
+      }
+      const StationaryResult rest = detect_stationary(rec, {}, i);
+      std::cout << "  stationary segments of IMU " << i + 1 << " (" << rest.segments.size() << ", "
+                << fixed(rest.stationary_duration_s(), 1) << " s in all):\n"
+                << rest.brief_report();
+      auto list = nlohmann::json::array();
+      for (const auto& segment : rest.segments) list.push_back(to_json(segment));
+      segments_json.push_back({{"imu", i + 1}, {"segments", list}});
+    }
+    out["stationary"] = segments_json;
+    if (!rec.provenance.notes.empty()) {
+      std::cout << "  notes:\n";
+      for (const auto& note : rec.provenance.notes) std::cout << "    - " << note << "\n";
+    }
+    write_json_if_requested(json_path, out);
+  }
+};
+
+}  // namespace
+
+void add_info_command(CLI::App& app) {
+  auto command = std::make_shared<InfoCommand>();
+  CLI::App* sub = app.add_subcommand(
+      "info", "Columns, units, rate, duration, timing gaps, saturation and stationary segments");
+  command->input.add_to(sub, /*with_allow_gaps_flag=*/false);
+  sub->add_option("--json", command->json_path, "write the result as JSON to this file");
+  sub->callback([command] { command->run(); });
+}
+
+}  // namespace mova::cli

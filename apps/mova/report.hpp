@@ -1,0 +1,45 @@
+#pragma once
+// Small helpers shared by the commands: JSON conversion of Eigen values and terminal formatting.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "mova/core/allan.hpp"
+#include "mova/core/recording.hpp"
+#include "mova/core/stationary.hpp"
+#include "mova/core/statistics.hpp"
+
+namespace mova::cli {
+
+/// A vector (one column) as a flat array; a matrix as an array of rows.
+template <typename Derived>
+[[nodiscard]] nlohmann::json to_json(const Eigen::DenseBase<Derived>& m) {
+  auto row_json = [&m](Eigen::Index i) {
+    auto row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(static_cast<double>(m(i, j)));
+    return row;
+  };
+  auto out = nlohmann::json::array();
+  if (m.cols() == 1) {
+    for (Eigen::Index i = 0; i < m.rows(); ++i) out.push_back(static_cast<double>(m(i, 0)));
+  } else {
+    for (Eigen::Index i = 0; i < m.rows(); ++i) out.push_back(row_json(i));
+  }
+  return out;
+}
+[[nodiscard]] nlohmann::json to_json(const AxisStatistics& stats);
+[[nodiscard]] nlohmann::json to_json(const StationarySegment& segment);
+[[nodiscard]] nlohmann::json to_json(const AllanDeviation& adev);
+
+/// "acc (m/s²)", "gyr (rad/s)", … for a human summary.
+[[nodiscard]] std::string unit_label(AccUnit unit);
+[[nodiscard]] std::string unit_label(GyrUnit unit);
+[[nodiscard]] std::string unit_label(MagUnit unit);
+
+/// Fixed-point formatting with `digits` after the point.
+[[nodiscard]] std::string fixed(double value, int digits);
+
+}  // namespace mova::cli
