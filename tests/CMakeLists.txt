@@ -3,9 +3,15 @@ include(GoogleTest)
 
 # One executable for all C++ tests: tests/<area>/<algorithm>_test.cpp.
 file(GLOB_RECURSE MOVA_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+if(NOT TARGET mova_cli)
+  list(FILTER MOVA_TEST_SOURCES EXCLUDE REGEX "/cli/")
+endif()
 add_executable(mova_tests ${MOVA_TEST_SOURCES})
 target_include_directories(mova_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(mova_tests PRIVATE mova::mova GTest::gtest_main)
+target_link_libraries(mova_tests PRIVATE mova::mova GTest::gtest_main ZLIB::ZLIB)
+if(TARGET mova_cli)
+  add_dependencies(mova_tests mova_cli)  # tests/cli runs the built command
+endif()
 # The shared reference recordings live beside the repository (../shared/data); the environment
 # variable MOVA_DATA_DIR overrides this at run time.
 target_compile_definitions(mova_tests PRIVATE

@@ -1,7 +1,6 @@
 #include "mova/core/stationary.hpp"
 
 #include <gtest/gtest.h>
-#include <zlib.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,47 +11,11 @@
 #include <vector>
 
 #include "mova/core/error.hpp"
+#include "mova/io/reader.hpp"
 #include "test_support.hpp"
 
 namespace mova {
 namespace {
-
-// ---------------------------------------------------------------------------------------------
-// Tiny local readers for the shared reference CSVs (numbers only, one header line); the
-// project's CSV reader is not used so that these tests depend on nothing but the detector.
-
-std::vector<std::vector<double>> parse_numeric_lines(std::istream& in) {
-  std::vector<std::vector<double>> rows;
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::vector<double> row;
-    std::stringstream ss(line);
-    std::string field;
-    while (std::getline(ss, field, ',')) row.push_back(std::stod(field));  // stod reads "nan"
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-
-std::vector<std::vector<double>> read_csv(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
-  return parse_numeric_lines(in);
-}
-
-std::vector<std::vector<double>> read_csv_gz(const std::filesystem::path& path) {
-  gzFile f = gzopen(path.string().c_str(), "rb");
-  EXPECT_NE(f, nullptr) << path;
-  std::string text;
-  char buf[1 << 16];
-  int got = 0;
-  while ((got = gzread(f, buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(got));
-  gzclose(f);
-  std::istringstream in(text);
-  return parse_numeric_lines(in);
-}
 
 // ---------------------------------------------------------------------------------------------
 // Synthetic recording: rest 0–10 s, hand-like motion 10–15 s, rest 15–30 s, motion 30–32 s,
@@ -195,31 +158,29 @@ TEST(MovingStd, MatchesDirectComputationOnALongOffsetSignal) {
 
 struct XsensData {
   Recording rec;
-  std::vector<std::vector<double>> intervals;  // start_idx, end_idx, start_s, end_s, n
+  std::vector<std::vector<double>> intervals;  // start_idx, end_idx (inclusive)
 };
 
 XsensData load_xsens(const std::filesystem::path& dir) {
-  const auto raw = read_csv(dir / "xsens_acc_gyro.csv");
-  const auto gyr = read_csv(dir / "xsens_gyro_radps_imutk_calibrated.csv");
+  const Recording raw = io::read_recording(dir / "xsens_acc_gyro.csv");
+  const Recording gyr = io::read_recording(dir / "xsens_gyro_radps_imutk_calibrated.csv");
+  io::ReadOptions index_table;
+  index_table.rate_hz = 1.0;  // a table of intervals, not a recording: no time column
+  const Recording table = io::read_recording(dir / "imu_tk_static_intervals.csv", index_table);
   XsensData d;
-  const auto n = static_cast<Eigen::Index>(raw.size());
-  d.rec.t_s.resize(n);
+  d.rec.t_s = raw.t_s;
   ImuSamples imu;
-  imu.acc.resize(n, 3);
-  imu.gyr.resize(n, 3);
   // Factory calibration, xsens_factory_calibration.txt: (counts - offset) / gain. The 1 %
   // misalignment is left out: it changes |acc| by < 0.003 m/s² (README), far below thresholds.
-  const double gain[3] = {415, 413, 415};
-  const double offset[3] = {33123, 33276, 32360};
-  for (Eigen::Index i = 0; i < n; ++i) {
-    d.rec.t_s[i] = raw[i][0];
-    for (int j = 0; j < 3; ++j) {
-      imu.acc(i, j) = (raw[i][1 + j] - offset[j]) / gain[j];
-      imu.gyr(i, j) = gyr[i][1 + j];
-    }
-  }
+  const Eigen::Array3d gain(415, 413, 415);
+  const Eigen::Array3d offset(33123, 33276, 32360);
+  imu.acc = ((raw.imu().acc.array().rowwise() - offset.transpose()).rowwise() / gain.transpose())
+                .matrix();
+  imu.gyr = gyr.imu().gyr;
   d.rec.imus.push_back(imu);
-  d.intervals = read_csv(dir / "imu_tk_static_intervals.csv");
+  const Eigen::VectorXd& start = table.find_extra("start_idx")->values;
+  const Eigen::VectorXd& end = table.find_extra("end_idx")->values;
+  for (Eigen::Index k = 0; k < table.size(); ++k) d.intervals.push_back({start(k), end(k)});
   return d;
 }
 
@@ -302,26 +263,16 @@ TEST(DetectStationaryBroad, AgreesWithTheMovementColumn) {
   // breaks between slow rotations. The detector must find most rest samples and flag almost no
   // moving sample.
   MOVA_REQUIRE_DATA("broad");
-  const auto rows = read_csv_gz(data_dir / "05_undisturbed_slow_rotation_with_breaks_B.csv.gz");
-  const auto n = static_cast<Eigen::Index>(rows.size());
-  Eigen::VectorXd t(n);
-  Samples3 acc(n, 3);
-  Samples3 gyr(n, 3);
-  std::vector<char> moving(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    t[i] = rows[i][0];
-    for (int j = 0; j < 3; ++j) {
-      gyr(i, j) = rows[i][1 + j];
-      acc(i, j) = rows[i][4 + j];
-    }
-    moving[i] = rows[i][14] != 0.0;
-  }
-  const StationaryResult r = detect_stationary(t, acc, gyr);
+  const Recording rec =
+      io::read_recording(data_dir / "05_undisturbed_slow_rotation_with_breaks_B.csv.gz");
+  const auto n = rec.size();
+  const Eigen::VectorXd& moving = rec.find_extra("movement")->values;
+  const StationaryResult r = detect_stationary(rec);
   std::vector<char> rest(static_cast<std::size_t>(n), 0);
   for (const auto& s : r.segments) std::fill(rest.begin() + s.begin, rest.begin() + s.end, 1);
   Eigen::Index rest_total = 0, rest_found = 0, moving_total = 0, moving_flagged = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    if (moving[i]) {
+    if (moving(i) != 0.0) {
       ++moving_total;
       moving_flagged += rest[i];
     } else {

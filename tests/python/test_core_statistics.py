@@ -77,7 +77,7 @@ def test_allan_deviation_matches_ieee_definition():
 
 
 def test_errors_are_raised_not_crashes():
-    with pytest.raises(RuntimeError, match="at least 8 samples"):
+    with pytest.raises(mova.Error, match="at least 8 samples"):
         mova.allan_deviation(np.zeros(3), 1.0)
-    with pytest.raises(RuntimeError, match="neither accelerometer nor gyroscope"):
+    with pytest.raises(mova.Error, match="neither accelerometer nor gyroscope"):
         mova.detect_stationary(np.arange(10.0))

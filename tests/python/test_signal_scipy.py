@@ -155,9 +155,9 @@ def test_savgol_padded_modes_match_scipy(rng, mode):
 def test_savgol_columns_and_errors(rng):
     m = rng.standard_normal((400, 3))
     assert_close(mova.savgol_filter(m, 25, 3), scipy.signal.savgol_filter(m, 25, 3, axis=0))
-    with pytest.raises(RuntimeError, match="window_length"):
+    with pytest.raises(mova.Error, match="window_length"):
         mova.savgol_filter(m[:10, 0], 25, 3)
-    with pytest.raises(RuntimeError, match="polyorder"):
+    with pytest.raises(mova.Error, match="polyorder"):
         mova.savgol_filter(m[:, 0], 5, 5)
 
 
@@ -223,5 +223,5 @@ def test_windows_match_scipy():
 
 
 def test_welch_short_signal_is_a_clear_error():
-    with pytest.raises(RuntimeError, match="shorter than one Welch segment"):
+    with pytest.raises(mova.Error, match="shorter than one Welch segment"):
         mova.welch(np.zeros(150), 100.0)

@@ -1,0 +1,258 @@
+// End-to-end tests of the mova command: each runs the built binary as a user would.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <zlib.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "test_support.hpp"
+
+namespace mova {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+// Runs `mova ARGS` with stdout and stderr captured in `dir`.
+CliRun mova(const std::string& args, const test::TempDir& dir) {
+  const std::string command = std::string("'") + MOVA_CLI_PATH + "' " + args + " >'" +
+                              (dir / "stdout").string() + "' 2>'" + (dir / "stderr").string() + "'";
+  const int status = std::system(command.c_str());
+  CliRun run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = slurp(dir / "stdout");
+  run.err = slurp(dir / "stderr");
+  return run;
+}
+
+std::string quoted(const fs::path& path) {
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on "'" + std::string + "'".
+  std::string out(1, '\'');
+  out += path.string();
+  out += '\'';
+  return out;
+}
+
+nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(slurp(path)); }
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+TEST(Cli, HelpListsEveryCommandAndTheExitCodes) {
+  const test::TempDir dir;
+  const CliRun run = mova("--help", dir);
+  EXPECT_EQ(run.exit_code, 0);
+  for (const char* command : {"info", "stats", "simulate", "demo"}) {
+    EXPECT_NE(run.out.find(command), std::string::npos) << command << "\n" << run.out;
+  }
+  EXPECT_NE(run.out.find("Exit codes"), std::string::npos);
+}
+
+TEST(Cli, NoCommandIsAUsageErrorThatShowsTheHelp) {
+  const test::TempDir dir;
+  const CliRun run = mova("", dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.out.find("simulate"), std::string::npos);
+}
+
+TEST(Cli, SimulateInfoStatsRecoverTheSimulatedSensor) {
+  const test::TempDir dir;
+  const fs::path rec = dir / "rotations.csv";
+  ASSERT_EQ(
+      mova("simulate rotations --seed 5 -o " + quoted(rec) + " --json " + quoted(dir / "sim.json"),
+           dir)
+          .exit_code,
+      0);
+  const nlohmann::json sim = read_json(dir / "sim.json");
+  // The Paper I scenario: 10 s rest, then one rotation about each axis (31 s at 100 Hz).
+  EXPECT_EQ(sim["samples"], 3101);
+
+  const CliRun info = mova("info " + quoted(rec) + " --json " + quoted(dir / "info.json"), dir);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const nlohmann::json summary = read_json(dir / "info.json");
+  EXPECT_EQ(summary["samples"], 3101);
+  EXPECT_TRUE(summary["timing"]["regular"].get<bool>());
+  EXPECT_NEAR(summary["timing"]["median_rate_hz"].get<double>(), 100.0, 1e-6);
+  // Rest periods of the scenario: the initial 10 s and the pauses between rotations.
+  const auto& segments = summary["stationary"][0]["segments"];
+  ASSERT_GE(segments.size(), 4u) << info.out;
+  EXPECT_LT(segments[0]["begin_s"].get<double>(), 0.3);
+  EXPECT_NEAR(segments[0]["end_s"].get<double>(), 10.0, 0.3);
+
+  // Gyroscope bias over the initial rest against the simulator's bias: the sample mean of
+  // 1000 samples with the per-sample noise std has a standard error of std/sqrt(1000); allow
+  // 5 standard errors plus the bias random walk over 10 s (2e-5 rad/s/sqrt(s) * sqrt(10)).
+  const CliRun stats =
+      mova("stats " + quoted(rec) + " --from 0 --to 9.5 --json " + quoted(dir / "stats.json"), dir);
+  ASSERT_EQ(stats.exit_code, 0) << stats.err;
+  const nlohmann::json result = read_json(dir / "stats.json");
+  for (int axis = 0; axis < 3; ++axis) {
+    const double truth = sim["sensor"]["gyr"]["bias"][axis].get<double>();
+    const double noise = sim["noise_std"]["gyr"][axis].get<double>();
+    const double mean = result["imus"][0]["gyr"]["mean"][axis].get<double>();
+    EXPECT_NEAR(mean, truth, 5 * noise / std::sqrt(951.0) + 2e-5 * std::sqrt(10.0)) << axis;
+    EXPECT_NEAR(result["imus"][0]["gyr"]["std"][axis].get<double>(), noise, 0.1 * noise);
+  }
+}
+
+TEST(Cli, StatsAllanRecoversTheWhiteNoiseDensity) {
+  const test::TempDir dir;
+  const fs::path rec = dir / "static.csv";
+  ASSERT_EQ(mova("simulate static --duration 300 --seed 11 --no-truth -o " + quoted(rec) +
+                     " --json " + quoted(dir / "sim.json"),
+                 dir)
+                .exit_code,
+            0);
+  const CliRun run =
+      mova("stats " + quoted(rec) + " --allan --json " + quoted(dir / "s.json"), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json result = read_json(dir / "s.json");
+  const nlohmann::json sim = read_json(dir / "sim.json");
+  // Simulator: per-sample std = density * sqrt(rate), so density = std / sqrt(100 Hz).
+  const double density = sim["noise_std"]["gyr"][0].get<double>() / 10.0;
+  EXPECT_NEAR(result["allan"]["gyr_x"]["noise_density"].get<double>(), density, 0.15 * density);
+}
+
+TEST(Cli, SimulateIsDeterministicPerSeed) {
+  const test::TempDir dir;
+  ASSERT_EQ(mova("simulate random-motion --seed 3 -o " + quoted(dir / "a.csv"), dir).exit_code, 0);
+  ASSERT_EQ(mova("simulate random-motion --seed 3 -o " + quoted(dir / "b.csv"), dir).exit_code, 0);
+  ASSERT_EQ(mova("simulate random-motion --seed 4 -o " + quoted(dir / "c.csv"), dir).exit_code, 0);
+  EXPECT_EQ(slurp(dir / "a.csv"), slurp(dir / "b.csv"));
+  EXPECT_NE(slurp(dir / "a.csv"), slurp(dir / "c.csv"));
+}
+
+TEST(Cli, UnknownScenarioNamesTheValidOnesAndWritesNothing) {
+  const test::TempDir dir;
+  const CliRun run = mova("simulate walking -o " + quoted(dir / "x.csv"), dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("rotations"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(dir / "x.csv"));
+}
+
+// Each bad file must give exit code 2, a message naming the file, where, and a fix, and leave
+// no output behind.
+struct BadInput {
+  const char* name;
+  const char* content;  // nullptr: a truncated .gz is written instead
+  const char* where;    // text the message must contain to locate the problem
+};
+
+class CliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadInput, ExitCode2WithLocationAndFixAndNoOutput) {
+  const BadInput& bad = GetParam();
+  const test::TempDir dir;
+  const fs::path file = dir / bad.name;
+  if (bad.content != nullptr) {
+    write_text(file, bad.content);
+  } else {
+    std::string csv = "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2\n";
+    for (int k = 0; k < 2000; ++k) csv += std::to_string(k * 0.01) + ",0.1,0.2,9.8\n";
+    const fs::path full = dir / "full.csv.gz";
+    gzFile gz = gzopen(full.c_str(), "wb");
+    ASSERT_NE(gz, nullptr);
+    gzwrite(gz, csv.data(), static_cast<unsigned>(csv.size()));
+    gzclose(gz);
+    const std::string bytes = slurp(full);
+    write_text(file, bytes.substr(0, bytes.size() / 2));
+  }
+  for (const std::string command : {"info", "stats"}) {
+    const fs::path json = dir / (command + ".json");
+    const CliRun run = mova(command + " " + quoted(file) + " --json " + quoted(json), dir);
+    EXPECT_EQ(run.exit_code, 2) << command << ": " << run.err;
+    EXPECT_NE(run.err.find(bad.name), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find(bad.where), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find("Fix:"), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(json));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, CliBadInput,
+    ::testing::Values(
+        BadInput{"missing.csv", "t_s,gyr_x_rad_s,gyr_z_rad_s\n0,0,0\n0.01,0,0\n", "gyr_y"},
+        BadInput{"duplicate.csv", "t_s,acc_x_g,acc_x_g,acc_y_g,acc_z_g\n0,0,0,0,1\n", "acc_x"},
+        BadInput{"unit.csv", "t_s,acc_x_ft_s2,acc_y_ft_s2,acc_z_ft_s2\n0,0,0,32\n", "ft_s2"},
+        BadInput{"cell.csv", "t_s,acc_x_g,acc_y_g,acc_z_g\n0,0,0,1\n0.01,0,zero,1\n", ":3:3"},
+        BadInput{"nan.csv", "t_s,acc_x_g,acc_y_g,acc_z_g\n0,0,0,1\n0.01,0,nan,1\n", "sample 1"},
+        BadInput{"backwards.csv", "t_s,acc_x_g,acc_y_g,acc_z_g\n0,0,0,1\n0.02,0,0,1\n0.01,0,0,1\n",
+                 "sample 2"},
+        BadInput{"repeated.csv", "t_s,acc_x_g,acc_y_g,acc_z_g\n0,0,0,1\n0.01,0,0,1\n0.01,0,0,1\n",
+                 "sample 2"},
+        BadInput{"empty.csv", "", "empty"}, BadInput{"truncated.csv.gz", nullptr, "truncated"}),
+    [](const ::testing::TestParamInfo<BadInput>& param_info) {
+      std::string name = param_info.param.name;
+      return name.substr(0, name.find('.'));
+    });
+
+TEST(Cli, AGapLongerThanFiveSamplesIsRefusedByStatsAndListedByInfo) {
+  const test::TempDir dir;
+  std::string csv = "t_s,acc_x_g,acc_y_g,acc_z_g\n";
+  for (int k = 0; k < 300; ++k) {
+    const double t = k < 150 ? k * 0.01 : k * 0.01 + 0.5;  // 0.5 s = 50 samples missing
+    csv += std::to_string(t) + ",0,0,1\n";
+  }
+  const fs::path file = dir / "gap.csv";
+  write_text(file, csv);
+  const CliRun stats = mova("stats " + quoted(file) + " --json " + quoted(dir / "s.json"), dir);
+  EXPECT_EQ(stats.exit_code, 2);
+  EXPECT_NE(stats.err.find("sample 150"), std::string::npos) << stats.err;
+  EXPECT_NE(stats.err.find("Fix:"), std::string::npos) << stats.err;
+  EXPECT_FALSE(fs::exists(dir / "s.json"));
+  const CliRun info = mova("info " + quoted(file) + " --json " + quoted(dir / "i.json"), dir);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const nlohmann::json summary = read_json(dir / "i.json");
+  ASSERT_EQ(summary["timing"]["gaps"].size(), 1u);
+  EXPECT_EQ(summary["timing"]["gaps"][0]["sample"], 150);
+  EXPECT_NEAR(summary["timing"]["gaps"][0]["duration_s"].get<double>(), 0.51, 1e-9);
+}
+
+TEST(Cli, ReadsEverySharedRecording) {
+  MOVA_REQUIRE_DATA("");
+  const test::TempDir dir;
+  int files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(data_dir)) {
+    const std::string name = entry.path().filename().string();
+    const bool recording = name.ends_with(".csv.gz") ||
+                           (name.starts_with("xsens_") && name.ends_with(".csv")) ||
+                           name.starts_with("cloudupdrs_");
+    if (!entry.is_regular_file() || !recording) continue;
+    const CliRun run = mova("info " + quoted(entry.path()), dir);
+    EXPECT_EQ(run.exit_code, 0) << name << ": " << run.err;
+    ++files;
+  }
+  EXPECT_GE(files, 11 + 2 + 12);  // BROAD, imu_tk, CloudUPDRS
+}
+
+TEST(Cli, DemoRunsAndWritesItsSummary) {
+  const test::TempDir dir;
+  const CliRun run = mova("demo --output-dir " + quoted(dir / "demo"), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json summary = read_json(dir / "demo" / "demo.json");
+  // Stage 3 resamples the irregular phone recording to its median rate, 100 Hz (data/README.md).
+  EXPECT_FALSE(summary["phone"]["regular"].get<bool>());
+  EXPECT_EQ(summary["phone"]["resampled_hz"], 100.0);
+  EXPECT_GT(summary["recording"]["classification_agreement"].get<double>(), 0.95);
+}
+
+}  // namespace
+}  // namespace mova
