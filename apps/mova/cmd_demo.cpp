@@ -107,7 +107,7 @@ nlohmann::json recording_stage(std::uint64_t seed, const fs::path& output_dir) {
             << " s (truth: " << fixed(static_cast<double>(true_rest) / rec.nominal_rate_hz, 2)
             << " s at rest); samples classified as the truth: " << fixed(100 * agreement, 1)
             << " %\n"
-            << rest.brief_report();
+            << indent(rest.brief_report(), "    ");
   auto segments = nlohmann::json::array();
   for (const auto& segment : rest.segments) segments.push_back(to_json(segment));
   return {{"file", path.string()},
@@ -124,7 +124,7 @@ nlohmann::json phone_stage(const fs::path& data_dir) {
   const io::TimingReport timing = io::analyse_timing(raw);
   std::cout << "  " << path.filename().string() << ": " << raw.size() << " samples, "
             << fixed(raw.duration_s(), 2) << " s\n"
-            << timing.brief_report();
+            << indent(timing.brief_report(), "    ");
   const double rate_hz = io::default_resample_rate_hz(raw);
   const Recording rec = io::resample(raw, rate_hz);
   std::cout << "  resampled by linear interpolation onto a regular " << fixed(rate_hz, 0)

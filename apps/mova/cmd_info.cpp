@@ -62,7 +62,7 @@ struct InfoCommand {
       std::cout << "\n";
     }
 
-    std::cout << timing.brief_report();
+    std::cout << indent(timing.brief_report());
     auto gaps = nlohmann::json::array();
     for (const auto& gap : timing.gaps) {
       gaps.push_back(
@@ -97,7 +97,7 @@ struct InfoCommand {
       const StationaryResult rest = detect_stationary(rec, {}, i);
       std::cout << "  stationary segments of IMU " << i + 1 << " (" << rest.segments.size() << ", "
                 << fixed(rest.stationary_duration_s(), 1) << " s in all):\n"
-                << rest.brief_report();
+                << indent(rest.brief_report(), "    ");
       auto list = nlohmann::json::array();
       for (const auto& segment : rest.segments) list.push_back(to_json(segment));
       segments_json.push_back({{"imu", i + 1}, {"segments", list}});

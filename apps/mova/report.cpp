@@ -43,6 +43,18 @@ std::string unit_label(MagUnit unit) {
   return unit == MagUnit::kArbitrary ? "arbitrary units" : "uT";
 }
 
+std::string indent(const std::string& text, const std::string& prefix) {
+  std::string out;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    const std::size_t stop = end == std::string::npos ? text.size() : end + 1;
+    out += prefix + text.substr(start, stop - start);
+    start = stop;
+  }
+  return out;
+}
+
 std::string fixed(double value, int digits) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);

@@ -39,6 +39,9 @@ template <typename Derived>
 [[nodiscard]] std::string unit_label(GyrUnit unit);
 [[nodiscard]] std::string unit_label(MagUnit unit);
 
+/// Every line of `text` prefixed with `prefix` (for the multi-line brief_report()s).
+[[nodiscard]] std::string indent(const std::string& text, const std::string& prefix = "  ");
+
 /// Fixed-point formatting with `digits` after the point.
 [[nodiscard]] std::string fixed(double value, int digits);
 

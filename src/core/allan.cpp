@@ -24,16 +24,29 @@ Eigen::VectorXd log_slopes(const Eigen::VectorXd& tau, const Eigen::VectorXd& ad
   return slope;
 }
 
-/// Least-squares fit of a line of fixed slope p through (log τ_i, log adev_i) over the chosen
-/// points; returns the line's value at τ = tau_ref.
+/// Weighted least-squares fit of a line of fixed slope p through (log τ_i, log adev_i) over the
+/// chosen points; returns the line's value at τ = tau_ref.
+/// Each point is weighted by the inverse variance of log adev, (adev/adev_sigma)²: the short-τ
+/// points, averaged over many clusters, are far more certain than the long-τ ones, where the
+/// next noise term (rate random walk, flicker) already lifts the curve. Unweighted, those
+/// lifted points bias the white-noise density upwards (by ~9 % for a MEMS gyroscope). An empty
+/// adev_sigma weights all points equally: adev_sigma holds the white-noise uncertainty, which
+/// does not describe the rate-random-walk region.
 std::optional<double> fixed_slope_fit(const Eigen::VectorXd& tau, const Eigen::VectorXd& adev,
+                                      const Eigen::VectorXd& adev_sigma,
                                       const std::vector<Eigen::Index>& points, double p,
                                       double tau_ref) {
   if (points.empty()) return std::nullopt;
-  // With the slope fixed, the least-squares intercept is the mean residual.
+  // With the slope fixed, the least-squares intercept is the weighted mean residual.
   double sum = 0.0;
-  for (const Eigen::Index i : points) sum += std::log(adev[i]) - p * std::log(tau[i] / tau_ref);
-  return std::exp(sum / static_cast<double>(points.size()));
+  double weights = 0.0;
+  for (const Eigen::Index i : points) {
+    const double w =
+        adev_sigma.size() > 0 && adev_sigma[i] > 0.0 ? std::pow(adev[i] / adev_sigma[i], 2) : 1.0;
+    sum += w * (std::log(adev[i]) - p * std::log(tau[i] / tau_ref));
+    weights += w;
+  }
+  return std::exp(sum / weights);
 }
 
 }  // namespace
@@ -157,12 +170,12 @@ AllanDeviation allan_deviation(const Eigen::Ref<const Eigen::VectorXd>& y, doubl
   for (Eigen::Index i = 0; i <= i_min; ++i) {
     if (std::abs(slope[i] + 0.5) <= options.slope_tolerance) white.push_back(i);
   }
-  r.noise_density = fixed_slope_fit(r.tau_s, r.adev, white, -0.5, 1.0);
+  r.noise_density = fixed_slope_fit(r.tau_s, r.adev, r.adev_sigma, white, -0.5, 1.0);
   std::vector<Eigen::Index> rrw;
   for (Eigen::Index i = i_min; i < kk; ++i) {
     if (std::abs(slope[i] - 0.5) <= options.slope_tolerance) rrw.push_back(i);
   }
-  r.rate_random_walk = fixed_slope_fit(r.tau_s, r.adev, rrw, 0.5, 3.0);
+  r.rate_random_walk = fixed_slope_fit(r.tau_s, r.adev, Eigen::VectorXd(), rrw, 0.5, 3.0);
   return r;
 }
 

@@ -26,6 +26,22 @@ std::vector<double> steps(const Eigen::VectorXd& t) {
   return dt;
 }
 
+// Length of the longest run of identical consecutive samples in `column` whose value is not
+// one of `excluded` (0 when no value repeats).
+Eigen::Index longest_hold(const Eigen::Ref<const Eigen::VectorXd>& column, double excluded_a,
+                          double excluded_b) {
+  Eigen::Index longest = 0;
+  for (Eigen::Index k = 0; k < column.size();) {
+    Eigen::Index end = k + 1;
+    while (end < column.size() && column(end) == column(k)) ++end;
+    if (end - k > 1 && column(k) != excluded_a && column(k) != excluded_b) {
+      longest = std::max(longest, end - k);
+    }
+    k = end;
+  }
+  return longest;
+}
+
 void find_saturation(const Samples3& samples, std::size_t imu, std::string_view sensor,
                      std::size_t min_run, std::vector<SaturationRun>& out) {
   if (samples.rows() == 0) return;
@@ -33,6 +49,11 @@ void find_saturation(const Samples3& samples, std::size_t imu, std::string_view 
     const auto column = samples.col(axis);
     // A constant channel (a sensor at rest, an unused axis) says nothing about clipping.
     if (column.maxCoeff() == column.minCoeff()) continue;
+    // A sensor updated more slowly than the recording rate (e.g. BROAD's magnetometer) repeats
+    // every value; only a run at a rail longer than any such hold elsewhere suggests clipping.
+    const auto required =
+        std::max<Eigen::Index>(static_cast<Eigen::Index>(min_run),
+                               longest_hold(column, column.maxCoeff(), column.minCoeff()) + 1);
     // Both rails: ADCs clip at +max and at −max (or −max − 1 count), not at the same |value|.
     for (const double extreme : {column.maxCoeff(), column.minCoeff()}) {
       if (extreme == 0.0) continue;
@@ -44,7 +65,7 @@ void find_saturation(const Samples3& samples, std::size_t imu, std::string_view 
         }
         Eigen::Index end = k;
         while (end < column.size() && column(end) == extreme) ++end;
-        if (static_cast<std::size_t>(end - k) >= min_run) {
+        if (end - k >= required) {
           out.push_back(SaturationRun{
               imu, std::string(sensor) + "_" + static_cast<char>('x' + axis), k, end - k, extreme});
         }
@@ -111,7 +132,7 @@ std::string TimingReport::brief_report() const {
     out << "\n  before sample " << gap.sample << ": " << gap.duration_s << " s";
   out << "\n" << saturation.size() << " possible saturation run(s)";
   for (const SaturationRun& run : saturation) {
-    out << "\n  imu " << run.imu << " " << run.channel << ": " << run.length << " samples at "
+    out << "\n  IMU " << run.imu + 1 << " " << run.channel << ": " << run.length << " samples at "
         << run.value << " from sample " << run.first_sample;
   }
   out << "\n";

@@ -128,7 +128,7 @@ TEST(Cli, StatsAllanRecoversTheWhiteNoiseDensity) {
   const nlohmann::json sim = read_json(dir / "sim.json");
   // Simulator: per-sample std = density * sqrt(rate), so density = std / sqrt(100 Hz).
   const double density = sim["noise_std"]["gyr"][0].get<double>() / 10.0;
-  EXPECT_NEAR(result["allan"]["gyr_x"]["noise_density"].get<double>(), density, 0.15 * density);
+  EXPECT_NEAR(result["allan"]["gyr_x"]["noise_density"].get<double>(), density, 0.05 * density);
 }
 
 TEST(Cli, SimulateIsDeterministicPerSeed) {

@@ -65,6 +65,7 @@ TEST(Timing, SaturationRunsAreReported) {
   // gyr_y clipped at +34.9 rad/s for 4 samples and at -34.9 for 3; gyr_x peaks once only.
   r.imus[0].gyr = Samples3::Zero(20, 3);
   r.imus[0].gyr(10, 0) = 5.0;
+  r.imus[0].gyr.col(1) = Eigen::VectorXd::LinSpaced(20, -3.0, 3.0);  // no value repeats
   r.imus[0].gyr.col(1).segment(5, 4).setConstant(34.9);
   r.imus[0].gyr.col(1).segment(12, 3).setConstant(-34.9);
   const TimingReport report = analyse_timing(r);
@@ -75,6 +76,26 @@ TEST(Timing, SaturationRunsAreReported) {
   EXPECT_DOUBLE_EQ(report.saturation[0].value, 34.9);
   EXPECT_EQ(report.saturation[1].first_sample, 12);
   EXPECT_EQ(report.saturation[1].length, 3);
+}
+
+TEST(Timing, HeldSamplesOfASlowerSensorAreNotSaturation) {
+  // A magnetometer updated at a third of the recording rate repeats each value three times
+  // (as in BROAD); its extreme is repeated three times too and is no sign of clipping. A run at
+  // the extreme longer than every hold is.
+  Recording r = ramp_recording(Eigen::VectorXd::LinSpaced(30, 0.0, 0.29));
+  Samples3 mag(30, 3);
+  for (Eigen::Index k = 0; k < 30; ++k) {
+    const double held = std::sin(0.7 * static_cast<double>(k / 3));
+    mag.row(k) << 20.0 + held, -10.0 + 2.0 * held, 40.0 - held;
+  }
+  r.imus[0].mag = mag;
+  EXPECT_TRUE(analyse_timing(r).saturation.empty());
+  r.imus[0].mag.col(0).segment(20, 6).setConstant(25.0);  // clipped at +25 µT for 6 samples
+  const TimingReport report = analyse_timing(r);
+  ASSERT_EQ(report.saturation.size(), 1U);
+  EXPECT_EQ(report.saturation[0].channel, "mag_x");
+  EXPECT_EQ(report.saturation[0].first_sample, 20);
+  EXPECT_EQ(report.saturation[0].length, 6);
 }
 
 TEST(Timing, ResampleLinearRamp) {
