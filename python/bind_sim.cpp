@@ -12,14 +12,6 @@
 #include "mova/sim/scenarios.hpp"
 
 namespace mova::python {
-namespace {
-NavFrame parse_frame(const std::string& name) {
-  for (NavFrame f : {NavFrame::kEnu, NavFrame::kNwu, NavFrame::kNed}) {
-    if (name == to_string(f)) return f;
-  }
-  throw ConfigError("unknown navigation frame '" + name + "'. Fix: use 'enu', 'nwu' or 'ned'");
-}
-}  // namespace
 
 void bind_sim(pybind11::module_& m) {
   namespace py = pybind11;
@@ -42,7 +34,7 @@ void bind_sim(pybind11::module_& m) {
         o.seed = seed;
         o.rate_hz = rate_hz;
         o.duration_s = duration_s;
-        o.frame = parse_frame(frame);
+        o.frame = parse_nav_frame(frame);
         o.ideal_sensor = ideal_sensor;
         const sim::SimulatedRecording s = sim::simulate_scenario(scenario, o);
         const ImuSamples& imu = s.recording.imu();

@@ -11,13 +11,6 @@
 namespace mova::cli {
 namespace {
 
-NavFrame parse_frame(const std::string& name) {
-  for (NavFrame frame : {NavFrame::kEnu, NavFrame::kNwu, NavFrame::kNed}) {
-    if (name == to_string(frame)) return frame;
-  }
-  throw ConfigError("unknown navigation frame '" + name + "'. Fix: use enu, nwu or ned");
-}
-
 std::string scenario_list() {
   std::string list;
   for (const auto& info : sim::scenario_names()) {
@@ -53,7 +46,7 @@ struct SimulateCommand {
     options.seed = seed;
     options.rate_hz = rate_hz;
     options.duration_s = duration_s;
-    options.frame = parse_frame(frame);
+    options.frame = parse_nav_frame(frame);
     options.ideal_sensor = ideal;
     sim::SimulatedRecording sim = sim::simulate_scenario(scenario, options);
     Recording& rec = sim.recording;

@@ -138,6 +138,16 @@ std::pair<Eigen::Index, Eigen::Index> band(const Eigen::Ref<const Eigen::VectorX
   return {first, count};
 }
 
+// The frequency grid and segmentation that a PowerSpectrum or CrossSpectrum reports.
+template <typename Spectrum>
+void describe_plan(const Plan& p, double fs_hz, Spectrum& out) {
+  out.f_hz = frequencies(p, fs_hz);
+  out.segments = p.segments;
+  out.segment_samples = p.length;
+  out.overlap_samples = p.overlap;
+  out.nfft = p.nfft;
+}
+
 }  // namespace
 
 void WelchOptions::validate() const {
@@ -188,11 +198,7 @@ PowerSpectrum welch(const Eigen::Ref<const Eigen::VectorXd>& x, double fs_hz,
   PowerSpectrum out;
   out.psd = sum * (p.scale / static_cast<double>(p.segments));
   fold_one_sided(out.psd, p.nfft);
-  out.f_hz = frequencies(p, fs_hz);
-  out.segments = p.segments;
-  out.segment_samples = p.length;
-  out.overlap_samples = p.overlap;
-  out.nfft = p.nfft;
+  describe_plan(p, fs_hz, out);
   return out;
 }
 
@@ -222,11 +228,7 @@ CrossSpectrum csd(const Eigen::Ref<const Eigen::VectorXd>& x,
   CrossSpectrum out;
   out.csd = sum * (p.scale / static_cast<double>(p.segments));
   fold_one_sided(out.csd, p.nfft);
-  out.f_hz = frequencies(p, fs_hz);
-  out.segments = p.segments;
-  out.segment_samples = p.length;
-  out.overlap_samples = p.overlap;
-  out.nfft = p.nfft;
+  describe_plan(p, fs_hz, out);
   return out;
 }
 

@@ -32,6 +32,11 @@ enum class NavFrame {
   return "?";
 }
 
+/// @brief The frame named "enu", "nwu" or "ned" (as to_string() writes it).
+/// @param name frame name, lower case
+/// @throws mova::ConfigError for any other name, listing the valid ones
+[[nodiscard]] NavFrame parse_nav_frame(std::string_view name);
+
 /// @brief Unit vector pointing up (away from the earth's centre), in the navigation frame.
 /// @param frame navigation frame
 [[nodiscard]] inline Eigen::Vector3d up_n(NavFrame frame) {
