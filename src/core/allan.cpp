@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova {
@@ -92,13 +93,7 @@ AllanDeviation allan_deviation(const Eigen::Ref<const Eigen::VectorXd>& y, doubl
     throw InputError("Allan deviation needs at least 8 samples, got " + std::to_string(n),
                      Location{}, "give a longer recording (hours for bias instability)");
   }
-  if (!y.allFinite()) {
-    Eigen::Index i = 0;
-    while (std::isfinite(y[i])) ++i;
-    Location where;
-    where.sample = i;
-    throw InputError("non-finite value", where, "interpolate or drop the missing samples");
-  }
+  require_finite(y, "the signal", "interpolate or drop the missing samples");
 
   const double tau0 = 1.0 / rate_hz;
   // θ: the integrated signal with θ_0 = 0 (N + 1 points). The mean is removed first: it only

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova {
@@ -77,21 +78,6 @@ MovingMeanStd moving_mean_std(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen:
   return out;
 }
 
-void require_finite(const Eigen::Ref<const Samples3>& s, const char* sensor) {
-  if (s.allFinite()) return;
-  for (Eigen::Index i = 0; i < s.rows(); ++i) {
-    for (int j = 0; j < 3; ++j) {
-      if (!std::isfinite(s(i, j))) {
-        Location where;
-        where.column_name = std::string(sensor) + "_" + "xyz"[j];
-        where.sample = i;
-        throw InputError("non-finite value", where,
-                         "interpolate or drop the missing samples before detecting rest");
-      }
-    }
-  }
-}
-
 }  // namespace
 
 void StationaryOptions::validate() const {
@@ -117,13 +103,7 @@ Eigen::VectorXd moving_std(const Eigen::Ref<const Eigen::VectorXd>& x,
     throw ConfigError("moving_std: window_samples must be odd and >= 3, got " +
                       std::to_string(window_samples));
   }
-  if (!x.allFinite()) {
-    Eigen::Index i = 0;
-    while (std::isfinite(x[i])) ++i;
-    Location where;
-    where.sample = i;
-    throw InputError("non-finite value", where, "interpolate or drop the missing samples");
-  }
+  require_finite(x, "the signal", "interpolate or drop the missing samples");
   return moving_mean_std(x, window_samples).std;
 }
 
@@ -159,8 +139,9 @@ StationaryResult detect_stationary(const Eigen::VectorXd& t_s,
                        "sort the samples and drop duplicated time stamps");
     }
   }
-  require_finite(acc, "acc");
-  require_finite(gyr, "gyr");
+  constexpr const char* kFix = "interpolate or drop the missing samples before detecting rest";
+  require_finite(acc, "the accelerometer", kFix, "acc_");
+  require_finite(gyr, "the gyroscope", kFix, "gyr_");
 
   r.rate_hz = static_cast<double>(n - 1) / (t_s[n - 1] - t_s[0]);
   r.window_samples =

@@ -4,12 +4,11 @@
 #include <cstdio>
 #include <string>
 
+#include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova {
 namespace {
-
-constexpr char kAxisNames[3] = {'x', 'y', 'z'};
 
 void check_range(Eigen::Index rows, Eigen::Index begin, Eigen::Index end) {
   if (begin < 0 || end > rows || end - begin < 2) {
@@ -35,20 +34,9 @@ AxisStatistics axis_statistics(const Eigen::Ref<const Samples3>& samples, Eigen:
                                Eigen::Index end) {
   check_range(samples.rows(), begin, end);
   const auto block = samples.middleRows(begin, end - begin);
-  if (!block.allFinite()) {
-    for (Eigen::Index i = 0; i < block.rows(); ++i) {
-      for (int j = 0; j < 3; ++j) {
-        if (!std::isfinite(block(i, j))) {
-          Location where;
-          where.column_name.assign(1, kAxisNames[j]);
-          where.sample = begin + i;
-          throw InputError("non-finite value in the sample range", where,
-                           "remove or interpolate the missing samples, or choose a range "
-                           "without them");
-        }
-      }
-    }
-  }
+  require_finite(block, "the sample range",
+                 "remove or interpolate the missing samples, or choose a range without them", "",
+                 begin);
   AxisStatistics s;
   s.begin = begin;
   s.end = end;

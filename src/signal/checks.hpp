@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova::signal::detail {
@@ -12,17 +13,7 @@ namespace mova::signal::detail {
 /// Throws InputError naming the first non-finite sample of `x` (and its 1-based column when x
 /// has more than one).
 inline void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& x, const std::string& what) {
-  for (Eigen::Index c = 0; c < x.cols(); ++c) {
-    for (Eigen::Index k = 0; k < x.rows(); ++k) {
-      if (!std::isfinite(x(k, c))) {
-        Location where;
-        where.sample = k;
-        if (x.cols() > 1) where.column = c + 1;
-        throw InputError(what + " has a non-finite value (" + std::to_string(x(k, c)) + ")", where,
-                         "remove or interpolate missing samples before filtering");
-      }
-    }
-  }
+  mova::require_finite(x, what, "remove or interpolate missing samples before filtering");
 }
 
 /// Throws InputError if `x` has fewer than `min_samples` samples.
