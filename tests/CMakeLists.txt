@@ -16,6 +16,7 @@ endif()
 # variable MOVA_DATA_DIR overrides this at run time.
 target_compile_definitions(mova_tests PRIVATE
   MOVA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  MOVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MOVA_CLI_PATH="$<$<TARGET_EXISTS:mova_cli>:$<TARGET_FILE:mova_cli>>")
 mova_set_warnings(mova_tests)
 gtest_discover_tests(mova_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -103,10 +103,7 @@ struct InfoCommand {
       segments_json.push_back({{"imu", i + 1}, {"segments", list}});
     }
     out["stationary"] = segments_json;
-    if (!rec.provenance.notes.empty()) {
-      std::cout << "  notes:\n";
-      for (const auto& note : rec.provenance.notes) std::cout << "    - " << note << "\n";
-    }
+    print_notes(rec);
     write_json_if_requested(json_path, out);
   }
 };

@@ -62,6 +62,8 @@ struct StatsCommand {
     }
     out["imus"] = imus;
     if (allan) out["allan"] = allan_json(rec, range);
+    out["notes"] = rec.provenance.notes;
+    print_notes(rec);
     write_json_if_requested(json_path, out);
   }
 
@@ -102,7 +104,8 @@ struct StatsCommand {
           "the Allan deviation needs regular sampling, but the time steps of '" +
           rec.provenance.source + "' vary from " + fixed(timing.min_dt_s * 1e3, 3) + " to " +
           fixed(timing.max_dt_s * 1e3, 3) +
-          " ms. Fix: resample first (mova resample is planned; for now use a regular recording)");
+          " ms. Fix: add --resample (linear interpolation onto a regular grid), or write a "
+          "resampled copy with mova resample");
     }
     nlohmann::json out;
     std::cout << "Allan deviation (overlapping), rate " << fixed(rate_hz, 3) << " Hz:\n";

@@ -30,6 +30,7 @@ class CommandFailure : public std::runtime_error {
 void add_info_command(CLI::App& app);
 void add_stats_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
+void add_resample_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 
 /// Writes `result` to `path` (atomically) when a path was given.

@@ -1,19 +1,23 @@
 #include "input_options.hpp"
 
 #include <algorithm>
+#include <iostream>
 #include <limits>
 
 #include "mova/core/error.hpp"
 
 namespace mova::cli {
 
-void InputOptions::add_to(CLI::App* command, bool with_allow_gaps_flag) {
+void InputOptions::add_to(CLI::App* command, bool with_allow_gaps_flag, bool with_resample_flag) {
   command
       ->add_option("REC", path,
                    "recording: .csv or .csv.gz with a header row, or a phyphox / Sensor Logger "
                    "export folder")
       ->required();
-  command->add_option("--rate", rate_hz, "[Hz] sample rate, for files without a time column")
+  command
+      ->add_option("--rate", rate_hz,
+                   "[Hz] sample rate of a file without a time column; with resampling, the "
+                   "rate of the regular grid")
       ->check(CLI::PositiveNumber);
   command->add_option("--acc-unit", acc_unit,
                       "unit of the accelerometer columns (overrides "
@@ -25,6 +29,11 @@ void InputOptions::add_to(CLI::App* command, bool with_allow_gaps_flag) {
   command->add_option("--column", renames,
                       "rename a file column before recognition, FILE_NAME=mova_name "
                       "(e.g. --column AccX=acc_x_g); repeatable");
+  if (with_resample_flag) {
+    command->add_flag("--resample", resample,
+                      "interpolate linearly onto a regular grid t0 + k/fs, fs = --rate or the "
+                      "median rate rounded to 1 Hz");
+  }
   if (with_allow_gaps_flag) {
     command->add_flag("--allow-gaps", allow_gaps,
                       "accept gaps longer than 5 sample periods instead of refusing the file");
@@ -38,6 +47,7 @@ io::ReadOptions InputOptions::read_options() const {
   options.gyr_unit = gyr_unit;
   options.mag_unit = mag_unit;
   options.allow_gaps = allow_gaps;
+  options.resample = resample;
   for (const auto& rename : renames) {
     const auto eq = rename.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == rename.size()) {
@@ -51,6 +61,12 @@ io::ReadOptions InputOptions::read_options() const {
 }
 
 Recording InputOptions::read() const { return io::read_recording(path, read_options()); }
+
+void print_notes(const Recording& rec) {
+  if (rec.provenance.notes.empty()) return;
+  std::cout << "  notes:\n";
+  for (const auto& note : rec.provenance.notes) std::cout << "    - " << note << "\n";
+}
 
 SampleRange time_range(const Recording& rec, double from_s, double to_s, Eigen::Index min_samples) {
   const double* first = rec.t_s.data();

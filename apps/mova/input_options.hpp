@@ -19,12 +19,17 @@ struct InputOptions {
   std::string mag_unit;
   std::vector<std::string> renames;  // "FILE_COLUMN=mova_name"
   bool allow_gaps = false;
+  bool resample = false;
 
-  /// Adds the positional REC and the reading options to `command`.
-  void add_to(CLI::App* command, bool with_allow_gaps_flag = true);
+  /// Adds the positional REC and the reading options to `command`; `--resample` unless the
+  /// command always resamples.
+  void add_to(CLI::App* command, bool with_allow_gaps_flag = true, bool with_resample_flag = true);
   [[nodiscard]] io::ReadOptions read_options() const;
   [[nodiscard]] Recording read() const;
 };
+
+/// Prints the reader's notes (conversions, assumptions, resampling) under a heading.
+void print_notes(const Recording& rec);
 
 /// The half-open sample range [begin, end) of the samples with from_s <= t <= to_s.
 struct SampleRange {

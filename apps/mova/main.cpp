@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   add_info_command(app);
   add_stats_command(app);
+  add_resample_command(app);
   add_simulate_command(app);
   add_demo_command(app);
   try {

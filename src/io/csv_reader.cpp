@@ -372,6 +372,11 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
     }
     check_time_stamps(recording.t_s, source, &table.line_of_row, table.names[c],
                       options.max_gap_periods, options.allow_gaps);
+    if (options.rate_hz > 0.0 && !options.resample) {
+      notes.push_back("the stated rate " + fmt(options.rate_hz) +
+                      " Hz is not used: the file has time stamps ('" + table.names[c] +
+                      "'); ask for resampling to interpolate onto that rate");
+    }
   } else if (options.rate_hz > 0.0) {
     recording.t_s =
         Eigen::VectorXd::LinSpaced(n, 0.0, static_cast<double>(n - 1)) / options.rate_hz;

@@ -8,6 +8,7 @@
 
 #include "mova/core/error.hpp"
 #include "mova/io/reader.hpp"
+#include "mova/io/timing.hpp"
 #include "text_table.hpp"
 
 namespace mova::io {
@@ -257,7 +258,9 @@ Recording read_sensor_logger(const std::filesystem::path& folder, const ReadOpti
   return merge(std::move(files), folder, "sensor-logger", std::move(notes));
 }
 
-Recording read_recording(const std::filesystem::path& path, const ReadOptions& options) {
+namespace {
+
+Recording read_by_format(const std::filesystem::path& path, const ReadOptions& options) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     if (find_file(path, "TotalAcceleration.csv")) return read_sensor_logger(path, options);
@@ -292,6 +295,18 @@ Recording read_recording(const std::filesystem::path& path, const ReadOptions& o
       "unknown recording format", Location{path.string(), {}, {}, {}, {}},
       "give a .csv or .csv.gz file (rename a comma-separated text file to .csv), or an "
       "unzipped phyphox / Sensor Logger export folder");
+}
+
+}  // namespace
+
+Recording read_recording(const std::filesystem::path& path, const ReadOptions& options) {
+  options.validate();
+  Recording recording = read_by_format(path, options);
+  if (!options.resample) return recording;
+  // A stated rate is the target; without one, the median rate rounded to a whole Hz.
+  const double rate_hz =
+      options.rate_hz > 0.0 ? options.rate_hz : default_resample_rate_hz(recording);
+  return resample(recording, rate_hz);
 }
 
 }  // namespace mova::io

@@ -150,7 +150,15 @@ Recording resample(const Recording& recording, double rate_hz) {
                       std::to_string(rate_hz));
   }
   require_two_samples(recording);
-  detail::check_time_stamps(recording.t_s, recording.provenance.source, nullptr, "t_s", 5.0, true);
+  // Interpolating across a gap would invent the samples that are missing.
+  const TimingReport timing = analyse_timing(recording);
+  if (!timing.gaps.empty()) {
+    const TimeGap& gap = timing.gaps.front();
+    throw InputError("cannot resample across a gap of " + std::to_string(gap.duration_s) +
+                         " s: the interpolated samples would be invented",
+                     Location{recording.provenance.source, {}, {}, "t_s", gap.sample},
+                     "split the recording at the gap and resample each part");
+  }
   const double t0 = recording.t_s(0);
   const double span = recording.duration_s();
   // The grid stays inside the recording: no extrapolation. The tolerance keeps the last sample

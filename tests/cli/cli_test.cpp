@@ -226,6 +226,34 @@ TEST(Cli, AGapLongerThanFiveSamplesIsRefusedByStatsAndListedByInfo) {
   EXPECT_NEAR(summary["timing"]["gaps"][0]["duration_s"].get<double>(), 0.51, 1e-9);
 }
 
+TEST(Cli, ResampleMakesAnIrregularPhoneRecordingRegularAndSaysSo) {
+  // The bundled phone recording has steps of 5.1-14.9 ms around a median of 10 ms
+  // (data/README.md): resampled onto the median rate rounded to 1 Hz, 100 Hz.
+  const test::TempDir dir;
+  const fs::path input = fs::path(MOVA_SOURCE_DIR) / "data" / "phone_rest_tremor_right_hand.csv";
+  const CliRun allan =
+      mova("stats " + quoted(input) + " --allan --json " + quoted(dir / "a.json"), dir);
+  EXPECT_EQ(allan.exit_code, 2);
+  EXPECT_NE(allan.err.find("--resample"), std::string::npos) << allan.err;
+  EXPECT_FALSE(fs::exists(dir / "a.json"));
+
+  const fs::path output = dir / "regular.csv";
+  const CliRun run = mova("resample " + quoted(input) + " -o " + quoted(output), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("resampled by linear interpolation"), std::string::npos) << run.out;
+  ASSERT_EQ(mova("info " + quoted(output) + " --json " + quoted(dir / "i.json"), dir).exit_code, 0);
+  const nlohmann::json info = read_json(dir / "i.json");
+  EXPECT_TRUE(info["timing"]["regular"].get<bool>());
+  EXPECT_NEAR(info["timing"]["median_rate_hz"].get<double>(), 100.0, 1e-6);
+
+  const CliRun at50 = mova(
+      "stats " + quoted(input) + " --resample --rate 50 --allan --json " + quoted(dir / "s.json"),
+      dir);
+  ASSERT_EQ(at50.exit_code, 0) << at50.err;
+  // 31.95 s at 50 Hz: floor(31.95 * 50) + 1 samples.
+  EXPECT_EQ(read_json(dir / "s.json")["imus"][0]["acc"]["samples"], 1598);
+}
+
 TEST(Cli, ReadsEverySharedRecording) {
   MOVA_REQUIRE_DATA("");
   const test::TempDir dir;

@@ -98,6 +98,18 @@ TEST(Timing, HeldSamplesOfASlowerSensorAreNotSaturation) {
   EXPECT_EQ(report.saturation[0].length, 6);
 }
 
+TEST(Timing, ResampleRefusesToInterpolateAcrossAGap) {
+  Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(40, 0.0, 0.39);
+  t.tail(20).array() += 0.5;  // 50 sample periods missing before sample 20
+  try {
+    static_cast<void>(resample(ramp_recording(t), 100.0));
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.where().sample, 20);
+    EXPECT_NE(std::string(error.what()).find("gap"), std::string::npos) << error.what();
+  }
+}
+
 TEST(Timing, ResampleLinearRamp) {
   Eigen::VectorXd t(6);
   t << 0.0, 0.013, 0.019, 0.032, 0.041, 0.05;  // irregular

@@ -25,8 +25,12 @@ struct ReadOptions {
   std::string gyr_unit;
   /// Unit of every magnetometer column: "" (from the header), "uT", "nT", "gauss", "au".
   std::string mag_unit;
-  double rate_hz =
-      0.0;  ///< [Hz] rate for files without a time column (t = k / rate); 0 = none, > 0
+  /// [Hz] the sampling rate, ≥ 0 (0 = none): for a file without a time column, t = k / rate;
+  /// with `resample`, the rate of the grid. A file with time stamps otherwise ignores it (noted).
+  double rate_hz = 0.0;
+  /// Interpolate linearly onto t0 + k / fs (read_recording only): fs = rate_hz when given,
+  /// else the median rate rounded to 1 Hz (see resample()). Noted in the provenance.
+  bool resample = false;
   bool allow_gaps = false;       ///< accept gaps longer than max_gap_periods (they are listed by
                                  ///< analyse_timing); otherwise such a gap is an InputError
   double max_gap_periods = 5.0;  ///< [median sample periods] longest accepted step, > 1
