@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -139,8 +140,28 @@ TEST(Rotation, EulerGimbalLockKeepsTheRotation) {
     const Qd q = quat_from_euler(e);
     const V3 back = euler_from_quat(q);
     EXPECT_EQ(back(2), 0.0);
-    EXPECT_NEAR(back(1), sy * kPi / 2, 1e-7);
-    EXPECT_TRUE(equal_up_to_sign(quat_from_euler(back), q, 1e-8)) << back.transpose();
+    // Analytic: at φy = ±π/2, Rx(φx) Ry Rz(φz) = Rx(φx ± φz) Ry, so with φz = 0 the returned
+    // φx is 0.4 + (−0.3) = 0.1 at +π/2 and 0.4 − (−0.3) = 0.7 at −π/2.
+    EXPECT_NEAR(back(1), sy * kPi / 2, 1e-15);
+    EXPECT_NEAR(back(0), sy > 0 ? 0.4 + (-0.3) : 0.4 - (-0.3), 1e-15);
+    EXPECT_TRUE(equal_up_to_sign(quat_from_euler(back), q, 1e-15)) << back.transpose();
+  }
+}
+
+TEST(Rotation, EulerNearGimbalLockReconstructsTheRotation) {
+  // δ from ±π/2: R(1,2) and R(2,2) are O(δ) with rounding ~1e-16, so φx alone is ill-conditioned
+  // (an error ~1e-16/δ), and a φz that does not absorb it leaves a reconstruction error of that
+  // size (7.6e-7 rad at δ = 1e-9 before). Reference: the matrix and quaternion of the input.
+  for (double delta : {1e-6, 1e-9, 1e-12}) {
+    for (double sy : {1.0, -1.0}) {
+      const V3 e(0.4, sy * (kPi / 2 - delta), -0.3);
+      const Qd q = quat_from_euler(e);
+      const V3 back = euler_from_quat(q);
+      EXPECT_LE((matrix_from_euler(back) - rotation_matrix(q)).norm(), 1e-14) << delta;
+      EXPECT_TRUE(equal_up_to_sign(quat_from_euler(back), q, 1e-14)) << delta;
+      // φy itself is well conditioned: atan2(sin φy, |cos φy|) with |cos φy| = O(δ).
+      EXPECT_NEAR(back(1), e(1), 1e-15) << delta;
+    }
   }
 }
 
@@ -150,18 +171,34 @@ TEST(Rotation, ShortestArc) {
     const V3 a = random_vec(rng).normalized(), b = random_vec(rng).normalized();
     const Qd q = shortest_arc(a, b);
     EXPECT_LT((rotate(q, a) - b).norm(), 1e-14);
-    // Shortest: the angle equals acos(a·b) (analytic).
-    EXPECT_NEAR(angle_between(Qd::Identity(), q), std::acos(a.dot(b)), 1e-7);
+    // Shortest: the angle equals the angle between a and b, atan2(|a×b|, a·b) (analytic, and
+    // accurate at every angle, unlike acos).
+    EXPECT_NEAR(angle_between(Qd::Identity(), q), std::atan2(a.cross(b).norm(), a.dot(b)), 1e-14);
   }
-  // Antiparallel, including an axis-aligned case and a near-antiparallel pair.
+  // Antiparallel, including an axis-aligned case.
   for (const V3& a : {V3(1, 0, 0), V3(0, 0, 1), V3(0.3, -0.5, 0.8).normalized().eval()}) {
     const Qd q = shortest_arc<double>(a, -a);
     EXPECT_LT((rotate(q, a) + a).norm(), 1e-14);
     EXPECT_NEAR(angle_between(Qd::Identity(), q), kPi, 1e-14);
   }
-  const V3 a = V3::UnitX();
-  const V3 b = V3(-1, 1e-7, 0).normalized();
-  EXPECT_LT((rotate(shortest_arc(a, b), a) - b).norm(), 1e-8);
+}
+
+TEST(Rotation, ShortestArcNearAntiparallel) {
+  // b at an angle ε from −a: b = −cos ε a + sin ε u with u ⊥ a. The rounding of a×b (~1e-16)
+  // tilts a naive axis by ~1e-16/ε towards a, so |R a − b| was 4.4e-6 at ε = 1e-10. Reference:
+  // b itself, and the angle π − ε (analytic).
+  for (const V3& a0 : {V3(1, 0, 0), V3(0.3, -0.5, 0.8), V3(-0.2, 0.9, 0.1)}) {
+    const V3 a = a0.normalized();
+    const V3 u = a.unitOrthogonal();
+    for (double eps : {1e-7, 1e-9, 1e-10, 1e-12, 1e-14}) {
+      const V3 b = (-std::cos(eps) * a + std::sin(eps) * u).normalized();
+      const Qd q = shortest_arc(a, b);
+      EXPECT_LE((rotate(q, a) - b).norm(), 1e-14) << eps << " " << a.transpose();
+      EXPECT_NEAR(angle_between(Qd::Identity(), q), kPi - eps, 1e-14) << eps;
+      EXPECT_NEAR(angle_between(Qd::Identity(), q), std::atan2(a.cross(b).norm(), a.dot(b)), 1e-14)
+          << eps;
+    }
+  }
 }
 
 TEST(Rotation, AngleBetweenAndSignEquality) {
@@ -225,6 +262,33 @@ TEST(Rotation, So3JacobiansMatchFiniteDifferences) {
   static_cast<void>(rng);
 }
 
+TEST(Rotation, So3JacobianCoefficientsAccurateAroundTheSeriesSwitch) {
+  // The switch to the series is at θ = 1e-4. Just above it (1 − cos θ)/θ² had a relative error
+  // ~2e-16/θ² = 2e-8. Reference: the Taylor series of a = (1 − cos θ)/θ² and b = (θ − sin θ)/θ³
+  // summed in long double (terms to θ¹⁶, far below the double rounding here).
+  const V3 dir = V3(0.3, -0.9, 0.2).normalized();
+  for (double angle : {1.01e-4, 0.99e-4, 1e-3, 1e-2}) {
+    const V3 phi = angle * dir;
+    using L = long double;
+    const L t2 = L(phi(0)) * L(phi(0)) + L(phi(1)) * L(phi(1)) + L(phi(2)) * L(phi(2));
+    L a_ref = 0, b_ref = 0, term_a = L(1) / L(2), term_b = L(1) / L(6);
+    for (int k = 0; k < 8; ++k) {
+      a_ref += term_a;
+      b_ref += term_b;
+      term_a *= -t2 / L((2 * k + 3) * (2 * k + 4));
+      term_b *= -t2 / L((2 * k + 4) * (2 * k + 5));
+    }
+    double a = 0, b = 0;
+    detail::so3_jacobian_coefficients(phi, a, b);
+    EXPECT_NEAR(a, static_cast<double>(a_ref), 1e-15 * 0.5) << angle;
+    const M3 k = cross_matrix(phi);
+    const M3 jr_ref =
+        M3::Identity() - static_cast<double>(a_ref) * k + static_cast<double>(b_ref) * (k * k);
+    EXPECT_LT((so3_right_jacobian(phi) - jr_ref).norm(), 1e-15) << angle;
+    EXPECT_LT((so3_left_jacobian(phi) - jr_ref.transpose()).norm(), 1e-15) << angle;
+  }
+}
+
 TEST(Rotation, MeasurementJacobianSignMatchesDeviationDefinition) {
   // methods.md §2: q = exp_q(η/2) ⊙ q̃, prediction R(q)ᵀ v; the analytic Jacobian R(q̃)ᵀ[v×]
   // must equal the central difference in η (this fixes the sign).
@@ -268,7 +332,7 @@ TEST(Rotation, IncrementConventionIntegratesConstantRate) {
 }
 
 TEST(Rotation, CustomScalarCompiles) {
-  // The filter paths must work with non-double scalars (Ceres Jets later); long double stands in.
+  // long double: a second floating-point type passes through every function.
   using L = long double;
   const Vec3<L> v(L(0.1), L(-0.2), L(0.3));
   const Quat<L> q = exp_q(v);
@@ -281,6 +345,170 @@ TEST(Rotation, CustomScalarCompiles) {
               1e-15);
   const Mat3<L> h = jacobian_nav_to_sensor_wrt_deviation(q, v) * so3_right_jacobian(v);
   EXPECT_TRUE(h.allFinite());
+}
+
+}  // namespace
+}  // namespace mova
+
+// A minimal forward-mode dual number, value + derivative, standing in for a Ceres Jet: its maths
+// functions live only in its own namespace, so a `std::sin(x)` on T in rotation.hpp fails to
+// compile and an unqualified `sin(x)` finds these by argument-dependent lookup.
+namespace dualtest {
+struct Dual {
+  double v = 0.0;  // value
+  double d = 0.0;  // derivative along the seeded direction
+  Dual() = default;
+  Dual(double value) : v(value) {}  // NOLINT(google-explicit-constructor): like Jet(double)
+  Dual(double value, double deriv) : v(value), d(deriv) {}
+  Dual& operator+=(const Dual& o) { return *this = Dual(v + o.v, d + o.d); }
+  Dual& operator-=(const Dual& o) { return *this = Dual(v - o.v, d - o.d); }
+  Dual& operator*=(const Dual& o) { return *this = Dual(v * o.v, d * o.v + v * o.d); }
+  Dual& operator/=(const Dual& o) {
+    return *this = Dual(v / o.v, (d * o.v - v * o.d) / (o.v * o.v));
+  }
+};
+inline Dual operator+(Dual a, const Dual& b) { return a += b; }
+inline Dual operator-(Dual a, const Dual& b) { return a -= b; }
+inline Dual operator*(Dual a, const Dual& b) { return a *= b; }
+inline Dual operator/(Dual a, const Dual& b) { return a /= b; }
+inline Dual operator-(const Dual& a) { return Dual(-a.v, -a.d); }
+inline Dual operator+(const Dual& a) { return a; }
+inline bool operator<(const Dual& a, const Dual& b) { return a.v < b.v; }
+inline bool operator>(const Dual& a, const Dual& b) { return a.v > b.v; }
+inline bool operator<=(const Dual& a, const Dual& b) { return a.v <= b.v; }
+inline bool operator>=(const Dual& a, const Dual& b) { return a.v >= b.v; }
+inline bool operator==(const Dual& a, const Dual& b) { return a.v == b.v; }
+inline bool operator!=(const Dual& a, const Dual& b) { return a.v != b.v; }
+inline Dual sin(const Dual& a) { return Dual(std::sin(a.v), std::cos(a.v) * a.d); }
+inline Dual cos(const Dual& a) { return Dual(std::cos(a.v), -std::sin(a.v) * a.d); }
+inline Dual sqrt(const Dual& a) {
+  const double s = std::sqrt(a.v);
+  return Dual(s, a.d / (2.0 * s));
+}
+inline Dual abs(const Dual& a) { return a.v < 0 ? -a : a; }
+inline Dual atan2(const Dual& y, const Dual& x) {
+  const double r2 = x.v * x.v + y.v * y.v;
+  return Dual(std::atan2(y.v, x.v), (x.v * y.d - y.v * x.d) / r2);
+}
+}  // namespace dualtest
+
+namespace Eigen {
+template <>
+struct NumTraits<dualtest::Dual> : GenericNumTraits<double> {
+  using Real = dualtest::Dual;
+  using NonInteger = dualtest::Dual;
+  using Nested = dualtest::Dual;
+  using Literal = dualtest::Dual;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 2,
+    AddCost = 2,
+    MulCost = 4
+  };
+  static Real epsilon() { return Real(std::numeric_limits<double>::epsilon()); }
+  static Real dummy_precision() { return Real(1e-12); }
+  static Real highest() { return Real(std::numeric_limits<double>::max()); }
+  static Real lowest() { return Real(-std::numeric_limits<double>::max()); }
+  static int digits10() { return std::numeric_limits<double>::digits10; }
+};
+}  // namespace Eigen
+
+namespace mova {
+namespace {
+
+using dualtest::Dual;
+using V3 = Vec3<double>;
+using M3 = Mat3<double>;
+using Qd = Quat<double>;
+
+// Value and derivative parts of a dual-valued matrix.
+template <typename M>
+Eigen::MatrixXd values(const M& m) {
+  Eigen::MatrixXd out(m.rows(), m.cols());
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    for (Eigen::Index j = 0; j < m.cols(); ++j) out(i, j) = m(i, j).v;
+  }
+  return out;
+}
+template <typename M>
+Eigen::MatrixXd derivs(const M& m) {
+  Eigen::MatrixXd out(m.rows(), m.cols());
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    for (Eigen::Index j = 0; j < m.cols(); ++j) out(i, j) = m(i, j).d;
+  }
+  return out;
+}
+
+Eigen::Vector4d wxyz(const Qd& q) { return to_wxyz(q); }
+Vec4<Dual> wxyz(const Quat<Dual>& q) { return to_wxyz(q); }
+
+TEST(Rotation, DualNumberDerivativesMatchFiniteDifferences) {
+  // At a generic point x(s) = x0 + s dx the dual part of f(x(s)), seeded with dx, is df/ds. The
+  // reference is the central difference (f(x(h)) - f(x(-h))) / 2h in double, whose error is
+  // ~h^2 f''' + 1e-16/h, about 1e-10 for h = 1e-5. A derivative lost on the way (a cast to
+  // double, a branch that drops it, a wrong chain rule) gives an O(0.1) error.
+  const V3 v0(0.31, -0.47, 0.22), dv(0.6, 0.3, -0.8);
+  const Eigen::Vector4d p0(0.7, -0.1, 0.4, 0.3), dp(-0.2, 0.5, 0.1, 0.9);
+  const double h = 1e-5;
+  Vec3<Dual> vd;
+  for (int i = 0; i < 3; ++i) vd(i) = Dual(v0(i), dv(i));
+  Vec4<Dual> pv;
+  for (int i = 0; i < 4; ++i) pv(i) = Dual(p0(i), dp(i));
+  const Quat<Dual> pd = from_wxyz(pv);
+  auto p_at = [&](double s) { return from_wxyz<double>(p0 + s * dp); };
+
+  {  // exp_q
+    const Vec4<Dual> e = wxyz(exp_q(vd));
+    const Eigen::Vector4d fd =
+        (wxyz(exp_q<double>(v0 + h * dv)) - wxyz(exp_q<double>(v0 - h * dv))) / (2 * h);
+    EXPECT_LT((values(e) - wxyz(exp_q(v0))).norm(), 1e-15);
+    EXPECT_LT((derivs(e) - fd).norm(), 1e-9);
+    EXPECT_GT(fd.norm(), 0.1);  // the derivative compared is not trivially zero
+  }
+  {  // rotation_matrix, at a non-unit quaternion (the formula (3.4) is used as is)
+    const Mat3<Dual> r = rotation_matrix(pd);
+    const M3 fd = (rotation_matrix(p_at(h)) - rotation_matrix(p_at(-h))) / (2 * h);
+    EXPECT_LT((values(r) - rotation_matrix(p_at(0))).norm(), 1e-15);
+    EXPECT_LT((derivs(r) - fd).norm(), 1e-9);
+    EXPECT_GT(fd.norm(), 0.1);
+  }
+  {  // quat_mul of two varying factors
+    const Vec4<Dual> m = wxyz(quat_mul(pd, exp_q(vd)));
+    auto f = [&](double s) { return wxyz(quat_mul(p_at(s), exp_q<double>(v0 + s * dv))); };
+    const Eigen::Vector4d fd = (f(h) - f(-h)) / (2 * h);
+    EXPECT_LT((values(m) - f(0)).norm(), 1e-15);
+    EXPECT_LT((derivs(m) - fd).norm(), 1e-9);
+    EXPECT_GT(fd.norm(), 0.1);
+  }
+  {  // log_q of a unit quaternion moving on the sphere
+    auto f = [&](double s) { return log_q(normalize(p_at(s))); };
+    const Vec3<Dual> l = log_q(normalize(pd));
+    const V3 fd = (f(h) - f(-h)) / (2 * h);
+    EXPECT_LT((values(l) - f(0)).norm(), 1e-15);
+    EXPECT_LT((derivs(l) - fd).norm(), 1e-9);
+    EXPECT_GT(fd.norm(), 0.1);
+  }
+  {  // The rest of the header instantiates with the dual scalar too (values against double).
+    const Quat<Dual> q = quat_from_euler(vd);
+    const Qd qv = quat_from_euler<double>(v0);
+    EXPECT_LT((values(euler_from_quat(q)) - v0).norm(), 1e-15);
+    EXPECT_LT((values(wxyz(quat_from_matrix(rotation_matrix(q)))) - wxyz(qv)).norm(), 1e-15);
+    const V3 b0(-0.5, 0.2, -0.1);
+    const Vec3<Dual> b(Dual(b0(0)), Dual(b0(1)), Dual(b0(2)));
+    EXPECT_LT((values(wxyz(shortest_arc(vd, b))) - wxyz(shortest_arc<double>(v0, b0))).norm(),
+              1e-15);
+    EXPECT_LT(
+        (values(so3_right_jacobian(vd) * so3_right_jacobian_inverse(vd)) - M3::Identity()).norm(),
+        1e-14);
+    EXPECT_LT((values(so3_left_jacobian(vd)) - so3_left_jacobian(v0)).norm(), 1e-15);
+    EXPECT_NEAR(angle_between(q, quat_from_rotvec(vd)).v,
+                angle_between(qv, quat_from_rotvec<double>(v0)), 1e-15);
+    EXPECT_LT((values(jacobian_rotate_wrt_quat(q, vd)) - jacobian_rotate_wrt_quat(qv, v0)).norm(),
+              1e-15);
+  }
 }
 
 }  // namespace

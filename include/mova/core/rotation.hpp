@@ -265,31 +265,51 @@ template <typename T>
 /// @brief Euler angles [φx φy φz] of the z–y–x sequence of thesis (3.2), inverse of
 ///        quat_from_euler(): φx, φz ∈ (−π, π], φy ∈ [−π/2, π/2].
 ///
-/// Gimbal lock (|φy| = π/2, |cos φy| < 1e-9): only φx ± φz is defined; φz is then set to 0 and
-/// φx carries the whole rotation about the common axis.
+/// φy = atan2(R(0,2), √(R(0,0)² + R(0,1)²)) and φx = atan2(−R(1,2), R(2,2)); then φz comes from
+/// combinations of the second and third rows that stay O(1) at every φy (Day, "Converting a
+/// rotation matrix to Euler angles", 2012): c_x R(1,0) + s_x R(2,0) = sin φz and
+/// c_x R(1,1) + s_x R(2,1) = cos φz. Near gimbal lock (|φy| → π/2) R(1,2) and R(2,2) are both
+/// O(cos φy), so φx is ill-conditioned there, but φz is computed from the φx actually returned
+/// and absorbs its error: the returned angles reproduce q to rounding at every distance from lock.
+/// At lock itself (cos φy < 1e-15, below which the difference to the true rotation is rounding)
+/// only φx ± φz is defined; φz is then set to exactly 0 and φx carries the whole rotation about
+/// the common axis.
+///
+/// Not differentiable at gimbal lock (and its derivatives blow up near it): do not use Euler
+/// angles inside a residual or a filter update; use log_q() of a relative rotation instead.
 /// @param q unit quaternion
 /// @return [φx φy φz] [rad]
 // thesis (3.2)-(3.3)
 template <typename T>
 [[nodiscard]] Vec3<T> euler_from_quat(const Quat<T>& q) {
   using std::atan2;
+  using std::cos;
+  using std::sin;
   using std::sqrt;
   const Mat3<T> r = rotation_matrix(q);
   // R = Rx Ry Rz has R(0,2) = sin φy, R(0,0) = cos φy cos φz, R(0,1) = −cos φy sin φz,
   // R(1,2) = −sin φx cos φy, R(2,2) = cos φx cos φy.
   const T cy = sqrt(r(0, 0) * r(0, 0) + r(0, 1) * r(0, 1));
   const T phi_y = atan2(r(0, 2), cy);
-  if (cy < T(1e-9)) {
+  if (cy < T(1e-15)) {
     // With φz = 0: R(2,1) = sin φx, R(1,1) = cos φx.
     return Vec3<T>(atan2(r(2, 1), r(1, 1)), phi_y, T(0));
   }
-  return Vec3<T>(atan2(-r(1, 2), r(2, 2)), phi_y, atan2(-r(0, 1), r(0, 0)));
+  const T phi_x = atan2(-r(1, 2), r(2, 2));
+  const T cx = cos(phi_x), sx = sin(phi_x);
+  const T phi_z = atan2(cx * r(1, 0) + sx * r(2, 0), cx * r(1, 1) + sx * r(2, 1));
+  return Vec3<T>(phi_x, phi_y, phi_z);
 }
 
 /// @brief The shortest rotation q with R(q) a = b: normalize([1 + a·b, a×b]).
 ///
-/// For antiparallel a and b (within 1e-10 rad) every rotation by π about an axis perpendicular to
-/// a qualifies; the axis perpendicular to a along a's smallest component is used.
+/// For a·b < 0 the scalar part is computed as |a×b|²/(1 − a·b), equal to 1 + a·b for unit
+/// vectors but free of cancellation, and the rounding components of a×b along a and b are
+/// removed: an axis tilted by δ towards a maps a off b by ~2δ, and rounding alone tilts it by
+/// ~1e-16/ε at an angle ε from antiparallel. With both, |R(q) a − b| stays at rounding level
+/// (~1e-16) for every ε. Only when a×b is exactly zero (exactly antiparallel, every rotation by
+/// π about an axis perpendicular to a qualifies) is the axis perpendicular to a along a's
+/// smallest component used.
 /// @param a unit 3-vector (normalised here)
 /// @param b unit 3-vector (normalised here)
 template <typename T>
@@ -298,25 +318,34 @@ template <typename T>
   const Vec3<T> an = a.normalized();
   const Vec3<T> bn = b.normalized();
   const T d = an.dot(bn);
-  const Vec3<T> c = an.cross(bn);
-  // [1 + a·b, a×b] has norm ≈ the angle to antiparallel ε; it is accurate (error ~1e-16/ε) down
-  // to ε ≈ 1e-10, below which any perpendicular axis is as good (error ≤ ε).
-  if (d < T(0) && (T(1) + d) * (T(1) + d) + c.squaredNorm() < T(1e-20)) {
-    Vec3<T> other = Vec3<T>::Zero();
-    if (abs(an(0)) <= abs(an(1)) && abs(an(0)) <= abs(an(2))) {
-      other(0) = T(1);
-    } else if (abs(an(1)) <= abs(an(2))) {
-      other(1) = T(1);
-    } else {
-      other(2) = T(1);
-    }
-    const Vec3<T> axis = an.cross(other).normalized();
-    return Quat<T>(T(0), axis(0), axis(1), axis(2));
+  Vec3<T> c = an.cross(bn);
+  if (d >= T(0)) {
+    return normalize(Quat<T>(T(1) + d, c(0), c(1), c(2)));
   }
-  return normalize(Quat<T>(T(1) + d, c(0), c(1), c(2)));
+  c -= c.dot(an) * an;
+  c -= c.dot(bn) * bn;
+  const T c2 = c.squaredNorm();
+  if (c2 > T(0)) {
+    // (1 + d)(1 − d) = 1 − d² = |a×b|² for unit a, b.
+    return normalize(Quat<T>(c2 / (T(1) - d), c(0), c(1), c(2)));
+  }
+  Vec3<T> other = Vec3<T>::Zero();
+  if (abs(an(0)) <= abs(an(1)) && abs(an(0)) <= abs(an(2))) {
+    other(0) = T(1);
+  } else if (abs(an(1)) <= abs(an(2))) {
+    other(1) = T(1);
+  } else {
+    other(2) = T(1);
+  }
+  const Vec3<T> axis = an.cross(other).normalized();
+  return Quat<T>(T(0), axis(0), axis(1), axis(2));
 }
 
 /// @brief Angle of the rotation q1* ⊙ q2 that takes q1 to q2, in [0, π], independent of signs.
+///
+/// Not differentiable where the angle is zero (it behaves like |x| there, and the derivative of
+/// the norm of the vector part is 0/0): do not use it inside a residual or as a cost; use
+/// log_q(q1* ⊙ q2), which is smooth at zero, instead.
 /// @param q1 unit quaternion
 /// @param q2 unit quaternion
 /// @return angle [rad]
@@ -342,11 +371,13 @@ template <typename T>
 }
 
 namespace detail {
-/// Coefficients (1 − cos θ)/θ² and (θ − sin θ)/θ³ of the SO(3) Jacobians, with series below
-/// θ = 1e-4 where the closed forms lose digits to cancellation.
+/// Coefficients a = (1 − cos θ)/θ² and b = (θ − sin θ)/θ³ of the SO(3) Jacobians, with series
+/// below θ = 1e-4. a is computed as 2 sin²(θ/2)/θ², which has no cancellation: 1 − cos θ would
+/// carry an absolute error ~1e-16, i.e. a relative error ~2e-16/θ² (2e-8 just above the switch)
+/// and ~1e-16/θ in a [φ×]. b's closed form does lose relative accuracy (~6e-16/θ²), but it
+/// multiplies [φ×]² = O(θ²), so its contribution to the Jacobian stays accurate to ~1e-16.
 template <typename T>
 void so3_jacobian_coefficients(const Vec3<T>& phi, T& a, T& b) {
-  using std::cos;
   using std::sin;
   using std::sqrt;
   const T t2 = phi.squaredNorm();
@@ -356,7 +387,8 @@ void so3_jacobian_coefficients(const Vec3<T>& phi, T& a, T& b) {
     return;
   }
   const T t = sqrt(t2);
-  a = (T(1) - cos(t)) / t2;
+  const T sh = sin(t / T(2));
+  a = T(2) * sh * sh / t2;
   b = (t - sin(t)) / (t2 * t);
 }
 
