@@ -1,5 +1,6 @@
 #include "mova/core/allan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -145,20 +146,17 @@ AllanDeviation allan_deviation(const Eigen::Ref<const Eigen::VectorXd>& y, doubl
 
   // The derived figures need a positive curve; a constant input gives ADEV = 0 everywhere.
   if (kk == 0 || !(r.adev.minCoeff() > 0.0)) return r;
-  // The floor is the lowest point before the curve first rises again by more than twice its
-  // own scatter. Taking the global minimum instead would often pick one of the last few
-  // points, whose estimates have only a few degrees of freedom.
+  // The floor: the lowest point among those averaged over at least ten clusters (τ ≤ T/10,
+  // beyond which a handful of differences make the estimate scatter too much to trust).
+  const double record_s = static_cast<double>(n) * tau0;
+  Eigen::Index eligible = 0;
+  while (eligible < kk && r.tau_s[eligible] <= 0.1 * record_s) ++eligible;
+  eligible = std::max<Eigen::Index>(eligible, std::min<Eigen::Index>(kk, 2));
   Eigen::Index i_min = 0;
-  bool floor_found = false;
-  for (Eigen::Index j = 1; j < kk && !floor_found; ++j) {
-    if (r.adev[j] - 2.0 * r.adev_sigma[j] > r.adev[i_min]) {
-      floor_found = true;
-    } else if (r.adev[j] < r.adev[i_min]) {
-      i_min = j;
-    }
+  for (Eigen::Index j = 1; j < eligible; ++j) {
+    if (r.adev[j] < r.adev[i_min]) i_min = j;
   }
   r.tau_at_minimum_s = r.tau_s[i_min];
-  if (floor_found && i_min > 0) r.bias_instability = r.adev[i_min] / 0.664;  // IEEE 952
 
   const Eigen::VectorXd slope = log_slopes(r.tau_s, r.adev);
   std::vector<Eigen::Index> white;
@@ -166,6 +164,23 @@ AllanDeviation allan_deviation(const Eigen::Ref<const Eigen::VectorXd>& y, doubl
     if (std::abs(slope[i] + 0.5) <= options.slope_tolerance) white.push_back(i);
   }
   r.noise_density = fixed_slope_fit(r.tau_s, r.adev, r.adev_sigma, white, -0.5, 1.0);
+  // A floor is real when the curve there stands clearly above the white-noise line N/√τ: in
+  // pure white noise the lowest point lies on (or, being the lowest of many, just below) that
+  // line; where flicker or rate random walk takes over it is at least √2 above it.
+  if (r.noise_density && i_min > 0 &&
+      r.adev[i_min] > 1.25 * *r.noise_density / std::sqrt(r.tau_s[i_min])) {
+    // The lowest of several scattered points is biased low; the floor is the inverse-variance
+    // mean of the points statistically level with it (within two of their sigmas).
+    double sum = 0.0;
+    double weights = 0.0;
+    for (Eigen::Index j = 0; j < eligible; ++j) {
+      if (r.adev[j] - 2.0 * r.adev_sigma[j] > r.adev[i_min]) continue;
+      const double w = std::pow(r.adev[j] / r.adev_sigma[j], 2);
+      sum += w * r.adev[j];
+      weights += w;
+    }
+    r.bias_instability = sum / weights / 0.664;  // flicker floor = 0.664 B, IEEE 952
+  }
   std::vector<Eigen::Index> rrw;
   for (Eigen::Index i = i_min; i < kk; ++i) {
     if (std::abs(slope[i] - 0.5) <= options.slope_tolerance) rrw.push_back(i);

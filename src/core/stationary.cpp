@@ -144,9 +144,11 @@ StationaryResult detect_stationary(const Eigen::VectorXd& t_s,
   require_finite(gyr, "the gyroscope", kFix, "gyr_");
 
   r.rate_hz = static_cast<double>(n - 1) / (t_s[n - 1] - t_s[0]);
-  r.window_samples =
-      2 * static_cast<Eigen::Index>(std::lround(options.window_s * r.rate_hz / 2.0)) + 1;
-  r.window_samples = std::max<Eigen::Index>(r.window_samples, 3);
+  // Clamped in floating point first: a window or gap longer than the recording means "all of
+  // it", and the conversion to an integer must not overflow.
+  const double samples = static_cast<double>(n);
+  const double half_window = std::min(options.window_s * r.rate_hz / 2.0, samples);
+  r.window_samples = std::max<Eigen::Index>(2 * std::llround(half_window) + 1, 3);
 
   std::vector<char> rest(static_cast<std::size_t>(n), 1);
   if (r.used_gyr) {
@@ -172,7 +174,7 @@ StationaryResult detect_stationary(const Eigen::VectorXd& t_s,
 
   // A disturbance of d samples leaves a gap of d + window - 1 samples in the mask.
   const auto max_gap =
-      static_cast<Eigen::Index>(std::lround(options.max_gap_s * r.rate_hz)) + r.window_samples - 1;
+      std::llround(std::min(options.max_gap_s * r.rate_hz, samples)) + r.window_samples - 1;
   std::vector<StationarySegment> runs;
   for (Eigen::Index i = 0; i < n;) {
     if (!rest[i]) {

@@ -79,6 +79,18 @@ TEST(DetectStationary, RecoversSyntheticRestPeriods) {
   EXPECT_LT(r.gyr_norm_std[500], 0.01);
 }
 
+TEST(DetectStationary, AWindowLongerThanTheRecordingSpansAllOfIt) {
+  // 4000 samples with motion in them: one window over everything sees the motion, so nothing
+  // is at rest; an absurd window must not overflow the conversion to samples.
+  const Recording rec = synthetic_recording();
+  StationaryOptions options;
+  options.window_s = 1e300;
+  options.max_gap_s = 1e300;
+  const StationaryResult r = detect_stationary(rec, options);
+  EXPECT_EQ(r.window_samples, 2 * rec.size() + 1);
+  EXPECT_TRUE(r.segments.empty()) << r.brief_report();
+}
+
 TEST(DetectStationary, WorksWithTheAccelerometerAlone) {
   Recording rec = synthetic_recording();
   rec.imus[0].gyr.resize(0, 3);

@@ -81,3 +81,33 @@ def test_errors_are_raised_not_crashes():
         mova.allan_deviation(np.zeros(3), 1.0)
     with pytest.raises(mova.Error, match="neither accelerometer nor gyroscope"):
         mova.detect_stationary(np.arange(10.0))
+
+
+def _synthesise(rng, psd_one_sided, n, fs):
+    """A real signal of length n at fs with the given one-sided PSD (per rfft bin), random phase."""
+    spectrum = (rng.normal(size=psd_one_sided.size) + 1j * rng.normal(size=psd_one_sided.size))
+    spectrum *= np.sqrt(psd_one_sided * n * fs / 4.0)
+    spectrum[0] = 0.0
+    return np.fft.irfft(spectrum, n)
+
+
+def test_allan_recovers_white_noise_and_flicker_floor():
+    # IEEE 952: white rate noise N has the two-sided PSD N^2, a flicker floor B the two-sided
+    # PSD B^2 / (2 pi f); their ADEVs are N / sqrt(tau) and 0.664 B. One-sided = 2 x two-sided.
+    fs, n = 100.0, 2**20  # 2.9 h
+    f = np.fft.rfftfreq(n, 1.0 / fs)
+    density, instability = 2e-4, 1e-4
+    psd = np.full(f.size, 2.0 * density**2)
+    psd[1:] += instability**2 / (np.pi * f[1:])
+    estimates = []
+    for seed in range(1, 7):
+        a = mova.allan_deviation(_synthesise(np.random.default_rng(seed), psd, n, fs), fs)
+        # The white-noise line is fitted where it dominates (tau < 1 s): within 3 %.
+        assert a.noise_density == pytest.approx(density, rel=0.03)
+        assert a.bias_instability is not None
+        estimates.append(a.bias_instability)
+    # One flicker realisation's long-tau ADEV scatters by ~30 % (measured over 10 seeds: 0.62 to
+    # 1.10 of B); the mean of six is within 15 % (measured 0.94 B). Leaving out the 0.664 factor
+    # (0.64 B) or reading the floor off the white-noise region fails it.
+    assert all(0.5 * instability < b < 1.5 * instability for b in estimates)
+    assert np.mean(estimates) == pytest.approx(instability, rel=0.15)

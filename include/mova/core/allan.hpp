@@ -42,11 +42,14 @@ struct AllanDeviation {
   /// [u·√s] white-noise coefficient N = ADEV at τ = 1 s of the least-squares −½ line fitted
   /// through the short-τ points with slope ≈ −½; nullopt when there are none.
   std::optional<double> noise_density;
-  /// [u] bias instability B = ADEV floor / 0.664 (flicker floor, IEEE 952). The floor is the
-  /// lowest point before the curve first rises by more than 2·adev_sigma; nullopt when it
-  /// never does, or when the lowest point is the first (no −½ region before it).
+  /// [u] bias instability B = ADEV floor / 0.664 (flicker floor, IEEE 952). The floor is read
+  /// at the lowest point with τ ≤ T/10 (T the record length), as the inverse-variance mean of
+  /// the points within two sigmas of it; it counts only when it lies more than 1.25× above the
+  /// white-noise line N/√τ, so nullopt for a record too short to leave the white-noise region,
+  /// and when there is no −½ region before it. Flicker realisations scatter: expect ±30 %
+  /// from a few hours of data.
   std::optional<double> bias_instability;
-  double tau_at_minimum_s = 0.0;  ///< [s] τ of the floor (or of the lowest point before it)
+  double tau_at_minimum_s = 0.0;  ///< [s] τ of the lowest point with τ ≤ T/10
   /// [u/√s] rate-random-walk coefficient K = ADEV at τ = 3 s of the least-squares +½ line
   /// through the long-τ points with slope ≈ +½; nullopt when there are none.
   std::optional<double> rate_random_walk;
