@@ -51,6 +51,11 @@ void bind_sim(pybind11::module_& m) {
         d["velocity"] = s.truth.velocity;
         d["acc_bias"] = s.truth.acc_bias;
         d["gyr_bias"] = s.truth.gyr_bias;
+        d["mag_bias"] = s.truth.mag_bias;
+        d["mag_disturbed"] = s.truth.mag_disturbed;
+        d["acc_gain"] = s.sensor.acc.gain;
+        d["gyr_gain"] = s.sensor.gyr.gain;
+        d["mag_gain"] = s.sensor.mag.gain;
         d["g_up_n"] = s.g_up_n;
         d["m_n"] = s.m_n;
         d["acc_noise_std"] = s.acc_noise_std;
@@ -65,6 +70,9 @@ void bind_sim(pybind11::module_& m) {
       "Simulate a scenario (see scenario_names()). Returns a dict of arrays: t [s] (N), acc "
       "[m/s²], gyr [rad/s], mag [µT] (N×3, measured), true_q (N×4 [w x y z], q_ns), true_gyr, "
       "true_acc (specific force), true_mag, position [m], velocity [m/s], acc_bias, gyr_bias, "
-      "and the constants g_up_n, m_n, *_noise_std, rate_hz, frame.");
+      "mag_bias (N×3, the bias b of each sample), mag_disturbed (N, 1 where a magnetic "
+      "disturbance is present), and the constants acc_gain, gyr_gain, mag_gain (3×3 D, so that "
+      "y = D x + b + noise per sample, e.g. acc = true_acc @ acc_gain.T + acc_bias + e), g_up_n, "
+      "m_n, *_noise_std, rate_hz, frame.");
 }
 }  // namespace mova::python

@@ -1,10 +1,13 @@
 #include "mova/sim/scenarios.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <string>
 #include <utility>
 
+#include "checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
 #include "mova/sim/trajectory.hpp"
@@ -24,7 +27,8 @@ double pick_duration(const ScenarioOptions& o, std::string_view name, double def
   if (o.duration_s < minimum_s) {
     throw ConfigError("scenario '" + std::string(name) +
                       "': duration_s must be >= " + std::to_string(minimum_s) +
-                      " s (or 0 for the default " + std::to_string(default_s) + " s)");
+                      " s (or 0 for the default " + std::to_string(default_s) +
+                      " s). Fix: ask for a longer duration or for the default");
   }
   return o.duration_s;
 }
@@ -108,12 +112,12 @@ std::mutex& registry_mutex() {
 }  // namespace
 
 void ScenarioOptions::validate() const {
-  if (!(std::isfinite(rate_hz) && rate_hz > 0.0)) {
-    throw ConfigError("ScenarioOptions: rate_hz must be > 0");
-  }
-  if (!(std::isfinite(duration_s) && duration_s >= 0.0)) {
-    throw ConfigError("ScenarioOptions: duration_s must be >= 0 (0 = scenario default)");
-  }
+  detail::require(std::isfinite(rate_hz) && rate_hz > 0.0,
+                  "ScenarioOptions: rate_hz must be > 0 and finite" + detail::got(rate_hz) +
+                      ". Fix: use the sensor's sampling rate, e.g. 100");
+  detail::require(std::isfinite(duration_s) && duration_s >= 0.0,
+                  "ScenarioOptions: duration_s must be finite and >= 0 (0 = scenario default)" +
+                      detail::got(duration_s) + ". Fix: give the length in s, or 0");
 }
 
 SimulationOptions base_simulation_options(const ScenarioOptions& options) {

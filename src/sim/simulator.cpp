@@ -1,28 +1,34 @@
 #include "mova/sim/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
 #include <string>
 
+#include "checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
 
 namespace mova::sim {
 namespace {
 
+using detail::got;
+using detail::require;
+using detail::require_positive;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-void require(bool ok, const std::string& message) {
-  if (!ok) throw ConfigError(message);
+bool in_any(const std::vector<TimeInterval>& intervals, double t) {
+  return std::any_of(intervals.begin(), intervals.end(),
+                     [t](const TimeInterval& iv) { return iv.contains(t); });
 }
 
-bool in_any(const std::vector<TimeInterval>& intervals, double t) {
-  for (const TimeInterval& iv : intervals) {
-    if (t >= iv.start_s && t < iv.end_s) return true;
-  }
-  return false;
+void require_interval(const TimeInterval& iv, const std::string& name) {
+  require(std::isfinite(iv.start_s) && std::isfinite(iv.end_s) && iv.end_s > iv.start_s,
+          name + " needs finite start_s < end_s (got [" + detail::number(iv.start_s) + ", " +
+              detail::number(iv.end_s) +
+              ")). Fix: give the interval in s from the start of the recording");
 }
 
 /// State of one sensor channel while sampling: current bias and the per-sample constants.
@@ -69,13 +75,15 @@ Eigen::Vector3d TriadErrors::noise_std(double rate_hz) const {
 void TriadErrors::validate(std::string_view sensor) const {
   const std::string s(sensor);
   require(gain.allFinite() && std::abs(gain.determinant()) > 1e-6,
-          s + ": gain D must be finite and invertible (|det D| > 1e-6)");
-  require(bias.allFinite(), s + ": bias must be finite");
+          s + ": gain D must be finite and invertible (|det D| > 1e-6). Fix: use a matrix near "
+              "the identity");
+  require(bias.allFinite(), s + ": bias must be finite. Fix: give the bias in the sensor's unit");
   require(noise_density.allFinite() && (noise_density.array() >= 0.0).all(),
-          s + ": noise_density must be finite and >= 0 per axis");
+          s + ": noise_density must be finite and >= 0 per axis. Fix: 0 for no noise");
   require(bias_random_walk.allFinite() && (bias_random_walk.array() >= 0.0).all(),
-          s + ": bias_random_walk must be finite and >= 0 per axis");
-  require(range > 0.0, s + ": range must be > 0 (use infinity for no saturation)");
+          s + ": bias_random_walk must be finite and >= 0 per axis. Fix: 0 for a constant bias");
+  require(range > 0.0, s + ": range must be > 0" + got(range) +
+                           ". Fix: use the sensor's full scale, or infinity for no saturation");
 }
 
 SensorModel SensorModel::ideal() { return {}; }
@@ -107,32 +115,47 @@ void SensorModel::validate() const {
 }
 
 void SimulationOptions::validate() const {
-  require(std::isfinite(rate_hz) && rate_hz > 0.0, "SimulationOptions: rate_hz must be > 0");
-  require(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0,
-          "SimulationOptions: gravity_m_s2 must be > 0");
-  require(std::isfinite(field_strength_uT) && field_strength_uT > 0.0,
-          "SimulationOptions: field_strength_uT must be > 0");
-  require(dip_deg >= -90.0 && dip_deg <= 90.0, "SimulationOptions: dip_deg must be in [-90, 90]");
+  // The message keeps "rate_hz must be > 0" as its start: callers and tests look for it.
+  require(std::isfinite(rate_hz) && rate_hz > 0.0,
+          "SimulationOptions: rate_hz must be > 0 and finite" + got(rate_hz) +
+              ". Fix: use the sensor's sampling rate, e.g. 100");
+  require_positive(gravity_m_s2, "SimulationOptions: gravity_m_s2", "use kStandardGravity");
+  require_positive(field_strength_uT, "SimulationOptions: field_strength_uT",
+                   "use the local field, e.g. 50 uT");
+  require(dip_deg >= -90.0 && dip_deg <= 90.0, "SimulationOptions: dip_deg must be in [-90, 90]" +
+                                                   got(dip_deg) +
+                                                   ". Fix: use the local inclination, e.g. 65");
   require(dropout_probability >= 0.0 && dropout_probability < 1.0,
-          "SimulationOptions: dropout_probability must be in [0, 1)");
-  for (const TimeInterval& iv : dropouts) {
-    require(iv.end_s > iv.start_s, "SimulationOptions: each dropout needs end_s > start_s");
+          "SimulationOptions: dropout_probability must be in [0, 1)" + got(dropout_probability) +
+              ". Fix: 0 for no random dropouts");
+  for (std::size_t i = 0; i < dropouts.size(); ++i) {
+    require_interval(dropouts[i], "SimulationOptions: dropouts[" + std::to_string(i) + "]");
   }
-  for (const MagneticDisturbance& d : disturbances) {
-    require(d.interval.end_s > d.interval.start_s && d.field_n_uT.allFinite(),
-            "SimulationOptions: each disturbance needs end_s > start_s and a finite field");
+  for (std::size_t i = 0; i < disturbances.size(); ++i) {
+    const std::string name = "SimulationOptions: disturbances[" + std::to_string(i) + "]";
+    require_interval(disturbances[i].interval, name + ".interval");
+    require(disturbances[i].field_n_uT.allFinite(),
+            name + ".field_n_uT must be finite. Fix: give the added field in uT");
   }
   sensor.validate();
 }
 
 SimulatedRecording simulate(const Trajectory& trajectory, const SimulationOptions& options) {
   options.validate();
-  require(static_cast<bool>(trajectory.state) && trajectory.duration_s > 0.0,
-          "simulate: the trajectory needs a state function and duration_s > 0");
+  require(static_cast<bool>(trajectory.state),
+          "simulate: the trajectory has no state function. Fix: build it with one of the "
+          "trajectory functions (static_pose, random_motion, ...)");
+  require_positive(trajectory.duration_s, "simulate: the trajectory's duration_s",
+                   "give the trajectory a length in s");
   const double dt = 1.0 / options.rate_hz;
-  // floor with a little slack so that durations that are whole multiples of T keep the last sample.
-  const auto n_total =
-      static_cast<Eigen::Index>(std::floor(trajectory.duration_s * options.rate_hz + 1e-9)) + 1;
+  // floor with a little slack so that durations that are whole multiples of T keep the last
+  // sample. The count is checked as a double, before any conversion to an integer.
+  const double n_double = std::floor(trajectory.duration_s * options.rate_hz + 1e-9) + 1.0;
+  require(n_double <= kMaxSimulationSamples,
+          "simulate: duration_s * rate_hz gives " + detail::number(n_double) +
+              " samples, more than the cap kMaxSimulationSamples = 1e9. Fix: shorten the "
+              "trajectory or lower rate_hz");
+  const auto n_total = static_cast<Eigen::Index>(n_double);
 
   SimulatedRecording out;
   out.sensor = options.sensor;
@@ -160,6 +183,7 @@ SimulatedRecording simulate(const Trajectory& trajectory, const SimulationOption
   gt.velocity.resize(n_total, 3);
   gt.acc_bias.resize(n_total, 3);
   gt.gyr_bias.resize(n_total, 3);
+  gt.mag_bias.resize(n_total, 3);
   gt.mag_disturbed.resize(n_total);
 
   std::mt19937_64 rng(options.seed);
@@ -173,11 +197,19 @@ SimulatedRecording simulate(const Trajectory& trajectory, const SimulationOption
   for (Eigen::Index k = 0; k < n_total; ++k) {
     const double t = static_cast<double>(k) * dt;
     const PoseState s = trajectory.state(t);
-    const Matrix3d r_sn = rotation_matrix(s.q_ns).transpose();
+    const double q_norm = to_wxyz(s.q_ns).norm();
+    require(to_wxyz(s.q_ns).allFinite() && q_norm > 0.0 && s.omega_s.allFinite() &&
+                s.p_n.allFinite() && s.v_n.allFinite() && s.a_n.allFinite(),
+            "simulate: the trajectory's state at sample " + std::to_string(k) +
+                " (t = " + detail::number(t) +
+                " s) is not finite or has a zero quaternion. Fix: check the functions the "
+                "trajectory was built from");
+    const Eigen::Quaterniond q_ns = normalize(s.q_ns);
+    const Matrix3d r_sn = rotation_matrix(q_ns).transpose();
     Vector3d field_n = out.m_n;
     bool disturbed = false;
     for (const MagneticDisturbance& d : options.disturbances) {
-      if (t >= d.interval.start_s && t < d.interval.end_s) {
+      if (d.interval.contains(t)) {
         field_n += d.field_n_uT;
         disturbed = true;
       }
@@ -185,7 +217,7 @@ SimulatedRecording simulate(const Trajectory& trajectory, const SimulationOption
     // methods.md §0: f_s = R(q_ns)ᵀ (a_n + g_up).
     const Vector3d f_s = r_sn * (s.a_n + out.g_up_n);
     const Vector3d m_s = r_sn * field_n;
-    const Vector3d b_a = acc.bias, b_g = gyr.bias;
+    const Vector3d b_a = acc.bias, b_g = gyr.bias, b_m = mag.bias;
     // thesis (3.31): y = D x + b + e. Draw order is fixed (acc, gyr, mag, bias steps, dropout).
     const Vector3d y_a = acc.measure(f_s, rng, normal);
     const Vector3d y_g = gyr.measure(s.omega_s, rng, normal);
@@ -200,7 +232,7 @@ SimulatedRecording simulate(const Trajectory& trajectory, const SimulationOption
     imu.acc.row(kept) = y_a.transpose();
     imu.gyr.row(kept) = y_g.transpose();
     if (options.with_mag) imu.mag.row(kept) = y_m.transpose();
-    gt.q_ns.row(kept) = to_wxyz(normalize(s.q_ns)).transpose();
+    gt.q_ns.row(kept) = to_wxyz(q_ns).transpose();
     gt.gyr.row(kept) = s.omega_s.transpose();
     gt.acc.row(kept) = f_s.transpose();
     gt.mag.row(kept) = m_s.transpose();
@@ -208,6 +240,7 @@ SimulatedRecording simulate(const Trajectory& trajectory, const SimulationOption
     gt.velocity.row(kept) = s.v_n.transpose();
     gt.acc_bias.row(kept) = b_a.transpose();
     gt.gyr_bias.row(kept) = b_g.transpose();
+    gt.mag_bias.row(kept) = b_m.transpose();
     gt.mag_disturbed(kept) = disturbed ? 1.0 : 0.0;
     ++kept;
   }
@@ -217,8 +250,8 @@ SimulatedRecording simulate(const Trajectory& trajectory, const SimulationOption
   imu.gyr.conservativeResize(kept, 3);
   if (options.with_mag) imu.mag.conservativeResize(kept, 3);
   gt.q_ns.conservativeResize(kept, 4);
-  for (Samples3* m :
-       {&gt.gyr, &gt.acc, &gt.mag, &gt.position, &gt.velocity, &gt.acc_bias, &gt.gyr_bias}) {
+  for (Samples3* m : {&gt.gyr, &gt.acc, &gt.mag, &gt.position, &gt.velocity, &gt.acc_bias,
+                      &gt.gyr_bias, &gt.mag_bias}) {
     m->conservativeResize(kept, 3);
   }
   gt.mag_disturbed.conservativeResize(kept);
@@ -245,9 +278,10 @@ std::vector<ExtraColumn> truth_columns(const SimulatedRecording& sim) {
   const char* q_names[] = {"true_qw", "true_qx", "true_qy", "true_qz"};
   for (int i = 0; i < 4; ++i) cols.push_back({q_names[i], gt.q_ns.col(i)});
   const std::pair<const char*, const Samples3*> triads[] = {
-      {"true_gyr", &gt.gyr},          {"true_acc", &gt.acc},      {"true_mag", &gt.mag},
-      {"true_pos", &gt.position},     {"true_vel", &gt.velocity}, {"true_acc_bias", &gt.acc_bias},
-      {"true_gyr_bias", &gt.gyr_bias}};
+      {"true_gyr", &gt.gyr},           {"true_acc", &gt.acc},
+      {"true_mag", &gt.mag},           {"true_pos", &gt.position},
+      {"true_vel", &gt.velocity},      {"true_acc_bias", &gt.acc_bias},
+      {"true_gyr_bias", &gt.gyr_bias}, {"true_mag_bias", &gt.mag_bias}};
   const char* axes[] = {"_x", "_y", "_z"};
   for (const auto& [name, m] : triads) {
     for (int i = 0; i < 3; ++i) cols.push_back({std::string(name) + axes[i], m->col(i)});

@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/frames.hpp"
 #include "mova/core/rotation.hpp"
@@ -16,12 +17,14 @@
 namespace mova::sim {
 namespace {
 
+using detail::require;
+using detail::require_non_negative;
+using detail::require_positive;
+using detail::unit_quaternion;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
-void require(bool ok, const std::string& message) {
-  if (!ok) throw ConfigError(message);
-}
+constexpr int kMaxComponents = 1000;  // RandomMotionOptions::components, as documented
 
 /// Minimum-jerk step on τ ∈ [0, 1]: value, first and second derivative in τ. Zero rate and zero
 /// acceleration at both ends make every segment join smoothly.
@@ -38,9 +41,10 @@ Step smooth_step(double tau) {
 }  // namespace
 
 Trajectory static_pose(const Quaterniond& q_ns, double duration_s, const Vector3d& p_n) {
-  require(duration_s > 0.0, "static_pose: duration_s must be > 0");
+  require_positive(duration_s, "static_pose: duration_s", "give the length of the recording in s");
+  require(p_n.allFinite(), "static_pose: p_n must be finite. Fix: give a position in m");
   PoseState s;
-  s.q_ns = normalize(q_ns);
+  s.q_ns = unit_quaternion(q_ns, "static_pose: q_ns");
   s.p_n = p_n;
   return {[s](double) { return s; }, duration_s, "static pose"};
 }
@@ -52,14 +56,20 @@ Trajectory piecewise_rotations(const Quaterniond& q0_ns,
   auto starts = std::make_shared<std::vector<double>>();
   auto q_starts = std::make_shared<std::vector<Quaterniond>>();
   double t = 0.0;
-  Quaterniond q = normalize(q0_ns);
-  for (const RotationSegment& seg : segments) {
-    require(seg.duration_s > 0.0, "piecewise_rotations: every segment needs duration_s > 0");
+  Quaterniond q = unit_quaternion(q0_ns, "piecewise_rotations: q0_ns");
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const RotationSegment& seg = segments[i];
+    const std::string name = "piecewise_rotations: segment " + std::to_string(i);
+    require_positive(seg.duration_s, name + " duration_s", "give each segment a length in s");
+    require(seg.rotvec_s.allFinite(),
+            name + " rotvec_s must be finite. Fix: give the rotation vector in rad (zero = hold)");
     starts->push_back(t);
     q_starts->push_back(q);
     t += seg.duration_s;
     q = normalize(quat_mul(q, quat_from_rotvec<double>(seg.rotvec_s)));
   }
+  require(std::isfinite(t), "piecewise_rotations: the total duration_s overflows" + detail::got(t) +
+                                ". Fix: use shorter segments");
   auto segs = std::make_shared<std::vector<RotationSegment>>(segments);
   auto fn = [starts, q_starts, segs](double time) {
     const auto it = std::upper_bound(starts->begin(), starts->end(), time);
@@ -77,9 +87,11 @@ Trajectory piecewise_rotations(const Quaterniond& q0_ns,
 }
 
 void AxisRotationsOptions::validate() const {
-  require(initial_rest_s > 0.0, "AxisRotationsOptions: initial_rest_s must be > 0");
-  require(rotation_s > 0.0, "AxisRotationsOptions: rotation_s must be > 0");
-  require(pause_s > 0.0, "AxisRotationsOptions: pause_s must be > 0");
+  require_positive(initial_rest_s, "AxisRotationsOptions: initial_rest_s",
+                   "use a rest of a few seconds, e.g. 10");
+  require_positive(rotation_s, "AxisRotationsOptions: rotation_s",
+                   "use a few seconds per turn, e.g. 4");
+  require_positive(pause_s, "AxisRotationsOptions: pause_s", "use a pause of e.g. 3 s");
 }
 
 Trajectory axis_rotations(const Quaterniond& q0_ns, const AxisRotationsOptions& options) {
@@ -110,37 +122,51 @@ std::vector<Quaterniond> calibration_poses() {
 }
 
 void PoseSequenceOptions::validate() const {
-  require(hold_s > 0.0, "PoseSequenceOptions: hold_s must be > 0");
-  require(transition_s > 0.0, "PoseSequenceOptions: transition_s must be > 0");
+  require_positive(hold_s, "PoseSequenceOptions: hold_s", "hold each pose e.g. 5 s");
+  require_positive(transition_s, "PoseSequenceOptions: transition_s",
+                   "use e.g. 2 s per transition");
 }
 
 Trajectory pose_sequence(const std::vector<Quaterniond>& poses_ns,
                          const PoseSequenceOptions& options) {
   options.validate();
-  require(!poses_ns.empty(), "pose_sequence: at least one pose is required");
+  require(!poses_ns.empty(), "pose_sequence: at least one pose is required. Fix: pass poses_ns");
+  std::vector<Quaterniond> poses;
+  poses.reserve(poses_ns.size());
+  for (std::size_t i = 0; i < poses_ns.size(); ++i) {
+    poses.push_back(
+        unit_quaternion(poses_ns[i], "pose_sequence: poses_ns[" + std::to_string(i) + "]"));
+  }
   std::vector<RotationSegment> segs{{options.hold_s, Vector3d::Zero()}};
-  for (std::size_t i = 1; i < poses_ns.size(); ++i) {
+  for (std::size_t i = 1; i < poses.size(); ++i) {
     // Relative rotation in the sensor frame: q_i = q_{i-1} ⊙ exp_q(φ/2).
-    const Vector3d phi =
-        rotvec_from_quat(quat_mul(conjugate(normalize(poses_ns[i - 1])), normalize(poses_ns[i])));
+    const Vector3d phi = rotvec_from_quat(quat_mul(conjugate(poses[i - 1]), poses[i]));
     segs.push_back({options.transition_s, phi});
     segs.push_back({options.hold_s, Vector3d::Zero()});
   }
-  Trajectory traj = piecewise_rotations(poses_ns.front(), segs);
+  Trajectory traj = piecewise_rotations(poses.front(), segs);
   traj.description = std::to_string(poses_ns.size()) + " static poses with smooth rotations";
   return traj;
 }
 
 void RandomMotionOptions::validate() const {
-  require(initial_rest_s >= 0.0, "RandomMotionOptions: initial_rest_s must be >= 0");
-  require(ramp_s > 0.0, "RandomMotionOptions: ramp_s must be > 0");
-  require(duration_s > initial_rest_s, "RandomMotionOptions: duration_s must be > initial_rest_s");
-  require(angle_amplitude_rad >= 0.0, "RandomMotionOptions: angle_amplitude_rad must be >= 0");
-  require(position_amplitude_m >= 0.0, "RandomMotionOptions: position_amplitude_m must be >= 0");
-  require(min_frequency_hz > 0.0, "RandomMotionOptions: min_frequency_hz must be > 0");
-  require(max_frequency_hz >= min_frequency_hz,
-          "RandomMotionOptions: max_frequency_hz must be >= min_frequency_hz");
-  require(components >= 1, "RandomMotionOptions: components must be >= 1");
+  require_non_negative(initial_rest_s, "RandomMotionOptions: initial_rest_s",
+                       "use e.g. 5 s of rest (0 for none)");
+  require_positive(ramp_s, "RandomMotionOptions: ramp_s", "use a fade-in of e.g. 2 s");
+  require(std::isfinite(duration_s) && duration_s > initial_rest_s,
+          "RandomMotionOptions: duration_s must be finite and > initial_rest_s" +
+              detail::got(duration_s) + ". Fix: make the motion longer than the initial rest");
+  require_non_negative(angle_amplitude_rad, "RandomMotionOptions: angle_amplitude_rad",
+                       "use e.g. 0.8 rad (0 for no rotation)");
+  require_non_negative(position_amplitude_m, "RandomMotionOptions: position_amplitude_m",
+                       "use e.g. 0.2 m (0 for no translation)");
+  require_positive(min_frequency_hz, "RandomMotionOptions: min_frequency_hz", "use e.g. 0.1 Hz");
+  require(std::isfinite(max_frequency_hz) && max_frequency_hz >= min_frequency_hz,
+          "RandomMotionOptions: max_frequency_hz must be finite and >= min_frequency_hz" +
+              detail::got(max_frequency_hz) + ". Fix: use e.g. 1 Hz");
+  require(components >= 1 && components <= kMaxComponents,
+          "RandomMotionOptions: components must be in [1, " + std::to_string(kMaxComponents) +
+              "] (got " + std::to_string(components) + "). Fix: use a few, e.g. 3");
 }
 
 namespace {
@@ -176,7 +202,7 @@ Trajectory random_motion(const Quaterniond& q0_ns, const RandomMotionOptions& op
       (*sums)[k].phase.push_back(phase(rng));
     }
   }
-  const Quaterniond q0 = normalize(q0_ns);
+  const Quaterniond q0 = unit_quaternion(q0_ns, "random_motion: q0_ns");
   const double rest = options.initial_rest_s, ramp = options.ramp_s;
   auto fn = [sums, q0, rest, ramp](double t) {
     // Fade-in window w(t) times the sinusoid sums g(t): x = w g, ẋ = ẇ g + w ġ, ẍ = ẅ g + 2ẇ ġ + w
@@ -212,9 +238,11 @@ Trajectory random_motion(const Quaterniond& q0_ns, const RandomMotionOptions& op
 Trajectory from_pose_functions(std::function<Quaterniond(double)> q_ns,
                                std::function<Vector3d(double)> p_n, double duration_s,
                                std::string description) {
-  require(duration_s > 0.0, "from_pose_functions: duration_s must be > 0");
+  require_positive(duration_s, "from_pose_functions: duration_s",
+                   "give the length of the trajectory in s");
   require(static_cast<bool>(q_ns) && static_cast<bool>(p_n),
-          "from_pose_functions: both the orientation and the position function must be set");
+          "from_pose_functions: both the orientation and the position function must be set. Fix: "
+          "pass callables for q_ns(t) and p_n(t)");
   auto fn = [q_ns = std::move(q_ns), p_n = std::move(p_n)](double t) {
     constexpr double kHq = 1e-3;  // [s] balances O(h⁴) truncation against eps/h rounding
     constexpr double kHp = 2e-3;  // [s] larger: the second difference divides by h²

@@ -75,3 +75,26 @@ def test_shortest_arc_and_angle():
     assert abs(mova.angle_between(from_scipy(r1), from_scipy(r2))
                - (r1.inv() * r2).magnitude()) < 1e-12
     np.testing.assert_allclose(mova.cross_matrix(a) @ b, np.cross(a, b), atol=1e-15)
+
+
+def test_shortest_arc_near_antiparallel():
+    # b at ε from -a: R a = b to rounding (it was 4.4e-6 off at ε = 1e-10); the angle is π - ε.
+    a = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
+    u = np.cross(a, [1.0, 0.0, 0.0])
+    u /= np.linalg.norm(u)
+    for eps in (1e-7, 1e-10, 1e-14):
+        b = -np.cos(eps) * a + np.sin(eps) * u
+        b /= np.linalg.norm(b)
+        q = mova.shortest_arc(a, b)
+        assert np.linalg.norm(mova.rotation_matrix(q) @ a - b) < 1e-14
+        assert abs(mova.angle_between(np.array([1.0, 0, 0, 0]), q) - (np.pi - eps)) < 1e-14
+
+
+def test_euler_near_gimbal_lock_reconstructs_the_rotation():
+    # SciPy's own matrix of the intrinsic "XYZ" angles is the reference rotation.
+    for delta in (1e-6, 1e-9, 1e-12):
+        for sign in (1.0, -1.0):
+            r = Rotation.from_euler("XYZ", [0.4, sign * (np.pi / 2 - delta), -0.3])
+            e = mova.euler_from_quat(from_scipy(r))
+            np.testing.assert_allclose(
+                mova.rotation_matrix(mova.quat_from_euler(e)), r.as_matrix(), atol=1e-14)

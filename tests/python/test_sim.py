@@ -20,10 +20,16 @@ def test_static_specific_force_is_g_up_in_sensor_frame():
     r = Rotation.from_quat([q[1], q[2], q[3], q[0]]).as_matrix()
     g_up = np.array([0.0, 0.0, -9.80665])  # NED: up is -z
     np.testing.assert_allclose(s["true_acc"][0], r.T @ g_up, atol=1e-12)
-    # measured mean = D f + b (the default MEMS model has a bias); noise averages within 5σ/√n
-    resid = s["acc"] - s["acc_bias"] - s["true_acc"]
-    mean_err = np.abs(resid.mean(axis=0))
-    assert np.all(mean_err < 0.02 * 9.81 + 5 * s["acc_noise_std"] / np.sqrt(n))
+    # thesis (3.31): y = D f + b + e with the exported D and the per-sample b; what remains is
+    # the white noise, whose mean over n samples is within 5σ/√n (0.0027 m/s² here).
+    for name in ("acc", "gyr", "mag"):
+        resid = s[name] - (s["true_" + name] @ s[name + "_gain"].T + s[name + "_bias"])
+        bound = 5 * s[name + "_noise_std"] / np.sqrt(n)
+        assert np.all(np.abs(resid.mean(axis=0)) < bound), name
+    # the MEMS model's errors are present, so the check above is not trivially passed by D = I
+    assert np.abs(s["acc_gain"] - np.eye(3)).max() > 1e-3
+    assert np.abs(s["acc_bias"][0]).max() > 0.05
+    assert s["mag_disturbed"].shape == (n,) and not s["mag_disturbed"].any()
 
 
 def test_gyro_integration_matches_truth_with_scipy():

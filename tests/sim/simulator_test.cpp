@@ -5,8 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <limits>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
@@ -19,6 +24,8 @@ namespace {
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
 constexpr double kPi = std::numbers::pi;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 Quaterniond row_quat(const GroundTruth& gt, Eigen::Index k) {
   return from_wxyz<double>(gt.q_ns.row(k).transpose());
@@ -26,17 +33,41 @@ Quaterniond row_quat(const GroundTruth& gt, Eigen::Index k) {
 
 // Integrate the true gyro with the thesis increment q ← q ⊙ exp_q(T/2 · ω); ω over a step is
 // the mean of its end samples (second order in T). Returns the largest angle to the truth.
-double max_integration_error(const SimulatedRecording& sim) {
+// nav_frame = true integrates R(q) ω instead, the navigation-frame rate a frame mix-up in the
+// simulator would produce: the tests check that this gives an O(1) error, so that they can see
+// such a mix-up.
+double max_integration_error(const SimulatedRecording& sim, bool nav_frame = false) {
   const GroundTruth& gt = sim.truth;
   Quaterniond q = row_quat(gt, 0);
   double worst = 0.0;
+  auto rate = [&](Eigen::Index k) -> Vector3d {
+    const Vector3d w = gt.gyr.row(k).transpose();
+    return nav_frame ? Vector3d(row_quat(gt, k) * w) : w;  // Eigen's own rotation
+  };
   for (Eigen::Index k = 1; k < gt.gyr.rows(); ++k) {
     const double dt = sim.recording.t_s(k) - sim.recording.t_s(k - 1);
-    const Vector3d w = 0.5 * (gt.gyr.row(k - 1) + gt.gyr.row(k)).transpose();
+    const Vector3d w = 0.5 * (rate(k - 1) + rate(k));
     q = normalize(quat_mul(q, exp_q<double>(dt / 2 * w)));
     worst = std::max(worst, angle_between(q, row_quat(gt, k)));
   }
   return worst;
+}
+
+// A tilted, turned pose: with q0 = identity many frame mix-ups (R vs Rᵀ, sensor vs navigation
+// rate) give the same numbers.
+Quaterniond tilted_pose() { return quat_from_euler<double>(Vector3d(0.3, -0.5, 1.1)); }
+
+// Runs fn, which must throw ConfigError whose message contains every one of parts and a fix.
+template <typename F>
+void expect_config_error(F fn, std::initializer_list<const char*> parts) {
+  try {
+    fn();
+    ADD_FAILURE() << "no ConfigError; expected one mentioning " << *parts.begin();
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg;
+    EXPECT_NE(msg.find("Fix"), std::string::npos) << msg;
+  }
 }
 
 SimulationOptions ideal_options(double rate_hz = 100.0) {
@@ -70,14 +101,46 @@ TEST(Simulator, IntegratedTrueGyroReproducesTrueOrientation) {
   // the trapezoidal rate the integration error is O(T²), so halving T must quarter it.
   RandomMotionOptions ro;
   ro.duration_s = 20.0;
-  const Trajectory traj = random_motion(Quaterniond::Identity(), ro, 7);
-  const double e1000 = max_integration_error(simulate(traj, ideal_options(1000.0)));
+  const Trajectory traj = random_motion(tilted_pose(), ro, 7);
+  const SimulatedRecording s1000 = simulate(traj, ideal_options(1000.0));
+  const double e1000 = max_integration_error(s1000);
   const double e500 = max_integration_error(simulate(traj, ideal_options(500.0)));
-  EXPECT_LT(e1000, 2e-4);  // [rad] measured ~1e-5; a wrong-frame ω gives O(1) rad
+  EXPECT_LT(e1000, 2e-4);  // [rad] measured ~1e-5
   EXPECT_NEAR(e500 / e1000, 4.0, 0.6);
-  // The piecewise rotations (Paper I) too, at the default 100 Hz.
-  const SimulatedRecording rot = simulate(axis_rotations(Quaterniond::Identity()), ideal_options());
-  EXPECT_LT(max_integration_error(rot), 2e-4);
+  EXPECT_GT(max_integration_error(s1000, true), 0.1);  // a navigation-frame ω would be seen
+}
+
+TEST(Simulator, IntegratedTrueGyroOfPiecewiseRotations) {
+  // Partial turns about oblique sensor-frame axes from a tilted pose: after the first segment
+  // the orientation is far from q0, so a sensor/navigation-frame mix-up of ω (or of the
+  // composition order) changes the result by O(1) rad.
+  const Quaterniond q0 = tilted_pose();
+  const std::vector<RotationSegment> segs{{1.0, Vector3d::Zero()},
+                                          {2.0, Vector3d(1.1, 0.0, 0.0)},
+                                          {1.5, Vector3d(0.0, -0.8, 0.5)},
+                                          {2.0, Vector3d(0.4, 0.9, -1.3)},
+                                          {0.5, Vector3d::Zero()}};
+  const SimulatedRecording sim = simulate(piecewise_rotations(q0, segs), ideal_options());
+  // Each segment has a fixed axis, so only the trapezoid error in the angle θ(t) = s(τ) |φ|
+  // remains: T²/12 · max|θ''| mid-segment (it cancels at the ends, where s'' = 0). The largest is
+  // the last turn, |φ| = 1.63 rad over 2 s with max|s''| = 10/√3: 1e-4/12 · 1.63 · 5.77 / 4
+  // = 2.0e-5 rad; measured 2.02e-5.
+  EXPECT_LT(max_integration_error(sim), 2.5e-5);
+  EXPECT_GT(max_integration_error(sim, true), 0.1);
+  // The end pose against the product of the segments with Eigen's angle-axis (independent):
+  // q0 · R(φ1) · R(φ2) · R(φ3), each applied about the current sensor axes.
+  Quaterniond expected = q0;
+  for (const RotationSegment& s : segs) {
+    if (s.rotvec_s.norm() > 0) {
+      expected =
+          expected * Quaterniond(Eigen::AngleAxisd(s.rotvec_s.norm(), s.rotvec_s.normalized()));
+    }
+  }
+  const Eigen::Index n = sim.truth.q_ns.rows();
+  EXPECT_EQ(n, 701);  // 7 s at 100 Hz, both ends
+  EXPECT_LT(angle_between(row_quat(sim.truth, n - 1), expected), 1e-14);
+  // And the rate of the second segment, mid-way, is along sensor x with ṡ(½) |φ| / T.
+  EXPECT_LT((sim.truth.gyr.row(200).transpose() - Vector3d(1.875 * 1.1 / 2.0, 0, 0)).norm(), 1e-12);
 }
 
 TEST(Simulator, RotationScenarioEndsWhereItStarted) {
@@ -164,7 +227,9 @@ TEST(Simulator, SaturationClipsToRange) {
   SimulationOptions o = ideal_options();
   o.sensor.gyr.range = 1.0;  // [rad/s]; a 2π turn in 4 s peaks at 1.875 · 2π / 4 ≈ 2.95 rad/s
   const SimulatedRecording sim = simulate(axis_rotations(Quaterniond::Identity()), o);
-  EXPECT_NEAR(sim.truth.gyr.cwiseAbs().maxCoeff(), 1.875 * 2 * kPi / 4, 1e-3);
+  // The peak is at mid-turn, τ = ½ (t = 12 s, a sample), where ṡ = 1.875 exactly: exact to
+  // rounding.
+  EXPECT_NEAR(sim.truth.gyr.cwiseAbs().maxCoeff(), 1.875 * 2 * kPi / 4, 1e-12);
   EXPECT_EQ(sim.recording.imu().gyr.cwiseAbs().maxCoeff(), 1.0);
   // Below the range nothing changes.
   const Eigen::Array<bool, Eigen::Dynamic, 3> small = sim.truth.gyr.array().abs() < 1.0;
@@ -212,20 +277,29 @@ TEST(Simulator, MagneticFieldStrengthDipAndDisturbance) {
   o.field_strength_uT = 48.0;
   o.dip_deg = 67.0;
   o.disturbances = {{{2.0, 3.0}, Vector3d(20.0, 0.0, 0.0)}};
-  const SimulatedRecording sim = simulate(axis_rotations(Quaterniond::Identity()), o);
-  // The dip is the angle between the field and the horizontal, measured in the sensor frame via
-  // the true up direction R(q)ᵀ e_up: analytic 67° below horizontal.
-  const Eigen::Index k = 1500;  // t = 15 s, during the x-axis turn, no disturbance
-  const Vector3d up_s = rotation_matrix(row_quat(sim.truth, k)).transpose() * Vector3d::UnitZ();
+  // A tilted start and a sample in the middle of the x-axis turn (t = 11.5 s, 3/8 of the way
+  // through 10…14 s), so that R(q) and R(q)ᵀ differ and a mix-up shows.
+  const SimulatedRecording sim = simulate(axis_rotations(tilted_pose()), o);
+  // Analytic m_n in ENU: 48 µT towards north (+y), dipping 67° below the horizontal (−z).
+  const Vector3d m_n(0.0, 48.0 * std::cos(67.0 * kPi / 180), -48.0 * std::sin(67.0 * kPi / 180));
+  const Eigen::Index k = 1150;
+  const Quaterniond q = row_quat(sim.truth, k);
+  ASSERT_GT(angle_between(q, tilted_pose()), 0.5);  // mid-rotation indeed
   const Vector3d m = sim.truth.mag.row(k).transpose();
+  // methods.md §0: m_s = R(q_ns)ᵀ m_n; Eigen's conjugate rotation is the independent reference.
+  EXPECT_LT((m - q.conjugate() * m_n).norm(), 1e-12);
+  EXPECT_GT((m - q * m_n).norm(), 10.0);  // what R instead of Rᵀ would give: far off
+  // The dip, measured in the sensor frame against the true up direction R(q)ᵀ e_up.
+  const Vector3d up_s = q.conjugate() * Vector3d::UnitZ();
   EXPECT_NEAR(m.norm(), 48.0, 1e-12);
   EXPECT_NEAR(std::asin(-m.normalized().dot(up_s)) * 180 / kPi, 67.0, 1e-10);
   EXPECT_EQ(sim.truth.mag_disturbed(250), 1.0);
   EXPECT_EQ(sim.truth.mag_disturbed(300), 0.0);  // interval is half-open
-  EXPECT_NEAR((sim.truth.mag.row(250).transpose() -
-               Vector3d(20, 48 * std::cos(67 * kPi / 180), -48 * std::sin(67 * kPi / 180)))
-                  .norm(),
-              0.0, 1e-12);  // q = identity at t = 2.5 s: the sensor frame is ENU
+  // During the disturbance (t = 2.5 s, at rest in q0) the added field is in the navigation frame.
+  EXPECT_LT((sim.truth.mag.row(250).transpose() -
+             tilted_pose().conjugate() * (m_n + Vector3d(20.0, 0.0, 0.0)))
+                .norm(),
+            1e-12);
 }
 
 TEST(Simulator, NumericalDerivativesOfPoseFunctionsMatchAnalytic) {
@@ -287,6 +361,137 @@ TEST(Simulator, BadOptionsThrowConfigErrorsNamingTheConstraint) {
   EXPECT_THROW(static_cast<void>(simulate_scenario("rotations", {.duration_s = 5.0})), ConfigError);
 }
 
+TEST(Simulator, MagnetometerBiasRandomWalkIsInTheGroundTruth) {
+  SimulationOptions o = ideal_options();
+  o.sensor.mag.gain = SensorModel::mems().mag.gain;
+  o.sensor.mag.bias = Vector3d(12.0, -8.0, 5.0);
+  o.sensor.mag.bias_random_walk = Vector3d::Constant(0.1);  // [µT/√s]
+  const SimulatedRecording sim = simulate(static_pose(tilted_pose(), 600.0), o);
+  const Samples3& b = sim.truth.mag_bias;
+  const Eigen::Index n = b.rows();
+  ASSERT_EQ(n, 60001);
+  EXPECT_EQ(b.row(0).transpose(), o.sensor.mag.bias);  // b(0) is the configured bias
+  // Increment std = rw √T = 0.01 µT; s²/σ² within the 4.5σ χ² band 1 ± 4.5 √(2/(n−1)).
+  const Samples3 d = b.bottomRows(n - 1) - b.topRows(n - 1);
+  const double s2 = d.col(1).squaredNorm() / double(n - 1);
+  EXPECT_NEAR(s2 / 1e-4, 1.0, 4.5 * std::sqrt(2.0 / double(n - 1)));
+  // thesis (3.31): y_m = D_m m_s + b_m(k), with the bias of its own sample (no noise here).
+  const Samples3 pred = (sim.truth.mag * o.sensor.mag.gain.transpose()) + b;
+  EXPECT_LT((sim.recording.imu().mag - pred).cwiseAbs().maxCoeff(), 1e-12);
+  // The columns written with a recording carry it too.
+  const std::vector<ExtraColumn> cols = truth_columns(sim);
+  const auto it = std::find_if(cols.begin(), cols.end(),
+                               [](const ExtraColumn& c) { return c.name == "true_mag_bias_y"; });
+  ASSERT_NE(it, cols.end());
+  EXPECT_EQ(it->values, b.col(1));
+}
+
+TEST(Simulator, NonFiniteOrHugeOptionsAreConfigErrors) {
+  const Quaterniond q = Quaterniond::Identity();
+  const Trajectory one_s = static_pose(q, 1.0);
+  auto sim_with = [&](auto change) {
+    return [&one_s, change] {
+      SimulationOptions o = ideal_options();
+      change(o);
+      static_cast<void>(simulate(one_s, o));
+    };
+  };
+  // Sample count: duration × rate beyond the documented cap (1e9), finite or not, is refused
+  // before any conversion to an integer (it was UB, bad_alloc or an internal error).
+  expect_config_error([&] { static_cast<void>(simulate(static_pose(q, 1e300), ideal_options())); },
+                      {"samples", "kMaxSimulationSamples"});
+  expect_config_error(
+      [&] { static_cast<void>(simulate(static_pose(q, 1e7), ideal_options())); },  // 1e9 + 1
+      {"kMaxSimulationSamples"});
+  expect_config_error(sim_with([](SimulationOptions& o) { o.rate_hz = 1e300; }),
+                      {"kMaxSimulationSamples"});
+  expect_config_error(sim_with([](SimulationOptions& o) { o.rate_hz = kInf; }), {"rate_hz"});
+  expect_config_error(sim_with([](SimulationOptions& o) { o.rate_hz = kNan; }), {"rate_hz"});
+  expect_config_error(
+      [&] {
+        Trajectory t = one_s;
+        t.duration_s = kInf;
+        static_cast<void>(simulate(t, ideal_options()));
+      },
+      {"duration_s"});
+  expect_config_error([&] { static_cast<void>(static_pose(q, kInf)); }, {"duration_s"});
+  expect_config_error(sim_with([](SimulationOptions& o) { o.gravity_m_s2 = kInf; }),
+                      {"gravity_m_s2"});
+  expect_config_error(sim_with([](SimulationOptions& o) { o.field_strength_uT = kNan; }),
+                      {"field_strength_uT"});
+  expect_config_error(sim_with([](SimulationOptions& o) { o.dip_deg = kNan; }), {"dip_deg"});
+  expect_config_error(sim_with([](SimulationOptions& o) {
+                        o.dropouts = {{0.5, kInf}};
+                      }),
+                      {"dropouts[0]"});
+  expect_config_error(sim_with([](SimulationOptions& o) {
+                        o.disturbances = {{{0.0, 1.0}, Vector3d(kNan, 0, 0)}};
+                      }),
+                      {"disturbances[0].field_n_uT"});
+  expect_config_error(sim_with([](SimulationOptions& o) { o.sensor.acc.range = kNan; }),
+                      {"sensor.acc", "range"});
+  expect_config_error(sim_with([](SimulationOptions& o) { o.sensor.gyr.noise_density(1) = kInf; }),
+                      {"sensor.gyr", "noise_density"});
+  // Scenarios.
+  expect_config_error([] { static_cast<void>(simulate_scenario("static", {.duration_s = 1e300})); },
+                      {"kMaxSimulationSamples"});
+  expect_config_error([] { static_cast<void>(simulate_scenario("static", {.duration_s = kInf})); },
+                      {"duration_s"});
+  expect_config_error([] { static_cast<void>(simulate_scenario("static", {.rate_hz = kNan})); },
+                      {"rate_hz"});
+  // Trajectory options.
+  auto random_with = [&](auto change) {
+    return [&q, change] {
+      RandomMotionOptions ro;
+      change(ro);
+      static_cast<void>(random_motion(q, ro, 1));
+    };
+  };
+  expect_config_error(random_with([](RandomMotionOptions& r) { r.duration_s = kInf; }),
+                      {"duration_s"});
+  expect_config_error(random_with([](RandomMotionOptions& r) { r.angle_amplitude_rad = kInf; }),
+                      {"angle_amplitude_rad"});
+  expect_config_error(random_with([](RandomMotionOptions& r) { r.position_amplitude_m = kNan; }),
+                      {"position_amplitude_m"});
+  expect_config_error(random_with([](RandomMotionOptions& r) { r.min_frequency_hz = kNan; }),
+                      {"min_frequency_hz"});
+  expect_config_error(random_with([](RandomMotionOptions& r) { r.max_frequency_hz = kInf; }),
+                      {"max_frequency_hz"});
+  expect_config_error(random_with([](RandomMotionOptions& r) { r.ramp_s = kInf; }), {"ramp_s"});
+  expect_config_error(random_with([](RandomMotionOptions& r) { r.components = 1000000; }),
+                      {"components"});
+  expect_config_error(
+      [&] {
+        static_cast<void>(piecewise_rotations(q, {{1.0, Vector3d(kNan, 0, 0)}}));
+      },
+      {"segment 0", "rotvec_s"});
+  expect_config_error(
+      [&] {
+        static_cast<void>(
+            piecewise_rotations(q, {{1.0, Vector3d::Zero()}, {kInf, Vector3d::Zero()}}));
+      },
+      {"segment 1", "duration_s"});
+  expect_config_error([&] { static_cast<void>(axis_rotations(q, {.rotation_s = kInf})); },
+                      {"rotation_s"});
+  expect_config_error([&] { static_cast<void>(pose_sequence({q}, {.hold_s = kNan})); }, {"hold_s"});
+  // Quaternions: zero or non-finite ones are rejected, others normalised.
+  const Quaterniond zero(0, 0, 0, 0), nan(kNan, 0, 0, 0);
+  expect_config_error([&] { static_cast<void>(static_pose(zero, 1.0)); }, {"static_pose: q_ns"});
+  expect_config_error([&] { static_cast<void>(static_pose(nan, 1.0)); }, {"q_ns"});
+  expect_config_error([&] { static_cast<void>(axis_rotations(zero)); }, {"q0_ns"});
+  expect_config_error([&] { static_cast<void>(random_motion(nan, {}, 1)); }, {"q0_ns"});
+  expect_config_error([&] { static_cast<void>(pose_sequence({q, zero})); }, {"poses_ns[1]"});
+  const SimulatedRecording scaled =
+      simulate(static_pose(Quaterniond(0.0, 0.0, 0.0, 3.0), 1.0), ideal_options());
+  EXPECT_EQ(scaled.truth.q_ns.row(0), Eigen::RowVector4d(0, 0, 0, 1));  // normalised, exactly
+  // A user trajectory that produces NaN is named with its sample.
+  const Trajectory bad = from_pose_functions(
+      [](double t) { return t < 0.5 ? Quaterniond::Identity() : Quaterniond(kNan, 0, 0, 0); },
+      [](double) { return Vector3d::Zero(); }, 1.0, "bad");
+  expect_config_error([&] { static_cast<void>(simulate(bad, ideal_options())); },
+                      {"sample", "not finite"});
+}
+
 TEST(Scenarios, RegistryListsBuiltInsAndRejectsUnknownNames) {
   const std::vector<ScenarioInfo> names = scenario_names();
   for (const char* n : {"static", "rotations", "poses", "random-motion"}) {
@@ -318,8 +523,10 @@ TEST(Scenarios, DefaultSensorIsTheDocumentedMems) {
   EXPECT_NEAR(sim.gyr_noise_std(0), 0.01 * kPi / 180 * 10, 1e-15);
   EXPECT_EQ(sim.recording.provenance.format, "simulated");
   const std::vector<ExtraColumn> cols = truth_columns(sim);
-  ASSERT_EQ(cols.size(), 4U + 7U * 3U + 1U);
+  ASSERT_EQ(cols.size(), 4U + 8U * 3U + 1U);  // q, 8 triads (with true_mag_bias), disturbed
   EXPECT_EQ(cols[0].name, "true_qw");
+  EXPECT_EQ(cols[4 + 7 * 3].name, "true_mag_bias_x");
+  EXPECT_EQ(cols.back().name, "true_mag_disturbed");
   EXPECT_EQ(cols[0].values.size(), sim.recording.size());
   EXPECT_DOUBLE_EQ(cols[0].values(0), sim.truth.q_ns(0, 0));
 }

@@ -14,6 +14,10 @@
 /// and in a fixed order, the noise of acc, gyr, mag, the bias steps and the dropout draw, whether
 /// or not the sample is later dropped. The same seed and options give a bit-identical recording
 /// with the same build (std::normal_distribution is implementation-defined across libraries).
+///
+/// Validation: every option must be finite (the only infinity accepted is TriadErrors::range,
+/// meaning no saturation), the trajectory's duration too, and the recording may have at most
+/// kMaxSimulationSamples samples; each violation throws ConfigError naming the option and a fix.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -26,6 +30,11 @@
 #include "mova/sim/trajectory.hpp"
 
 namespace mova::sim {
+
+/// @brief Most samples simulate() produces, floor(duration_s · rate_hz) + 1 ≤ 1e9. Each sample
+///        takes ~310 bytes (recording and ground truth), so even the cap is ~310 GB: the cap
+///        guards the conversion to an index, and memory is usually the tighter limit.
+inline constexpr double kMaxSimulationSamples = 1e9;
 
 /// @brief Errors of one three-axis sensor: y = D x + b + e, clipped to ±range.
 ///
@@ -67,8 +76,11 @@ struct SensorModel {
 
 /// @brief A time interval [start_s, end_s).
 struct TimeInterval {
-  double start_s = 0.0;  ///< [s]
-  double end_s = 0.0;    ///< [s], > start_s
+  double start_s = 0.0;  ///< [s], finite
+  double end_s = 0.0;    ///< [s], finite, > start_s
+  /// @brief True when start_s ≤ t < end_s (half-open).
+  /// @param t_s time [s]
+  [[nodiscard]] bool contains(double t_s) const { return t_s >= start_s && t_s < end_s; }
 };
 
 /// @brief An extra magnetic field added in the navigation frame during an interval (e.g. a
@@ -80,10 +92,10 @@ struct MagneticDisturbance {
 
 /// @brief Everything simulate() needs besides the trajectory.
 struct SimulationOptions {
-  double rate_hz = 100.0;                  ///< [Hz] sampling rate, > 0
+  double rate_hz = 100.0;                  ///< [Hz] sampling rate, finite, > 0
   NavFrame frame = NavFrame::kEnu;         ///< navigation frame of q_ns, positions and fields
-  double gravity_m_s2 = kStandardGravity;  ///< [m/s²] |g|, > 0
-  double field_strength_uT = 50.0;         ///< [µT] |m_n|, > 0
+  double gravity_m_s2 = kStandardGravity;  ///< [m/s²] |g|, finite, > 0
+  double field_strength_uT = 50.0;         ///< [µT] |m_n|, finite, > 0
   double dip_deg = 65.0;  ///< [deg] inclination of m_n below horizontal, [−90, 90]
   std::vector<MagneticDisturbance> disturbances;  ///< magnetic disturbances, may overlap
   SensorModel sensor = SensorModel::mems();       ///< sensor errors
@@ -106,6 +118,7 @@ struct GroundTruth {
   Samples3 velocity;  ///< N×3 [m/s] velocity, navigation frame
   Samples3 acc_bias;  ///< N×3 [m/s²] accelerometer bias b_a at each sample
   Samples3 gyr_bias;  ///< N×3 [rad/s] gyroscope bias b_ω at each sample
+  Samples3 mag_bias;  ///< N×3 [µT] magnetometer bias b_m (hard iron) at each sample
   Eigen::VectorXd mag_disturbed;  ///< N, 1 where a magnetic disturbance is present, else 0
 };
 
@@ -127,12 +140,15 @@ struct SimulatedRecording {
 /// @param trajectory pose over time
 /// @param options sampling, frame, field, sensor errors, dropouts, seed
 /// @return recording (t_s[k] = k / rate_hz, minus dropped samples) and ground truth
+/// @throws ConfigError for invalid options, a trajectory without a finite duration_s > 0, more
+///         than kMaxSimulationSamples samples, or a trajectory state that is not finite
 [[nodiscard]] SimulatedRecording simulate(const Trajectory& trajectory,
                                           const SimulationOptions& options);
 
 /// @brief The ground truth as named columns for a CSV file: true_qw true_qx true_qy true_qz,
 ///        true_gyr_x.., true_acc_x.., true_mag_x.., true_pos_x.., true_vel_x..,
-///        true_acc_bias_x.., true_gyr_bias_x.., true_mag_disturbed; one value per sample.
+///        true_acc_bias_x.., true_gyr_bias_x.., true_mag_bias_x.., true_mag_disturbed; one value
+///        per sample.
 /// @param sim a simulated recording
 [[nodiscard]] std::vector<ExtraColumn> truth_columns(const SimulatedRecording& sim);
 

@@ -8,6 +8,10 @@
 /// position, velocity and acceleration of the sensor in the navigation frame. The built-in
 /// trajectories compute the rate and the acceleration analytically (exact to rounding); only
 /// from_pose_functions() differentiates numerically.
+///
+/// Every duration, amplitude, frequency, rotation vector and position given here must be finite
+/// (and in the range its comment states); every quaternion must be finite with a non-zero norm
+/// and is normalised. A violation throws ConfigError naming the option, its value and a fix.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -102,7 +106,7 @@ struct RandomMotionOptions {
   double position_amplitude_m = 0.2;  ///< [m] amplitude of each position component, ≥ 0
   double min_frequency_hz = 0.1;      ///< [Hz] lowest sinusoid frequency, > 0
   double max_frequency_hz = 1.0;      ///< [Hz] highest sinusoid frequency, ≥ min_frequency_hz
-  int components = 3;                 ///< sinusoids per axis, ≥ 1
+  int components = 3;                 ///< sinusoids per axis, in [1, 1000]
   /// @brief Throws ConfigError naming the violated constraint.
   void validate() const;
 };
