@@ -130,15 +130,8 @@ StationaryResult detect_stationary(const Eigen::VectorXd& t_s,
                        Location{}, "pass acc and gyr with one row per time stamp (or 0 rows)");
     }
   }
-  for (Eigen::Index i = 1; i < n; ++i) {
-    if (!(t_s[i] > t_s[i - 1])) {
-      Location where;
-      where.column_name = "t_s";
-      where.sample = i;
-      throw InputError("time stamps are not strictly increasing", where,
-                       "sort the samples and drop duplicated time stamps");
-    }
-  }
+  require_increasing(t_s, "the time stamps t_s", "sort the samples and drop duplicated time stamps",
+                     Location{{}, {}, {}, "t_s", {}});
   constexpr const char* kFix = "interpolate or drop the missing samples before detecting rest";
   require_finite(acc, "the accelerometer", kFix, "acc_");
   require_finite(gyr, "the gyroscope", kFix, "gyr_");

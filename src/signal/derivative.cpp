@@ -3,6 +3,7 @@
 #include <string>
 
 #include "checks.hpp"
+#include "mova/core/checks.hpp"
 
 namespace mova::signal {
 namespace {
@@ -49,14 +50,8 @@ Eigen::VectorXd gradient(const Eigen::Ref<const Eigen::VectorXd>& x,
   detail::require_finite(x, "the signal to differentiate");
   detail::require_finite(t_s, "the sample times");
   const Eigen::VectorXd h = t_s.tail(n - 1) - t_s.head(n - 1);
-  for (Eigen::Index k = 0; k < n - 1; ++k) {
-    if (!(h(k) > 0.0)) {
-      Location where;
-      where.sample = k + 1;
-      throw InputError("sample times are not strictly increasing", where,
-                       "sort the samples by time and drop duplicated time stamps");
-    }
-  }
+  require_increasing(t_s, "the sample times",
+                     "sort the samples by time and drop duplicated time stamps");
   Eigen::VectorXd d(n);
   // Derivative at the middle node of the parabola through three neighbouring samples.
   for (Eigen::Index k = 1; k + 1 < n; ++k) {

@@ -3,8 +3,12 @@
 /// @brief Input checks shared by every area, reporting through mova::InputError.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
+#include <span>
 #include <string_view>
+
+#include "mova/core/error.hpp"
 
 namespace mova {
 
@@ -20,5 +24,19 @@ void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& x, std::string_view
                     std::string_view fix,
                     std::optional<std::string_view> axis_prefix = std::nullopt,
                     Eigen::Index first_sample = 0);
+
+/// @brief Throws mova::InputError at the first time stamp of `t` that is not finite or not
+///        greater than the one before it. The message is "non-finite time stamp (nan) in
+///        <what>" or "repeated|decreasing time stamp (0.010000001 s after 0.0100000015 s) in
+///        <what>: time stamps must increase strictly" (values with 9 significant digits).
+/// @param t [s] time stamps, N×1
+/// @param what where `t` comes from, e.g. "the sample times", "the time column"
+/// @param fix what the user can do about it
+/// @param where file and column name for the message; the sample index (and, with
+///        `line_of_sample`, the line) of the offending stamp is filled in
+/// @param line_of_sample empty, or the 1-based file line of every sample (size N)
+void require_increasing(const Eigen::Ref<const Eigen::VectorXd>& t, std::string_view what,
+                        std::string_view fix, Location where = {},
+                        std::span<const std::int64_t> line_of_sample = {});
 
 }  // namespace mova
