@@ -2,10 +2,12 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <optional>
 #include <sstream>
 
 #include "mova/core/error.hpp"
+#include "mova/core/frames.hpp"
 #include "mova/io/reader.hpp"
 #include "text_table.hpp"
 
@@ -13,10 +15,9 @@ namespace mova::io {
 
 namespace {
 
-constexpr double kStandardGravity = 9.80665;  // [m/s²], the CGPM's standard value
-constexpr double kPi = 3.14159265358979323846;
-
-enum class Kind { kExtra, kTime, kAcc, kGyr, kMag };
+using detail::ColumnKind;
+using detail::ColumnRole;
+using detail::sensor_word;
 
 struct Unit {
   std::string_view suffix;
@@ -31,8 +32,8 @@ constexpr std::array<Unit, 4> kAccUnits{{{"m_s2", 1.0, false, "m/s²"},
                                          {"counts", 1.0, true, "counts"}}};
 constexpr std::array<Unit, 5> kGyrUnits{{{"rad_s", 1.0, false, "rad/s"},
                                          {"radps", 1.0, false, "rad/s"},
-                                         {"deg_s", kPi / 180.0, false, "deg/s"},
-                                         {"dps", kPi / 180.0, false, "deg/s"},
+                                         {"deg_s", std::numbers::pi / 180.0, false, "deg/s"},
+                                         {"dps", std::numbers::pi / 180.0, false, "deg/s"},
                                          {"counts", 1.0, true, "counts"}}};
 constexpr std::array<Unit, 4> kMagUnits{{{"ut", 1.0, false, "µT"},
                                          {"nt", 1e-3, false, "nT"},
@@ -54,75 +55,29 @@ std::string list_units(const std::array<Unit, N>& units) {
   return list;
 }
 
-std::string_view sensor_word(Kind kind) {
-  return kind == Kind::kAcc ? "acc" : kind == Kind::kGyr ? "gyr" : "mag";
-}
-
-const Unit* lookup_unit(Kind kind, std::string_view suffix) {
+const Unit* lookup_unit(ColumnKind kind, std::string_view suffix) {
   const std::string lower = detail::to_lower(suffix);
-  if (kind == Kind::kAcc) return find_unit(kAccUnits, lower);
-  if (kind == Kind::kGyr) return find_unit(kGyrUnits, lower);
+  if (kind == ColumnKind::kAcc) return find_unit(kAccUnits, lower);
+  if (kind == ColumnKind::kGyr) return find_unit(kGyrUnits, lower);
   return find_unit(kMagUnits, lower);
 }
 
-std::string known_units(Kind kind) {
-  if (kind == Kind::kAcc) return list_units(kAccUnits);
-  if (kind == Kind::kGyr) return list_units(kGyrUnits);
+std::string known_units(ColumnKind kind) {
+  if (kind == ColumnKind::kAcc) return list_units(kAccUnits);
+  if (kind == ColumnKind::kGyr) return list_units(kGyrUnits);
   return "uT, nT, gauss, au";
 }
 
-struct Role {
-  Kind kind = Kind::kExtra;
-  int imu = 0;         // 0 or 1
-  int axis = 0;        // 0 x, 1 y, 2 z
-  std::string suffix;  // as written, empty when the name has none
-  int time_rank = 0;   // 0 seconds, 1 timestamp_ms, 2 timestamp_ns
-  bool numbered = false;
-};
+// The CLI option and the ReadOptions member that state a sensor's unit.
+std::string unit_option(ColumnKind kind) {
+  const std::string word(sensor_word(kind));
+  return "--" + word + "-unit, ReadOptions::" + word + "_unit";
+}
 
-// What a (lower-case) header name denotes; sensor names must match exactly
-// <acc|gyr|gyro|mag>[1|2]_<x|y|z>[_<unit>], anything else is an extra column.
-Role classify(const std::string& lower) {
-  Role role;
-  if (lower == "t" || lower == "t_s" || lower == "time_s") {
-    role.kind = Kind::kTime;
-    return role;
-  }
-  if (lower == "timestamp_ms") {
-    role.kind = Kind::kTime;
-    role.time_rank = 1;
-    return role;
-  }
-  if (lower == "timestamp_ns") {
-    role.kind = Kind::kTime;
-    role.time_rank = 2;
-    return role;
-  }
-  static const std::array<std::pair<std::string_view, Kind>, 4> prefixes{
-      {{"acc", Kind::kAcc}, {"gyro", Kind::kGyr}, {"gyr", Kind::kGyr}, {"mag", Kind::kMag}}};
-  for (const auto& [prefix, kind] : prefixes) {
-    if (lower.rfind(prefix, 0) != 0) continue;
-    std::size_t pos = prefix.size();
-    int imu = 0;
-    bool numbered = false;
-    if (pos < lower.size() && (lower[pos] == '1' || lower[pos] == '2')) {
-      imu = lower[pos] - '1';
-      numbered = true;
-      ++pos;
-    }
-    if (pos + 1 >= lower.size() + 0 || lower[pos] != '_') return role;
-    const char axis = lower[pos + 1];
-    if (axis != 'x' && axis != 'y' && axis != 'z') return role;
-    pos += 2;
-    if (pos < lower.size() && lower[pos] != '_') return role;
-    role.kind = kind;
-    role.imu = imu;
-    role.numbered = numbered;
-    role.axis = axis - 'x';
-    role.suffix = pos < lower.size() ? lower.substr(pos + 1) : std::string();
-    return role;
-  }
-  return role;
+std::string number_text(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
 }
 
 std::string fmt(double value) {
@@ -135,18 +90,20 @@ std::string fmt(double value) {
 }  // namespace
 
 void ReadOptions::validate() const {
-  auto check_unit = [](const std::string& unit, Kind kind, const char* member) {
+  auto check_unit = [](const std::string& unit, ColumnKind kind) {
     if (!unit.empty() && lookup_unit(kind, unit) == nullptr) {
-      throw ConfigError(std::string("ReadOptions::") + member + " = '" + unit +
-                        "' is not a known unit; use one of: " + known_units(kind));
+      throw ConfigError("the " + std::string(sensor_word(kind)) + " unit '" + unit + "' (" +
+                        unit_option(kind) + ") is not known; use one of: " + known_units(kind));
     }
   };
-  check_unit(acc_unit, Kind::kAcc, "acc_unit");
-  check_unit(gyr_unit, Kind::kGyr, "gyr_unit");
-  check_unit(mag_unit, Kind::kMag, "mag_unit");
+  check_unit(acc_unit, ColumnKind::kAcc);
+  check_unit(gyr_unit, ColumnKind::kGyr);
+  check_unit(mag_unit, ColumnKind::kMag);
   if (!(rate_hz >= 0.0) || !std::isfinite(rate_hz)) {
-    throw ConfigError("ReadOptions::rate_hz must be finite and >= 0 (0 = no stated rate), got " +
-                      fmt(rate_hz));
+    throw ConfigError(
+        "the sampling rate (--rate, ReadOptions::rate_hz) must be finite and >= 0 Hz (0 = no "
+        "stated rate), got " +
+        fmt(rate_hz));
   }
   if (!(max_gap_periods > 1.0) || !std::isfinite(max_gap_periods)) {
     throw ConfigError("ReadOptions::max_gap_periods must be finite and > 1, got " +
@@ -159,14 +116,21 @@ void ReadOptions::validate() const {
 
 namespace detail {
 
-Recording read_csv_text(std::string_view text, const std::string& source, const std::string& format,
-                        const ReadOptions& options) {
-  options.validate();
-  Table table = read_header(text, source, options.delimiter);
+Recording read_csv_table(std::string_view text, Table table, const std::string& format,
+                         const ReadOptions& options) {
+  const std::string source = table.source;
   const std::size_t n_columns = table.names.size();
+  // The names as written in the file, for every message and Location; table.names become the
+  // names after ReadOptions::rename (what the columns are recognised and stored as).
+  const std::vector<std::string> file_names = table.names;
+  auto quoted_name = [&](std::size_t column) {
+    return "'" + file_names[column] + "'" +
+           (table.names[column] != file_names[column] ? " (read as '" + table.names[column] + "')"
+                                                      : "");
+  };
   auto header_location = [&](std::size_t column) {
     return Location{
-        source, table.header_line, static_cast<std::int64_t>(column + 1), table.names[column], {}};
+        source, table.header_line, static_cast<std::int64_t>(column + 1), file_names[column], {}};
   };
 
   Recording recording;
@@ -177,16 +141,16 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
   // ---- recognise the columns ----
   std::map<std::string, std::string> rename;
   for (const auto& [from, to] : options.rename) rename[to_lower(trim_field(from))] = to;
-  std::vector<Role> roles(n_columns);
+  std::vector<ColumnRole> roles(n_columns);
   std::vector<std::string> lower_names(n_columns);
   for (std::size_t c = 0; c < n_columns; ++c) {
     lower_names[c] = to_lower(table.names[c]);
     if (const auto it = rename.find(lower_names[c]); it != rename.end()) {
-      notes.push_back("column '" + table.names[c] + "' read as '" + it->second + "' (option)");
+      notes.push_back("column '" + table.names[c] + "' read as '" + it->second + "'");
       table.names[c] = it->second;
       lower_names[c] = to_lower(it->second);
     }
-    roles[c] = classify(lower_names[c]);
+    roles[c] = classify_column(lower_names[c]);
   }
   for (std::size_t c = 0; c < n_columns; ++c) {
     if (lower_names[c].empty()) {
@@ -195,8 +159,11 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
     }
     for (std::size_t d = 0; d < c; ++d) {
       if (lower_names[d] == lower_names[c]) {
-        throw InputError("duplicate column (also column " + std::to_string(d + 1) + ")",
-                         header_location(c), "rename or remove one of the two columns");
+        throw InputError("duplicate column " + quoted_name(c) + " (also column " +
+                             std::to_string(d + 1) + " " + quoted_name(d) + ")",
+                         header_location(c),
+                         "rename or remove one of the two columns (--column "
+                         "FILE_NAME=new_name, ReadOptions::rename)");
       }
     }
   }
@@ -204,17 +171,19 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
   // The time column: the best-ranked of the time names; the others become extra columns.
   std::optional<std::size_t> time_column;
   for (std::size_t c = 0; c < n_columns; ++c) {
-    if (roles[c].kind != Kind::kTime) continue;
+    if (roles[c].kind != ColumnKind::kTime) continue;
     if (time_column && roles[*time_column].time_rank == roles[c].time_rank) {
       throw InputError(
-          "two time columns ('" + table.names[*time_column] + "' and '" + table.names[c] + "')",
-          header_location(c), "remove one, or rename it (ReadOptions::rename)");
+          "two time columns (" + quoted_name(*time_column) + " and " + quoted_name(c) + ")",
+          header_location(c),
+          "remove one, or rename it (--column FILE_NAME=new_name, "
+          "ReadOptions::rename)");
     }
     if (!time_column || roles[c].time_rank < roles[*time_column].time_rank) time_column = c;
   }
   for (std::size_t c = 0; c < n_columns; ++c) {
-    if (roles[c].kind == Kind::kTime && c != *time_column) {
-      roles[c].kind = Kind::kExtra;
+    if (roles[c].kind == ColumnKind::kTime && c != *time_column) {
+      roles[c].kind = ColumnKind::kExtra;
       notes.push_back("'" + table.names[c] + "' kept as an extra column; '" +
                       table.names[*time_column] + "' is the time");
     }
@@ -226,29 +195,32 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
   bool plain = false;
   bool numbered = false;
   for (std::size_t c = 0; c < n_columns; ++c) {
-    const Role& role = roles[c];
-    if (role.kind != Kind::kAcc && role.kind != Kind::kGyr && role.kind != Kind::kMag) continue;
+    const ColumnRole& role = roles[c];
+    if (role.kind != ColumnKind::kAcc && role.kind != ColumnKind::kGyr &&
+        role.kind != ColumnKind::kMag) {
+      continue;
+    }
     (role.numbered ? numbered : plain) = true;
-    const auto sensor = static_cast<std::size_t>(role.kind) - static_cast<std::size_t>(Kind::kAcc);
-    const std::string& override_unit = role.kind == Kind::kAcc   ? options.acc_unit
-                                       : role.kind == Kind::kGyr ? options.gyr_unit
-                                                                 : options.mag_unit;
+    const auto sensor =
+        static_cast<std::size_t>(role.kind) - static_cast<std::size_t>(ColumnKind::kAcc);
+    const std::string& override_unit = role.kind == ColumnKind::kAcc   ? options.acc_unit
+                                       : role.kind == ColumnKind::kGyr ? options.gyr_unit
+                                                                       : options.mag_unit;
     const Unit* unit = nullptr;
     if (!override_unit.empty()) {
       unit = lookup_unit(role.kind, override_unit);
     } else if (role.suffix.empty()) {
-      unit = lookup_unit(role.kind, role.kind == Kind::kAcc   ? "m_s2"
-                                    : role.kind == Kind::kGyr ? "rad_s"
-                                                              : "ut");
+      unit = lookup_unit(role.kind, role.kind == ColumnKind::kAcc   ? "m_s2"
+                                    : role.kind == ColumnKind::kGyr ? "rad_s"
+                                                                    : "ut");
     } else {
       unit = lookup_unit(role.kind, role.suffix);
       if (unit == nullptr) {
-        throw InputError(
-            "unknown unit suffix '" + role.suffix + "' for " + std::string(sensor_word(role.kind)),
-            header_location(c),
-            "use one of " + known_units(role.kind) +
-                " as the suffix, or state the unit (ReadOptions::" +
-                std::string(sensor_word(role.kind)) + "_unit)");
+        throw InputError("unknown unit suffix '" + role.suffix + "' for " +
+                             std::string(sensor_word(role.kind)) + " in column " + quoted_name(c),
+                         header_location(c),
+                         "use one of " + known_units(role.kind) +
+                             " as the suffix, or state the unit (" + unit_option(role.kind) + ")");
       }
     }
     auto& cell =
@@ -256,8 +228,9 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
     if (cell) {
       throw InputError("duplicate column for " + std::string(sensor_word(role.kind)) +
                            (role.imu == 1 ? "2" : "") + " axis " +
-                           std::string(1, static_cast<char>('x' + role.axis)) + " (also column " +
-                           std::to_string(*cell + 1) + " '" + table.names[*cell] + "')",
+                           std::string(1, static_cast<char>('x' + role.axis)) + ": " +
+                           quoted_name(c) + " (also column " + std::to_string(*cell + 1) + " " +
+                           quoted_name(*cell) + ")",
                        header_location(c), "remove one of the two columns");
     }
     auto& sensor_unit = unit_of[static_cast<std::size_t>(role.imu)][sensor];
@@ -291,15 +264,20 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
         std::string have;
         std::string missing;
         for (std::size_t axis = 0; axis < 3; ++axis) {
-          const std::string axis_name = std::string(sensor_word(static_cast<Kind>(sensor + 2))) +
-                                        (numbered ? std::to_string(imu + 1) : "") + "_" +
-                                        static_cast<char>('x' + axis);
-          (axes[axis] ? have : missing) +=
-              (axes[axis] ? (have.empty() ? "" : ", ") : (missing.empty() ? "" : ", ")) + axis_name;
+          const std::string axis_name =
+              std::string(sensor_word(static_cast<ColumnKind>(sensor + 2))) +
+              (numbered ? std::to_string(imu + 1) : "") + "_" + static_cast<char>('x' + axis);
+          std::string& list = axes[axis] ? have : missing;
+          list += (list.empty() ? "" : ", ") + axis_name;
+          if (axes[axis] && table.names[*axes[axis]] != file_names[*axes[axis]]) {
+            list += " = '" + file_names[*axes[axis]] + "'";
+          }
         }
         throw InputError("column " + missing + " is missing (" + have + " present)",
                          Location{source, table.header_line, {}, missing, {}},
-                         "add the missing axis, or rename the columns (ReadOptions::rename)");
+                         "add the missing axis, or name the file's column for it (--column "
+                         "FILE_NAME=" +
+                             missing.substr(0, missing.find(',')) + ", ReadOptions::rename)");
       }
     }
   }
@@ -316,7 +294,9 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
   // ---- the numbers ----
   std::vector<std::size_t> integer_columns;
   if (time_column && roles[*time_column].time_rank > 0) integer_columns.push_back(*time_column);
-  read_rows(text, table, options.decimal_comma, integer_columns);
+  // A decimal comma cannot be told from a separator in a comma-separated file; with any other
+  // separator (phyphox's tab and semicolon exports, European spreadsheets) "1,5" is 1.5.
+  read_rows(text, table, options.decimal_comma || table.delimiter != ',', integer_columns);
   const auto n = static_cast<Eigen::Index>(table.rows());
   if (n == 0) {
     throw InputError("the file has a header but no data lines",
@@ -330,14 +310,22 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
   }
   auto cell_location = [&](std::size_t column, std::int64_t row) {
     return Location{source, table.line_of_row[static_cast<std::size_t>(row)],
-                    static_cast<std::int64_t>(column + 1), table.names[column], row};
+                    static_cast<std::int64_t>(column + 1), file_names[column], row};
   };
+  auto bad_value = [&](const BadCell& bad) {
+    return bad.text.empty() ? std::string("empty value")
+           : bad.out_of_range
+               ? "value '" + bad.text + "' is outside the range of a double (about ±1.8e308)"
+               : "non-numeric value '" + bad.text + "'";
+  };
+  const std::string number_fix =
+      table.delimiter == ','
+          ? "write a number in every time and sensor cell, with '.' as the decimal point (a "
+            "decimal comma is read when the separator is ';' or a tab)"
+          : "write a number in every time and sensor cell ('.' or ',' as the decimal point)";
   auto require_numeric = [&](std::size_t column) {
     if (const auto& bad = table.first_bad[column]) {
-      throw InputError(bad->text.empty() ? "empty value" : "non-numeric value '" + bad->text + "'",
-                       cell_location(column, bad->row),
-                       "write a number in every time and sensor cell (use '.' as the decimal "
-                       "point unless ReadOptions::decimal_comma)");
+      throw InputError(bad_value(*bad), cell_location(column, bad->row), number_fix);
     }
   };
 
@@ -351,17 +339,25 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
     if (rank == 0) {
       recording.t_s = Eigen::Map<const Eigen::VectorXd>(values.data(), n);
     } else {
-      const double scale = rank == 1 ? 1e-3 : 1e-9;
+      // Divided, not multiplied by 1e-3 / 1e-9 (not exact in binary): the result is the
+      // correctly rounded quotient.
+      const double per_second = rank == 1 ? 1e3 : 1e9;
       // Subtract in integers when possible: epoch nanoseconds exceed double's 2^53.
       if (table.ints_exact[0]) {
         const std::int64_t first = table.ints[0][0];
         for (Eigen::Index k = 0; k < n; ++k) {
-          recording.t_s(k) =
-              static_cast<double>(table.ints[0][static_cast<std::size_t>(k)] - first) * scale;
+          std::int64_t diff = 0;
+          if (__builtin_sub_overflow(table.ints[0][static_cast<std::size_t>(k)], first, &diff)) {
+            throw InputError("the time stamp is more than 2^63 units away from the first one (" +
+                                 std::to_string(first) + ")",
+                             cell_location(c, k),
+                             "repair the time stamp; it cannot belong to the same recording");
+          }
+          recording.t_s(k) = static_cast<double>(diff) / per_second;
         }
       } else {
         for (Eigen::Index k = 0; k < n; ++k) {
-          recording.t_s(k) = (values[static_cast<std::size_t>(k)] - values[0]) * scale;
+          recording.t_s(k) = (values[static_cast<std::size_t>(k)] - values[0]) / per_second;
         }
       }
       const std::string first_text =
@@ -370,12 +366,14 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
                       ", made relative to the first sample (its stamp " + first_text +
                       (rank == 1 ? " ms" : " ns") + " is t = 0)");
     }
-    check_time_stamps(recording.t_s, source, &table.line_of_row, table.names[c],
-                      options.max_gap_periods, options.allow_gaps);
+    const double median_dt =
+        check_time_stamps(recording.t_s, source, table.line_of_row, file_names[c],
+                          options.max_gap_periods, options.allow_gaps);
+    recording.nominal_rate_hz = 1.0 / median_dt;
     if (options.rate_hz > 0.0 && !options.resample) {
       notes.push_back("the stated rate " + fmt(options.rate_hz) +
                       " Hz is not used: the file has time stamps ('" + table.names[c] +
-                      "'); ask for resampling to interpolate onto that rate");
+                      "'); ask for resampling (--resample) to interpolate onto that rate");
     }
   } else if (options.rate_hz > 0.0) {
     recording.t_s =
@@ -385,14 +383,8 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
   } else {
     throw InputError("no time column", Location{source, table.header_line, {}, {}, {}},
                      "add a time column named t_s (seconds), timestamp_ms or timestamp_ns, "
-                     "rename one (ReadOptions::rename), or state the sampling rate "
-                     "(ReadOptions::rate_hz)");
-  }
-  if (recording.nominal_rate_hz == 0.0) {
-    std::vector<double> dt(static_cast<std::size_t>(n - 1));
-    for (Eigen::Index k = 1; k < n; ++k)
-      dt[static_cast<std::size_t>(k - 1)] = recording.t_s(k) - recording.t_s(k - 1);
-    recording.nominal_rate_hz = 1.0 / median(dt);
+                     "name one (--column FILE_NAME=t_s, ReadOptions::rename), or state the "
+                     "sampling rate (--rate, ReadOptions::rate_hz)");
   }
 
   // Sensors.
@@ -409,15 +401,16 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
         const std::vector<double>& values = table.values[c];
         for (Eigen::Index k = 0; k < n; ++k) {
           const double v = values[static_cast<std::size_t>(k)];
+          // Not mova::require_finite: the message needs the file line of the cell.
           if (!std::isfinite(v)) {
-            throw InputError("non-finite value '" + fmt(v) + "' in a sensor column",
+            throw InputError("non-finite value '" + number_text(v) + "' in a sensor column",
                              cell_location(c, k),
                              "sensor samples must be finite: remove the line, or repair the value");
           }
           matrix(k, static_cast<Eigen::Index>(axis)) = v * unit->scale;
         }
       }
-      const std::string who = std::string(sensor_word(static_cast<Kind>(sensor + 2))) +
+      const std::string who = std::string(sensor_word(static_cast<ColumnKind>(sensor + 2))) +
                               (n_imus == 2 ? std::to_string(imu + 1) : "");
       const bool overridden = !(sensor == 0   ? options.acc_unit
                                 : sensor == 1 ? options.gyr_unit
@@ -454,14 +447,13 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
 
   // Extra columns.
   for (std::size_t c = 0; c < n_columns; ++c) {
-    if (roles[c].kind != Kind::kExtra) continue;
+    if (roles[c].kind != ColumnKind::kExtra) continue;
     if (table.bad_count[c] == n) {
       notes.push_back("column '" + table.names[c] + "' dropped: it holds no numbers");
       continue;
     }
     if (const auto& bad = table.first_bad[c]) {
-      throw InputError(bad->text.empty() ? "empty value" : "non-numeric value '" + bad->text + "'",
-                       cell_location(c, bad->row),
+      throw InputError(bad_value(*bad), cell_location(c, bad->row),
                        "write a number (or nan) in every cell of a numeric column");
     }
     recording.extra.push_back(
@@ -470,13 +462,17 @@ Recording read_csv_text(std::string_view text, const std::string& source, const 
   return recording;
 }
 
+Recording read_csv_file(const std::filesystem::path& path, const ReadOptions& options) {
+  const LoadedText loaded = load_text(path);
+  return read_csv_table(loaded.text, read_header(loaded.text, path.string(), options.delimiter),
+                        loaded.gzip ? "csv.gz" : "csv", options);
+}
+
 }  // namespace detail
 
 Recording read_csv(const std::filesystem::path& path, const ReadOptions& options) {
   options.validate();
-  const std::string text = detail::load_text(path);
-  const bool gz = detail::to_lower(path.extension().string()) == ".gz";
-  return detail::read_csv_text(text, path.string(), gz ? "csv.gz" : "csv", options);
+  return detail::read_csv_file(path, options);
 }
 
 }  // namespace mova::io

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include "mova/core/error.hpp"
@@ -15,17 +16,14 @@ namespace mova::io {
 
 namespace {
 
-enum class Sensor { kAcc, kGyr, kMag };
+// The sensor of a file: kAcc, kGyr or kMag.
+using Sensor = detail::ColumnKind;
 
 struct SensorFile {
   Sensor sensor;
   std::filesystem::path path;
   Recording recording;
 };
-
-std::string_view sensor_prefix(Sensor sensor) {
-  return sensor == Sensor::kAcc ? "acc" : sensor == Sensor::kGyr ? "gyr" : "mag";
-}
 
 const Samples3& channel(const Recording& recording, Sensor sensor) {
   const ImuSamples& imu = recording.imu(0);
@@ -60,7 +58,7 @@ std::map<std::string, std::string> phyphox_names(const std::vector<std::string>&
     if (unit == "deg/s" || unit == "°/s") suffix = "deg_s";
     if (unit == "µt" || unit == "μt" || unit == "ut") suffix = "uT";
     if (suffix.empty()) continue;  // an unknown unit stays an extra column
-    rename[name] = std::string(sensor_prefix(sensor)) + "_" + axis + "_" + suffix;
+    rename[name] = std::string(detail::sensor_word(sensor)) + "_" + axis + "_" + suffix;
   }
   return rename;
 }
@@ -73,32 +71,40 @@ std::map<std::string, std::string> sensor_logger_names(Sensor sensor) {
                                                     : "uT";
   std::map<std::string, std::string> rename{{"seconds_elapsed", "t_s"}};
   for (const char axis : {'x', 'y', 'z'}) {
-    rename[std::string(1, axis)] = std::string(sensor_prefix(sensor)) + "_" + axis + "_" + unit;
+    rename[std::string(1, axis)] =
+        std::string(detail::sensor_word(sensor)) + "_" + axis + "_" + unit;
   }
   return rename;
 }
 
 SensorFile read_sensor_file(const std::filesystem::path& path, Sensor sensor, bool phyphox,
                             const ReadOptions& options) {
-  const std::string text = detail::load_text(path);
+  const detail::LoadedText loaded = detail::load_text(path);
+  detail::Table header = detail::read_header(loaded.text, path.string(), options.delimiter);
+  const std::int64_t header_line = header.header_line;
   ReadOptions file_options = options;
-  const detail::Table header = detail::read_header(text, path.string(), options.delimiter);
-  if (phyphox) {
-    file_options.rename = phyphox_names(header.names, sensor);
-    // phyphox's "semicolon" export is the one with decimal commas.
-    if (header.delimiter == ';' && options.delimiter == '\0') file_options.decimal_comma = true;
-  } else {
-    file_options.rename = sensor_logger_names(sensor);
-  }
   file_options.delimiter = header.delimiter;
-  Recording recording = detail::read_csv_text(text, path.string(), "csv", file_options);
+  // The app's names first; the user's renames (--column) win over them.
+  file_options.rename = phyphox ? phyphox_names(header.names, sensor) : sensor_logger_names(sensor);
+  for (const auto& [from, to] : options.rename) {
+    const std::string key = detail::to_lower(detail::trim_field(from));
+    std::erase_if(file_options.rename,
+                  [&](const auto& entry) { return detail::to_lower(entry.first) == key; });
+    file_options.rename[from] = to;
+  }
+  Recording recording = detail::read_csv_table(loaded.text, std::move(header),
+                                               loaded.gzip ? "csv.gz" : "csv", file_options);
   if (recording.imus.empty() || channel(recording, sensor).rows() == 0) {
-    throw InputError("no " + std::string(sensor_prefix(sensor)) + " x, y, z columns found",
-                     Location{path.string(), header.header_line, {}, {}, {}},
-                     phyphox ? "export the raw sensor data from phyphox as CSV (columns like "
-                               "\"Time (s)\", \"Acceleration x (m/s^2)\")"
-                             : "export from Sensor Logger as CSV (columns time, "
-                               "seconds_elapsed, z, y, x)");
+    const std::string word(detail::sensor_word(sensor));
+    throw InputError("no " + word + " x, y, z columns found",
+                     Location{path.string(), header_line, {}, {}, {}},
+                     (phyphox ? std::string("export the raw sensor data from phyphox as CSV "
+                                            "(columns like \"Time (s)\", \"Acceleration x "
+                                            "(m/s^2)\")")
+                              : std::string("export from Sensor Logger as CSV (columns time, "
+                                            "seconds_elapsed, z, y, x)")) +
+                         ", or name the file's columns (--column FILE_NAME=" + word +
+                         "_x_<unit>, ReadOptions::rename)");
   }
   return SensorFile{sensor, path, std::move(recording)};
 }
@@ -193,10 +199,7 @@ void require_folder(const std::filesystem::path& folder) {
   }
 }
 
-}  // namespace
-
-Recording read_phyphox(const std::filesystem::path& folder, const ReadOptions& options) {
-  options.validate();
+Recording phyphox_export(const std::filesystem::path& folder, const ReadOptions& options) {
   require_folder(folder);
   std::vector<SensorFile> files;
   const std::array<std::pair<std::string_view, Sensor>, 3> names{
@@ -222,8 +225,7 @@ Recording read_phyphox(const std::filesystem::path& folder, const ReadOptions& o
   return merge(std::move(files), folder, "phyphox", std::move(notes));
 }
 
-Recording read_sensor_logger(const std::filesystem::path& folder, const ReadOptions& options) {
-  options.validate();
+Recording sensor_logger_export(const std::filesystem::path& folder, const ReadOptions& options) {
   require_folder(folder);
   std::vector<SensorFile> files;
   std::vector<std::string> notes;
@@ -258,20 +260,19 @@ Recording read_sensor_logger(const std::filesystem::path& folder, const ReadOpti
   return merge(std::move(files), folder, "sensor-logger", std::move(notes));
 }
 
-namespace {
-
 Recording read_by_format(const std::filesystem::path& path, const ReadOptions& options) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    if (find_file(path, "TotalAcceleration.csv")) return read_sensor_logger(path, options);
+    if (find_file(path, "TotalAcceleration.csv")) return sensor_logger_export(path, options);
     for (const std::string_view name : {"Accelerometer.csv", "Gyroscope.csv", "Magnetometer.csv"}) {
       if (const auto file = find_file(path, name)) {
+        // The header is all that tells the two apps apart: read the start of the file only.
         const detail::Table header =
-            detail::read_header(detail::load_text(*file), file->string(), '\0');
+            detail::read_header(detail::load_head(*file, 1 << 16), file->string(), '\0');
         const bool logger = std::any_of(
             header.names.begin(), header.names.end(),
             [](const std::string& n) { return detail::to_lower(n) == "seconds_elapsed"; });
-        return logger ? read_sensor_logger(path, options) : read_phyphox(path, options);
+        return logger ? sensor_logger_export(path, options) : phyphox_export(path, options);
       }
     }
     throw InputError("the folder is not a phyphox or Sensor Logger export",
@@ -285,7 +286,7 @@ Recording read_by_format(const std::filesystem::path& path, const ReadOptions& o
            name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
   if (ends_with(".csv") || ends_with(".csv.gz") || ends_with(".txt") || ends_with(".txt.gz")) {
-    return read_csv(path, options);
+    return detail::read_csv_file(path, options);
   }
   if (ends_with(".zip")) {
     throw InputError("zip archives are not read directly", Location{path.string(), {}, {}, {}, {}},
@@ -298,6 +299,16 @@ Recording read_by_format(const std::filesystem::path& path, const ReadOptions& o
 }
 
 }  // namespace
+
+Recording read_phyphox(const std::filesystem::path& folder, const ReadOptions& options) {
+  options.validate();
+  return phyphox_export(folder, options);
+}
+
+Recording read_sensor_logger(const std::filesystem::path& folder, const ReadOptions& options) {
+  options.validate();
+  return sensor_logger_export(folder, options);
+}
 
 Recording read_recording(const std::filesystem::path& path, const ReadOptions& options) {
   options.validate();

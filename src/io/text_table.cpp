@@ -4,47 +4,54 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <memory>
 
+#include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova::io::detail {
 
 namespace {
 
-bool ends_with_gz(const std::filesystem::path& path) {
-  return to_lower(path.extension().string()) == ".gz";
-}
+using File = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
 
-std::string load_plain(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InputError("cannot open the file", Location{path.string(), {}, {}, {}, {}},
-                     "check the path and the read permission");
-  }
-  std::string text;
-  in.seekg(0, std::ios::end);
-  text.resize(static_cast<std::size_t>(in.tellg()));
-  in.seekg(0, std::ios::beg);
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  return text;
-}
-
-// Inflate with the raw zlib stream API (not gzread) so that a file that ends before the gzip
-// trailer is reported instead of silently yielding a shorter table.
-std::string load_gzip(const std::filesystem::path& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
-                                                       &std::fclose);
+File open_file(const std::filesystem::path& path) {
+  File file(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!file) {
     throw InputError("cannot open the file", Location{path.string(), {}, {}, {}, {}},
                      "check the path and the read permission");
   }
+  return file;
+}
+
+std::string read_rest(std::FILE* file, std::size_t max_bytes) {
+  std::string text;
+  std::array<char, 1 << 16> buffer{};
+  while (text.size() < max_bytes) {
+    const std::size_t want = std::min(buffer.size(), max_bytes - text.size());
+    const std::size_t got = std::fread(buffer.data(), 1, want, file);
+    if (got == 0) break;
+    text.append(buffer.data(), got);
+  }
+  return text;
+}
+
+bool all_zero(const unsigned char* data, std::size_t size) {
+  return std::all_of(data, data + size, [](unsigned char c) { return c == 0; });
+}
+
+// Inflate with the raw zlib stream API (not gzread) so that a file that ends before the gzip
+// trailer is reported instead of silently yielding a shorter table. Concatenated members are
+// valid gzip; zero bytes after the last member (tape or block padding) are ignored, as gzip -t
+// does.
+std::string load_gzip(std::FILE* file, const std::filesystem::path& path) {
   z_stream stream{};
   // 15 + 32: a zlib or gzip header, detected automatically.
   if (inflateInit2(&stream, 15 + 32) != Z_OK) {
@@ -54,7 +61,7 @@ std::string load_gzip(const std::filesystem::path& path) {
   std::vector<unsigned char> in_buffer(1 << 18);
   std::array<unsigned char, 1 << 18> out_buffer{};
   int status = Z_OK;
-  bool any_input = false;
+  bool padding = false;
   auto damaged = [&](const std::string& what) {
     inflateEnd(&stream);
     throw InputError(what, Location{path.string(), {}, {}, {}, {}},
@@ -62,14 +69,21 @@ std::string load_gzip(const std::filesystem::path& path) {
                      "check it with 'gzip -t'");
   };
   while (true) {
-    const std::size_t got = std::fread(in_buffer.data(), 1, in_buffer.size(), file.get());
+    const std::size_t got = std::fread(in_buffer.data(), 1, in_buffer.size(), file);
     if (got == 0) break;
-    any_input = true;
     stream.next_in = in_buffer.data();
     stream.avail_in = static_cast<uInt>(got);
     while (stream.avail_in > 0) {
       if (status == Z_STREAM_END) {
-        // A further gzip member follows (concatenated .gz files are valid gzip).
+        if (padding || stream.next_in[0] == 0) {
+          if (!all_zero(stream.next_in, stream.avail_in)) {
+            damaged("data after the zero padding that follows the compressed stream");
+          }
+          padding = true;
+          stream.avail_in = 0;
+          break;
+        }
+        // A further gzip member follows.
         inflateReset(&stream);
       }
       stream.next_out = out_buffer.data();
@@ -84,7 +98,7 @@ std::string load_gzip(const std::filesystem::path& path) {
     }
   }
   // Drain output that did not fit in the last call.
-  while (status == Z_OK && any_input) {
+  while (status == Z_OK) {
     stream.next_out = out_buffer.data();
     stream.avail_out = static_cast<uInt>(out_buffer.size());
     status = inflate(&stream, Z_NO_FLUSH);
@@ -92,7 +106,6 @@ std::string load_gzip(const std::filesystem::path& path) {
     text.append(reinterpret_cast<const char*>(out_buffer.data()), produced);
     if (produced == 0) break;
   }
-  if (!any_input) damaged("the .gz file is empty");
   if (status != Z_STREAM_END) damaged("the compressed stream ends early (truncated .gz)");
   inflateEnd(&stream);
   return text;
@@ -115,40 +128,146 @@ bool is_blank(std::string_view line) {
   return std::all_of(line.begin(), line.end(), [](char c) { return c == ' ' || c == '\t'; });
 }
 
-// Split on `delimiter`, honouring double quotes around a field (phyphox quotes its headers).
+// Split on `delimiter`. A double quote opens a quoted field (in which the delimiter is data and
+// "" is a quote) only as the field's first non-blank character; anywhere else it is an
+// ordinary character, so that a stray quote cannot swallow the rest of the line.
 template <typename Fn>
 std::size_t for_each_field(std::string_view line, char delimiter, Fn&& fn) {
   std::size_t index = 0;
   std::size_t start = 0;
-  bool quoted = false;
-  for (std::size_t i = 0; i <= line.size(); ++i) {
-    if (i < line.size() && line[i] == '"') quoted = !quoted;
-    if (i == line.size() || (!quoted && line[i] == delimiter)) {
-      fn(index++, line.substr(start, i - start));
-      start = i + 1;
+  const std::size_t n = line.size();
+  while (true) {
+    std::size_t i = start;
+    while (i < n && line[i] != delimiter && (line[i] == ' ' || line[i] == '\t')) ++i;
+    if (i < n && line[i] == '"') {
+      for (++i; i < n; ++i) {
+        if (line[i] != '"') continue;
+        if (i + 1 < n && line[i + 1] == '"') {
+          ++i;  // an escaped quote
+          continue;
+        }
+        ++i;  // the closing quote
+        break;
+      }
     }
+    while (i < n && line[i] != delimiter) ++i;
+    fn(index++, line.substr(start, i - start));
+    if (i >= n) break;
+    start = i + 1;
   }
   return index;
 }
 
-bool parse_double(std::string_view field, bool decimal_comma, double& out) {
-  if (field.empty()) return false;
-  std::array<char, 64> buffer{};
-  if (decimal_comma && field.find(',') != std::string_view::npos) {
-    if (field.size() >= buffer.size()) return false;
-    std::copy(field.begin(), field.end(), buffer.begin());
-    std::replace(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(field.size()), ',',
-                 '.');
-    field = std::string_view(buffer.data(), field.size());
+// A header name: trimmed, without its quotes, with "" inside a quoted name read as ".
+std::string header_name(std::string_view raw) {
+  std::string name(trim_field(raw));
+  const auto first = raw.find_first_not_of(" \t\r");
+  if (first != std::string_view::npos && raw[first] == '"') {
+    for (std::size_t at = name.find("\"\""); at != std::string::npos;
+         at = name.find("\"\"", at + 1)) {
+      name.erase(at, 1);
+    }
   }
-  const char* first = field.data();
-  const char* last = first + field.size();
-  if (*first == '+') ++first;  // from_chars rejects a leading '+', spreadsheets write it
-  const auto [end, error] = std::from_chars(first, last, out);
-  return error == std::errc{} && end == last;
+  return name;
 }
 
 }  // namespace
+
+bool parse_double(std::string_view field, bool decimal_comma, double& out, bool& out_of_range) {
+  out_of_range = false;
+  if (field.empty()) return false;
+  std::string copy;
+  if (decimal_comma && field.find(',') != std::string_view::npos) {
+    copy.assign(field);
+    std::replace(copy.begin(), copy.end(), ',', '.');
+    field = copy;
+  }
+  const char* first = field.data();
+  const char* last = first + field.size();
+  if (*first == '+') {  // from_chars rejects a leading '+', spreadsheets write it
+    ++first;
+    if (first == last || *first == '+' || *first == '-') return false;  // "+-1" is no number
+  }
+  const auto [end, error] = std::from_chars(first, last, out);
+  if (end != last) return false;
+  if (error == std::errc{}) return true;
+  if (error != std::errc::result_out_of_range) return false;
+  // from_chars leaves `out` alone when out of range; strtod tells underflow (±0 or a subnormal,
+  // accepted as strtod accepts it) from overflow (±HUGE_VAL).
+  const std::string terminated(first, last);
+  const double value = std::strtod(terminated.c_str(), nullptr);
+  if (std::isinf(value)) {
+    out_of_range = true;
+    return false;
+  }
+  out = value;
+  return true;
+}
+
+bool parse_integer(std::string_view field, std::int64_t& out) {
+  if (!field.empty() && field.front() == '+') {
+    field.remove_prefix(1);
+    if (field.empty() || field.front() == '+' || field.front() == '-') return false;
+  }
+  // "…001.0" as a spreadsheet writes an integer.
+  if (const std::size_t dot = field.find('.'); dot != std::string_view::npos) {
+    const std::string_view fraction = field.substr(dot + 1);
+    if (!std::all_of(fraction.begin(), fraction.end(), [](char c) { return c == '0'; })) {
+      return false;
+    }
+    field = field.substr(0, dot);
+  }
+  if (field.empty()) return false;
+  const auto [end, error] = std::from_chars(field.data(), field.data() + field.size(), out);
+  return error == std::errc{} && end == field.data() + field.size();
+}
+
+std::string_view sensor_word(ColumnKind kind) {
+  MOVA_ENSURE(kind == ColumnKind::kAcc || kind == ColumnKind::kGyr || kind == ColumnKind::kMag,
+              "sensor_word of a non-sensor column");
+  return kind == ColumnKind::kAcc ? "acc" : kind == ColumnKind::kGyr ? "gyr" : "mag";
+}
+
+ColumnRole classify_column(const std::string& lower) {
+  ColumnRole role;
+  if (lower == "t" || lower == "t_s" || lower == "time_s") {
+    role.kind = ColumnKind::kTime;
+    return role;
+  }
+  if (lower == "timestamp_ms" || lower == "timestamp_ns") {
+    role.kind = ColumnKind::kTime;
+    role.time_rank = lower == "timestamp_ms" ? 1 : 2;
+    return role;
+  }
+  static const std::array<std::pair<std::string_view, ColumnKind>, 4> prefixes{
+      {{"acc", ColumnKind::kAcc},
+       {"gyro", ColumnKind::kGyr},
+       {"gyr", ColumnKind::kGyr},
+       {"mag", ColumnKind::kMag}}};
+  for (const auto& [prefix, kind] : prefixes) {
+    if (lower.rfind(prefix, 0) != 0) continue;
+    std::size_t pos = prefix.size();
+    int imu = 0;
+    bool numbered = false;
+    if (pos < lower.size() && (lower[pos] == '1' || lower[pos] == '2')) {
+      imu = lower[pos] - '1';
+      numbered = true;
+      ++pos;
+    }
+    if (pos + 1 >= lower.size() || lower[pos] != '_') return role;
+    const char axis = lower[pos + 1];
+    if (axis != 'x' && axis != 'y' && axis != 'z') return role;
+    pos += 2;
+    if (pos < lower.size() && lower[pos] != '_') return role;
+    role.kind = kind;
+    role.imu = imu;
+    role.numbered = numbered;
+    role.axis = axis - 'x';
+    role.suffix = pos < lower.size() ? lower.substr(pos + 1) : std::string();
+    return role;
+  }
+  return role;
+}
 
 std::string to_lower(std::string_view text) {
   std::string lower(text);
@@ -171,14 +290,37 @@ std::string_view trim_field(std::string_view field) {
   return field;
 }
 
-std::string load_text(const std::filesystem::path& path) {
+LoadedText load_text(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw InputError(
         "no such file", Location{path.string(), {}, {}, {}, {}},
         "check the path; a recording is a .csv or .csv.gz file or an app-export folder");
   }
-  return ends_with_gz(path) ? load_gzip(path) : load_plain(path);
+  const File file = open_file(path);
+  std::array<unsigned char, 2> magic{};
+  const std::size_t got = std::fread(magic.data(), 1, magic.size(), file.get());
+  std::rewind(file.get());
+  // By content, not by name: a gzip file named .csv is read too.
+  if (got == 2 && magic[0] == 0x1f && magic[1] == 0x8b) return {load_gzip(file.get(), path), true};
+  if (to_lower(path.extension().string()) == ".gz") {
+    if (got == 0) {
+      throw InputError("the .gz file is empty", Location{path.string(), {}, {}, {}, {}},
+                       "the .gz file is incomplete: copy or download it again");
+    }
+    std::string plain = path.stem().string();
+    throw InputError("the file is named .gz but is not gzip data",
+                     Location{path.string(), {}, {}, {}, {}},
+                     "not gzip data: rename it to '" + plain +
+                         "' if it is plain text (e.g. .csv), "
+                         "or compress it with gzip");
+  }
+  return {read_rest(file.get(), std::numeric_limits<std::size_t>::max()), false};
+}
+
+std::string load_head(const std::filesystem::path& path, std::size_t max_bytes) {
+  const File file = open_file(path);
+  return read_rest(file.get(), max_bytes);
 }
 
 Table read_header(std::string_view text, const std::string& source, char delimiter) {
@@ -199,6 +341,14 @@ Table read_header(std::string_view text, const std::string& source, char delimit
                      "export the recording again; a CSV needs a header line such as "
                      "'t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2' and one line per sample");
   }
+  // A carriage return inside the first line: the lines end in CR only (classic Mac OS), which
+  // would otherwise read as one endless header line.
+  if (header.find('\r') != std::string_view::npos) {
+    throw InputError("line breaks are CR only", Location{source, line_number, {}, {}, {}},
+                     "convert the line breaks to LF (or CRLF), e.g. with "
+                     "tr '\\r' '\\n' < in.csv > out.csv, or save the file again with "
+                     "Unix (LF) or Windows (CRLF) line endings");
+  }
   if (delimiter == '\0') {
     delimiter = ',';
     if (header.find(',') == std::string_view::npos) {
@@ -211,7 +361,7 @@ Table read_header(std::string_view text, const std::string& source, char delimit
   table.delimiter = delimiter;
   table.header_line = line_number;
   for_each_field(header, delimiter, [&](std::size_t, std::string_view field) {
-    table.names.emplace_back(trim_field(field));
+    table.names.push_back(header_name(field));
   });
   return table;
 }
@@ -220,8 +370,12 @@ void read_rows(std::string_view text, Table& table, bool decimal_comma,
                const std::vector<std::size_t>& integer_columns) {
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   const std::size_t n_columns = table.names.size();
-  // Reserve from the line count so that the columns never reallocate.
-  const auto n_lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
+  // Reserve from the line count so that the columns rarely reallocate, but never more rows than
+  // the text can hold: a data row of c columns takes at least c bytes (c − 1 separators and a
+  // line break), so blank lines cannot inflate the reservation.
+  const auto n_lines =
+      std::min(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1,
+               text.size() / std::max<std::size_t>(n_columns, 1) + 1);
   table.values.assign(n_columns, {});
   for (auto& column : table.values) column.reserve(n_lines);
   table.first_bad.assign(n_columns, std::nullopt);
@@ -251,19 +405,18 @@ void read_rows(std::string_view text, Table& table, bool decimal_comma,
           if (index >= n_columns) return;
           const std::string_view field = trim_field(raw);
           double value = 0.0;
-          if (!parse_double(field, decimal_comma, value)) {
+          bool out_of_range = false;
+          if (!parse_double(field, decimal_comma, value, out_of_range)) {
             value = std::numeric_limits<double>::quiet_NaN();
             if (!table.first_bad[index]) {
-              table.first_bad[index] = BadCell{line_number, row, std::string(field)};
+              table.first_bad[index] = BadCell{line_number, row, std::string(field), out_of_range};
             }
             ++table.bad_count[index];
           }
           table.values[index].push_back(value);
           if (const int slot = integer_slot[index]; slot >= 0) {
             std::int64_t integer = 0;
-            const auto [end, error] =
-                std::from_chars(field.data(), field.data() + field.size(), integer);
-            if (error != std::errc{} || end != field.data() + field.size()) {
+            if (!parse_integer(field, integer)) {
               table.ints_exact[static_cast<std::size_t>(slot)] = false;
             }
             table.ints[static_cast<std::size_t>(slot)].push_back(integer);
@@ -301,7 +454,10 @@ Eigen::MatrixXd interpolate_rows(const Eigen::VectorXd& t, const Eigen::MatrixXd
   const Eigen::Index last = t.size() - 1;
   for (Eigen::Index i = 0; i < t_new.size(); ++i) {
     const double x = t_new(i);
-    // t_new is increasing in every caller, so the bracket only moves forward.
+    // Every caller keeps t_new inside the samples; below t(0) the bracket would extrapolate.
+    MOVA_ENSURE(x >= t(0) && x <= t(last) && (i == 0 || x >= t_new(i - 1)),
+                "interpolate_rows: the new times must be increasing and inside the samples");
+    // t_new is increasing, so the bracket only moves forward.
     while (j < last && t(j + 1) <= x) ++j;
     if (j == last) {
       out.row(i) = values.row(last);
@@ -318,43 +474,46 @@ Eigen::MatrixXd interpolate_rows(const Eigen::VectorXd& t, const Eigen::MatrixXd
   return out;
 }
 
-void check_time_stamps(const Eigen::VectorXd& t, const std::string& source,
-                       const std::vector<std::int64_t>* lines, const std::string& column_name,
-                       double max_gap_periods, bool allow_gaps) {
-  auto where = [&](Eigen::Index k) {
-    Location location{source, {}, {}, column_name, k};
-    if (lines != nullptr && static_cast<std::size_t>(k) < lines->size()) {
-      location.line = (*lines)[static_cast<std::size_t>(k)];
-    }
-    return location;
-  };
-  for (Eigen::Index k = 0; k < t.size(); ++k) {
-    if (!std::isfinite(t(k))) {
-      throw InputError("the time stamp is not finite", where(k),
-                       "remove or repair this line; time stamps must be finite numbers");
-    }
-    if (k > 0 && t(k) <= t(k - 1)) {
-      throw InputError(std::string(t(k) == t(k - 1) ? "repeated" : "decreasing") + " time stamp (" +
-                           std::to_string(t(k)) + " s after " + std::to_string(t(k - 1)) + " s)",
-                       where(k),
-                       "time stamps must increase strictly: sort the file by time, remove "
-                       "duplicated lines, or split the recording where the clock was reset");
+TimeSteps time_steps(const Eigen::VectorXd& t, double gap_periods) {
+  MOVA_ENSURE(t.size() >= 2, "time_steps needs two time stamps");
+  TimeSteps steps;
+  steps.dt.resize(static_cast<std::size_t>(t.size() - 1));
+  for (Eigen::Index k = 1; k < t.size(); ++k) {
+    steps.dt[static_cast<std::size_t>(k - 1)] = t(k) - t(k - 1);
+  }
+  steps.median_dt = median(steps.dt);
+  for (std::size_t k = 0; k < steps.dt.size(); ++k) {
+    if (steps.dt[k] > gap_periods * steps.median_dt) {
+      steps.gaps.push_back(TimeGap{static_cast<Eigen::Index>(k + 1), steps.dt[k]});
     }
   }
-  if (allow_gaps || t.size() < 3) return;
-  std::vector<double> dt(static_cast<std::size_t>(t.size() - 1));
-  for (Eigen::Index k = 1; k < t.size(); ++k) dt[static_cast<std::size_t>(k - 1)] = t(k) - t(k - 1);
-  const double period = median(dt);
-  for (std::size_t k = 0; k < dt.size(); ++k) {
-    if (dt[k] > max_gap_periods * period) {
-      throw InputError("a gap of " + std::to_string(dt[k]) + " s (" +
-                           std::to_string(dt[k] / period) +
-                           " median sample periods) in the time stamps",
-                       where(static_cast<Eigen::Index>(k + 1)),
-                       "split the recording at the gap, or allow gaps (ReadOptions::allow_gaps; "
-                       "'mova info' lists them)");
+  return steps;
+}
+
+double check_time_stamps(const Eigen::VectorXd& t, const std::string& source,
+                         const std::vector<std::int64_t>& lines, const std::string& column_name,
+                         double max_gap_periods, bool allow_gaps) {
+  require_increasing(t, "the time column",
+                     "repair or remove this line: time stamps must be finite and increase "
+                     "strictly; sort the file by time, remove duplicated lines, or split the "
+                     "recording where the clock was reset",
+                     Location{source, {}, {}, column_name, {}}, lines);
+  const TimeSteps steps = time_steps(t, max_gap_periods);
+  if (!allow_gaps && !steps.gaps.empty()) {
+    const TimeGap& gap = steps.gaps.front();
+    char what[160];
+    std::snprintf(what, sizeof what,
+                  "a gap of %.9g s (%.3g median sample periods) in the time stamps", gap.duration_s,
+                  gap.duration_s / steps.median_dt);
+    Location where{source, {}, {}, column_name, gap.sample};
+    if (static_cast<std::size_t>(gap.sample) < lines.size()) {
+      where.line = lines[static_cast<std::size_t>(gap.sample)];
     }
+    throw InputError(what, where,
+                     "split the recording at the gap, or accept gaps (--allow-gaps, "
+                     "ReadOptions::allow_gaps); 'mova info' lists them");
   }
+  return steps.median_dt;
 }
 
 }  // namespace mova::io::detail

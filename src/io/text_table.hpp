@@ -1,6 +1,7 @@
 #pragma once
 // Internal to src/io: loading text (plain or gzip), splitting a delimited table, parsing numbers,
-// linear interpolation and atomic file writing, shared by the readers and writers.
+// recognising column names, time-step statistics and linear interpolation, shared by the readers
+// and writers.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -12,30 +13,63 @@
 
 #include "mova/core/recording.hpp"
 #include "mova/io/reader.hpp"
+#include "mova/io/timing.hpp"
 
 namespace mova::io::detail {
 
-/// The whole content of a file; `.gz` files are inflated chunk by chunk. Throws InputError naming
-/// the file when it cannot be opened or the compressed stream is damaged or truncated.
-std::string load_text(const std::filesystem::path& path);
+/// The content of a file and whether it was gzip data (recognised by its magic bytes 1f 8b).
+struct LoadedText {
+  std::string text;
+  bool gzip = false;
+};
+
+/// The whole content of a file, inflated when it is gzip data (whatever its name). Throws
+/// InputError naming the file when it cannot be opened, when a `.gz` file is not gzip data, or
+/// when the compressed stream is damaged or truncated.
+LoadedText load_text(const std::filesystem::path& path);
+
+/// At most the first `max_bytes` bytes of an uncompressed file (to look at its header).
+std::string load_head(const std::filesystem::path& path, std::size_t max_bytes);
 
 /// Lower-case ASCII copy.
 std::string to_lower(std::string_view text);
 /// Without surrounding spaces, tabs, carriage returns and one pair of quotes.
 std::string_view trim_field(std::string_view field);
 
+/// What a column holds, by its name.
+enum class ColumnKind { kExtra, kTime, kAcc, kGyr, kMag };
+
+/// "acc", "gyr" or "mag" for kAcc, kGyr, kMag.
+std::string_view sensor_word(ColumnKind kind);
+
+/// The meaning of a column name (see classify_column).
+struct ColumnRole {
+  ColumnKind kind = ColumnKind::kExtra;
+  int imu = 0;         ///< 0 or 1
+  int axis = 0;        ///< 0 x, 1 y, 2 z
+  std::string suffix;  ///< unit suffix as written (lower case), empty when the name has none
+  int time_rank = 0;   ///< 0 seconds, 1 timestamp_ms, 2 timestamp_ns (lower wins)
+  bool numbered = false;
+};
+
+/// What a lower-case header name denotes: a time name (t, t_s, time_s, timestamp_ms,
+/// timestamp_ns), a sensor name <acc|gyr|gyro|mag>[1|2]_<x|y|z>[_<unit>], or an extra column.
+/// The one rule for read_csv and write_recording_csv.
+ColumnRole classify_column(const std::string& lower);
+
 /// A cell that did not parse as a number.
 struct BadCell {
-  std::int64_t line = 0;  ///< 1-based line in the file
-  std::int64_t row = 0;   ///< 0-based data row (= sample index)
-  std::string text;       ///< the cell, trimmed
+  std::int64_t line = 0;      ///< 1-based line in the file
+  std::int64_t row = 0;       ///< 0-based data row (= sample index)
+  std::string text;           ///< the cell, trimmed
+  bool out_of_range = false;  ///< a number, but beyond ±1.8e308
 };
 
 /// A delimited table with one header line, parsed column by column.
 struct Table {
   std::string source;                           ///< file name for messages
   char delimiter = ',';                         ///< the separator that was used
-  std::vector<std::string> names;               ///< header names, trimmed, as in the file
+  std::vector<std::string> names;               ///< header names, trimmed and unquoted
   std::vector<std::vector<double>> values;      ///< one vector per column (NaN where bad)
   std::vector<std::vector<std::int64_t>> ints;  ///< integer parse of the columns asked for
   std::vector<bool> ints_exact;                 ///< per asked-for column: every cell was an integer
@@ -47,7 +81,8 @@ struct Table {
 };
 
 /// Header of `text`: the names and, when `delimiter` is 0, the detected separator (',' unless the
-/// header has none and has ';' or a tab). Throws InputError for an empty file.
+/// header has none and has ';' or a tab). Throws InputError for an empty file and for CR-only
+/// line breaks.
 Table read_header(std::string_view text, const std::string& source, char delimiter);
 
 /// Parse the data rows of `text` into `table` (which read_header filled). Columns whose index is
@@ -56,23 +91,45 @@ Table read_header(std::string_view text, const std::string& source, char delimit
 void read_rows(std::string_view text, Table& table, bool decimal_comma,
                const std::vector<std::size_t>& integer_columns);
 
+/// Parse one trimmed cell as a double (leading '+' allowed, "1,5" when `decimal_comma`;
+/// underflow gives ±0 as strtod does). Returns false for anything else; `out_of_range` tells a
+/// number beyond the range of a double from a non-number.
+bool parse_double(std::string_view field, bool decimal_comma, double& out, bool& out_of_range);
+
+/// Parse one trimmed cell as a 64-bit integer; a leading '+' and a trailing ".0…" are allowed.
+bool parse_integer(std::string_view field, std::int64_t& out);
+
 /// numpy.interp-compatible linear interpolation of the rows of `values` (N×k, one row per
-/// sample at `t`) onto `t_new`; `t` strictly increasing and t_new inside [t(0), t(N-1)].
+/// sample at `t`) onto `t_new`; `t` strictly increasing, t_new increasing and inside
+/// [t(0), t(N-1)] (MOVA_ENSURE).
 Eigen::MatrixXd interpolate_rows(const Eigen::VectorXd& t, const Eigen::MatrixXd& values,
                                  const Eigen::VectorXd& t_new);
 
 /// Median of a copy of `values` (the mean of the two middle ones for an even count).
 double median(std::vector<double> values);
 
-/// Check that `t` is finite, strictly increasing and without gaps longer than
-/// `max_gap_periods` median periods (unless `allow_gaps`). `lines` (may be null) maps the sample
-/// index to the file line for the message.
-void check_time_stamps(const Eigen::VectorXd& t, const std::string& source,
-                       const std::vector<std::int64_t>* lines, const std::string& column_name,
-                       double max_gap_periods, bool allow_gaps);
+/// The steps of strictly increasing time stamps (at least two), their median and the steps
+/// longer than `gap_periods` median periods.
+struct TimeSteps {
+  std::vector<double> dt;  ///< [s] t(k+1) − t(k)
+  double median_dt = 0.0;  ///< [s]
+  std::vector<TimeGap> gaps;
+};
+TimeSteps time_steps(const Eigen::VectorXd& t, double gap_periods);
 
-/// The CSV reader on text already in memory; `format` is recorded in the provenance.
-Recording read_csv_text(std::string_view text, const std::string& source, const std::string& format,
-                        const ReadOptions& options);
+/// Check that `t` (column `column_name` of `source`) is finite, strictly increasing and, unless
+/// `allow_gaps`, without gaps longer than `max_gap_periods` median periods. `lines` (may be
+/// empty) maps the sample index to the file line for the message. Returns the median step [s].
+double check_time_stamps(const Eigen::VectorXd& t, const std::string& source,
+                         const std::vector<std::int64_t>& lines, const std::string& column_name,
+                         double max_gap_periods, bool allow_gaps);
+
+/// The CSV reader on text already in memory whose header `table` read_header parsed; `format`
+/// is recorded in the provenance. Does not validate `options` (the public readers do, once).
+Recording read_csv_table(std::string_view text, Table table, const std::string& format,
+                         const ReadOptions& options);
+
+/// read_csv without validating `options`.
+Recording read_csv_file(const std::filesystem::path& path, const ReadOptions& options);
 
 }  // namespace mova::io::detail

@@ -5,12 +5,21 @@
 #include <cstdio>
 #include <sstream>
 
+#include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 #include "text_table.hpp"
 
 namespace mova::io {
 
 namespace {
+
+// A step longer than this many median periods is a gap that resampling refuses to bridge: the
+// same threshold analyse_timing reports by default.
+const double kGapPeriods = TimingOptions{}.gap_periods;
+// Limits of a resampled grid: never more than this many samples, and never more than this
+// factor times the input (beyond a floor of 1e6 samples, ~72 MB for 9 channels).
+constexpr double kMaxResampledSamples = 1e9;
+constexpr double kMaxUpsampling = 1000.0;
 
 void require_two_samples(const Recording& recording) {
   if (recording.size() < 2) {
@@ -20,10 +29,19 @@ void require_two_samples(const Recording& recording) {
   }
 }
 
-std::vector<double> steps(const Eigen::VectorXd& t) {
-  std::vector<double> dt(static_cast<std::size_t>(t.size() - 1));
-  for (Eigen::Index k = 1; k < t.size(); ++k) dt[static_cast<std::size_t>(k - 1)] = t(k) - t(k - 1);
-  return dt;
+// Two samples, finite and strictly increasing time stamps.
+void require_time_stamps(const Recording& recording) {
+  require_two_samples(recording);
+  require_increasing(recording.t_s, "the recording's time stamps",
+                     "sort the samples by time, drop duplicated samples, or split the recording "
+                     "where the clock was reset",
+                     Location{recording.provenance.source, {}, {}, "t_s", {}});
+}
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
 }
 
 // Length of the longest run of identical consecutive samples in `column` whose value is not
@@ -94,24 +112,19 @@ void TimingOptions::validate() const {
 
 TimingReport analyse_timing(const Recording& recording, const TimingOptions& options) {
   options.validate();
-  require_two_samples(recording);
-  detail::check_time_stamps(recording.t_s, recording.provenance.source, nullptr, "t_s",
-                            options.gap_periods, /*allow_gaps=*/true);
-  const std::vector<double> dt = steps(recording.t_s);
+  require_time_stamps(recording);
+  detail::TimeSteps steps = detail::time_steps(recording.t_s, options.gap_periods);
+  const std::vector<double>& dt = steps.dt;
   TimingReport report;
   report.samples = recording.size();
-  report.median_dt_s = detail::median(dt);
+  report.median_dt_s = steps.median_dt;
   report.min_dt_s = *std::min_element(dt.begin(), dt.end());
   report.max_dt_s = *std::max_element(dt.begin(), dt.end());
   report.median_rate_hz = 1.0 / report.median_dt_s;
   report.regular = std::all_of(dt.begin(), dt.end(), [&](double d) {
     return std::abs(d - report.median_dt_s) <= options.regular_tolerance * report.median_dt_s;
   });
-  for (std::size_t k = 0; k < dt.size(); ++k) {
-    if (dt[k] > options.gap_periods * report.median_dt_s) {
-      report.gaps.push_back(TimeGap{static_cast<Eigen::Index>(k + 1), dt[k]});
-    }
-  }
+  report.gaps = std::move(steps.gaps);
   for (std::size_t i = 0; i < recording.imus.size(); ++i) {
     const ImuSamples& imu = recording.imus[i];
     find_saturation(imu.acc, i, "acc", options.saturation_min_run, report.saturation);
@@ -140,45 +153,71 @@ std::string TimingReport::brief_report() const {
 }
 
 double default_resample_rate_hz(const Recording& recording) {
-  require_two_samples(recording);
-  return std::max(1.0, std::round(1.0 / detail::median(steps(recording.t_s))));
+  require_time_stamps(recording);
+  return std::max(1.0, std::round(1.0 / detail::time_steps(recording.t_s, kGapPeriods).median_dt));
 }
 
 Recording resample(const Recording& recording, double rate_hz) {
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) {
-    throw ConfigError("the resampling rate must be finite and > 0 Hz, got " +
-                      std::to_string(rate_hz));
+    throw ConfigError("the resampling rate (--rate) must be finite and > 0 Hz, got " +
+                      number(rate_hz));
   }
-  require_two_samples(recording);
+  require_time_stamps(recording);
   // Interpolating across a gap would invent the samples that are missing.
-  const TimingReport timing = analyse_timing(recording);
-  if (!timing.gaps.empty()) {
-    const TimeGap& gap = timing.gaps.front();
-    throw InputError("cannot resample across a gap of " + std::to_string(gap.duration_s) +
+  const detail::TimeSteps steps = detail::time_steps(recording.t_s, kGapPeriods);
+  if (!steps.gaps.empty()) {
+    const TimeGap& gap = steps.gaps.front();
+    throw InputError("cannot resample across a gap of " + number(gap.duration_s) +
                          " s: the interpolated samples would be invented",
                      Location{recording.provenance.source, {}, {}, "t_s", gap.sample},
                      "split the recording at the gap and resample each part");
   }
+  const Eigen::Index n_in = recording.size();
   const double t0 = recording.t_s(0);
-  const double span = recording.duration_s();
+  const double t_end = recording.t_s(n_in - 1);
+  const double span = t_end - t0;
   // The grid stays inside the recording: no extrapolation. The tolerance keeps the last sample
-  // of a recording that is already on the grid despite rounding in span · rate.
-  const auto n = static_cast<Eigen::Index>(std::floor(span * rate_hz * (1.0 + 1e-12))) + 1;
-  Eigen::VectorXd t(n);
-  for (Eigen::Index k = 0; k < n; ++k)
-    t(k) = std::min(t0 + static_cast<double>(k) / rate_hz, recording.t_s(recording.size() - 1));
-
+  // of a recording that is already on the grid despite rounding in span · rate. Counted in
+  // double first, so that an absurd rate is refused instead of overflowing the integer.
+  const double count = std::floor(span * rate_hz * (1.0 + 1e-12)) + 1.0;
+  const double limit =
+      std::min(kMaxResampledSamples, std::max(1e6, kMaxUpsampling * static_cast<double>(n_in)));
+  if (!(count >= 2.0)) {
+    throw ConfigError("resampling at " + number(rate_hz) + " Hz over the recording's span of " +
+                      number(span) + " s gives " + number(count) +
+                      " sample; at least 2 are needed. Fix: choose a rate (--rate) above " +
+                      number(1.0 / span) + " Hz");
+  }
+  if (count > limit) {
+    throw ConfigError("resampling at " + number(rate_hz) + " Hz over the recording's span of " +
+                      number(span) + " s gives " + number(count) + " samples, more than the " +
+                      number(limit) + " allowed (" + number(kMaxUpsampling) + " × the " +
+                      std::to_string(n_in) + " samples read, at most " +
+                      number(kMaxResampledSamples) + "). Fix: choose a rate (--rate) of at most " +
+                      number(std::floor(limit / span)) + " Hz");
+  }
+  const auto n = static_cast<Eigen::Index>(count);
   Recording out;
-  out.t_s = t;
-  out.imus = recording.imus;
-  for (ImuSamples& imu : out.imus) {
-    for (Samples3* samples : {&imu.acc, &imu.gyr, &imu.mag}) {
-      if (samples->rows() > 0) *samples = detail::interpolate_rows(recording.t_s, *samples, t);
+  out.t_s.resize(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    out.t_s(k) = std::min(t0 + static_cast<double>(k) / rate_hz, t_end);
+  }
+  out.imus.resize(recording.imus.size());
+  for (std::size_t i = 0; i < recording.imus.size(); ++i) {
+    const ImuSamples& from = recording.imus[i];
+    ImuSamples& imu = out.imus[i];
+    imu.acc_unit = from.acc_unit;
+    imu.gyr_unit = from.gyr_unit;
+    imu.mag_unit = from.mag_unit;
+    for (const auto& [source, target] :
+         {std::pair{&from.acc, &imu.acc}, std::pair{&from.gyr, &imu.gyr},
+          std::pair{&from.mag, &imu.mag}}) {
+      if (source->rows() > 0) *target = detail::interpolate_rows(recording.t_s, *source, out.t_s);
     }
   }
   for (const ExtraColumn& column : recording.extra) {
-    out.extra.push_back(
-        ExtraColumn{column.name, detail::interpolate_rows(recording.t_s, column.values, t).col(0)});
+    out.extra.push_back(ExtraColumn{
+        column.name, detail::interpolate_rows(recording.t_s, column.values, out.t_s).col(0)});
   }
   out.nominal_rate_hz = rate_hz;
   out.resampled = true;
@@ -186,7 +225,7 @@ Recording resample(const Recording& recording, double rate_hz) {
   char note[160];
   std::snprintf(note, sizeof note,
                 "resampled by linear interpolation onto t0 + k / %.6g Hz (%ld samples, from %ld)",
-                rate_hz, static_cast<long>(n), static_cast<long>(recording.size()));
+                rate_hz, static_cast<long>(n), static_cast<long>(n_in));
   out.provenance.notes.emplace_back(note);
   return out;
 }

@@ -1,17 +1,21 @@
 #include "mova/io/writer.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "mova/core/error.hpp"
+#include "text_table.hpp"
 
 namespace mova::io {
 
@@ -38,18 +42,24 @@ void append_number(std::string& out, double value) {
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
-  // O_EXCL with a unique name instead of mkstemp: the file gets mode 0666 minus the umask, as
-  // any output file would, without touching the process-wide umask.
+  // Replacing a file keeps its permissions (a 0600 file stays private); a new file gets
+  // 0666 minus the umask, as any output file would.
+  struct stat existing {};
+  const bool replacing = ::stat(path.c_str(), &existing) == 0 && S_ISREG(existing.st_mode);
+  // O_EXCL with a unique name instead of mkstemp: no change of the process-wide umask needed.
   static std::atomic<unsigned> counter{0};
   std::string temporary;
   int fd = -1;
   for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    std::string suffix = ".tmp-";
+    suffix += std::to_string(::getpid());
+    suffix += '-';
+    suffix += std::to_string(counter.fetch_add(1));
+    // "." + name + suffix must stay within NAME_MAX: shorten the name part when needed.
     std::string name = ".";
     name += path.filename().string();
-    name += ".tmp-";
-    name += std::to_string(::getpid());
-    name += '-';
-    name += std::to_string(counter.fetch_add(1));
+    if (name.size() + suffix.size() > NAME_MAX) name.resize(NAME_MAX - suffix.size());
+    name += suffix;
     temporary = (folder / name).string();
     fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0 && errno != EEXIST) break;
@@ -70,6 +80,9 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     }
     written += static_cast<std::size_t>(n);
   }
+  if (replacing && ::fchmod(fd, existing.st_mode & 07777) != 0) {
+    abandon("cannot give the output the permissions of the file it replaces");
+  }
   if (::fsync(fd) != 0) abandon("cannot flush the output to disk");
   if (::close(fd) != 0) {
     const int error = errno;
@@ -80,6 +93,17 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     const int error = errno;
     ::unlink(temporary.c_str());
     fail(path, "cannot move the finished output into place", error);
+  }
+  // The rename is durable only once the folder's entry is on disk too.
+  const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    const bool synced = ::fsync(dir) == 0;
+    const int error = errno;
+    ::close(dir);
+    // EINVAL: the file system cannot sync folders (some network and FUSE ones); nothing to do.
+    if (!synced && error != EINVAL) {
+      fail(path, "the output is in place but its folder could not be flushed to disk", error);
+    }
   }
 }
 
@@ -92,7 +116,7 @@ void write_csv_table(const std::filesystem::path& path, const std::vector<std::s
   std::string out;
   out.reserve(static_cast<std::size_t>(columns.size()) * 20 + 256);
   for (std::size_t c = 0; c < names.size(); ++c) {
-    if (names[c].find_first_of(",\"\n") != std::string::npos) {
+    if (names[c].find_first_of(",\"\n\r") != std::string::npos) {
       throw ConfigError("write_csv_table: the column name '" + names[c] +
                         "' contains a comma, quote or line break");
     }
@@ -113,7 +137,7 @@ void write_csv_table(const std::filesystem::path& path, const std::vector<std::s
 void write_recording_csv(const std::filesystem::path& path, const Recording& recording) {
   const Eigen::Index n = recording.size();
   std::vector<std::string> names{"t_s"};
-  std::vector<std::pair<const Samples3*, std::string>> blocks;
+  std::vector<const Samples3*> blocks;
   const bool numbered = recording.imus.size() > 1;
   for (std::size_t i = 0; i < recording.imus.size(); ++i) {
     const ImuSamples& imu = recording.imus[i];
@@ -132,22 +156,48 @@ void write_recording_csv(const std::filesystem::path& path, const Recording& rec
       for (const char axis : {'x', 'y', 'z'}) {
         names.push_back(std::string(prefix) + number + "_" + axis + "_" + std::string(suffix));
       }
-      blocks.emplace_back(samples, "");
+      blocks.push_back(samples);
     }
   }
+  // Every extra column must come back from read_csv as that extra column: the reader's own
+  // classification decides, and names are compared as it compares them (trimmed, any case).
+  std::set<std::string> taken;
+  for (const std::string& name : names) taken.insert(detail::to_lower(name));
   for (const ExtraColumn& column : recording.extra) {
+    const std::string where = "write_recording_csv: extra column '" + column.name + "'";
     if (column.values.size() != n) {
-      throw ConfigError("write_recording_csv: extra column '" + column.name + "' has " +
-                        std::to_string(column.values.size()) + " values for " + std::to_string(n) +
-                        " time stamps");
+      throw ConfigError(where + " has " + std::to_string(column.values.size()) + " values for " +
+                        std::to_string(n) + " time stamps");
+    }
+    if (column.name.empty() || detail::trim_field(column.name) != column.name) {
+      throw ConfigError(where +
+                        " has an empty name or one with surrounding blanks or quotes; give it a "
+                        "plain name");
+    }
+    const std::string lower = detail::to_lower(column.name);
+    const detail::ColumnRole role = detail::classify_column(lower);
+    // timestamp_ms / _ns come back as extra columns beside t_s (which outranks them).
+    const bool reads_as_extra = role.kind == detail::ColumnKind::kExtra ||
+                                (role.kind == detail::ColumnKind::kTime && role.time_rank > 0);
+    if (!reads_as_extra) {
+      throw ConfigError(where + " would be read back as a " +
+                        (role.kind == detail::ColumnKind::kTime
+                             ? std::string("time")
+                             : "sensor (" + std::string(detail::sensor_word(role.kind)) + ")") +
+                        " column; rename it (e.g. 'extra_" + column.name + "')");
+    }
+    if (!taken.insert(lower).second) {
+      throw ConfigError(where +
+                        " has the name of another column (names are compared ignoring case); "
+                        "give every column its own name");
     }
     names.push_back(column.name);
   }
   Eigen::MatrixXd table(n, static_cast<Eigen::Index>(names.size()));
   table.col(0) = recording.t_s;
   Eigen::Index c = 1;
-  for (const auto& block : blocks) {
-    table.middleCols(c, 3) = *block.first;
+  for (const Samples3* block : blocks) {
+    table.middleCols(c, 3) = *block;
     c += 3;
   }
   for (const ExtraColumn& column : recording.extra) table.col(c++) = column.values;

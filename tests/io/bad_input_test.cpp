@@ -71,7 +71,13 @@ TEST_F(BadInput, NanAndInfInSensorColumns) {
                ":3:2 (column 'acc_x_m_s2', sample 1)");
   expect_error(std::string(kHeader) + "0,1,2,3\n0.01,1,2,inf\n0.02,1,2,3\n", "non-finite value",
                ":3:4");
-  expect_error(std::string(kHeader) + "0,1,2,3\nnan,1,2,3\n", "time stamp is not finite", ":3");
+  expect_error(std::string(kHeader) + "0,1,2,3\nnan,1,2,3\n", "non-finite time stamp", ":3");
+}
+
+TEST_F(BadInput, TimeStampMessagesShowNanoseconds) {
+  // 50 ns back at 10 ms: with 6 decimals both stamps would print as 0.010000.
+  expect_error(std::string(kHeader) + "0,1,2,3\n0.01,1,2,3\n0.00999995,1,2,3\n",
+               "decreasing time stamp (0.00999995 s after 0.01 s)", ":4 (column 't_s', sample 2)");
 }
 
 TEST_F(BadInput, DecreasingAndRepeatedTimeStamps) {

@@ -115,12 +115,45 @@ TEST(CsvReader, EpochNanosecondsAreExactAndRelative) {
              "1700000000010000001,0,0,9.8\n"
              "1700000000020000002,0,0,9.8\n");
   const Recording r = read_csv(dir / "ns.csv");
-  EXPECT_DOUBLE_EQ(r.t_s(0), 0.0);
-  EXPECT_DOUBLE_EQ(r.t_s(1), 0.010000001);  // (…010000001 − …000000000) ns
-  EXPECT_DOUBLE_EQ(r.t_s(2), 0.020000002);
+  // Exact: the integer difference (…010000001 − …000000000 ns = 10000001 ns) divided by 1e9,
+  // the correctly rounded double of 0.010000001 s; a double parse of the stamps would be off by
+  // up to 128 ns, and a multiplication by 1e-9 by one ulp.
+  EXPECT_EQ(r.t_s(0), 0.0);
+  EXPECT_EQ(r.t_s(1), 10000001 / 1e9);
+  EXPECT_EQ(r.t_s(2), 20000002 / 1e9);
   EXPECT_TRUE(has_note(r, "1700000000000000000 ns is t = 0"));
   write_text(dir / "ms.csv", "timestamp_ms,acc_x_g,acc_y_g,acc_z_g\n1000.5,0,0,1\n1010.5,0,0,1\n");
-  EXPECT_DOUBLE_EQ(read_csv(dir / "ms.csv").t_s(1), 0.010);
+  EXPECT_EQ(read_csv(dir / "ms.csv").t_s(1), 10.0 / 1e3);  // (1010.5 − 1000.5) ms / 1e3
+}
+
+TEST(CsvReader, EpochIntegersWithPlusSignOrZeroFractionStayExact) {
+  TempDir dir;
+  // A spreadsheet's "+…" and "….0" are still integers: the column must not fall back to
+  // doubles, which cannot hold 1.7e18 to the nanosecond (spacing 256 ns there).
+  write_text(dir / "ns.csv",
+             "timestamp_ns,acc_x_mps2,acc_y_mps2,acc_z_mps2\n"
+             "1700000000000000000,0,0,9.8\n"
+             "+1700000000010000001,0,0,9.8\n"
+             "1700000000020000002.000,0,0,9.8\n");
+  const Recording r = read_csv(dir / "ns.csv");
+  EXPECT_EQ(r.t_s(1), 10000001 / 1e9);  // exact integer difference / 1e9
+  EXPECT_EQ(r.t_s(2), 20000002 / 1e9);
+  EXPECT_TRUE(has_note(r, "1700000000000000000 ns is t = 0"));
+}
+
+TEST(CsvReader, EpochDifferenceThatOverflowsIsAnInputError) {
+  TempDir dir;
+  // 9e18 − (−9e18) = 1.8e19 > 2^63 − 1 ≈ 9.22e18: the subtraction would overflow.
+  write_text(dir / "ns.csv",
+             "timestamp_ns,acc_x_mps2,acc_y_mps2,acc_z_mps2\n"
+             "-9000000000000000000,0,0,9.8\n"
+             "9000000000000000000,0,0,9.8\n");
+  mova::Location where;
+  const std::string message =
+      test::input_error_message([&] { static_cast<void>(read_csv(dir / "ns.csv")); }, &where);
+  EXPECT_NE(message.find("2^63"), std::string::npos) << message;
+  EXPECT_EQ(where.line, 3);
+  EXPECT_EQ(where.sample, 1);
 }
 
 TEST(CsvReader, TSecondsWinsOverTimestampNs) {
@@ -180,8 +213,25 @@ TEST(CsvReader, SemicolonAndDecimalComma) {
   ReadOptions options;
   options.decimal_comma = true;
   const Recording r = read_csv(dir / "eu.csv", options);
-  EXPECT_DOUBLE_EQ(r.t_s(1), 0.01);
-  EXPECT_DOUBLE_EQ(r.imu().acc(0, 2), 9.81);
+  // The cells of the file with ',' read as '.'.
+  EXPECT_EQ(r.t_s(1), 0.01);
+  EXPECT_EQ(r.imu().acc(0, 2), 9.81);
+  // Without the option too: with ';' as the separator a comma can only be a decimal comma.
+  const Recording automatic = read_csv(dir / "eu.csv");
+  EXPECT_EQ(automatic.imu().acc(1, 0), 0.25);
+  EXPECT_EQ(automatic.t_s(1), 0.01);
+}
+
+TEST(CsvReader, TabSeparatorWithDecimalPointOrComma) {
+  TempDir dir;
+  write_text(dir / "tab.csv",
+             "t_s\tacc_x_m_s2\tacc_y_m_s2\tacc_z_m_s2\n0\t0.5\t1\t9,81\n0,01\t-2.5e-1\t1\t9.8\n");
+  const Recording r = read_csv(dir / "tab.csv");
+  // The cells of the file: both decimal marks in one tab-separated file.
+  EXPECT_EQ(r.t_s(1), 0.01);
+  EXPECT_EQ(r.imu().acc(0, 0), 0.5);
+  EXPECT_EQ(r.imu().acc(0, 2), 9.81);
+  EXPECT_EQ(r.imu().acc(1, 0), -0.25);
 }
 
 }  // namespace

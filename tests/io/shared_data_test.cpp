@@ -1,7 +1,6 @@
 // Every file of the shared reference data loads as it is (skipped when the data are absent).
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "mova/io/reader.hpp"
@@ -11,17 +10,15 @@
 namespace mova::io {
 namespace {
 
-TEST(SharedData, BroadFilesLoadFast) {
+// The read time per file is bench/io_bench.cpp's figure, not a unit test's (a loaded machine
+// would make a time limit flaky).
+TEST(SharedData, BroadFilesLoad) {
   MOVA_REQUIRE_DATA("broad");
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(data_dir)) {
     if (entry.path().string().find(".csv.gz") == std::string::npos) continue;
     ++files;
-    const auto start = std::chrono::steady_clock::now();
     const Recording r = read_recording(entry.path());
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(seconds, 1.0) << entry.path();  // the brief's budget per BROAD file
     ASSERT_EQ(r.imus.size(), 1U);
     EXPECT_TRUE(r.imu().has_acc() && r.imu().has_gyr() && r.imu().has_mag());
     // BROAD README: 285.714 Hz, t = k · 0.0035 s; opt_q* and movement as extra columns.

@@ -132,6 +132,52 @@ TEST(Timing, ResampleLinearRamp) {
   EXPECT_THROW(static_cast<void>(resample(r, std::nan(""))), ConfigError);
 }
 
+TEST(Timing, ResampleRefusesAbsurdGrids) {
+  // 0.05 s of samples (6 of them).
+  Eigen::VectorXd t(6);
+  t << 0.0, 0.01, 0.02, 0.03, 0.04, 0.05;
+  const Recording r = ramp_recording(t);
+  auto message = [&](double rate_hz) {
+    try {
+      static_cast<void>(resample(r, rate_hz));
+    } catch (const ConfigError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no ConfigError");
+  };
+  // 1e12 Hz × 0.05 s = 5e10 samples (400 GB): more than max(1e6, 1000 × 6) = 1e6.
+  std::string text = message(1e12);
+  EXPECT_NE(text.find("more than the 1000000 allowed"), std::string::npos) << text;
+  EXPECT_NE(text.find("1e+12 Hz"), std::string::npos) << text;
+  EXPECT_NE(text.find("0.05 s"), std::string::npos) << text;
+  // 1e300 Hz: the count does not even fit an integer; refused the same way.
+  text = message(1e300);
+  EXPECT_NE(text.find("allowed"), std::string::npos) << text;
+  // 10 Hz × 0.05 s = 0.5 → a grid of 1 sample: nothing to interpolate between.
+  text = message(10.0);
+  EXPECT_NE(text.find("gives 1 sample"), std::string::npos) << text;
+  EXPECT_NE(text.find("above 20 Hz"), std::string::npos) << text;  // 1 / 0.05 s
+  // Just under the limit: 1.9e7 Hz × 0.05 s gives floor(950000) + 1 = 950001 samples.
+  EXPECT_EQ(resample(r, 1.9e7).size(), 950001);
+}
+
+TEST(Timing, DefaultResampleRateChecksTheTimeStamps) {
+  Eigen::VectorXd t(4);
+  t << 0.0, 0.01, 0.005, 0.02;
+  try {
+    static_cast<void>(default_resample_rate_hz(ramp_recording(t)));
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_EQ(error.where().sample, 2);
+    EXPECT_NE(std::string(error.what()).find("decreasing time stamp (0.005 s after 0.01 s)"),
+              std::string::npos)
+        << error.what();
+  }
+  EXPECT_THROW(
+      static_cast<void>(default_resample_rate_hz(ramp_recording(Eigen::VectorXd::Zero(1)))),
+      InputError);
+}
+
 TEST(Timing, DefaultResampleRateRoundsTheMedian) {
   Eigen::VectorXd t(5);
   t << 0.0, 0.0099, 0.0201, 0.0300, 0.0402;

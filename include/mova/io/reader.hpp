@@ -35,7 +35,9 @@ struct ReadOptions {
                                  ///< analyse_timing); otherwise such a gap is an InputError
   double max_gap_periods = 5.0;  ///< [median sample periods] longest accepted step, > 1
   char delimiter = '\0';  ///< field separator; '\0' = ',' unless the header has only ';' or tab
-  bool decimal_comma = false;  ///< numbers are written "1,5" (needs a delimiter other than ',')
+  /// Numbers may be written "1,5". Always so when the separator is not ',' (phyphox's tab and
+  /// semicolon exports, European spreadsheets); with the separator ',' it is a ConfigError.
+  bool decimal_comma = false;
 
   /// @brief Throws mova::ConfigError naming the violated constraint.
   void validate() const;
@@ -53,6 +55,14 @@ struct ReadOptions {
 
 /// @brief Read a CSV (or gzip-compressed CSV) file with one header line.
 ///
+/// gzip data are recognised by their first bytes (1f 8b), whatever the name; concatenated
+/// members and zero padding after the last are accepted. Lines end in LF or CRLF (CR only is an
+/// InputError); a UTF-8 byte-order mark is skipped. A field that starts with '"' is quoted (the
+/// separator is data inside it, "" is a quote). With a separator other than ',' a decimal comma
+/// is read ("9,81"). Numbers follow strtod: a leading '+', exponents, nan and inf; an underflow
+/// reads as ±0, an overflow (beyond ±1.8e308) is an InputError. timestamp_ms / timestamp_ns are
+/// subtracted as 64-bit integers when every cell is one (also written "+…" or "….0").
+///
 /// Columns recognised (case-insensitive): time `t`, `t_s`, `time_s` [s], `timestamp_ms`,
 /// `timestamp_ns` (made relative to the first sample); `acc[1|2]_{x,y,z}_{m_s2,mps2,g,counts}`,
 /// `gyr|gyro[1|2]_{x,y,z}_{rad_s,radps,deg_s,dps,counts}`,
@@ -67,8 +77,10 @@ struct ReadOptions {
 
 /// @brief Read a phyphox export folder (one CSV per sensor: Accelerometer.csv,
 ///        Gyroscope.csv, Magnetometer.csv; comma, tab or semicolon separated, decimal point or
-///        comma). Gyroscope and magnetometer are interpolated onto the accelerometer's time
-///        stamps within the common time span; samples outside it are trimmed (noted).
+///        comma; the file's own column names appear in error messages; ReadOptions::rename
+///        renames on top of the app's names). Gyroscope and magnetometer are interpolated onto the
+///        accelerometer's time stamps within the common time span; samples outside it are trimmed
+///        (noted).
 /// @param folder the unzipped export
 /// @param options rate/gap/unit options (column names are phyphox's)
 [[nodiscard]] Recording read_phyphox(const std::filesystem::path& folder,
