@@ -76,21 +76,35 @@ Recording from_object(const py::object& object) {
     imu.acc = to_samples(get(item, "acc"), n, "acc");
     imu.gyr = to_samples(get(item, "gyr"), n, "gyr");
     imu.mag = to_samples(get(item, "mag"), n, "mag");
-    const py::object acc_unit = get(item, "acc_unit");
-    const py::object gyr_unit = get(item, "gyr_unit");
-    const py::object mag_unit = get(item, "mag_unit");
-    if (!acc_unit.is_none() && acc_unit.cast<std::string>() == "counts")
+    // Only the stored units: a recording holds SI values or raw counts / arbitrary units, so
+    // any other unit string (e.g. "g") would silently mislabel the numbers.
+    auto unit = [&](const char* name, std::string_view physical, std::string_view raw) {
+      const py::object value = get(item, name);
+      if (value.is_none()) return false;
+      const auto text = value.cast<std::string>();
+      if (text == raw) return true;
+      if (text == physical) return false;
+      throw ConfigError(std::string(name) + " = '" + text + "' is not a stored unit; use '" +
+                        std::string(physical) + "' or '" + std::string(raw) +
+                        "' (convert the values first, e.g. g × 9.80665 → m_s2)");
+    };
+    if (unit("acc_unit", unit_suffix(AccUnit::kMetersPerSecond2), unit_suffix(AccUnit::kCounts)))
       imu.acc_unit = AccUnit::kCounts;
-    if (!gyr_unit.is_none() && gyr_unit.cast<std::string>() == "counts")
+    if (unit("gyr_unit", unit_suffix(GyrUnit::kRadPerSecond), unit_suffix(GyrUnit::kCounts)))
       imu.gyr_unit = GyrUnit::kCounts;
-    if (!mag_unit.is_none() && mag_unit.cast<std::string>() == "au")
+    if (unit("mag_unit", unit_suffix(MagUnit::kMicroTesla), unit_suffix(MagUnit::kArbitrary)))
       imu.mag_unit = MagUnit::kArbitrary;
     if (imu.has_acc() || imu.has_gyr() || imu.has_mag()) recording.imus.push_back(std::move(imu));
   }
   if (const py::object extra = get(object, "extra"); !extra.is_none()) {
     for (const auto& [name, values] : extra.cast<py::dict>()) {
-      recording.extra.push_back(
-          ExtraColumn{name.cast<std::string>(), values.cast<Eigen::VectorXd>()});
+      ExtraColumn column{name.cast<std::string>(), values.cast<Eigen::VectorXd>()};
+      if (column.values.size() != n) {
+        throw ConfigError(
+            "extra['" + column.name + "'] has " + std::to_string(column.values.size()) +
+            " values, len(t_s) = " + std::to_string(n) + "; give one value per time stamp");
+      }
+      recording.extra.push_back(std::move(column));
     }
   }
   return recording;
@@ -110,6 +124,8 @@ io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
       options.mag_unit = value.cast<std::string>();
     else if (name == "rate_hz")
       options.rate_hz = value.cast<double>();
+    else if (name == "resample")
+      options.resample = value.cast<bool>();
     else if (name == "allow_gaps")
       options.allow_gaps = value.cast<bool>();
     else if (name == "max_gap_periods")
@@ -123,8 +139,8 @@ io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
       options.delimiter = text[0];
     } else {
       throw ConfigError("read_recording: unknown option '" + name +
-                        "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, allow_gaps, "
-                        "max_gap_periods, delimiter, decimal_comma");
+                        "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
+                        "allow_gaps, max_gap_periods, delimiter, decimal_comma");
     }
   }
   return options;
@@ -144,7 +160,8 @@ void bind_io(pybind11::module_& m) {
       py::arg("path"),
       "Read a .csv/.csv.gz file or a phyphox / Sensor Logger export folder.\n\n"
       "Options (keywords): rename (dict), acc_unit, gyr_unit, mag_unit, rate_hz [Hz],\n"
-      "allow_gaps, max_gap_periods, delimiter, decimal_comma.\n"
+      "resample (onto t0 + k / rate_hz, or the median rate rounded to 1 Hz), allow_gaps,\n"
+      "max_gap_periods, delimiter, decimal_comma.\n"
       "Returns a namespace: t_s (N,) [s]; acc, gyr, mag (N, 3) of the first IMU in m/s², rad/s,\n"
       "µT (or None); imus (list, one per sensor, with *_unit); extra (dict name -> (N,));\n"
       "nominal_rate_hz, resampled, source, format, notes. Raises mova.Error on bad input.");
@@ -171,7 +188,9 @@ void bind_io(pybind11::module_& m) {
         recording.t_s = t_s;
         return io::default_resample_rate_hz(recording);
       },
-      py::arg("t_s"), "The median rate of the time stamps t_s [s], rounded to 1 Hz.");
+      py::arg("t_s"),
+      "The median rate of the time stamps t_s [s] (at least 2, strictly increasing), rounded to "
+      "1 Hz.");
 }
 
 }  // namespace mova::python

@@ -1,5 +1,6 @@
 """mova's io functions against NumPy: resampling = numpy.interp, exact CSV round trip, errors."""
 import math
+import types
 from pathlib import Path
 
 import numpy as np
@@ -90,3 +91,66 @@ def test_errors_are_value_errors_with_location(tmp_path):
     with pytest.raises(ValueError):
         mova.resample(mova.read_recording(FIXTURES / "sensor_logger"), -1.0)
     assert math.isfinite(mova.default_resample_rate_hz(np.array([0.0, 0.01, 0.02])))
+
+
+def test_phyphox_tab_quadratic_matches_numpy_interp():
+    # Oracle: numpy.interp of the raw gyroscope / magnetometer files onto the accelerometer's
+    # time stamps (tab separated, decimal comma; gyr_x and mag_z are quadratic in t, so a wrong
+    # bracket would show).
+    def load(name):
+        text = (FIXTURES / "phyphox_tab" / name).read_text(encoding="utf-8").replace(",", ".")
+        return np.loadtxt(text.splitlines()[1:], delimiter="\t")
+
+    gyr, mag = load("Gyroscope.csv"), load("Magnetometer.csv")
+    rec = mova.read_recording(FIXTURES / "phyphox_tab")
+    assert rec.acc.shape == (17, 3)
+    for axis in range(3):
+        np.testing.assert_allclose(rec.gyr[:, axis], np.interp(rec.t_s, gyr[:, 0], gyr[:, 1 + axis]),
+                                   rtol=0, atol=1e-12)
+        np.testing.assert_allclose(rec.mag[:, axis], np.interp(rec.t_s, mag[:, 0], mag[:, 1 + axis]),
+                                   rtol=0, atol=1e-12)
+    # The interpolation error of 20 t^2 with samples 5 ms either side: 20 * 0.005^2 (README).
+    np.testing.assert_allclose(rec.gyr[:, 0] - (0.5 + 3 * rec.t_s + 20 * rec.t_s**2), 5e-4, atol=1e-8)
+
+
+def test_units_of_a_python_recording_must_be_stored_units(tmp_path):
+    t = np.array([0.0, 0.01, 0.02])
+    acc = np.zeros((3, 3))
+    rec = types.SimpleNamespace(t_s=t, acc=acc, acc_unit="counts")
+    mova.write_recording_csv(tmp_path / "c.csv", rec)
+    assert (tmp_path / "c.csv").read_text().splitlines()[0] == "t_s,acc_x_counts,acc_y_counts,acc_z_counts"
+    # "g" would have been taken as m/s² before: values 9.8 times too small, silently.
+    with pytest.raises(mova.Error, match="acc_unit = 'g' is not a stored unit"):
+        mova.write_recording_csv(tmp_path / "g.csv", types.SimpleNamespace(t_s=t, acc=acc, acc_unit="g"))
+    with pytest.raises(mova.Error, match="mag_unit = 'nT'"):
+        mova.write_recording_csv(tmp_path / "m.csv", types.SimpleNamespace(t_s=t, mag=acc, mag_unit="nT"))
+    assert not (tmp_path / "g.csv").exists() and not (tmp_path / "m.csv").exists()
+
+
+def test_extra_columns_need_one_value_per_time_stamp():
+    t = np.array([0.0, 0.01, 0.02])
+    rec = types.SimpleNamespace(t_s=t, acc=np.zeros((3, 3)), extra={"ref": np.zeros(2)})
+    with pytest.raises(mova.Error, match=r"extra\['ref'\] has 2 values, len\(t_s\) = 3"):
+        mova.resample(rec, 100.0)
+
+
+def test_default_resample_rate_checks_the_time_stamps():
+    with pytest.raises(mova.Error, match=r"decreasing time stamp \(0.005 s after 0.01 s\)"):
+        mova.default_resample_rate_hz(np.array([0.0, 0.01, 0.005]))
+    with pytest.raises(mova.Error, match="1 sample"):
+        mova.default_resample_rate_hz(np.array([0.0]))
+    # Oracle: 1 / median(diff) = 1 / 0.01 s.
+    assert mova.default_resample_rate_hz(np.array([0.0, 0.01, 0.02, 0.035])) == 100.0
+
+
+def test_resample_read_option(tmp_path):
+    t = np.array([0.0, 0.013, 0.019, 0.032, 0.041, 0.05])
+    acc = np.column_stack([2 * t, -t, np.full_like(t, 9.81)])
+    write_csv(tmp_path / "r.csv", t, acc, np.zeros((6, 3)), np.zeros(6))
+    rec = mova.read_recording(tmp_path / "r.csv", resample=True, rate_hz=200.0)
+    grid = np.arange(11) / 200.0  # floor(0.05 s * 200 Hz) + 1 samples
+    np.testing.assert_allclose(rec.t_s, grid, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(rec.acc[:, 0], np.interp(grid, t, acc[:, 0]), rtol=0, atol=1e-14)
+    assert rec.resampled and rec.nominal_rate_hz == 200.0
+    with pytest.raises(mova.Error, match="allowed"):
+        mova.read_recording(tmp_path / "r.csv", resample=True, rate_hz=1e12)
