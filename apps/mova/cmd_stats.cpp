@@ -76,19 +76,19 @@ struct StatsCommand {
       std::cout << "  gyroscope bias: not estimated: raw counts cannot be tested for rest\n";
       return nullptr;
     }
-    Recording part;
-    part.t_s = rec.t_s.segment(range.begin, range.end - range.begin);
-    part.imus.push_back(imu);
-    for (Samples3* s : {&part.imus[0].acc, &part.imus[0].gyr, &part.imus[0].mag}) {
-      if (s->rows() > 0) *s = s->middleRows(range.begin, range.end - range.begin).eval();
-    }
-    const StationaryResult rest = detect_stationary(part);
-    const auto longest = rest.longest();
+    const Eigen::Index count = range.end - range.begin;
+    const Samples3 acc =
+        imu.has_acc() ? Samples3(imu.acc.middleRows(range.begin, count)) : Samples3(0, 3);
+    const StationaryResult rest = detect_stationary(rec.t_s.segment(range.begin, count), acc,
+                                                    imu.gyr.middleRows(range.begin, count));
+    auto longest = rest.longest();
     if (!longest) {
       std::cout << "  gyroscope bias: not estimated: no stationary segment of at least 1 s\n";
       return nullptr;
     }
-    const AxisStatistics bias = gyroscope_bias(part.imus[0].gyr, longest->begin, longest->end);
+    longest->begin += range.begin;  // sample indices of the whole recording
+    longest->end += range.begin;
+    const AxisStatistics bias = gyroscope_bias(imu.gyr, longest->begin, longest->end);
     std::cout << "  gyroscope bias (3.30) over the rest at " << fixed(longest->begin_s, 2) << "–"
               << fixed(longest->end_s, 2) << " s: " << bias.brief_report("rad/s") << "\n";
     nlohmann::json json = to_json(bias);

@@ -111,6 +111,16 @@ TEST(Cli, SimulateInfoStatsRecoverTheSimulatedSensor) {
     EXPECT_NEAR(mean, truth, 5 * noise / std::sqrt(951.0) + 2e-5 * std::sqrt(10.0)) << axis;
     EXPECT_NEAR(result["imus"][0]["gyr"]["std"][axis].get<double>(), noise, 0.1 * noise);
   }
+  // From 12 s on, the longest rest is the last pause (28-31 s, 100 Hz); its sample indices are
+  // those of the whole recording.
+  ASSERT_EQ(
+      mova("stats " + quoted(rec) + " --from 12 --to 31 --json " + quoted(dir / "late.json"), dir)
+          .exit_code,
+      0);
+  const auto segment = read_json(dir / "late.json")["imus"][0]["gyroscope_bias"]["segment"];
+  EXPECT_NEAR(segment["begin_sample"].get<double>(), 2800.0, 30.0);
+  EXPECT_NEAR(segment["begin_s"].get<double>(), segment["begin_sample"].get<double>() / 100.0,
+              1e-9);
 }
 
 TEST(Cli, StatsAllanRecoversTheWhiteNoiseDensity) {
