@@ -191,8 +191,8 @@ Recording resample(const Recording& recording, double rate_hz) {
   if (count > limit) {
     throw ConfigError("resampling at " + number(rate_hz) + " Hz over the recording's span of " +
                       number(span) + " s gives " + number(count) + " samples, more than the " +
-                      number(limit) + " allowed (" + number(kMaxUpsampling) + " × the " +
-                      std::to_string(n_in) + " samples read, at most " +
+                      number(limit) + " allowed (the larger of 1e6 and " + number(kMaxUpsampling) +
+                      " × the " + std::to_string(n_in) + " samples read, at most " +
                       number(kMaxResampledSamples) + "). Fix: choose a rate (--rate) of at most " +
                       number(std::floor(limit / span)) + " Hz");
   }
