@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add_info_command(app);
   add_stats_command(app);
   add_resample_command(app);
+  add_orient_command(app);
   add_simulate_command(app);
   add_demo_command(app);
   try {

@@ -1,0 +1,126 @@
+// mova orient REC -o Q.csv: orientation of every sample with the EKF of methods.md §2
+// (thesis 3.2), optionally RTS-smoothed; writes t_s,qw,qx,qy,qz.
+
+#include <chrono>
+#include <iostream>
+
+#include "command.hpp"
+#include "input_options.hpp"
+#include "mova/core/error.hpp"
+#include "mova/io/writer.hpp"
+#include "mova/orientation/estimate.hpp"
+#include "report.hpp"
+
+namespace mova::cli {
+namespace {
+
+struct OrientCommand {
+  InputOptions input;
+  std::filesystem::path output;
+  bool no_mag = false;
+  bool mag_init_only = false;
+  bool thesis = false;
+  std::string frame = "enu";
+  bool smooth = false;
+  std::size_t imu = 1;
+  std::optional<std::filesystem::path> json_path;
+
+  [[nodiscard]] OrientationOptions options() const {
+    OrientationOptions o = thesis ? OrientationOptions::thesis() : OrientationOptions{};
+    o.frame = parse_nav_frame(frame);
+    if (no_mag && mag_init_only) {
+      throw ConfigError("--no-mag and --mag-init-only exclude each other. Fix: give one of them");
+    }
+    if (no_mag) o.magnetometer = MagnetometerUse::kNone;
+    if (mag_init_only) o.magnetometer = MagnetometerUse::kInitialHeading;
+    o.smooth = smooth;
+    return o;
+  }
+
+  void run() const {
+    const OrientationOptions o = options();
+    const Recording rec = input.read();
+    if (imu < 1 || imu > rec.imus.size()) {
+      throw ConfigError("--imu " + std::to_string(imu) + " but the recording has " +
+                        std::to_string(rec.imus.size()) + " IMU(s). Fix: use --imu 1" +
+                        (rec.imus.size() > 1 ? " or --imu 2" : ""));
+    }
+    if (o.magnetometer != MagnetometerUse::kNone && !rec.imu(imu - 1).has_mag()) {
+      std::cout << "note: no magnetometer in the recording: 6D (heading relative to the start)\n";
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const OrientationResult r = estimate_orientation(rec, o, imu - 1);
+    const double elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    Eigen::MatrixXd table(r.q_ns.rows(), 5);
+    table.col(0) = r.t_s;
+    table.rightCols<4>() = r.q_ns;
+    io::write_csv_table(output, {"t_s", "qw", "qx", "qy", "qz"}, table);
+    std::cout << r.brief_report();
+    std::cout << "wrote " << output.string() << " (" << r.q_ns.rows() << " rows, q rotates sensor "
+              << "coordinates into " << to_string(o.frame) << ") in " << fixed(elapsed_s, 3)
+              << " s\n";
+    print_notes(rec);
+
+    if (json_path) {
+      nlohmann::json out;
+      out["file"] = rec.provenance.source;
+      out["output"] = output.string();
+      out["samples"] = r.q_ns.rows();
+      out["frame"] = std::string(to_string(r.options.frame));
+      out["magnetometer"] = to_string(r.options.magnetometer);
+      out["smoothed"] = r.smoothed;
+      out["thesis_filter"] = thesis;
+      nlohmann::json init;
+      init["q_ns"] = to_json(r.init.q_ns);
+      init["gyr_bias_rad_s"] = to_json(r.init.gyr_bias);
+      init["rest"] = r.init.rest ? to_json(*r.init.rest) : nlohmann::json(nullptr);
+      if (r.init.mag_ref.valid()) {
+        init["mag_norm"] = r.init.mag_ref.norm_uT;
+        init["mag_dip_deg"] = r.init.mag_ref.dip_rad * 180.0 / 3.14159265358979323846;
+      }
+      out["init"] = init;
+      const auto share = [&r](OrientationFlag f) {
+        return static_cast<double>(r.count(f)) / static_cast<double>(r.flags.size());
+      };
+      out["share_acc_used"] = share(kAccUsed);
+      out["share_mag_used"] = share(kMagUsed);
+      out["share_mag_disturbed"] = share(kMagDisturbed);
+      out["share_at_rest"] = share(kAtRest);
+      out["final_gyr_bias_rad_s"] = to_json(r.gyr_bias.bottomRows<1>().transpose());
+      out["warnings"] = r.warnings;
+      out["notes"] = rec.provenance.notes;
+      out["elapsed_s"] = elapsed_s;
+      write_json_if_requested(json_path, out);
+    }
+  }
+};
+
+}  // namespace
+
+void add_orient_command(CLI::App& app) {
+  auto command = std::make_shared<OrientCommand>();
+  CLI::App* sub = app.add_subcommand(
+      "orient",
+      "Orientation of every sample (EKF with orientation-deviation states, thesis 3.2): "
+      "writes t_s,qw,qx,qy,qz, q rotating sensor coordinates into the navigation frame");
+  command->input.add_to(sub);
+  sub->add_option("-o,--output", command->output, "quaternion CSV to write")->required();
+  sub->add_flag("--no-mag", command->no_mag,
+                "6D: ignore the magnetometer (heading relative to the start)");
+  sub->add_flag("--mag-init-only", command->mag_init_only,
+                "magnetometer for the initial heading only (Paper II), then 6D");
+  sub->add_option("--frame", command->frame, "navigation frame: enu (default), nwu or ned")
+      ->check(CLI::IsMember({"enu", "nwu", "ned"}));
+  sub->add_flag("--smooth", command->smooth,
+                "offline: RTS smoother after the filter (uses the samples after each one)");
+  sub->add_flag("--thesis", command->thesis,
+                "the plain filter of thesis 3.2 (raw accelerometer with the 5 % gate, 3 states, "
+                "full magnetometer vector), for comparison");
+  sub->add_option("--imu", command->imu, "which IMU of a two-IMU recording (1 or 2)");
+  sub->add_option("--json", command->json_path, "write a summary as JSON to this file");
+  sub->callback([command] { command->run(); });
+}
+
+}  // namespace mova::cli

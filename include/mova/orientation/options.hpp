@@ -1,0 +1,129 @@
+#pragma once
+/// @file
+/// @brief Settings of the orientation EKF (methods.md §2) and of the batch estimator built on it.
+///
+/// One struct holds the filter's tuning (noise levels with their units) and the batch-only
+/// choices (initialisation, smoothing). The defaults are the project's best online 9D
+/// configuration; `OrientationOptions::thesis()` gives the plain filter of thesis 3.2.
+
+#include <string>
+
+#include "mova/core/frames.hpp"
+#include "mova/core/stationary.hpp"
+
+namespace mova {
+
+/// @brief How the magnetometer is used.
+enum class MagnetometerUse {
+  kNone,            ///< 6D: gyroscope + accelerometer; heading is relative to the start
+  kInitialHeading,  ///< heading from the magnetometer at initialisation only (Paper II's choice)
+  kHeading,         ///< heading-only updates (cannot tilt the inclination); the default
+  kVector,          ///< the thesis' full 3D update y = R(q)ᵀ m_n
+};
+
+/// @brief How the initial orientation is found (batch estimator).
+enum class InitialPose {
+  kStationary,  ///< TRIAD on the mean acc (and mag) of the initial rest: vertical, north
+  kIdentity,    ///< R(1) = I: the navigation frame is the sensor's first pose (Paper IV)
+};
+
+/// @brief Name of a MagnetometerUse ("none", "initial-heading", "heading", "vector").
+[[nodiscard]] std::string to_string(MagnetometerUse use);
+
+/// @brief Options of OrientationEkf and estimate_orientation().
+///
+/// Noise levels are per axis standard deviations. Where a value is "per sample" it is the
+/// standard deviation of one measurement at the recording's rate; the gyroscope is given as a
+/// density so that one default serves 50 Hz phones and 1 kHz IMUs alike.
+struct OrientationOptions {
+  // --- frame and initialisation ---------------------------------------------------------
+  NavFrame frame = NavFrame::kEnu;  ///< navigation frame of q_ns
+  MagnetometerUse magnetometer = MagnetometerUse::kHeading;  ///< see MagnetometerUse
+  InitialPose initial_pose = InitialPose::kStationary;       ///< batch initialisation
+  /// [m/s²] |g|, the norm the accelerometer reads at rest, > 0.
+  double gravity_m_s2 = kStandardGravity;
+  /// [s] the initial rest (for TRIAD and the initial bias) must start within this time of the
+  /// first sample, ≥ 0; otherwise the filter starts from the first samples with a warning.
+  double init_rest_max_start_s = 1.0;
+  /// [s] without an initial rest, the first this-long of samples are averaged for TRIAD, > 0.
+  double init_fallback_window_s = 0.05;
+  /// Detector for the initial rest (batch estimator only).
+  StationaryOptions stationary = {};
+
+  // --- time update ------------------------------------------------------------------------
+  /// [rad/s/√Hz] gyroscope white-noise density, > 0; per-sample variance is density²/T.
+  /// MEMS IMUs: 0.5e-4–3e-4 (BROAD's: ~1e-4). Raised above the sensor's figure it also
+  /// absorbs model errors.
+  double gyr_noise_density_rad_s_sqrt_hz = 2e-4;
+  /// [-] relative gyroscope scale-factor and misalignment uncertainty, ≥ 0: adds
+  /// (k·|ω|)² to the per-sample rate variance, so fast rotations trust the gyroscope less.
+  double gyr_scale_uncertainty = 0.01;
+
+  // --- gyroscope bias -----------------------------------------------------------------------
+  /// Estimate the gyroscope bias as three more states (6-state EKF); otherwise it stays at its
+  /// initial value (3-state EKF of the thesis).
+  bool estimate_bias = true;
+  /// [rad/s] prior std of each bias component when no initial rest gives one, > 0.
+  double bias_initial_std_rad_s = 0.01;
+  /// [rad/s/√s] bias random walk, ≥ 0.
+  double bias_random_walk_rad_s_sqrt_s = 1e-4;
+
+  // --- accelerometer ----------------------------------------------------------------------
+  /// [-] gate of thesis 6.6.3: a measurement is used only when | |y_a| − |g| | ≤ gate·|g|, > 0.
+  double acc_gate_rel = 0.05;
+  /// [s] time constant of the low-pass applied to the specific force in the gyroscope's
+  /// strapdown frame before the update, ≥ 0; 0 feeds raw samples (the thesis). Averaging in
+  /// a frame that turns with the gyroscope removes accelerations of translation and vibration,
+  /// which average to zero, but keeps gravity (Laidig & Seel 2023, VQF).
+  double acc_lowpass_tau_s = 3.0;
+  /// [m/s²] std of the accelerometer measurement used in the update, > 0: of a raw sample
+  /// when acc_lowpass_tau_s = 0, of the low-passed specific force otherwise.
+  double acc_noise_m_s2 = 0.5;
+
+  // --- rest detection -----------------------------------------------------------------------
+  /// Detect rest in the stream and update the bias from the gyroscope while at rest.
+  bool rest_detection = true;
+  /// [rad/s] rest: |gyr − low-passed gyr| stays below this, > 0 (VQF's 2°/s).
+  double rest_gyr_deviation_max_rad_s = 0.035;
+  /// [rad/s] rest: |low-passed gyr| (bias + motion) stays below this, > 0.
+  double rest_gyr_max_rad_s = 0.2;
+  /// [m/s²] rest: |acc − low-passed acc| stays below this, > 0.
+  double rest_acc_deviation_max_m_s2 = 0.5;
+  /// [s] rest is declared after this long below the thresholds, > 0.
+  double rest_min_duration_s = 1.5;
+  /// [s] time constant of the rest detector's low-pass, > 0.
+  double rest_filter_tau_s = 0.5;
+  /// [rad/s] floor added to the per-sample gyroscope noise in the rest update, ≥ 0: the
+  /// sensor is never perfectly still on a hand or a table that vibrates.
+  double rest_gyr_noise_floor_rad_s = 0.002;
+
+  // --- magnetometer -------------------------------------------------------------------------
+  /// [rad] std of one heading measurement (kHeading), > 0; noise and local field distortion.
+  double mag_heading_noise_rad = 0.2;
+  /// [µT] std of each magnetometer axis (kVector), > 0.
+  double mag_noise_uT = 2.0;
+  /// Reject magnetometer samples whose norm or dip angle disagree with the reference.
+  bool mag_rejection = true;
+  /// [-] disturbed when | |m| − ref | > tol · ref, > 0.
+  double mag_norm_tolerance_rel = 0.1;
+  /// [deg] disturbed when |dip − ref dip| > tol, > 0.
+  double mag_dip_tolerance_deg = 10.0;
+  /// [s] after a disturbance, updates resume once the field agrees for this long, ≥ 0.
+  double mag_min_undisturbed_s = 0.5;
+  /// [s] a field that disagrees with the reference but keeps its own norm and dip for this
+  /// long becomes the new reference (a new room, a new desk), > 0.
+  double mag_new_reference_s = 20.0;
+
+  // --- batch only ---------------------------------------------------------------------------
+  /// Run the RTS smoother after the filter (offline use; the result is no longer causal).
+  bool smooth = false;
+
+  /// @brief The plain filter of thesis 3.2: raw accelerometer, fixed noise, 3 states, the
+  ///        full magnetometer vector, no rest detection or disturbance rejection.
+  [[nodiscard]] static OrientationOptions thesis();
+
+  /// @brief Throws mova::ConfigError naming the violated constraint and its value.
+  void validate() const;
+};
+
+}  // namespace mova
