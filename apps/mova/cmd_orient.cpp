@@ -23,6 +23,7 @@ struct OrientCommand {
   std::string frame = "enu";
   bool smooth = false;
   std::size_t imu = 1;
+  std::vector<std::string> params;  // NAME=VALUE
   std::optional<std::filesystem::path> json_path;
 
   [[nodiscard]] OrientationOptions options() const {
@@ -34,6 +35,14 @@ struct OrientCommand {
     if (no_mag) o.magnetometer = MagnetometerUse::kNone;
     if (mag_init_only) o.magnetometer = MagnetometerUse::kInitialHeading;
     o.smooth = smooth;
+    for (const std::string& p : params) {
+      const auto eq = p.find('=');
+      if (eq == std::string::npos) {
+        throw ConfigError("--param '" + p + "' is not NAME=VALUE. Fix: e.g. --param acc_lowpass_tau_s=2");
+      }
+      o.set(p.substr(0, eq), p.substr(eq + 1));
+    }
+    o.validate();
     return o;
   }
 
@@ -118,6 +127,9 @@ void add_orient_command(CLI::App& app) {
   sub->add_flag("--thesis", command->thesis,
                 "the plain filter of thesis 3.2 (raw accelerometer with the 5 % gate, 3 states, "
                 "full magnetometer vector), for comparison");
+  sub->add_option("--param", command->params,
+                  "set a tuning option NAME=VALUE (repeatable; units in the name), one of: " +
+                      OrientationOptions::settable_names());
   sub->add_option("--imu", command->imu, "which IMU of a two-IMU recording (1 or 2)");
   sub->add_option("--json", command->json_path, "write a summary as JSON to this file");
   sub->callback([command] { command->run(); });

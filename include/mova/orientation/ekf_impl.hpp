@@ -183,8 +183,9 @@ void OrientationEkf<T>::accelerometer_update(const Vec3T& acc, double dt) {
   const Mat3T Rt = rotation_matrix(q_).transpose();
   const Vec3T g_n = up_n_ * g;
   const Vec3T innovation = y - Rt * g_n;
-  const double s = options_.acc_noise_m_s2;
-  const Mat3T R = Mat3T::Identity() * T(s * s);
+  if (dt <= 0.0) return;  // the first sample: no time step, no rate to scale the noise by
+  const double s = options_.acc_noise_density_m_s2_sqrt_hz;
+  const Mat3T R = Mat3T::Identity() * T(s * s / dt);
   update3(Rt * cross_matrix(g_n), innovation, R, info_.acc_innovation_cov);
   info_.acc_innovation = innovation;
   info_.acc_used = true;
@@ -267,7 +268,7 @@ void OrientationEkf<T>::magnetometer_update(const Vec3T& mag, double dt) {
   info_.mag_disturbed = false;
   const MagnetometerUse use = options_.magnetometer;
   if ((use != MagnetometerUse::kHeading && use != MagnetometerUse::kVector) ||
-      !mag_ref_.valid() || !ekf_detail::finite3(mag) || mag.squaredNorm() == T(0)) {
+      !mag_ref_.valid() || !ekf_detail::finite3(mag) || mag.squaredNorm() == T(0) || dt <= 0.0) {
     return;
   }
   const Mat3T R = rotation_matrix(q_);
@@ -280,8 +281,8 @@ void OrientationEkf<T>::magnetometer_update(const Vec3T& mag, double dt) {
     // ŷ = R(q̃)ᵀ m_n, H = R(q̃)ᵀ [m_n×] (methods.md §2).
     const Vec3T m_ref = ekf_detail::cast3<T>(mag_ref_.field_n);
     const Vec3T innovation = mag - R.transpose() * m_ref;
-    const double s = options_.mag_noise_uT;
-    update3(R.transpose() * cross_matrix(m_ref), innovation, Mat3T::Identity() * T(s * s),
+    const double s = options_.mag_noise_density_uT_sqrt_hz;
+    update3(R.transpose() * cross_matrix(m_ref), innovation, Mat3T::Identity() * T(s * s / dt),
             info_.mag_innovation_cov);
     info_.mag_innovation = innovation;
     info_.mag_used = true;
@@ -296,8 +297,8 @@ void OrientationEkf<T>::magnetometer_update(const Vec3T& mag, double dt) {
   if (h.squaredNorm() < T(0.0025) * mag_n.squaredNorm() || ref_h.squaredNorm() == T(0)) return;
   const T beta = atan2(h.cross(ref_h).dot(up_n_), h.dot(ref_h));
   const Eigen::Matrix<T, 6, 1> PHt = P_.template leftCols<3>() * up_n_;
-  const double s = options_.mag_heading_noise_rad;
-  const T S = PHt.template head<3>().dot(up_n_) + T(s * s);
+  const double s = options_.mag_heading_noise_density_rad_sqrt_hz;
+  const T S = PHt.template head<3>().dot(up_n_) + T(s * s / dt);
   const Eigen::Matrix<T, 6, 1> K = PHt / S;
   correct(K * beta);
   P_ -= K * PHt.transpose();

@@ -7,6 +7,7 @@
 /// configuration; `OrientationOptions::thesis()` gives the plain filter of thesis 3.2.
 
 #include <string>
+#include <string_view>
 
 #include "mova/core/frames.hpp"
 #include "mova/core/stationary.hpp"
@@ -76,9 +77,11 @@ struct OrientationOptions {
   /// a frame that turns with the gyroscope removes accelerations of translation and vibration,
   /// which average to zero, but keeps gravity (Laidig & Seel 2023, VQF).
   double acc_lowpass_tau_s = 3.0;
-  /// [m/s²] std of the accelerometer measurement used in the update, > 0: of a raw sample
-  /// when acc_lowpass_tau_s = 0, of the low-passed specific force otherwise.
-  double acc_noise_m_s2 = 0.5;
+  /// [m/s²/√Hz] noise density of the accelerometer measurement used in the update, > 0;
+  /// per-sample variance density²/T, so the information per second does not depend on the
+  /// rate. It covers what the low-pass leaves of translation and vibration (and, with
+  /// acc_lowpass_tau_s = 0, the raw sensor noise: MEMS 1e-3–3e-3).
+  double acc_noise_density_m_s2_sqrt_hz = 0.03;
 
   // --- rest detection -----------------------------------------------------------------------
   /// Detect rest in the stream and update the bias from the gyroscope while at rest.
@@ -98,10 +101,13 @@ struct OrientationOptions {
   double rest_gyr_noise_floor_rad_s = 0.002;
 
   // --- magnetometer -------------------------------------------------------------------------
-  /// [rad] std of one heading measurement (kHeading), > 0; noise and local field distortion.
-  double mag_heading_noise_rad = 0.2;
-  /// [µT] std of each magnetometer axis (kVector), > 0.
-  double mag_noise_uT = 2.0;
+  /// [rad/√Hz] noise density of the heading measurement (kHeading), > 0; per-sample
+  /// variance density²/T. Far above the sensor's own noise: indoor fields are distorted by a
+  /// few degrees wherever the sensor goes, so the heading follows the magnetometer slowly
+  /// (a time constant of tens of seconds) and the gyroscope in between.
+  double mag_heading_noise_density_rad_sqrt_hz = 0.03;
+  /// [µT/√Hz] noise density of each magnetometer axis (kVector), > 0.
+  double mag_noise_density_uT_sqrt_hz = 0.1;
   /// Reject magnetometer samples whose norm or dip angle disagree with the reference.
   bool mag_rejection = true;
   /// [-] disturbed when | |m| − ref | > tol · ref, > 0.
@@ -124,6 +130,12 @@ struct OrientationOptions {
 
   /// @brief Throws mova::ConfigError naming the violated constraint and its value.
   void validate() const;
+
+  /// @brief Sets a numeric or boolean member by its name (the CLI's `--param name=value`).
+  /// @throws mova::ConfigError for an unknown name (listing the valid ones) or a bad value
+  void set(std::string_view name, std::string_view value);
+  /// @brief Names accepted by set(), comma-separated.
+  [[nodiscard]] static std::string settable_names();
 };
 
 }  // namespace mova
