@@ -269,8 +269,10 @@ void smooth(const OrientationOptions& o, const Samples3& gyr, const Eigen::Vecto
     Eigen::Quaterniond q_pred = from_wxyz<double>(r.q_ns.row(k).transpose());
     const Eigen::Quaterniond q_k = q_pred;
     Mat6 P_pred = P_k;
-    OrientationEkf<double>::predict(o, gyr.row(k + 1).transpose(), dt(k + 1), q_pred, b_k,
-                                    P_pred);
+    const Eigen::Vector3d rate = o.gyr_midpoint
+                                     ? Eigen::Vector3d(0.5 * (gyr.row(k) + gyr.row(k + 1)).transpose())
+                                     : Eigen::Vector3d(gyr.row(k + 1).transpose());
+    OrientationEkf<double>::predict(o, rate, dt(k + 1), q_pred, b_k, P_pred);
     Mat6 F = Mat6::Identity();
     F.topRightCorner<3, 3>() = -dt(k + 1) * rotation_matrix(q_pred);
     Eigen::Matrix<double, 6, 1> delta;

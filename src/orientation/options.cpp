@@ -38,6 +38,7 @@ constexpr Member kMembers[] = {
     {"init_fallback_window_s", &OrientationOptions::init_fallback_window_s, nullptr},
     {"gyr_noise_density_rad_s_sqrt_hz", &OrientationOptions::gyr_noise_density_rad_s_sqrt_hz, nullptr},
     {"gyr_scale_uncertainty", &OrientationOptions::gyr_scale_uncertainty, nullptr},
+    {"gyr_midpoint", nullptr, &OrientationOptions::gyr_midpoint},
     {"estimate_bias", nullptr, &OrientationOptions::estimate_bias},
     {"bias_initial_std_rad_s", &OrientationOptions::bias_initial_std_rad_s, nullptr},
     {"bias_random_walk_rad_s_sqrt_s", &OrientationOptions::bias_random_walk_rad_s_sqrt_s, nullptr},

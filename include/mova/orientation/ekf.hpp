@@ -93,7 +93,8 @@ class OrientationEkf {
   /// @brief The settings.
   [[nodiscard]] const OrientationOptions& options() const { return options_; }
 
-  /// @brief The time update alone, as the smoother replays it: q̃ ⊙ exp_q(dt/2 (ω − b)),
+  /// @brief The time update alone, as the smoother replays it, for the rate ω over the step
+  ///        (the mid-point rate when options.gyr_midpoint): q̃ ⊙ exp_q(dt/2 (ω − b)),
   ///        F = [[I, −dt R(q̃⁻)], [0, I]], P⁻ = F P Fᵀ + Q.
   static void predict(const OrientationOptions& options, const Vec3T& gyr, double dt,
                       Quat<T>& q, const Vec3T& bias, Mat6T& P);
@@ -126,6 +127,9 @@ class OrientationEkf {
   Vec3T acc_lp_ = Vec3T::Zero();  // last output, in I
   double lp_dt_ = -1.0;
   double lp_b_[3] = {1.0, 0.0, 0.0}, lp_a_[2] = {0.0, 0.0};
+
+  Vec3T gyr_previous_ = Vec3T::Zero();  // for the mid-point rate of the time update
+  bool gyr_previous_valid_ = false;
 
   // Rest detector: first-order low-passes and the time spent below the thresholds.
   Vec3T rest_gyr_lp_ = Vec3T::Zero(), rest_acc_lp_ = Vec3T::Zero();

@@ -56,6 +56,7 @@ void OrientationEkf<T>::initialize(const Quat<T>& q_ns, const Vec3T& gyr_bias,
   mag_ref_ = mag_ref;
   info_ = EkfUpdateInfo<T>{};
   q_is_ = q_;
+  gyr_previous_valid_ = false;
   rest_filters_started_ = false;
   rest_time_s_ = 0.0;
   mag_undisturbed_s_ = options_.mag_min_undisturbed_s;
@@ -113,13 +114,20 @@ template <typename T>
 void OrientationEkf<T>::time_update(const Vec3T& gyr, double dt) {
   info_.gyr_valid = ekf_detail::finite3(gyr);
   if (!info_.gyr_valid) {
-    // Hold the orientation but let the uncertainty grow as if the rate were unknown-small.
-    const Vec3T zero_rate = bias_;
-    predict(options_, zero_rate, dt, q_, bias_, P_);
+    // Hold the orientation but let the uncertainty grow as for a sensor at rest.
+    predict(options_, bias_, dt, q_, bias_, P_);
+    gyr_previous_valid_ = false;
     return;
   }
-  predict(options_, gyr, dt, q_, bias_, P_);
-  q_is_ = normalize(quat_mul(q_is_, exp_q<T>((gyr - bias_) * T(dt / 2.0))));
+  // The rate over the step: the mean of its end samples (second order in dt) when the previous
+  // sample is known, else the current sample (the thesis' first-order step).
+  const Vec3T rate = options_.gyr_midpoint && gyr_previous_valid_
+                         ? Vec3T((gyr + gyr_previous_) * T(0.5))
+                         : gyr;
+  gyr_previous_ = gyr;
+  gyr_previous_valid_ = true;
+  predict(options_, rate, dt, q_, bias_, P_);
+  q_is_ = normalize(quat_mul(q_is_, exp_q<T>((rate - bias_) * T(dt / 2.0))));
 }
 
 template <typename T>
@@ -215,14 +223,18 @@ void OrientationEkf<T>::rest_update(const Vec3T& gyr, const Vec3T& acc, double d
   rest_time_s_ = still ? rest_time_s_ + dt : 0.0;
   if (rest_time_s_ < options_.rest_min_duration_s || !options_.estimate_bias) return;
   info_.at_rest = true;
-  // At rest the gyroscope measures its bias: y = b + e, H = [0 I].
+  // At rest the gyroscope measures its bias: y = b + e, H = [0 I]. The measurement is the
+  // low-passed rate: when motion starts, the raw rate rises before the detector sees it, the
+  // low-pass only a time constant later. Its noise is correlated over ~2τ, so the raw per-sample
+  // variance (not the smaller variance of the low-passed value) gives the right information
+  // per second.
   const double d = options_.gyr_noise_density_rad_s_sqrt_hz;
   const double f = options_.rest_gyr_noise_floor_rad_s;
   const T r(d * d / dt + f * f);
   const Mat3T S = P_.template bottomRightCorner<3, 3>() + Mat3T::Identity() * r;
   const Eigen::Matrix<T, 6, 3> PHt = P_.template rightCols<3>();
   const Eigen::Matrix<T, 6, 3> K = PHt * S.inverse();
-  correct(K * (gyr - bias_));
+  correct(K * (rest_gyr_lp_ - bias_));
   P_ -= K * PHt.transpose();
   P_ = (P_ + P_.transpose()) * T(0.5);
 }

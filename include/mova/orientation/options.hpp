@@ -58,7 +58,13 @@ struct OrientationOptions {
   double gyr_noise_density_rad_s_sqrt_hz = 2e-4;
   /// [-] relative gyroscope scale-factor and misalignment uncertainty, ≥ 0: adds
   /// (k·|ω|)² to the per-sample rate variance, so fast rotations trust the gyroscope less.
-  double gyr_scale_uncertainty = 0.01;
+  double gyr_scale_uncertainty = 0.005;
+  /// Integrate the mean of the two samples that bound each step (second order in T, exact for
+  /// an instantaneous rate as the simulator's) instead of the current sample (the thesis'
+  /// q̃ ⊙ exp_q(T/2 · ω_k), which lags an instantaneous rate by ω·T/2). Off by default: real
+  /// gyroscopes low-pass internally, so their sample is closer to the mean over the step before
+  /// it (on BROAD the mid-point raises the 6D inclination error from 0.69° to 0.85°).
+  bool gyr_midpoint = false;
 
   // --- gyroscope bias -----------------------------------------------------------------------
   /// Estimate the gyroscope bias as three more states (6-state EKF); otherwise it stays at its
@@ -76,12 +82,12 @@ struct OrientationOptions {
   /// strapdown frame before the update, ≥ 0; 0 feeds raw samples (the thesis). Averaging in
   /// a frame that turns with the gyroscope removes accelerations of translation and vibration,
   /// which average to zero, but keeps gravity (Laidig & Seel 2023, VQF).
-  double acc_lowpass_tau_s = 3.0;
+  double acc_lowpass_tau_s = 2.0;
   /// [m/s²/√Hz] noise density of the accelerometer measurement used in the update, > 0;
   /// per-sample variance density²/T, so the information per second does not depend on the
   /// rate. It covers what the low-pass leaves of translation and vibration (and, with
   /// acc_lowpass_tau_s = 0, the raw sensor noise: MEMS 1e-3–3e-3).
-  double acc_noise_density_m_s2_sqrt_hz = 0.03;
+  double acc_noise_density_m_s2_sqrt_hz = 0.015;
 
   // --- rest detection -----------------------------------------------------------------------
   /// Detect rest in the stream and update the bias from the gyroscope while at rest.
