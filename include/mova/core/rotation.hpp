@@ -76,8 +76,8 @@ template <typename T>
 template <typename T>
 [[nodiscard]] Quat<T> normalize(const Quat<T>& q) {
   using std::sqrt;
-  const T n = sqrt(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
-  return Quat<T>(q.w() / n, q.x() / n, q.y() / n, q.z() / n);
+  const T inv = T(1) / sqrt(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
+  return Quat<T>(q.w() * inv, q.x() * inv, q.y() * inv, q.z() * inv);
 }
 
 /// @brief Cross-product matrix [v×], so that [v×] u = v × u.
@@ -91,9 +91,10 @@ template <typename T>
 
 /// @brief Quaternion exponential exp_q(v) = [cos|v|, sin|v| v/|v|] (methods.md §0).
 ///
-/// No factor ½ is hidden: the rotation by θ about unit n is exp_q(θ/2 · n). Below |v| = 1e-8 the
-/// second-order Taylor form is used, which is exact in double precision there and keeps
-/// derivatives finite at v = 0.
+/// No factor ½ is hidden: the rotation by θ about unit n is exp_q(θ/2 · n). Below |v| = 0.01
+/// (the increments of a filter, a correction) the Taylor series to fourth order is used: its
+/// remainder, |v|⁶/720 < 1.4e-15, is below double rounding, it needs no sin, cos or sqrt, and it
+/// keeps derivatives finite at v = 0.
 /// @param v 3-vector [rad] (half the rotation vector)
 template <typename T>
 [[nodiscard]] Quat<T> exp_q(const Vec3<T>& v) {
@@ -101,9 +102,10 @@ template <typename T>
   using std::sin;
   using std::sqrt;
   const T n2 = v.squaredNorm();
-  if (n2 < T(1e-16)) {
-    const T s = T(1) - n2 / T(6);
-    return Quat<T>(T(1) - n2 / T(2), s * v(0), s * v(1), s * v(2));
+  if (n2 < T(1e-4)) {
+    const T c = T(1) - n2 * (T(1) / T(2) - n2 * (T(1) / T(24)));
+    const T s = T(1) - n2 * (T(1) / T(6) - n2 * (T(1) / T(120)));
+    return Quat<T>(c, s * v(0), s * v(1), s * v(2));
   }
   const T n = sqrt(n2);
   const T s = sin(n) / n;

@@ -7,7 +7,7 @@
 /// State: a linearisation point q̃_ns and the gyroscope bias b; the error state
 /// x = [η; δb] ∈ R⁶ with q_ns = exp_q(η/2) ⊙ q̃_ns (η in the navigation frame) and covariance P.
 /// Each update() runs the time update with the bias-corrected gyroscope, then the
-/// accelerometer, magnetometer and rest updates that apply, each followed by relinearisation
+/// accelerometer, rest and magnetometer updates that apply, each followed by relinearisation
 /// (η̂ → q̃, η̂ ← 0). update() neither allocates nor throws; a NaN measurement is skipped and a
 /// NaN gyroscope sample leaves the orientation where it was (flags in last()).
 
@@ -36,9 +36,11 @@ struct EkfUpdateInfo {
   bool mag_used = false;         ///< magnetometer update applied
   bool mag_disturbed = false;    ///< magnetometer sample rejected as disturbed
   bool at_rest = false;          ///< rest detected; bias updated from the gyroscope
-  /// Accelerometer innovation y − ŷ in the sensor frame [m/s²] (valid when acc_used).
+  /// Accelerometer innovation y − ŷ [m/s²] (valid when acc_used), expressed in the navigation
+  /// frame: R(q̃)(y − ŷ) = R(q̃) y − g_up. An orthogonal change of coordinates, so the
+  /// likelihood terms eᵀS⁻¹e and log det S (Paper I) are those of the sensor frame.
   Eigen::Matrix<T, 3, 1> acc_innovation = Eigen::Matrix<T, 3, 1>::Zero();
-  /// Its covariance S = H P Hᵀ + Σ_a [m²/s⁴] (valid when acc_used).
+  /// Its covariance S = H P Hᵀ + Σ_a in the same coordinates [m²/s⁴] (valid when acc_used).
   Eigen::Matrix<T, 3, 3> acc_innovation_cov = Eigen::Matrix<T, 3, 3>::Zero();
   /// Magnetometer innovation: [µT] 3 components (kVector) or the heading [rad] in element 0.
   Eigen::Matrix<T, 3, 1> mag_innovation = Eigen::Matrix<T, 3, 1>::Zero();
@@ -98,6 +100,9 @@ class OrientationEkf {
   ///        F = [[I, −dt R(q̃⁻)], [0, I]], P⁻ = F P Fᵀ + Q.
   static void predict(const OrientationOptions& options, const Vec3T& gyr, double dt,
                       Quat<T>& q, const Vec3T& bias, Mat6T& P);
+  /// @brief P ← F P Fᵀ + Q for the rotation matrix R = R(q̃⁻) and bias-corrected rate ω.
+  static void propagate_covariance(const OrientationOptions& options, const Mat3T& R,
+                                   const Vec3T& omega, double dt, Mat6T& P);
 
  private:
   void time_update(const Vec3T& gyr, double dt);
@@ -114,6 +119,8 @@ class OrientationEkf {
   Vec3T up_n_;                       // unit up in the navigation frame
   Vec3T north_n_;                    // unit north in the navigation frame
   Quat<T> q_ = Quat<T>(T(1), T(0), T(0), T(0));  // q̃_ns
+  Mat3T R_ = Mat3T::Identity();  // R(q̃) after the time update, while no correction changed q̃
+  bool R_valid_ = false;
   Vec3T bias_ = Vec3T::Zero();
   Mat6T P_ = Mat6T::Identity();
   MagneticReference mag_ref_;

@@ -80,22 +80,21 @@ void OrientationEkf<T>::reset_filters(const Vec3T& acc) {
 }
 
 template <typename T>
-void OrientationEkf<T>::predict(const OrientationOptions& options, const Vec3T& gyr, double dt,
-                                Quat<T>& q, const Vec3T& bias, Mat6T& P) {
-  const Vec3T omega = gyr - bias;
-  const T Tdt(dt);
-  q = normalize(quat_mul(q, exp_q<T>(omega * (Tdt / T(2)))));
-  if (dt <= 0.0) return;
-  const Mat3T R = rotation_matrix(q);
+void OrientationEkf<T>::propagate_covariance(const OrientationOptions& options, const Mat3T& R,
+                                             const Vec3T& omega, double dt, Mat6T& P) {
   // Per-sample rate variance: white noise density²/T plus the scale-factor term (k|ω|)²,
   // mapped through G = T R (methods.md §2); isotropic, so R Σ_ω Rᵀ = Σ_ω.
   const double d = options.gyr_noise_density_rad_s_sqrt_hz;
   const double k = options.gyr_scale_uncertainty;
+  const T Tdt(dt);
   const T var = T(d * d * dt) + Tdt * Tdt * T(k * k) * omega.squaredNorm();
+  if (!options.estimate_bias) {  // the bias blocks stay zero: P11 += var I
+    P.template topLeftCorner<3, 3>().diagonal().array() += var;
+    return;
+  }
   // F = [[I, −T R], [0, I]] applied blockwise: cheaper than the 6×6 product.
   const Mat3T P12 = P.template topRightCorner<3, 3>();
-  const Mat3T P22 = P.template bottomRightCorner<3, 3>();
-  const Mat3T RP22 = R * P22;
+  const Mat3T RP22 = R * P.template bottomRightCorner<3, 3>();
   const Mat3T RP21 = R * P12.transpose();
   Mat3T P11 = P.template topLeftCorner<3, 3>() - Tdt * (RP21 + RP21.transpose()) +
               Tdt * Tdt * RP22 * R.transpose();
@@ -104,34 +103,43 @@ void OrientationEkf<T>::predict(const OrientationOptions& options, const Vec3T& 
   P.template topLeftCorner<3, 3>() = P11;
   P.template topRightCorner<3, 3>() = P12_new;
   P.template bottomLeftCorner<3, 3>() = P12_new.transpose();
-  if (options.estimate_bias) {
-    const double s = options.bias_random_walk_rad_s_sqrt_s;
-    P.template bottomRightCorner<3, 3>().diagonal().array() += T(s * s * dt);
-  }
+  const double s = options.bias_random_walk_rad_s_sqrt_s;
+  P.template bottomRightCorner<3, 3>().diagonal().array() += T(s * s * dt);
+}
+
+template <typename T>
+void OrientationEkf<T>::predict(const OrientationOptions& options, const Vec3T& gyr, double dt,
+                                Quat<T>& q, const Vec3T& bias, Mat6T& P) {
+  const Vec3T omega = gyr - bias;
+  q = normalize(quat_mul(q, exp_q<T>(omega * T(dt / 2.0))));
+  if (dt > 0.0) propagate_covariance(options, rotation_matrix(q), omega, dt, P);
 }
 
 template <typename T>
 void OrientationEkf<T>::time_update(const Vec3T& gyr, double dt) {
   info_.gyr_valid = ekf_detail::finite3(gyr);
-  if (!info_.gyr_valid) {
-    // Hold the orientation but let the uncertainty grow as for a sensor at rest.
-    predict(options_, bias_, dt, q_, bias_, P_);
-    gyr_previous_valid_ = false;
-    return;
+  Vec3T omega = Vec3T::Zero();  // a NaN sample: hold, and let P grow as for a sensor at rest
+  if (info_.gyr_valid) {
+    // The rate over the step: the mean of its end samples (second order in dt) when the
+    // previous sample is known, else the current sample (the thesis' first-order step).
+    omega = (options_.gyr_midpoint && gyr_previous_valid_ ? Vec3T((gyr + gyr_previous_) * T(0.5))
+                                                          : gyr) -
+            bias_;
+    gyr_previous_ = gyr;
   }
-  // The rate over the step: the mean of its end samples (second order in dt) when the previous
-  // sample is known, else the current sample (the thesis' first-order step).
-  const Vec3T rate = options_.gyr_midpoint && gyr_previous_valid_
-                         ? Vec3T((gyr + gyr_previous_) * T(0.5))
-                         : gyr;
-  gyr_previous_ = gyr;
-  gyr_previous_valid_ = true;
-  predict(options_, rate, dt, q_, bias_, P_);
-  q_is_ = normalize(quat_mul(q_is_, exp_q<T>((rate - bias_) * T(dt / 2.0))));
+  gyr_previous_valid_ = info_.gyr_valid;
+  // One increment for the estimate and for the strapdown frame of the accelerometer low-pass.
+  const Quat<T> dq = exp_q<T>(omega * T(dt / 2.0));
+  q_ = normalize(quat_mul(q_, dq));
+  q_is_ = normalize(quat_mul(q_is_, dq));
+  R_ = rotation_matrix(q_);
+  R_valid_ = true;
+  if (dt > 0.0) propagate_covariance(options_, R_, omega, dt, P_);
 }
 
 template <typename T>
 void OrientationEkf<T>::correct(const Vec6T& dx) {
+  R_valid_ = false;
   q_ = normalize(quat_mul(exp_q<T>(Vec3T(dx.template head<3>() / T(2))), q_));
   if (options_.estimate_bias) bias_ += dx.template tail<3>();
 }
@@ -157,7 +165,8 @@ void OrientationEkf<T>::accelerometer_update(const Vec3T& acc, double dt) {
   Vec3T y = acc;
   const double tau = options_.acc_lowpass_tau_s;
   if (tau > 0.0) {
-    const Vec3T a_i = rotate(q_is_, acc);
+    const Mat3T R_is = rotation_matrix(q_is_);
+    const Vec3T a_i = R_is * acc;
     if (dt > 0.0) {
       if (lp_dt_ < 0.0 || abs(dt - lp_dt_) > 1e-9 * dt) {
         // Second-order Butterworth, cut-off √2/(2πτ) (VQF's choice for a settling time ≈ τ),
@@ -182,20 +191,40 @@ void OrientationEkf<T>::accelerometer_update(const Vec3T& acc, double dt) {
       acc_lp_z2_ = a_i * T(lp_b_[2]) - out * T(lp_a_[1]);
       acc_lp_ = out;
     }
-    y = rotation_matrix(q_is_).transpose() * acc_lp_;
+    y = R_is.transpose() * acc_lp_;
   }
   const T g(options_.gravity_m_s2);
   if (abs(y.norm() - g) > T(options_.acc_gate_rel) * g) return;  // thesis 6.6.3 gate
 
-  // ŷ = R(q̃)ᵀ g_up, H = R(q̃)ᵀ [g_up×] (methods.md §2).
-  const Mat3T Rt = rotation_matrix(q_).transpose();
-  const Vec3T g_n = up_n_ * g;
-  const Vec3T innovation = y - Rt * g_n;
+  // The thesis' update ŷ = R(q̃)ᵀ g_up, H = R(q̃)ᵀ [g_up×] (methods.md §2), in coordinates
+  // rotated by R(q̃): e = R(q̃) y − g_up, H = [g_up×]. With isotropic Σ_a the rotation changes
+  // neither the update nor eᵀS⁻¹e and det S; and with up = ±z, [g_up×] has rows
+  // (−u g η_y, u g η_x, 0), so only the horizontal components carry information (2×2 S).
   if (dt <= 0.0) return;  // the first sample: no time step, no rate to scale the noise by
+  const Mat3T R = R_valid_ ? R_ : rotation_matrix(q_);
+  const Vec3T innovation = R * y - up_n_ * g;
   const double s = options_.acc_noise_density_m_s2_sqrt_hz;
-  const Mat3T R = Mat3T::Identity() * T(s * s / dt);
-  update3(Rt * cross_matrix(g_n), innovation, R, info_.acc_innovation_cov);
+  const T r(s * s / dt);
+  const T ug = up_n_(2) * g;
+  Eigen::Matrix<T, 6, 2> PHt;  // P Hᵀ for the two informative rows
+  PHt.col(0) = -ug * P_.col(1);
+  PHt.col(1) = ug * P_.col(0);
+  Eigen::Matrix<T, 2, 2> S;
+  S.row(0) = -ug * PHt.row(1);
+  S.row(1) = ug * PHt.row(0);
+  S(0, 0) += r;
+  S(1, 1) += r;
+  const T det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
+  Eigen::Matrix<T, 2, 2> S_inv;
+  S_inv << S(1, 1) / det, -S(0, 1) / det, -S(1, 0) / det, S(0, 0) / det;
+  const Eigen::Matrix<T, 6, 2> K = PHt * S_inv;
+  correct(K * innovation.template head<2>());
+  P_ -= K * PHt.transpose();
+  P_ = (P_ + P_.transpose()) * T(0.5);
   info_.acc_innovation = innovation;
+  info_.acc_innovation_cov.setZero();
+  info_.acc_innovation_cov.template topLeftCorner<2, 2>() = S;
+  info_.acc_innovation_cov(2, 2) = r;
   info_.acc_used = true;
 }
 
@@ -326,16 +355,16 @@ void OrientationEkf<T>::update(const Vec3T& gyr, const Vec3T& acc, double dt) {
   info_.mag_used = false;
   info_.mag_disturbed = false;
   time_update(gyr, dt);
-  rest_update(gyr, acc, dt);
   accelerometer_update(acc, dt);
+  rest_update(gyr, acc, dt);
 }
 
 template <typename T>
 void OrientationEkf<T>::update(const Vec3T& gyr, const Vec3T& acc, const Vec3T& mag,
                                double dt) {
   time_update(gyr, dt);
-  rest_update(gyr, acc, dt);
   accelerometer_update(acc, dt);
+  rest_update(gyr, acc, dt);
   magnetometer_update(mag, dt);
 }
 
