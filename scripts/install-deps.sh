@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ccache pkg-config
-  libeigen3-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
+  libeigen3-dev nlohmann-json3-dev libcli11-dev zlib1g-dev libceres-dev
   googletest libgtest-dev libbenchmark-dev
   python3 python3-dev python3-numpy python3-scipy python3-pytest pybind11-dev python3-pybind11
 )

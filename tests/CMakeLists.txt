@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(Ceres REQUIRED)  # Jets: the orientation EKF is differentiated through (Paper I)
 include(GoogleTest)
 
 # One executable for all C++ tests: tests/<area>/<algorithm>_test.cpp.
@@ -8,7 +9,7 @@ if(NOT TARGET mova_cli)
 endif()
 add_executable(mova_tests ${MOVA_TEST_SOURCES})
 target_include_directories(mova_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(mova_tests PRIVATE mova::mova GTest::gtest_main ZLIB::ZLIB)
+target_link_libraries(mova_tests PRIVATE mova::mova GTest::gtest_main ZLIB::ZLIB Ceres::ceres)
 if(TARGET mova_cli)
   add_dependencies(mova_tests mova_cli)  # tests/cli runs the built command
 endif()
