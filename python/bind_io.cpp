@@ -56,6 +56,45 @@ Samples3 to_samples(const py::handle& value, Eigen::Index n, const char* what) {
   return matrix;
 }
 
+
+io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
+  io::ReadOptions options;
+  for (const auto& [key, value] : kwargs) {
+    const auto name = key.cast<std::string>();
+    if (name == "rename")
+      options.rename = value.cast<std::map<std::string, std::string>>();
+    else if (name == "acc_unit")
+      options.acc_unit = value.cast<std::string>();
+    else if (name == "gyr_unit")
+      options.gyr_unit = value.cast<std::string>();
+    else if (name == "mag_unit")
+      options.mag_unit = value.cast<std::string>();
+    else if (name == "rate_hz")
+      options.rate_hz = value.cast<double>();
+    else if (name == "resample")
+      options.resample = value.cast<bool>();
+    else if (name == "allow_gaps")
+      options.allow_gaps = value.cast<bool>();
+    else if (name == "max_gap_periods")
+      options.max_gap_periods = value.cast<double>();
+    else if (name == "decimal_comma")
+      options.decimal_comma = value.cast<bool>();
+    else if (name == "delimiter") {
+      const auto text = value.cast<std::string>();
+      if (text.size() != 1)
+        throw ConfigError("delimiter must be one character, got '" + text + "'");
+      options.delimiter = text[0];
+    } else {
+      throw ConfigError("read_recording: unknown option '" + name +
+                        "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
+                        "allow_gaps, max_gap_periods, delimiter, decimal_comma");
+    }
+  }
+  return options;
+}
+
+}  // namespace
+
 // Accepts what read_recording returned, or any object with t_s and acc/gyr/mag (or imus) and
 // optionally extra (dict name → array) and *_unit strings.
 Recording from_object(const py::object& object) {
@@ -109,44 +148,6 @@ Recording from_object(const py::object& object) {
   }
   return recording;
 }
-
-io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
-  io::ReadOptions options;
-  for (const auto& [key, value] : kwargs) {
-    const auto name = key.cast<std::string>();
-    if (name == "rename")
-      options.rename = value.cast<std::map<std::string, std::string>>();
-    else if (name == "acc_unit")
-      options.acc_unit = value.cast<std::string>();
-    else if (name == "gyr_unit")
-      options.gyr_unit = value.cast<std::string>();
-    else if (name == "mag_unit")
-      options.mag_unit = value.cast<std::string>();
-    else if (name == "rate_hz")
-      options.rate_hz = value.cast<double>();
-    else if (name == "resample")
-      options.resample = value.cast<bool>();
-    else if (name == "allow_gaps")
-      options.allow_gaps = value.cast<bool>();
-    else if (name == "max_gap_periods")
-      options.max_gap_periods = value.cast<double>();
-    else if (name == "decimal_comma")
-      options.decimal_comma = value.cast<bool>();
-    else if (name == "delimiter") {
-      const auto text = value.cast<std::string>();
-      if (text.size() != 1)
-        throw ConfigError("delimiter must be one character, got '" + text + "'");
-      options.delimiter = text[0];
-    } else {
-      throw ConfigError("read_recording: unknown option '" + name +
-                        "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
-                        "allow_gaps, max_gap_periods, delimiter, decimal_comma");
-    }
-  }
-  return options;
-}
-
-}  // namespace
 
 void bind_io(pybind11::module_& m) {
   // mova.Error: every mova::Error (InputError, ConfigError, …) raised from any binding.

@@ -3,10 +3,17 @@
 
 #include <pybind11/pybind11.h>
 
+#include "mova/core/recording.hpp"
+
 namespace mova::python {
 void bind_core(pybind11::module_& m);
 void bind_rotation(pybind11::module_& m);
 void bind_io(pybind11::module_& m);
 void bind_signal(pybind11::module_& m);
 void bind_sim(pybind11::module_& m);
+void bind_orientation(pybind11::module_& m);
+
+/// A Recording from a Python object with t_s and acc/gyr/mag arrays (what read_recording
+/// returns, or any namespace like it), checked; defined in bind_io.cpp.
+Recording from_object(const pybind11::object& object);
 }  // namespace mova::python

@@ -11,4 +11,5 @@ PYBIND11_MODULE(_mova, m) {
   mova::python::bind_io(m);
   mova::python::bind_signal(m);
   mova::python::bind_sim(m);
+  mova::python::bind_orientation(m);
 }
