@@ -4,12 +4,17 @@
 #include <sys/wait.h>
 #include <zlib.h>
 
+#include <array>
 #include <cstdlib>
+#include <vector>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
+#include "mova/core/rotation.hpp"
+#include "mova/io/reader.hpp"
+#include "mova/orientation/estimate.hpp"
 #include "test_support.hpp"
 
 namespace mova {
@@ -185,14 +190,18 @@ TEST_P(CliBadInput, ExitCode2WithLocationAndFixAndNoOutput) {
     const std::string bytes = slurp(full);
     write_text(file, bytes.substr(0, bytes.size() / 2));
   }
-  for (const std::string command : {"info", "stats"}) {
+  const fs::path q_csv = dir / "q.csv";
+  for (const std::string command : {"info", "stats", "orient"}) {
     const fs::path json = dir / (command + ".json");
-    const CliRun run = mova(command + " " + quoted(file) + " --json " + quoted(json), dir);
+    const std::string output = command == "orient" ? " -o " + quoted(q_csv) : "";
+    const CliRun run =
+        mova(command + " " + quoted(file) + output + " --json " + quoted(json), dir);
     EXPECT_EQ(run.exit_code, 2) << command << ": " << run.err;
     EXPECT_NE(run.err.find(bad.name), std::string::npos) << run.err;
     EXPECT_NE(run.err.find(bad.where), std::string::npos) << run.err;
     EXPECT_NE(run.err.find("Fix:"), std::string::npos) << run.err;
     EXPECT_FALSE(fs::exists(json));
+    EXPECT_FALSE(fs::exists(q_csv));
   }
 }
 
@@ -290,6 +299,134 @@ TEST(Cli, DemoRunsAndWritesItsSummary) {
   EXPECT_FALSE(summary["phone"]["regular"].get<bool>());
   EXPECT_EQ(summary["phone"]["resampled_hz"], 100.0);
   EXPECT_GT(summary["recording"]["classification_agreement"].get<double>(), 0.95);
+}
+
+// --- mova orient ------------------------------------------------------------------------------
+
+// The quaternion CSV written by mova orient, as an N×4 matrix, after checking its header.
+Eigen::MatrixXd read_quaternions(const fs::path& path, Eigen::VectorXd* t = nullptr) {
+  std::istringstream in(slurp(path));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "t_s,qw,qx,qy,qz");
+  std::vector<std::array<double, 5>> rows;
+  while (std::getline(in, line)) {
+    std::array<double, 5> r{};
+    std::istringstream fields(line);
+    std::string cell;
+    for (double& v : r) {
+      std::getline(fields, cell, ',');
+      v = std::stod(cell);
+    }
+    rows.push_back(r);
+  }
+  Eigen::MatrixXd q(static_cast<Eigen::Index>(rows.size()), 4);
+  if (t != nullptr) t->resize(q.rows());
+  for (Eigen::Index k = 0; k < q.rows(); ++k) {
+    for (int c = 0; c < 4; ++c) q(k, c) = rows[static_cast<std::size_t>(k)][c + 1];
+    if (t != nullptr) (*t)(k) = rows[static_cast<std::size_t>(k)][0];
+  }
+  return q;
+}
+
+TEST(Cli, OrientFollowsTheSimulatedRotationsInEveryFrame) {
+  const test::TempDir dir;
+  const fs::path rec = dir / "rotations.csv";
+  ASSERT_EQ(mova("simulate rotations --seed 2 -o " + quoted(rec), dir).exit_code, 0);
+  const Recording sim = io::read_recording(rec);
+  Quaternions truth(sim.size(), 4);
+  const char* names[] = {"true_qw", "true_qx", "true_qy", "true_qz"};
+  for (int c = 0; c < 4; ++c) truth.col(c) = sim.find_extra(names[c])->values;
+
+  // 6D: the MEMS magnetometer's hard iron would turn the heading; the inclination is judged.
+  const fs::path q_csv = dir / "q.csv";
+  const CliRun run = mova("orient " + quoted(rec) + " --no-mag -o " + quoted(q_csv) +
+                              " --json " + quoted(dir / "orient.json"),
+                          dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  Eigen::VectorXd t;
+  const Quaternions q = read_quaternions(q_csv, &t);
+  ASSERT_EQ(q.rows(), sim.size());
+  EXPECT_EQ((t - sim.t_s).cwiseAbs().maxCoeff(), 0.0);
+  // MEMS accelerometer bias (10 mg) tilts the vertical by up to 0.8°; the gyroscope alone
+  // (bias ~1°/s over 31 s) would be off by tens of degrees.
+  EXPECT_LT(orientation_errors(q, truth).inclination_rmse_deg, 1.2);
+  const nlohmann::json summary = read_json(dir / "orient.json");
+  EXPECT_EQ(summary["samples"], sim.size());
+  EXPECT_EQ(summary["magnetometer"], "none");
+  EXPECT_NEAR(summary["init"]["rest"]["end_s"].get<double>(), 10.0, 0.5);
+  EXPECT_NE(run.out.find("wrote"), std::string::npos);
+
+  // NED: the same inclination, with up = −z.
+  const fs::path q_ned_csv = dir / "q_ned.csv";
+  ASSERT_EQ(mova("orient " + quoted(rec) + " --no-mag --frame ned -o " + quoted(q_ned_csv), dir)
+                .exit_code,
+            0);
+  const Quaternions q_ned = read_quaternions(q_ned_csv);
+  for (Eigen::Index k = 0; k < q.rows(); k += 500) {
+    const Eigen::Quaterniond enu = from_wxyz<double>(q.row(k).transpose());
+    const Eigen::Quaterniond ned = from_wxyz<double>(q_ned.row(k).transpose());
+    // 6D: the headings of the two runs are each relative to their start, so compare the
+    // direction of up in the sensor frame.
+    const Eigen::Vector3d up_enu = rotate<double>(conjugate(enu), Eigen::Vector3d::UnitZ());
+    const Eigen::Vector3d up_ned = rotate<double>(conjugate(ned), -Eigen::Vector3d::UnitZ());
+    EXPECT_LT((up_enu - up_ned).norm(), 1e-6) << k;
+  }
+}
+
+TEST(Cli, OrientOptionsAndBadInputAreClear) {
+  const test::TempDir dir;
+  const fs::path rec = dir / "static.csv";
+  ASSERT_EQ(mova("simulate static --duration 5 -o " + quoted(rec), dir).exit_code, 0);
+  const fs::path q_csv = dir / "q.csv";
+  CliRun run = mova("orient " + quoted(rec) + " --no-mag --mag-init-only -o " + quoted(q_csv), dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("exclude each other"), std::string::npos) << run.err;
+  run = mova("orient " + quoted(rec) + " --param acc_lowpass_tau_s=-1 -o " + quoted(q_csv), dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("acc_lowpass_tau_s must be finite and >= 0"), std::string::npos) << run.err;
+  run = mova("orient " + quoted(rec) + " --param bogus=1 -o " + quoted(q_csv), dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("use one of"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(q_csv));
+  // An accelerometer-only file: no gyroscope to integrate.
+  const fs::path acc_only = dir / "acc.csv";
+  write_text(acc_only, "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2\n0,0,0,9.8\n0.01,0,0,9.8\n");
+  run = mova("orient " + quoted(acc_only) + " -o " + quoted(q_csv), dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("no gyroscope"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("Fix:"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(q_csv));
+  // Smoothing and the thesis' filter run and say so.
+  run = mova("orient " + quoted(rec) + " --smooth -o " + quoted(q_csv), dir);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("RTS-smoothed"), std::string::npos) << run.out;
+  run = mova("orient " + quoted(rec) + " --thesis --json " + quoted(dir / "t.json") + " -o " +
+                 quoted(q_csv),
+             dir);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(read_json(dir / "t.json")["magnetometer"], "vector");
+}
+
+TEST(Cli, OrientReadsBroadAsItIs) {
+  MOVA_REQUIRE_DATA("broad");
+  const test::TempDir dir;
+  const fs::path trial = data_dir / "05_undisturbed_slow_rotation_with_breaks_B.csv.gz";
+  const fs::path q_csv = dir / "q.csv";
+  const CliRun run = mova("orient " + quoted(trial) + " -o " + quoted(q_csv), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const Recording rec = io::read_recording(trial);
+  const Quaternions q = read_quaternions(q_csv);
+  ASSERT_EQ(q.rows(), rec.size());
+  Quaternions ref(rec.size(), 4);
+  const char* names[] = {"opt_qw", "opt_qx", "opt_qy", "opt_qz"};
+  for (int c = 0; c < 4; ++c) ref.col(c) = rec.find_extra(names[c])->values;
+  std::vector<bool> moving(static_cast<std::size_t>(rec.size()));
+  const Eigen::VectorXd& movement = rec.find_extra("movement")->values;
+  for (Eigen::Index k = 0; k < rec.size(); ++k) moving[static_cast<std::size_t>(k)] = movement(k) == 1;
+  // BROAD's optical reference; VQF 9D reaches 0.99° on this trial (reference_results.csv), the
+  // default measured 0.97° (2026-12).
+  EXPECT_LT(orientation_errors(q, ref, moving).total_rmse_deg, 1.3);
 }
 
 }  // namespace
