@@ -13,9 +13,11 @@
 #include "mova/io/reader.hpp"
 #include "mova/io/timing.hpp"
 #include "mova/io/writer.hpp"
+#include "mova/orientation/estimate.hpp"
 #include "mova/signal/detrend.hpp"
 #include "mova/signal/welch.hpp"
 #include "mova/sim/scenarios.hpp"
+#include "mova/sim/trajectory.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -116,6 +118,60 @@ nlohmann::json recording_stage(std::uint64_t seed, const fs::path& output_dir) {
           {"classification_agreement", agreement}};
 }
 
+// Stage 4: orientation of simulated hand motion with a magnetic disturbance, against the truth:
+// gyroscope integration, the thesis' plain EKF, the default online filter and the smoother.
+nlohmann::json orientation_stage(std::uint64_t seed) {
+  heading("4. Orientation (EKF, thesis 3.2): 90 s of simulated hand motion at 100 Hz, a steel "
+          "cabinet near the sensor from 40 to 60 s");
+  sim::ScenarioOptions scenario;
+  scenario.seed = seed;
+  sim::SimulationOptions options = sim::base_simulation_options(scenario);
+  // A calibrated IMU (Paper I's job): hard iron alone would turn the heading by tens of degrees.
+  options.sensor.acc.bias.setZero();
+  options.sensor.acc.gain.setIdentity();
+  options.sensor.mag.bias.setZero();
+  options.sensor.mag.gain.setIdentity();
+  options.disturbances.push_back({{40.0, 60.0}, Eigen::Vector3d(15.0, 10.0, -20.0)});
+  sim::RandomMotionOptions motion;
+  motion.duration_s = 90.0;
+  const Eigen::Quaterniond pose = quat_from_angle_axis<double>(Eigen::Vector3d(0.3, -0.5, 1.0), 0.7);
+  const sim::SimulatedRecording sim = sim::simulate(sim::random_motion(pose, motion, seed), options);
+
+  struct Variant {
+    const char* key;
+    const char* label;
+    OrientationOptions options;
+  };
+  OrientationOptions gyro_only = OrientationOptions::thesis();
+  gyro_only.magnetometer = MagnetometerUse::kInitialHeading;
+  gyro_only.acc_gate_rel = 1e-9;  // no accelerometer update passes: strapdown integration
+  OrientationOptions smoothed;
+  smoothed.smooth = true;
+  const Variant variants[] = {
+      {"gyroscope_only", "gyroscope integration (bias from the initial rest)", gyro_only},
+      {"thesis", "thesis 3.2: raw accelerometer, 5 % gate, magnetometer vector", OrientationOptions::thesis()},
+      {"online", "default online: low-passed acc, bias states, heading, rejection", {}},
+      {"smoothed", "default + RTS smoother (offline)", smoothed}};
+  std::cout << "  RMSE against the simulator's truth, degrees: total / heading / inclination\n";
+  nlohmann::json out;
+  for (const Variant& v : variants) {
+    const OrientationResult r = estimate_orientation(sim.recording, v.options);
+    const OrientationErrors e = orientation_errors(r.q_ns, sim.truth.q_ns);
+    std::cout << "  " << fixed(e.total_rmse_deg, 2) << " / " << fixed(e.heading_rmse_deg, 2)
+              << " / " << fixed(e.inclination_rmse_deg, 2) << "  " << v.label << "\n";
+    out[v.key] = {{"total_rmse_deg", e.total_rmse_deg},
+                  {"heading_rmse_deg", e.heading_rmse_deg},
+                  {"inclination_rmse_deg", e.inclination_rmse_deg}};
+    if (std::string(v.key) == "online") {
+      const double flagged = static_cast<double>(r.count(kMagDisturbed)) / 100.0;
+      std::cout << "        magnetometer rejected for " << fixed(flagged, 1)
+                << " s (the disturbance lasts 20 s)\n";
+      out["online"]["mag_rejected_s"] = flagged;
+    }
+  }
+  return out;
+}
+
 // Stage 3: the bundled phone recording — irregular time stamps, resampling, tremor spectrum.
 nlohmann::json phone_stage(const fs::path& data_dir) {
   heading("3. Bundled phone recording: rest tremor, right hand (MDS-UPDRS 3.17 score 2)");
@@ -166,6 +222,7 @@ struct DemoCommand {
     out["sensor_noise"] = sensor_noise_stage(seed);
     out["recording"] = recording_stage(seed, output_dir);
     out["phone"] = phone_stage(find_sample_data(data_dir));
+    out["orientation"] = orientation_stage(seed);
     const fs::path summary = output_dir / "demo.json";
     io::write_json(summary, out);
     std::cout << "\nresults: " << summary.string() << "\n";

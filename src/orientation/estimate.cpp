@@ -225,9 +225,10 @@ void initialise(const Recording& rec, const ImuSamples& imu, Prepared& p, Orient
   if (init.rest) {
     tilt_std = 1.0 * kDeg;
     if (use_mag) heading_std = 5.0 * kDeg;
+    // The gyroscope bias (3.30): the rest mean, whether or not the filter refines it.
+    const Samples3 g = imu.gyr.middleRows(begin, count);
+    init.gyr_bias = g.colwise().mean().transpose();
     if (o.estimate_bias) {
-      const Samples3 g = imu.gyr.middleRows(begin, count);
-      init.gyr_bias = g.colwise().mean().transpose();
       const Eigen::RowVector3d var =
           (g.rowwise() - init.gyr_bias.transpose()).array().square().colwise().sum() /
           static_cast<double>(std::max<Eigen::Index>(count - 1, 1));

@@ -299,6 +299,14 @@ TEST(Cli, DemoRunsAndWritesItsSummary) {
   EXPECT_FALSE(summary["phone"]["regular"].get<bool>());
   EXPECT_EQ(summary["phone"]["resampled_hz"], 100.0);
   EXPECT_GT(summary["recording"]["classification_agreement"].get<double>(), 0.95);
+  // Stage 4: the default filter beats gyroscope integration and the thesis' filter (which
+  // follows the disturbed field), and the smoother beats the filter.
+  const auto& o = summary["orientation"];
+  const auto total = [&o](const char* key) { return o[key]["total_rmse_deg"].get<double>(); };
+  EXPECT_LT(total("online"), 0.5 * total("gyroscope_only"));
+  EXPECT_LT(total("online"), 0.2 * total("thesis"));
+  EXPECT_LT(total("smoothed"), total("online"));
+  EXPECT_NEAR(o["online"]["mag_rejected_s"].get<double>(), 20.0, 3.0);
 }
 
 // --- mova orient ------------------------------------------------------------------------------
