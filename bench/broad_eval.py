@@ -67,14 +67,14 @@ DEFAULT_MOVA = REPO / "build" / "apps" / "mova" / "mova"
 
 # Thresholds on the 11-trial means, in degrees. The targets are the figures of VQF
 # (Laidig & Seel, Information Fusion 91, 2023) on these trials, as listed in the data README
-# and reference_results.csv. The "required" online bound and the 6D gate factor are the
-# project's acceptance limits: looser than VQF, but far below Madgwick (6.2) and the best
-# Fusion (5.2), so --check catches real regressions without demanding VQF's accuracy.
+# and reference_results.csv; 4.0 is the project's acceptance limit for the online filter.
+# --check gates on the targets themselves (mova meets them: 2.61 online, 2.03 smoothed, 0.688
+# 6D in 2026-12), with 10 % room on the 6D inclination, which sits right at VQF's figure.
 ONLINE_REQUIRED_TOTAL = 4.0
 ONLINE_TARGET_TOTAL = 3.08   # VQF 9D
 SMOOTHED_TARGET_TOTAL = 2.74  # offline VQF 9D
 INCL_6D_TARGET = 0.69        # VQF 6D (inclination)
-INCL_6D_GATE_FACTOR = 1.5    # --check fails above 1.5 x the 6D target
+INCL_6D_GATE_FACTOR = 1.1    # --check fails above 1.1 x the 6D target
 
 # Variant name -> (extra mova flags, is 6D). 6D variants have no heading reference (without a
 # magnetometer the heading is only the integrated gyroscope), so only inclination counts.
@@ -377,11 +377,12 @@ def verdict(variant, mean, n_ok, n_trials, refs):
         text = (f"mean total {num(x)} deg: {pf(x, ONLINE_REQUIRED_TOTAL)} required <= "
                 f"{ONLINE_REQUIRED_TOTAL:.2f}, {pf(x, ONLINE_TARGET_TOTAL)} target <= "
                 f"{ONLINE_TARGET_TOTAL:.2f} (VQF 9D)")
-        gate = complete and pf(x, ONLINE_REQUIRED_TOTAL) == "PASS"
+        gate = complete and pf(x, ONLINE_TARGET_TOTAL) == "PASS"
     elif variant == "smoothed":
         x = mean["total"]
         text = (f"mean total {num(x)} deg: {pf(x, SMOOTHED_TARGET_TOTAL)} target <= "
                 f"{SMOOTHED_TARGET_TOTAL:.2f} (offline VQF 9D)")
+        gate = complete and pf(x, SMOOTHED_TARGET_TOTAL) == "PASS"
     else:
         x = mean["inclination"]
         bound = INCL_6D_TARGET * INCL_6D_GATE_FACTOR
@@ -509,8 +510,9 @@ def parse_args(argv):
     p.add_argument("--extra-args", default="", help="extra arguments for every mova call (one string)")
     p.add_argument("--timeout", type=float, default=600.0, help="seconds per mova call (default 600)")
     p.add_argument("--check", action="store_true",
-                   help=f"exit 1 if online mean total > {ONLINE_REQUIRED_TOTAL} or 6D mean "
-                        f"inclination > {INCL_6D_TARGET}*{INCL_6D_GATE_FACTOR} (or a gated run failed)")
+                   help=f"exit 1 if the online mean total > {ONLINE_TARGET_TOTAL}, the smoothed > "
+                        f"{SMOOTHED_TARGET_TOTAL} or the 6D mean inclination > "
+                        f"{INCL_6D_TARGET}*{INCL_6D_GATE_FACTOR} (or a gated run failed)")
     p.add_argument("--self-test", action="store_true", help="check the metric implementation and exit")
     args = p.parse_args(argv)
     args.variants = [v.strip() for v in args.variants.split(",") if v.strip()]

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Build everything and pass every test:
 #   1. Release build with warnings as errors: unit tests, SciPy oracle tests, benchmarks built
-#      (and smoke-run once), the CLI;
+#      (and smoke-run once), the CLI, the BROAD orientation gate (bench/broad_eval.py --check);
 #   2. the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer;
 #   3. install, then build and run examples/consumer against the installed package.
 set -euo pipefail
@@ -15,6 +15,9 @@ ctest --test-dir build/release --output-on-failure -j "$jobs"
 if [[ -x build/release/bench/mova_bench ]]; then
   build/release/bench/mova_bench --benchmark_min_time=0.01 >/dev/null
 fi
+echo "== BROAD orientation benchmark: mova orient on its 11 trials against VQF's figures"
+"$python_exe" bench/broad_eval.py --mova build/release/apps/mova/mova \
+  --variants online,smoothed,6d --check | tail -6
 
 echo "== ASan + UBSan build: unit tests"
 configure_and_build build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOVA_WERROR=ON \
