@@ -54,9 +54,6 @@ struct OrientCommand {
                         std::to_string(rec.imus.size()) + " IMU(s). Fix: use --imu 1" +
                         (rec.imus.size() > 1 ? " or --imu 2" : ""));
     }
-    if (o.magnetometer != MagnetometerUse::kNone && !rec.imu(imu - 1).has_mag()) {
-      std::cout << "note: no magnetometer in the recording: 6D (heading relative to the start)\n";
-    }
     const auto start = std::chrono::steady_clock::now();
     const OrientationResult r = estimate_orientation(rec, o, imu - 1);
     const double elapsed_s =
