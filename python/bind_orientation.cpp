@@ -3,6 +3,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,11 +47,12 @@ void bind_orientation(py::module_& m) {
   using py::arg;
   m.def(
       "estimate_orientation",
-      [](const py::object& recording, const std::string& frame, const std::string& magnetometer,
-         bool smooth, bool thesis, std::size_t imu, const std::map<std::string, std::string>& params) {
+      [](const py::object& recording, const std::string& frame,
+         const std::optional<std::string>& magnetometer, bool smooth, bool thesis,
+         std::size_t imu, const std::map<std::string, std::string>& params) {
         OrientationOptions o = thesis ? OrientationOptions::thesis() : OrientationOptions{};
         o.frame = parse_nav_frame(frame);
-        o.magnetometer = parse_magnetometer(magnetometer);
+        if (magnetometer) o.magnetometer = parse_magnetometer(*magnetometer);
         o.smooth = smooth;
         for (const auto& [name, value] : params) o.set(name, value);
         const Recording rec = from_object(recording);
@@ -72,13 +74,13 @@ void bind_orientation(py::module_& m) {
         d["report"] = r.brief_report();
         return d;
       },
-      arg("recording"), py::kw_only(), arg("frame") = "enu", arg("magnetometer") = "heading",
+      arg("recording"), py::kw_only(), arg("frame") = "enu", arg("magnetometer") = py::none(),
       arg("smooth") = false, arg("thesis") = false, arg("imu") = 0,
       arg("params") = std::map<std::string, std::string>{},
       "Orientation of every sample (EKF with orientation-deviation states, thesis 3.2).\n\n"
       "recording: what read_recording returns (or any object with t_s, acc, gyr, mag).\n"
-      "frame: 'enu', 'nwu', 'ned'. magnetometer: 'heading' (default), 'vector' (thesis),\n"
-      "'initial-heading' (Paper II), 'none' (6D). smooth: RTS smoother (offline).\n"
+      "frame: 'enu', 'nwu', 'ned'. magnetometer: 'heading' (the default's), 'vector' (the\n"
+      "thesis'), 'initial-heading' (Paper II), 'none' (6D); None keeps the preset's. smooth: RTS smoother (offline).\n"
       "thesis: the plain filter of thesis 3.2. params: {name: value} tuning options, as the\n"
       "CLI's --param. Returns a dict: t_s, q_ns (N×4 [w x y z], sensor → navigation frame),\n"
       "gyr_bias (N×3 rad/s), orientation_std_rad (N×3), flags (dict of boolean arrays),\n"

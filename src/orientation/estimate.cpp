@@ -46,13 +46,14 @@ std::string fixed(double value, int digits) {
 }
 
 // Per axis, the level at which a signal clips: the largest |value| when it is held for at
-// least 3 consecutive samples (a real signal does not repeat its extreme exactly). Returns 0
-// per axis without clipping.
-Eigen::Vector3d clipping_levels(const Samples3& x) {
+// least 3 consecutive samples (a real signal does not repeat its extreme exactly) and is at
+// least `min_range` (no sensor has a smaller range; below it, a repeated extreme is coarse
+// quantisation, as in exported CSVs). Returns 0 per axis without clipping.
+Eigen::Vector3d clipping_levels(const Samples3& x, double min_range) {
   Eigen::Vector3d level = Eigen::Vector3d::Zero();
   for (int a = 0; a < 3; ++a) {
     const double peak = x.col(a).cwiseAbs().maxCoeff();
-    if (peak == 0.0) continue;
+    if (peak < min_range) continue;
     int run = 0;
     for (Eigen::Index i = 0; i < x.rows(); ++i) {
       run = std::abs(x(i, a)) == peak ? run + 1 : 0;
@@ -117,7 +118,7 @@ struct Prepared {
   std::vector<std::string> warnings;
 };
 
-void check_input(const Recording& rec, const ImuSamples& imu) {
+void check_input(const Recording& rec, const ImuSamples& imu, MagnetometerUse magnetometer) {
   const Eigen::Index n = rec.size();
   if (n < 2) {
     throw InputError("orientation needs at least 2 samples, the recording has " +
@@ -139,8 +140,9 @@ void check_input(const Recording& rec, const ImuSamples& imu) {
   }
   require_finite(imu.gyr, "the gyroscope", "remove or repair the sample", "gyr_");
   require_finite(imu.acc, "the accelerometer", "remove or repair the sample", "acc_");
-  if (imu.has_mag()) {
-    require_finite(imu.mag, "the magnetometer", "remove or repair the sample", "mag_");
+  if (imu.has_mag() && magnetometer != MagnetometerUse::kNone) {
+    require_finite(imu.mag, "the magnetometer", "remove or repair the sample, or use --no-mag",
+                   "mag_");
   }
   require_increasing(rec.t_s, "the sample times", "sort the file by time, or drop duplicates",
                      in_file(rec));
@@ -157,8 +159,9 @@ Prepared prepare(const Recording& rec, const ImuSamples& imu, const OrientationO
       p.options.magnetometer = MagnetometerUse::kNone;
     }
   }
-  const Eigen::Vector3d acc_level = clipping_levels(imu.acc);
-  const Eigen::Vector3d gyr_level = clipping_levels(imu.gyr);
+  // The smallest ranges of MEMS parts: ±2 g and ±125 °/s (2.2 rad/s).
+  const Eigen::Vector3d acc_level = clipping_levels(imu.acc, 1.9 * in.gravity_m_s2);
+  const Eigen::Vector3d gyr_level = clipping_levels(imu.gyr, 2.0);
   p.acc_clipped = at_clipping(imu.acc, acc_level);
   p.gyr_clipped = at_clipping(imu.gyr, gyr_level);
   const auto n_acc = std::count(p.acc_clipped.begin(), p.acc_clipped.end(), true);
@@ -212,19 +215,38 @@ void initialise(const Recording& rec, const ImuSamples& imu, Prepared& p, Orient
                      "check the accelerometer unit (--acc-unit) and that the sensor is not in "
                      "free fall at the start");
   }
+  // The field: the mean of the non-zero samples (a magnetometer that starts late reads 0).
   Eigen::Vector3d mag_mean = Eigen::Vector3d::Zero();
-  if (use_mag) mag_mean = imu.mag.middleRows(begin, count).colwise().mean().transpose();
-  const Eigen::Quaterniond q0 = triad(acc_mean, use_mag ? &mag_mean : nullptr, o.frame);
+  if (use_mag) {
+    Eigen::Index used = 0;
+    for (Eigen::Index k = begin; k < end; ++k) {
+      if (imu.mag.row(k).squaredNorm() == 0.0) continue;
+      mag_mean += imu.mag.row(k).transpose();
+      ++used;
+    }
+    if (used > 0) mag_mean /= static_cast<double>(used);
+    const Eigen::Vector3d up_s = acc_mean.normalized();
+    const double horizontal = (mag_mean - mag_mean.dot(up_s) * up_s).norm();
+    if (used == 0 || horizontal < 0.05 * mag_mean.norm()) {
+      p.warnings.push_back(std::string(used == 0 ? "the magnetometer reads zero"
+                                                 : "the magnetic field is vertical") +
+                           " during the initial samples: no north to start from; running 6D "
+                           "(the heading is relative to the start)");
+      p.options.magnetometer = MagnetometerUse::kNone;
+    }
+  }
+  const bool triad_mag = p.options.magnetometer != MagnetometerUse::kNone;
+  const Eigen::Quaterniond q0 = triad(acc_mean, triad_mag ? &mag_mean : nullptr, o.frame);
   init.q_ns = to_wxyz(q0);
 
   const Eigen::Vector3d up = up_n(o.frame);
   const Eigen::Matrix3d vertical = up * up.transpose();
   const Eigen::Matrix3d horizontal = Eigen::Matrix3d::Identity() - vertical;
   P0.setZero();
-  double tilt_std = 10.0 * kDeg, heading_std = use_mag ? 20.0 * kDeg : 0.1 * kDeg;
+  double tilt_std = 10.0 * kDeg, heading_std = triad_mag ? 20.0 * kDeg : 0.1 * kDeg;
   if (init.rest) {
     tilt_std = 1.0 * kDeg;
-    if (use_mag) heading_std = 5.0 * kDeg;
+    if (triad_mag) heading_std = 5.0 * kDeg;
     // The gyroscope bias (3.30): the rest mean, whether or not the filter refines it.
     const Samples3 g = imu.gyr.middleRows(begin, count);
     init.gyr_bias = g.colwise().mean().transpose();
@@ -243,7 +265,7 @@ void initialise(const Recording& rec, const ImuSamples& imu, Prepared& p, Orient
   }
   P0.topLeftCorner<3, 3>() = tilt_std * tilt_std * horizontal + heading_std * heading_std * vertical;
 
-  if (use_mag) {
+  if (triad_mag) {
     MagneticReference& ref = init.mag_ref;
     ref.field_n = rotate<double>(q0, mag_mean);
     ref.norm_uT = ref.field_n.norm();
@@ -260,7 +282,6 @@ void initialise(const Recording& rec, const ImuSamples& imu, Prepared& p, Orient
 void smooth(const OrientationOptions& o, const Samples3& gyr, const Eigen::VectorXd& dt,
             const std::vector<Packed6>& P_f, OrientationResult& r) {
   const Eigen::Index n = r.q_ns.rows();
-  const int dim = o.estimate_bias ? 6 : 3;
   Mat6 P_s = unpack(P_f.back());
   Eigen::Quaterniond q_next = from_wxyz<double>(r.q_ns.row(n - 1).transpose());
   Eigen::Vector3d b_next = r.gyr_bias.row(n - 1).transpose();
@@ -279,11 +300,15 @@ void smooth(const OrientationOptions& o, const Samples3& gyr, const Eigen::Vecto
     Eigen::Matrix<double, 6, 1> delta;
     delta.head<3>() = 2.0 * log_q<double>(quat_mul(q_next, conjugate(q_pred)));
     delta.tail<3>() = b_next - b_k;
-    // C = P_k Fᵀ P_pred⁻¹, from the solve P_pred Cᵀ = F P_k (both symmetric).
-    const Eigen::MatrixXd FP = (F * P_k).topLeftCorner(dim, dim);
-    const Eigen::MatrixXd Ct = P_pred.topLeftCorner(dim, dim).ldlt().solve(FP);
+    // C = P_k Fᵀ P_pred⁻¹, from the solve P_pred Cᵀ = F P_k (both symmetric). Without bias
+    // states the bias blocks are zero and only the orientation block is solved.
     Mat6 C = Mat6::Zero();
-    C.topLeftCorner(dim, dim) = Ct.transpose();
+    if (o.estimate_bias) {
+      C = P_pred.ldlt().solve(F * P_k).transpose();
+    } else {
+      C.topLeftCorner<3, 3>() =
+          P_pred.topLeftCorner<3, 3>().ldlt().solve(P_k.topLeftCorner<3, 3>()).transpose();
+    }
     const Eigen::Matrix<double, 6, 1> dx = C * delta;
     const Eigen::Quaterniond q_s = normalize(quat_mul(exp_q<double>(dx.head<3>() / 2.0), q_k));
     const Eigen::Vector3d b_s = b_k + dx.tail<3>();
@@ -335,7 +360,7 @@ OrientationResult estimate_orientation(const Recording& rec, const OrientationOp
                                        std::size_t imu_index) {
   options.validate();
   const ImuSamples& imu = rec.imu(imu_index);
-  check_input(rec, imu);
+  check_input(rec, imu, options.magnetometer);
   Prepared p = prepare(rec, imu, options);
   const OrientationOptions& o = p.options;
   const Eigen::Index n = rec.size();

@@ -59,6 +59,7 @@ constexpr Member kMembers[] = {
     {"mag_dip_tolerance_deg", &OrientationOptions::mag_dip_tolerance_deg, nullptr},
     {"mag_min_undisturbed_s", &OrientationOptions::mag_min_undisturbed_s, nullptr},
     {"mag_new_reference_s", &OrientationOptions::mag_new_reference_s, nullptr},
+    {"mag_new_reference_min_rate_rad_s", &OrientationOptions::mag_new_reference_min_rate_rad_s, nullptr},
 };
 
 }  // namespace
@@ -147,6 +148,7 @@ void OrientationOptions::validate() const {
   positive(mag_dip_tolerance_deg, "mag_dip_tolerance_deg");
   non_negative(mag_min_undisturbed_s, "mag_min_undisturbed_s");
   positive(mag_new_reference_s, "mag_new_reference_s");
+  non_negative(mag_new_reference_min_rate_rad_s, "mag_new_reference_min_rate_rad_s");
 }
 
 }  // namespace mova

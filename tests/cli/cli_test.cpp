@@ -433,8 +433,8 @@ TEST(Cli, OrientReadsBroadAsItIs) {
   const Eigen::VectorXd& movement = rec.find_extra("movement")->values;
   for (Eigen::Index k = 0; k < rec.size(); ++k) moving[static_cast<std::size_t>(k)] = movement(k) == 1;
   // BROAD's optical reference; VQF 9D reaches 0.99° on this trial (reference_results.csv), the
-  // default measured 0.97° (2026-12).
-  EXPECT_LT(orientation_errors(q, ref, moving).total_rmse_deg, 1.3);
+  // default measured 0.69° (2026-12); the bound is 1.2× that.
+  EXPECT_LT(orientation_errors(q, ref, moving).total_rmse_deg, 0.83);
 }
 
 }  // namespace

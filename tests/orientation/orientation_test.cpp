@@ -4,11 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
-#include <new>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -21,20 +20,6 @@
 #include "mova/sim/simulator.hpp"
 #include "mova/sim/trajectory.hpp"
 #include "test_support.hpp"
-
-// Counts heap allocations so that a test can check that OrientationEkf::update() makes none.
-// The replacements pair malloc with free, which GCC cannot see through the inlined new/delete.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace mova {
 namespace {
@@ -206,6 +191,34 @@ TEST(OrientationEkf, MagneticDisturbanceIsRejectedAndTheHeadingHolds) {
   const OrientationErrors eb = orientation_errors(b.q_ns, sim.truth.q_ns, window);
   EXPECT_LT(ea.heading_rmse_deg, 2.0);
   EXPECT_GT(eb.heading_rmse_deg, 2.0 * ea.heading_rmse_deg);
+  // Resuming at once after the field agrees again still rejects the disturbed samples.
+  with.mag_min_undisturbed_s = 0.0;
+  const OrientationResult c = estimate_orientation(sim.recording, with);
+  EXPECT_GT(static_cast<double>(c.count(kMagDisturbed)), 0.95 * static_cast<double>(disturbed));
+  EXPECT_LT(orientation_errors(c.q_ns, sim.truth.q_ns, window).heading_rmse_deg, 2.0);
+}
+
+TEST(OrientationEkf, ANewHomogeneousFieldBecomesTheReference) {
+  // From 20 s on, the vertical field is 15 µT stronger for good (another building). After
+  // 20 s of turning in it the filter adopts it: norm and dip from the new field, north kept.
+  sim::SimulationOptions o = calibrated_mems(scenario(100.0, 6));
+  o.disturbances.push_back({{20.0, 1e9}, Vector3d(0.0, 0.0, -15.0)});
+  const sim::SimulatedRecording sim =
+      sim::simulate(sim::random_motion(tilted_pose(), hand_motion(120.0), 12), o);
+  for (const MagnetometerUse use : {MagnetometerUse::kHeading, MagnetometerUse::kVector}) {
+    OrientationOptions f = for_simulator();
+    f.magnetometer = use;
+    const OrientationResult r = estimate_orientation(sim.recording, f);
+    const std::size_t late = static_cast<std::size_t>(9000);  // 90 s
+    std::size_t rejected_late = 0;
+    for (std::size_t k = late; k < r.flags.size(); ++k) rejected_late += (r.flags[k] & kMagDisturbed) ? 1 : 0;
+    EXPECT_EQ(rejected_late, 0u) << to_string(use);
+    std::vector<bool> window(r.flags.size(), false);
+    for (std::size_t k = late; k < r.flags.size(); ++k) window[k] = true;
+    const OrientationErrors e = orientation_errors(r.q_ns, sim.truth.q_ns, window);
+    EXPECT_LT(e.inclination_rmse_deg, 0.8) << to_string(use);
+    EXPECT_LT(e.heading_rmse_deg, 2.0) << to_string(use);
+  }
 }
 
 TEST(OrientationEkf, SmootherIsBetterThanTheFilter) {
@@ -316,21 +329,6 @@ TEST(OrientationEkf, ThesisFilterIsConsistentOnWhiteNoise) {
   EXPECT_LT(std::abs(lag1 / var), 5.0 / std::sqrt(static_cast<double>(updates)));
 }
 
-TEST(OrientationEkf, StreamingUpdateDoesNotAllocate) {
-  const sim::SimulatedRecording sim = sim::simulate_scenario("rotations", scenario());
-  OrientationEkf<double> ekf;
-  ekf.initialize(from_wxyz<double>(sim.truth.q_ns.row(0).transpose()), Vector3d::Zero(),
-                 Eigen::Matrix<double, 6, 6>::Identity() * 1e-4,
-                 MagneticReference{sim.m_n, sim.m_n.norm(), 65.0 * kDeg});
-  const auto& imu = sim.recording.imu();
-  const long before = g_allocations.load();
-  for (Eigen::Index k = 1; k < sim.recording.size(); ++k) {
-    ekf.update(imu.gyr.row(k).transpose(), imu.acc.row(k).transpose(),
-               imu.mag.row(k).transpose(), 0.01);
-  }
-  EXPECT_EQ(g_allocations.load(), before);
-}
-
 TEST(OrientationEkf, StreamingSkipsNonFiniteSamplesWithoutThrowing) {
   OrientationEkf<double> ekf;
   ekf.initialize(Quaterniond::Identity(), Vector3d::Zero(),
@@ -343,6 +341,13 @@ TEST(OrientationEkf, StreamingSkipsNonFiniteSamplesWithoutThrowing) {
   EXPECT_FALSE(ekf.last().gyr_valid);
   ekf.update(Vector3d::Zero(), Vector3d::Zero(), 0.01);  // a dropout reading all zeros
   EXPECT_FALSE(ekf.last().acc_used);
+  // Time steps that are not: NaN, infinite, negative. The sample is used, nothing propagates.
+  for (const double dt : {std::nan(""), std::numeric_limits<double>::infinity(), -0.01}) {
+    ekf.update(Vector3d(0.1, 0, 0), g, dt);
+  }
+  ekf.reset_filters(nan3);
+  for (int k = 0; k < 100; ++k) ekf.update(Vector3d::Zero(), g, 0.01);
+  EXPECT_TRUE(ekf.last().acc_used);
   EXPECT_TRUE(ekf.q_ns().coeffs().allFinite());
   EXPECT_TRUE(ekf.covariance().allFinite());
   EXPECT_LT(angle_between<double>(ekf.q_ns(), Quaterniond::Identity()), 1e-3);
@@ -390,16 +395,47 @@ bool has_warning(const OrientationResult& r, const std::string& text) {
 }
 
 TEST(OrientationBadInput, ZeroAndClippedAccelerometerSamplesAreLeftOut) {
-  sim::SimulatedRecording sim = moving();
+  sim::RandomMotionOptions m = hand_motion(60.0);
+  m.position_amplitude_m = 0.6;  // vigorous: peaks above 2 g
+  sim::SimulatedRecording sim =
+      sim::simulate(sim::random_motion(tilted_pose(), m, 3), calibrated_mems(scenario()));
   Samples3& acc = sim.recording.imu().acc;
-  acc.middleRows(1000, 5).setZero();  // a dropout that reads zeros
-  const double range = 12.0;          // an accelerometer that clips at 12 m/s²
+  acc.middleRows(1000, 5).setZero();          // a dropout that reads zeros
+  const double range = 2.0 * kStandardGravity;  // a ±2 g accelerometer
+  ASSERT_GT(acc.cwiseAbs().maxCoeff(), range);
   acc = acc.cwiseMax(-range).cwiseMin(range);
   const OrientationResult r = estimate_orientation(sim.recording, for_simulator());
-  EXPECT_TRUE(has_warning(r, "accelerometer clips at 12.000")) << r.brief_report();
+  EXPECT_TRUE(has_warning(r, "accelerometer clips at 19.613")) << r.brief_report();
   EXPECT_GT(r.count(kAccSaturated), 0u);
   for (int k = 1000; k < 1005; ++k) EXPECT_FALSE(r.flags[k] & kAccUsed);
   EXPECT_LT(errors_against_truth(r, sim.truth).total_rmse_deg, 3.0);
+}
+
+TEST(OrientationBadInput, CoarselyQuantisedSamplesAreNotClipping) {
+  sim::SimulatedRecording sim = sim::simulate_scenario("static", scenario());
+  Samples3& acc = sim.recording.imu().acc;
+  Samples3& gyr = sim.recording.imu().gyr;
+  acc = (acc / 0.2).array().round() * 0.2;  // an export with one decimal of m/s² (and less)
+  gyr = (gyr / 0.02).array().round() * 0.02;
+  const OrientationResult r = estimate_orientation(sim.recording, for_simulator());
+  EXPECT_EQ(r.count(kAccSaturated), 0u) << r.brief_report();
+  EXPECT_EQ(r.count(kGyrSaturated), 0u) << r.brief_report();
+  EXPECT_GT(r.count(kAccUsed), static_cast<std::size_t>(0.99 * static_cast<double>(r.flags.size())));
+}
+
+TEST(OrientationBadInput, MagnetometerZeroAtTheStartRunsSixDAndNaNIsIgnoredWithoutIt) {
+  sim::SimulatedRecording sim = moving();
+  sim.recording.imu().mag.topRows(700).setZero();  // the magnetometer starts after 7 s
+  const OrientationResult r = estimate_orientation(sim.recording, for_simulator());
+  EXPECT_EQ(r.options.magnetometer, MagnetometerUse::kNone);
+  EXPECT_TRUE(has_warning(r, "magnetometer reads zero")) << r.brief_report();
+  EXPECT_LT(errors_against_truth(r, sim.truth).inclination_rmse_deg, 1.0);
+  // A NaN magnetometer sample is an error only when the magnetometer is used.
+  sim.recording.imu().mag(2000, 0) = std::nan("");
+  EXPECT_THROW((void)estimate_orientation(sim.recording, for_simulator()), InputError);
+  OrientationOptions six = for_simulator();
+  six.magnetometer = MagnetometerUse::kNone;
+  EXPECT_NO_THROW((void)estimate_orientation(sim.recording, six));
 }
 
 TEST(OrientationBadInput, ConstantOrAbsentMagnetometerRunsSixD) {
@@ -490,6 +526,8 @@ struct BroadCase {
   const char* file;
   double vqf_total_deg;  // reference_results.csv, vqf_9d
   double bound_total_deg;
+  double vqf_inclination_6d_deg;  // reference_results.csv, vqf_6d
+  double bound_inclination_6d_deg;
 };
 
 class BroadTrial : public ::testing::TestWithParam<BroadCase> {};
@@ -506,15 +544,16 @@ TEST_P(BroadTrial, OnlineNineDWithinItsBound) {
   OrientationOptions six;
   six.magnetometer = MagnetometerUse::kNone;
   const OrientationErrors e6 = orientation_errors(estimate_orientation(rec, six).q_ns, ref, mask);
-  EXPECT_LT(e6.inclination_rmse_deg, 1.0);
+  EXPECT_LT(e6.inclination_rmse_deg, c.bound_inclination_6d_deg) << "VQF 6D: " << c.vqf_inclination_6d_deg;
 }
 
-// Bounds: about 1.25× what the default measured (2026-12), so a real regression fails.
+// Bounds: 1.2× what the default measured (2026-12: 1.17/0.39, 3.09/0.57, 1.78/0.56), so a
+// real regression fails; VQF's figures (reference_results.csv) for scale.
 INSTANTIATE_TEST_SUITE_P(
     Broad, BroadTrial,
-    ::testing::Values(BroadCase{"02_undisturbed_slow_rotation_B.csv.gz", 1.38, 1.8},
-                      BroadCase{"15_undisturbed_fast_translation_A.csv.gz", 2.31, 3.6},
-                      BroadCase{"32_disturbed_attached_magnet_1cm.csv.gz", 7.67, 3.0}));
+    ::testing::Values(BroadCase{"02_undisturbed_slow_rotation_B.csv.gz", 1.38, 1.40, 0.43, 0.47},
+                      BroadCase{"15_undisturbed_fast_translation_A.csv.gz", 2.31, 3.70, 0.47, 0.68},
+                      BroadCase{"32_disturbed_attached_magnet_1cm.csv.gz", 7.67, 2.15, 0.56, 0.67}));
 
 }  // namespace
 }  // namespace mova

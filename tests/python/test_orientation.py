@@ -58,6 +58,7 @@ def test_smoothed_and_six_d_run_and_bad_options_raise():
     true_tilt = to_scipy(s["true_q"]).apply([0, 0, 1], inverse=True)
     incl = np.degrees(np.arccos(np.clip(np.sum(tilt * true_tilt, axis=1), -1, 1)))
     assert np.sqrt(np.mean(incl**2)) < 2.0  # MEMS: 10 mg acc bias alone tilts by up to 0.8°
+    assert mova.estimate_orientation(rec, thesis=True)["magnetometer"] == "vector"
     with pytest.raises(mova.Error, match="unknown orientation option"):
         mova.estimate_orientation(rec, params={"no_such_option": "1"})
     with pytest.raises(mova.Error, match="magnetometer must be"):

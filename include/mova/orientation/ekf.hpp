@@ -69,8 +69,9 @@ class OrientationEkf {
   void initialize(const Quat<T>& q_ns, const Vec3T& gyr_bias, const Mat6T& covariance,
                   const MagneticReference& mag_ref = {});
 
-  /// @brief Resets the filter's clock-dependent parts (low-passes, rest and disturbance timers)
-  ///        to a sensor at rest measuring acc (and mag), without touching the state.
+  /// @brief Restarts the accelerometer low-pass (on acc, as if the sensor had rested with it)
+  ///        and the rest detector, without touching the state; a non-finite or zero acc leaves
+  ///        the low-pass on gravity.
   void reset_filters(const Vec3T& acc);
 
   /// @brief One sample: time update over dt, then the accelerometer (and rest) update.
@@ -145,6 +146,7 @@ class OrientationEkf {
 
   // Magnetic-disturbance state: time the field has agreed with the reference, and a candidate
   // reference (norm, dip) with the time it has held.
+  double rate_rad_s_ = 0.0;  // |ω − b| of the last time update
   double mag_undisturbed_s_ = 0.0;
   double mag_candidate_norm_ = 0.0, mag_candidate_dip_ = 0.0, mag_candidate_s_ = 0.0;
 };

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include "mova/orientation/ekf.hpp"
@@ -73,7 +74,7 @@ void OrientationEkf<T>::initialize(const Quat<T>& q_ns, const Vec3T& gyr_bias,
 template <typename T>
 void OrientationEkf<T>::reset_filters(const Vec3T& acc) {
   q_is_ = q_;
-  acc_lp_ = rotate(q_is_, acc);
+  if (ekf_detail::finite3(acc) && acc.squaredNorm() > T(0)) acc_lp_ = rotate(q_is_, acc);
   lp_dt_ = -2.0;
   rest_filters_started_ = false;
   rest_time_s_ = 0.0;
@@ -128,6 +129,7 @@ void OrientationEkf<T>::time_update(const Vec3T& gyr, double dt) {
     gyr_previous_ = gyr;
   }
   gyr_previous_valid_ = info_.gyr_valid;
+  rate_rad_s_ = ekf_detail::value_of(omega.norm());
   // One increment for the estimate and for the strapdown frame of the accelerometer low-pass.
   const Quat<T> dq = exp_q<T>(omega * T(dt / 2.0));
   q_ = normalize(quat_mul(q_, dq));
@@ -194,7 +196,8 @@ void OrientationEkf<T>::accelerometer_update(const Vec3T& acc, double dt) {
     y = R_is.transpose() * acc_lp_;
   }
   const T g(options_.gravity_m_s2);
-  if (abs(y.norm() - g) > T(options_.acc_gate_rel) * g) return;  // thesis 6.6.3 gate
+  // The gate of thesis 6.6.3, on the measurement used; written so that NaN fails it.
+  if (!(abs(y.norm() - g) <= T(options_.acc_gate_rel) * g)) return;
 
   // The thesis' update ŷ = R(q̃)ᵀ g_up, H = R(q̃)ᵀ [g_up×] (methods.md §2), in coordinates
   // rotated by R(q̃): e = R(q̃) y − g_up, H = [g_up×]. With isotropic Σ_a the rotation changes
@@ -284,7 +287,9 @@ bool OrientationEkf<T>::mag_disturbed(const Vec3T& mag_n, double dt) {
     const double a = dt / (1.0 + dt);  // 1 s averaging of the candidate
     mag_candidate_norm_ += a * (norm - mag_candidate_norm_);
     mag_candidate_dip_ += a * (dip - mag_candidate_dip_);
-    mag_candidate_s_ += dt;
+    // Time counts only while the sensor turns: a field that stays consistent then is
+    // homogeneous, not a magnet fixed to the sensor (whose field turns with it).
+    if (rate_rad_s_ >= options_.mag_new_reference_min_rate_rad_s) mag_candidate_s_ += dt;
   } else {
     mag_candidate_norm_ = norm;
     mag_candidate_dip_ = dip;
@@ -292,14 +297,22 @@ bool OrientationEkf<T>::mag_disturbed(const Vec3T& mag_n, double dt) {
   }
   if (agrees) {
     mag_undisturbed_s_ += dt;
-  } else if (mag_candidate_s_ >= options_.mag_new_reference_s) {
+    return mag_undisturbed_s_ < options_.mag_min_undisturbed_s;
+  }
+  if (mag_candidate_s_ >= options_.mag_new_reference_s) {
+    // Adopt the candidate: its norm and dip, the old horizontal direction (north).
+    const Eigen::Vector3d up_d = up_n(options_.frame);
+    Eigen::Vector3d h = mag_ref_.field_n - up_d * mag_ref_.field_n.dot(up_d);
+    h.normalize();
     mag_ref_.norm_uT = mag_candidate_norm_;
     mag_ref_.dip_rad = mag_candidate_dip_;
+    mag_ref_.field_n = mag_candidate_norm_ * (std::cos(mag_candidate_dip_) * h -
+                                              std::sin(mag_candidate_dip_) * up_d);
     mag_undisturbed_s_ = options_.mag_min_undisturbed_s;
-  } else {
-    mag_undisturbed_s_ = 0.0;
+    return false;
   }
-  return mag_undisturbed_s_ < options_.mag_min_undisturbed_s;
+  mag_undisturbed_s_ = 0.0;
+  return true;
 }
 
 template <typename T>
@@ -354,6 +367,9 @@ template <typename T>
 void OrientationEkf<T>::update(const Vec3T& gyr, const Vec3T& acc, double dt) {
   info_.mag_used = false;
   info_.mag_disturbed = false;
+  // A NaN, infinite or negative step is not a time step: the sample's measurements are still
+  // used, nothing is propagated (the no-throw contract; the batch checks the time stamps).
+  if (!(dt >= 0.0 && dt < std::numeric_limits<double>::infinity())) dt = 0.0;
   time_update(gyr, dt);
   accelerometer_update(acc, dt);
   rest_update(gyr, acc, dt);
@@ -362,9 +378,7 @@ void OrientationEkf<T>::update(const Vec3T& gyr, const Vec3T& acc, double dt) {
 template <typename T>
 void OrientationEkf<T>::update(const Vec3T& gyr, const Vec3T& acc, const Vec3T& mag,
                                double dt) {
-  time_update(gyr, dt);
-  accelerometer_update(acc, dt);
-  rest_update(gyr, acc, dt);
+  update(gyr, acc, dt);
   magnetometer_update(mag, dt);
 }
 

@@ -25,7 +25,10 @@ enum class MagnetometerUse {
 /// @brief How the initial orientation is found (batch estimator).
 enum class InitialPose {
   kStationary,  ///< TRIAD on the mean acc (and mag) of the initial rest: vertical, north
-  kIdentity,    ///< R(1) = I: the navigation frame is the sensor's first pose (Paper IV)
+  /// R(1) = I: the navigation frame is the sensor's first pose (Paper IV). The filter runs as
+  /// kStationary; its quaternions are then expressed relative to the first one (the standard
+  /// deviations stay on the axes of the TRIAD frame).
+  kIdentity,
 };
 
 /// @brief Name of a MagnetometerUse ("none", "initial-heading", "heading", "vector").
@@ -33,9 +36,9 @@ enum class InitialPose {
 
 /// @brief Options of OrientationEkf and estimate_orientation().
 ///
-/// Noise levels are per axis standard deviations. Where a value is "per sample" it is the
-/// standard deviation of one measurement at the recording's rate; the gyroscope is given as a
-/// density so that one default serves 50 Hz phones and 1 kHz IMUs alike.
+/// Noise levels are per axis. The white noises are densities (per-sample variance density²/T)
+/// so that one default serves 50 Hz phones and 1 kHz IMUs alike; the two values given per
+/// sample (gyr_scale_uncertainty, rest_gyr_noise_floor_rad_s) say so.
 struct OrientationOptions {
   // --- frame and initialisation ---------------------------------------------------------
   NavFrame frame = NavFrame::kEnu;  ///< navigation frame of q_ns
@@ -58,6 +61,8 @@ struct OrientationOptions {
   double gyr_noise_density_rad_s_sqrt_hz = 2e-4;
   /// [-] relative gyroscope scale-factor and misalignment uncertainty, ≥ 0: adds
   /// (k·|ω|)² to the per-sample rate variance, so fast rotations trust the gyroscope less.
+  /// Per sample, so its effect depends on the rate (weaker at higher rates); the default was
+  /// chosen at BROAD's 286 Hz.
   double gyr_scale_uncertainty = 0.005;
   /// Integrate the mean of the two samples that bound each step (second order in T, exact for
   /// an instantaneous rate as the simulator's) instead of the current sample (the thesis'
@@ -76,7 +81,9 @@ struct OrientationOptions {
   double bias_random_walk_rad_s_sqrt_s = 1e-4;
 
   // --- accelerometer ----------------------------------------------------------------------
-  /// [-] gate of thesis 6.6.3: a measurement is used only when | |y_a| − |g| | ≤ gate·|g|, > 0.
+  /// [-] gate of thesis 6.6.3: the accelerometer measurement used (the low-passed specific
+  /// force by default, which is rarely off by 5 %; raw samples with acc_lowpass_tau_s = 0) is
+  /// used only when | |y| − |g| | ≤ gate·|g|, > 0.
   double acc_gate_rel = 0.05;
   /// [s] time constant of the low-pass applied to the specific force in the gyroscope's
   /// strapdown frame before the update, ≥ 0; 0 feeds raw samples (the thesis). Averaging in
@@ -103,7 +110,8 @@ struct OrientationOptions {
   /// [s] time constant of the rest detector's low-pass, > 0.
   double rest_filter_tau_s = 0.5;
   /// [rad/s] floor added to the per-sample gyroscope noise in the rest update, ≥ 0: the
-  /// sensor is never perfectly still on a hand or a table that vibrates.
+  /// sensor is never perfectly still on a hand or a table that vibrates (per sample, so the
+  /// rest information per second grows with the rate).
   double rest_gyr_noise_floor_rad_s = 0.002;
 
   // --- magnetometer -------------------------------------------------------------------------
@@ -123,8 +131,10 @@ struct OrientationOptions {
   /// [s] after a disturbance, updates resume once the field agrees for this long, ≥ 0.
   double mag_min_undisturbed_s = 0.5;
   /// [s] a field that disagrees with the reference but keeps its own norm and dip for this
-  /// long becomes the new reference (a new room, a new desk), > 0.
+  /// long while the sensor turns becomes the new reference (a new room, a new desk), > 0.
   double mag_new_reference_s = 20.0;
+  /// [rad/s] the sensor "turns" above this rate, ≥ 0 (VQF's 20°/s).
+  double mag_new_reference_min_rate_rad_s = 0.35;
 
   // --- batch only ---------------------------------------------------------------------------
   /// Run the RTS smoother after the filter (offline use; the result is no longer causal).
