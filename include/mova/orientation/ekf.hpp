@@ -57,7 +57,7 @@ class OrientationEkf {
   using Vec6T = Eigen::Matrix<T, 6, 1>;
   using Mat6T = Eigen::Matrix<T, 6, 6>;
 
-  /// @brief A filter with the given settings; call one of the initialise functions next.
+  /// @brief A filter with the given settings, level and uncertain until initialize().
   /// @throws mova::ConfigError when options.validate() does
   explicit OrientationEkf(const OrientationOptions& options = {});
 
@@ -117,8 +117,7 @@ class OrientationEkf {
   void update3(const Mat3T& H_eta, const Vec3T& innovation, const Mat3T& R, Mat3T& S_out);
 
   OrientationOptions options_;
-  Vec3T up_n_;                       // unit up in the navigation frame
-  Vec3T north_n_;                    // unit north in the navigation frame
+  Vec3T up_n_;  // unit up in the navigation frame
   Quat<T> q_ = Quat<T>(T(1), T(0), T(0), T(0));  // q̃_ns
   Mat3T R_ = Mat3T::Identity();  // R(q̃) after the time update, while no correction changed q̃
   bool R_valid_ = false;
@@ -133,8 +132,10 @@ class OrientationEkf {
   Quat<T> q_is_ = Quat<T>(T(1), T(0), T(0), T(0));
   Vec3T acc_lp_z1_ = Vec3T::Zero(), acc_lp_z2_ = Vec3T::Zero();
   Vec3T acc_lp_ = Vec3T::Zero();  // last output, in I
-  double lp_dt_ = -1.0;
-  double lp_b_[3] = {1.0, 0.0, 0.0}, lp_a_[2] = {0.0, 0.0};
+  double lp_dt_ = 0.0;            // [s] step the coefficients are for; 0 = not computed yet
+  bool lp_seed_pending_ = true;   // set the state to hold acc_lp_ when coefficients arrive
+  Eigen::Vector3d lp_b_ = Eigen::Vector3d(1.0, 0.0, 0.0);  // numerator b0 b1 b2
+  Eigen::Vector2d lp_a_ = Eigen::Vector2d::Zero();         // denominator a1 a2 (a0 = 1)
 
   Vec3T gyr_previous_ = Vec3T::Zero();  // for the mid-point rate of the time update
   bool gyr_previous_valid_ = false;
@@ -146,7 +147,7 @@ class OrientationEkf {
 
   // Magnetic-disturbance state: time the field has agreed with the reference, and a candidate
   // reference (norm, dip) with the time it has held.
-  double rate_rad_s_ = 0.0;  // |ω − b| of the last time update
+  double rate2_ = 0.0;  // [rad²/s²] |ω − b|² of the last time update
   double mag_undisturbed_s_ = 0.0;
   double mag_candidate_norm_ = 0.0, mag_candidate_dip_ = 0.0, mag_candidate_s_ = 0.0;
 };

@@ -41,7 +41,9 @@ template <typename T>
 OrientationEkf<T>::OrientationEkf(const OrientationOptions& options) : options_(options) {
   options_.validate();
   up_n_ = ekf_detail::cast3<T>(up_n(options_.frame));
-  north_n_ = ekf_detail::cast3<T>(north_n(options_.frame));
+  // A usable start until the caller initialises: level, no bias, 0.1 rad and 0.1 rad/s of
+  // uncertainty, no magnetometer reference.
+  initialize(Quat<T>(T(1), T(0), T(0), T(0)), Vec3T::Zero(), Mat6T::Identity() * T(1e-2), {});
 }
 
 template <typename T>
@@ -68,14 +70,14 @@ void OrientationEkf<T>::initialize(const Quat<T>& q_ns, const Vec3T& gyr_bias,
   const Vec3T g_i = up_n_ * T(options_.gravity_m_s2);
   acc_lp_ = g_i;
   acc_lp_z1_ = acc_lp_z2_ = Vec3T::Zero();
-  lp_dt_ = -2.0;  // marks "state must be seeded when coefficients are first computed"
+  lp_seed_pending_ = true;
 }
 
 template <typename T>
 void OrientationEkf<T>::reset_filters(const Vec3T& acc) {
   q_is_ = q_;
   if (ekf_detail::finite3(acc) && acc.squaredNorm() > T(0)) acc_lp_ = rotate(q_is_, acc);
-  lp_dt_ = -2.0;
+  lp_seed_pending_ = true;
   rest_filters_started_ = false;
   rest_time_s_ = 0.0;
 }
@@ -129,7 +131,7 @@ void OrientationEkf<T>::time_update(const Vec3T& gyr, double dt) {
     gyr_previous_ = gyr;
   }
   gyr_previous_valid_ = info_.gyr_valid;
-  rate_rad_s_ = ekf_detail::value_of(omega.norm());
+  rate2_ = ekf_detail::value_of(omega.squaredNorm());
   // One increment for the estimate and for the strapdown frame of the accelerometer low-pass.
   const Quat<T> dq = exp_q<T>(omega * T(dt / 2.0));
   q_ = normalize(quat_mul(q_, dq));
@@ -170,27 +172,25 @@ void OrientationEkf<T>::accelerometer_update(const Vec3T& acc, double dt) {
     const Mat3T R_is = rotation_matrix(q_is_);
     const Vec3T a_i = R_is * acc;
     if (dt > 0.0) {
-      if (lp_dt_ < 0.0 || abs(dt - lp_dt_) > 1e-9 * dt) {
+      if (abs(dt - lp_dt_) > 1e-9 * dt) {
         // Second-order Butterworth, cut-off √2/(2πτ) (VQF's choice for a settling time ≈ τ),
         // by the bilinear transform with pre-warping.
         const double fc = std::sqrt(2.0) / (2.0 * 3.14159265358979323846 * tau);
         const double w = std::tan(3.14159265358979323846 * std::min(fc * dt, 0.45));
         const double n = 1.0 / (1.0 + std::sqrt(2.0) * w + w * w);
-        lp_b_[0] = w * w * n;
-        lp_b_[1] = 2.0 * lp_b_[0];
-        lp_b_[2] = lp_b_[0];
-        lp_a_[0] = 2.0 * (w * w - 1.0) * n;
-        lp_a_[1] = (1.0 - std::sqrt(2.0) * w + w * w) * n;
-        if (lp_dt_ < -1.5) {  // seed the state so that the output holds acc_lp_ (steady state)
-          acc_lp_z2_ = acc_lp_ * T(lp_b_[2] - lp_a_[1]);
-          acc_lp_z1_ = acc_lp_ * T(lp_b_[1] - lp_a_[0]) + acc_lp_z2_;
-        }
+        lp_b_ = Eigen::Vector3d(1.0, 2.0, 1.0) * (w * w * n);
+        lp_a_ = Eigen::Vector2d(2.0 * (w * w - 1.0) * n, (1.0 - std::sqrt(2.0) * w + w * w) * n);
         lp_dt_ = dt;
       }
+      if (lp_seed_pending_) {  // the state for which the output holds acc_lp_ (steady state)
+        acc_lp_z2_ = acc_lp_ * T(lp_b_(2) - lp_a_(1));
+        acc_lp_z1_ = acc_lp_ * T(lp_b_(1) - lp_a_(0)) + acc_lp_z2_;
+        lp_seed_pending_ = false;
+      }
       // Direct form II transposed.
-      const Vec3T out = a_i * T(lp_b_[0]) + acc_lp_z1_;
-      acc_lp_z1_ = a_i * T(lp_b_[1]) - out * T(lp_a_[0]) + acc_lp_z2_;
-      acc_lp_z2_ = a_i * T(lp_b_[2]) - out * T(lp_a_[1]);
+      const Vec3T out = a_i * T(lp_b_(0)) + acc_lp_z1_;
+      acc_lp_z1_ = a_i * T(lp_b_(1)) - out * T(lp_a_(0)) + acc_lp_z2_;
+      acc_lp_z2_ = a_i * T(lp_b_(2)) - out * T(lp_a_(1));
       acc_lp_ = out;
     }
     y = R_is.transpose() * acc_lp_;
@@ -289,7 +289,8 @@ bool OrientationEkf<T>::mag_disturbed(const Vec3T& mag_n, double dt) {
     mag_candidate_dip_ += a * (dip - mag_candidate_dip_);
     // Time counts only while the sensor turns: a field that stays consistent then is
     // homogeneous, not a magnet fixed to the sensor (whose field turns with it).
-    if (rate_rad_s_ >= options_.mag_new_reference_min_rate_rad_s) mag_candidate_s_ += dt;
+    const double min_rate = options_.mag_new_reference_min_rate_rad_s;
+    if (rate2_ >= min_rate * min_rate) mag_candidate_s_ += dt;
   } else {
     mag_candidate_norm_ = norm;
     mag_candidate_dip_ = dip;
