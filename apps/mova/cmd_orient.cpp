@@ -22,6 +22,7 @@ struct OrientCommand {
   bool thesis = false;
   std::string frame = "enu";
   bool smooth = false;
+  bool first_pose = false;
   std::size_t imu = 1;
   std::vector<std::string> params;  // NAME=VALUE
   std::optional<std::filesystem::path> json_path;
@@ -35,6 +36,7 @@ struct OrientCommand {
     if (no_mag) o.magnetometer = MagnetometerUse::kNone;
     if (mag_init_only) o.magnetometer = MagnetometerUse::kInitialHeading;
     o.smooth = smooth;
+    if (first_pose) o.initial_pose = InitialPose::kIdentity;
     for (const std::string& p : params) {
       const auto eq = p.find('=');
       if (eq == std::string::npos) {
@@ -74,7 +76,7 @@ struct OrientCommand {
       out["file"] = rec.provenance.source;
       out["output"] = output.string();
       out["samples"] = r.q_ns.rows();
-      out["frame"] = std::string(to_string(r.options.frame));
+      out["frame"] = first_pose ? std::string("first-pose") : std::string(to_string(r.options.frame));
       out["magnetometer"] = to_string(r.options.magnetometer);
       out["smoothed"] = r.smoothed;
       out["thesis_filter"] = thesis;
@@ -121,6 +123,9 @@ void add_orient_command(CLI::App& app) {
       ->check(CLI::IsMember({"enu", "nwu", "ned"}));
   sub->add_flag("--smooth", command->smooth,
                 "offline: RTS smoother after the filter (uses the samples after each one)");
+  sub->add_flag("--first-pose", command->first_pose,
+                "express q relative to the first sample: the navigation frame is the sensor's first "
+                "pose, R(1) = I (Paper IV)");
   sub->add_flag("--thesis", command->thesis,
                 "the plain filter of thesis 3.2 (raw accelerometer with the 5 % gate, 3 states, "
                 "full magnetometer vector), for comparison");

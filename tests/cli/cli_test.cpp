@@ -414,6 +414,11 @@ TEST(Cli, OrientOptionsAndBadInputAreClear) {
              dir);
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(read_json(dir / "t.json")["magnetometer"], "vector");
+  // --first-pose: R(1) = I.
+  run = mova("orient " + quoted(rec) + " --first-pose -o " + quoted(q_csv), dir);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  const Quaternions q = read_quaternions(q_csv);
+  EXPECT_NEAR(std::abs(q(0, 0)), 1.0, 1e-12);
 }
 
 TEST(Cli, OrientReadsBroadAsItIs) {

@@ -260,6 +260,31 @@ TEST(OrientationEkf, EveryNavigationFrameMatchesItsTruth) {
   }
 }
 
+TEST(OrientationEkf, FirstPoseFrameIsTheRelativeRotation) {
+  // R(1) = I (Paper IV): q_k relative to the first sample, q_ns(0)* ⊙ q_ns(k).
+  const sim::SimulatedRecording sim =
+      sim::simulate(sim::axis_rotations(tilted_pose()), calibrated_mems(scenario(100.0, 2)));
+  OrientationOptions o = for_simulator();
+  const OrientationResult absolute = estimate_orientation(sim.recording, o);
+  o.initial_pose = InitialPose::kIdentity;
+  const OrientationResult relative = estimate_orientation(sim.recording, o);
+  EXPECT_TRUE(equal_up_to_sign<double>(from_wxyz<double>(relative.q_ns.row(0).transpose()),
+                                       Quaterniond::Identity(), 1e-12));
+  const Quaterniond q0 = from_wxyz<double>(absolute.q_ns.row(0).transpose());
+  const Quaterniond true0 = from_wxyz<double>(sim.truth.q_ns.row(0).transpose());
+  double worst = 0.0;
+  for (Eigen::Index k = 0; k < sim.recording.size(); k += 10) {
+    const Quaterniond rel = from_wxyz<double>(relative.q_ns.row(k).transpose());
+    const Quaterniond expected =
+        quat_mul(conjugate(q0), from_wxyz<double>(absolute.q_ns.row(k).transpose()));
+    EXPECT_LT(angle_between<double>(rel, expected), 1e-9);
+    const Quaterniond truth =
+        quat_mul(conjugate(true0), from_wxyz<double>(sim.truth.q_ns.row(k).transpose()));
+    worst = std::max(worst, angle_between<double>(rel, truth));
+  }
+  EXPECT_LT(worst, 3.0 * kDeg);  // against the true relative rotation
+}
+
 // Consistency: with the thesis' filter (raw accelerometer, no low-pass) on a sensor whose only
 // errors are the white noises the filter assumes, the normalised innovation squared (NIS) of the
 // accelerometer update is χ²(3), and the normalised estimation error squared (NEES) of the
