@@ -61,19 +61,20 @@ double validate_amplitudes(const std::vector<Eigen::VectorXd>& cycles) {
       if (a[k] < 0.0) {
         Location where;
         where.sample = k;
-        throw InputError("the tremor amplitude of " + name + " is negative (" +
-                             std::to_string(a[k]) + " m)",
-                         where, "pass the norm |p_t2d(t)| (≥ 0), not a coordinate of p_t2d");
+        throw InputError(
+            "the tremor amplitude of " + name + " is negative (" + std::to_string(a[k]) + " m)",
+            where, "pass the norm |p_t2d(t)| (≥ 0), not a coordinate of p_t2d");
       }
     }
     max_amplitude = std::max(max_amplitude, a.maxCoeff());
   }
   if (max_amplitude == 0.0) {
-    throw InputError("every tremor amplitude is zero: the chain would have a single ring and "
-                     "d_mean = r would measure the ring width, not the tremor",
-                     Location{},
-                     "pass |p_t2d(t)| of the tremor component (p_v − p̂, (8.7)), not of the "
-                     "voluntary movement");
+    throw InputError(
+        "every tremor amplitude is zero: the chain would have a single ring and "
+        "d_mean = r would measure the ring width, not the tremor",
+        Location{},
+        "pass |p_t2d(t)| of the tremor component (p_v − p̂, (8.7)), not of the "
+        "voluntary movement");
   }
   return max_amplitude;
 }
@@ -82,8 +83,8 @@ Eigen::Index state_count(double max_amplitude_m, double state_radius_m) {
   const double rings = std::ceil(max_amplitude_m / state_radius_m);
   if (!(rings <= static_cast<double>(kMaxStates))) {
     throw InputError("the largest amplitude " + std::to_string(max_amplitude_m) +
-                         " m needs more than " + std::to_string(kMaxStates) +
-                         " rings of width " + std::to_string(state_radius_m) + " m",
+                         " m needs more than " + std::to_string(kMaxStates) + " rings of width " +
+                         std::to_string(state_radius_m) + " m",
                      Location{},
                      "check that the amplitudes are in metres and free of drift, or pass a "
                      "larger MarkovOptions::state_radius_m");
@@ -164,7 +165,8 @@ MarkovResult chain_at_radius(const CyclePointers& cycles, double state_radius_m)
   r.irreducible = unvisited == 0 && disconnected == 0;
   if (!r.irreducible) {
     r.warnings.push_back("the chain is reducible at r = " + millimetres(state_radius_m) + ": " +
-                         std::to_string(unvisited) + " ring(s) between the innermost visited "
+                         std::to_string(unvisited) +
+                         " ring(s) between the innermost visited "
                          "ring and the outermost are never visited, " +
                          std::to_string(disconnected) +
                          " visited ring(s) cannot reach or be reached from the others (8.25)");
@@ -177,8 +179,8 @@ MarkovResult chain_at_radius(const CyclePointers& cycles, double state_radius_m)
   }
 
   const Eigen::Index k = m - first;
-  const Eigen::RowVectorXd pi_visited = invariant_distribution(
-      r.transition_matrix.block(first, first, k, k), &r.invariant_residual);
+  const Eigen::RowVectorXd pi_visited =
+      invariant_distribution(r.transition_matrix.block(first, first, k, k), &r.invariant_residual);
   r.invariant_distribution = Eigen::RowVectorXd::Zero(m);
   r.invariant_distribution.tail(k) = pi_visited;
   if (r.invariant_residual > kResidualWarning) {
@@ -239,8 +241,8 @@ MarkovResult estimate_validated(const CyclePointers& cycles, const MarkovOptions
                           "; the ring width was enlarged to " + millimetres(r.state_radius_m));
     return r;
   }
-  throw InputError(first.warnings.front() + "; it stays reducible up to r = " +
-                       millimetres(options.max_state_radius_m),
+  throw InputError(first.warnings.front() +
+                       "; it stays reducible up to r = " + millimetres(options.max_state_radius_m),
                    Location{},
                    "raise MarkovOptions::max_state_radius_m, or pass longer cycles or more of "
                    "them (every ring must be left and re-entered)");
@@ -273,10 +275,12 @@ void MarkovOptions::validate() const {
   require_radius(state_radius_m, "MarkovOptions::state_radius_m");
   if (enlarge_until_irreducible &&
       !(std::isfinite(max_state_radius_m) && max_state_radius_m >= state_radius_m)) {
-    throw ConfigError("MarkovOptions::max_state_radius_m must be finite and >= state_radius_m "
-                      "when enlarge_until_irreducible is set, got " +
-                      std::to_string(max_state_radius_m) + " m. Fix: raise it or disable the "
-                      "enlargement");
+    throw ConfigError(
+        "MarkovOptions::max_state_radius_m must be finite and >= state_radius_m "
+        "when enlarge_until_irreducible is set, got " +
+        std::to_string(max_state_radius_m) +
+        " m. Fix: raise it or disable the "
+        "enlargement");
   }
 }
 
@@ -299,8 +303,8 @@ Eigen::Index amplitude_state(double amplitude_m, double state_radius_m, Eigen::I
   return static_cast<Eigen::Index>(ring) + 1;
 }
 
-Eigen::RowVectorXd invariant_distribution(const Eigen::Ref<const Eigen::MatrixXd>& transition_matrix,
-                                          double* residual) {
+Eigen::RowVectorXd invariant_distribution(
+    const Eigen::Ref<const Eigen::MatrixXd>& transition_matrix, double* residual) {
   const Eigen::Index k = transition_matrix.rows();
   MOVA_ENSURE(k >= 1 && transition_matrix.cols() == k, "the transition matrix must be square");
   // πP = π ⇔ (Pᵀ − I)πᵀ = 0; the K equations are linearly dependent (the columns of Pᵀ − I sum
@@ -319,8 +323,8 @@ Eigen::RowVectorXd invariant_distribution(const Eigen::Ref<const Eigen::MatrixXd
   }
   const Eigen::RowVectorXd pi = lu.solve(b).transpose();
   if (residual != nullptr) {
-    *residual = std::max((pi * transition_matrix - pi).cwiseAbs().maxCoeff(),
-                         std::abs(pi.sum() - 1.0));
+    *residual =
+        std::max((pi * transition_matrix - pi).cwiseAbs().maxCoeff(), std::abs(pi.sum() - 1.0));
   }
   return pi;
 }
@@ -351,8 +355,9 @@ MarkovBootstrapResult bootstrap_markov_parameters(
   out.d_mean_m = out.d_std_m = out.d_95_m = Interval{kNaN, kNaN};
   const std::size_t cycles = all.size();
   if (cycles < 2) {
-    out.warnings.push_back("a single movement cycle: no bootstrap intervals (cycles are the "
-                           "resampled unit)");
+    out.warnings.push_back(
+        "a single movement cycle: no bootstrap intervals (cycles are the "
+        "resampled unit)");
     return out;
   }
   if (cycles < 5) {
@@ -395,7 +400,8 @@ MarkovBootstrapResult bootstrap_markov_parameters(
 
 std::string MarkovResult::brief_report() const {
   char buf[200];
-  std::snprintf(buf, sizeof buf, "Markov chain of tremor amplitude: r = %.4g mm%s, M = %lld rings, %s\n",
+  std::snprintf(buf, sizeof buf,
+                "Markov chain of tremor amplitude: r = %.4g mm%s, M = %lld rings, %s\n",
                 state_radius_m * 1e3, radius_enlarged ? " (enlarged)" : "",
                 static_cast<long long>(states), irreducible ? "irreducible" : "REDUCIBLE");
   std::string out = buf;

@@ -64,9 +64,9 @@ struct MarkovResult {
   /// 1×M invariant distribution π of (8.26), Σπ = 1; empty when the chain is reducible.
   Eigen::RowVectorXd invariant_distribution;
   double invariant_residual = 0.0;  ///< max |πP − π| and |Σπ − 1| of the direct solve
-  double d_mean_m = 0.0;  ///< [m] mean distance (8.27); NaN when reducible
-  double d_std_m = 0.0;   ///< [m] standard deviation distance (8.28); NaN when reducible
-  double d_95_m = 0.0;    ///< [m] 95 % percentile distance r·m̄ (8.29); NaN when reducible
+  double d_mean_m = 0.0;            ///< [m] mean distance (8.27); NaN when reducible
+  double d_std_m = 0.0;             ///< [m] standard deviation distance (8.28); NaN when reducible
+  double d_95_m = 0.0;  ///< [m] 95 % percentile distance r·m̄ (8.29); NaN when reducible
   Eigen::Index percentile_state = 0;  ///< m̄ of (8.30), 1-based; 0 when reducible
   bool irreducible = false;           ///< (8.25) holds at state_radius_m (see the file notes)
   bool radius_enlarged = false;       ///< state_radius_m is larger than the requested radius
@@ -123,8 +123,8 @@ struct Interval {
 
 /// @brief Options of bootstrap_markov_parameters().
 struct BootstrapOptions {
-  int resamples = 1000;         ///< number of bootstrap resamples, ≥ 10
-  double level = 0.95;          ///< coverage of the percentile intervals, in (0, 1)
+  int resamples = 1000;           ///< number of bootstrap resamples, ≥ 10
+  double level = 0.95;            ///< coverage of the percentile intervals, in (0, 1)
   std::uint64_t seed = 20190601;  ///< seed of the std::mt19937_64 that draws the cycles
 
   /// @brief Throws mova::ConfigError naming the violated constraint.
@@ -135,12 +135,12 @@ struct BootstrapOptions {
 struct MarkovBootstrapResult {
   /// False with a single cycle (see bootstrap_markov_parameters()); the intervals are then NaN.
   bool available = false;
-  MarkovResult estimate;  ///< the chain of all cycles, estimate_markov_chain()
-  Interval d_mean_m;      ///< [m] interval of d_mean (8.27)
-  Interval d_std_m;       ///< [m] interval of d_std (8.28)
-  Interval d_95_m;        ///< [m] interval of d_95 (8.29)
-  int resamples_used = 0;      ///< resamples whose chain was irreducible
-  int resamples_rejected = 0;  ///< resamples whose chain was reducible at the radius used
+  MarkovResult estimate;              ///< the chain of all cycles, estimate_markov_chain()
+  Interval d_mean_m;                  ///< [m] interval of d_mean (8.27)
+  Interval d_std_m;                   ///< [m] interval of d_std (8.28)
+  Interval d_95_m;                    ///< [m] interval of d_95 (8.29)
+  int resamples_used = 0;             ///< resamples whose chain was irreducible
+  int resamples_rejected = 0;         ///< resamples whose chain was reducible at the radius used
   std::vector<std::string> warnings;  ///< what the caller should know
 
   /// @brief A few lines: the estimate and the three intervals in mm.
