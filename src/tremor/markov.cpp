@@ -172,6 +172,10 @@ MarkovResult chain_at_radius(const CyclePointers& cycles, double state_radius_m)
                          " visited ring(s) cannot reach or be reached from the others (8.25)");
     return r;
   }
+  if (m == 1) {
+    r.warnings.push_back("every amplitude is below r = " + millimetres(state_radius_m) +
+                         ": one ring, so d_mean = d_95 = r only bound the tremor from above");
+  }
   if (first > 0) {
     r.warnings.push_back("rings 1.." + std::to_string(first) + " (amplitudes below " +
                          millimetres(static_cast<double>(first) * state_radius_m) +

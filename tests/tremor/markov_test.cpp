@@ -250,8 +250,9 @@ TEST(MarkovChain, ReducibleChainIsEnlargedByWholeRings) {
   EXPECT_EQ(r.states, 1);
   EXPECT_DOUBLE_EQ(r.d_mean_m, 1e-3);
   EXPECT_DOUBLE_EQ(r.d_std_m, 0.0);
-  ASSERT_FALSE(r.warnings.empty());
+  ASSERT_EQ(r.warnings.size(), 2u);
   EXPECT_NE(r.warnings[0].find("enlarged"), std::string::npos);
+  EXPECT_NE(r.warnings[1].find("one ring"), std::string::npos);
   EXPECT_NE(r.brief_report().find("(enlarged)"), std::string::npos);
 
   try {
