@@ -199,8 +199,8 @@ TEST(TremorSignal, IdealCycleRecoversTheTremorAmplitude) {
   EXPECT_EQ(ts.savgol_window, 101);
   const AmplitudeComparison a = compare_amplitude(ts);
   std::cout << "[ ideal ] RMS amplitude recovered " << a.rms_recovered * 1e3 << " mm, true "
-            << a.rms_truth * 1e3 << " mm, per-sample RMS error " << a.rms_error * 1e3
-            << " mm, " << ts.held_normals << " held normals\n";
+            << a.rms_truth * 1e3 << " mm, per-sample RMS error " << a.rms_error * 1e3 << " mm, "
+            << ts.held_normals << " held normals\n";
   // Measured: 1.456 mm against 1.412 mm (+3.1 %, mostly the SG's 0.2 mm lag behind the curved
   // path, in quadrature), per-sample error 0.055 mm (3.9 %).
   EXPECT_NEAR(a.rms_recovered, a.rms_truth, 0.05 * a.rms_truth);
@@ -227,8 +227,7 @@ TEST(TremorSignal, MemsCycleWithEstimatedOrientationRecoversTheAmplitude) {
   const tremor::TremorSignal ts = tremor::tremor_signal(c.t_s, c.acc_s, c.q_ns);
   const AmplitudeComparison a = compare_amplitude(ts);
   std::cout << "[ mems ] RMS amplitude recovered " << a.rms_recovered * 1e3 << " mm, true "
-            << a.rms_truth * 1e3 << " mm, per-sample RMS error " << a.rms_error * 1e3
-            << " mm\n";
+            << a.rms_truth * 1e3 << " mm, per-sample RMS error " << a.rms_error * 1e3 << " mm\n";
   // Measured: 1.462 mm against 1.412 mm (+3.6 %), per-sample error 0.104 mm (7.4 %).
   EXPECT_NEAR(a.rms_recovered, a.rms_truth, 0.15 * a.rms_truth);
   EXPECT_LT(a.rms_error, 0.15 * a.rms_truth);
@@ -237,7 +236,8 @@ TEST(TremorSignal, MemsCycleWithEstimatedOrientationRecoversTheAmplitude) {
 TEST(TremorSignal, ShortestArcHalvesTheThesisAngle) {
   // methods.md §10 step 5: the thesis' (8.11) q̃ = [n(k−1)·n(k), n(k−1)×n(k)] is
   // [cos θ, sin θ · axis] for normals θ apart, i.e. a rotation by 2θ; the shortest arc
-  // normalize([1 + n(k−1)·n(k), n(k−1)×n(k)]) rotates by θ and maps n(k−1) onto n(k).
+  // normalize([1 + n(k−1)·n(k), n(k−1)×n(k)]) rotates by θ and maps n(k−1) onto n(k). (With the
+  // literal (8.11) in tremor_signal(), PlanarNormEqualsProjectedNorm fails: relative error 0.82.)
   const Vector3d n_prev = Vector3d(0.3, -0.2, 1.0).normalized();
   const double theta = 25.0 * kDeg;
   const Vector3d axis = n_prev.cross(Vector3d::UnitX()).normalized();
@@ -325,8 +325,7 @@ TEST(TremorSignal, BadInputGivesClearErrors) {
             std::string::npos);
   bad = {};
   bad.min_voluntary_speed_m_s = -1.0;
-  EXPECT_NE(message_of<ConfigError>(good, bad).find("min_voluntary_speed_m_s"),
-            std::string::npos);
+  EXPECT_NE(message_of<ConfigError>(good, bad).find("min_voluntary_speed_m_s"), std::string::npos);
   bad = {};
   bad.max_step_deviation_rel = 0.7;
   EXPECT_NE(message_of<ConfigError>(good, bad).find("max_step_deviation_rel"), std::string::npos);

@@ -47,7 +47,7 @@ struct TremorSignalOptions {
 
   /// @brief Throws ConfigError naming the violated constraint.
   void validate() const;
-  /// @brief The Savitzky–Golay window [samples] at the sampling rate rate_hz: three (window_periods)
+  /// @brief The Savitzky–Golay window [samples] at the sampling rate rate_hz: window_periods
   ///        periods of the lowest tremor frequency, odd, at least 5 (a cubic needs more than 4).
   /// @param rate_hz [Hz] sampling rate, > 0
   [[nodiscard]] int savgol_window(double rate_hz) const;
@@ -67,9 +67,9 @@ struct TremorSignal {
   /// [m] N×2 planar tremor (8.8): p_t3d projected onto the plane ⟂ n(k), rotated by R2d(k)
   /// (8.9) into the horizontal plane, first two components.
   Eigen::Matrix<double, Eigen::Dynamic, 2> p_t2d;
-  Eigen::VectorXd amplitude_m;  ///< [m] N, |p_t2d| = |projected p_t3d|
-  int savgol_window = 0;        ///< [samples] Savitzky–Golay window used
-  Eigen::Index held_normals = 0;  ///< samples whose normal was kept from the previous sample
+  Eigen::VectorXd amplitude_m;        ///< [m] N, |p_t2d| = |projected p_t3d|
+  int savgol_window = 0;              ///< [samples] Savitzky–Golay window used
+  Eigen::Index held_normals = 0;      ///< samples whose normal was kept from the previous sample
   std::vector<std::string> warnings;  ///< things the user should know, in plain words
 };
 
