@@ -17,6 +17,8 @@ namespace mova {
 
 /// @brief N×3 matrix, one sample (x, y, z) per row.
 using Samples3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+/// @brief N×4 quaternions, one row [w x y z] per sample (q_ns: sensor → navigation frame).
+using Quaternions = Eigen::Matrix<double, Eigen::Dynamic, 4>;
 
 /// @brief Unit of stored accelerometer values.
 enum class AccUnit {

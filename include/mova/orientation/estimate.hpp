@@ -17,9 +17,6 @@
 
 namespace mova {
 
-/// @brief N×4 quaternions, one row [w x y z] per sample.
-using Quaternions = Eigen::Matrix<double, Eigen::Dynamic, 4>;
-
 /// @brief Per-sample flags of OrientationResult::flags (bitwise or).
 enum OrientationFlag : std::uint8_t {
   kAccUsed = 1,           ///< accelerometer update applied

@@ -16,11 +16,6 @@
 #include "mova/core/frames.hpp"
 #include "mova/core/recording.hpp"
 
-namespace mova {
-/// @brief N×4 quaternions, one row [w x y z] per sample (as in orientation/estimate.hpp).
-using Quaternions = Eigen::Matrix<double, Eigen::Dynamic, 4>;
-}  // namespace mova
-
 namespace mova::tremor {
 
 /// @brief Settings of tremor_signal().
