@@ -181,6 +181,10 @@ TremorSignal tremor_signal(const Eigen::VectorXd& t_s, const Samples3& acc_s,
     Eigen::Vector3d normal = normal_prev;  // phone momentarily still: keep the previous plane
     if (speed >= options.min_voluntary_speed_m_s) {
       normal = v / speed;  // (8.12)
+      // A plane has two unit normals. Where the movement reverses (at the ear) v_v turns by
+      // ~180° within a sample; the normal on the side of the previous one keeps the same plane
+      // and lets the 2-D frame turn continuously instead of spinning by 180° in one step.
+      if (normal.dot(normal_prev) < 0.0) normal = -normal;
     } else {
       ++out.held_normals;
     }

@@ -161,6 +161,24 @@ TEST(TremorSignal, WindowRuleGives101SamplesAt100Hz) {
   EXPECT_EQ(four_hz.savgol_window(100.0), 75);  // 3 · 100 / 4 = 75, already odd
 }
 
+TEST(TremorSignal, PlaneNormalsDoNotFlipWhereTheMovementReverses) {
+  // At the ear (the middle of the cycle) v_v reverses. With the normal taken as v_v/|v_v|,
+  // consecutive normals point apart there (n(k−1)·n(k) = −0.36 in this cycle) and the chain
+  // (8.9) turns the 2-D frame by a large angle within one sample, which the curvature step
+  // (8.15) would read as a tremor extremum. Keeping the normal on the side of the previous one
+  // describes the same plane and removes the flip. (Near the reversal the speed passes close to
+  // zero and the direction of v_v still turns by up to ~86° in a sample: a remaining limitation
+  // for the curvature step, not for the amplitude.)
+  const sim::SimulatedRecording sim = simulate_task(sim::SensorModel::ideal(), false);
+  const Cycle c = cut_cycle(sim, sim.truth.q_ns);
+  const tremor::TremorSignal ts = tremor::tremor_signal(c.t_s, c.acc_s, c.q_ns);
+  double smallest_dot = 1.0;
+  for (Eigen::Index k = 1; k < kCount; ++k) {
+    smallest_dot = std::min(smallest_dot, ts.normals.row(k).dot(ts.normals.row(k - 1)));
+  }
+  EXPECT_GT(smallest_dot, 0.0);
+}
+
 TEST(TremorSignal, PlanarNormEqualsProjectedNorm) {
   // methods.md §10 step 5: R2d(k) n(k) = e_z, so the rotated projection has no vertical part and
   // |p_t2d(k)| equals the norm of the projection of p_t3d(k) onto the plane ⟂ n(k) (8.8).

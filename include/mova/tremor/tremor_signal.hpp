@@ -56,8 +56,9 @@ struct TremorSignal {
   Samples3 p_v;         ///< [m] N×3 voluntary movement: cubic Savitzky–Golay of p̂ (8.4.4)
   Samples3 v_v;         ///< [m/s] N×3 voluntary velocity, numerical gradient of p_v
   Samples3 p_t3d;       ///< [m] N×3 3-D tremor p_v − p̂ (8.7)
-  /// N×3 unit plane normals n(k) (8.12): v_v/|v_v|, or the previous normal (e_z before the first
-  /// one) where |v_v| < min_voluntary_speed_m_s.
+  /// N×3 unit plane normals n(k) (8.12): ±v_v/|v_v| (the sign on the side of the previous
+  /// normal, so that n(k−1)·n(k) ≥ 0 also where the movement reverses), or the previous normal
+  /// (e_z before the first one) where |v_v| < min_voluntary_speed_m_s.
   Samples3 normals;
   /// [m] N×2 planar tremor (8.8): p_t3d projected onto the plane ⟂ n(k), rotated by R2d(k)
   /// (8.9) into the horizontal plane, first two components.
