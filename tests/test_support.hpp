@@ -6,8 +6,30 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
+
+#include "mova/core/recording.hpp"
 
 namespace mova::test {
+
+/// A BROAD trial's optical reference (opt_qw..opt_qz, NaN where occluded) and its movement mask
+/// (movement == 1: the samples BROAD's metric counts).
+struct BroadReference {
+  Quaternions q_ref;
+  std::vector<bool> moving;
+};
+inline BroadReference broad_reference(const Recording& rec) {
+  BroadReference r;
+  r.q_ref.resize(rec.size(), 4);
+  const char* names[] = {"opt_qw", "opt_qx", "opt_qy", "opt_qz"};
+  for (int c = 0; c < 4; ++c) r.q_ref.col(c) = rec.find_extra(names[c])->values;
+  const Eigen::VectorXd& movement = rec.find_extra("movement")->values;
+  r.moving.resize(static_cast<std::size_t>(rec.size()));
+  for (Eigen::Index k = 0; k < rec.size(); ++k) {
+    r.moving[static_cast<std::size_t>(k)] = movement(k) == 1.0;
+  }
+  return r;
+}
 
 /// The folder of shared reference recordings: $MOVA_DATA_DIR, else ../shared/data beside the
 /// repository. Empty when it does not exist.

@@ -431,15 +431,10 @@ TEST(Cli, OrientReadsBroadAsItIs) {
   const Recording rec = io::read_recording(trial);
   const Quaternions q = read_quaternions(q_csv);
   ASSERT_EQ(q.rows(), rec.size());
-  Quaternions ref(rec.size(), 4);
-  const char* names[] = {"opt_qw", "opt_qx", "opt_qy", "opt_qz"};
-  for (int c = 0; c < 4; ++c) ref.col(c) = rec.find_extra(names[c])->values;
-  std::vector<bool> moving(static_cast<std::size_t>(rec.size()));
-  const Eigen::VectorXd& movement = rec.find_extra("movement")->values;
-  for (Eigen::Index k = 0; k < rec.size(); ++k) moving[static_cast<std::size_t>(k)] = movement(k) == 1;
+  const test::BroadReference ref = test::broad_reference(rec);
   // BROAD's optical reference; VQF 9D reaches 0.99° on this trial (reference_results.csv), the
   // default measured 0.69° (2026-12); the bound is 1.2× that.
-  EXPECT_LT(orientation_errors(q, ref, moving).total_rmse_deg, 0.83);
+  EXPECT_LT(orientation_errors(q, ref.q_ref, ref.moving).total_rmse_deg, 0.83);
 }
 
 }  // namespace

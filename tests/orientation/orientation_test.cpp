@@ -537,16 +537,6 @@ TEST(OrientationOptions, SetByNameAndRefuseUnknownNames) {
 
 // --- real data: BROAD trials against their optical reference -----------------------------------
 
-Quaternions reference_of(const Recording& rec, std::vector<bool>& moving_mask) {
-  Quaternions q(rec.size(), 4);
-  const char* names[] = {"opt_qw", "opt_qx", "opt_qy", "opt_qz"};
-  for (int c = 0; c < 4; ++c) q.col(c) = rec.find_extra(names[c])->values;
-  const Eigen::VectorXd& movement = rec.find_extra("movement")->values;
-  moving_mask.resize(static_cast<std::size_t>(rec.size()));
-  for (Eigen::Index k = 0; k < rec.size(); ++k) moving_mask[static_cast<std::size_t>(k)] = movement(k) == 1.0;
-  return q;
-}
-
 struct BroadCase {
   const char* file;
   double vqf_total_deg;  // reference_results.csv, vqf_9d
@@ -561,14 +551,13 @@ TEST_P(BroadTrial, OnlineNineDWithinItsBound) {
   MOVA_REQUIRE_DATA("broad");
   const BroadCase c = GetParam();
   const Recording rec = io::read_recording((data_dir / c.file).string());
-  std::vector<bool> mask;
-  const Quaternions ref = reference_of(rec, mask);
+  const test::BroadReference ref = test::broad_reference(rec);
   const OrientationResult r = estimate_orientation(rec);
-  const OrientationErrors e = orientation_errors(r.q_ns, ref, mask);
+  const OrientationErrors e = orientation_errors(r.q_ns, ref.q_ref, ref.moving);
   EXPECT_LT(e.total_rmse_deg, c.bound_total_deg) << "VQF 9D: " << c.vqf_total_deg;
   OrientationOptions six;
   six.magnetometer = MagnetometerUse::kNone;
-  const OrientationErrors e6 = orientation_errors(estimate_orientation(rec, six).q_ns, ref, mask);
+  const OrientationErrors e6 = orientation_errors(estimate_orientation(rec, six).q_ns, ref.q_ref, ref.moving);
   EXPECT_LT(e6.inclination_rmse_deg, c.bound_inclination_6d_deg) << "VQF 6D: " << c.vqf_inclination_6d_deg;
 }
 
