@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add_stats_command(app);
   add_resample_command(app);
   add_orient_command(app);
+  add_tremor_command(app);
   add_simulate_command(app);
   add_demo_command(app);
   try {

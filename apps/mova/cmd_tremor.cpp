@@ -1,0 +1,405 @@
+// mova tremor REC --json OUT.json: the tremor analysis of a phone recording of Paper IV's task
+// (thesis chapter 8): spectra of every axis, and with a gyroscope the time-domain tremor signal,
+// its Markov-chain severity d_mean/d_std/d_95 with bootstrap intervals, and its frequency.
+// mova tremor compare A B …: the severity of several sessions side by side (thesis Table 8.3).
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "command.hpp"
+#include "input_options.hpp"
+#include "mova/core/error.hpp"
+#include "mova/io/writer.hpp"
+#include "mova/tremor/analysis.hpp"
+#include "report.hpp"
+
+namespace mova::cli {
+namespace {
+
+using tremor::Hand;
+using tremor::TremorAnalysis;
+using tremor::TremorOptions;
+using tremor::TremorSummary;
+
+// Options of the analysis shared by `tremor` and `tremor compare`.
+struct AnalysisFlags {
+  std::string cycles = "auto";
+  std::string hand;
+  double state_radius_mm = 0.5;
+  std::string band = "3:12";
+  int bootstrap = 1000;
+
+  void add_to(CLI::App* sub, bool with_cycles) {
+    if (with_cycles) {
+      sub->add_option("--cycles", cycles,
+                      "movement cycles: auto (between the rests on the table) or START:END,… in "
+                      "seconds");
+    }
+    sub->add_option("--hand", hand,
+                    "who performed the cycles: right or left (all cycles), or an order such as "
+                    "right,left (equal blocks of cycles, e.g. three with each hand) or one hand "
+                    "per cycle");
+    sub->add_option("--state-radius-mm", state_radius_mm,
+                    "[mm] ring width r of the amplitude states (8.20); enlarged, and reported, "
+                    "when the chain is not irreducible")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--band", band, "[Hz] tremor band LOW:HIGH for the spectral power (8.1)");
+    sub->add_option("--bootstrap", bootstrap,
+                    "bootstrap resamples over cycles for the 95 % intervals (>= 10)")
+        ->check(CLI::Range(10, 1000000));
+  }
+
+  [[nodiscard]] TremorOptions options(double rate_hz) const {
+    TremorOptions o;
+    const std::vector<tremor::TimeRange> band_range = tremor::parse_time_ranges(band);
+    if (band_range.size() != 1) {
+      throw ConfigError("--band '" + band + "' must be one LOW:HIGH range in Hz, e.g. 3:12");
+    }
+    o.spectral.band_low_hz = band_range[0].start_s;
+    o.spectral.band_high_hz = band_range[0].end_s;
+    o.resample_rate_hz = rate_hz;
+    if (cycles != "auto") o.cycle_ranges = tremor::parse_time_ranges(cycles);
+    if (!hand.empty()) o.hands = tremor::parse_hands(hand);
+    o.markov.state_radius_m = 1e-3 * state_radius_mm;
+    o.markov.max_state_radius_m = std::max(o.markov.max_state_radius_m, o.markov.state_radius_m);
+    o.bootstrap.resamples = bootstrap;
+    o.validate();
+    return o;
+  }
+};
+
+nlohmann::json mm(double metres) {
+  return std::isfinite(metres) ? nlohmann::json(1e3 * metres) : nlohmann::json(nullptr);
+}
+
+nlohmann::json mm_interval(const tremor::MarkovBootstrapResult& b, const tremor::Interval& i) {
+  if (!b.available) return nullptr;
+  return nlohmann::json::array({1e3 * i.low, 1e3 * i.high});
+}
+
+std::string who(const TremorSummary& s) {
+  return s.hand == Hand::kUnknown ? "all" : std::string(tremor::hand_name(s.hand));
+}
+
+// The severity fields of one summary; every one null when there is none (no gyroscope).
+nlohmann::json severity_json(const TremorSummary* s) {
+  nlohmann::json j;
+  if (s == nullptr) {
+    for (const char* key :
+         {"state_radius_mm", "d_mean_mm", "d_std_mm", "d_95_mm", "d_mean_mm_ci", "d_std_mm_ci",
+          "d_95_mm_ci", "invariant_distribution", "frequency_hz", "amplitude"}) {
+      j[key] = nullptr;
+    }
+    return j;
+  }
+  const tremor::MarkovResult& m = s->markov.estimate;
+  j["cycles"] = s->cycles.size();
+  j["state_radius_mm"] = 1e3 * m.state_radius_m;
+  j["state_radius_enlarged"] = m.radius_enlarged;
+  j["d_mean_mm"] = mm(m.d_mean_m);
+  j["d_std_mm"] = mm(m.d_std_m);
+  j["d_95_mm"] = mm(m.d_95_m);
+  j["d_mean_mm_ci"] = mm_interval(s->markov, s->markov.d_mean_m);
+  j["d_std_mm_ci"] = mm_interval(s->markov, s->markov.d_std_m);
+  j["d_95_mm_ci"] = mm_interval(s->markov, s->markov.d_95_m);
+  j["ci_level"] = 0.95;
+  j["bootstrap_resamples"] = s->markov.resamples_used;
+  j["invariant_distribution"] = to_json(m.invariant_distribution.transpose());
+  j["states"] = m.states;
+  const tremor::FrequencyResult& f = s->frequency;
+  j["frequency_hz"] = {
+      {"mean", std::isfinite(f.mean_hz) ? nlohmann::json(f.mean_hz) : nlohmann::json(nullptr)},
+      {"median",
+       std::isfinite(f.median_hz) ? nlohmann::json(f.median_hz) : nlohmann::json(nullptr)},
+      {"estimates", f.frequencies_hz.size()},
+      {"histogram",
+       {{"edges_hz", to_json(f.histogram_edges_hz)}, {"counts", to_json(f.histogram_counts)}}}};
+  j["amplitude"] = {{"kinetic_rms_mm", mm(s->kinetic_rms_m)},
+                    {"postural_rms_mm", mm(s->postural_rms_m)},
+                    {"kinetic_samples", s->kinetic_samples},
+                    {"postural_samples", s->postural_samples}};
+  return j;
+}
+
+nlohmann::json analysis_json(const Recording& rec, const TremorAnalysis& a) {
+  nlohmann::json out;
+  out["file"] = rec.provenance.source;
+  out["samples"] = rec.size();
+  out["rate_hz"] = a.rate_hz;
+  out["resampled_hz"] = a.resampled_hz ? nlohmann::json(*a.resampled_hz) : nlohmann::json(nullptr);
+  out["band_hz"] = {a.spectral.band_low_hz, a.spectral.band_high_hz};
+  nlohmann::json spectral;
+  for (const tremor::AxisSpectrum& axis : a.spectral.axes) {
+    spectral[axis.name] = {{"power", axis.power},
+                           {"unit", "(" + axis.unit + ")^2"},
+                           {"dominant_frequency_hz", axis.dominant_frequency_hz},
+                           {"psd",
+                            {{"f_hz", to_json(axis.spectrum.f_hz)},
+                             {"density", to_json(axis.spectrum.psd)},
+                             {"unit", "(" + axis.unit + ")^2/Hz"},
+                             {"segments", axis.spectrum.segments},
+                             {"nfft", axis.spectrum.nfft}}}};
+  }
+  out["spectral"] = spectral;
+  out["time_domain"] = a.time_domain;
+  auto cycles = nlohmann::json::array();
+  for (std::size_t i = 0; i < a.cycles.size(); ++i) {
+    const tremor::MovementCycle& c = a.cycles[i];
+    bool analysed = false;
+    for (const auto& s : a.signals) analysed = analysed || s.cycle == i;
+    cycles.push_back({{"start_s", c.start_s},
+                      {"end_s", c.end_s},
+                      {"held_start_s", c.held_start_s},
+                      {"held_end_s", c.held_end_s},
+                      {"hand", tremor::hand_name(c.hand)},
+                      {"analysed", analysed},
+                      {"pose_change_deg", c.pose_change_deg}});
+  }
+  out["cycles"] = cycles;
+  nlohmann::json severity = severity_json(a.all ? &*a.all : nullptr);
+  out.update(severity);
+  nlohmann::json hands = nlohmann::json::object();
+  for (const TremorSummary& s : a.hands) hands[who(s)] = severity_json(&s);
+  out["hands"] = hands;
+  out["warnings"] = a.warnings;
+  out["notes"] = rec.provenance.notes;
+  return out;
+}
+
+// One row per sample of every analysed cycle: the tremor signal for plotting.
+void write_signal_csv(const std::filesystem::path& path, const TremorAnalysis& a) {
+  Eigen::Index rows = 0;
+  for (const auto& s : a.signals) rows += s.signal.t_s.size();
+  Eigen::MatrixXd table(rows, 9);
+  Eigen::Index r = 0;
+  for (const auto& s : a.signals) {
+    const tremor::TremorSignal& ts = s.signal;
+    for (Eigen::Index k = 0; k < ts.t_s.size(); ++k, ++r) {
+      const bool held = k >= s.held_offset && k < s.held_offset + s.held_count;
+      table.row(r) << ts.t_s(k), static_cast<double>(s.cycle + 1),
+          static_cast<double>(a.cycles[s.cycle].hand), held ? 1.0 : 0.0, 1e3 * ts.p_t2d(k, 0),
+          1e3 * ts.p_t2d(k, 1), 1e3 * ts.amplitude_m(k),
+          held ? 1e3 * s.amplitude_rms_m(k - s.held_offset) : std::nan(""), ts.v_v.row(k).norm();
+    }
+  }
+  io::write_csv_table(path,
+                      {"t_s", "cycle", "hand", "held", "tremor_x_mm", "tremor_y_mm", "amplitude_mm",
+                       "amplitude_rms_mm", "voluntary_speed_m_s"},
+                      table);
+}
+
+struct TremorCommand {
+  InputOptions input;
+  AnalysisFlags flags;
+  std::optional<std::filesystem::path> json_path;
+  std::optional<std::filesystem::path> signal_path;
+
+  void run() const {
+    if (input.path.empty()) {
+      throw ConfigError(
+          "mova tremor needs a recording: mova tremor REC --json OUT.json (or "
+          "mova tremor compare A B …)");
+    }
+    const TremorOptions options = flags.options(input.rate_hz);
+    const Recording rec = input.read();
+    const auto start = std::chrono::steady_clock::now();
+    const TremorAnalysis a = tremor::analyse_tremor(rec, options);
+    const double elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cout << rec.provenance.source << "\n" << a.brief_report();
+    print_notes(rec);
+    if (signal_path) {
+      if (!a.time_domain) {
+        throw CommandFailure("no tremor signal to write to " + signal_path->string() +
+                             ": the time-domain analysis was not possible (see the warnings)");
+      }
+      write_signal_csv(*signal_path, a);
+      std::cout << "wrote " << signal_path->string() << "\n";
+    }
+    nlohmann::json out = analysis_json(rec, a);
+    out["elapsed_s"] = elapsed_s;
+    write_json_if_requested(json_path, out);
+    std::cout << "analysed in " << fixed(elapsed_s, 3) << " s\n";
+  }
+};
+
+// The sessions' severity side by side, per hand (thesis Table 8.3).
+struct CompareCommand {
+  std::vector<std::filesystem::path> paths;
+  std::string labels;
+  InputOptions input;  // reading options shared by every file (path unused)
+  AnalysisFlags flags;
+  std::optional<std::filesystem::path> json_path;
+
+  [[nodiscard]] std::vector<std::string> label_list() const {
+    std::vector<std::string> out;
+    if (labels.empty()) {
+      for (const auto& p : paths) out.push_back(p.stem().string());
+      return out;
+    }
+    std::stringstream s(labels);
+    for (std::string item; std::getline(s, item, ',');) out.push_back(item);
+    if (out.size() != paths.size()) {
+      throw ConfigError("--labels names " + std::to_string(out.size()) + " settings for " +
+                        std::to_string(paths.size()) +
+                        " recordings. Fix: one label per recording, comma-separated, in the "
+                        "same order");
+    }
+    return out;
+  }
+
+  void run() const {
+    if (paths.size() < 2) {
+      throw ConfigError("mova tremor compare needs at least two recordings");
+    }
+    const std::vector<std::string> names = label_list();
+    const TremorOptions options = flags.options(input.rate_hz);
+    std::vector<TremorAnalysis> analyses;
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      InputOptions in = input;
+      in.path = paths[i];
+      const Recording rec = in.read();
+      std::cerr << "[" << i + 1 << "/" << paths.size() << "] " << names[i] << ": "
+                << paths[i].string() << "\n";
+      analyses.push_back(tremor::analyse_tremor(rec, options));
+      if (!analyses.back().time_domain) {
+        throw CommandFailure(paths[i].string() +
+                             ": no time-domain tremor severity (see: mova tremor " +
+                             paths[i].string() + "), so the sessions cannot be compared");
+      }
+    }
+    // Groups: each hand that every session has; else all cycles pooled.
+    std::vector<Hand> groups;
+    for (Hand h : {Hand::kRight, Hand::kLeft}) {
+      bool everywhere = true;
+      for (const auto& a : analyses) {
+        everywhere = everywhere && std::any_of(a.hands.begin(), a.hands.end(),
+                                               [h](const TremorSummary& s) { return s.hand == h; });
+      }
+      if (everywhere) groups.push_back(h);
+    }
+    if (groups.empty()) groups.push_back(Hand::kUnknown);
+    const auto summary = [](const TremorAnalysis& a, Hand h) -> const TremorSummary& {
+      if (h == Hand::kUnknown) return *a.all;
+      return *std::find_if(a.hands.begin(), a.hands.end(),
+                           [h](const TremorSummary& s) { return s.hand == h; });
+    };
+
+    nlohmann::json out;
+    out["sessions"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      out["sessions"].push_back({{"label", names[i]}, {"file", paths[i].string()}});
+    }
+    std::cout << "Tremor severity (thesis Table 8.3), 95 % bootstrap intervals over cycles\n";
+    nlohmann::json hands = nlohmann::json::object();
+    for (Hand h : groups) {
+      const std::string group = h == Hand::kUnknown ? "all" : std::string(tremor::hand_name(h));
+      std::cout << "\n" << (h == Hand::kUnknown ? "All cycles" : group + " hand") << "\n";
+      std::cout << "  setting         d_mean [mm]          d_std [mm]           d_95 [mm]\n";
+      nlohmann::json rows = nlohmann::json::array();
+      std::size_t best = 0;
+      for (std::size_t i = 0; i < analyses.size(); ++i) {
+        const TremorSummary& s = summary(analyses[i], h);
+        const auto& m = s.markov;
+        const auto cell = [&m](double v, const tremor::Interval& ci) {
+          char buf[64];
+          if (m.available) {
+            std::snprintf(buf, sizeof buf, "%5.2f [%5.2f,%5.2f]", 1e3 * v, 1e3 * ci.low,
+                          1e3 * ci.high);
+          } else {
+            std::snprintf(buf, sizeof buf, "%5.2f              ", 1e3 * v);
+          }
+          return std::string(buf);
+        };
+        char line[256];
+        std::snprintf(line, sizeof line, "  %-14s %s  %s  %s\n", names[i].c_str(),
+                      cell(m.estimate.d_mean_m, m.d_mean_m).c_str(),
+                      cell(m.estimate.d_std_m, m.d_std_m).c_str(),
+                      cell(m.estimate.d_95_m, m.d_95_m).c_str());
+        std::cout << line;
+        nlohmann::json row = severity_json(&s);
+        row["label"] = names[i];
+        rows.push_back(row);
+        if (m.estimate.d_mean_m < summary(analyses[best], h).markov.estimate.d_mean_m) best = i;
+      }
+      // The best setting has the smallest d_mean; it is clearly better than another one when
+      // its interval lies wholly below the other's.
+      const auto& b = summary(analyses[best], h).markov;
+      nlohmann::json versus = nlohmann::json::array();
+      std::cout << "  best: " << names[best] << " (smallest d_mean)\n";
+      for (std::size_t i = 0; i < analyses.size(); ++i) {
+        if (i == best) continue;
+        const auto& o = summary(analyses[i], h).markov;
+        const bool known = b.available && o.available;
+        const bool separated = known && b.d_mean_m.high < o.d_mean_m.low;
+        const double difference = 1e3 * (o.estimate.d_mean_m - b.estimate.d_mean_m);
+        std::cout << "    vs " << names[i] << ": d_mean " << fixed(difference, 2) << " mm larger; "
+                  << (!known      ? "no intervals (too few cycles)"
+                      : separated ? "larger than the intervals (they do not overlap)"
+                                  : "within the intervals (they overlap): not a clear difference")
+                  << "\n";
+        versus.push_back({{"label", names[i]},
+                          {"d_mean_difference_mm", difference},
+                          {"larger_than_intervals",
+                           known ? nlohmann::json(separated) : nlohmann::json(nullptr)}});
+      }
+      hands[group] = {{"rows", rows}, {"best", names[best]}, {"best_versus", versus}};
+    }
+    out["hands"] = hands;
+    auto warnings = nlohmann::json::array();
+    for (std::size_t i = 0; i < analyses.size(); ++i) {
+      for (const auto& w : analyses[i].warnings) warnings.push_back(names[i] + ": " + w);
+    }
+    out["warnings"] = warnings;
+    if (!warnings.empty()) {
+      std::cout << "\n" << warnings.size() << " warning(s); see mova tremor FILE for each\n";
+    }
+    write_json_if_requested(json_path, out);
+  }
+};
+
+}  // namespace
+
+void add_tremor_command(CLI::App& app) {
+  auto command = std::make_shared<TremorCommand>();
+  CLI::App* sub = app.add_subcommand(
+      "tremor",
+      "Tremor of a phone recording of the lift-to-ear task (Paper IV): spectra per axis, and "
+      "with a gyroscope the time-domain tremor, its severity d_mean/d_std/d_95 (Markov chain, "
+      "with 95 % intervals) and frequency, per hand");
+  command->input.add_to(sub, true, false);
+  sub->get_option("REC")->required(false);
+  sub->get_option("--rate")->description(
+      "[Hz] resample onto this rate (default: only irregular recordings, at their median rate); "
+      "the rate of a file without a time column");
+  command->flags.add_to(sub, true);
+  sub->add_option("--json", command->json_path, "write the results as JSON to this file");
+  sub->add_option("-o,--output", command->signal_path,
+                  "write the tremor signal of every cycle as CSV to this file");
+
+  auto compare = std::make_shared<CompareCommand>();
+  CLI::App* cmp = sub->add_subcommand(
+      "compare",
+      "Compare sessions (e.g. DBS settings): severity per hand side by side (thesis Table 8.3), "
+      "the best setting and whether the differences exceed the 95 % intervals");
+  cmp->add_option("RECS", compare->paths, "two or more recordings")->required();
+  cmp->add_option("--labels", compare->labels,
+                  "one label per recording, comma-separated (default: the file names)");
+  cmp->add_option("--rate", compare->input.rate_hz, "[Hz] resample every recording onto this rate")
+      ->check(CLI::PositiveNumber);
+  cmp->add_flag("--allow-gaps", compare->input.allow_gaps,
+                "accept gaps longer than 5 sample periods instead of refusing the file");
+  compare->flags.add_to(cmp, false);
+  cmp->add_option("--json", compare->json_path, "write the comparison as JSON to this file");
+  cmp->callback([compare] { compare->run(); });
+
+  sub->callback([command, sub] {
+    if (sub->got_subcommand("compare")) return;
+    command->run();
+  });
+}
+
+}  // namespace mova::cli

@@ -1,0 +1,157 @@
+// Tremor for Python (Paper IV): mova.tremor_spectra(acc, rate_hz, gyr=None) and
+// mova.analyse_tremor(recording, ...), with the names of `mova tremor --json`.
+
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bindings.hpp"
+#include "mova/tremor/analysis.hpp"
+
+namespace mova::python {
+namespace {
+
+namespace py = pybind11;
+using tremor::Hand;
+
+py::object mm(double metres) {
+  return std::isfinite(metres) ? py::object(py::float_(1e3 * metres)) : py::object(py::none());
+}
+
+py::dict spectra_dict(const tremor::SpectralResult& s) {
+  py::dict d;
+  for (const tremor::AxisSpectrum& a : s.axes) {
+    py::dict axis;
+    axis["f_hz"] = a.spectrum.f_hz;
+    axis["psd"] = a.spectrum.psd;
+    axis["power"] = a.power;
+    axis["dominant_frequency_hz"] = a.dominant_frequency_hz;
+    axis["unit"] = a.unit;
+    d[py::str(a.name)] = axis;
+  }
+  return d;
+}
+
+py::dict severity_dict(const tremor::TremorSummary& s) {
+  const tremor::MarkovBootstrapResult& b = s.markov;
+  const auto ci = [&b](const tremor::Interval& i) -> py::object {
+    if (!b.available) return py::none();
+    return py::make_tuple(1e3 * i.low, 1e3 * i.high);
+  };
+  py::dict d;
+  d["hand"] = std::string(tremor::hand_name(s.hand));
+  d["cycles"] = s.cycles;
+  d["state_radius_mm"] = 1e3 * b.estimate.state_radius_m;
+  d["d_mean_mm"] = mm(b.estimate.d_mean_m);
+  d["d_std_mm"] = mm(b.estimate.d_std_m);
+  d["d_95_mm"] = mm(b.estimate.d_95_m);
+  d["d_mean_mm_ci"] = ci(b.d_mean_m);
+  d["d_std_mm_ci"] = ci(b.d_std_m);
+  d["d_95_mm_ci"] = ci(b.d_95_m);
+  d["invariant_distribution"] = Eigen::VectorXd(b.estimate.invariant_distribution.transpose());
+  d["transition_matrix"] = b.estimate.transition_matrix;
+  d["frequency_hz"] = s.frequency.mean_hz;
+  d["frequency_estimates_hz"] = s.frequency.frequencies_hz;
+  d["kinetic_rms_mm"] = mm(s.kinetic_rms_m);
+  d["postural_rms_mm"] = mm(s.postural_rms_m);
+  return d;
+}
+
+}  // namespace
+
+void bind_tremor(py::module_& m) {
+  using py::arg;
+  m.def(
+      "tremor_spectra",
+      [](const Samples3& acc, double rate_hz, const std::optional<Samples3>& gyr,
+         std::pair<double, double> band) {
+        ImuSamples imu;
+        imu.acc = acc;
+        if (gyr) imu.gyr = *gyr;
+        tremor::SpectralOptions o;
+        o.band_low_hz = band.first;
+        o.band_high_hz = band.second;
+        return spectra_dict(tremor::tremor_spectra(imu, rate_hz, o));
+      },
+      arg("acc"), arg("rate_hz"), py::kw_only(), arg("gyr") = py::none(),
+      arg("band") = std::make_pair(3.0, 12.0),
+      "Welch PSD of each axis with the thesis' settings (symmetric Hamming window of 2 s, 50 %\n"
+      "overlap, nfft = max(256, next power of two), whole-signal linear detrend), the tremor\n"
+      "power (trapezoid over the band, (8.1)) and the dominant frequency (8.2). acc: N×3 m/s²,\n"
+      "gyr: N×3 rad/s, regularly sampled at rate_hz. Returns {'acc_x': {f_hz, psd, power,\n"
+      "dominant_frequency_hz, unit}, …}.");
+  m.def(
+      "analyse_tremor",
+      [](const py::object& recording, const std::vector<std::pair<double, double>>& cycles,
+         const std::string& hands, double state_radius_mm, std::pair<double, double> band,
+         double rate_hz, int bootstrap) {
+        tremor::TremorOptions o;
+        for (const auto& [t0, t1] : cycles) o.cycle_ranges.push_back({t0, t1});
+        if (!hands.empty()) o.hands = tremor::parse_hands(hands);
+        o.markov.state_radius_m = 1e-3 * state_radius_mm;
+        o.markov.max_state_radius_m =
+            std::max(o.markov.max_state_radius_m, o.markov.state_radius_m);
+        o.spectral.band_low_hz = band.first;
+        o.spectral.band_high_hz = band.second;
+        o.resample_rate_hz = rate_hz;
+        o.bootstrap.resamples = bootstrap;
+        const tremor::TremorAnalysis a = tremor::analyse_tremor(from_object(recording), o);
+        py::dict d;
+        d["spectral"] = spectra_dict(a.spectral);
+        d["rate_hz"] = a.rate_hz;
+        d["resampled_hz"] = a.resampled_hz ? py::object(py::float_(*a.resampled_hz)) : py::none();
+        py::list cycle_list;
+        for (const tremor::MovementCycle& c : a.cycles) {
+          py::dict cd;
+          cd["start_s"] = c.start_s;
+          cd["end_s"] = c.end_s;
+          cd["held_start_s"] = c.held_start_s;
+          cd["held_end_s"] = c.held_end_s;
+          cd["hand"] = std::string(tremor::hand_name(c.hand));
+          cycle_list.append(cd);
+        }
+        d["cycles"] = cycle_list;
+        d["time_domain"] = a.time_domain;
+        d["all"] = a.all ? py::object(severity_dict(*a.all)) : py::none();
+        py::dict hand_dict;
+        for (const auto& s : a.hands)
+          hand_dict[py::str(tremor::hand_name(s.hand))] = severity_dict(s);
+        d["hands"] = hand_dict;
+        py::list signals;
+        for (const tremor::CycleSignal& s : a.signals) {
+          py::dict sd;
+          const Eigen::Index b = s.held_offset;
+          const Eigen::Index n = s.held_count;
+          sd["cycle"] = s.cycle;
+          sd["t_s"] = Eigen::VectorXd(s.signal.t_s.segment(b, n));
+          sd["p_t2d"] = Eigen::MatrixXd(s.signal.p_t2d.middleRows(b, n));
+          sd["amplitude_m"] = Eigen::VectorXd(s.signal.amplitude_m.segment(b, n));
+          sd["amplitude_rms_m"] = s.amplitude_rms_m;
+          sd["voluntary_velocity"] = Eigen::MatrixXd(s.signal.v_v.middleRows(b, n));
+          signals.append(sd);
+        }
+        d["signals"] = signals;
+        d["warnings"] = a.warnings;
+        d["report"] = a.brief_report();
+        return d;
+      },
+      arg("recording"), py::kw_only(), arg("cycles") = std::vector<std::pair<double, double>>{},
+      arg("hands") = "", arg("state_radius_mm") = 0.5, arg("band") = std::make_pair(3.0, 12.0),
+      arg("rate_hz") = 0.0, arg("bootstrap") = 1000,
+      "The tremor analysis of a phone recording of Paper IV's task, as `mova tremor`.\n\n"
+      "cycles: [(start_s, end_s), …] or [] to find them at the rests; hands: 'right', 'left',\n"
+      "'right,left' (blocks) or one per cycle; state_radius_mm: ring width r (8.20); band: the\n"
+      "spectral tremor band [Hz]; rate_hz: resample onto it (0: only irregular recordings).\n"
+      "Returns a dict: spectral, rate_hz, resampled_hz, cycles, time_domain, all (pooled\n"
+      "severity: d_mean_mm, d_std_mm, d_95_mm, their *_ci, invariant_distribution,\n"
+      "frequency_hz, …), hands {'right': …, 'left': …}, signals (per analysed cycle, held\n"
+      "samples: t_s, p_t2d [m], amplitude_m, amplitude_rms_m, voluntary_velocity), warnings,\n"
+      "report. Without a gyroscope only the spectra are computed (time_domain False).");
+}
+
+}  // namespace mova::python

@@ -1,0 +1,105 @@
+"""Tremor (Paper IV) from Python: the spectra against SciPy to 1e-10 (methods.md §10 gives the
+reference call), on a synthetic tremor and on a real CloudUPDRS phone recording; and the
+analysis' handling of an accelerometer-only recording."""
+import os
+import pathlib
+
+import numpy as np
+import pytest
+import scipy.signal
+
+import mova
+
+RTOL = 1e-10
+DATA = pathlib.Path(os.environ.get(
+    "MOVA_DATA_DIR", pathlib.Path(__file__).resolve().parents[2] / ".." / "shared" / "data"))
+CLOUDUPDRS = DATA / "tremor" / "cloudupdrs"
+
+
+def scipy_tremor_spectrum(x, fs, band=(3.0, 12.0)):
+    """methods.md §10: MATLAB pwelch conventions written with SciPy."""
+    window = int(round(2 * fs))
+    nfft = max(256, 1 << (window - 1).bit_length())
+    x = scipy.signal.detrend(x, type="linear")
+    f, p = scipy.signal.welch(x, fs, window=scipy.signal.windows.hamming(window, sym=True),
+                              noverlap=int(round(fs)), nfft=nfft, detrend=False,
+                              scaling="density")
+    mask = (f >= band[0]) & (f <= band[1])
+    power = np.trapz(p[mask], f[mask])
+    dominant = f[mask][np.argmax(p[mask])]
+    return f, p, power, dominant
+
+
+def assert_close(actual, expected, rtol=RTOL):
+    actual = np.asarray(actual)
+    expected = np.asarray(expected)
+    assert actual.shape == expected.shape
+    scale = np.max(np.abs(expected))
+    assert np.max(np.abs(actual - expected)) <= rtol * scale
+
+
+def check_against_scipy(result, signals, fs, band=(3.0, 12.0)):
+    for name, x in signals.items():
+        f, p, power, dominant = scipy_tremor_spectrum(x, fs, band)
+        axis = result[name]
+        assert_close(axis["f_hz"], f)
+        assert_close(axis["psd"], p)
+        assert abs(axis["power"] - power) <= RTOL * abs(power)
+        assert axis["dominant_frequency_hz"] == dominant
+
+
+@pytest.mark.parametrize("fs", [100.0, 50.0, 200.0])
+def test_spectra_match_scipy_on_a_synthetic_tremor(fs):
+    rng = np.random.default_rng(4)
+    n = int(30 * fs) + 7
+    t = np.arange(n) / fs
+    acc = np.column_stack([0.4 * np.sin(2 * np.pi * 5.9 * t) + 0.1 * t + 0.05 * rng.standard_normal(n),
+                           0.2 * np.sin(2 * np.pi * 4.3 * t + 1) + 9.81 + 0.05 * rng.standard_normal(n),
+                           0.05 * rng.standard_normal(n) + 0.3 * t**2 / t[-1]])
+    gyr = 0.3 * np.roll(acc, 1, axis=1) + 0.01 * rng.standard_normal((n, 3))
+    result = mova.tremor_spectra(acc, fs, gyr=gyr, band=(3.0, 12.0))
+    signals = {f"{s}_{a}": m[:, i] for s, m in (("acc", acc), ("gyr", gyr))
+               for i, a in enumerate("xyz")}
+    check_against_scipy(result, signals, fs)
+    # The 5.9 Hz component dominates acc_x: the bin nearest to it (0.39 Hz bins at 100 Hz).
+    assert abs(result["acc_x"]["dominant_frequency_hz"] - 5.9) <= fs / 256 / 2 + 1e-12
+
+
+def test_band_is_an_option():
+    fs = 100.0
+    t = np.arange(3000) / fs
+    acc = np.column_stack([np.sin(2 * np.pi * 2.0 * t), np.sin(2 * np.pi * 9 * t), (t - 10) ** 2])
+    result = mova.tremor_spectra(acc, fs, band=(1.0, 4.0))
+    check_against_scipy(result, {f"acc_{a}": acc[:, i] for i, a in enumerate("xyz")}, fs,
+                        (1.0, 4.0))
+    assert "gyr_x" not in result
+    with pytest.raises(ValueError, match="band"):
+        mova.tremor_spectra(acc, fs, band=(12.0, 3.0))
+    with pytest.raises(ValueError, match="Nyquist"):
+        mova.tremor_spectra(acc, fs, band=(3.0, 60.0))
+
+
+def test_nan_is_refused_with_its_axis_and_sample():
+    acc = np.ones((1000, 3))
+    acc[417, 1] = np.nan
+    with pytest.raises(ValueError, match=r"acc_y.*417|417.*acc_y"):
+        mova.tremor_spectra(acc, 100.0)
+
+
+@pytest.mark.skipif(not CLOUDUPDRS.exists(), reason=f"shared data not found ({CLOUDUPDRS}); "
+                    "set MOVA_DATA_DIR to the shared/data folder")
+def test_cloudupdrs_recording_is_resampled_and_matches_scipy():
+    path = CLOUDUPDRS / "cloudupdrs_2458_rest_tremor_amplitude_right_hand.csv"
+    rec = mova.read_recording(str(path))
+    result = mova.analyse_tremor(rec)
+    # Irregular stamps (dt 3-19 ms): resampled onto the median rate, 100 Hz, by numpy.interp.
+    assert result["resampled_hz"] == 100.0
+    assert any("resampled onto 100 Hz" in w for w in result["warnings"])
+    t = rec.t_s
+    grid = t[0] + np.arange(int(np.floor((t[-1] - t[0]) * 100.0 + 1e-9)) + 1) / 100.0
+    signals = {f"acc_{a}": np.interp(grid, t, rec.acc[:, i]) for i, a in enumerate("xyz")}
+    check_against_scipy(result["spectral"], signals, 100.0)
+    # Accelerometer only: no time domain, and a warning that says why.
+    assert result["time_domain"] is False
+    assert result["all"] is None
+    assert any("no gyroscope" in w for w in result["warnings"])
