@@ -10,6 +10,7 @@
 #include "checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
+#include "mova/sim/phone_task.hpp"
 #include "mova/sim/trajectory.hpp"
 
 namespace mova::sim {
@@ -87,6 +88,15 @@ SimulatedRecording run_random_motion(const ScenarioOptions& o) {
                   base_simulation_options(o));
 }
 
+// Paper IV's task with the default PhoneTaskOptions. The task sets its own duration; a longer
+// ScenarioOptions::duration_s extends the final rest, a shorter one is a ConfigError.
+SimulatedRecording run_phone_to_ear(const ScenarioOptions& o) {
+  PhoneTaskOptions task;
+  task.seed = o.seed ^ 0x9e3779b97f4a7c15ULL;  // a stream of its own, as random-motion's
+  task.duration_s = o.duration_s;
+  return simulate_phone_task(task, base_simulation_options(o)).sim;
+}
+
 std::map<std::string, Entry, std::less<>>& registry() {
   static std::map<std::string, Entry, std::less<>> r{
       {"static", {"sensor at rest in one tilted pose (default 60 s)", run_static}},
@@ -100,6 +110,10 @@ std::map<std::string, Entry, std::less<>>& registry() {
       {"random-motion",
        {"5 s rest, then smooth random rotation (~0.8 rad) and translation (~0.2 m) (default 60 s)",
         run_random_motion}},
+      {"phone-to-ear",
+       {"Paper IV task: phone lifted to the ear and back, 3 cycles per hand, with a known tremor "
+        "(~50 s; truth columns true_tremor_*, held, cycle, hand)",
+        run_phone_to_ear}},
   };
   return r;
 }

@@ -287,6 +287,7 @@ std::vector<ExtraColumn> truth_columns(const SimulatedRecording& sim) {
     for (int i = 0; i < 3; ++i) cols.push_back({std::string(name) + axes[i], m->col(i)});
   }
   cols.push_back({"true_mag_disturbed", gt.mag_disturbed});
+  cols.insert(cols.end(), sim.extra_truth.begin(), sim.extra_truth.end());
   return cols;
 }
 

@@ -2,7 +2,9 @@
 /// @file
 /// @brief Named simulation scenarios for the CLI (`mova simulate SCENARIO`), tests and demos.
 ///
-/// Built in: "static", "rotations" (Paper I), "poses" (calibration), "random-motion". Later
+/// Built in: "static", "rotations" (Paper I), "poses" (calibration), "random-motion",
+/// "phone-to-ear" (Paper IV, mova/sim/phone_task.hpp; its task truth is in
+/// SimulatedRecording::extra_truth). Later
 /// areas add their own (two links, balance, tremor) with register_scenario().
 
 #include <cstdint>

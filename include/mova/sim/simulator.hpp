@@ -134,6 +134,9 @@ struct SimulatedRecording {
   Eigen::Vector3d gyr_noise_std = Eigen::Vector3d::Zero();  ///< [rad/s] per-sample std used
   Eigen::Vector3d mag_noise_std = Eigen::Vector3d::Zero();  ///< [µT] per-sample std used
   std::uint64_t seed = 0;                                   ///< seed used
+  /// Scenario-specific ground truth (e.g. the phone task's tremor, mova/sim/phone_task.hpp),
+  /// one value per sample; truth_columns() appends these after the common ones
+  std::vector<ExtraColumn> extra_truth;
 };
 
 /// @brief Sample a trajectory at rate_hz from t = 0 to its duration and apply the sensor model.
@@ -147,8 +150,8 @@ struct SimulatedRecording {
 
 /// @brief The ground truth as named columns for a CSV file: true_qw true_qx true_qy true_qz,
 ///        true_gyr_x.., true_acc_x.., true_mag_x.., true_pos_x.., true_vel_x..,
-///        true_acc_bias_x.., true_gyr_bias_x.., true_mag_bias_x.., true_mag_disturbed; one value
-///        per sample.
+///        true_acc_bias_x.., true_gyr_bias_x.., true_mag_bias_x.., true_mag_disturbed, then the
+///        scenario's SimulatedRecording::extra_truth; one value per sample.
 /// @param sim a simulated recording
 [[nodiscard]] std::vector<ExtraColumn> truth_columns(const SimulatedRecording& sim);
 
