@@ -9,9 +9,82 @@
 
 #include "bindings.hpp"
 #include "mova/core/error.hpp"
+#include "mova/sim/phone_task.hpp"
 #include "mova/sim/scenarios.hpp"
 
 namespace mova::python {
+namespace {
+
+/// The arrays of a simulated recording, as mova.simulate() returns them.
+pybind11::dict recording_dict(const sim::SimulatedRecording& s) {
+  namespace py = pybind11;
+  const ImuSamples& imu = s.recording.imu();
+  py::dict d;
+  d["t"] = s.recording.t_s;
+  d["acc"] = imu.acc;
+  d["gyr"] = imu.gyr;
+  d["mag"] = imu.mag;
+  d["true_q"] = s.truth.q_ns;
+  d["true_gyr"] = s.truth.gyr;
+  d["true_acc"] = s.truth.acc;
+  d["true_mag"] = s.truth.mag;
+  d["position"] = s.truth.position;
+  d["velocity"] = s.truth.velocity;
+  d["acc_bias"] = s.truth.acc_bias;
+  d["gyr_bias"] = s.truth.gyr_bias;
+  d["mag_bias"] = s.truth.mag_bias;
+  d["mag_disturbed"] = s.truth.mag_disturbed;
+  d["acc_gain"] = s.sensor.acc.gain;
+  d["gyr_gain"] = s.sensor.gyr.gain;
+  d["mag_gain"] = s.sensor.mag.gain;
+  d["g_up_n"] = s.g_up_n;
+  d["m_n"] = s.m_n;
+  d["acc_noise_std"] = s.acc_noise_std;
+  d["gyr_noise_std"] = s.gyr_noise_std;
+  d["mag_noise_std"] = s.mag_noise_std;
+  d["rate_hz"] = s.recording.nominal_rate_hz;
+  d["frame"] = std::string(to_string(s.frame));
+  py::dict extra;
+  for (const ExtraColumn& c : s.extra_truth) extra[py::str(c.name)] = c.values;
+  d["extra_truth"] = extra;
+  return d;
+}
+
+/// A TremorProfile from a dict with any of its field names (others are an error).
+sim::TremorProfile profile_from(const pybind11::object& obj, sim::TremorProfile p,
+                                const char* name) {
+  namespace py = pybind11;
+  if (obj.is_none()) return p;
+  for (const auto& [key, value] : py::cast<py::dict>(obj)) {
+    const auto k = py::cast<std::string>(key);
+    const auto v = py::cast<double>(value);
+    if (k == "amplitude_min_mm") {
+      p.amplitude_min_mm = v;
+    } else if (k == "amplitude_max_mm") {
+      p.amplitude_max_mm = v;
+    } else if (k == "frequency_hz") {
+      p.frequency_hz = v;
+    } else if (k == "frequency_drift_hz") {
+      p.frequency_drift_hz = v;
+    } else if (k == "rotation_deg") {
+      p.rotation_deg = v;
+    } else {
+      throw ConfigError(std::string("simulate_phone_task: unknown key '") + k + "' in " + name +
+                        ". Fix: use amplitude_min_mm, amplitude_max_mm, frequency_hz, "
+                        "frequency_drift_hz or rotation_deg");
+    }
+  }
+  return p;
+}
+
+sim::Hand hand_from(const std::string& s) {
+  if (s == "right") return sim::Hand::kRight;
+  if (s == "left") return sim::Hand::kLeft;
+  throw ConfigError("simulate_phone_task: hand_order entry '" + s +
+                    "' is not a hand. Fix: use \"right\" or \"left\"");
+}
+
+}  // namespace
 
 void bind_sim(pybind11::module_& m) {
   namespace py = pybind11;
@@ -36,34 +109,7 @@ void bind_sim(pybind11::module_& m) {
         o.duration_s = duration_s;
         o.frame = parse_nav_frame(frame);
         o.ideal_sensor = ideal_sensor;
-        const sim::SimulatedRecording s = sim::simulate_scenario(scenario, o);
-        const ImuSamples& imu = s.recording.imu();
-        py::dict d;
-        d["t"] = s.recording.t_s;
-        d["acc"] = imu.acc;
-        d["gyr"] = imu.gyr;
-        d["mag"] = imu.mag;
-        d["true_q"] = s.truth.q_ns;
-        d["true_gyr"] = s.truth.gyr;
-        d["true_acc"] = s.truth.acc;
-        d["true_mag"] = s.truth.mag;
-        d["position"] = s.truth.position;
-        d["velocity"] = s.truth.velocity;
-        d["acc_bias"] = s.truth.acc_bias;
-        d["gyr_bias"] = s.truth.gyr_bias;
-        d["mag_bias"] = s.truth.mag_bias;
-        d["mag_disturbed"] = s.truth.mag_disturbed;
-        d["acc_gain"] = s.sensor.acc.gain;
-        d["gyr_gain"] = s.sensor.gyr.gain;
-        d["mag_gain"] = s.sensor.mag.gain;
-        d["g_up_n"] = s.g_up_n;
-        d["m_n"] = s.m_n;
-        d["acc_noise_std"] = s.acc_noise_std;
-        d["gyr_noise_std"] = s.gyr_noise_std;
-        d["mag_noise_std"] = s.mag_noise_std;
-        d["rate_hz"] = s.recording.nominal_rate_hz;
-        d["frame"] = std::string(to_string(s.frame));
-        return d;
+        return recording_dict(sim::simulate_scenario(scenario, o));
       },
       arg("scenario"), py::kw_only(), arg("seed") = 1, arg("rate_hz") = 100.0,
       arg("duration_s") = 0.0, arg("frame") = "enu", arg("ideal_sensor") = false,
@@ -73,6 +119,64 @@ void bind_sim(pybind11::module_& m) {
       "mag_bias (N×3, the bias b of each sample), mag_disturbed (N, 1 where a magnetic "
       "disturbance is present), and the constants acc_gain, gyr_gain, mag_gain (3×3 D, so that "
       "y = D x + b + noise per sample, e.g. acc = true_acc @ acc_gain.T + acc_bias + e), g_up_n, "
-      "m_n, *_noise_std, rate_hz, frame.");
+      "m_n, *_noise_std, rate_hz, frame, and extra_truth (dict of the scenario's own truth "
+      "columns, e.g. phone-to-ear's true_tremor_x_m, held, cycle, hand).");
+  m.def(
+      "simulate_phone_task",
+      [](std::uint64_t seed, int cycles_per_hand, const std::vector<std::string>& hand_order,
+         const py::object& right, const py::object& left, double cycle_min_s, double cycle_max_s,
+         double rest_s, double rate_hz, const std::string& frame, bool ideal_sensor, bool with_mag,
+         std::uint64_t noise_seed) {
+        sim::PhoneTaskOptions task;
+        task.seed = seed;
+        task.cycles_per_hand = cycles_per_hand;
+        task.hand_order.clear();
+        for (const std::string& h : hand_order) task.hand_order.push_back(hand_from(h));
+        task.right = profile_from(right, task.right, "right");
+        task.left = profile_from(left, task.left, "left");
+        task.cycle_min_s = cycle_min_s;
+        task.cycle_max_s = cycle_max_s;
+        task.rest_s = rest_s;
+        sim::SimulationOptions so;
+        so.rate_hz = rate_hz;
+        so.frame = parse_nav_frame(frame);
+        so.sensor = ideal_sensor ? sim::SensorModel::ideal() : sim::SensorModel::mems();
+        so.with_mag = with_mag;
+        so.seed = noise_seed;
+        const sim::PhoneTaskRecording r = sim::simulate_phone_task(task, so);
+        py::dict d = recording_dict(r.sim);
+        const sim::PhoneTaskTruth& t = r.task;
+        Eigen::MatrixXd cycles(static_cast<Eigen::Index>(t.cycles.size()), 2);
+        std::vector<std::string> hands;
+        for (std::size_t i = 0; i < t.cycles.size(); ++i) {
+          cycles(static_cast<Eigen::Index>(i), 0) = t.cycles[i].start_s;
+          cycles(static_cast<Eigen::Index>(i), 1) = t.cycles[i].end_s;
+          hands.emplace_back(t.hands[i] == sim::Hand::kRight ? "right" : "left");
+        }
+        d["cycles"] = cycles;
+        d["hands"] = hands;
+        d["tremor_n"] = t.tremor_n;
+        d["voluntary_velocity_n"] = t.voluntary_velocity_n;
+        d["tremor_frequency_hz"] = t.tremor_frequency_hz;
+        d["tremor_envelope_m"] = t.tremor_envelope_m;
+        d["projected_amplitude_m"] = t.projected_amplitude_m;
+        d["held"] = t.held;
+        d["cycle"] = t.cycle;
+        d["hand"] = t.hand;
+        return d;
+      },
+      py::kw_only(), arg("seed") = 1, arg("cycles_per_hand") = 3,
+      arg("hand_order") = std::vector<std::string>{"right", "left"}, arg("right") = py::none(),
+      arg("left") = py::none(), arg("cycle_min_s") = 3.0, arg("cycle_max_s") = 6.0,
+      arg("rest_s") = 4.0, arg("rate_hz") = 100.0, arg("frame") = "enu",
+      arg("ideal_sensor") = false, arg("with_mag") = true, arg("noise_seed") = 1,
+      "Paper IV's task (phone lifted to the ear and back, cycles_per_hand per hand in "
+      "hand_order) with a known tremor. right/left: dicts overriding amplitude_min_mm, "
+      "amplitude_max_mm, frequency_hz, frequency_drift_hz, rotation_deg (defaults 1-4 mm, "
+      "5.5±0.5 Hz, 1° right; 1.5-5 mm, 6±0.5 Hz, 1.5° left). seed: the task; noise_seed: the "
+      "sensor noise. Returns simulate()'s dict plus cycles (n×2 [s] lift-off, put-down), hands "
+      "(list of 'right'/'left'), tremor_n (N×3 [m], nav frame), voluntary_velocity_n (N×3 "
+      "[m/s]), tremor_frequency_hz, tremor_envelope_m, projected_amplitude_m (|tremor| in the "
+      "plane ⟂ voluntary velocity), held, cycle (0 or 1..n), hand (0, 1 right, 2 left), all N.");
 }
 }  // namespace mova::python

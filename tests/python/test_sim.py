@@ -58,3 +58,47 @@ def test_same_seed_same_arrays():
 def test_unknown_scenario_lists_valid_names():
     with pytest.raises(Exception, match="random-motion"):
         mova.simulate("no-such-thing")
+
+
+def test_phone_task_truth_and_layout():
+    s = mova.simulate_phone_task(seed=4, cycles_per_hand=2, ideal_sensor=True,
+                                 left={"amplitude_min_mm": 2.0, "amplitude_max_mm": 3.0})
+    n = len(s["t"])
+    assert s["cycles"].shape == (4, 2) and s["hands"] == ["right", "right", "left", "left"]
+    assert s["tremor_n"].shape == (n, 3) and s["projected_amplitude_m"].shape == (n,)
+    held = s["held"] == 1
+    # on the table: no tremor, no rotation, no frequency
+    assert not s["tremor_n"][~held].any() and not s["true_gyr"][~held].any()
+    assert not s["tremor_frequency_hz"][~held].any()
+    # the projection onto the plane ⟂ voluntary velocity never exceeds the 3-D tremor
+    assert np.all(s["projected_amplitude_m"] <= np.linalg.norm(s["tremor_n"], axis=1) + 1e-15)
+    # left hand's envelope in [2, 3] mm where fully faded in (0.3 s inside each cycle)
+    t = s["t"]
+    inner = np.zeros(n, bool)
+    for a, b in s["cycles"][2:]:
+        inner |= (t >= a + 0.3) & (t <= b - 0.3)
+    env = s["tremor_envelope_m"][inner]
+    assert env.min() >= 2e-3 - 1e-15 and env.max() <= 3e-3 + 1e-15
+    # the true position's second difference is the true acceleration R(q) f - g_up, at 1 kHz to
+    # the central difference's relative error (ωT)²/12 on the tremor's ω²A:
+    # (2π·6.5e-3)²/12 · (2π·6.5)² · 5 mm ≈ 1.2e-3 m/s² (a frame mix-up gives ~10 m/s²)
+    f = mova.simulate_phone_task(seed=4, cycles_per_hand=1, hand_order=["left"], rate_hz=1000.0,
+                                 ideal_sensor=True)
+    q = f["true_q"]
+    a_n = Rotation.from_quat(q[:, [1, 2, 3, 0]]).apply(f["true_acc"]) - f["g_up_n"]
+    dt = 1.0 / f["rate_hz"]
+    acc_fd = (f["position"][2:] - 2 * f["position"][1:-1] + f["position"][:-2]) / dt**2
+    assert np.abs(acc_fd - a_n[1:-1]).max() < 5e-3
+    # extra_truth carries the CSV columns
+    assert np.array_equal(s["extra_truth"]["cycle"], s["cycle"])
+
+
+def test_phone_task_seed_and_errors():
+    a = mova.simulate_phone_task(seed=3, cycles_per_hand=1)
+    b = mova.simulate_phone_task(seed=3, cycles_per_hand=1)
+    assert np.array_equal(a["acc"], b["acc"]) and np.array_equal(a["tremor_n"], b["tremor_n"])
+    with pytest.raises(Exception, match="frequency_hz"):
+        mova.simulate_phone_task(right={"frequency_hz": 20.0})
+    with pytest.raises(Exception, match="unknown key"):
+        mova.simulate_phone_task(left={"amp": 1.0})
+    assert "phone-to-ear" in dict(mova.scenario_names())
