@@ -112,7 +112,7 @@ std::map<std::string, Entry, std::less<>>& registry() {
         run_random_motion}},
       {"phone-to-ear",
        {"Paper IV task: phone lifted to the ear and back, 3 cycles per hand, with a known tremor "
-        "(~50 s; truth columns true_tremor_*, held, cycle, hand)",
+        "(46-64 s; truth columns true_tremor_*, held, cycle, hand)",
         run_phone_to_ear}},
   };
   return r;
