@@ -96,7 +96,7 @@ nlohmann::json severity_json(const TremorSummary* s) {
     return j;
   }
   const tremor::MarkovResult& m = s->markov.estimate;
-  j["cycles"] = s->cycles.size();
+  j["cycles_analysed"] = s->cycles.size();
   j["state_radius_mm"] = 1e3 * m.state_radius_m;
   j["state_radius_enlarged"] = m.radius_enlarged;
   j["d_mean_mm"] = mm(m.d_mean_m);
