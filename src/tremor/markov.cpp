@@ -7,6 +7,9 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
@@ -115,9 +118,45 @@ std::vector<char> reachable(const Eigen::MatrixXd& counts, Eigen::Index first, E
 }
 
 /// The chain of already validated cycles at ring width r (the body of markov_chain_at_radius).
-MarkovResult chain_at_radius(const CyclePointers& cycles, double state_radius_m) {
+/// One cycle's visits and transitions (8.22) at one ring width, stored sparsely so that a
+/// bootstrap resample adds up the counts of its drawn cycles instead of recounting samples.
+/// Rings are 0-based floor(a/r), not yet clamped to the chain's M (which depends on the largest
+/// amplitude of the cycles a chain is made of; see amplitude_state()).
+struct CycleCounts {
   double max_amplitude = 0.0;
-  for (const auto* a : cycles) max_amplitude = std::max(max_amplitude, a->maxCoeff());
+  std::vector<std::pair<Eigen::Index, double>> visits;
+  std::vector<std::tuple<Eigen::Index, Eigen::Index, double>> transitions;
+};
+
+CycleCounts count_cycle(const Eigen::VectorXd& a, double state_radius_m) {
+  CycleCounts c;
+  c.max_amplitude = a.maxCoeff();
+  const Eigen::Index rings = state_count(c.max_amplitude, state_radius_m) + 1;
+  Eigen::VectorXd visits = Eigen::VectorXd::Zero(rings);
+  Eigen::MatrixXd transitions = Eigen::MatrixXd::Zero(rings, rings);
+  Eigen::Index previous = -1;  // ring of the previous sample of this cycle
+  for (Eigen::Index k = 0; k < a.size(); ++k) {
+    const Eigen::Index ring = amplitude_state(a[k], state_radius_m, rings) - 1;
+    visits[ring] += 1.0;
+    // (8.22): X_t → X_{t+1} within the cycle; a new cycle starts without a predecessor.
+    if (previous >= 0) transitions(previous, ring) += 1.0;
+    previous = ring;
+  }
+  for (Eigen::Index i = 0; i < rings; ++i) {
+    if (visits[i] > 0.0) c.visits.emplace_back(i, visits[i]);
+    for (Eigen::Index j = 0; j < rings; ++j) {
+      if (transitions(i, j) > 0.0) c.transitions.emplace_back(i, j, transitions(i, j));
+    }
+  }
+  return c;
+}
+
+using CountPointers = std::vector<const CycleCounts*>;
+
+/// The chain of cycles already counted at ring width r.
+MarkovResult chain_from_counts(const CountPointers& cycles, double state_radius_m) {
+  double max_amplitude = 0.0;
+  for (const auto* c : cycles) max_amplitude = std::max(max_amplitude, c->max_amplitude);
   const Eigen::Index m = state_count(max_amplitude, state_radius_m);
 
   MarkovResult r;
@@ -126,15 +165,11 @@ MarkovResult chain_at_radius(const CyclePointers& cycles, double state_radius_m)
   r.visits = Eigen::VectorXd::Zero(m);
   r.transition_counts = Eigen::MatrixXd::Zero(m, m);
   r.d_mean_m = r.d_std_m = r.d_95_m = kNaN;
-  for (const auto* a : cycles) {
-    Eigen::Index previous = -1;  // 0-based ring of the previous sample of this cycle
-    for (Eigen::Index k = 0; k < a->size(); ++k) {
-      const Eigen::Index ring = amplitude_state((*a)[k], state_radius_m, m) - 1;
-      r.visits[ring] += 1.0;
-      // (8.22): X_t → X_{t+1} within the cycle; a new cycle starts without a predecessor.
-      if (previous >= 0) r.transition_counts(previous, ring) += 1.0;
-      previous = ring;
-    }
+  // Amplitudes at or beyond r·M fall into ring M (amplitude_state()).
+  const auto clamp = [m](Eigen::Index ring) { return std::min(ring, m - 1); };
+  for (const auto* c : cycles) {
+    for (const auto& [ring, n] : c->visits) r.visits[clamp(ring)] += n;
+    for (const auto& [i, j, n] : c->transitions) r.transition_counts(clamp(i), clamp(j)) += n;
   }
 
   Eigen::Index first = 0;
@@ -216,6 +251,15 @@ MarkovResult chain_at_radius(const CyclePointers& cycles, double state_radius_m)
   MOVA_ENSURE(r.percentile_state > 0, "the invariant distribution must sum to 1");
   r.d_95_m = state_radius_m * static_cast<double>(r.percentile_state);
   return r;
+}
+
+MarkovResult chain_at_radius(const CyclePointers& cycles, double state_radius_m) {
+  std::vector<CycleCounts> counts;
+  counts.reserve(cycles.size());
+  for (const auto* a : cycles) counts.push_back(count_cycle(*a, state_radius_m));
+  CountPointers p;
+  for (const auto& c : counts) p.push_back(&c);
+  return chain_from_counts(p, state_radius_m);
 }
 
 CyclePointers pointers(const std::vector<Eigen::VectorXd>& cycles) {
@@ -369,14 +413,17 @@ MarkovBootstrapResult bootstrap_markov_parameters(
                            " cycles: the percentile intervals are coarse");
   }
 
+  std::vector<CycleCounts> counts;
+  counts.reserve(cycles);
+  for (const auto* a : all) counts.push_back(count_cycle(*a, out.estimate.state_radius_m));
   std::mt19937_64 rng(bootstrap.seed);
   std::vector<double> d_mean, d_std, d_95;
-  CyclePointers drawn(cycles);
+  CountPointers drawn(cycles);
   for (int b = 0; b < bootstrap.resamples; ++b) {
     // rng() % C instead of std::uniform_int_distribution: the same draws with every standard
     // library; the modulo bias is at most C / 2⁶⁴.
-    for (auto& p : drawn) p = all[static_cast<std::size_t>(rng() % cycles)];
-    const MarkovResult r = chain_at_radius(drawn, out.estimate.state_radius_m);
+    for (auto& p : drawn) p = &counts[static_cast<std::size_t>(rng() % cycles)];
+    const MarkovResult r = chain_from_counts(drawn, out.estimate.state_radius_m);
     if (!r.irreducible) {
       ++out.resamples_rejected;
       continue;
