@@ -14,10 +14,10 @@
 #include "mova/io/timing.hpp"
 #include "mova/io/writer.hpp"
 #include "mova/orientation/estimate.hpp"
-#include "mova/signal/detrend.hpp"
-#include "mova/signal/welch.hpp"
+#include "mova/sim/phone_task.hpp"
 #include "mova/sim/scenarios.hpp"
 #include "mova/sim/trajectory.hpp"
+#include "mova/tremor/analysis.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -121,8 +121,9 @@ nlohmann::json recording_stage(std::uint64_t seed, const fs::path& output_dir) {
 // Stage 4: orientation of simulated hand motion with a magnetic disturbance, against the truth:
 // gyroscope integration, the thesis' plain EKF, the default online filter and the smoother.
 nlohmann::json orientation_stage(std::uint64_t seed) {
-  heading("4. Orientation (EKF, thesis 3.2): 90 s of simulated hand motion at 100 Hz, a steel "
-          "cabinet near the sensor from 40 to 60 s");
+  heading(
+      "4. Orientation (EKF, thesis 3.2): 90 s of simulated hand motion at 100 Hz, a steel "
+      "cabinet near the sensor from 40 to 60 s");
   sim::ScenarioOptions scenario;
   scenario.seed = seed;
   sim::SimulationOptions options = sim::base_simulation_options(scenario);
@@ -134,8 +135,10 @@ nlohmann::json orientation_stage(std::uint64_t seed) {
   options.disturbances.push_back({{40.0, 60.0}, Eigen::Vector3d(15.0, 10.0, -20.0)});
   sim::RandomMotionOptions motion;
   motion.duration_s = 90.0;
-  const Eigen::Quaterniond pose = quat_from_angle_axis<double>(Eigen::Vector3d(0.3, -0.5, 1.0), 0.7);
-  const sim::SimulatedRecording sim = sim::simulate(sim::random_motion(pose, motion, seed), options);
+  const Eigen::Quaterniond pose =
+      quat_from_angle_axis<double>(Eigen::Vector3d(0.3, -0.5, 1.0), 0.7);
+  const sim::SimulatedRecording sim =
+      sim::simulate(sim::random_motion(pose, motion, seed), options);
 
   struct Variant {
     const char* key;
@@ -149,7 +152,8 @@ nlohmann::json orientation_stage(std::uint64_t seed) {
   smoothed.smooth = true;
   const Variant variants[] = {
       {"gyroscope_only", "gyroscope integration (bias from the initial rest)", gyro_only},
-      {"thesis", "thesis 3.2: raw accelerometer, 5 % gate, magnetometer vector", OrientationOptions::thesis()},
+      {"thesis", "thesis 3.2: raw accelerometer, 5 % gate, magnetometer vector",
+       OrientationOptions::thesis()},
       {"online", "default online: low-passed acc, bias states, heading, rejection", {}},
       {"smoothed", "default + RTS smoother (offline)", smoothed}};
   std::cout << "  RMSE against the simulator's truth, degrees: total / heading / inclination\n";
@@ -181,28 +185,92 @@ nlohmann::json phone_stage(const fs::path& data_dir) {
   std::cout << "  " << path.filename().string() << ": " << raw.size() << " samples, "
             << fixed(raw.duration_s(), 2) << " s\n"
             << indent(timing.brief_report(), "    ");
-  const double rate_hz = io::default_resample_rate_hz(raw);
-  const Recording rec = io::resample(raw, rate_hz);
+  const tremor::TremorAnalysis a = tremor::analyse_tremor(raw);
+  const double rate_hz = a.rate_hz;
   std::cout << "  resampled by linear interpolation onto a regular " << fixed(rate_hz, 0)
-            << " Hz grid (" << rec.size() << " samples)\n"
-            << "  Welch PSD (2 s Hamming, 50 % overlap, nfft 256, linear detrend), "
+            << " Hz grid; Welch PSD (2 s Hamming, 50 % overlap, nfft 256, linear detrend), "
                "band 3-12 Hz:\n";
   nlohmann::json axes;
-  static constexpr const char* kAxes[] = {"acc_x", "acc_y", "acc_z"};
-  for (int a = 0; a < 3; ++a) {
-    const Eigen::VectorXd x = signal::detrend(rec.imu().acc.col(a), signal::DetrendType::kLinear);
-    const signal::PowerSpectrum psd = signal::welch(x, rate_hz);
-    const double power = signal::band_power(psd.f_hz, psd.psd, 3.0, 12.0);
-    const double peak = signal::dominant_frequency(psd.f_hz, psd.psd, 3.0, 12.0);
-    std::cout << "    " << kAxes[a] << ": tremor power " << fixed(power, 4)
-              << " (m/s^2)^2, dominant frequency " << fixed(peak, 2) << " Hz\n";
-    axes[kAxes[a]] = {{"power", power}, {"dominant_frequency_hz", peak}};
+  for (const tremor::AxisSpectrum& axis : a.spectral.axes) {
+    std::cout << "    " << axis.name << ": tremor power " << fixed(axis.power, 4)
+              << " (m/s^2)^2, dominant frequency " << fixed(axis.dominant_frequency_hz, 2)
+              << " Hz\n";
+    axes[axis.name] = {{"power", axis.power},
+                       {"dominant_frequency_hz", axis.dominant_frequency_hz}};
   }
+  std::cout << "  accelerometer only: no time-domain severity (mova tremor explains why)\n";
   return {{"file", path.string()},
           {"samples", raw.size()},
           {"regular", timing.regular},
           {"resampled_hz", rate_hz},
           {"spectral", axes}};
+}
+
+// Stage 5: Paper IV's comparison of therapy settings on a simulated patient: the same task (3
+// lifts to the ear per hand) with DBS off and on, analysed and compared per hand against the
+// true severity of the simulated tremor.
+nlohmann::json tremor_stage(std::uint64_t seed, const fs::path& output_dir) {
+  heading(
+      "5. Tremor (Paper IV): a simulated patient lifts the phone to the ear 3 times per "
+      "hand, DBS off and DBS on");
+  struct Session {
+    const char* label;
+    sim::TremorProfile right, left;
+  };
+  const Session sessions[] = {{"DBS off", {1.5, 4.0, 5.5, 0.5, 1.5}, {2.5, 6.0, 5.0, 0.4, 2.0}},
+                              {"DBS on", {0.8, 2.0, 5.8, 0.5, 0.8}, {1.0, 2.5, 5.5, 0.5, 1.0}}};
+  tremor::TremorOptions options;
+  options.hands = {tremor::Hand::kRight, tremor::Hand::kLeft};
+  std::cout << "  severity per hand, recovered (true), mm; 95 % bootstrap interval of d_mean\n";
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i = 0; i < 2; ++i) {
+    sim::PhoneTaskOptions task;
+    task.seed = seed + i;
+    task.right = sessions[i].right;
+    task.left = sessions[i].left;
+    sim::SimulationOptions so;
+    so.seed = seed + 10 + i;
+    const sim::PhoneTaskRecording s = sim::simulate_phone_task(task, so);
+    const fs::path csv = output_dir / (i == 0 ? "tremor_dbs_off.csv" : "tremor_dbs_on.csv");
+    io::write_recording_csv(csv, s.sim.recording);
+    const tremor::TremorAnalysis a = tremor::analyse_tremor(s.sim.recording, options);
+    nlohmann::json session = {{"label", sessions[i].label}, {"file", csv.string()}};
+    for (const tremor::TremorSummary& h : a.hands) {
+      const double code = h.hand == tremor::Hand::kRight ? 1.0 : 2.0;
+      std::vector<Eigen::VectorXd> truth;
+      for (std::size_t c = 0; c < s.task.cycles.size(); ++c) {
+        if (s.task.hands[c] != (code == 1.0 ? sim::Hand::kRight : sim::Hand::kLeft)) continue;
+        std::vector<double> amp;
+        for (Eigen::Index k = 0; k < s.task.held.size(); ++k) {
+          if (s.task.cycle(k) == static_cast<double>(c + 1) && s.task.held(k) > 0) {
+            amp.push_back(s.task.projected_amplitude_m(k));
+          }
+        }
+        truth.emplace_back(
+            Eigen::Map<const Eigen::VectorXd>(amp.data(), static_cast<Eigen::Index>(amp.size())));
+      }
+      const tremor::MarkovResult t = tremor::estimate_markov_chain(truth);
+      const tremor::MarkovResult& e = h.markov.estimate;
+      const std::string hand(tremor::hand_name(h.hand));
+      std::cout << "    " << sessions[i].label << ", " << hand << " hand: d_mean "
+                << fixed(1e3 * e.d_mean_m, 2) << " (" << fixed(1e3 * t.d_mean_m, 2) << ") ["
+                << fixed(1e3 * h.markov.d_mean_m.low, 2) << ", "
+                << fixed(1e3 * h.markov.d_mean_m.high, 2) << "], d_std "
+                << fixed(1e3 * e.d_std_m, 2) << " (" << fixed(1e3 * t.d_std_m, 2) << "), d_95 "
+                << fixed(1e3 * e.d_95_m, 1) << " (" << fixed(1e3 * t.d_95_m, 1) << "), "
+                << fixed(h.frequency.mean_hz, 2) << " Hz\n";
+      session[hand] = {{"d_mean_mm", 1e3 * e.d_mean_m},      {"d_std_mm", 1e3 * e.d_std_m},
+                       {"d_95_mm", 1e3 * e.d_95_m},          {"true_d_mean_mm", 1e3 * t.d_mean_m},
+                       {"true_d_std_mm", 1e3 * t.d_std_m},   {"true_d_95_mm", 1e3 * t.d_95_m},
+                       {"frequency_hz", h.frequency.mean_hz}};
+    }
+    out.push_back(session);
+  }
+  std::cout << "  compare them yourself: mova tremor compare "
+            << (output_dir / "tremor_dbs_off.csv").string() << " "
+            << (output_dir / "tremor_dbs_on.csv").string()
+            << " --labels \"DBS off,DBS on\" --hand right,left\n";
+  return out;
 }
 
 struct DemoCommand {
@@ -223,6 +291,7 @@ struct DemoCommand {
     out["recording"] = recording_stage(seed, output_dir);
     out["phone"] = phone_stage(find_sample_data(data_dir));
     out["orientation"] = orientation_stage(seed);
+    out["tremor"] = tremor_stage(seed, output_dir);
     const fs::path summary = output_dir / "demo.json";
     io::write_json(summary, out);
     std::cout << "\nresults: " << summary.string() << "\n";
