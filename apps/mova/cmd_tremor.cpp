@@ -143,6 +143,10 @@ nlohmann::json analysis_json(const Recording& rec, const TremorAnalysis& a) {
                              {"segments", axis.spectrum.segments},
                              {"nfft", axis.spectrum.nfft}}}};
   }
+  // Tools look for every axis: one without its sensor is null.
+  for (const char* axis : {"acc_x", "acc_y", "acc_z", "gyr_x", "gyr_y", "gyr_z"}) {
+    if (!spectral.contains(axis)) spectral[axis] = nullptr;
+  }
   out["spectral"] = spectral;
   out["time_domain"] = a.time_domain;
   auto cycles = nlohmann::json::array();

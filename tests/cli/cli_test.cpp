@@ -437,5 +437,104 @@ TEST(Cli, OrientReadsBroadAsItIs) {
   EXPECT_LT(orientation_errors(q, ref.q_ref, ref.moving).total_rmse_deg, 0.83);
 }
 
+TEST(Cli, TremorOfTheSimulatedTaskWritesTheNamedJsonFieldsAndTheSignal) {
+  const test::TempDir dir;
+  const fs::path rec = dir / "task.csv";
+  ASSERT_EQ(mova("simulate phone-to-ear --seed 3 -o " + quoted(rec), dir).exit_code, 0);
+  const fs::path json = dir / "tremor.json";
+  const fs::path signal = dir / "signal.csv";
+  const CliRun run = mova("tremor " + quoted(rec) + " --hand right,left --bootstrap 200 --json " +
+                              quoted(json) + " -o " + quoted(signal),
+                          dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = read_json(json);
+  for (const char* axis : {"acc_x", "acc_y", "acc_z", "gyr_x", "gyr_y", "gyr_z"}) {
+    EXPECT_GT(j["spectral"][axis]["power"].get<double>(), 0.0) << axis;
+    EXPECT_GT(j["spectral"][axis]["dominant_frequency_hz"].get<double>(), 3.0) << axis;
+    EXPECT_EQ(j["spectral"][axis]["psd"]["density"].size(), 129u) << axis;  // nfft 256
+  }
+  EXPECT_TRUE(j["resampled_hz"].is_null());
+  EXPECT_EQ(j["cycles"].size(), 6u);
+  EXPECT_EQ(j["cycles"][3]["hand"], "left");
+  EXPECT_EQ(j["state_radius_mm"], 0.5);
+  for (const nlohmann::json* s : {&j, &j["hands"]["right"], &j["hands"]["left"]}) {
+    const double d_mean = (*s)["d_mean_mm"].get<double>();
+    EXPECT_GT(d_mean, 0.5);
+    EXPECT_LT(d_mean, 5.0);
+    EXPECT_LE((*s)["d_mean_mm_ci"][0].get<double>(), d_mean);
+    EXPECT_GE((*s)["d_mean_mm_ci"][1].get<double>(), d_mean);
+    EXPECT_EQ((*s)["d_std_mm_ci"].size(), 2u);
+    EXPECT_EQ((*s)["d_95_mm_ci"].size(), 2u);
+    EXPECT_GT((*s)["d_95_mm"].get<double>(), d_mean);
+    double total = 0.0;
+    for (const auto& p : (*s)["invariant_distribution"]) total += p.get<double>();
+    EXPECT_NEAR(total, 1.0, 1e-9);
+    EXPECT_NEAR((*s)["frequency_hz"]["mean"].get<double>(), 5.75, 0.75);  // 5.5 and 6 ± 0.5 Hz
+    EXPECT_FALSE((*s)["frequency_hz"]["histogram"]["counts"].empty());
+  }
+  EXPECT_TRUE(j["warnings"].is_array());
+  io::ReadOptions gaps;
+  gaps.allow_gaps = true;  // the table between the cycles is not in the signal
+  const Recording sig = io::read_recording(signal, gaps);
+  ASSERT_NE(sig.find_extra("amplitude_mm"), nullptr);
+  EXPECT_GT(sig.find_extra("amplitude_mm")->values.maxCoeff(), 1.0);
+
+  // The same recording twice: compare finds no difference larger than the intervals.
+  const fs::path cmp = dir / "cmp.json";
+  const CliRun compare = mova("tremor compare " + quoted(rec) + " " + quoted(rec) +
+                                  " --labels A,B --hand right,left --bootstrap 200 --json " +
+                                  quoted(cmp),
+                              dir);
+  ASSERT_EQ(compare.exit_code, 0) << compare.err;
+  const nlohmann::json c = read_json(cmp);
+  EXPECT_EQ(c["hands"]["right"]["rows"].size(), 2u);
+  EXPECT_EQ(c["hands"]["left"]["best_versus"][0]["larger_than_intervals"], false);
+  EXPECT_NE(compare.out.find("Table 8.3"), std::string::npos);
+  EXPECT_EQ(mova("tremor compare " + quoted(rec) + " " + quoted(rec) + " --labels A", dir).exit_code, 2);
+}
+
+TEST(Cli, TremorBadInputIsClear) {
+  const test::TempDir dir;
+  const fs::path rec = dir / "task.csv";
+  ASSERT_EQ(mova("simulate phone-to-ear --seed 3 -o " + quoted(rec), dir).exit_code, 0);
+  const fs::path json = dir / "t.json";
+  // Six cycles cannot be split among four hands.
+  CliRun run = mova("tremor " + quoted(rec) + " --hand right,left,right,left --json " + quoted(json), dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("one hand per cycle"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(json));
+  run = mova("tremor " + quoted(rec) + " --band 12:3", dir);
+  EXPECT_EQ(run.exit_code, 2);
+  run = mova("tremor " + quoted(rec) + " --cycles 5:4", dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("START:END"), std::string::npos) << run.err;
+  run = mova("tremor", dir);
+  EXPECT_EQ(run.exit_code, 2);
+  // A static recording: never moved, so there is no cycle.
+  const fs::path still = dir / "still.csv";
+  ASSERT_EQ(mova("simulate static --duration 20 -o " + quoted(still), dir).exit_code, 0);
+  run = mova("tremor " + quoted(still) + " --json " + quoted(json), dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("no closed movement cycle"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(json));
+}
+
+TEST(Cli, TremorOfAnAccelerometerOnlyPhoneRecordingGivesTheSpectra) {
+  MOVA_REQUIRE_DATA("tremor/cloudupdrs");
+  const test::TempDir dir;
+  const fs::path rec = test::shared_data_dir() / "tremor" / "cloudupdrs" /
+                       "cloudupdrs_2458_rest_tremor_amplitude_right_hand.csv";
+  const fs::path json = dir / "t.json";
+  const CliRun run = mova("tremor " + quoted(rec) + " --json " + quoted(json), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = read_json(json);
+  EXPECT_EQ(j["resampled_hz"], 100.0);
+  EXPECT_TRUE(j["d_mean_mm"].is_null());
+  EXPECT_TRUE(j["d_95_mm_ci"].is_null());
+  EXPECT_TRUE(j["spectral"]["gyr_x"].is_null());
+  EXPECT_GT(j["spectral"]["acc_z"]["power"].get<double>(), 0.0);
+  EXPECT_NE(run.out.find("no gyroscope"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace mova
