@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <initializer_list>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "mova/core/error.hpp"
 #include "mova/core/recording.hpp"
 
 namespace mova::test {
@@ -60,6 +62,19 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+/// Runs fn, which must throw ConfigError whose message contains every one of parts and a fix.
+template <typename F>
+void expect_config_error(F fn, std::initializer_list<const char*> parts) {
+  try {
+    fn();
+    ADD_FAILURE() << "no ConfigError; expected one mentioning " << *parts.begin();
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg;
+    EXPECT_NE(msg.find("Fix"), std::string::npos) << msg;
+  }
+}
 
 }  // namespace mova::test
 

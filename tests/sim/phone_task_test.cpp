@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -56,17 +58,6 @@ bool fully_faded_in(const PhoneTaskTruth& task, double t) {
   return false;
 }
 
-template <typename F>
-void expect_config_error(F fn, std::initializer_list<const char*> parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "no ConfigError; expected one mentioning " << *parts.begin();
-  } catch (const ConfigError& e) {
-    const std::string msg = e.what();
-    for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg;
-    EXPECT_NE(msg.find("Fix"), std::string::npos) << msg;
-  }
-}
 
 TEST(PhoneTask, CyclesHandsDurationsAndRests) {
   const PhoneTaskRecording& r = default_ideal();
@@ -279,43 +270,43 @@ TEST(PhoneTask, InvalidOptionsGiveClearErrors) {
   auto run = [](PhoneTaskOptions o) { (void)simulate_phone_task(o, ideal()); };
   PhoneTaskOptions o;
   o.cycles_per_hand = 0;
-  expect_config_error([&] { run(o); }, {"cycles_per_hand"});
+  test::expect_config_error([&] { run(o); }, {"cycles_per_hand"});
   o = {};
   o.hand_order.clear();
-  expect_config_error([&] { run(o); }, {"hand_order"});
+  test::expect_config_error([&] { run(o); }, {"hand_order"});
   o = {};
   o.right.amplitude_min_mm = 0.0;
-  expect_config_error([&] { run(o); }, {"right", "amplitude_min_mm"});
+  test::expect_config_error([&] { run(o); }, {"right", "amplitude_min_mm"});
   o = {};
   o.left.amplitude_max_mm = 0.5;  // below min (1.5)
-  expect_config_error([&] { run(o); }, {"left", "amplitude_max_mm"});
+  test::expect_config_error([&] { run(o); }, {"left", "amplitude_max_mm"});
   o = {};
   o.left.amplitude_max_mm = 11.0;
-  expect_config_error([&] { run(o); }, {"amplitude_max_mm"});
+  test::expect_config_error([&] { run(o); }, {"amplitude_max_mm"});
   o = {};
   o.right.frequency_hz = 2.0;
-  expect_config_error([&] { run(o); }, {"frequency_hz"});
+  test::expect_config_error([&] { run(o); }, {"frequency_hz"});
   o = {};
   o.right.frequency_hz = 11.8;  // + 0.5 drift leaves the band
-  expect_config_error([&] { run(o); }, {"frequency_drift_hz"});
+  test::expect_config_error([&] { run(o); }, {"frequency_drift_hz"});
   o = {};
   o.right.rotation_deg = -1.0;
-  expect_config_error([&] { run(o); }, {"rotation_deg"});
+  test::expect_config_error([&] { run(o); }, {"rotation_deg"});
   o = {};
   o.cycle_min_s = 1.0;
-  expect_config_error([&] { run(o); }, {"cycle_min_s"});
+  test::expect_config_error([&] { run(o); }, {"cycle_min_s"});
   o = {};
   o.cycle_max_s = 2.5;
-  expect_config_error([&] { run(o); }, {"cycle_max_s"});
+  test::expect_config_error([&] { run(o); }, {"cycle_max_s"});
   o = {};
   o.rest_s = 1.0;
-  expect_config_error([&] { run(o); }, {"rest_s"});
+  test::expect_config_error([&] { run(o); }, {"rest_s"});
   o = {};
   o.duration_s = 10.0;  // shorter than the task (~50 s)
-  expect_config_error([&] { run(o); }, {"duration_s", "shorter"});
+  test::expect_config_error([&] { run(o); }, {"duration_s", "shorter"});
   o = {};
   o.right.frequency_drift_hz = std::nan("");
-  expect_config_error([&] { run(o); }, {"frequency_drift_hz"});
+  test::expect_config_error([&] { run(o); }, {"frequency_drift_hz"});
 }
 
 TEST(PhoneTask, AnalyticDerivativesMatchCentralDifferences) {
@@ -469,7 +460,7 @@ TEST(PhoneTask, ScenarioWritesTheTaskTruthColumns) {
   so.duration_s = 120.0;
   EXPECT_NEAR(simulate_scenario("phone-to-ear", so).recording.duration_s(), 120.0, 1e-9);
   so.duration_s = 5.0;
-  expect_config_error([&] { (void)simulate_scenario("phone-to-ear", so); }, {"duration_s"});
+  test::expect_config_error([&] { (void)simulate_scenario("phone-to-ear", so); }, {"duration_s"});
 }
 
 }  // namespace

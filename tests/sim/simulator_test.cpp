@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
@@ -57,18 +59,6 @@ double max_integration_error(const SimulatedRecording& sim, bool nav_frame = fal
 // rate) give the same numbers.
 Quaterniond tilted_pose() { return quat_from_euler<double>(Vector3d(0.3, -0.5, 1.1)); }
 
-// Runs fn, which must throw ConfigError whose message contains every one of parts and a fix.
-template <typename F>
-void expect_config_error(F fn, std::initializer_list<const char*> parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "no ConfigError; expected one mentioning " << *parts.begin();
-  } catch (const ConfigError& e) {
-    const std::string msg = e.what();
-    for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg;
-    EXPECT_NE(msg.find("Fix"), std::string::npos) << msg;
-  }
-}
 
 SimulationOptions ideal_options(double rate_hz = 100.0) {
   SimulationOptions o;
@@ -398,46 +388,46 @@ TEST(Simulator, NonFiniteOrHugeOptionsAreConfigErrors) {
   };
   // Sample count: duration × rate beyond the documented cap (1e9), finite or not, is refused
   // before any conversion to an integer (it was UB, bad_alloc or an internal error).
-  expect_config_error([&] { static_cast<void>(simulate(static_pose(q, 1e300), ideal_options())); },
+  test::expect_config_error([&] { static_cast<void>(simulate(static_pose(q, 1e300), ideal_options())); },
                       {"samples", "kMaxSimulationSamples"});
-  expect_config_error(
+  test::expect_config_error(
       [&] { static_cast<void>(simulate(static_pose(q, 1e7), ideal_options())); },  // 1e9 + 1
       {"kMaxSimulationSamples"});
-  expect_config_error(sim_with([](SimulationOptions& o) { o.rate_hz = 1e300; }),
+  test::expect_config_error(sim_with([](SimulationOptions& o) { o.rate_hz = 1e300; }),
                       {"kMaxSimulationSamples"});
-  expect_config_error(sim_with([](SimulationOptions& o) { o.rate_hz = kInf; }), {"rate_hz"});
-  expect_config_error(sim_with([](SimulationOptions& o) { o.rate_hz = kNan; }), {"rate_hz"});
-  expect_config_error(
+  test::expect_config_error(sim_with([](SimulationOptions& o) { o.rate_hz = kInf; }), {"rate_hz"});
+  test::expect_config_error(sim_with([](SimulationOptions& o) { o.rate_hz = kNan; }), {"rate_hz"});
+  test::expect_config_error(
       [&] {
         Trajectory t = one_s;
         t.duration_s = kInf;
         static_cast<void>(simulate(t, ideal_options()));
       },
       {"duration_s"});
-  expect_config_error([&] { static_cast<void>(static_pose(q, kInf)); }, {"duration_s"});
-  expect_config_error(sim_with([](SimulationOptions& o) { o.gravity_m_s2 = kInf; }),
+  test::expect_config_error([&] { static_cast<void>(static_pose(q, kInf)); }, {"duration_s"});
+  test::expect_config_error(sim_with([](SimulationOptions& o) { o.gravity_m_s2 = kInf; }),
                       {"gravity_m_s2"});
-  expect_config_error(sim_with([](SimulationOptions& o) { o.field_strength_uT = kNan; }),
+  test::expect_config_error(sim_with([](SimulationOptions& o) { o.field_strength_uT = kNan; }),
                       {"field_strength_uT"});
-  expect_config_error(sim_with([](SimulationOptions& o) { o.dip_deg = kNan; }), {"dip_deg"});
-  expect_config_error(sim_with([](SimulationOptions& o) {
+  test::expect_config_error(sim_with([](SimulationOptions& o) { o.dip_deg = kNan; }), {"dip_deg"});
+  test::expect_config_error(sim_with([](SimulationOptions& o) {
                         o.dropouts = {{0.5, kInf}};
                       }),
                       {"dropouts[0]"});
-  expect_config_error(sim_with([](SimulationOptions& o) {
+  test::expect_config_error(sim_with([](SimulationOptions& o) {
                         o.disturbances = {{{0.0, 1.0}, Vector3d(kNan, 0, 0)}};
                       }),
                       {"disturbances[0].field_n_uT"});
-  expect_config_error(sim_with([](SimulationOptions& o) { o.sensor.acc.range = kNan; }),
+  test::expect_config_error(sim_with([](SimulationOptions& o) { o.sensor.acc.range = kNan; }),
                       {"sensor.acc", "range"});
-  expect_config_error(sim_with([](SimulationOptions& o) { o.sensor.gyr.noise_density(1) = kInf; }),
+  test::expect_config_error(sim_with([](SimulationOptions& o) { o.sensor.gyr.noise_density(1) = kInf; }),
                       {"sensor.gyr", "noise_density"});
   // Scenarios.
-  expect_config_error([] { static_cast<void>(simulate_scenario("static", {.duration_s = 1e300})); },
+  test::expect_config_error([] { static_cast<void>(simulate_scenario("static", {.duration_s = 1e300})); },
                       {"kMaxSimulationSamples"});
-  expect_config_error([] { static_cast<void>(simulate_scenario("static", {.duration_s = kInf})); },
+  test::expect_config_error([] { static_cast<void>(simulate_scenario("static", {.duration_s = kInf})); },
                       {"duration_s"});
-  expect_config_error([] { static_cast<void>(simulate_scenario("static", {.rate_hz = kNan})); },
+  test::expect_config_error([] { static_cast<void>(simulate_scenario("static", {.rate_hz = kNan})); },
                       {"rate_hz"});
   // Trajectory options.
   auto random_with = [&](auto change) {
@@ -447,40 +437,40 @@ TEST(Simulator, NonFiniteOrHugeOptionsAreConfigErrors) {
       static_cast<void>(random_motion(q, ro, 1));
     };
   };
-  expect_config_error(random_with([](RandomMotionOptions& r) { r.duration_s = kInf; }),
+  test::expect_config_error(random_with([](RandomMotionOptions& r) { r.duration_s = kInf; }),
                       {"duration_s"});
-  expect_config_error(random_with([](RandomMotionOptions& r) { r.angle_amplitude_rad = kInf; }),
+  test::expect_config_error(random_with([](RandomMotionOptions& r) { r.angle_amplitude_rad = kInf; }),
                       {"angle_amplitude_rad"});
-  expect_config_error(random_with([](RandomMotionOptions& r) { r.position_amplitude_m = kNan; }),
+  test::expect_config_error(random_with([](RandomMotionOptions& r) { r.position_amplitude_m = kNan; }),
                       {"position_amplitude_m"});
-  expect_config_error(random_with([](RandomMotionOptions& r) { r.min_frequency_hz = kNan; }),
+  test::expect_config_error(random_with([](RandomMotionOptions& r) { r.min_frequency_hz = kNan; }),
                       {"min_frequency_hz"});
-  expect_config_error(random_with([](RandomMotionOptions& r) { r.max_frequency_hz = kInf; }),
+  test::expect_config_error(random_with([](RandomMotionOptions& r) { r.max_frequency_hz = kInf; }),
                       {"max_frequency_hz"});
-  expect_config_error(random_with([](RandomMotionOptions& r) { r.ramp_s = kInf; }), {"ramp_s"});
-  expect_config_error(random_with([](RandomMotionOptions& r) { r.components = 1000000; }),
+  test::expect_config_error(random_with([](RandomMotionOptions& r) { r.ramp_s = kInf; }), {"ramp_s"});
+  test::expect_config_error(random_with([](RandomMotionOptions& r) { r.components = 1000000; }),
                       {"components"});
-  expect_config_error(
+  test::expect_config_error(
       [&] {
         static_cast<void>(piecewise_rotations(q, {{1.0, Vector3d(kNan, 0, 0)}}));
       },
       {"segment 0", "rotvec_s"});
-  expect_config_error(
+  test::expect_config_error(
       [&] {
         static_cast<void>(
             piecewise_rotations(q, {{1.0, Vector3d::Zero()}, {kInf, Vector3d::Zero()}}));
       },
       {"segment 1", "duration_s"});
-  expect_config_error([&] { static_cast<void>(axis_rotations(q, {.rotation_s = kInf})); },
+  test::expect_config_error([&] { static_cast<void>(axis_rotations(q, {.rotation_s = kInf})); },
                       {"rotation_s"});
-  expect_config_error([&] { static_cast<void>(pose_sequence({q}, {.hold_s = kNan})); }, {"hold_s"});
+  test::expect_config_error([&] { static_cast<void>(pose_sequence({q}, {.hold_s = kNan})); }, {"hold_s"});
   // Quaternions: zero or non-finite ones are rejected, others normalised.
   const Quaterniond zero(0, 0, 0, 0), nan(kNan, 0, 0, 0);
-  expect_config_error([&] { static_cast<void>(static_pose(zero, 1.0)); }, {"static_pose: q_ns"});
-  expect_config_error([&] { static_cast<void>(static_pose(nan, 1.0)); }, {"q_ns"});
-  expect_config_error([&] { static_cast<void>(axis_rotations(zero)); }, {"q0_ns"});
-  expect_config_error([&] { static_cast<void>(random_motion(nan, {}, 1)); }, {"q0_ns"});
-  expect_config_error([&] { static_cast<void>(pose_sequence({q, zero})); }, {"poses_ns[1]"});
+  test::expect_config_error([&] { static_cast<void>(static_pose(zero, 1.0)); }, {"static_pose: q_ns"});
+  test::expect_config_error([&] { static_cast<void>(static_pose(nan, 1.0)); }, {"q_ns"});
+  test::expect_config_error([&] { static_cast<void>(axis_rotations(zero)); }, {"q0_ns"});
+  test::expect_config_error([&] { static_cast<void>(random_motion(nan, {}, 1)); }, {"q0_ns"});
+  test::expect_config_error([&] { static_cast<void>(pose_sequence({q, zero})); }, {"poses_ns[1]"});
   const SimulatedRecording scaled =
       simulate(static_pose(Quaterniond(0.0, 0.0, 0.0, 3.0), 1.0), ideal_options());
   EXPECT_EQ(scaled.truth.q_ns.row(0), Eigen::RowVector4d(0, 0, 0, 1));  // normalised, exactly
@@ -488,7 +478,7 @@ TEST(Simulator, NonFiniteOrHugeOptionsAreConfigErrors) {
   const Trajectory bad = from_pose_functions(
       [](double t) { return t < 0.5 ? Quaterniond::Identity() : Quaterniond(kNan, 0, 0, 0); },
       [](double) { return Vector3d::Zero(); }, 1.0, "bad");
-  expect_config_error([&] { static_cast<void>(simulate(bad, ideal_options())); },
+  test::expect_config_error([&] { static_cast<void>(simulate(bad, ideal_options())); },
                       {"sample", "not finite"});
 }
 
