@@ -8,6 +8,7 @@
 
 #include "bindings.hpp"
 #include "mova/core/error.hpp"
+#include "mova/signal/butterworth.hpp"
 #include "mova/signal/derivative.hpp"
 #include "mova/signal/detrend.hpp"
 #include "mova/signal/integrate.hpp"
@@ -165,6 +166,31 @@ void bind_signal(pybind11::module_& m) {
       py::arg("x"), py::arg("window_length"), py::arg("polyorder"), py::arg("deriv") = 0,
       py::arg("delta") = 1.0, py::arg("mode") = "interp",
       "As scipy.signal.savgol_filter(x, window_length, polyorder, deriv, delta, axis=0, mode).");
+  m.def(
+      "butterworth",
+      [](int order, double cutoff_hz, double fs_hz, bool highpass) {
+        // Row-major, so that the array is C-contiguous as scipy.signal.sosfilt requires.
+        using RowMajorSos = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
+        return RowMajorSos(signal::butterworth(order, cutoff_hz, fs_hz, highpass));
+      },
+      py::arg("order"), py::arg("cutoff_hz"), py::arg("fs_hz"), py::arg("highpass") = false,
+      "Butterworth low-/high-pass in second-order sections (n_sections x 6, rows [b0 b1 b2 a0 "
+      "a1 a2]); as scipy.signal.butter(order, cutoff_hz, btype, fs=fs_hz, output='sos').");
+  m.def(
+      "sosfiltfilt",
+      [](const Eigen::MatrixXd& sos, const py::array& x) {
+        if (sos.cols() != 6) {
+          throw ConfigError("sos must have 6 columns [b0 b1 b2 a0 a1 a2], got " +
+                            std::to_string(sos.cols()) +
+                            ". Fix: pass the array returned by butterworth()");
+        }
+        const Eigen::MatrixXd y = signal::sosfiltfilt(signal::Sos(sos), as_matrix(x));
+        if (is_1d(x)) return py::cast(Eigen::VectorXd(y.col(0)));
+        return py::cast(y);
+      },
+      py::arg("sos"), py::arg("x"),
+      "Zero-phase forward-backward filtering of x (1-D, or N x k column-wise); as "
+      "scipy.signal.sosfiltfilt(sos, x, axis=0) with its defaults (odd padding).");
   m.def(
       "welch",
       [](const Eigen::VectorXd& x, double fs, const std::string& window, Eigen::Index nperseg,

@@ -225,3 +225,66 @@ def test_windows_match_scipy():
 def test_welch_short_signal_is_a_clear_error():
     with pytest.raises(mova.Error, match="shorter than one Welch segment"):
         mova.welch(np.zeros(150), 100.0)
+
+
+BUTTER_CASES = [(order, fc, fs, high)
+                for order in range(1, 9)
+                for fc, fs in [(2.0, 100.0), (0.3, 50.0), (12.5, 128.0), (45.0, 100.0)]
+                for high in (False, True)]
+
+
+@pytest.mark.parametrize("order,fc,fs,high", BUTTER_CASES)
+def test_butterworth_sos_matches_scipy(order, fc, fs, high):
+    ref = scipy.signal.butter(order, fc, btype="high" if high else "low", fs=fs, output="sos")
+    sos = mova.butterworth(order, fc, fs, high)
+    # Same sections in the same order, the gain in the first one.
+    assert_close(sos, ref, rtol=1e-12)
+
+
+@pytest.mark.parametrize("order,fc,fs,high", BUTTER_CASES)
+def test_sosfiltfilt_matches_scipy(rng, order, fc, fs, high):
+    sos = scipy.signal.butter(order, fc, btype="high" if high else "low", fs=fs, output="sos")
+    x = tremor_like(rng, 1500, fs)
+    assert_close(mova.sosfiltfilt(sos, x), scipy.signal.sosfiltfilt(sos, x))
+    m = np.column_stack([x, rng.standard_normal(1500), x[::-1] * 3.0 - 2.0])
+    assert_close(mova.sosfiltfilt(sos, m), scipy.signal.sosfiltfilt(sos, m, axis=0))
+    # mova's own design through mova's filter, against SciPy end to end.
+    ours = mova.sosfiltfilt(mova.butterworth(order, fc, fs, high), m)
+    assert_close(ours, scipy.signal.sosfiltfilt(sos, m, axis=0))
+
+
+@pytest.mark.parametrize("order", range(1, 11))
+def test_sosfiltfilt_at_minimum_length_matches_scipy(rng, order):
+    sos = scipy.signal.butter(order, 2.0, fs=100.0, output="sos")
+    n_sections = sos.shape[0]
+    padlen = 3 * (2 * n_sections + 1 - min((sos[:, 2] == 0).sum(), (sos[:, 5] == 0).sum()))
+    for n in (padlen + 1, padlen + 2, padlen + 7):
+        x = rng.standard_normal((n, 3))
+        assert_close(mova.sosfiltfilt(sos, x), scipy.signal.sosfiltfilt(sos, x, axis=0))
+        assert_close(mova.sosfiltfilt(sos, x[:, 1]), scipy.signal.sosfiltfilt(sos, x[:, 1]))
+    with pytest.raises(ValueError):
+        scipy.signal.sosfiltfilt(sos, np.zeros(padlen))
+    with pytest.raises(mova.Error, match=f"at least {padlen + 1}"):
+        mova.sosfiltfilt(sos, np.zeros(padlen))
+
+
+def test_tremor_lowpass_matches_scipy(rng):
+    # The tremor pipeline's voluntary-movement low-pass: order 4 at 2 Hz, 100 Hz, N x 3.
+    sos = mova.butterworth(4, 2.0, 100.0)
+    assert_close(sos, scipy.signal.butter(4, 2.0, fs=100.0, output="sos"), rtol=1e-13)
+    assert sos.flags.c_contiguous  # usable by scipy.signal.sosfilt as it is
+    acc = np.column_stack([tremor_like(rng, 6000, 100.0) for _ in range(3)])
+    assert_close(mova.sosfiltfilt(sos, acc), scipy.signal.sosfiltfilt(sos, acc, axis=0))
+
+
+def test_butterworth_errors():
+    with pytest.raises(mova.Error, match="order"):
+        mova.butterworth(0, 2.0, 100.0)
+    with pytest.raises(mova.Error, match="cutoff"):
+        mova.butterworth(4, 50.0, 100.0)
+    with pytest.raises(mova.Error, match="6 columns"):
+        mova.sosfiltfilt(np.ones((2, 5)), np.zeros(100))
+    x = np.ones(100)
+    x[7] = np.nan
+    with pytest.raises(mova.Error, match="non-finite"):
+        mova.sosfiltfilt(mova.butterworth(2, 2.0, 100.0), x)
