@@ -45,14 +45,15 @@ def truth_chain(cycles, r=RADIUS):
     return r * mean, r * np.sqrt((pi * (i - mean) ** 2).sum()), r * (np.argmax(np.cumsum(pi) >= 0.95) + 1)
 
 
-def evaluate(seed, level):
+def evaluate(seed, level, voluntary):
     (r_lo, r_hi), (l_lo, l_hi) = LEVELS[level]
     sim = mova.simulate_phone_task(
         seed=seed, noise_seed=seed + 100,
         right={"amplitude_min_mm": r_lo, "amplitude_max_mm": r_hi},
         left={"amplitude_min_mm": l_lo, "amplitude_max_mm": l_hi})
     rec = types.SimpleNamespace(t_s=sim["t"], acc=sim["acc"], gyr=sim["gyr"], mag=sim["mag"])
-    result = mova.analyse_tremor(rec, hands="right,left", bootstrap=200)
+    result = mova.analyse_tremor(rec, hands="right,left", bootstrap=200,
+                                 voluntary=voluntary)
     rows = []
     for hand, code in (("right", 1), ("left", 2)):
         held = (sim["hand"] == code) & (sim["held"] > 0)
@@ -72,10 +73,12 @@ def evaluate(seed, level):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--voluntary", default="savgol", choices=("savgol", "butterworth"),
+                        help="voluntary-movement filter of the analysis")
     parser.add_argument("--check", action="store_true", help="exit 1 when a target is missed")
     args = parser.parse_args()
     rows = [row for seed in range(1, args.seeds + 1) for level in LEVELS
-            for row in evaluate(seed, level)]
+            for row in evaluate(seed, level, args.voluntary)]
     print(f"{'seed':>4} {'level':>9} {'hand':>5} | d_mean true/est (err %) | d_std true/est (err %)"
           f" | d_95 true/est | f true/est [Hz]")
     failures = 0

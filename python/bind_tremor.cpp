@@ -89,7 +89,7 @@ void bind_tremor(py::module_& m) {
       "analyse_tremor",
       [](const py::object& recording, const std::vector<std::pair<double, double>>& cycles,
          const std::string& hands, double state_radius_mm, std::pair<double, double> band,
-         double rate_hz, int bootstrap) {
+         double rate_hz, int bootstrap, const std::string& voluntary) {
         tremor::TremorOptions o;
         for (const auto& [t0, t1] : cycles) o.cycle_ranges.push_back({t0, t1});
         if (!hands.empty()) o.hands = tremor::parse_hands(hands);
@@ -100,6 +100,7 @@ void bind_tremor(py::module_& m) {
         o.spectral.band_high_hz = band.second;
         o.resample_rate_hz = rate_hz;
         o.bootstrap.resamples = bootstrap;
+        o.signal.voluntary_filter = tremor::parse_voluntary_filter(voluntary);
         const tremor::TremorAnalysis a = tremor::analyse_tremor(from_object(recording), o);
         py::dict d;
         d["spectral"] = spectra_dict(a.spectral);
@@ -142,11 +143,12 @@ void bind_tremor(py::module_& m) {
       },
       arg("recording"), py::kw_only(), arg("cycles") = std::vector<std::pair<double, double>>{},
       arg("hands") = "", arg("state_radius_mm") = 0.5, arg("band") = std::make_pair(3.0, 12.0),
-      arg("rate_hz") = 0.0, arg("bootstrap") = 1000,
+      arg("rate_hz") = 0.0, arg("bootstrap") = 1000, arg("voluntary") = "savgol",
       "The tremor analysis of a phone recording of Paper IV's task, as `mova tremor`.\n\n"
       "cycles: [(start_s, end_s), …] or [] to find them at the rests; hands: 'right', 'left',\n"
       "'right,left' (blocks) or one per cycle; state_radius_mm: ring width r (8.20); band: the\n"
-      "spectral tremor band [Hz]; rate_hz: resample onto it (0: only irregular recordings).\n"
+      "spectral tremor band [Hz]; rate_hz: resample onto it (0: only irregular recordings);\n"
+      "voluntary: 'savgol' (the thesis') or 'butterworth' (zero-phase 2 Hz low-pass).\n"
       "Returns a dict: spectral, rate_hz, resampled_hz, cycles, time_domain, all (pooled\n"
       "severity: d_mean_mm, d_std_mm, d_95_mm, their *_ci, invariant_distribution,\n"
       "frequency_hz, …), hands {'right': …, 'left': …}, signals (per analysed cycle, held\n"

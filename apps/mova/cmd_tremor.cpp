@@ -31,6 +31,7 @@ struct AnalysisFlags {
   double state_radius_mm = 0.5;
   std::string band = "3:12";
   int bootstrap = 1000;
+  std::string voluntary = "savgol";
 
   void add_to(CLI::App* sub, bool with_cycles) {
     if (with_cycles) {
@@ -47,6 +48,10 @@ struct AnalysisFlags {
                     "when the chain is not irreducible")
         ->check(CLI::PositiveNumber);
     sub->add_option("--band", band, "[Hz] tremor band LOW:HIGH for the spectral power (8.1)");
+    sub->add_option("--voluntary", voluntary,
+                    "voluntary-movement filter: savgol (the thesis' 1 s cubic Savitzky-Golay) or "
+                    "butterworth (zero-phase 2 Hz low-pass; follows quick lifts to the ear)")
+        ->check(CLI::IsMember({"savgol", "butterworth"}));
     sub->add_option("--bootstrap", bootstrap,
                     "bootstrap resamples over cycles for the 95 % intervals (>= 10)")
         ->check(CLI::Range(10, 1000000));
@@ -66,6 +71,7 @@ struct AnalysisFlags {
     o.markov.state_radius_m = 1e-3 * state_radius_mm;
     o.markov.max_state_radius_m = std::max(o.markov.max_state_radius_m, o.markov.state_radius_m);
     o.bootstrap.resamples = bootstrap;
+    o.signal.voluntary_filter = tremor::parse_voluntary_filter(voluntary);
     o.validate();
     return o;
   }

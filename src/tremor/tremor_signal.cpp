@@ -8,6 +8,7 @@
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
+#include "mova/signal/butterworth.hpp"
 #include "mova/signal/derivative.hpp"
 #include "mova/signal/detrend.hpp"
 #include "mova/signal/integrate.hpp"
@@ -62,7 +63,25 @@ double regular_period(const Eigen::VectorXd& t_s, double max_rel) {
 
 }  // namespace
 
+const char* voluntary_filter_name(VoluntaryFilter filter) {
+  return filter == VoluntaryFilter::kButterworth ? "butterworth" : "savgol";
+}
+
+VoluntaryFilter parse_voluntary_filter(const std::string& name) {
+  if (name == "savgol") return VoluntaryFilter::kSavitzkyGolay;
+  if (name == "butterworth") return VoluntaryFilter::kButterworth;
+  throw ConfigError("unknown voluntary-movement filter '" + name +
+                    "'. Fix: use savgol (the thesis' Savitzky-Golay) or butterworth");
+}
+
 void TremorSignalOptions::validate() const {
+  require_option(std::isfinite(voluntary_cutoff_hz) && voluntary_cutoff_hz > 0.0 &&
+                     voluntary_cutoff_hz < lowest_tremor_frequency_hz,
+                 "voluntary_cutoff_hz must be finite, > 0 and below lowest_tremor_frequency_hz",
+                 voluntary_cutoff_hz,
+                 "use a cut-off between the voluntary movement and the tremor band, e.g. 2 Hz");
+  require_option(butterworth_order >= 1 && butterworth_order <= 10,
+                 "butterworth_order must be in [1, 10]", butterworth_order, "use 4 (the default)");
   require_option(std::isfinite(lowest_tremor_frequency_hz) && lowest_tremor_frequency_hz > 0.0,
                  "lowest_tremor_frequency_hz must be finite and > 0", lowest_tremor_frequency_hz,
                  "use the lower edge of the tremor band, e.g. 3 Hz");
@@ -153,13 +172,20 @@ TremorSignal tremor_signal(const Eigen::VectorXd& t_s, const Samples3& acc_s,
   // (8.5)-(8.6), v̂(1) = p̂(1) = 0.
   out.p_hat = signal::double_integrate(out.acc_n, dt_s).position;
 
-  // Thesis 8.4.4: the voluntary movement is the cubic Savitzky-Golay smooth of p̂.
-  signal::SavgolOptions sg;
-  sg.window_length = out.savgol_window;
-  sg.polyorder = kSavgolPolyorder;
-  sg.delta_s = dt_s;
-  sg.mode = signal::SavgolMode::kInterp;
-  out.p_v = signal::SavitzkyGolay(sg).apply_columns(out.p_hat);
+  if (options.voluntary_filter == VoluntaryFilter::kSavitzkyGolay) {
+    // Thesis 8.4.4: the voluntary movement is the cubic Savitzky-Golay smooth of p̂.
+    signal::SavgolOptions sg;
+    sg.window_length = out.savgol_window;
+    sg.polyorder = kSavgolPolyorder;
+    sg.delta_s = dt_s;
+    sg.mode = signal::SavgolMode::kInterp;
+    out.p_v = signal::SavitzkyGolay(sg).apply_columns(out.p_hat);
+  } else {
+    // Zero-phase: p_v is not delayed against p̂, as with the symmetric SG window.
+    out.p_v = signal::sosfiltfilt(
+        signal::butterworth(options.butterworth_order, options.voluntary_cutoff_hz, 1.0 / dt_s),
+        out.p_hat);
+  }
   out.v_v = signal::central_difference(out.p_v, dt_s);  // numpy.gradient, as in (8.8)
 
   // (8.7): the thesis' sign, voluntary minus estimated.

@@ -18,8 +18,33 @@
 
 namespace mova::tremor {
 
+/// @brief How the voluntary movement p_v is separated from p̂.
+enum class VoluntaryFilter {
+  /// The thesis' (8.4.4): a cubic Savitzky–Golay filter over window_periods periods of the
+  /// lowest tremor frequency (101 samples at 100 Hz), mode interp as scipy.signal.savgol_filter.
+  kSavitzkyGolay,
+  /// Beyond the thesis: a zero-phase Butterworth low-pass (scipy.signal.sosfiltfilt of
+  /// butter(butterworth_order, voluntary_cutoff_hz)). Its flat pass band follows a quick lift to
+  /// the ear that the 1 s cubic cannot (which leaves 1–2 mm of the voluntary movement in p_t3d),
+  /// and its steep edge passes the tremor above f_low almost unchanged.
+  kButterworth,
+};
+
+/// @brief "savgol" or "butterworth".
+[[nodiscard]] const char* voluntary_filter_name(VoluntaryFilter filter);
+/// @brief The filter named "savgol" or "butterworth"; ConfigError otherwise.
+[[nodiscard]] VoluntaryFilter parse_voluntary_filter(const std::string& name);
+
 /// @brief Settings of tremor_signal().
 struct TremorSignalOptions {
+  /// Voluntary-movement filter; default the thesis' Savitzky–Golay.
+  VoluntaryFilter voluntary_filter = VoluntaryFilter::kSavitzkyGolay;
+  /// [Hz] cut-off of the Butterworth voluntary filter, finite, in (0, lowest_tremor_frequency_hz).
+  /// Default 2 Hz: after the forward-backward pass (|H|²) a 4 Hz tremor keeps 99.6 % of its
+  /// amplitude, and 97 % of the 1.3 Hz of a 1.5 s lift goes to p_v.
+  double voluntary_cutoff_hz = 2.0;
+  /// Order of the Butterworth voluntary filter, in [1, 10]; default 4.
+  int butterworth_order = 4;
   /// [Hz] lowest tremor frequency f_low, > 0 and finite, default 3 (the 3–12 Hz tremor band of
   /// 8.4.4). Everything slower belongs to the voluntary movement.
   double lowest_tremor_frequency_hz = 3.0;
