@@ -73,9 +73,13 @@ def evaluate(seed, level, voluntary):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--voluntary", default="savgol", choices=("savgol", "butterworth"),
+    parser.add_argument("--voluntary", default="butterworth", choices=("savgol", "butterworth"),
                         help="voluntary-movement filter of the analysis")
-    parser.add_argument("--check", action="store_true", help="exit 1 when a target is missed")
+    parser.add_argument("--check", action="store_true",
+                        help="exit 1 on a regression: mean |d_mean error| > 5 %%, any > 15 %%, "
+                             "a d_95 off by more than one radius, a frequency off by more than "
+                             "0.3 Hz, or a session misordered (the figures of the Butterworth "
+                             "default at 5 seeds, with a margin)")
     args = parser.parse_args()
     rows = [row for seed in range(1, args.seeds + 1) for level in LEVELS
             for row in evaluate(seed, level, args.voluntary)]
@@ -108,8 +112,14 @@ def main():
           f" d_95 max |error| {np.max(np.abs(errors['d_95'])):.2f} mm, frequency max |error| "
           f"{np.max(np.abs(errors['f'])):.2f} Hz; session order wrong in {misordered} of "
           f"{2 * args.seeds}")
-    if args.check and (failures or misordered):
-        sys.exit(1)
+    if args.check:
+        d_mean = np.abs(errors["d_mean"])
+        regressed = (d_mean.mean() > 5 or d_mean.max() > 15 or misordered
+                     or np.max(np.abs(errors["d_95"])) > 1e3 * RADIUS + 1e-9
+                     or np.max(np.abs(errors["f"])) > 0.3)
+        if regressed:
+            print("REGRESSION: the recovery is worse than the gate above")
+            sys.exit(1)
 
 
 if __name__ == "__main__":

@@ -105,6 +105,7 @@ void bind_tremor(py::module_& m) {
         py::dict d;
         d["spectral"] = spectra_dict(a.spectral);
         d["rate_hz"] = a.rate_hz;
+        d["voluntary_filter"] = tremor::voluntary_filter_name(a.voluntary_filter);
         d["resampled_hz"] = a.resampled_hz ? py::object(py::float_(*a.resampled_hz)) : py::none();
         py::list cycle_list;
         for (const tremor::MovementCycle& c : a.cycles) {
@@ -143,12 +144,13 @@ void bind_tremor(py::module_& m) {
       },
       arg("recording"), py::kw_only(), arg("cycles") = std::vector<std::pair<double, double>>{},
       arg("hands") = "", arg("state_radius_mm") = 0.5, arg("band") = std::make_pair(3.0, 12.0),
-      arg("rate_hz") = 0.0, arg("bootstrap") = 1000, arg("voluntary") = "savgol",
+      arg("rate_hz") = 0.0, arg("bootstrap") = 1000, arg("voluntary") = "butterworth",
       "The tremor analysis of a phone recording of Paper IV's task, as `mova tremor`.\n\n"
       "cycles: [(start_s, end_s), …] or [] to find them at the rests; hands: 'right', 'left',\n"
       "'right,left' (blocks) or one per cycle; state_radius_mm: ring width r (8.20); band: the\n"
       "spectral tremor band [Hz]; rate_hz: resample onto it (0: only irregular recordings);\n"
-      "voluntary: 'savgol' (the thesis') or 'butterworth' (zero-phase 2 Hz low-pass).\n"
+      "voluntary: 'butterworth' (zero-phase 2 Hz low-pass, the default) or 'savgol' (the "
+      "thesis').\n"
       "Returns a dict: spectral, rate_hz, resampled_hz, cycles, time_domain, all (pooled\n"
       "severity: d_mean_mm, d_std_mm, d_95_mm, their *_ci, invariant_distribution,\n"
       "frequency_hz, …), hands {'right': …, 'left': …}, signals (per analysed cycle, held\n"

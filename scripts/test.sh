@@ -19,7 +19,7 @@ echo "== BROAD orientation benchmark: mova orient on its 11 trials against VQF's
 "$python_exe" bench/broad_eval.py --mova build/release/apps/mova/mova \
   --variants online,smoothed,6d --check | tail -6
 echo "== Tremor: severity recovered on the simulated task; CloudUPDRS spectra vs UPDRS scores"
-PYTHONPATH=build/release/python "$python_exe" bench/tremor_sim_eval.py --seeds 3 | tail -1
+PYTHONPATH=build/release/python "$python_exe" bench/tremor_sim_eval.py --seeds 5 --check | tail -2
 PYTHONPATH=build/release/python "$python_exe" bench/cloudupdrs_eval.py | tail -3
 
 echo "== ASan + UBSan build: unit tests"

@@ -31,7 +31,7 @@ struct AnalysisFlags {
   double state_radius_mm = 0.5;
   std::string band = "3:12";
   int bootstrap = 1000;
-  std::string voluntary = "savgol";
+  std::string voluntary = "butterworth";
 
   void add_to(CLI::App* sub, bool with_cycles) {
     if (with_cycles) {
@@ -49,8 +49,9 @@ struct AnalysisFlags {
         ->check(CLI::PositiveNumber);
     sub->add_option("--band", band, "[Hz] tremor band LOW:HIGH for the spectral power (8.1)");
     sub->add_option("--voluntary", voluntary,
-                    "voluntary-movement filter: savgol (the thesis' 1 s cubic Savitzky-Golay) or "
-                    "butterworth (zero-phase 2 Hz low-pass; follows quick lifts to the ear)")
+                    "voluntary-movement filter: butterworth (default: zero-phase 2 Hz low-pass, "
+                    "follows quick lifts to the ear) or savgol (the thesis' 1 s cubic "
+                    "Savitzky-Golay)")
         ->check(CLI::IsMember({"savgol", "butterworth"}));
     sub->add_option("--bootstrap", bootstrap,
                     "bootstrap resamples over cycles for the 95 % intervals (>= 10)")
@@ -137,6 +138,7 @@ nlohmann::json analysis_json(const Recording& rec, const TremorAnalysis& a) {
   out["rate_hz"] = a.rate_hz;
   out["resampled_hz"] = a.resampled_hz ? nlohmann::json(*a.resampled_hz) : nlohmann::json(nullptr);
   out["band_hz"] = {a.spectral.band_low_hz, a.spectral.band_high_hz};
+  out["voluntary_filter"] = tremor::voluntary_filter_name(a.voluntary_filter);
   nlohmann::json spectral;
   for (const tremor::AxisSpectrum& axis : a.spectral.axes) {
     spectral[axis.name] = {{"power", axis.power},

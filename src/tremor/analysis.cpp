@@ -164,6 +164,7 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
                      Location{input.provenance.source, {}, {}, {}, {}}, "record the whole task");
   }
   TremorAnalysis out;
+  out.voluntary_filter = options.signal.voluntary_filter;
   const Recording rec = regular_recording(input, options, out);
   const ImuSamples& imu = rec.imu();
   out.spectral = tremor_spectra(imu, out.rate_hz, options.spectral);

@@ -208,29 +208,38 @@ TEST(TremorSignal, PlanarNormEqualsProjectedNorm) {
 }
 
 TEST(TremorSignal, IdealCycleRecoversTheTremorAmplitude) {
-  // Ideal sensor and the true orientation: the only errors are the method's (SG leakage of the
+  // Ideal sensor and the true orientation: the only errors are the method's (leakage of the
   // 6 Hz tremor into p_v and of the path into p_t3d, the discrete (8.5)-(8.6), the detrend).
   // Truth: |tremor_displacement(t)|, the tremor being perpendicular to the path's tangent.
   const sim::SimulatedRecording sim = simulate_task(sim::SensorModel::ideal(), false);
   const Cycle c = cut_cycle(sim, sim.truth.q_ns);
-  const tremor::TremorSignal ts = tremor::tremor_signal(c.t_s, c.acc_s, c.q_ns);
-  EXPECT_EQ(ts.savgol_window, 101);
-  const AmplitudeComparison a = compare_amplitude(ts);
-  std::cout << "[ ideal ] RMS amplitude recovered " << a.rms_recovered * 1e3 << " mm, true "
-            << a.rms_truth * 1e3 << " mm, per-sample RMS error " << a.rms_error * 1e3 << " mm, "
-            << ts.held_normals << " held normals\n";
-  // Measured: 1.456 mm against 1.412 mm (+3.1 %, mostly the SG's 0.2 mm lag behind the curved
-  // path, in quadrature), per-sample error 0.055 mm (3.9 %).
-  EXPECT_NEAR(a.rms_recovered, a.rms_truth, 0.05 * a.rms_truth);
-  EXPECT_LT(a.rms_error, 0.08 * a.rms_truth);
-  // p_t3d = p_v − p̂ ≈ −tremor: the 3-D tremor along the tremor direction is the negated truth.
-  double along = 0.0, truth2 = 0.0;
-  for (Eigen::Index k = kEdge; k < kCount - kEdge; ++k) {
-    const double truth = tremor_displacement(ts.t_s(k) - kRestBefore);
-    along += ts.p_t3d.row(k).dot(tremor_direction().transpose()) * truth;
-    truth2 += truth * truth;
+  for (const auto filter :
+       {tremor::VoluntaryFilter::kSavitzkyGolay, tremor::VoluntaryFilter::kButterworth}) {
+    SCOPED_TRACE(tremor::voluntary_filter_name(filter));
+    tremor::TremorSignalOptions o;
+    o.voluntary_filter = filter;
+    const tremor::TremorSignal ts = tremor::tremor_signal(c.t_s, c.acc_s, c.q_ns, o);
+    EXPECT_EQ(ts.savgol_window, 101);
+    const AmplitudeComparison a = compare_amplitude(ts);
+    std::cout << "[ ideal, " << tremor::voluntary_filter_name(filter)
+              << " ] RMS amplitude recovered " << a.rms_recovered * 1e3 << " mm, true "
+              << a.rms_truth * 1e3 << " mm, per-sample RMS error " << a.rms_error * 1e3 << " mm, "
+              << ts.held_normals << " held normals\n";
+    // Measured, SG: 1.456 mm against 1.412 mm (+3.1 %, mostly the SG's 0.2 mm lag behind the
+    // curved path, in quadrature), per-sample error 0.055 mm (3.9 %). Butterworth: 1.403 mm
+    // (−0.6 %), per-sample error 0.009 mm (0.6 %): its flat pass band follows the path.
+    const double tolerance = filter == tremor::VoluntaryFilter::kSavitzkyGolay ? 0.05 : 0.02;
+    EXPECT_NEAR(a.rms_recovered, a.rms_truth, tolerance * a.rms_truth);
+    EXPECT_LT(a.rms_error, 0.08 * a.rms_truth);
+    // p_t3d = p_v − p̂ ≈ −tremor: the 3-D tremor along the tremor direction is the negated truth.
+    double along = 0.0, truth2 = 0.0;
+    for (Eigen::Index k = kEdge; k < kCount - kEdge; ++k) {
+      const double truth = tremor_displacement(ts.t_s(k) - kRestBefore);
+      along += ts.p_t3d.row(k).dot(tremor_direction().transpose()) * truth;
+      truth2 += truth * truth;
+    }
+    EXPECT_LT(along / truth2, -0.9);  // the thesis' sign (8.7): voluntary minus estimated
   }
-  EXPECT_LT(along / truth2, -0.9);  // the thesis' sign (8.7): voluntary minus estimated
 }
 
 TEST(TremorSignal, MemsCycleWithEstimatedOrientationRecoversTheAmplitude) {
@@ -246,9 +255,10 @@ TEST(TremorSignal, MemsCycleWithEstimatedOrientationRecoversTheAmplitude) {
   const AmplitudeComparison a = compare_amplitude(ts);
   std::cout << "[ mems ] RMS amplitude recovered " << a.rms_recovered * 1e3 << " mm, true "
             << a.rms_truth * 1e3 << " mm, per-sample RMS error " << a.rms_error * 1e3 << " mm\n";
-  // Measured: 1.462 mm against 1.412 mm (+3.6 %), per-sample error 0.104 mm (7.4 %).
-  EXPECT_NEAR(a.rms_recovered, a.rms_truth, 0.15 * a.rms_truth);
-  EXPECT_LT(a.rms_error, 0.15 * a.rms_truth);
+  // Measured with the default Butterworth voluntary filter: 1.406 mm against 1.412 mm
+  // (−0.4 %), per-sample error 0.024 mm (1.7 %); the thesis' SG gave +3.6 % and 7.4 %.
+  EXPECT_NEAR(a.rms_recovered, a.rms_truth, 0.05 * a.rms_truth);
+  EXPECT_LT(a.rms_error, 0.05 * a.rms_truth);
 }
 
 TEST(TremorSignal, ShortestArcHalvesTheThesisAngle) {

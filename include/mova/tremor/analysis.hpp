@@ -79,8 +79,9 @@ struct TremorAnalysis {
   SpectralResult spectral;             ///< every axis of the (resampled) recording
   std::optional<double> resampled_hz;  ///< [Hz] the rate resampled onto; nullopt if not
   double rate_hz = 0.0;                ///< [Hz] rate of the analysed samples
-  std::vector<MovementCycle> cycles;   ///< all cycles found or given (indices of the analysed
-                                       ///< samples)
+  VoluntaryFilter voluntary_filter = VoluntaryFilter::kButterworth;  ///< filter used (8.4.4)
+  std::vector<MovementCycle> cycles;  ///< all cycles found or given (indices of the analysed
+                                      ///< samples)
   /// False without a gyroscope (or when no cycle could be analysed); the reason is in warnings.
   bool time_domain = false;
   std::vector<CycleSignal> signals;   ///< cycles that were analysed, in time order

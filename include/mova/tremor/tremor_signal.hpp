@@ -37,8 +37,10 @@ enum class VoluntaryFilter {
 
 /// @brief Settings of tremor_signal().
 struct TremorSignalOptions {
-  /// Voluntary-movement filter; default the thesis' Savitzky–Golay.
-  VoluntaryFilter voluntary_filter = VoluntaryFilter::kSavitzkyGolay;
+  /// Voluntary-movement filter. Default the Butterworth low-pass: on the simulated task it
+  /// recovers d_mean within 4 % on average where the thesis' Savitzky–Golay (kSavitzkyGolay)
+  /// is off by 10 % (bench/tremor_sim_eval.py, docs/tremor.md).
+  VoluntaryFilter voluntary_filter = VoluntaryFilter::kButterworth;
   /// [Hz] cut-off of the Butterworth voluntary filter, finite, in (0, lowest_tremor_frequency_hz).
   /// Default 2 Hz: after the forward-backward pass (|H|²) a 4 Hz tremor keeps 99.6 % of its
   /// amplitude, and 97 % of the 1.3 Hz of a 1.5 s lift goes to p_v.
