@@ -45,10 +45,10 @@ def truth_chain(cycles, r=RADIUS):
     return r * mean, r * np.sqrt((pi * (i - mean) ** 2).sum()), r * (np.argmax(np.cumsum(pi) >= 0.95) + 1)
 
 
-def evaluate(seed, level, voluntary):
+def evaluate(seed, level, voluntary, calibrated_acc=False):
     (r_lo, r_hi), (l_lo, l_hi) = LEVELS[level]
     sim = mova.simulate_phone_task(
-        seed=seed, noise_seed=seed + 100,
+        seed=seed, noise_seed=seed + 100, calibrated_acc=calibrated_acc,
         right={"amplitude_min_mm": r_lo, "amplitude_max_mm": r_hi},
         left={"amplitude_min_mm": l_lo, "amplitude_max_mm": l_hi})
     rec = types.SimpleNamespace(t_s=sim["t"], acc=sim["acc"], gyr=sim["gyr"], mag=sim["mag"])
@@ -75,6 +75,9 @@ def main():
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--voluntary", default="butterworth", choices=("savgol", "butterworth"),
                         help="voluntary-movement filter of the analysis")
+    parser.add_argument("--calibrated-acc", action="store_true",
+                        help="simulate an accelerometer without bias and gain errors (as after "
+                             "Paper I's calibration)")
     parser.add_argument("--check", action="store_true",
                         help="exit 1 on a regression: mean |d_mean error| > 5 %%, any > 15 %%, "
                              "a d_95 off by more than one radius, a frequency off by more than "
@@ -82,7 +85,7 @@ def main():
                              "default at 5 seeds, with a margin)")
     args = parser.parse_args()
     rows = [row for seed in range(1, args.seeds + 1) for level in LEVELS
-            for row in evaluate(seed, level, args.voluntary)]
+            for row in evaluate(seed, level, args.voluntary, args.calibrated_acc)]
     print(f"{'seed':>4} {'level':>9} {'hand':>5} | d_mean true/est (err %) | d_std true/est (err %)"
           f" | d_95 true/est | f true/est [Hz]")
     failures = 0

@@ -126,7 +126,7 @@ void bind_sim(pybind11::module_& m) {
       [](std::uint64_t seed, int cycles_per_hand, const std::vector<std::string>& hand_order,
          const py::object& right, const py::object& left, double cycle_min_s, double cycle_max_s,
          double rest_s, double rate_hz, const std::string& frame, bool ideal_sensor, bool with_mag,
-         std::uint64_t noise_seed) {
+         std::uint64_t noise_seed, bool calibrated_acc) {
         sim::PhoneTaskOptions task;
         task.seed = seed;
         task.cycles_per_hand = cycles_per_hand;
@@ -141,6 +141,10 @@ void bind_sim(pybind11::module_& m) {
         so.rate_hz = rate_hz;
         so.frame = parse_nav_frame(frame);
         so.sensor = ideal_sensor ? sim::SensorModel::ideal() : sim::SensorModel::mems();
+        if (calibrated_acc) {  // as after Paper I's calibration: noise only
+          so.sensor.acc.bias.setZero();
+          so.sensor.acc.gain.setIdentity();
+        }
         so.with_mag = with_mag;
         so.seed = noise_seed;
         const sim::PhoneTaskRecording r = sim::simulate_phone_task(task, so);
@@ -170,11 +174,13 @@ void bind_sim(pybind11::module_& m) {
       arg("left") = py::none(), arg("cycle_min_s") = 3.0, arg("cycle_max_s") = 6.0,
       arg("rest_s") = 4.0, arg("rate_hz") = 100.0, arg("frame") = "enu",
       arg("ideal_sensor") = false, arg("with_mag") = true, arg("noise_seed") = 1,
+      arg("calibrated_acc") = false,
       "Paper IV's task (phone lifted to the ear and back, cycles_per_hand per hand in "
       "hand_order) with a known tremor. right/left: dicts overriding amplitude_min_mm, "
       "amplitude_max_mm, frequency_hz, frequency_drift_hz, rotation_deg (defaults 1-4 mm, "
       "5.5±0.5 Hz, 1° right; 1.5-5 mm, 6±0.5 Hz, 1.5° left). seed: the task; noise_seed: the "
-      "sensor noise. Returns simulate()'s dict plus cycles (n×2 [s] lift-off, put-down), hands "
+      "sensor noise. calibrated_acc: no accelerometer bias or gain error (as after Paper I's "
+      "calibration), the noise kept. Returns simulate()'s dict plus cycles (n×2 [s] lift-off, put-down), hands "
       "(list of 'right'/'left'), tremor_n (N×3 [m], nav frame), voluntary_velocity_n (N×3 "
       "[m/s]), tremor_frequency_hz, tremor_envelope_m, projected_amplitude_m (|tremor| in the "
       "plane ⟂ voluntary velocity), held, cycle (0 or 1..n), hand (0, 1 right, 2 left), all N.");
