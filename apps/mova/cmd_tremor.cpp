@@ -223,17 +223,18 @@ struct TremorCommand {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << rec.provenance.source << "\n" << a.brief_report();
     print_notes(rec);
+    nlohmann::json out = analysis_json(rec, a);
+    out["elapsed_s"] = elapsed_s;
+    write_json_if_requested(json_path, out);
     if (signal_path) {
       if (!a.time_domain) {
         throw CommandFailure("no tremor signal to write to " + signal_path->string() +
-                             ": the time-domain analysis was not possible (see the warnings)");
+                             ": the time-domain analysis was not possible (see the warnings; "
+                             "the spectra are in the JSON)");
       }
       write_signal_csv(*signal_path, a);
       std::cout << "wrote " << signal_path->string() << "\n";
     }
-    nlohmann::json out = analysis_json(rec, a);
-    out["elapsed_s"] = elapsed_s;
-    write_json_if_requested(json_path, out);
     std::cout << "analysed in " << fixed(elapsed_s, 3) << " s\n";
   }
 };
