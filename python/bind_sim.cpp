@@ -180,7 +180,8 @@ void bind_sim(pybind11::module_& m) {
       "amplitude_max_mm, frequency_hz, frequency_drift_hz, rotation_deg (defaults 1-4 mm, "
       "5.5±0.5 Hz, 1° right; 1.5-5 mm, 6±0.5 Hz, 1.5° left). seed: the task; noise_seed: the "
       "sensor noise. calibrated_acc: no accelerometer bias or gain error (as after Paper I's "
-      "calibration), the noise kept. Returns simulate()'s dict plus cycles (n×2 [s] lift-off, put-down), hands "
+      "calibration), the noise kept. Returns simulate()'s dict plus cycles (n×2 [s] lift-off, "
+      "put-down), hands "
       "(list of 'right'/'left'), tremor_n (N×3 [m], nav frame), voluntary_velocity_n (N×3 "
       "[m/s]), tremor_frequency_hz, tremor_envelope_m, projected_amplitude_m (|tremor| in the "
       "plane ⟂ voluntary velocity), held, cycle (0 or 1..n), hand (0, 1 right, 2 left), all N.");

@@ -39,23 +39,28 @@ py::dict spectra_dict(const tremor::SpectralResult& s) {
 
 py::dict severity_dict(const tremor::TremorSummary& s) {
   const tremor::MarkovBootstrapResult& b = s.markov;
-  const auto ci = [&b](const tremor::Interval& i) -> py::object {
-    if (!b.available) return py::none();
+  // One ring: every amplitude is below r, and d_mean = d_95 = r would measure the ring.
+  const bool resolved = b.estimate.states > 1;
+  const auto ci = [&b, resolved](const tremor::Interval& i) -> py::object {
+    if (!b.available || !resolved) return py::none();
     return py::make_tuple(1e3 * i.low, 1e3 * i.high);
   };
+  const auto distance = [resolved](double metres) { return resolved ? mm(metres) : py::none(); };
   py::dict d;
   d["hand"] = std::string(tremor::hand_name(s.hand));
   d["cycles"] = s.cycles;
   d["state_radius_mm"] = 1e3 * b.estimate.state_radius_m;
-  d["d_mean_mm"] = mm(b.estimate.d_mean_m);
-  d["d_std_mm"] = mm(b.estimate.d_std_m);
-  d["d_95_mm"] = mm(b.estimate.d_95_m);
+  d["d_mean_mm"] = distance(b.estimate.d_mean_m);
+  d["d_std_mm"] = distance(b.estimate.d_std_m);
+  d["d_95_mm"] = distance(b.estimate.d_95_m);
   d["d_mean_mm_ci"] = ci(b.d_mean_m);
   d["d_std_mm_ci"] = ci(b.d_std_m);
   d["d_95_mm_ci"] = ci(b.d_95_m);
   d["invariant_distribution"] = Eigen::VectorXd(b.estimate.invariant_distribution.transpose());
   d["transition_matrix"] = b.estimate.transition_matrix;
-  d["frequency_hz"] = s.frequency.mean_hz;
+  d["frequency_hz"] = std::isfinite(s.frequency.mean_hz)
+                          ? py::object(py::float_(s.frequency.mean_hz))
+                          : py::object(py::none());
   d["frequency_estimates_hz"] = s.frequency.frequencies_hz;
   d["kinetic_rms_mm"] = mm(s.kinetic_rms_m);
   d["postural_rms_mm"] = mm(s.postural_rms_m);

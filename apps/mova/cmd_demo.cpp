@@ -249,8 +249,9 @@ nlohmann::json tremor_stage(std::uint64_t seed, const fs::path& output_dir) {
         truth.emplace_back(
             Eigen::Map<const Eigen::VectorXd>(amp.data(), static_cast<Eigen::Index>(amp.size())));
       }
-      const tremor::MarkovResult t = tremor::estimate_markov_chain(truth);
+      // The truth at the estimate's ring width, so that both are on the same grid.
       const tremor::MarkovResult& e = h.markov.estimate;
+      const tremor::MarkovResult t = tremor::markov_chain_at_radius(truth, e.state_radius_m);
       const std::string hand(tremor::hand_name(h.hand));
       std::cout << "    " << sessions[i].label << ", " << hand << " hand: d_mean "
                 << fixed(1e3 * e.d_mean_m, 2) << " (" << fixed(1e3 * t.d_mean_m, 2) << ") ["

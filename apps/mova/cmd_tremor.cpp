@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -44,9 +45,9 @@ struct AnalysisFlags {
                     "right,left (equal blocks of cycles, e.g. three with each hand) or one hand "
                     "per cycle");
     sub->add_option("--state-radius-mm", state_radius_mm,
-                    "[mm] ring width r of the amplitude states (8.20); enlarged, and reported, "
-                    "when the chain is not irreducible")
-        ->check(CLI::PositiveNumber);
+                    "[mm] ring width r of the amplitude states (8.20), 0.05-10; enlarged, and "
+                    "reported, when the chain is not irreducible")
+        ->check(CLI::Range(0.05, 10.0));
     sub->add_option("--band", band, "[Hz] tremor band LOW:HIGH for the spectral power (8.1)");
     sub->add_option("--voluntary", voluntary,
                     "voluntary-movement filter: butterworth (default: zero-phase 2 Hz low-pass, "
@@ -60,12 +61,16 @@ struct AnalysisFlags {
 
   [[nodiscard]] TremorOptions options(double rate_hz) const {
     TremorOptions o;
-    const std::vector<tremor::TimeRange> band_range = tremor::parse_time_ranges(band);
-    if (band_range.size() != 1) {
-      throw ConfigError("--band '" + band + "' must be one LOW:HIGH range in Hz, e.g. 3:12");
+    double low = 0.0, high = 0.0;
+    char tail = 0;
+    if (std::sscanf(band.c_str(), " %lf : %lf %c", &low, &high, &tail) != 2 ||
+        !std::isfinite(low) || !std::isfinite(high) || low < 0.0 || high <= low) {
+      throw ConfigError("--band '" + band +
+                        "' is not a frequency band. Fix: give LOW:HIGH in Hz with 0 <= LOW < "
+                        "HIGH, e.g. --band 3:12 (the thesis' tremor band)");
     }
-    o.spectral.band_low_hz = band_range[0].start_s;
-    o.spectral.band_high_hz = band_range[0].end_s;
+    o.spectral.band_low_hz = low;
+    o.spectral.band_high_hz = high;
     o.resample_rate_hz = rate_hz;
     if (cycles != "auto") o.cycle_ranges = tremor::parse_time_ranges(cycles);
     if (!hand.empty()) o.hands = tremor::parse_hands(hand);
@@ -103,15 +108,18 @@ nlohmann::json severity_json(const TremorSummary* s) {
     return j;
   }
   const tremor::MarkovResult& m = s->markov.estimate;
+  // One ring: every amplitude is below r, and d_mean = d_95 = r would measure the ring, not the
+  // tremor (the warning says so).
+  const bool resolved = m.states > 1;
   j["cycles_analysed"] = s->cycles.size();
   j["state_radius_mm"] = 1e3 * m.state_radius_m;
   j["state_radius_enlarged"] = m.radius_enlarged;
-  j["d_mean_mm"] = mm(m.d_mean_m);
-  j["d_std_mm"] = mm(m.d_std_m);
-  j["d_95_mm"] = mm(m.d_95_m);
-  j["d_mean_mm_ci"] = mm_interval(s->markov, s->markov.d_mean_m);
-  j["d_std_mm_ci"] = mm_interval(s->markov, s->markov.d_std_m);
-  j["d_95_mm_ci"] = mm_interval(s->markov, s->markov.d_95_m);
+  j["d_mean_mm"] = resolved ? mm(m.d_mean_m) : nullptr;
+  j["d_std_mm"] = resolved ? mm(m.d_std_m) : nullptr;
+  j["d_95_mm"] = resolved ? mm(m.d_95_m) : nullptr;
+  j["d_mean_mm_ci"] = resolved ? mm_interval(s->markov, s->markov.d_mean_m) : nullptr;
+  j["d_std_mm_ci"] = resolved ? mm_interval(s->markov, s->markov.d_std_m) : nullptr;
+  j["d_95_mm_ci"] = resolved ? mm_interval(s->markov, s->markov.d_95_m) : nullptr;
   j["ci_level"] = 0.95;
   j["bootstrap_resamples"] = s->markov.resamples_used;
   j["invariant_distribution"] = to_json(m.invariant_distribution.transpose());
@@ -226,14 +234,18 @@ struct TremorCommand {
     nlohmann::json out = analysis_json(rec, a);
     out["elapsed_s"] = elapsed_s;
     write_json_if_requested(json_path, out);
-    if (signal_path) {
-      if (!a.time_domain) {
-        throw CommandFailure("no tremor signal to write to " + signal_path->string() +
-                             ": the time-domain analysis was not possible (see the warnings; "
-                             "the spectra are in the JSON)");
-      }
+    const bool gyroscope_used = a.spectral.axes.size() == 6;
+    if (!a.time_domain && gyroscope_used) {
+      throw CommandFailure(
+          "no movement cycle could be analysed in the time domain (see the "
+          "warnings above; the spectra are in the JSON)");
+    }
+    if (signal_path && a.time_domain) {
       write_signal_csv(*signal_path, a);
       std::cout << "wrote " << signal_path->string() << "\n";
+    } else if (signal_path) {
+      std::cout << "no tremor signal written to " << signal_path->string()
+                << ": without a gyroscope only the spectra are computed\n";
     }
     std::cout << "analysed in " << fixed(elapsed_s, 3) << " s\n";
   }
@@ -269,20 +281,39 @@ struct CompareCommand {
       throw ConfigError("mova tremor compare needs at least two recordings");
     }
     const std::vector<std::string> names = label_list();
-    const TremorOptions options = flags.options(input.rate_hz);
-    std::vector<TremorAnalysis> analyses;
+    TremorOptions options = flags.options(input.rate_hz);
+    std::vector<Recording> recordings;
     for (std::size_t i = 0; i < paths.size(); ++i) {
       InputOptions in = input;
       in.path = paths[i];
-      const Recording rec = in.read();
-      std::cerr << "[" << i + 1 << "/" << paths.size() << "] " << names[i] << ": "
-                << paths[i].string() << "\n";
-      analyses.push_back(tremor::analyse_tremor(rec, options));
-      if (!analyses.back().time_domain) {
-        throw CommandFailure(paths[i].string() +
-                             ": no time-domain tremor severity (see: mova tremor " +
-                             paths[i].string() + "), so the sessions cannot be compared");
+      recordings.push_back(in.read());
+    }
+    // d_mean, d_std and d_95 depend on the ring width (d_95 is a multiple of it): every session
+    // is analysed at the widest ring any of them needed to be irreducible.
+    std::vector<TremorAnalysis> analyses;
+    for (;;) {
+      analyses.clear();
+      double widest = options.markov.state_radius_m;
+      for (std::size_t i = 0; i < recordings.size(); ++i) {
+        std::cerr << "[" << i + 1 << "/" << paths.size() << "] " << names[i] << ": "
+                  << paths[i].string() << "\n";
+        analyses.push_back(tremor::analyse_tremor(recordings[i], options));
+        const TremorAnalysis& a = analyses.back();
+        if (!a.time_domain) {
+          throw CommandFailure(paths[i].string() +
+                               ": no time-domain tremor severity (see: mova tremor " +
+                               paths[i].string() + "), so the sessions cannot be compared");
+        }
+        widest = std::max(widest, a.all->markov.estimate.state_radius_m);
+        for (const TremorSummary& h : a.hands) {
+          widest = std::max(widest, h.markov.estimate.state_radius_m);
+        }
       }
+      if (widest <= options.markov.state_radius_m) break;
+      std::cerr << "a session needed rings of " << fixed(1e3 * widest, 2)
+                << " mm: analysing every session at that width\n";
+      options.markov.state_radius_m = widest;
+      options.markov.max_state_radius_m = std::max(options.markov.max_state_radius_m, widest);
     }
     // Groups: each hand that every session has; else all cycles pooled.
     std::vector<Hand> groups;
@@ -306,7 +337,11 @@ struct CompareCommand {
     for (std::size_t i = 0; i < paths.size(); ++i) {
       out["sessions"].push_back({{"label", names[i]}, {"file", paths[i].string()}});
     }
-    std::cout << "Tremor severity (thesis Table 8.3), 95 % bootstrap intervals over cycles\n";
+    std::cout << "Tremor severity (thesis Table 8.3), 95 % bootstrap intervals over cycles; rings "
+              << fixed(1e3 * options.markov.state_radius_m, 2) << " mm, voluntary filter "
+              << tremor::voluntary_filter_name(options.signal.voluntary_filter) << "\n";
+    out["state_radius_mm"] = 1e3 * options.markov.state_radius_m;
+    out["voluntary_filter"] = tremor::voluntary_filter_name(options.signal.voluntary_filter);
     nlohmann::json hands = nlohmann::json::object();
     for (Hand h : groups) {
       const std::string group = h == Hand::kUnknown ? "all" : std::string(tremor::hand_name(h));
@@ -383,7 +418,9 @@ void add_tremor_command(CLI::App& app) {
       "Tremor of a phone recording of the lift-to-ear task (Paper IV): spectra per axis, and "
       "with a gyroscope the time-domain tremor, its severity d_mean/d_std/d_95 (Markov chain, "
       "with 95 % intervals) and frequency, per hand");
-  command->input.add_to(sub, true, false);
+  // Gaps reach the analysis, whose resampling refuses them with where they are and what to do.
+  command->input.allow_gaps = true;
+  command->input.add_to(sub, false, false);
   sub->get_option("REC")->required(false);
   sub->get_option("--rate")->description(
       "[Hz] resample onto this rate (default: only irregular recordings, at their median rate); "
@@ -403,8 +440,7 @@ void add_tremor_command(CLI::App& app) {
                   "one label per recording, comma-separated (default: the file names)");
   cmp->add_option("--rate", compare->input.rate_hz, "[Hz] resample every recording onto this rate")
       ->check(CLI::PositiveNumber);
-  cmp->add_flag("--allow-gaps", compare->input.allow_gaps,
-                "accept gaps longer than 5 sample periods instead of refusing the file");
+  compare->input.allow_gaps = true;
   compare->flags.add_to(cmp, false);
   cmp->add_option("--json", compare->json_path, "write the comparison as JSON to this file");
   cmp->callback([compare] { compare->run(); });

@@ -58,12 +58,6 @@ Recording regular_recording(const Recording& rec, const TremorOptions& o, Tremor
   } else {
     out.warnings.push_back(format("resampled onto %.0f Hz as requested", rate));
   }
-  for (const io::TimeGap& gap : timing.gaps) {
-    out.warnings.push_back(
-        format("a gap of %.3f s in the time stamps before t = %.2f s was bridged by linear "
-               "interpolation: tremor within it is not measured",
-               gap.duration_s, rec.t_s(gap.sample) - rec.t_s(0)));
-  }
   return regular;
 }
 
@@ -85,6 +79,42 @@ Eigen::VectorXd moving_rms(const Eigen::VectorXd& x, Eigen::Index window) {
         static_cast<double>(e - b));
   }
   return out;
+}
+
+// Orientation (methods.md §2) of every sample from the first rest that precedes the first
+// cycle: the navigation frame is set by that pose (thesis 8.4). Samples before that rest belong
+// to no cycle; they get the first estimate.
+Quaternions orientation_from_first_rest(const Recording& rec, const OrientationOptions& options,
+                                        const MovementCycle& first_cycle, TremorAnalysis& out) {
+  const StationaryResult rests = detect_stationary(rec, options.stationary);
+  const StationarySegment* rest = nullptr;
+  if (!rests.segments.empty() && rests.segments.front().begin <= first_cycle.begin) {
+    rest = &rests.segments.front();
+  }
+  if (rest == nullptr) {
+    throw InputError(
+        "no stationary period before the first cycle (" + format("%.2f s", first_cycle.start_s) +
+            "): the navigation frame is set by the phone at rest on the table (thesis 8.4), and "
+            "the rest detection (at least " +
+            format("%.1f s", options.stationary.min_duration_s) + " still) finds none before it",
+        Location{rec.provenance.source, {}, {}, {}, {}},
+        "start the recording with the phone lying still on the table for about 2 s, or begin "
+        "the first --cycles range earlier");
+  }
+  Recording cropped = rec;
+  const Eigen::Index b = rest->begin;
+  const Eigen::Index n = rec.size() - b;
+  cropped.t_s = rec.t_s.tail(n).eval();
+  for (Samples3* m : {&cropped.imu().acc, &cropped.imu().gyr, &cropped.imu().mag}) {
+    if (m->rows() > 0) *m = m->bottomRows(n).eval();
+  }
+  cropped.extra.clear();
+  const OrientationResult q = estimate_orientation(cropped, options);
+  for (const std::string& w : q.warnings) out.warnings.push_back(w);
+  Quaternions all(rec.size(), 4);
+  all.topRows(b).rowwise() = q.q_ns.row(0);
+  all.bottomRows(n) = q.q_ns;
+  return all;
 }
 
 std::string cycle_name(const MovementCycle& c, std::size_t index) {
@@ -165,7 +195,14 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
   }
   TremorAnalysis out;
   out.voluntary_filter = options.signal.voluntary_filter;
-  const Recording rec = regular_recording(input, options, out);
+  Recording rec = regular_recording(input, options, out);
+  if (rec.imu().has_gyr() &&
+      (rec.imu().gyr.colwise().maxCoeff() - rec.imu().gyr.colwise().minCoeff()).maxCoeff() == 0.0) {
+    rec.imu().gyr.resize(0, 3);
+    out.warnings.push_back(
+        "the gyroscope reads the same value at every sample (disconnected or not recorded): it "
+        "is treated as absent");
+  }
   const ImuSamples& imu = rec.imu();
   out.spectral = tremor_spectra(imu, out.rate_hz, options.spectral);
 
@@ -194,18 +231,7 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
         "(6D), so its heading drifts with the gyroscope bias. The tremor amplitudes do not "
         "depend on the heading; only the small heading drift within each cycle enters them");
   }
-  const OrientationResult q = estimate_orientation(rec, orientation);
-  if (!q.init.rest) {
-    throw InputError(
-        "no stationary period at the start of the recording: the navigation frame is set by "
-        "the first pose at rest (thesis 8.4), and the phone moves from the first sample",
-        Location{input.provenance.source, {}, {}, {}, {}},
-        "start the recording with the phone lying still on the table for about 2 s");
-  }
-  for (const std::string& w : q.warnings) {
-    if (w.find("magnetometer") == std::string::npos || imu.has_mag()) out.warnings.push_back(w);
-  }
-
+  const Quaternions q_ns = orientation_from_first_rest(rec, orientation, out.cycles.front(), out);
   const auto window =
       std::max<Eigen::Index>(1, std::lround(options.amplitude_window_s * out.rate_hz) | 1);
   for (std::size_t i = 0; i < out.cycles.size(); ++i) {
@@ -215,7 +241,7 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
     cs.cycle = i;
     try {
       cs.signal = tremor_signal(rec.t_s.segment(c.begin, n), imu.acc.middleRows(c.begin, n),
-                                q.q_ns.middleRows(c.begin, n), options.signal);
+                                q_ns.middleRows(c.begin, n), options.signal);
     } catch (const InputError& e) {
       out.warnings.push_back(cycle_name(c, i) + " was left out: " + e.what());
       continue;

@@ -1,6 +1,7 @@
 #include "mova/tremor/cycles.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -103,6 +104,14 @@ void report_pose_change(const MovementCycle& c, std::size_t number, const CycleO
   }
 }
 
+// "right,right,left,left,left" for n cycles: the first half right, the rest left.
+std::string example_per_cycle(std::size_t n) {
+  std::string out;
+  for (std::size_t i = 0; i < n; ++i)
+    out += std::string(i ? "," : "") + (i < n / 2 ? "right" : "left");
+  return out;
+}
+
 }  // namespace
 
 std::string_view hand_name(Hand hand) {
@@ -123,8 +132,9 @@ std::vector<Hand> parse_hands(std::string_view text) {
   while (pos <= text.size()) {
     const std::size_t comma = std::min(text.find(',', pos), text.size());
     std::string word(text.substr(pos, comma - pos));
-    word.erase(0, word.find_first_not_of(' '));
-    word.erase(word.find_last_not_of(' ') + 1);
+    word.erase(0, word.find_first_not_of(" \t"));
+    word.erase(word.find_last_not_of(" \t") + 1);
+    for (char& ch : word) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     if (word == "right" || word == "r") {
       out.push_back(Hand::kRight);
     } else if (word == "left" || word == "l") {
@@ -157,6 +167,12 @@ std::vector<TimeRange> parse_time_ranges(std::string_view text) {
     pos = comma + 1;
   }
   return out;
+}
+
+StationaryOptions cycle_rest_detection() {
+  StationaryOptions o;
+  o.min_duration_s = 0.5;
+  return o;
 }
 
 void CycleOptions::validate() const {
@@ -307,12 +323,12 @@ void assign_hands(std::vector<MovementCycle>& cycles, const std::vector<Hand>& h
     for (std::size_t i = 0; i < n; ++i) {
       list << (i ? ", " : "") << seconds(cycles[i].start_s) << "-" << seconds(cycles[i].end_s);
     }
-    throw InputError("found " + std::to_string(n) + " cycles (" + list.str() +
-                         ") but the hand order names " + std::to_string(h) +
-                         " hands: the cycles cannot be split into equal blocks",
-                     Location{},
-                     "give one hand per cycle (e.g. --hand right,right,right,right,left,left,left)"
-                     " or choose the cycles with --cycles START:END,…");
+    throw InputError(
+        "found " + std::to_string(n) + " cycles (" + list.str() + ") but the hand order names " +
+            std::to_string(h) + " hands: the cycles cannot be split into equal blocks",
+        Location{},
+        "give one hand per cycle (" + std::to_string(n) + " comma-separated, e.g. --hand " +
+            example_per_cycle(n) + ") or choose the cycles with --cycles START:END,…");
   }
   const std::size_t block = n / h;
   for (std::size_t i = 0; i < n; ++i) cycles[i].hand = hands[i / block];

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "mova/core/checks.hpp"
@@ -75,8 +76,11 @@ SpectralResult tremor_spectra(const ImuSamples& imu, double rate_hz,
       a.spectrum = signal::welch(samples.col(axis), rate_hz, options.welch);
       a.power = signal::band_power(a.spectrum.f_hz, a.spectrum.psd, options.band_low_hz,
                                    options.band_high_hz);
-      a.dominant_frequency_hz = signal::dominant_frequency(
-          a.spectrum.f_hz, a.spectrum.psd, options.band_low_hz, options.band_high_hz);
+      // A flat zero spectrum (a constant axis) has no dominant frequency.
+      a.dominant_frequency_hz =
+          a.power > 0.0 ? signal::dominant_frequency(a.spectrum.f_hz, a.spectrum.psd,
+                                                     options.band_low_hz, options.band_high_hz)
+                        : std::numeric_limits<double>::quiet_NaN();
       out.axes.push_back(std::move(a));
     }
   };

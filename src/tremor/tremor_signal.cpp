@@ -141,14 +141,19 @@ TremorSignal tremor_signal(const Eigen::VectorXd& t_s, const Samples3& acc_s,
   out.t_s = t_s;
   out.savgol_window = options.savgol_window(1.0 / dt_s);
   if (n < out.savgol_window) {
-    throw InputError("recording shorter than the SG window: the cycle has " + std::to_string(n) +
-                         " samples (" + number(t_s(n - 1) - t_s(0)) +
-                         " s), the Savitzky-Golay window " + std::to_string(out.savgol_window) +
-                         " samples (" + number(options.window_periods) + " periods of " +
-                         number(options.lowest_tremor_frequency_hz) + " Hz)",
-                     Location{},
-                     "pass a whole movement cycle, or raise lowest_tremor_frequency_hz / lower "
-                     "window_periods");
+    // Both voluntary filters need it: the SG window itself, and the Butterworth's settling
+    // (its slowest pole decays in about one window) at the cycle's ends.
+    throw InputError(
+        "recording shorter than the SG window: the cycle lasts " + number(t_s(n - 1) - t_s(0)) +
+            " s (" + std::to_string(n) + " samples), the method needs at least " +
+            number(static_cast<double>(out.savgol_window) * dt_s) + " s (" +
+            std::to_string(out.savgol_window) + " samples: " + number(options.window_periods) +
+            " periods of the lowest tremor "
+            "frequency, " +
+            number(options.lowest_tremor_frequency_hz) + " Hz)",
+        Location{},
+        "give a cycle that covers the whole lift to the ear and back (--cycles "
+        "START:END), with the phone at rest at both ends");
   }
 
   // (8.4): R̂ᵀ of the thesis (R^{SG} = navigation → sensor) transposed is R(q_ns) here.

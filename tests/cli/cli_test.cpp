@@ -6,11 +6,11 @@
 
 #include <array>
 #include <cstdlib>
-#include <vector>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "mova/core/rotation.hpp"
 #include "mova/io/reader.hpp"
@@ -194,8 +194,7 @@ TEST_P(CliBadInput, ExitCode2WithLocationAndFixAndNoOutput) {
   for (const std::string command : {"info", "stats", "orient"}) {
     const fs::path json = dir / (command + ".json");
     const std::string output = command == "orient" ? " -o " + quoted(q_csv) : "";
-    const CliRun run =
-        mova(command + " " + quoted(file) + output + " --json " + quoted(json), dir);
+    const CliRun run = mova(command + " " + quoted(file) + output + " --json " + quoted(json), dir);
     EXPECT_EQ(run.exit_code, 2) << command << ": " << run.err;
     EXPECT_NE(run.err.find(bad.name), std::string::npos) << run.err;
     EXPECT_NE(run.err.find(bad.where), std::string::npos) << run.err;
@@ -348,8 +347,8 @@ TEST(Cli, OrientFollowsTheSimulatedRotationsInEveryFrame) {
 
   // 6D: the MEMS magnetometer's hard iron would turn the heading; the inclination is judged.
   const fs::path q_csv = dir / "q.csv";
-  const CliRun run = mova("orient " + quoted(rec) + " --no-mag -o " + quoted(q_csv) +
-                              " --json " + quoted(dir / "orient.json"),
+  const CliRun run = mova("orient " + quoted(rec) + " --no-mag -o " + quoted(q_csv) + " --json " +
+                              quoted(dir / "orient.json"),
                           dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   Eigen::VectorXd t;
@@ -392,7 +391,8 @@ TEST(Cli, OrientOptionsAndBadInputAreClear) {
   EXPECT_NE(run.err.find("exclude each other"), std::string::npos) << run.err;
   run = mova("orient " + quoted(rec) + " --param acc_lowpass_tau_s=-1 -o " + quoted(q_csv), dir);
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.err.find("acc_lowpass_tau_s must be finite and >= 0"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("acc_lowpass_tau_s must be finite and >= 0"), std::string::npos)
+      << run.err;
   run = mova("orient " + quoted(rec) + " --param bogus=1 -o " + quoted(q_csv), dir);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("use one of"), std::string::npos) << run.err;
@@ -481,16 +481,17 @@ TEST(Cli, TremorOfTheSimulatedTaskWritesTheNamedJsonFieldsAndTheSignal) {
 
   // The same recording twice: compare finds no difference larger than the intervals.
   const fs::path cmp = dir / "cmp.json";
-  const CliRun compare = mova("tremor compare " + quoted(rec) + " " + quoted(rec) +
-                                  " --labels A,B --hand right,left --bootstrap 200 --json " +
-                                  quoted(cmp),
-                              dir);
+  const CliRun compare =
+      mova("tremor compare " + quoted(rec) + " " + quoted(rec) +
+               " --labels A,B --hand right,left --bootstrap 200 --json " + quoted(cmp),
+           dir);
   ASSERT_EQ(compare.exit_code, 0) << compare.err;
   const nlohmann::json c = read_json(cmp);
   EXPECT_EQ(c["hands"]["right"]["rows"].size(), 2u);
   EXPECT_EQ(c["hands"]["left"]["best_versus"][0]["larger_than_intervals"], false);
   EXPECT_NE(compare.out.find("Table 8.3"), std::string::npos);
-  EXPECT_EQ(mova("tremor compare " + quoted(rec) + " " + quoted(rec) + " --labels A", dir).exit_code, 2);
+  EXPECT_EQ(
+      mova("tremor compare " + quoted(rec) + " " + quoted(rec) + " --labels A", dir).exit_code, 2);
 }
 
 TEST(Cli, TremorBadInputIsClear) {
@@ -499,12 +500,21 @@ TEST(Cli, TremorBadInputIsClear) {
   ASSERT_EQ(mova("simulate phone-to-ear --seed 3 -o " + quoted(rec), dir).exit_code, 0);
   const fs::path json = dir / "t.json";
   // Six cycles cannot be split among four hands.
-  CliRun run = mova("tremor " + quoted(rec) + " --hand right,left,right,left --json " + quoted(json), dir);
+  CliRun run =
+      mova("tremor " + quoted(rec) + " --hand right,left,right,left --json " + quoted(json), dir);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("one hand per cycle"), std::string::npos) << run.err;
   EXPECT_FALSE(fs::exists(json));
   run = mova("tremor " + quoted(rec) + " --band 12:3", dir);
   EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("LOW:HIGH in Hz"), std::string::npos) << run.err;
+  run = mova("tremor " + quoted(rec) + " --state-radius-mm 100", dir);
+  EXPECT_EQ(run.exit_code, 2);
+  // A cycle range too short for the method: the JSON is written, the exit code says failure.
+  run = mova("tremor " + quoted(rec) + " --cycles 10:10.6 --json " + quoted(json), dir);
+  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
+  EXPECT_TRUE(fs::exists(json));
+  fs::remove(json);
   run = mova("tremor " + quoted(rec) + " --cycles 5:4", dir);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("START:END"), std::string::npos) << run.err;
@@ -525,8 +535,10 @@ TEST(Cli, TremorOfAnAccelerometerOnlyPhoneRecordingGivesTheSpectra) {
   const fs::path rec = test::shared_data_dir() / "tremor" / "cloudupdrs" /
                        "cloudupdrs_2458_rest_tremor_amplitude_right_hand.csv";
   const fs::path json = dir / "t.json";
-  const CliRun run = mova("tremor " + quoted(rec) + " --json " + quoted(json), dir);
+  const CliRun run = mova(
+      "tremor " + quoted(rec) + " --json " + quoted(json) + " -o " + quoted(dir / "s.csv"), dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_FALSE(fs::exists(dir / "s.csv"));
   const nlohmann::json j = read_json(json);
   EXPECT_EQ(j["resampled_hz"], 100.0);
   EXPECT_TRUE(j["d_mean_mm"].is_null());

@@ -87,6 +87,7 @@ TEST(TremorCycles, HandsByBlocksPerCycleOrRefusedWhenTheyDoNotFit) {
   std::vector<tremor::MovementCycle> seven(7);  // thesis DBS1: four repetitions with one hand
   EXPECT_THROW(tremor::assign_hands(seven, tremor::parse_hands("right,left")), InputError);
   EXPECT_THROW((void)tremor::parse_hands("right,centre"), ConfigError);
+  EXPECT_EQ(tremor::parse_hands(" Right,\tLEFT ")[1], Hand::kLeft);
   EXPECT_THROW((void)tremor::parse_time_ranges("3:2"), ConfigError);
   EXPECT_THROW((void)tremor::parse_time_ranges("1:2,x"), ConfigError);
   const auto ranges = tremor::parse_time_ranges("1.5:4, 6:9.25");
@@ -133,6 +134,70 @@ TEST(TremorCycles, NoRestAndAnOpenEndAreReported) {
   moving.extra.clear();
   EXPECT_THROW((void)tremor::find_movement_cycles(moving), InputError);
   EXPECT_THROW((void)tremor::analyse_tremor(moving), InputError);
+}
+
+// The recording with every rest between cycles cut to `rest_s` (samples removed from the middle
+// of each rest, the time stamps kept regular).
+Recording with_short_rests(const sim::PhoneTaskRecording& s, double rest_s) {
+  const Recording& rec = s.sim.recording;
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index k = 0; k < rec.size(); ++k) {
+    bool drop = false;
+    for (std::size_t c = 0; c + 1 < s.task.cycles.size(); ++c) {
+      const double gap_start = s.task.cycles[c].end_s;
+      const double gap_end = s.task.cycles[c + 1].start_s;
+      const double mid = 0.5 * (gap_start + gap_end);
+      const double cut = 0.5 * (gap_end - gap_start - rest_s);
+      if (std::abs(rec.t_s(k) - mid) < cut) drop = true;
+    }
+    if (!drop) keep.push_back(k);
+  }
+  Recording out = rec;
+  const auto n = static_cast<Eigen::Index>(keep.size());
+  out.t_s = Eigen::VectorXd::LinSpaced(n, 0.0, static_cast<double>(n - 1) * 0.01);
+  for (auto* m : {&out.imu().acc, &out.imu().gyr, &out.imu().mag}) {
+    const Samples3 all = *m;
+    m->resize(n, 3);
+    for (Eigen::Index i = 0; i < n; ++i) m->row(i) = all.row(keep[static_cast<std::size_t>(i)]);
+  }
+  out.extra.clear();
+  return out;
+}
+
+TEST(TremorCycles, RestsOfOneSecondAndAQuarterStillSeparateTheCycles) {
+  // A patient who puts the phone down only briefly: 1.25 s on the table between lifts.
+  const sim::PhoneTaskRecording s = simulate(1);
+  const tremor::CycleSegmentation seg = tremor::find_movement_cycles(with_short_rests(s, 1.25));
+  EXPECT_EQ(seg.cycles.size(), 6u);
+  for (const auto& c : seg.cycles) EXPECT_LT(c.held_end_s - c.held_start_s, 6.5);
+}
+
+TEST(TremorAnalysis, AConstantGyroscopeIsTreatedAsAbsent) {
+  Recording rec = simulate(1).sim.recording;
+  rec.imu().gyr.setZero();
+  const tremor::TremorAnalysis a = tremor::analyse_tremor(rec);
+  EXPECT_FALSE(a.time_domain);
+  EXPECT_TRUE(has_warning(a.warnings, "same value at every sample"));
+  EXPECT_EQ(a.spectral.axes.size(), 3u);
+}
+
+TEST(TremorAnalysis, ARecordingThatStartsMidMovementUsesTheFirstRest) {
+  const sim::PhoneTaskRecording s = simulate(1);
+  // Start in the middle of the first cycle.
+  const auto b =
+      static_cast<Eigen::Index>(0.5 * (s.task.cycles[0].start_s + s.task.cycles[0].end_s) * 100.0);
+  Recording rec = s.sim.recording;
+  const Eigen::Index n = rec.size() - b;
+  rec.t_s = (rec.t_s.tail(n).array() + 1000.0).matrix().eval();  // a clock that is not at 0
+  for (auto* m : {&rec.imu().acc, &rec.imu().gyr, &rec.imu().mag}) *m = m->bottomRows(n).eval();
+  rec.extra.clear();
+  tremor::TremorOptions o;
+  o.bootstrap.resamples = 50;
+  const tremor::TremorAnalysis a = tremor::analyse_tremor(rec, o);
+  EXPECT_TRUE(a.time_domain);
+  EXPECT_EQ(a.cycles.size(), 5u);
+  EXPECT_TRUE(has_warning(a.warnings, "starts while the phone moves"));
+  EXPECT_NEAR(a.cycles[0].held_start_s - 1000.0, s.task.cycles[1].start_s, 0.1);
 }
 
 TEST(TremorAnalysis, RecoversTheTrueSeverityOfEachHand) {

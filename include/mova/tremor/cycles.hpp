@@ -42,16 +42,22 @@ struct TimeRange {
 /// @throws ConfigError for a malformed list or a range whose end is not after its start
 [[nodiscard]] std::vector<TimeRange> parse_time_ranges(std::string_view text);
 
+/// @brief The rest detection of the segmentation: the defaults of methods.md §1 with
+///        min_duration_s = 0.5 s (see CycleOptions::stationary).
+[[nodiscard]] StationaryOptions cycle_rest_detection();
+
 /// @brief Settings of the segmentation.
 struct CycleOptions {
-  /// Rest detection (methods.md §1). The defaults find the phone lying on the table; rests of
-  /// at least min_duration_s (1 s) separate cycles.
-  StationaryOptions stationary;
+  /// Rest detection (methods.md §1) with a minimum detected duration of 0.5 s: the centred
+  /// 0.5 s window shortens a rest by about 0.5 s, so that the phone put down for 1 s or more
+  /// between two lifts separates them.
+  StationaryOptions stationary = cycle_rest_detection();
   /// [s] movements between two rests that are shorter than this are bumps, not cycles; ≥ 0.
   double min_cycle_s = 1.0;
   /// [s] a longer movement is kept but reported: it is probably several cycles without a rest
-  /// between them, or not the task at all; > min_cycle_s.
-  double max_cycle_s = 30.0;
+  /// between them (a lift to the ear and back takes 3–6 s), or not the task at all;
+  /// > min_cycle_s.
+  double max_cycle_s = 15.0;
   /// [deg] the phone should be put back as it was picked up (thesis 8.2); a larger change of the
   /// direction of gravity in the sensor frame between the rest before and after is reported.
   double max_pose_change_deg = 20.0;

@@ -33,7 +33,8 @@ struct AxisSpectrum {
   std::string unit;                ///< unit of the signal: "m/s^2" or "rad/s" (power is in unit²)
   signal::PowerSpectrum spectrum;  ///< one-sided PSD [unit²/Hz]
   double power = 0.0;              ///< [unit²] trapezoidal integral over the band (8.1)
-  double dominant_frequency_hz = 0.0;  ///< [Hz] argmax of the PSD in the band (8.2)
+  double dominant_frequency_hz = 0.0;  ///< [Hz] argmax of the PSD in the band (8.2); NaN
+                                       ///< when the band holds no power (a constant axis)
 };
 
 /// @brief Spectra of every available axis.
