@@ -79,7 +79,7 @@ def main():
                         help="simulate an accelerometer without bias and gain errors (as after "
                              "Paper I's calibration)")
     parser.add_argument("--check", action="store_true",
-                        help="exit 1 on a regression: mean |d_mean error| > 5 %%, any > 15 %%, "
+                        help="exit 1 on a regression: mean |d_mean error| > 5 %%, any > 12 %%, "
                              "a d_95 off by more than one radius, a frequency off by more than "
                              "0.3 Hz, or a session misordered (the figures of the Butterworth "
                              "default at 5 seeds, with a margin)")
@@ -117,7 +117,7 @@ def main():
           f"{2 * args.seeds}")
     if args.check:
         d_mean = np.abs(errors["d_mean"])
-        regressed = (d_mean.mean() > 5 or d_mean.max() > 15 or misordered
+        regressed = (d_mean.mean() > 5 or d_mean.max() > 12 or misordered
                      or np.max(np.abs(errors["d_95"])) > 1e3 * RADIUS + 1e-9
                      or np.max(np.abs(errors["f"])) > 0.3)
         if regressed:

@@ -24,7 +24,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
 constexpr double kFadeS = 0.3;          // [s] tremor fade-in/out at lift-off and put-down
-constexpr double kMinSpeedMS = 1e-3;    // [m/s] tremor_signal.hpp's min_voluntary_speed_m_s
+constexpr double kMinSpeedMS = 1e-3;    // [m/s] the truth keeps the normal below 1 mm/s only
 constexpr double kMinCycleS = 2.0;      // PhoneTaskOptions::cycle_min_s lower bound
 constexpr double kMaxCycleS = 60.0;     // PhoneTaskOptions::cycle_max_s upper bound
 constexpr double kMinRestS = 2.0;       // PhoneTaskOptions::rest_s lower bound

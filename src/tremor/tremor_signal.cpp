@@ -234,11 +234,11 @@ TremorSignal tremor_signal(const Eigen::VectorXd& t_s, const Samples3& acc_s,
     out.amplitude_m(k) = out.p_t2d.row(k).norm();
     normal_prev = normal;
   }
-  if (out.held_normals > 0) {
-    out.warnings.push_back(std::to_string(out.held_normals) + " of " + std::to_string(n) +
-                           " samples had a voluntary speed below " +
+  if (out.held_normals == n) {
+    out.warnings.push_back("the voluntary speed never reaches " +
                            number(options.min_voluntary_speed_m_s) +
-                           " m/s (phone momentarily still); they kept the previous plane normal");
+                           " m/s: the plane perpendicular to the movement (8.8) is undefined, and "
+                           "the horizontal plane (n = e_z) was used throughout");
   }
   return out;
 }

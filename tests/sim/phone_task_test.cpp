@@ -231,7 +231,7 @@ TEST(PhoneTask, ProjectedAmplitudeFollowsThePlaneConvention) {
     if (v.norm() >= 1e-3) {
       n = v.normalized();
     } else {
-      ++kept;  // the previous normal, min_voluntary_speed_m_s = 1 mm/s
+      ++kept;  // the previous normal below 1 mm/s of the true velocity
     }
     // Pythagoras with the normal of the convention: |d|² = proj² + (d·n)² (1e-12 relative).
     ASSERT_NEAR(proj * proj + d.dot(n) * d.dot(n), d.squaredNorm(), 1e-12 * d.squaredNorm() + 1e-24)

@@ -90,8 +90,8 @@ struct PhoneTaskTruth {
   Eigen::VectorXd tremor_frequency_hz;  ///< [Hz] N instantaneous frequency f (0 on the table)
   Eigen::VectorXd tremor_envelope_m;    ///< [m] N faded envelope w A (≥ |d|; 0 on the table)
   /// [m] N |d projected onto the plane ⟂ n|, n = v/|v| of the voluntary velocity; where |v| <
-  /// 1 mm/s the previous sample's n is kept (e_z before the first), as min_voluntary_speed_m_s
-  /// of mova/tremor/tremor_signal.hpp; 0 on the table
+  /// 1 mm/s the previous sample's n is kept (e_z before the first): the true velocity has no
+  /// error, so its direction is kept down to almost zero speed; 0 on the table
   Eigen::VectorXd projected_amplitude_m;
   Eigen::VectorXd held;   ///< N, 1 while the phone is in the hand (inside a cycle), else 0
   Eigen::VectorXd cycle;  ///< N, the cycle number 1..n inside a cycle, else 0

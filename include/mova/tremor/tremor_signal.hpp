@@ -58,10 +58,15 @@ struct TremorSignalOptions {
   /// navigation-frame specific force (8.4); the navigation frame's up must be +z.
   double gravity_m_s2 = kStandardGravity;
   /// [m/s] voluntary speed |v_v| below which the plane normal of the previous sample is kept,
-  /// finite, > 0, default 1e-3 (1 mm/s). At the cycle's ends and at the turn at the ear the
-  /// phone is momentarily still and the direction of v_v is undefined (the thesis' (8.8)
-  /// divides by |v_v|²); the first normal falls back to n(0) = e_z.
-  double min_voluntary_speed_m_s = 1e-3;
+  /// finite, > 0; the first normal falls back to n(0) = e_z. At the cycle's ends and at the
+  /// turn at the ear the phone is momentarily still and the direction of v_v is undefined (the
+  /// thesis' (8.8) divides by |v_v|²). Default 0.15 m/s: an uncalibrated phone accelerometer
+  /// (bias ~10 mg, gain errors ≤ 1 %, turning with the phone) leaves ~0.1 m/s of error in v_v
+  /// by the middle of a cycle, so a slower v_v points anywhere; the plane found on the way up
+  /// is kept through the slow turn at the ear, where the path reverses along itself. On the
+  /// simulated task this halves the sessions whose d_mean is off by more than 10 % (8 → 4 of
+  /// 120) and leaves calibrated ones unchanged (docs/tremor.md).
+  double min_voluntary_speed_m_s = 0.15;
   /// [1] largest relative deviation of any time step from the mean step, in (0, 0.5), default
   /// 1e-3. The method assumes one sample period T (8.5)–(8.6); resample irregular recordings
   /// first.
