@@ -20,7 +20,7 @@ echo "== BROAD orientation benchmark: mova orient on its 11 trials against VQF's
   --variants online,smoothed,6d --check | tail -6
 echo "== Tremor: severity recovered on the simulated task; CloudUPDRS spectra vs UPDRS scores"
 PYTHONPATH=build/release/python "$python_exe" bench/tremor_sim_eval.py --seeds 5 --check | tail -2
-PYTHONPATH=build/release/python "$python_exe" bench/cloudupdrs_eval.py | tail -3
+PYTHONPATH=build/release/python "$python_exe" bench/cloudupdrs_eval.py | grep -E "^tremor items|within one task"
 
 echo "== ASan + UBSan build: unit tests"
 configure_and_build build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOVA_WERROR=ON \

@@ -82,13 +82,22 @@ void bilinear(Zpk& f, double fs) {
   f.z.insert(f.z.end(), degree, Complex(-1.0, 0.0));
 }
 
+// A stable insertion sort: at most 2·10 roots, and unlike std::stable_sort it needs no temporary
+// buffer (whose nothrow allocation GCC 12's ASan reports as an alloc-dealloc mismatch).
+template <typename It, typename Less>
+void stable_sort_small(It first, It last, Less less) {
+  for (It i = first; i != last; ++i) {
+    for (It j = i; j != first && less(*j, *(j - 1)); --j) std::iter_swap(j, j - 1);
+  }
+}
+
 // Split roots into one representative (positive imaginary part, the pair averaged) of each
 // complex-conjugate pair, sorted by real part and then |imag|, followed by the real roots in
 // ascending order (their imaginary part set to exactly 0). This is the canonical order the
 // section pairing below works on (SciPy's _cplxreal), so ties are broken the same way.
 Roots conjugate_pairs_then_reals(Roots r) {
   const double tol = 100.0 * std::numeric_limits<double>::epsilon();
-  std::stable_sort(r.begin(), r.end(), [](const Complex& a, const Complex& b) {
+  stable_sort_small(r.begin(), r.end(), [](const Complex& a, const Complex& b) {
     if (a.real() != b.real()) return a.real() < b.real();
     return std::abs(a.imag()) < std::abs(b.imag());
   });
@@ -119,8 +128,8 @@ Roots conjugate_pairs_then_reals(Roots r) {
     if (stop - start > 1) {
       const auto first = static_cast<std::ptrdiff_t>(start);
       const auto last = static_cast<std::ptrdiff_t>(stop);
-      std::stable_sort(upper.begin() + first, upper.begin() + last, by_abs_imag);
-      std::stable_sort(lower.begin() + first, lower.begin() + last, by_abs_imag);
+      stable_sort_small(upper.begin() + first, upper.begin() + last, by_abs_imag);
+      stable_sort_small(lower.begin() + first, lower.begin() + last, by_abs_imag);
     }
     start = stop;
   }
