@@ -98,9 +98,7 @@ void bind_tremor(py::module_& m) {
         tremor::TremorOptions o;
         for (const auto& [t0, t1] : cycles) o.cycle_ranges.push_back({t0, t1});
         if (!hands.empty()) o.hands = tremor::parse_hands(hands);
-        o.markov.state_radius_m = 1e-3 * state_radius_mm;
-        o.markov.max_state_radius_m =
-            std::max(o.markov.max_state_radius_m, o.markov.state_radius_m);
+        o.set_state_radius(1e-3 * state_radius_mm);
         o.spectral.band_low_hz = band.first;
         o.spectral.band_high_hz = band.second;
         o.resample_rate_hz = rate_hz;

@@ -74,8 +74,7 @@ struct AnalysisFlags {
     o.resample_rate_hz = rate_hz;
     if (cycles != "auto") o.cycle_ranges = tremor::parse_time_ranges(cycles);
     if (!hand.empty()) o.hands = tremor::parse_hands(hand);
-    o.markov.state_radius_m = 1e-3 * state_radius_mm;
-    o.markov.max_state_radius_m = std::max(o.markov.max_state_radius_m, o.markov.state_radius_m);
+    o.set_state_radius(1e-3 * state_radius_mm);
     o.bootstrap.resamples = bootstrap;
     o.signal.voluntary_filter = tremor::parse_voluntary_filter(voluntary);
     o.validate();
@@ -312,8 +311,7 @@ struct CompareCommand {
       if (widest <= options.markov.state_radius_m) break;
       std::cerr << "a session needed rings of " << fixed(1e3 * widest, 2)
                 << " mm: analysing every session at that width\n";
-      options.markov.state_radius_m = widest;
-      options.markov.max_state_radius_m = std::max(options.markov.max_state_radius_m, widest);
+      options.set_state_radius(widest);
     }
     // Groups: each hand that every session has; else all cycles pooled.
     std::vector<Hand> groups;

@@ -158,6 +158,11 @@ TremorSummary summarise(Hand hand, const std::vector<const CycleSignal*>& member
 
 }  // namespace
 
+void TremorOptions::set_state_radius(double state_radius_m) {
+  markov.state_radius_m = state_radius_m;
+  markov.max_state_radius_m = std::max(markov.max_state_radius_m, state_radius_m);
+}
+
 void TremorOptions::validate() const {
   spectral.validate();
   if (!(std::isfinite(resample_rate_hz) && resample_rate_hz >= 0.0)) {

@@ -48,6 +48,9 @@ struct TremorOptions {
   /// postural tremor (holding the phone still, at the ear), > 0.
   double postural_speed_m_s = 0.05;
 
+  /// @brief Ring width r of the chain (8.20) [m]; the enlargement may then go at least as far
+  ///        (MarkovOptions requires max_state_radius_m ≥ state_radius_m).
+  void set_state_radius(double state_radius_m);
   /// @brief Throws ConfigError naming the violated constraint.
   void validate() const;
 };
