@@ -236,19 +236,8 @@ nlohmann::json tremor_stage(std::uint64_t seed, const fs::path& output_dir) {
     const tremor::TremorAnalysis a = tremor::analyse_tremor(s.sim.recording, options);
     nlohmann::json session = {{"label", sessions[i].label}, {"file", csv.string()}};
     for (const tremor::TremorSummary& h : a.hands) {
-      const double code = h.hand == tremor::Hand::kRight ? 1.0 : 2.0;
-      std::vector<Eigen::VectorXd> truth;
-      for (std::size_t c = 0; c < s.task.cycles.size(); ++c) {
-        if (s.task.hands[c] != (code == 1.0 ? sim::Hand::kRight : sim::Hand::kLeft)) continue;
-        std::vector<double> amp;
-        for (Eigen::Index k = 0; k < s.task.held.size(); ++k) {
-          if (s.task.cycle(k) == static_cast<double>(c + 1) && s.task.held(k) > 0) {
-            amp.push_back(s.task.projected_amplitude_m(k));
-          }
-        }
-        truth.emplace_back(
-            Eigen::Map<const Eigen::VectorXd>(amp.data(), static_cast<Eigen::Index>(amp.size())));
-      }
+      const std::vector<Eigen::VectorXd> truth = s.task.held_amplitudes(
+          h.hand == tremor::Hand::kRight ? sim::Hand::kRight : sim::Hand::kLeft);
       // The truth at the estimate's ring width, so that both are on the same grid.
       const tremor::MarkovResult& e = h.markov.estimate;
       const tremor::MarkovResult t = tremor::markov_chain_at_radius(truth, e.state_radius_m);

@@ -472,4 +472,20 @@ std::vector<ExtraColumn> phone_task_columns(const PhoneTaskTruth& truth) {
   return cols;
 }
 
+std::vector<Eigen::VectorXd> PhoneTaskTruth::held_amplitudes(Hand which) const {
+  std::vector<Eigen::VectorXd> out;
+  for (std::size_t c = 0; c < cycles.size(); ++c) {
+    if (hands[c] != which) continue;
+    std::vector<double> a;
+    for (Eigen::Index k = 0; k < held.size(); ++k) {
+      if (cycle(k) == static_cast<double>(c + 1) && held(k) > 0.0) {
+        a.push_back(projected_amplitude_m(k));
+      }
+    }
+    out.emplace_back(
+        Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size())));
+  }
+  return out;
+}
+
 }  // namespace mova::sim

@@ -93,7 +93,7 @@ void TremorSignalOptions::validate() const {
                  "use the local gravity, e.g. 9.80665 m/s^2");
   require_option(std::isfinite(min_voluntary_speed_m_s) && min_voluntary_speed_m_s > 0.0,
                  "min_voluntary_speed_m_s must be finite and > 0", min_voluntary_speed_m_s,
-                 "use a speed well below the voluntary movement's, e.g. 1e-3 m/s");
+                 "use a speed well below the voluntary movement's, e.g. 0.15 m/s");
   require_option(std::isfinite(max_step_deviation_rel) && max_step_deviation_rel > 0.0 &&
                      max_step_deviation_rel < 0.5,
                  "max_step_deviation_rel must be in (0, 0.5)", max_step_deviation_rel,

@@ -35,21 +35,9 @@ sim::PhoneTaskRecording simulate(std::uint64_t seed, bool with_mag = true) {
 
 // The truth of the issue: the thesis' chain on the true tremor projected onto the plane
 // perpendicular to the true voluntary velocity, over the held samples of one hand's cycles.
-tremor::MarkovResult true_chain(const sim::PhoneTaskTruth& truth, double hand_code) {
-  std::vector<Eigen::VectorXd> cycles;
-  const Eigen::Index n = truth.held.size();
-  for (double c = 1; c <= static_cast<double>(truth.cycles.size()); ++c) {
-    std::vector<double> a;
-    for (Eigen::Index k = 0; k < n; ++k) {
-      if (truth.cycle(k) == c && truth.held(k) > 0 && truth.hand(k) == hand_code) {
-        a.push_back(truth.projected_amplitude_m(k));
-      }
-    }
-    if (!a.empty())
-      cycles.emplace_back(
-          Eigen::Map<Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size())));
-  }
-  return tremor::estimate_markov_chain(cycles);
+tremor::MarkovResult true_chain(const sim::PhoneTaskTruth& truth, Hand hand) {
+  return tremor::estimate_markov_chain(
+      truth.held_amplitudes(hand == Hand::kRight ? sim::Hand::kRight : sim::Hand::kLeft));
 }
 
 bool has_warning(const std::vector<std::string>& warnings, const std::string& text) {
@@ -209,7 +197,7 @@ TEST(TremorAnalysis, RecoversTheTrueSeverityOfEachHand) {
   ASSERT_EQ(a.hands.size(), 2u);
   EXPECT_FALSE(a.resampled_hz.has_value());
   for (const tremor::TremorSummary& h : a.hands) {
-    const tremor::MarkovResult truth = true_chain(s.task, h.hand == Hand::kRight ? 1.0 : 2.0);
+    const tremor::MarkovResult truth = true_chain(s.task, h.hand);
     const tremor::MarkovResult& est = h.markov.estimate;
     SCOPED_TRACE(std::string(tremor::hand_name(h.hand)));
     // Targets of the issue: d_mean within 10 %, d_std within 25 %, d_95 within one radius.

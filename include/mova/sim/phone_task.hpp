@@ -96,6 +96,10 @@ struct PhoneTaskTruth {
   Eigen::VectorXd held;   ///< N, 1 while the phone is in the hand (inside a cycle), else 0
   Eigen::VectorXd cycle;  ///< N, the cycle number 1..n inside a cycle, else 0
   Eigen::VectorXd hand;   ///< N, 1 right hand, 2 left hand inside a cycle, else 0
+
+  /// @brief projected_amplitude_m over the held samples of each of `hand`'s cycles, in time
+  ///        order: the input of the thesis' chain (8.19)–(8.30) for the true severity.
+  [[nodiscard]] std::vector<Eigen::VectorXd> held_amplitudes(Hand hand) const;
 };
 
 /// @brief A simulated recording of the task and the task's ground truth.
