@@ -30,6 +30,9 @@ include(MovaWarnings)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
+# Ceres' Jets differentiate Paper I's likelihood through the EKF; they are used inside the
+# library's sources only, so its installed headers and consumers do not need Ceres.
+find_package(Ceres 2 REQUIRED)
 
 # ---- the library: one target, sources grouped by area under src/<area>/ ----
 file(GLOB_RECURSE MOVA_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
@@ -42,6 +45,8 @@ target_include_directories(mova PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(mova PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+target_include_directories(mova SYSTEM PRIVATE
+  $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 mova_set_warnings(mova)
 set_target_properties(mova PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 

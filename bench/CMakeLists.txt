@@ -1,4 +1,10 @@
 find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+
+# Paper I's Monte Carlo and Cramér-Rao studies (thesis 5.4.3-5.4.4): a program of its own.
+add_executable(mova_calibration_mc calibration_monte_carlo.cpp)
+target_link_libraries(mova_calibration_mc PRIVATE mova::mova Threads::Threads)
+mova_set_warnings(mova_calibration_mc)
 
 # One executable for all Google Benchmark suites: bench/<area>_bench.cpp.
 file(GLOB MOVA_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
@@ -10,3 +16,4 @@ target_link_libraries(mova_bench PRIVATE mova::mova benchmark::benchmark_main)
 target_compile_definitions(mova_bench PRIVATE
   MOVA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 mova_set_warnings(mova_bench)
+

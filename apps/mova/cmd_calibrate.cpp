@@ -1,0 +1,272 @@
+// mova calibrate REC --json CAL.json: accelerometer calibration through the EKF (Paper I,
+// Algorithm 1), and mova apply-calibration REC CAL.json -o OUT.csv.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+
+#include "command.hpp"
+#include "input_options.hpp"
+#include "mova/calibration/accelerometer.hpp"
+#include "mova/core/error.hpp"
+#include "mova/io/reader.hpp"
+#include "mova/io/writer.hpp"
+#include "report.hpp"
+
+namespace mova::cli {
+namespace {
+
+// "T0:T1" in seconds.
+TimeSpan parse_span(const std::string& text) {
+  const auto colon = text.find(':');
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("no colon");
+    std::size_t used0 = 0, used1 = 0;
+    const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
+    TimeSpan span{std::stod(a, &used0), std::stod(b, &used1)};
+    if (used0 != a.size() || used1 != b.size()) throw std::invalid_argument("trailing text");
+    return span;
+  } catch (const std::exception&) {
+    throw ConfigError("--stationary '" + text +
+                      "' is not T0:T1 in seconds. Fix: e.g. --stationary 0.5:20");
+  }
+}
+
+// Replaces the gyroscope of `rec` by that of `gyro` (same time stamps, to 1 µs).
+void take_gyroscope(Recording& rec, const Recording& gyro) {
+  const Location where{gyro.provenance.source, std::nullopt, std::nullopt, "gyr", std::nullopt};
+  if (!gyro.imu().has_gyr())
+    throw InputError("the file given with --gyro has no gyroscope columns", where,
+                     "give a CSV with gyr_x_rad_s, gyr_y_rad_s, gyr_z_rad_s (see docs/file-formats.md)");
+  if (gyro.size() != rec.size()) {
+    throw InputError("the file given with --gyro has " + std::to_string(gyro.size()) +
+                         " samples, the recording " + std::to_string(rec.size()),
+                     where, "give the gyroscope recorded with this accelerometer, sample by sample");
+  }
+  for (Eigen::Index k = 0; k < rec.size(); ++k) {
+    if (std::abs(gyro.t_s(k) - rec.t_s(k)) > 1e-6) {
+      Location at = where;
+      at.sample = k;
+      throw InputError("the time stamps of the file given with --gyro differ from the recording's",
+                       at, "give the gyroscope recorded with this accelerometer, sample by sample");
+    }
+  }
+  rec.imu().gyr = gyro.imu().gyr;
+  rec.imu().gyr_unit = gyro.imu().gyr_unit;
+  rec.provenance.notes.push_back("gyroscope taken from " + gyro.provenance.source);
+}
+
+nlohmann::json calibration_json(const AccCalibrationResult& r, const Recording& rec,
+                                double gravity, double elapsed_s) {
+  nlohmann::json out;
+  out["file"] = rec.provenance.source;
+  out["method"] = "maximum likelihood through the EKF (Paper I, Algorithm 1)";
+  out["acc_unit"] = std::string(unit_suffix(r.calibration.unit));
+  out["gravity_m_s2"] = gravity;
+  out["D"] = to_json(r.calibration.D);
+  out["b"] = to_json(r.calibration.b);
+  out["D_std"] = to_json(r.D_std());
+  out["b_std"] = to_json(r.b_std());
+  out["gyro_bias"] = to_json(r.gyr_bias);
+  out["Sigma_acc"] = to_json(Eigen::Matrix3d(r.acc_variance.asDiagonal()));
+  out["Sigma_gyr"] = to_json(Eigen::Matrix3d(r.gyr_variance.asDiagonal()));
+  out["covariance"] = to_json(r.covariance);
+  out["parameter_order"] = "vec(D) column-major (D00, D10, D20, D01, ...), then b";
+  out["iterations"] = r.iterations;
+  out["cost"] = r.cost;
+  out["initial_cost"] = r.initial_cost;
+  out["converged"] = r.ok();
+  out["termination"] = to_string(r.termination);
+  out["condition"] = r.condition;
+  out["static_norm_rms_error"] = r.static_norm_rms_error_m_s2;
+  out["start"] = to_string(r.start);
+  out["initial_D"] = to_json(r.initial.D);
+  out["initial_b"] = to_json(r.initial.b);
+  out["samples"] = to_string(r.samples_used);
+  out["accelerometer_updates"] = r.updates;
+  out["directions"] = r.directions;
+  out["initial_rest"] = to_json(r.initial_rest);
+  auto poses = nlohmann::json::array();
+  for (const StillPose& p : r.poses) {
+    nlohmann::json j = to_json(p.segment);
+    j["mean_acc"] = to_json(p.mean_acc);
+    j["calibrated_norm_m_s2"] = p.calibrated_norm_m_s2;
+    poses.push_back(j);
+  }
+  out["still_poses"] = poses;
+  auto history = nlohmann::json::array();
+  for (const GaussNewtonIteration& it : r.history)
+    history.push_back({{"cost", it.cost}, {"decrement", it.decrement}, {"step", it.step}});
+  out["history"] = history;
+  out["notes"] = rec.provenance.notes;
+  out["elapsed_s"] = elapsed_s;
+  return out;
+}
+
+struct CalibrateCommand {
+  InputOptions input;
+  std::optional<std::filesystem::path> json_path;
+  std::optional<std::filesystem::path> gyro_path;
+  double gravity = kStandardGravity;
+  std::string stationary;
+  std::string samples = "auto";
+  bool fd = false;
+  bool from_identity = false;
+  int max_iterations = 50;
+
+  void run() const {
+    AccCalibrationOptions o;
+    o.gravity_m_s2 = gravity;
+    if (!stationary.empty()) o.initial_rest = parse_span(stationary);
+    o.samples = samples == "all"     ? AccSampleSelection::kAll
+                : samples == "still" ? AccSampleSelection::kStill
+                                     : AccSampleSelection::kAuto;
+    o.initialise_from_poses = !from_identity;
+    o.solver.derivatives = fd ? DerivativeMethod::kFiniteDifference : DerivativeMethod::kExact;
+    o.solver.max_iterations = max_iterations;
+    if (isatty(STDERR_FILENO)) {
+      o.solver.progress = [](int it, double cost, double decrement) {
+        std::cerr << "\riteration " << it << ": cost " << cost << ", predicted decrease "
+                  << decrement << "        " << std::flush;
+      };
+    }
+    o.validate();
+    Recording rec = input.read();
+    if (gyro_path) {
+      io::ReadOptions ro = input.read_options();
+      take_gyroscope(rec, io::read_recording(*gyro_path, ro));
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const AccCalibrationResult r = calibrate_accelerometer(rec, o);
+    const double elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (o.solver.progress) std::cerr << "\n";
+    if (r.status == CalibrationStatus::kIllConditioned) throw CommandFailure(r.message);
+    std::cout << r.brief_report() << "\n";
+    std::cout << "in " << fixed(elapsed_s, 2) << " s ("
+              << (fd ? "finite-difference" : "exact") << " derivatives)\n";
+    print_notes(rec);
+    // An unconverged result is written for inspection, marked "converged": false.
+    write_json_if_requested(json_path, calibration_json(r, rec, gravity, elapsed_s));
+    if (r.status == CalibrationStatus::kNotConverged) throw CommandFailure(r.message);
+  }
+};
+
+// The calibration file: D, b, unit and the gyroscope bias.
+struct CalibrationFile {
+  AccCalibration calibration;
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();
+  bool converged = false;
+};
+
+CalibrationFile read_calibration(const std::filesystem::path& path) {
+  const Location where{path.string(), std::nullopt, std::nullopt, {}, std::nullopt};
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open the calibration file", where, "check the path");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(std::string("the calibration file is not valid JSON: ") + e.what(), where,
+                     "give the file written by mova calibrate --json");
+  }
+  CalibrationFile f;
+  try {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) f.calibration.D(r, c) = j.at("D").at(r).at(c).get<double>();
+      f.calibration.b(r) = j.at("b").at(r).get<double>();
+      f.gyro_bias(r) = j.at("gyro_bias").at(r).get<double>();
+    }
+    const std::string unit = j.at("acc_unit").get<std::string>();
+    if (unit == "counts") {
+      f.calibration.unit = AccUnit::kCounts;
+    } else if (unit == "m_s2") {
+      f.calibration.unit = AccUnit::kMetersPerSecond2;
+    } else {
+      throw InputError("unknown acc_unit '" + unit + "' in the calibration file", where,
+                       "acc_unit must be \"counts\" or \"m_s2\"");
+    }
+    f.converged = j.at("converged").get<bool>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(std::string("the calibration file lacks a field or has a wrong type: ") +
+                         e.what(),
+                     where, "give the file written by mova calibrate --json (D 3x3, b, gyro_bias, "
+                            "acc_unit, converged)");
+  }
+  const double det = f.calibration.D.determinant();
+  if (!f.calibration.D.allFinite() || !f.calibration.b.allFinite() || !(std::abs(det) > 0.0))
+    throw InputError("the calibration's D is singular or not finite", where,
+                     "calibrate again with mova calibrate");
+  return f;
+}
+
+struct ApplyCalibrationCommand {
+  InputOptions input;
+  std::filesystem::path calibration_path;
+  std::filesystem::path output;
+  bool keep_gyro_bias = false;
+
+  void run() const {
+    const CalibrationFile f = read_calibration(calibration_path);
+    if (!f.converged) {
+      throw ConfigError("the calibration in " + calibration_path.string() +
+                        " did not converge. Fix: calibrate again (mova calibrate) and apply a "
+                        "converged result");
+    }
+    const Recording rec = input.read();
+    const Recording out = apply_calibration(
+        rec, f.calibration, keep_gyro_bias ? std::nullopt : std::optional(f.gyro_bias));
+    io::write_recording_csv(output, out);
+    std::cout << "wrote " << output.string() << " (" << out.size()
+              << " samples, accelerometer in m/s²" << (keep_gyro_bias ? "" : ", gyroscope bias removed")
+              << ")\n";
+    print_notes(out);
+  }
+};
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  auto command = std::make_shared<CalibrateCommand>();
+  CLI::App* sub = app.add_subcommand(
+      "calibrate",
+      "Accelerometer calibration (D, b) by maximum likelihood through the EKF (Paper I): the "
+      "sensor at rest first, then turned into different orientations");
+  command->input.add_to(sub);
+  sub->add_option("--json", command->json_path, "write the calibration as JSON to this file");
+  sub->add_option("--gyro", command->gyro_path,
+                  "take the gyroscope (rad/s) from this file, with the same time stamps");
+  sub->add_option("--gravity", command->gravity, "local |g| [m/s²] (default 9.80665)");
+  sub->add_option("--stationary", command->stationary,
+                  "the initial rest T0:T1 [s] (default: the first still segment found)");
+  sub->add_option("--samples", command->samples,
+                  "accelerometer samples in the likelihood: auto (still poses when there are "
+                  "six or more, else all), all (the thesis), still")
+      ->check(CLI::IsMember({"auto", "all", "still"}));
+  sub->add_flag("--fd", command->fd,
+                "finite-difference derivatives (the thesis) instead of exact ones (Jets)");
+  sub->add_flag("--from-identity", command->from_identity,
+                "start from D = I, b = 0 (Algorithm 1) instead of the ellipsoid fit of the poses");
+  sub->add_option("--max-iterations", command->max_iterations, "Gauss-Newton iterations at most")
+      ->check(CLI::PositiveNumber);
+  sub->callback([command] { command->run(); });
+
+  auto apply = std::make_shared<ApplyCalibrationCommand>();
+  CLI::App* sub_apply = app.add_subcommand(
+      "apply-calibration",
+      "Apply a calibration of mova calibrate: accelerometer D^-1 (y - b) in m/s², gyroscope bias "
+      "removed");
+  apply->input.add_to(sub_apply);
+  sub_apply->add_option("CAL", apply->calibration_path, "calibration JSON of mova calibrate")
+      ->required();
+  sub_apply->add_option("-o,--output", apply->output, "calibrated recording CSV to write")
+      ->required();
+  sub_apply->add_flag("--keep-gyro-bias", apply->keep_gyro_bias,
+                      "leave the gyroscope as it is (its bias may have changed since)");
+  sub_apply->callback([apply] { apply->run(); });
+}
+
+}  // namespace mova::cli

@@ -1,0 +1,165 @@
+#pragma once
+/// @file
+/// @brief Accelerometer calibration through the orientation EKF (Paper I, thesis chapter 5,
+///        Algorithm 1; methods.md §3): θ = {D, b_a} of y = D R(q)ᵀ g_up + b_a + e, by maximum
+///        likelihood, and its application y_cal = D⁻¹(y − b_a) (5.4).
+///
+/// Steps:
+/// 1. Rest and still poses: the initial rest (segment 1) gives Σ_a, Σ_ω, the gyroscope bias b_ω
+///    (3.30) and the initial tilt; the gyroscope's unit is checked against the rest noise and
+///    the largest rate.
+/// 2. Starting point: Algorithm 1 starts from D = I, b_a = 0, which fails for a sensor that
+///    reports counts (D ≈ 414·I for the imu_tk Xsens). The mean accelerometer of each still pose
+///    lies on the ellipsoid |D⁻¹(y − b_a)| = |g|, so a fit of that ellipsoid (a general one from
+///    ≥ 9 poses, axis-aligned from ≥ 6, a sphere from ≥ 4) gives D₀ Dᵀ₀ and b₀; D₀ is its
+///    symmetric square root and the EKF finds the rotation of D that the poses cannot.
+/// 3. Gauss–Newton on the likelihood (mova/calibration/likelihood.hpp), exact derivatives by
+///    default.
+/// 4. The result: D, b_a, their covariance F⁻¹, the calibrated norms at the still poses.
+///
+/// Which accelerometer samples enter the likelihood: the model assumes the sensor does not
+/// accelerate. With still poses between rotations by hand (≥ 6 well-spread poses after the
+/// initial rest) only the still samples are used, so the hand's accelerations (metres per
+/// second squared at 7 rad/s) cannot bias the result; otherwise every sample of segment 2 is
+/// used, as in the thesis (a slow rotation on a fixed axis, its Monte Carlo).
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mova/calibration/likelihood.hpp"
+#include "mova/core/frames.hpp"
+#include "mova/core/recording.hpp"
+#include "mova/core/stationary.hpp"
+
+namespace mova {
+
+/// @brief A calibration of an accelerometer: y = D a + b_a, a = D⁻¹(y − b_a) (5.4).
+struct AccCalibration {
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();  ///< [unit per m/s²] gain and misalignment
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();      ///< [unit] bias
+  AccUnit unit = AccUnit::kMetersPerSecond2;        ///< the raw unit D and b_a are in
+
+  /// @brief Calibrated specific force [m/s²], D⁻¹(y − b_a), one sample per row.
+  [[nodiscard]] Samples3 apply(const Samples3& raw) const;
+};
+
+/// @brief Which accelerometer samples of segment 2 enter the likelihood.
+enum class AccSampleSelection {
+  kAuto,   ///< still poses when there are ≥ 6 well-spread ones, else all
+  kAll,    ///< every sample (the thesis)
+  kStill,  ///< the still poses only
+};
+/// @brief "auto", "all" or "still".
+[[nodiscard]] std::string to_string(AccSampleSelection s);
+
+/// @brief An interval of time [s].
+struct TimeSpan {
+  double begin_s = 0.0;  ///< [s]
+  double end_s = 0.0;    ///< [s], > begin_s
+};
+
+/// @brief Settings of calibrate_accelerometer().
+struct AccCalibrationOptions {
+  double gravity_m_s2 = kStandardGravity;  ///< [m/s²] local |g|, > 0
+  /// The initial rest (segment 1); found by the detector when absent (the first still segment).
+  std::optional<TimeSpan> initial_rest;
+  AccSampleSelection samples = AccSampleSelection::kAuto;  ///< see AccSampleSelection
+  /// Start from the ellipsoid fit of the still poses (when there are enough); false: from
+  /// D = I, b_a = 0 as Algorithm 1 (m/s² only).
+  bool initialise_from_poses = true;
+  /// Integrate the mean rate of the two samples that bound each step (exact to second order
+  /// for an instantaneous rate, as simulated), rather than the current sample (the thesis).
+  bool gyr_midpoint = false;
+  /// Still-pose detector. Its mean-rate limit is not applied (the gyroscope bias is unknown
+  /// until the rest is found, up to 1 rad/s in the thesis' Monte Carlo): the accelerometer's
+  /// spread rejects a steady rotation instead.
+  StationaryOptions stationary = {};
+  GaussNewtonOptions solver = {};  ///< solver settings
+  /// [-] the problem is refused as ill-conditioned above this condition number of the
+  /// Jacobi-scaled Fisher matrix, > 1.
+  double max_condition = 1e10;
+  /// @brief Throws ConfigError naming the violated constraint.
+  void validate() const;
+};
+
+/// @brief How the starting point was found.
+enum class CalibrationStart {
+  kIdentity,            ///< D = I, b = 0 (Algorithm 1)
+  kSphere,              ///< sphere fit: D₀ = s I
+  kAxisAlignedEllipsoid,///< three gains, no cross terms
+  kEllipsoid,           ///< general ellipsoid
+};
+/// @brief "identity", "sphere", "axis-aligned-ellipsoid" or "ellipsoid".
+[[nodiscard]] std::string to_string(CalibrationStart s);
+
+/// @brief The outcome of calibrate_accelerometer().
+enum class CalibrationStatus {
+  kOk,               ///< converged
+  kNotConverged,     ///< the solver stopped without meeting ε₁ (see termination)
+  kIllConditioned,   ///< too few orientations: the parameters are not determined
+};
+
+/// @brief One still pose: its samples and mean raw accelerometer.
+struct StillPose {
+  StationarySegment segment;                         ///< samples at rest
+  Eigen::Vector3d mean_acc = Eigen::Vector3d::Zero();  ///< [unit] mean raw accelerometer
+  double calibrated_norm_m_s2 = 0.0;  ///< |D⁻¹(mean − b_a)| with the result [m/s²]
+};
+
+/// @brief Result of calibrate_accelerometer().
+struct AccCalibrationResult {
+  CalibrationStatus status = CalibrationStatus::kIllConditioned;  ///< see CalibrationStatus
+  std::string message;           ///< why, when status ≠ kOk (with a fix)
+  AccCalibration calibration;    ///< D, b_a (meaningful unless kIllConditioned)
+  CalibrationMatrix covariance = CalibrationMatrix::Zero();  ///< F⁻¹ over θ = [vec(D); b_a]
+  double condition = 0.0;        ///< condition number of the Jacobi-scaled Fisher matrix
+  int iterations = 0;            ///< Gauss–Newton steps
+  Termination termination = Termination::kMaxIterations;  ///< why the solver stopped
+  double cost = 0.0;             ///< V(θ̂), (5.8)
+  double initial_cost = 0.0;     ///< V(θ₀)
+  std::vector<GaussNewtonIteration> history;  ///< per iteration
+
+  StationarySegment initial_rest;                  ///< segment 1
+  Eigen::Vector3d gyr_bias = Eigen::Vector3d::Zero();      ///< [rad/s] b_ω, (3.30)
+  Eigen::Vector3d acc_variance = Eigen::Vector3d::Zero();  ///< [unit²] diag Σ_a
+  Eigen::Vector3d gyr_variance = Eigen::Vector3d::Zero();  ///< [rad²/s²] diag Σ_ω
+  CalibrationStart start = CalibrationStart::kIdentity;    ///< how θ₀ was found
+  AccCalibration initial;                                  ///< θ₀
+  AccSampleSelection samples_used = AccSampleSelection::kAll;  ///< kAll or kStill
+  Eigen::Index updates = 0;                 ///< accelerometer samples in the likelihood
+  int directions = 0;  ///< well-spread gravity directions seen (30° apart) in those samples
+  std::vector<StillPose> poses;             ///< still poses, the initial rest first
+  /// [m/s²] rms over the still poses of |D⁻¹(ȳ_pose − b_a)| − |g|
+  double static_norm_rms_error_m_s2 = 0.0;
+  /// [m/s²] the same before calibration (raw norms; only for m/s² input, else NaN)
+  double raw_static_norm_rms_error_m_s2 = 0.0;
+
+  [[nodiscard]] bool ok() const { return status == CalibrationStatus::kOk; }
+  /// @brief Standard deviations of D (3×3) and b_a from the covariance.
+  [[nodiscard]] Eigen::Matrix3d D_std() const;
+  [[nodiscard]] Eigen::Vector3d b_std() const;
+  /// @brief A few lines for a terminal.
+  [[nodiscard]] std::string brief_report() const;
+};
+
+/// @brief Calibrates the accelerometer of IMU `imu_index` (Algorithm 1).
+/// @param rec recording with an accelerometer (m/s² or counts) and a gyroscope in rad/s;
+///        the sensor at rest at the start, then turned into different orientations
+/// @param options settings (validated)
+/// @param imu_index which IMU
+/// @throws mova::InputError for a missing sensor, a gyroscope in counts or in an implausible
+///         unit, non-finite samples, no initial rest; mova::ConfigError for bad options
+[[nodiscard]] AccCalibrationResult calibrate_accelerometer(const Recording& rec,
+                                                           const AccCalibrationOptions& options = {},
+                                                           std::size_t imu_index = 0);
+
+/// @brief A copy of the recording with the calibration applied: the accelerometer becomes
+///        D⁻¹(y − b_a) in m/s², and the gyroscope loses `gyr_bias` when one is given.
+/// @throws mova::InputError when the accelerometer's unit is not the calibration's
+[[nodiscard]] Recording apply_calibration(const Recording& rec, const AccCalibration& calibration,
+                                          const std::optional<Eigen::Vector3d>& gyr_bias,
+                                          std::size_t imu_index = 0);
+
+}  // namespace mova

@@ -1,0 +1,129 @@
+// Accelerometer calibration for Python (Paper I): mova.calibrate_accelerometer(recording, ...)
+// with the names of `mova calibrate --json`, and mova.apply_calibration(acc, D, b).
+
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "bindings.hpp"
+#include "mova/calibration/accelerometer.hpp"
+#include "mova/core/error.hpp"
+
+namespace mova::python {
+namespace {
+
+namespace py = pybind11;
+
+AccSampleSelection parse_samples(const std::string& s) {
+  if (s == "auto") return AccSampleSelection::kAuto;
+  if (s == "all") return AccSampleSelection::kAll;
+  if (s == "still") return AccSampleSelection::kStill;
+  throw ConfigError("samples must be 'auto', 'all' or 'still', not '" + s + "'.");
+}
+
+std::string status_name(CalibrationStatus s) {
+  switch (s) {
+    case CalibrationStatus::kOk:
+      return "ok";
+    case CalibrationStatus::kNotConverged:
+      return "not-converged";
+    case CalibrationStatus::kIllConditioned:
+      return "ill-conditioned";
+  }
+  return "unknown";
+}
+
+py::dict result_dict(const AccCalibrationResult& r) {
+  py::dict d;
+  d["status"] = status_name(r.status);
+  d["message"] = r.message;
+  d["acc_unit"] = std::string(unit_suffix(r.calibration.unit));
+  d["D"] = Eigen::Matrix3d(r.calibration.D);
+  d["b"] = Eigen::Vector3d(r.calibration.b);
+  d["D_std"] = r.D_std();
+  d["b_std"] = r.b_std();
+  d["gyro_bias"] = r.gyr_bias;
+  d["Sigma_acc"] = Eigen::Matrix3d(r.acc_variance.asDiagonal());
+  d["Sigma_gyr"] = Eigen::Matrix3d(r.gyr_variance.asDiagonal());
+  d["covariance"] = Eigen::MatrixXd(r.covariance);
+  d["iterations"] = r.iterations;
+  d["cost"] = r.cost;
+  d["initial_cost"] = r.initial_cost;
+  d["converged"] = r.ok();
+  d["termination"] = to_string(r.termination);
+  d["condition"] = r.condition;
+  d["static_norm_rms_error"] = r.static_norm_rms_error_m_s2;
+  d["start"] = to_string(r.start);
+  d["initial_D"] = Eigen::Matrix3d(r.initial.D);
+  d["initial_b"] = Eigen::Vector3d(r.initial.b);
+  d["samples"] = to_string(r.samples_used);
+  d["accelerometer_updates"] = r.updates;
+  d["directions"] = r.directions;
+  py::list poses;
+  for (const StillPose& p : r.poses) {
+    py::dict j;
+    j["begin"] = p.segment.begin;
+    j["end"] = p.segment.end;
+    j["mean_acc"] = p.mean_acc;
+    j["calibrated_norm_m_s2"] = p.calibrated_norm_m_s2;
+    poses.append(j);
+  }
+  d["still_poses"] = poses;
+  py::list costs;
+  for (const GaussNewtonIteration& it : r.history) costs.append(it.cost);
+  d["cost_history"] = costs;
+  return d;
+}
+
+}  // namespace
+
+void bind_calibration(py::module_& m) {
+  m.def(
+      "calibrate_accelerometer",
+      [](const py::object& recording, double gravity_m_s2,
+         std::optional<std::pair<double, double>> stationary, const std::string& samples,
+         bool fd, bool from_identity, bool gyr_midpoint,
+         int max_iterations) {
+        AccCalibrationOptions o;
+        o.gravity_m_s2 = gravity_m_s2;
+        if (stationary) o.initial_rest = TimeSpan{stationary->first, stationary->second};
+        o.samples = parse_samples(samples);
+        o.solver.derivatives = fd ? DerivativeMethod::kFiniteDifference : DerivativeMethod::kExact;
+        o.initialise_from_poses = !from_identity;
+        o.gyr_midpoint = gyr_midpoint;
+        o.solver.max_iterations = max_iterations;
+        const Recording rec = from_object(recording);
+        AccCalibrationResult r;
+        {
+          py::gil_scoped_release release;
+          r = calibrate_accelerometer(rec, o);
+        }
+        return result_dict(r);
+      },
+      py::arg("recording"), py::arg("gravity_m_s2") = kStandardGravity,
+      py::arg("stationary") = py::none(), py::arg("samples") = "auto", py::arg("fd") = false,
+      py::arg("from_identity") = false, py::arg("gyr_midpoint") = false,
+      py::arg("max_iterations") = 50,
+      "Accelerometer calibration through the EKF (Paper I): a dict with D, b, gyro_bias,\n"
+      "Sigma_acc, Sigma_gyr, covariance, iterations, cost, converged, static_norm_rms_error\n"
+      "(the names of `mova calibrate --json`), and status: 'ok', 'not-converged' or\n"
+      "'ill-conditioned' (then message says why and D, b are only the starting point).\n"
+      "stationary=(t0, t1) gives the initial rest [s]; samples: 'auto', 'all', 'still'.");
+  m.def(
+      "apply_calibration",
+      [](const Samples3& acc, const Eigen::Matrix3d& D, const Eigen::Vector3d& b) {
+        AccCalibration c;
+        c.D = D;
+        c.b = b;
+        if (!(std::abs(D.determinant()) > 0.0) || !D.allFinite())
+          throw ConfigError("D is singular or not finite. Fix: give a calibration's D.");
+        return c.apply(acc);
+      },
+      py::arg("acc"), py::arg("D"), py::arg("b"),
+      "Calibrated accelerometer D^-1 (y - b), (5.4), one sample per row [m/s²].");
+}
+
+}  // namespace mova::python

@@ -1,0 +1,518 @@
+// Algorithm 1 of Paper I around the likelihood: rest statistics, a starting point from the
+// still poses, the Gauss–Newton solve and the checks that make its answer trustworthy.
+
+#include "mova/calibration/accelerometer.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "mova/core/checks.hpp"
+#include "mova/core/error.hpp"
+#include "mova/core/statistics.hpp"
+
+namespace mova {
+
+Samples3 AccCalibration::apply(const Samples3& raw) const {
+  const Eigen::Matrix3d D_inv_t = D.inverse().transpose();
+  return (raw.rowwise() - b.transpose()) * D_inv_t;
+}
+
+std::string to_string(AccSampleSelection s) {
+  switch (s) {
+    case AccSampleSelection::kAuto:
+      return "auto";
+    case AccSampleSelection::kAll:
+      return "all";
+    case AccSampleSelection::kStill:
+      return "still";
+  }
+  return "unknown";
+}
+
+std::string to_string(CalibrationStart s) {
+  switch (s) {
+    case CalibrationStart::kIdentity:
+      return "identity";
+    case CalibrationStart::kSphere:
+      return "sphere";
+    case CalibrationStart::kAxisAlignedEllipsoid:
+      return "axis-aligned-ellipsoid";
+    case CalibrationStart::kEllipsoid:
+      return "ellipsoid";
+  }
+  return "unknown";
+}
+
+void AccCalibrationOptions::validate() const {
+  if (!(gravity_m_s2 > 0.0) || !std::isfinite(gravity_m_s2))
+    throw ConfigError("gravity must be positive and finite [m/s²]. Fix: e.g. 9.81.");
+  if (initial_rest && !(initial_rest->end_s > initial_rest->begin_s))
+    throw ConfigError("the initial rest must end after it begins. Fix: give T0:T1 with T0 < T1.");
+  if (!(max_condition > 1.0))
+    throw ConfigError("max_condition must be greater than 1. Fix: e.g. 1e10.");
+  stationary.validate();
+  solver.validate();
+}
+
+Eigen::Matrix3d AccCalibrationResult::D_std() const {
+  return covariance.diagonal().head<9>().cwiseMax(0.0).cwiseSqrt().reshaped(3, 3);
+}
+
+Eigen::Vector3d AccCalibrationResult::b_std() const {
+  return covariance.diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt();
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = 3.14159265358979323846;
+// Gravity directions closer than this count as one (for "well-spread" orientations).
+constexpr double kDirectionSeparationRad = 30.0 * kPi / 180.0;
+// Orientations needed, as well-spread directions of gravity (methods.md §3: ~6).
+constexpr int kMinDirections = 6;
+
+// Plausible gyroscope in rad/s: MEMS rest noise is 0.001–0.05 rad/s per sample (the thesis'
+// Monte Carlo goes to 0.1), biases below a few rad/s, and no consumer gyroscope measures more
+// than 2000 °/s = 34.9 rad/s.
+constexpr double kMaxRestGyrStd = 0.2;     // [rad/s]
+constexpr double kMaxRestGyrMean = 5.0;    // [rad/s]
+constexpr double kMaxGyrRate = 35.0;       // [rad/s]
+
+struct Start {
+  AccCalibration calibration;
+  CalibrationStart kind = CalibrationStart::kIdentity;
+};
+
+// Fits pᵀAp + 2vᵀp + d = 0 to the pose means (normalised for conditioning) with `terms`
+// monomials, and returns D₀ = (Q⁻¹/g²)^½, b₀ for the ellipsoid (y − b)ᵀQ(y − b) = 1, or
+// nothing when the design is rank-deficient or the quadric is not an ellipsoid.
+std::optional<Start> fit_quadric(const std::vector<Eigen::Vector3d>& points, CalibrationStart kind,
+                                 double g) {
+  const int terms = kind == CalibrationStart::kEllipsoid              ? 10
+                    : kind == CalibrationStart::kAxisAlignedEllipsoid ? 7
+                                                                      : 5;
+  const auto n = static_cast<Eigen::Index>(points.size());
+  if (n < terms - 1) return std::nullopt;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : points) c += p;
+  c /= static_cast<double>(n);
+  double s = 0.0;
+  for (const auto& p : points) s += (p - c).squaredNorm();
+  s = std::sqrt(s / static_cast<double>(n));
+  if (!(s > 0.0)) return std::nullopt;
+  Eigen::MatrixXd X(n, terms);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = (points[static_cast<std::size_t>(i)] - c) / s;
+    if (kind == CalibrationStart::kEllipsoid) {
+      X.row(i) << p(0) * p(0), p(1) * p(1), p(2) * p(2), 2 * p(0) * p(1), 2 * p(0) * p(2),
+          2 * p(1) * p(2), 2 * p(0), 2 * p(1), 2 * p(2), 1.0;
+    } else if (kind == CalibrationStart::kAxisAlignedEllipsoid) {
+      X.row(i) << p(0) * p(0), p(1) * p(1), p(2) * p(2), 2 * p(0), 2 * p(1), 2 * p(2), 1.0;
+    } else {
+      X.row(i) << p.squaredNorm(), 2 * p(0), 2 * p(1), 2 * p(2), 1.0;
+    }
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeFullV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  // The null vector must be unique: the second smallest singular value well above zero.
+  if (sv.size() < terms || sv(terms - 2) < 1e-6 * sv(0)) return std::nullopt;
+  const Eigen::VectorXd coef = svd.matrixV().col(terms - 1);
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d v;
+  double d = 0.0;
+  if (kind == CalibrationStart::kEllipsoid) {
+    A << coef(0), coef(3), coef(4), coef(3), coef(1), coef(5), coef(4), coef(5), coef(2);
+    v << coef(6), coef(7), coef(8);
+    d = coef(9);
+  } else if (kind == CalibrationStart::kAxisAlignedEllipsoid) {
+    A.diagonal() << coef(0), coef(1), coef(2);
+    v << coef(3), coef(4), coef(5);
+    d = coef(6);
+  } else {
+    A.diagonal().setConstant(coef(0));
+    v << coef(1), coef(2), coef(3);
+    d = coef(4);
+  }
+  const Eigen::Vector3d centre = -A.ldlt().solve(v);
+  const double k = centre.dot(A * centre) - d;
+  const Eigen::Matrix3d Q = A / (k * s * s);  // in the original units
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Q);
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues().minCoeff() > 0.0) ||
+      !centre.allFinite())
+    return std::nullopt;
+  Start start;
+  start.kind = kind;
+  // D₀ D₀ᵀ = Q⁻¹/g², D₀ its symmetric square root.
+  start.calibration.D = eig.eigenvectors() *
+                        eig.eigenvalues().cwiseInverse().cwiseSqrt().asDiagonal() *
+                        eig.eigenvectors().transpose() / g;
+  start.calibration.b = c + s * centre;
+  return start;
+}
+
+Start initial_guess(const std::vector<Eigen::Vector3d>& pose_means, double g) {
+  for (const CalibrationStart kind :
+       {CalibrationStart::kEllipsoid, CalibrationStart::kAxisAlignedEllipsoid,
+        CalibrationStart::kSphere}) {
+    if (auto fit = fit_quadric(pose_means, kind, g)) return *fit;
+  }
+  return Start{};
+}
+
+// Greedy count of directions at least kDirectionSeparationRad apart.
+int count_directions(const std::vector<Eigen::Vector3d>& vectors) {
+  std::vector<Eigen::Vector3d> centres;
+  const double cos_sep = std::cos(kDirectionSeparationRad);
+  for (const auto& v : vectors) {
+    const double n = v.norm();
+    if (!(n > 0.0)) continue;
+    const Eigen::Vector3d u = v / n;
+    if (std::none_of(centres.begin(), centres.end(),
+                     [&](const Eigen::Vector3d& c) { return c.dot(u) > cos_sep; }))
+      centres.push_back(u);
+  }
+  return static_cast<int>(centres.size());
+}
+
+// Condition number of the Jacobi-scaled (unit-free) Fisher matrix; infinity when singular.
+double scaled_condition(const CalibrationMatrix& F) {
+  const CalibrationParameters d = F.diagonal();
+  if (!(d.minCoeff() > 0.0)) return std::numeric_limits<double>::infinity();
+  const CalibrationParameters s = d.cwiseSqrt().cwiseInverse();
+  const Eigen::SelfAdjointEigenSolver<CalibrationMatrix> eig(s.asDiagonal() * F * s.asDiagonal());
+  const double lo = eig.eigenvalues().minCoeff(), hi = eig.eigenvalues().maxCoeff();
+  return lo > 0.0 ? hi / lo : std::numeric_limits<double>::infinity();
+}
+
+CalibrationMatrix pseudo_inverse(const CalibrationMatrix& F) {
+  const Eigen::SelfAdjointEigenSolver<CalibrationMatrix> eig(F);
+  const auto& lambda = eig.eigenvalues();
+  Eigen::Matrix<double, 12, 1> inv;
+  for (int i = 0; i < 12; ++i) inv(i) = lambda(i) > 1e-14 * lambda.maxCoeff() ? 1.0 / lambda(i) : 0.0;
+  return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+}
+
+Location where_in(const Recording& rec, std::string column = {},
+                  std::optional<std::int64_t> sample = std::nullopt) {
+  return Location{rec.provenance.source, std::nullopt, std::nullopt, std::move(column), sample};
+}
+
+// A gyroscope whose rest noise, rest mean or largest rate no rad/s MEMS gyroscope shows was
+// probably given in deg/s, mrad/s or counts under a rad/s header.
+void check_gyroscope_unit(const Recording& rec, const Samples3& gyr, const AxisStatistics& rest) {
+  const std::string fix =
+      "check the gyroscope's unit (a header suffix _deg_s converts degrees; --gyr-unit "
+      "overrides the header)";
+  if (rest.std.maxCoeff() > kMaxRestGyrStd) {
+    std::ostringstream msg;
+    msg << "the gyroscope's noise at rest is " << rest.std.maxCoeff()
+        << " rad/s, where a MEMS gyroscope shows 0.001-0.05 rad/s: it is probably not in rad/s";
+    throw InputError(msg.str(), where_in(rec, "gyr", rest.begin), fix);
+  }
+  if (rest.mean.norm() > kMaxRestGyrMean) {
+    std::ostringstream msg;
+    msg << "the gyroscope reads " << rest.mean.norm()
+        << " rad/s at rest, where a MEMS gyroscope's bias is below a few rad/s: it is probably "
+           "not in rad/s";
+    throw InputError(msg.str(), where_in(rec, "gyr", rest.begin), fix);
+  }
+  Eigen::Index k = 0;
+  const double max_rate = gyr.rowwise().norm().maxCoeff(&k);
+  if (max_rate > kMaxGyrRate) {
+    std::ostringstream msg;
+    msg << "the gyroscope reads " << max_rate
+        << " rad/s, more than any consumer gyroscope measures (2000 deg/s = 34.9 rad/s): it is "
+           "probably not in rad/s";
+    throw InputError(msg.str(), where_in(rec, "gyr", k), fix);
+  }
+}
+
+std::vector<StationarySegment> detect(const Recording& rec, const Samples3& acc,
+                                      const Samples3& gyr, const StationaryOptions& options) {
+  return detect_stationary(rec.t_s, acc, gyr, options).segments;
+}
+
+StationarySegment segment_of(const Recording& rec, const TimeSpan& span) {
+  const auto& t = rec.t_s;
+  StationarySegment s;
+  s.begin = std::lower_bound(t.data(), t.data() + t.size(), span.begin_s) - t.data();
+  s.end = std::upper_bound(t.data(), t.data() + t.size(), span.end_s) - t.data();
+  if (s.end - s.begin < 10) {
+    std::ostringstream msg;
+    msg << "the initial rest " << span.begin_s << ":" << span.end_s << " s holds "
+        << std::max<Eigen::Index>(0, s.end - s.begin) << " samples";
+    throw InputError(msg.str(), where_in(rec),
+                     "give an interval of at least 1 s inside the recording, when the sensor lay "
+                     "still (mova info lists the still segments)");
+  }
+  s.begin_s = t(s.begin);
+  s.end_s = t(s.end - 1);
+  return s;
+}
+
+std::vector<Eigen::Vector3d> pose_means(const Samples3& acc,
+                                        const std::vector<StationarySegment>& segments) {
+  std::vector<Eigen::Vector3d> means;
+  for (const auto& s : segments)
+    means.emplace_back(acc.middleRows(s.begin, s.count()).colwise().mean().transpose());
+  return means;
+}
+
+}  // namespace
+
+AccCalibrationResult calibrate_accelerometer(const Recording& rec,
+                                             const AccCalibrationOptions& options,
+                                             std::size_t imu_index) {
+  options.validate();
+  const ImuSamples& imu = rec.imu(imu_index);
+  if (!imu.has_acc() || !imu.has_gyr()) {
+    throw InputError(std::string("the recording has no ") + (imu.has_acc() ? "gyroscope" : "accelerometer"),
+                     where_in(rec),
+                     "the calibration needs an accelerometer and a gyroscope sampled together");
+  }
+  if (imu.gyr_unit == GyrUnit::kCounts) {
+    throw InputError("the gyroscope is in raw counts", where_in(rec, "gyr"),
+                     "the accelerometer calibration needs the gyroscope in rad/s: convert it with "
+                     "its own calibration (e.g. mova calibrate --gyro FILE with a gyroscope in "
+                     "rad/s)");
+  }
+  require_finite(imu.acc, "the accelerometer", "remove or repair the sample", "acc_");
+  require_finite(imu.gyr, "the gyroscope", "remove or repair the sample", "gyr_");
+  const double g = options.gravity_m_s2;
+  const Eigen::Index n = rec.size();
+
+  AccCalibrationResult result;
+  // --- 1. the initial rest (segment 1) -------------------------------------------------------
+  // Bias unknown yet: without the mean-rate limit unless the scale of a counts accelerometer
+  // is unknown too (then the gyroscope must tell rest from a steady turn on its own).
+  StationaryOptions first_pass = options.stationary;
+  const bool counts = imu.acc_unit == AccUnit::kCounts;
+  if (!counts) first_pass.gyr_norm_mean_max_rad_s = std::numeric_limits<double>::infinity();
+  std::vector<StationarySegment> segments =
+      detect(rec, counts ? Samples3(0, 3) : imu.acc, imu.gyr, first_pass);
+  if (options.initial_rest) {
+    result.initial_rest = segment_of(rec, *options.initial_rest);
+  } else if (!segments.empty()) {
+    result.initial_rest = segments.front();
+  } else {
+    throw InputError("no stationary segment: the sensor never lay still for 1 s", where_in(rec),
+                     "record the sensor at rest on a table for a few seconds first, then turn it "
+                     "into different orientations (or give the rest with --stationary T0:T1)");
+  }
+  if (result.initial_rest.end >= n - 10) {
+    throw InputError("nothing follows the initial rest: the sensor was never turned",
+                     where_in(rec, {}, result.initial_rest.end),
+                     "after the rest, turn the sensor into different orientations (six poses, or a "
+                     "full turn about each axis)");
+  }
+  const AxisStatistics gyr_rest =
+      gyroscope_bias(imu.gyr, result.initial_rest.begin, result.initial_rest.end);
+  const AxisStatistics acc_rest =
+      axis_statistics(imu.acc, result.initial_rest.begin, result.initial_rest.end);
+  check_gyroscope_unit(rec, imu.gyr, gyr_rest);
+  result.gyr_bias = gyr_rest.mean;
+  result.gyr_variance = gyr_rest.variance;
+  result.acc_variance = acc_rest.variance.cwiseMax(1e-12 * acc_rest.mean.squaredNorm());
+  const Samples3 gyr = imu.gyr.rowwise() - result.gyr_bias.transpose();
+
+  // --- 2. starting point and still poses --------------------------------------------------------
+  auto poses_after_rest = [&](const std::vector<StationarySegment>& segs) {
+    std::vector<StationarySegment> out{result.initial_rest};
+    for (const auto& s : segs)
+      if (s.begin >= result.initial_rest.end) out.push_back(s);
+    return out;
+  };
+  Start start;
+  if (options.initialise_from_poses) start = initial_guess(pose_means(imu.acc, poses_after_rest(segments)), g);
+  if (start.kind == CalibrationStart::kIdentity && counts) {
+    throw InputError(
+        "the accelerometer is in raw counts and the recording has too few still poses (fewer "
+        "than 4 well-spread ones) to find its scale",
+        where_in(rec, "acc"),
+        "hold the sensor still for ~3 s in at least six orientations (each axis up and down) "
+        "after the initial rest");
+  }
+  start.calibration.unit = imu.acc_unit;
+  // The still poses again, now with the accelerometer in m/s² and the gyroscope without bias,
+  // so that the mean-rate limit applies; the fit is repeated on them.
+  segments = detect(rec, start.calibration.apply(imu.acc), gyr, options.stationary);
+  std::vector<StationarySegment> poses = poses_after_rest(segments);
+  if (options.initialise_from_poses) {
+    Start refit = initial_guess(pose_means(imu.acc, poses), g);
+    if (refit.kind != CalibrationStart::kIdentity || !counts) start = refit;
+    start.calibration.unit = imu.acc_unit;
+  }
+  result.start = start.kind;
+  result.initial = start.calibration;
+
+  std::vector<Eigen::Vector3d> pose_gravity;
+  for (const auto& m : pose_means(imu.acc, poses))
+    pose_gravity.push_back(start.calibration.D.inverse() * (m - start.calibration.b));
+  const bool still_available = count_directions(pose_gravity) >= kMinDirections;
+  result.samples_used = options.samples == AccSampleSelection::kAuto
+                            ? (still_available ? AccSampleSelection::kStill : AccSampleSelection::kAll)
+                            : options.samples;
+
+  // Without enough poses but with every sample trusted to be gravity alone (a turn on a fixed
+  // axis), those samples lie on the same ellipsoid: fit it to their means over ~0.05 s, so that
+  // a large gain or misalignment does not lead Gauss–Newton from D = I into a wrong minimum.
+  if (options.initialise_from_poses && result.samples_used == AccSampleSelection::kAll &&
+      start.kind != CalibrationStart::kEllipsoid) {
+    const Eigen::Index block =
+        std::max<Eigen::Index>(1, std::llround(0.05 * static_cast<double>(n) / rec.duration_s()));
+    std::vector<Eigen::Vector3d> means;
+    for (Eigen::Index k = result.initial_rest.end; k + block <= n; k += block)
+      means.emplace_back(imu.acc.middleRows(k, block).colwise().mean().transpose());
+    if (auto fit = fit_quadric(means, CalibrationStart::kEllipsoid, g)) {
+      start = *fit;
+      start.calibration.unit = imu.acc_unit;
+      result.start = start.kind;
+      result.initial = start.calibration;
+    }
+  }
+
+  // --- 3. the likelihood and its maximum --------------------------------------------------------
+  std::vector<unsigned char> used(static_cast<std::size_t>(n), 0);
+  const Eigen::Index begin = result.initial_rest.end;
+  if (result.samples_used == AccSampleSelection::kAll) {
+    std::fill(used.begin() + begin, used.end(), 1);
+  } else {
+    for (std::size_t p = 1; p < poses.size(); ++p)
+      std::fill(used.begin() + poses[p].begin, used.begin() + poses[p].end, 1);
+  }
+  CalibrationData data = make_calibration_data(rec.t_s, imu.acc, gyr, begin, n, std::move(used),
+                                               options.gyr_midpoint);
+  data.acc_variance = result.acc_variance;
+  data.gyr_variance = result.gyr_variance;
+  data.rest_mean_acc = acc_rest.mean;
+  data.rest_count = acc_rest.count;
+  data.gravity_m_s2 = g;
+  result.updates = data.update_count();
+
+  std::vector<Eigen::Vector3d> seen;  // gravity as the starting point sees it, every 10th update
+  const Samples3 acc0 = start.calibration.apply(imu.acc);
+  for (Eigen::Index k = begin, i = 0; k < n; ++k)
+    if (data.use_acc(k) && i++ % 10 == 0) seen.emplace_back(acc0.row(k).transpose());
+  result.directions = count_directions(seen);
+
+  const CalibrationParameters theta0 = pack_calibration(start.calibration.D, start.calibration.b);
+  const LikelihoodEvaluation at_start =
+      evaluate_likelihood(data, theta0, options.solver.derivatives);
+  result.initial_cost = at_start.cost;
+  result.condition = scaled_condition(at_start.fisher);
+  auto ill_conditioned = [&](double condition) {
+    std::ostringstream msg;
+    msg << "the calibration is not determined by this recording: gravity was seen in "
+        << result.directions << " well-spread direction(s) (at least " << kMinDirections
+        << " are needed) and the condition number of the problem is " << condition
+        << " (limit " << options.max_condition
+        << "). Fix: record again and turn the sensor so that each axis points up and down at "
+           "least once (six still poses, or a full turn about each axis).";
+    result.status = CalibrationStatus::kIllConditioned;
+    result.message = msg.str();
+  };
+  if (!std::isfinite(at_start.cost) || result.updates < 12 ||
+      !(result.condition <= options.max_condition)) {
+    ill_conditioned(result.condition);
+    result.calibration = start.calibration;
+    return result;
+  }
+
+  const GaussNewtonResult gn = maximum_likelihood(data, theta0, options.solver);
+  result.calibration.D = calibration_gain(gn.theta);
+  result.calibration.b = calibration_bias(gn.theta);
+  result.calibration.unit = imu.acc_unit;
+  result.cost = gn.cost;
+  result.iterations = gn.iterations;
+  result.termination = gn.termination;
+  result.history = gn.history;
+  result.covariance = pseudo_inverse(gn.fisher);
+  result.condition = scaled_condition(gn.fisher);
+
+  // --- 4. the calibrated norms at the still poses ------------------------------------------------
+  const std::vector<Eigen::Vector3d> means = pose_means(imu.acc, poses);
+  double sum2 = 0.0, raw2 = 0.0;
+  for (std::size_t p = 0; p < poses.size(); ++p) {
+    StillPose pose{poses[p], means[p], 0.0};
+    pose.calibrated_norm_m_s2 =
+        (result.calibration.D.inverse() * (means[p] - result.calibration.b)).norm();
+    sum2 += std::pow(pose.calibrated_norm_m_s2 - g, 2);
+    raw2 += std::pow(means[p].norm() - g, 2);
+    result.poses.push_back(pose);
+  }
+  const double np = static_cast<double>(poses.size());
+  result.static_norm_rms_error_m_s2 = std::sqrt(sum2 / np);
+  result.raw_static_norm_rms_error_m_s2 = counts ? kNaN : std::sqrt(raw2 / np);
+
+  if (!(result.condition <= options.max_condition)) {
+    ill_conditioned(result.condition);
+  } else if (!gn.converged()) {
+    std::ostringstream msg;
+    msg << "the solver did not converge (" << to_string(gn.termination) << " after "
+        << gn.iterations << " iterations; the last predicted decrease was "
+        << (gn.history.empty() ? kNaN : gn.history.back().decrement)
+        << "). Fix: check that the sensor lay still in the poses, or give more iterations.";
+    result.status = CalibrationStatus::kNotConverged;
+    result.message = msg.str();
+  } else {
+    result.status = CalibrationStatus::kOk;
+  }
+  return result;
+}
+
+std::string AccCalibrationResult::brief_report() const {
+  std::ostringstream out;
+  const std::string unit = calibration.unit == AccUnit::kCounts ? "counts" : "m/s²";
+  out.precision(6);
+  out << "D [" << unit << " per m/s²]:\n";
+  for (int r = 0; r < 3; ++r)
+    out << "  " << calibration.D(r, 0) << "  " << calibration.D(r, 1) << "  " << calibration.D(r, 2)
+        << "\n";
+  out << "b_a [" << unit << "]: " << calibration.b.transpose() << "  (± " << b_std().transpose()
+      << ")\n";
+  out << "gyroscope bias [rad/s]: " << gyr_bias.transpose() << "\n";
+  out << "start: " << to_string(start) << "; samples: " << to_string(samples_used) << " ("
+      << updates << " accelerometer updates, " << directions << " directions, " << poses.size()
+      << " still poses)\n";
+  out << "cost " << initial_cost << " -> " << cost << " in " << iterations << " iterations ("
+      << to_string(termination) << "), condition " << condition << "\n";
+  out << "calibrated norm at the still poses: rms error " << static_norm_rms_error_m_s2
+      << " m/s²";
+  if (std::isfinite(raw_static_norm_rms_error_m_s2))
+    out << " (raw " << raw_static_norm_rms_error_m_s2 << ")";
+  return out.str();
+}
+
+Recording apply_calibration(const Recording& rec, const AccCalibration& calibration,
+                            const std::optional<Eigen::Vector3d>& gyr_bias,
+                            std::size_t imu_index) {
+  Recording out = rec;
+  ImuSamples& imu = out.imu(imu_index);
+  if (!imu.has_acc())
+    throw InputError("the recording has no accelerometer", where_in(rec),
+                     "apply the calibration to a recording of the same sensor");
+  if (imu.acc_unit != calibration.unit) {
+    throw InputError(std::string("the accelerometer is in ") + std::string(unit_suffix(imu.acc_unit)) +
+                         " but the calibration was made for " +
+                         std::string(unit_suffix(calibration.unit)),
+                     where_in(rec, "acc"),
+                     "apply the calibration to the raw recording of the same sensor, in the same "
+                     "unit");
+  }
+  require_finite(imu.acc, "the accelerometer", "remove or repair the sample", "acc_");
+  imu.acc = calibration.apply(imu.acc);
+  imu.acc_unit = AccUnit::kMetersPerSecond2;
+  out.provenance.notes.push_back("accelerometer calibrated: D^-1 (y - b_a) (Paper I)");
+  if (gyr_bias && imu.has_gyr()) {
+    imu.gyr = imu.gyr.rowwise() - gyr_bias->transpose();
+    out.provenance.notes.push_back("gyroscope bias of the calibration removed");
+  }
+  return out;
+}
+
+}  // namespace mova
