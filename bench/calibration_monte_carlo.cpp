@@ -81,25 +81,6 @@ mova::sim::SimulatedRecording simulate(const Draw& d, std::uint64_t seed) {
   return mova::sim::simulate(mova::sim::axis_rotations(d.q0), so);
 }
 
-// The likelihood's data as calibrate_accelerometer() built it (every sample after the rest).
-mova::CalibrationData data_of(const mova::sim::SimulatedRecording& sim,
-                              const mova::AccCalibrationResult& r, double g) {
-  const auto& rec = sim.recording;
-  const mova::Samples3 gyr = rec.imu().gyr.rowwise() - r.gyr_bias.transpose();
-  std::vector<unsigned char> used(static_cast<std::size_t>(rec.size()), 0);
-  std::fill(used.begin() + r.initial_rest.end, used.end(), 1);
-  mova::CalibrationData data = mova::make_calibration_data(
-      rec.t_s, rec.imu().acc, gyr, r.initial_rest.end, rec.size(), std::move(used), true);
-  data.acc_variance = r.acc_variance;
-  data.gyr_variance = r.gyr_variance;
-  const auto& acc = rec.imu().acc;
-  data.rest_mean_acc =
-      acc.middleRows(r.initial_rest.begin, r.initial_rest.count()).colwise().mean().transpose();
-  data.rest_count = r.initial_rest.count();
-  data.gravity_m_s2 = g;
-  return data;
-}
-
 // Mean |roll| and |pitch| errors [deg] of the filter over segment 2 against the truth: the
 // rotation that takes the estimated up direction (in sensor coordinates) to the true one, about
 // the sensor's x axis (roll) and y axis (pitch). Euler angles would do the same for small errors
@@ -152,7 +133,7 @@ RunResult monte_carlo_run(std::uint64_t seed) {
   RunResult out;
   out.ok = r.ok();
   out.iterations = r.iterations;
-  const mova::CalibrationData data = data_of(sim, r, o.gravity_m_s2);
+  const mova::CalibrationData data = mova::calibration_data(sim.recording, r, o);
   const mova::CalibrationParameters theta0 =
       mova::pack_calibration(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
   const mova::CalibrationParameters theta =
@@ -287,7 +268,7 @@ int main(int argc, char** argv) {
     const auto sim = simulate(fixed, seed * 7919ULL + static_cast<std::uint64_t>(i));
     const mova::AccCalibrationResult r = mova::calibrate_accelerometer(sim.recording, options());
     estimates[static_cast<std::size_t>(i)] = mova::pack_calibration(r.calibration.D, r.calibration.b);
-    const mova::CalibrationData data = data_of(sim, r, mova::kStandardGravity);
+    const mova::CalibrationData data = mova::calibration_data(sim.recording, r, options());
     fishers[static_cast<std::size_t>(i)] =
         mova::evaluate_likelihood(data, truth, mova::DerivativeMethod::kExact).fisher;
   });

@@ -13,6 +13,7 @@
 
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
+#include "mova/core/rotation.hpp"
 #include "mova/core/statistics.hpp"
 
 namespace mova {
@@ -179,6 +180,21 @@ int count_directions(const std::vector<Eigen::Vector3d>& vectors) {
   return static_cast<int>(centres.size());
 }
 
+// Directions of gravity in the sensor frame at every 10th accelerometer update, as the
+// gyroscope alone turns the initial rest's (calibrated with the starting point): a count that
+// does not depend on how good the starting point is elsewhere.
+int gravity_directions(const CalibrationData& data, const AccCalibration& start) {
+  const Eigen::Vector3d up0 =
+      start.D.inverse() * (data.rest_mean_acc - start.b);  // sensor frame, end of the rest
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  // sensor now → sensor at the rest
+  std::vector<Eigen::Vector3d> seen;
+  for (Eigen::Index k = data.begin, i = 0; k < data.end; ++k) {
+    q = quat_mul(q, data.gyr_increment[static_cast<std::size_t>(k)]);
+    if (data.use_acc(k) && i++ % 10 == 0) seen.push_back(rotation_matrix(q).transpose() * up0);
+  }
+  return count_directions(seen);
+}
+
 // Condition number of the Jacobi-scaled (unit-free) Fisher matrix; infinity when singular.
 double scaled_condition(const CalibrationMatrix& F) {
   const CalibrationParameters d = F.diagonal();
@@ -204,7 +220,7 @@ Location where_in(const Recording& rec, std::string column = {},
 
 // A gyroscope whose rest noise, rest mean or largest rate no rad/s MEMS gyroscope shows was
 // probably given in deg/s, mrad/s or counts under a rad/s header.
-void check_gyroscope_unit(const Recording& rec, const Samples3& gyr, const AxisStatistics& rest) {
+void check_gyroscope_unit(const Recording& rec, const AxisStatistics& rest) {
   const std::string fix =
       "check the gyroscope's unit (a header suffix _deg_s converts degrees; --gyr-unit "
       "overrides the header)";
@@ -221,6 +237,10 @@ void check_gyroscope_unit(const Recording& rec, const Samples3& gyr, const AxisS
            "not in rad/s";
     throw InputError(msg.str(), where_in(rec, "gyr", rest.begin), fix);
   }
+}
+
+// The largest rate, checked before the rest is looked for (a gyroscope in deg/s shows no rest).
+void check_gyroscope_range(const Recording& rec, const Samples3& gyr) {
   Eigen::Index k = 0;
   const double max_rate = gyr.rowwise().norm().maxCoeff(&k);
   if (max_rate > kMaxGyrRate) {
@@ -228,7 +248,9 @@ void check_gyroscope_unit(const Recording& rec, const Samples3& gyr, const AxisS
     msg << "the gyroscope reads " << max_rate
         << " rad/s, more than any consumer gyroscope measures (2000 deg/s = 34.9 rad/s): it is "
            "probably not in rad/s";
-    throw InputError(msg.str(), where_in(rec, "gyr", k), fix);
+    throw InputError(msg.str(), where_in(rec, "gyr", k),
+                     "check the gyroscope's unit (a header suffix _deg_s converts degrees; "
+                     "--gyr-unit overrides the header)");
   }
 }
 
@@ -265,6 +287,30 @@ std::vector<Eigen::Vector3d> pose_means(const Samples3& acc,
 
 }  // namespace
 
+CalibrationData calibration_data(const Recording& rec, const AccCalibrationResult& result,
+                                 const AccCalibrationOptions& options, std::size_t imu_index) {
+  const ImuSamples& imu = rec.imu(imu_index);
+  const Eigen::Index n = rec.size();
+  const StationarySegment& rest = result.initial_rest;
+  std::vector<unsigned char> used(static_cast<std::size_t>(n), 0);
+  if (result.samples_used == AccSampleSelection::kAll) {
+    std::fill(used.begin() + rest.end, used.end(), 1);
+  } else {
+    for (std::size_t p = 1; p < result.poses.size(); ++p)
+      std::fill(used.begin() + result.poses[p].segment.begin,
+                used.begin() + result.poses[p].segment.end, 1);
+  }
+  const Samples3 gyr = imu.gyr.rowwise() - result.gyr_bias.transpose();
+  CalibrationData data = make_calibration_data(rec.t_s, imu.acc, gyr, rest.end, n,
+                                               std::move(used), options.gyr_midpoint);
+  data.acc_variance = result.acc_variance;
+  data.gyr_variance = result.gyr_variance;
+  data.rest_mean_acc = imu.acc.middleRows(rest.begin, rest.count()).colwise().mean().transpose();
+  data.rest_count = rest.count();
+  data.gravity_m_s2 = options.gravity_m_s2;
+  return data;
+}
+
 AccCalibrationResult calibrate_accelerometer(const Recording& rec,
                                              const AccCalibrationOptions& options,
                                              std::size_t imu_index) {
@@ -283,6 +329,7 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   }
   require_finite(imu.acc, "the accelerometer", "remove or repair the sample", "acc_");
   require_finite(imu.gyr, "the gyroscope", "remove or repair the sample", "gyr_");
+  check_gyroscope_range(rec, imu.gyr);
   const double g = options.gravity_m_s2;
   const Eigen::Index n = rec.size();
 
@@ -314,7 +361,7 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
       gyroscope_bias(imu.gyr, result.initial_rest.begin, result.initial_rest.end);
   const AxisStatistics acc_rest =
       axis_statistics(imu.acc, result.initial_rest.begin, result.initial_rest.end);
-  check_gyroscope_unit(rec, imu.gyr, gyr_rest);
+  check_gyroscope_unit(rec, gyr_rest);
   result.gyr_bias = gyr_rest.mean;
   result.gyr_variance = gyr_rest.variance;
   result.acc_variance = acc_rest.variance.cwiseMax(1e-12 * acc_rest.mean.squaredNorm());
@@ -358,15 +405,25 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
                             ? (still_available ? AccSampleSelection::kStill : AccSampleSelection::kAll)
                             : options.samples;
 
+  for (const auto& pose : poses) {
+    StillPose still;
+    still.segment = pose;
+    result.poses.push_back(still);
+  }
+  const CalibrationData data = calibration_data(rec, result, options, imu_index);
+  result.updates = data.update_count();
+  result.directions = gravity_directions(data, start.calibration);
+
   // Without enough poses but with every sample trusted to be gravity alone (a turn on a fixed
   // axis), those samples lie on the same ellipsoid: fit it to their means over ~0.05 s, so that
   // a large gain or misalignment does not lead Gauss–Newton from D = I into a wrong minimum.
+  // Only when gravity swept enough directions: otherwise the points do not define an ellipsoid.
   if (options.initialise_from_poses && result.samples_used == AccSampleSelection::kAll &&
-      start.kind != CalibrationStart::kEllipsoid) {
+      start.kind != CalibrationStart::kEllipsoid && result.directions >= kMinDirections) {
     const Eigen::Index block =
         std::max<Eigen::Index>(1, std::llround(0.05 * static_cast<double>(n) / rec.duration_s()));
     std::vector<Eigen::Vector3d> means;
-    for (Eigen::Index k = result.initial_rest.end; k + block <= n; k += block)
+    for (Eigen::Index k = data.begin; k + block <= n; k += block)
       means.emplace_back(imu.acc.middleRows(k, block).colwise().mean().transpose());
     if (auto fit = fit_quadric(means, CalibrationStart::kEllipsoid, g)) {
       start = *fit;
@@ -377,29 +434,6 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   }
 
   // --- 3. the likelihood and its maximum --------------------------------------------------------
-  std::vector<unsigned char> used(static_cast<std::size_t>(n), 0);
-  const Eigen::Index begin = result.initial_rest.end;
-  if (result.samples_used == AccSampleSelection::kAll) {
-    std::fill(used.begin() + begin, used.end(), 1);
-  } else {
-    for (std::size_t p = 1; p < poses.size(); ++p)
-      std::fill(used.begin() + poses[p].begin, used.begin() + poses[p].end, 1);
-  }
-  CalibrationData data = make_calibration_data(rec.t_s, imu.acc, gyr, begin, n, std::move(used),
-                                               options.gyr_midpoint);
-  data.acc_variance = result.acc_variance;
-  data.gyr_variance = result.gyr_variance;
-  data.rest_mean_acc = acc_rest.mean;
-  data.rest_count = acc_rest.count;
-  data.gravity_m_s2 = g;
-  result.updates = data.update_count();
-
-  std::vector<Eigen::Vector3d> seen;  // gravity as the starting point sees it, every 10th update
-  const Samples3 acc0 = start.calibration.apply(imu.acc);
-  for (Eigen::Index k = begin, i = 0; k < n; ++k)
-    if (data.use_acc(k) && i++ % 10 == 0) seen.emplace_back(acc0.row(k).transpose());
-  result.directions = count_directions(seen);
-
   const CalibrationParameters theta0 = pack_calibration(start.calibration.D, start.calibration.b);
   const LikelihoodEvaluation at_start =
       evaluate_likelihood(data, theta0, options.solver.derivatives);
@@ -438,12 +472,12 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   const std::vector<Eigen::Vector3d> means = pose_means(imu.acc, poses);
   double sum2 = 0.0, raw2 = 0.0;
   for (std::size_t p = 0; p < poses.size(); ++p) {
-    StillPose pose{poses[p], means[p], 0.0};
+    StillPose& pose = result.poses[p];
+    pose.mean_acc = means[p];
     pose.calibrated_norm_m_s2 =
         (result.calibration.D.inverse() * (means[p] - result.calibration.b)).norm();
     sum2 += std::pow(pose.calibrated_norm_m_s2 - g, 2);
     raw2 += std::pow(means[p].norm() - g, 2);
-    result.poses.push_back(pose);
   }
   const double np = static_cast<double>(poses.size());
   result.static_norm_rms_error_m_s2 = std::sqrt(sum2 / np);

@@ -155,6 +155,15 @@ struct AccCalibrationResult {
                                                            const AccCalibrationOptions& options = {},
                                                            std::size_t imu_index = 0);
 
+/// @brief The likelihood's data as calibrate_accelerometer() built it for `result` (its rest,
+///        gyroscope bias, noise and accelerometer samples), to evaluate the likelihood at other
+///        parameters (the Cramér–Rao bound at the truth) or to run the filter.
+/// @param rec, options, imu_index as given to calibrate_accelerometer()
+[[nodiscard]] CalibrationData calibration_data(const Recording& rec,
+                                               const AccCalibrationResult& result,
+                                               const AccCalibrationOptions& options = {},
+                                               std::size_t imu_index = 0);
+
 /// @brief A copy of the recording with the calibration applied: the accelerometer becomes
 ///        D⁻¹(y − b_a) in m/s², and the gyroscope loses `gyr_bias` when one is given.
 /// @throws mova::InputError when the accelerometer's unit is not the calibration's
