@@ -85,7 +85,7 @@ void bind_calibration(py::module_& m) {
       "calibrate_accelerometer",
       [](const py::object& recording, double gravity_m_s2,
          std::optional<std::pair<double, double>> stationary, const std::string& samples,
-         bool fd, bool from_identity, bool gyr_midpoint,
+         bool fd, bool from_identity, bool gyr_midpoint, double gyr_scale_uncertainty,
          int max_iterations) {
         AccCalibrationOptions o;
         o.gravity_m_s2 = gravity_m_s2;
@@ -94,6 +94,7 @@ void bind_calibration(py::module_& m) {
         o.solver.derivatives = fd ? DerivativeMethod::kFiniteDifference : DerivativeMethod::kExact;
         o.initialise_from_poses = !from_identity;
         o.gyr_midpoint = gyr_midpoint;
+        o.gyr_scale_uncertainty = gyr_scale_uncertainty;
         o.solver.max_iterations = max_iterations;
         const Recording rec = from_object(recording);
         AccCalibrationResult r;
@@ -106,6 +107,7 @@ void bind_calibration(py::module_& m) {
       py::arg("recording"), py::arg("gravity_m_s2") = kStandardGravity,
       py::arg("stationary") = py::none(), py::arg("samples") = "auto", py::arg("fd") = false,
       py::arg("from_identity") = false, py::arg("gyr_midpoint") = false,
+      py::arg("gyr_scale_uncertainty") = AccCalibrationOptions{}.gyr_scale_uncertainty,
       py::arg("max_iterations") = 50,
       "Accelerometer calibration through the EKF (Paper I): a dict with D, b, gyro_bias,\n"
       "Sigma_acc, Sigma_gyr, covariance, iterations, cost, converged, static_norm_rms_error\n"

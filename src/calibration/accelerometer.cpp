@@ -54,6 +54,8 @@ void AccCalibrationOptions::validate() const {
     throw ConfigError("gravity must be positive and finite [m/s²]. Fix: e.g. 9.81.");
   if (initial_rest && !(initial_rest->end_s > initial_rest->begin_s))
     throw ConfigError("the initial rest must end after it begins. Fix: give T0:T1 with T0 < T1.");
+  if (!(gyr_scale_uncertainty >= 0.0) || !std::isfinite(gyr_scale_uncertainty))
+    throw ConfigError("gyr_scale_uncertainty must be finite and ≥ 0. Fix: e.g. 0.01.");
   if (!(max_condition > 1.0))
     throw ConfigError("max_condition must be greater than 1. Fix: e.g. 1e10.");
   stationary.validate();
@@ -308,6 +310,7 @@ CalibrationData calibration_data(const Recording& rec, const AccCalibrationResul
   data.rest_mean_acc = imu.acc.middleRows(rest.begin, rest.count()).colwise().mean().transpose();
   data.rest_count = rest.count();
   data.gravity_m_s2 = options.gravity_m_s2;
+  data.gyr_scale_uncertainty = options.gyr_scale_uncertainty;
   return data;
 }
 

@@ -50,6 +50,7 @@ class CalibrationFilter {
   bool step(Eigen::Index k, Innovation<T>& out) {
     time_update(k);
     if (!data_.use_acc(k)) return false;
+    P_.diagonal().array() += T(data_.scale_variance(k));
     measurement_update(data_.acc.row(k).transpose(), out);
     return true;
   }
@@ -71,50 +72,59 @@ class CalibrationFilter {
     return quat_mul(Quat<T>(T(0), T(1), T(0), T(0)), to_down);
   }
 
-  // (5.1): q̃ ← q̃ ⊙ exp_q(T/2 ω), P ← P + G Σ_ω Gᵀ with G = T R(q̃).
+  // (5.1): q̃ ← q̃ ⊙ exp_q(T/2 ω), P ← P + G Σ_ω Gᵀ with G = T R(q̃). R(q̃) is kept for the
+  // measurement update that follows.
   void time_update(Eigen::Index k) {
     const double dt = data_.dt(k);
+    if (dt > 0.0) q_ = quat_mul(q_, data_.gyr_increment[static_cast<std::size_t>(k)].template cast<T>());
+    R_ = rotation_matrix(q_);
     if (dt <= 0.0) return;
-    q_ = quat_mul(q_, data_.gyr_increment[static_cast<std::size_t>(k)].template cast<T>());
-    const Mat3T R = rotation_matrix(q_);
-    const Eigen::Vector3d var = data_.gyr_variance * (dt * dt);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j <= i; ++j) {
-        const T v = R(i, 0) * R(j, 0) * var(0) + R(i, 1) * R(j, 1) * var(1) +
-                    R(i, 2) * R(j, 2) * var(2);
-        P_(i, j) += v;
-        if (j != i) P_(j, i) += v;
-      }
+    const Eigen::Vector3d std_dt = data_.gyr_variance.cwiseSqrt() * dt;
+    const Mat3T G = R_ * std_dt.cast<T>().asDiagonal();  // G Σ_ω^½
+    add_lower_product(G, G, T(1), P_);
   }
 
   // (5.3): ŷ = D R(q̃)ᵀ g_up + b_a, H = D R(q̃)ᵀ [g_up×] = g D [R̃ᵀe_y, −R̃ᵀe_x, 0]: the third
-  // column is zero (rotation about the vertical is not seen), so only P's top-left 2×2 enters S.
+  // column is zero (rotation about the vertical is not seen), so only P's first two columns
+  // enter. With M the two non-zero columns of H and U = P Hᵀ: S = M P₂ Mᵀ + Σ_a (P₂ the
+  // top-left 2×2 block, whose product with Mᵀ is U's first two rows), K = U S⁻¹,
+  // η̂ = K e, P ← P − K Uᵀ.
   void measurement_update(const Eigen::Vector3d& y, Innovation<T>& out) {
-    const double g = data_.gravity_m_s2;
-    const Mat3T R = rotation_matrix(q_);
-    Eigen::Matrix<T, 3, 2> M;  // the non-zero columns of H
-    M.col(0) = D_ * (R.row(1).transpose() * T(g));
-    M.col(1) = D_ * (R.row(0).transpose() * T(-g));
-    const Vec3T y_hat = D_ * (R.row(2).transpose() * T(g)) + b_;
-    out.e = y.cast<T>() - y_hat;
-    const Eigen::Matrix<T, 3, 2> MP = M * P_.template topLeftCorner<2, 2>();
-    out.S = MP * M.transpose();
+    const T g(data_.gravity_m_s2);
+    Eigen::Matrix<T, 3, 2> M;
+    M.col(0) = D_ * (R_.row(1).transpose() * g);
+    M.col(1) = D_ * (R_.row(0).transpose() * -g);
+    out.e = y.cast<T>() - (D_ * (R_.row(2).transpose() * g) + b_);
+    Mat3T U;
+    U.template topRows<2>() = P_.template topLeftCorner<2, 2>() * M.transpose();
+    U.row(2) = P_.template block<1, 2>(2, 0) * M.transpose();
+    out.S = Mat3T::Zero();
+    add_lower_product(M, U.template topRows<2>().transpose(), T(1), out.S);
     out.S.diagonal() += data_.acc_variance.cast<T>();
-    // U = P Hᵀ; K = U S⁻¹; P ← P − U S⁻¹ Uᵀ; η̂ = K e.
-    const Mat3T U = P_.template leftCols<2>() * M.transpose();
-    const Mat3T S_inv = out.S.inverse();
-    const Mat3T K = U * S_inv;
+    const Mat3T K = U * out.S.inverse();
     const Vec3T eta = K * out.e;
-    P_ -= K * U.transpose();
-    P_ = (P_ + P_.transpose()) * T(0.5);
+    add_lower_product(K, U, T(-1), P_);
     // Relinearise: q̃ ← exp_q(η̂/2) ⊙ q̃, η̂ ← 0.
     q_ = normalize(quat_mul(exp_q<T>(eta * T(0.5)), q_));
+  }
+
+  // X ← X + s A Bᵀ for a symmetric result: the lower triangle is computed and mirrored.
+  template <typename A, typename B>
+  static void add_lower_product(const A& a, const B& b, const T& s, Mat3T& X) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j <= i; ++j) {
+        T v = a(i, 0) * b(j, 0);
+        for (int c = 1; c < a.cols(); ++c) v += a(i, c) * b(j, c);
+        X(i, j) += s * v;
+        if (j != i) X(j, i) = X(i, j);
+      }
   }
 
   const CalibrationData& data_;
   Mat3T D_;
   Vec3T b_;
   Quat<T> q_;
+  Mat3T R_ = Mat3T::Identity();  // R(q̃) after the last time update
   Mat3T P_;
 };
 

@@ -60,6 +60,14 @@ CalibrationData make_calibration_data(const Eigen::VectorXd& t_s, const Samples3
     d.gyr_increment[static_cast<std::size_t>(k)] = exp_q<double>(w * (0.5 * dt));
   }
   d.acc_used = std::move(acc_used);
+  d.turn_since_update_rad = Eigen::VectorXd::Zero(n);
+  Eigen::Quaterniond turn = Eigen::Quaterniond::Identity();
+  for (Eigen::Index k = begin; k < end; ++k) {
+    turn = quat_mul(turn, d.gyr_increment[static_cast<std::size_t>(k)]);
+    if (d.acc_used[static_cast<std::size_t>(k)] == 0) continue;
+    d.turn_since_update_rad(k) = 2.0 * log_q(turn).norm();
+    turn = Eigen::Quaterniond::Identity();
+  }
   d.begin = begin;
   d.end = end;
   return d;
@@ -89,15 +97,21 @@ class Accumulator {
     const Eigen::LLT<Eigen::Matrix3d> llt(S);
     if (llt.info() != Eigen::Success) return false;
     const Eigen::Matrix3d L = llt.matrixL();
-    const auto Lt = L.triangularView<Eigen::Lower>();
-    const Eigen::Vector3d r = Lt.solve(e);
+    Eigen::Matrix3d L_inv = Eigen::Matrix3d::Zero();  // lower triangular
+    for (int i = 0; i < 3; ++i) {
+      L_inv(i, i) = 1.0 / L(i, i);
+      for (int j = 0; j < i; ++j) {
+        double v = 0.0;
+        for (int k = j; k < i; ++k) v -= L(i, k) * L_inv(k, j);
+        L_inv(i, j) = v / L(i, i);
+      }
+    }
+    const Eigen::Vector3d r = L_inv * e;
     cost_ += 0.5 * r.squaredNorm() + L.diagonal().array().log().sum();
-    Eigen::Matrix<double, 9, kParams>& rows = block_[static_cast<std::size_t>(fill_)];
-    rows.topRows<3>() = Lt.solve(de);
+    auto rows = buffer_.middleRows<9>(9 * fill_);
+    rows.topRows<3>().noalias() = L_inv * de;
     for (int i = 0; i < kParams; ++i) {
-      const Eigen::Matrix3d Si = dS.col(i).reshaped(3, 3);
-      const Eigen::Matrix3d A = Lt.solve(Si);
-      const Eigen::Matrix3d M = Lt.solve(A.transpose());  // L⁻¹ S_i L⁻ᵀ (S_i symmetric)
+      const Eigen::Matrix3d M = L_inv * dS.col(i).reshaped(3, 3) * L_inv.transpose();
       gradient_(i) += r.dot(rows.col(i).head<3>()) - 0.5 * r.dot(M * r) + 0.5 * M.trace();
       constexpr double kHalfSqrt2 = 0.70710678118654752440;
       rows(3, i) = M(0, 0) * kHalfSqrt2;
@@ -123,19 +137,18 @@ class Accumulator {
   }
 
  private:
-  static constexpr int kBlock = 32;
+  static constexpr int kBlock = 64;  // updates per product of the Fisher factor
   void flush() {
-    for (int b = 0; b < fill_; ++b) {
-      fisher_.selfadjointView<Eigen::Lower>().rankUpdate(
-          block_[static_cast<std::size_t>(b)].transpose());
-    }
+    if (fill_ == 0) return;
+    fisher_.selfadjointView<Eigen::Lower>().rankUpdate(buffer_.topRows(9 * fill_).transpose());
     fill_ = 0;
   }
 
   double cost_ = 0.0;
   CalibrationParameters gradient_ = CalibrationParameters::Zero();
   CalibrationMatrix fisher_ = CalibrationMatrix::Zero();
-  std::array<Eigen::Matrix<double, 9, kParams>, kBlock> block_{};
+  Eigen::Matrix<double, Eigen::Dynamic, kParams> buffer_ =
+      Eigen::Matrix<double, Eigen::Dynamic, kParams>::Zero(9 * kBlock, kParams);
   int fill_ = 0;
   Eigen::Index updates_ = 0;
 };

@@ -71,7 +71,7 @@ TEST(CalibrationLikelihood, FiniteDifferencesAgreeWithTheJets) {
   const LikelihoodEvaluation exact = evaluate_likelihood(data, theta, DerivativeMethod::kExact);
   const LikelihoodEvaluation fd =
       evaluate_likelihood(data, theta, DerivativeMethod::kFiniteDifference);
-  EXPECT_DOUBLE_EQ(exact.cost, fd.cost);
+  EXPECT_NEAR(exact.cost, fd.cost, 1e-12 * std::abs(fd.cost));
   EXPECT_EQ(exact.updates, fd.updates);
   EXPECT_LT((exact.gradient - fd.gradient).norm(), 1e-6 * exact.gradient.norm());
   EXPECT_LT((exact.fisher - fd.fisher).norm(), 1e-6 * exact.fisher.norm());

@@ -5,6 +5,7 @@
 #include <zlib.h>
 
 #include <array>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -546,6 +547,105 @@ TEST(Cli, TremorOfAnAccelerometerOnlyPhoneRecordingGivesTheSpectra) {
   EXPECT_TRUE(j["spectral"]["gyr_x"].is_null());
   EXPECT_GT(j["spectral"]["acc_z"]["power"].get<double>(), 0.0);
   EXPECT_NE(run.out.find("no gyroscope"), std::string::npos);
+}
+
+
+TEST(Cli, CalibrateAndApplyTheCalibration) {
+  const test::TempDir dir;
+  const fs::path rec = dir / "poses.csv";
+  ASSERT_EQ(mova("simulate poses --no-truth -o " + quoted(rec), dir).exit_code, 0);
+  const fs::path cal = dir / "cal.json";
+  CliRun run = mova("calibrate " + quoted(rec) + " --json " + quoted(cal), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("newton-decrement"), std::string::npos) << run.out;
+  const nlohmann::json j = read_json(cal);
+  for (const char* key : {"D", "b", "gyro_bias", "Sigma_acc", "Sigma_gyr", "covariance",
+                          "iterations", "cost", "converged", "static_norm_rms_error"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["acc_unit"], "m_s2");
+  EXPECT_EQ(j["covariance"].size(), 12u);
+  EXPECT_EQ(j["samples"], "still");
+  EXPECT_LT(j["static_norm_rms_error"].get<double>(), 0.003);
+  // The MEMS model's gains are within 1 % of one.
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(j["D"][i][i].get<double>(), 1.0, 0.011);
+
+  const fs::path out = dir / "calibrated.csv";
+  run = mova("apply-calibration " + quoted(rec) + " " + quoted(cal) + " -o " + quoted(out), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(mova("info " + quoted(out) + " --json " + quoted(dir / "info.json"), dir).exit_code, 0);
+  EXPECT_EQ(read_json(dir / "info.json")["samples"], 8901);
+
+  // The same with finite differences: the same result.
+  const fs::path cal_fd = dir / "cal_fd.json";
+  ASSERT_EQ(mova("calibrate " + quoted(rec) + " --fd --json " + quoted(cal_fd), dir).exit_code, 0);
+  const nlohmann::json k = read_json(cal_fd);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(k["b"][i].get<double>(), j["b"][i].get<double>(), 1e-9);
+}
+
+TEST(Cli, CalibrateRefusesWhatItCannotDetermine) {
+  const test::TempDir dir;
+  const fs::path cal = dir / "cal.json";
+  // Never turned: bad input, exit 2.
+  const fs::path still = dir / "still.csv";
+  ASSERT_EQ(mova("simulate static --duration 20 -o " + quoted(still), dir).exit_code, 0);
+  CliRun run = mova("calibrate " + quoted(still) + " --json " + quoted(cal), dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("never turned"), std::string::npos) << run.err;
+  // Still poses that all face the same way (the pauses of the rotations scenario): exit 1 with
+  // the condition number, and no file.
+  const fs::path rotations = dir / "rotations.csv";
+  ASSERT_EQ(mova("simulate rotations -o " + quoted(rotations), dir).exit_code, 0);
+  run = mova("calibrate " + quoted(rotations) + " --samples still --json " + quoted(cal), dir);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("condition number"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(cal));
+  // A bad interval and a bad calibration file.
+  run = mova("calibrate " + quoted(rotations) + " --stationary 5", dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("T0:T1"), std::string::npos) << run.err;
+  write_text(dir / "bad.json", "{\"D\": [[1, 0, 0]]}");
+  run = mova("apply-calibration " + quoted(rotations) + " " + quoted(dir / "bad.json") + " -o " +
+                 quoted(dir / "out.csv"),
+             dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("lacks a field"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(dir / "out.csv"));
+}
+
+TEST(Cli, CalibrateTheImuTkRecordingWithItsGyroscopeFromAnotherFile) {
+  MOVA_REQUIRE_DATA("calib/imu_tk_xsens");
+  const test::TempDir dir;
+  const fs::path data = test::shared_data_dir() / "calib" / "imu_tk_xsens";
+  const fs::path cal = dir / "cal.json";
+  CliRun run = mova("calibrate " + quoted(data / "xsens_acc_gyro.csv") + " --gyro " +
+                        quoted(data / "xsens_gyro_radps_imutk_calibrated.csv") +
+                        " --gravity 9.81744 --json " + quoted(cal),
+                    dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = read_json(cal);
+  EXPECT_EQ(j["acc_unit"], "counts");
+  // imu_tk's bias (33124.2, 33275.2, 32364.4) counts; issue target 5 counts.
+  const double b_ref[3] = {33124.2, 33275.2, 32364.4};
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(j["b"][i].get<double>(), b_ref[i], 1.0);
+  EXPECT_LT(j["static_norm_rms_error"].get<double>(), 0.0015);
+  // Without --gyro the gyroscope is in counts: refused, exit 2.
+  run = mova("calibrate " + quoted(data / "xsens_acc_gyro.csv"), dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("raw counts"), std::string::npos) << run.err;
+  // Applied, the calibrated accelerometer of the first rest reads |g|.
+  const fs::path out = dir / "calibrated.csv";
+  run = mova("apply-calibration " + quoted(data / "xsens_acc_gyro.csv") + " " + quoted(cal) +
+                 " -o " + quoted(out) + " --keep-gyro-bias",
+             dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_EQ(mova("stats " + quoted(out) + " --from 1 --to 50 --json " + quoted(dir / "s.json"), dir)
+                .exit_code,
+            0);
+  const nlohmann::json s = read_json(dir / "s.json");
+  double n2 = 0.0;
+  for (int i = 0; i < 3; ++i) n2 += std::pow(s["imus"][0]["acc"]["mean"][i].get<double>(), 2);
+  EXPECT_NEAR(std::sqrt(n2), 9.81744, 0.003);
 }
 
 }  // namespace

@@ -72,6 +72,13 @@ struct AccCalibrationOptions {
   /// Integrate the mean rate of the two samples that bound each step (exact to second order
   /// for an instantaneous rate, as simulated), rather than the current sample (the thesis).
   bool gyr_midpoint = false;
+  /// [-] relative gyroscope scale and misalignment uncertainty, ≥ 0 (CalibrationData): a MEMS
+  /// gyroscope's gain and axes are off by 0.1–3 %, which across a 90° turn between two poses
+  /// is up to a degree, far more than its white noise explains; the likelihood would bend D to
+  /// explain it. 0 is the thesis' model. Larger values weaken what the turns say about the
+  /// rotation of D (more iterations); 0.003 removes the bias for the simulated MEMS phone
+  /// (1 % gain errors) and leaves the imu_tk result as it is.
+  double gyr_scale_uncertainty = 0.003;
   /// Still-pose detector. Its mean-rate limit is not applied (the gyroscope bias is unknown
   /// until the rest is found, up to 1 rad/s in the thesis' Monte Carlo): the accelerometer's
   /// spread rejects a steady rotation instead.

@@ -47,6 +47,13 @@ struct CalibrationData {
   /// N increments exp_q(dt_k/2 · ω_k) of the bias-corrected gyroscope, (5.1)
   std::vector<Eigen::Quaterniond> gyr_increment;
   std::vector<unsigned char> acc_used;  ///< N, 1 where the accelerometer update is made
+  /// N, [rad] at each update, the angle the gyroscope turned since the previous update (or the
+  /// start of segment 2); 0 elsewhere
+  Eigen::VectorXd turn_since_update_rad;
+  /// [-] relative gyroscope scale and misalignment uncertainty k, ≥ 0: before each update the
+  /// tilt variance grows by (k · turn)², the error a gain or axis error of that size leaves
+  /// after the turn. 0 is the thesis' model (white rate noise only).
+  double gyr_scale_uncertainty = 0.0;
   Eigen::Index begin = 0;           ///< first sample of segment 2
   Eigen::Index end = 0;             ///< one past the last sample of segment 2
   Eigen::Vector3d acc_variance = Eigen::Vector3d::Ones();  ///< diag Σ_a [unit²], from the rest
@@ -59,6 +66,11 @@ struct CalibrationData {
     return acc_used[static_cast<std::size_t>(k)] != 0;
   }
   [[nodiscard]] double dt(Eigen::Index k) const { return dt_s(k); }
+  /// [rad²] the variance the gyroscope's scale uncertainty adds before the update at k
+  [[nodiscard]] double scale_variance(Eigen::Index k) const {
+    const double s = gyr_scale_uncertainty * turn_since_update_rad(k);
+    return s * s;
+  }
   /// @brief Number of accelerometer updates in segment 2.
   [[nodiscard]] Eigen::Index update_count() const;
 };
