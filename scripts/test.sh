@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Build everything and pass every test:
 #   1. Release build with warnings as errors: unit tests, SciPy oracle tests, benchmarks built
-#      (and smoke-run once), the CLI, the BROAD orientation gate (bench/broad_eval.py --check);
+#      (and smoke-run once), the CLI, the BROAD orientation gate (bench/broad_eval.py --check),
+#      the calibration Monte Carlo gate (mova_calibration_mc --check) and the tremor gates;
 #   2. the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer;
 #   3. install, then build and run examples/consumer against the installed package.
 set -euo pipefail
@@ -18,6 +19,8 @@ fi
 echo "== BROAD orientation benchmark: mova orient on its 11 trials against VQF's figures"
 "$python_exe" bench/broad_eval.py --mova build/release/apps/mova/mova \
   --variants online,smoothed,6d --check | tail -6
+echo "== Calibration: Paper I's Monte Carlo and Cramér-Rao study against the thesis' targets"
+build/release/bench/mova_calibration_mc --runs 200 --crlb-runs 100 --check | tail -3
 echo "== Tremor: severity recovered on the simulated task; CloudUPDRS spectra vs UPDRS scores"
 PYTHONPATH=build/release/python "$python_exe" bench/tremor_sim_eval.py --seeds 5 --check | tail -2
 PYTHONPATH=build/release/python "$python_exe" bench/cloudupdrs_eval.py | grep -E "^tremor items|within one task"

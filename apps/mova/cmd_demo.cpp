@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "command.hpp"
+#include "mova/calibration/accelerometer.hpp"
 #include "mova/core/allan.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/stationary.hpp"
@@ -262,6 +263,60 @@ nlohmann::json tremor_stage(std::uint64_t seed, const fs::path& output_dir) {
             << " --labels \"DBS off,DBS on\" --hand right,left\n";
   return out;
 }
+// Stage 6: Paper I on a simulated phone with a poorly calibrated accelerometer: the
+// calibration routine (rest, then twelve poses), then the same phone in hand motion, its
+// inclination with the raw and the calibrated accelerometer.
+nlohmann::json calibration_stage(std::uint64_t seed) {
+  heading(
+      "6. Accelerometer calibration through the EKF (Paper I): a phone whose accelerometer is off "
+      "by 3 % gain, 1° axes and 0.3-0.4 m/s² bias");
+  sim::SimulationOptions options;
+  options.seed = seed;
+  options.with_mag = false;
+  options.sensor.acc.gain << 1.03, 0.012, -0.008, -0.015, 0.97, 0.018, 0.01, -0.02, 1.02;
+  options.sensor.acc.bias << 0.25, -0.30, 0.40;
+  const std::vector<Eigen::Quaterniond> cal_poses = sim::calibration_poses();
+  std::vector<Eigen::Quaterniond> poses{cal_poses.front()};  // a long first rest
+  poses.insert(poses.end(), cal_poses.begin(), cal_poses.end());
+  const sim::SimulatedRecording routine = sim::simulate(sim::pose_sequence(poses), options);
+  const AccCalibrationResult r = calibrate_accelerometer(routine.recording);
+  if (!r.ok()) throw CommandFailure("demo calibration failed: " + r.message);
+  const Eigen::Matrix3d& D = options.sensor.acc.gain;
+  std::cout << "  " << r.iterations << " Gauss-Newton iterations from the ellipsoid fit of "
+            << r.poses.size() << " still poses\n";
+  std::cout << "  b_a   true " << vec3(options.sensor.acc.bias, 4) << "  estimated "
+            << vec3(r.calibration.b, 4) << " m/s²\n";
+  std::cout << "  gains true " << vec3(D.diagonal(), 4) << "  estimated "
+            << vec3(r.calibration.D.diagonal(), 4) << "\n";
+  std::cout << "  norm at the still poses: rms error " << fixed(r.raw_static_norm_rms_error_m_s2, 4)
+            << " m/s² raw -> " << fixed(r.static_norm_rms_error_m_s2, 4) << " calibrated\n";
+
+  // The same phone, later, in the hand: orientation with the raw and the calibrated accelerometer.
+  sim::RandomMotionOptions motion;
+  motion.duration_s = 60.0;
+  options.seed = seed + 1;
+  const sim::SimulatedRecording use = sim::simulate(
+      sim::random_motion(quat_from_euler<double>(Eigen::Vector3d(0.2, -0.3, 0.5)), motion, seed),
+      options);
+  OrientationOptions o;
+  o.magnetometer = MagnetometerUse::kNone;
+  const OrientationErrors raw =
+      orientation_errors(estimate_orientation(use.recording, o).q_ns, use.truth.q_ns);
+  const Recording calibrated = apply_calibration(use.recording, r.calibration, std::nullopt);
+  const OrientationErrors cal =
+      orientation_errors(estimate_orientation(calibrated, o).q_ns, use.truth.q_ns);
+  std::cout << "  60 s of hand motion, 6D filter: inclination RMSE " << fixed(raw.inclination_rmse_deg, 2)
+            << "° raw -> " << fixed(cal.inclination_rmse_deg, 2) << "° calibrated\n";
+  return {{"iterations", r.iterations},
+          {"b_true", to_json(options.sensor.acc.bias)},
+          {"b", to_json(r.calibration.b)},
+          {"D_true", to_json(D)},
+          {"D", to_json(r.calibration.D)},
+          {"static_norm_rms_error_raw", r.raw_static_norm_rms_error_m_s2},
+          {"static_norm_rms_error", r.static_norm_rms_error_m_s2},
+          {"inclination_rmse_deg_raw", raw.inclination_rmse_deg},
+          {"inclination_rmse_deg_calibrated", cal.inclination_rmse_deg}};
+}
 
 struct DemoCommand {
   fs::path output_dir = "mova-demo";
@@ -282,6 +337,7 @@ struct DemoCommand {
     out["phone"] = phone_stage(find_sample_data(data_dir));
     out["orientation"] = orientation_stage(seed);
     out["tremor"] = tremor_stage(seed, output_dir);
+    out["calibration"] = calibration_stage(seed);
     const fs::path summary = output_dir / "demo.json";
     io::write_json(summary, out);
     std::cout << "\nresults: " << summary.string() << "\n";
