@@ -24,21 +24,9 @@ AccSampleSelection parse_samples(const std::string& s) {
   throw ConfigError("samples must be 'auto', 'all' or 'still', not '" + s + "'.");
 }
 
-std::string status_name(CalibrationStatus s) {
-  switch (s) {
-    case CalibrationStatus::kOk:
-      return "ok";
-    case CalibrationStatus::kNotConverged:
-      return "not-converged";
-    case CalibrationStatus::kIllConditioned:
-      return "ill-conditioned";
-  }
-  return "unknown";
-}
-
 py::dict result_dict(const AccCalibrationResult& r) {
   py::dict d;
-  d["status"] = status_name(r.status);
+  d["status"] = to_string(r.status);
   d["message"] = r.message;
   d["acc_unit"] = std::string(unit_suffix(r.calibration.unit));
   d["D"] = Eigen::Matrix3d(r.calibration.D);
@@ -52,7 +40,9 @@ py::dict result_dict(const AccCalibrationResult& r) {
   d["iterations"] = r.iterations;
   d["cost"] = r.cost;
   d["initial_cost"] = r.initial_cost;
-  d["converged"] = r.ok();
+  d["converged"] = r.termination == Termination::kNewtonDecrement;
+  d["mean_normalized_innovation"] = r.mean_normalized_innovation;
+  d["pose_directions"] = r.pose_directions;
   d["termination"] = to_string(r.termination);
   d["condition"] = r.condition;
   d["static_norm_rms_error"] = r.static_norm_rms_error_m_s2;
@@ -112,7 +102,8 @@ void bind_calibration(py::module_& m) {
       "Accelerometer calibration through the EKF (Paper I): a dict with D, b, gyro_bias,\n"
       "Sigma_acc, Sigma_gyr, covariance, iterations, cost, converged, static_norm_rms_error\n"
       "(the names of `mova calibrate --json`), and status: 'ok', 'not-converged' or\n"
-      "'ill-conditioned' (then message says why and D, b are only the starting point).\n"
+      "'ill-conditioned' (then D, b are only the starting point) or 'inconsistent'; message says\n"
+      "why.\n"
       "stationary=(t0, t1) gives the initial rest [s]; samples: 'auto', 'all', 'still'.");
   m.def(
       "apply_calibration",

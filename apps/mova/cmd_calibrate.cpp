@@ -78,7 +78,11 @@ nlohmann::json calibration_json(const AccCalibrationResult& r, const Recording& 
   out["iterations"] = r.iterations;
   out["cost"] = r.cost;
   out["initial_cost"] = r.initial_cost;
-  out["converged"] = r.ok();
+  out["status"] = to_string(r.status);
+  out["message"] = r.message;
+  out["converged"] = r.termination == Termination::kNewtonDecrement;
+  out["mean_normalized_innovation"] = r.mean_normalized_innovation;
+  out["gyro_bias_unit"] = "rad_s";
   out["termination"] = to_string(r.termination);
   out["condition"] = r.condition;
   out["static_norm_rms_error"] = r.static_norm_rms_error_m_s2;
@@ -88,6 +92,7 @@ nlohmann::json calibration_json(const AccCalibrationResult& r, const Recording& 
   out["samples"] = to_string(r.samples_used);
   out["accelerometer_updates"] = r.updates;
   out["directions"] = r.directions;
+  out["pose_directions"] = r.pose_directions;
   out["initial_rest"] = to_json(r.initial_rest);
   auto poses = nlohmann::json::array();
   for (const StillPose& p : r.poses) {
@@ -149,9 +154,9 @@ struct CalibrateCommand {
     std::cout << "in " << fixed(elapsed_s, 2) << " s ("
               << (fd ? "finite-difference" : "exact") << " derivatives)\n";
     print_notes(rec);
-    // An unconverged result is written for inspection, marked "converged": false.
+    // A result that is not trustworthy is written for inspection, with its status and message.
     write_json_if_requested(json_path, calibration_json(r, rec, gravity, elapsed_s));
-    if (r.status == CalibrationStatus::kNotConverged) throw CommandFailure(r.message);
+    if (!r.ok()) throw CommandFailure(r.message);
   }
 };
 
@@ -159,7 +164,7 @@ struct CalibrateCommand {
 struct CalibrationFile {
   AccCalibration calibration;
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();
-  bool converged = false;
+  std::string status;  // "ok" when the calibration can be used
 };
 
 CalibrationFile read_calibration(const std::filesystem::path& path) {
@@ -189,12 +194,12 @@ CalibrationFile read_calibration(const std::filesystem::path& path) {
       throw InputError("unknown acc_unit '" + unit + "' in the calibration file", where,
                        "acc_unit must be \"counts\" or \"m_s2\"");
     }
-    f.converged = j.at("converged").get<bool>();
+    f.status = j.at("status").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     throw InputError(std::string("the calibration file lacks a field or has a wrong type: ") +
                          e.what(),
                      where, "give the file written by mova calibrate --json (D 3x3, b, gyro_bias, "
-                            "acc_unit, converged)");
+                            "acc_unit, status)");
   }
   const double det = f.calibration.D.determinant();
   if (!f.calibration.D.allFinite() || !f.calibration.b.allFinite() || !(std::abs(det) > 0.0))
@@ -211,10 +216,10 @@ struct ApplyCalibrationCommand {
 
   void run() const {
     const CalibrationFile f = read_calibration(calibration_path);
-    if (!f.converged) {
-      throw ConfigError("the calibration in " + calibration_path.string() +
-                        " did not converge. Fix: calibrate again (mova calibrate) and apply a "
-                        "converged result");
+    if (f.status != "ok") {
+      throw ConfigError("the calibration in " + calibration_path.string() + " is '" + f.status +
+                        "', not usable. Fix: calibrate again (mova calibrate) and apply a result "
+                        "whose status is ok");
     }
     const Recording rec = input.read();
     const Recording out = apply_calibration(

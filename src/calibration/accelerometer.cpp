@@ -15,6 +15,7 @@
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
 #include "mova/core/statistics.hpp"
+#include "mova/io/timing.hpp"
 
 namespace mova {
 
@@ -31,6 +32,20 @@ std::string to_string(AccSampleSelection s) {
       return "all";
     case AccSampleSelection::kStill:
       return "still";
+  }
+  return "unknown";
+}
+
+std::string to_string(CalibrationStatus s) {
+  switch (s) {
+    case CalibrationStatus::kOk:
+      return "ok";
+    case CalibrationStatus::kNotConverged:
+      return "not-converged";
+    case CalibrationStatus::kIllConditioned:
+      return "ill-conditioned";
+    case CalibrationStatus::kInconsistent:
+      return "inconsistent";
   }
   return "unknown";
 }
@@ -85,6 +100,12 @@ constexpr int kMinDirections = 6;
 constexpr double kMaxRestGyrStd = 0.2;     // [rad/s]
 constexpr double kMaxRestGyrMean = 5.0;    // [rad/s]
 constexpr double kMaxGyrRate = 35.0;       // [rad/s]
+
+// A calibration that makes the norms at the still poses clearly worse than the raw ones (twice
+// as large and 0.005 m/s² more) does not fit either. The mean normalised innovation of a model
+// that fits is 1; gyroscope scale errors and small
+// motions in the poses raise it to 1–3 (imu_tk: 1.9; simulated MEMS phone: 1.0).
+constexpr double kMaxMeanNormalizedInnovation = 10.0;
 
 struct Start {
   AccCalibration calibration;
@@ -222,12 +243,20 @@ Location where_in(const Recording& rec, std::string column = {},
 
 // A gyroscope whose rest noise, rest mean or largest rate no rad/s MEMS gyroscope shows was
 // probably given in deg/s, mrad/s or counts under a rad/s header.
-void check_gyroscope_unit(const Recording& rec, const AxisStatistics& rest) {
+void check_gyroscope_unit(const Recording& rec, const AxisStatistics& rest, bool given) {
   const std::string fix =
       "check the gyroscope's unit (a header suffix _deg_s converts degrees; --gyr-unit "
       "overrides the header)";
   if (rest.std.maxCoeff() > kMaxRestGyrStd) {
     std::ostringstream msg;
+    if (given) {
+      msg << "the sensor was not at rest in the interval given for the initial rest: the "
+             "gyroscope's spread there is "
+          << rest.std.maxCoeff() << " rad/s";
+      throw InputError(msg.str(), where_in(rec, "gyr", rest.begin),
+                       "give an interval when the sensor lay still (mova info lists the still "
+                       "segments), or leave --stationary out");
+    }
     msg << "the gyroscope's noise at rest is " << rest.std.maxCoeff()
         << " rad/s, where a MEMS gyroscope shows 0.001-0.05 rad/s: it is probably not in rad/s";
     throw InputError(msg.str(), where_in(rec, "gyr", rest.begin), fix);
@@ -271,12 +300,28 @@ StationarySegment segment_of(const Recording& rec, const TimeSpan& span) {
     msg << "the initial rest " << span.begin_s << ":" << span.end_s << " s holds "
         << std::max<Eigen::Index>(0, s.end - s.begin) << " samples";
     throw InputError(msg.str(), where_in(rec),
-                     "give an interval of at least 1 s inside the recording, when the sensor lay "
+                     "give an interval of at least 10 samples inside the recording, when the sensor lay "
                      "still (mova info lists the still segments)");
   }
   s.begin_s = t(s.begin);
   s.end_s = t(s.end - 1);
   return s;
+}
+
+// Per axis, the variance of rounding to the resolution the recording shows (the smallest step
+// between two distinct readings, Δ²/12): a floor for Σ_a when the sensor at rest reads one value
+// or two (counts with ±1 of flicker).
+Eigen::Vector3d quantisation_variance(const Samples3& acc) {
+  Eigen::Vector3d out = Eigen::Vector3d::Zero();
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<double> v(acc.col(axis).data(), acc.col(axis).data() + acc.rows());
+    std::sort(v.begin(), v.end());
+    double step = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 1; i < v.size(); ++i)
+      if (v[i] > v[i - 1]) step = std::min(step, v[i] - v[i - 1]);
+    if (std::isfinite(step)) out(axis) = step * step / 12.0;
+  }
+  return out;
 }
 
 std::vector<Eigen::Vector3d> pose_means(const Samples3& acc,
@@ -333,6 +378,16 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   require_finite(imu.acc, "the accelerometer", "remove or repair the sample", "acc_");
   require_finite(imu.gyr, "the gyroscope", "remove or repair the sample", "gyr_");
   check_gyroscope_range(rec, imu.gyr);
+  const io::TimingReport timing = io::analyse_timing(rec);
+  if (!timing.gaps.empty()) {
+    const io::TimeGap& gap = timing.gaps.front();
+    std::ostringstream msg;
+    msg << "a gap of " << gap.duration_s << " s in the time stamps: the gyroscope cannot be "
+        << "integrated across it";
+    throw InputError(msg.str(), where_in(rec, {}, gap.sample),
+                     "calibrate with a recording without interruptions (or the part before or "
+                     "after the gap)");
+  }
   const double g = options.gravity_m_s2;
   const Eigen::Index n = rec.size();
 
@@ -364,10 +419,11 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
       gyroscope_bias(imu.gyr, result.initial_rest.begin, result.initial_rest.end);
   const AxisStatistics acc_rest =
       axis_statistics(imu.acc, result.initial_rest.begin, result.initial_rest.end);
-  check_gyroscope_unit(rec, gyr_rest);
+  check_gyroscope_unit(rec, gyr_rest, options.initial_rest.has_value());
   result.gyr_bias = gyr_rest.mean;
   result.gyr_variance = gyr_rest.variance;
-  result.acc_variance = acc_rest.variance.cwiseMax(1e-12 * acc_rest.mean.squaredNorm());
+  result.acc_variance = acc_rest.variance.cwiseMax(
+      quantisation_variance(imu.acc).cwiseMax(1e-12 * acc_rest.mean.squaredNorm()));
   const Samples3 gyr = imu.gyr.rowwise() - result.gyr_bias.transpose();
 
   // --- 2. starting point and still poses --------------------------------------------------------
@@ -379,6 +435,12 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   };
   Start start;
   if (options.initialise_from_poses) start = initial_guess(pose_means(imu.acc, poses_after_rest(segments)), g);
+  if (!options.initialise_from_poses && counts) {
+    throw ConfigError(
+        "the start from D = I, b = 0 (Algorithm 1) needs an accelerometer in m/s²; this one "
+        "reports counts. Fix: leave --from-identity out (the ellipsoid fit of the poses starts "
+        "it)");
+  }
   if (start.kind == CalibrationStart::kIdentity && counts) {
     throw InputError(
         "the accelerometer is in raw counts and the recording has too few still poses (fewer "
@@ -403,7 +465,8 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   std::vector<Eigen::Vector3d> pose_gravity;
   for (const auto& m : pose_means(imu.acc, poses))
     pose_gravity.push_back(start.calibration.D.inverse() * (m - start.calibration.b));
-  const bool still_available = count_directions(pose_gravity) >= kMinDirections;
+  result.pose_directions = count_directions(pose_gravity);
+  const bool still_available = result.pose_directions >= kMinDirections;
   result.samples_used = options.samples == AccSampleSelection::kAuto
                             ? (still_available ? AccSampleSelection::kStill : AccSampleSelection::kAll)
                             : options.samples;
@@ -415,6 +478,21 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   }
   const CalibrationData data = calibration_data(rec, result, options, imu_index);
   result.updates = data.update_count();
+  // A clipped reading is not the model's: not in a sample the likelihood uses (accelerometer),
+  // nowhere the filter integrates (gyroscope).
+  for (const io::SaturationRun& run : timing.saturation) {
+    if (run.imu != imu_index || run.first_sample + run.length <= data.begin) continue;
+    const bool gyr_run = run.channel.rfind("gyr", 0) == 0;
+    bool used = gyr_run;
+    for (Eigen::Index k = run.first_sample; !used && k < run.first_sample + run.length; ++k)
+      used = data.use_acc(k);
+    if (!used) continue;
+    std::ostringstream msg;
+    msg << "the " << (gyr_run ? "gyroscope" : "accelerometer") << " saturates (" << run.length
+        << " samples at " << run.value << ")";
+    throw InputError(msg.str(), where_in(rec, run.channel, run.first_sample),
+                     "turn the sensor more slowly, or use a larger measurement range");
+  }
   result.directions = gravity_directions(data, start.calibration);
 
   // Without enough poses but with every sample trusted to be gravity alone (a turn on a fixed
@@ -444,12 +522,25 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   result.condition = scaled_condition(at_start.fisher);
   auto ill_conditioned = [&](double condition) {
     std::ostringstream msg;
-    msg << "the calibration is not determined by this recording: gravity was seen in "
-        << result.directions << " well-spread direction(s) (at least " << kMinDirections
-        << " are needed) and the condition number of the problem is " << condition
-        << " (limit " << options.max_condition
-        << "). Fix: record again and turn the sensor so that each axis points up and down at "
-           "least once (six still poses, or a full turn about each axis).";
+    msg << "the calibration is not determined by this recording: ";
+    if (result.directions < kMinDirections && result.pose_directions >= kMinDirections) {
+      msg << "the accelerometer's still poses face " << result.pose_directions
+          << " directions, but the gyroscope's turns explain only " << result.directions
+          << " (condition number " << condition
+          << "). Fix: check the gyroscope (is it recording, in rad/s, the same sensor's?).";
+    } else if (result.directions < kMinDirections) {
+      msg << "gravity was seen in " << result.directions << " well-spread direction(s) (at least "
+          << kMinDirections << " are needed) and the condition number of the problem is "
+          << condition << " (limit " << options.max_condition
+          << "). Fix: record again and turn the sensor so that each axis points up and down at "
+             "least once (six still poses, or a full turn about each axis).";
+    } else {
+      msg << "gravity was seen in " << result.directions
+          << " directions, but they do not excite every axis (condition number " << condition
+          << ", limit " << options.max_condition
+          << "). Fix: record again and turn the sensor about each of its three axes, so that "
+             "each axis points up and down at least once.";
+    }
     result.status = CalibrationStatus::kIllConditioned;
     result.message = msg.str();
   };
@@ -469,6 +560,7 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   result.termination = gn.termination;
   result.history = gn.history;
   result.covariance = pseudo_inverse(gn.fisher);
+  result.mean_normalized_innovation = gn.mean_normalized_innovation;
   result.condition = scaled_condition(gn.fisher);
 
   // --- 4. the calibrated norms at the still poses ------------------------------------------------
@@ -493,8 +585,25 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
     msg << "the solver did not converge (" << to_string(gn.termination) << " after "
         << gn.iterations << " iterations; the last predicted decrease was "
         << (gn.history.empty() ? kNaN : gn.history.back().decrement)
-        << "). Fix: check that the sensor lay still in the poses, or give more iterations.";
+        << ", the mean normalised innovation " << result.mean_normalized_innovation
+        << " where 1 is expected). Fix: check that the gyroscope is in rad/s and that the sensor "
+           "lay still in the poses; more iterations (--max-iterations) help only when the cost "
+           "was still falling steadily.";
     result.status = CalibrationStatus::kNotConverged;
+    result.message = msg.str();
+  } else if (result.mean_normalized_innovation > kMaxMeanNormalizedInnovation ||
+             (!counts && result.static_norm_rms_error_m_s2 >
+                             std::max(2.0 * result.raw_static_norm_rms_error_m_s2,
+                                      result.raw_static_norm_rms_error_m_s2 + 0.005))) {
+    std::ostringstream msg;
+    msg << "the calibration does not fit the recording: the mean normalised innovation is "
+        << result.mean_normalized_innovation << " (1 expected, at most "
+        << kMaxMeanNormalizedInnovation << ") and the norm error at the still poses "
+        << result.static_norm_rms_error_m_s2 << " m/s²";
+    if (!counts) msg << " (raw " << result.raw_static_norm_rms_error_m_s2 << ")";
+    msg << ". Fix: check that the gyroscope is in rad/s and belongs to this accelerometer, and "
+           "that the sensor lay still in the poses.";
+    result.status = CalibrationStatus::kInconsistent;
     result.message = msg.str();
   } else {
     result.status = CalibrationStatus::kOk;
@@ -517,7 +626,8 @@ std::string AccCalibrationResult::brief_report() const {
       << updates << " accelerometer updates, " << directions << " directions, " << poses.size()
       << " still poses)\n";
   out << "cost " << initial_cost << " -> " << cost << " in " << iterations << " iterations ("
-      << to_string(termination) << "), condition " << condition << "\n";
+      << to_string(termination) << "), condition " << condition
+      << ", mean normalised innovation " << mean_normalized_innovation << "\n";
   out << "calibrated norm at the still poses: rms error " << static_norm_rms_error_m_s2
       << " m/s²";
   if (std::isfinite(raw_static_norm_rms_error_m_s2))
@@ -546,8 +656,13 @@ Recording apply_calibration(const Recording& rec, const AccCalibration& calibrat
   imu.acc_unit = AccUnit::kMetersPerSecond2;
   out.provenance.notes.push_back("accelerometer calibrated: D^-1 (y - b_a) (Paper I)");
   if (gyr_bias && imu.has_gyr()) {
-    imu.gyr = imu.gyr.rowwise() - gyr_bias->transpose();
-    out.provenance.notes.push_back("gyroscope bias of the calibration removed");
+    if (imu.gyr_unit == GyrUnit::kRadPerSecond) {
+      imu.gyr = imu.gyr.rowwise() - gyr_bias->transpose();
+      out.provenance.notes.push_back("gyroscope bias of the calibration removed");
+    } else {
+      out.provenance.notes.push_back(
+          "gyroscope left as it is: it is in counts, the calibration's bias in rad/s");
+    }
   }
   return out;
 }

@@ -108,6 +108,7 @@ class Accumulator {
     }
     const Eigen::Vector3d r = L_inv * e;
     cost_ += 0.5 * r.squaredNorm() + L.diagonal().array().log().sum();
+    squared_ += r.squaredNorm();
     auto rows = buffer_.middleRows<9>(9 * fill_);
     rows.topRows<3>().noalias() = L_inv * de;
     for (int i = 0; i < kParams; ++i) {
@@ -133,6 +134,7 @@ class Accumulator {
     out.gradient = gradient_;
     out.fisher = fisher_.selfadjointView<Eigen::Lower>();
     out.updates = updates_;
+    out.squared_innovations = squared_;
     return out;
   }
 
@@ -144,7 +146,7 @@ class Accumulator {
     fill_ = 0;
   }
 
-  double cost_ = 0.0;
+  double cost_ = 0.0, squared_ = 0.0;
   CalibrationParameters gradient_ = CalibrationParameters::Zero();
   CalibrationMatrix fisher_ = CalibrationMatrix::Zero();
   Eigen::Matrix<double, Eigen::Dynamic, kParams> buffer_ =
@@ -317,12 +319,22 @@ GaussNewtonResult maximum_likelihood(const CalibrationData& data,
         "the likelihood cannot be evaluated at the starting point (a singular gain D or a "
         "non-finite value). Fix: start from a non-singular D (e.g. the identity).");
   }
+  if (ev.updates == 0) {
+    throw ConfigError(
+        "no accelerometer sample enters the likelihood. Fix: mark the samples to use in "
+        "CalibrationData::acc_used.");
+  }
   while (true) {
     const CalibrationParameters p = -solve_fisher(ev.fisher, ev.gradient);
     const double slope = ev.gradient.dot(p);  // = −gᵀF⁻¹g
     const double decrement = -0.5 * slope;
     GaussNewtonIteration it{ev.cost, decrement, 0.0};
-    if (!(decrement >= options.newton_decrement_tol)) {
+    if (!std::isfinite(decrement)) {  // a Fisher matrix without information
+      result.termination = Termination::kLineSearchFailed;
+      result.history.push_back(it);
+      break;
+    }
+    if (decrement < options.newton_decrement_tol) {
       result.termination = Termination::kNewtonDecrement;
       result.history.push_back(it);
       break;
@@ -350,6 +362,11 @@ GaussNewtonResult maximum_likelihood(const CalibrationData& data,
       break;
     }
     if (alpha != 1.0) next = evaluate_likelihood(data, trial, options.derivatives);
+    if (!std::isfinite(next.cost)) {
+      result.termination = Termination::kLineSearchFailed;
+      result.history.push_back(it);
+      break;
+    }
     it.step = alpha;
     result.history.push_back(it);
     result.theta = trial;
@@ -359,6 +376,8 @@ GaussNewtonResult maximum_likelihood(const CalibrationData& data,
   }
   result.cost = ev.cost;
   result.fisher = ev.fisher;
+  result.mean_normalized_innovation =
+      ev.squared_innovations / (3.0 * static_cast<double>(std::max<Eigen::Index>(ev.updates, 1)));
   return result;
 }
 

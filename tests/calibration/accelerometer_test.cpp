@@ -173,6 +173,17 @@ TEST(AccelerometerCalibration, GyroscopeInDegreesIsDetected) {
     EXPECT_NE(std::string(e.what()).find("probably not in rad/s"), std::string::npos) << e.what();
     ASSERT_TRUE(e.where().sample.has_value());
   }
+  // Six times slower turns, so that no rate exceeds what a gyroscope measures: the rest looks
+  // plausible, but the turns do not explain the poses.
+  Recording slow = sim.recording;
+  slow.t_s *= 6.0;
+  slow.imu().gyr /= 6.0;
+  AccCalibrationOptions o;
+  o.solver.max_iterations = 400;
+  const AccCalibrationResult r = calibrate_accelerometer(slow, o);
+  EXPECT_FALSE(r.ok());
+  EXPECT_GT(r.mean_normalized_innovation, 10.0);
+  EXPECT_NE(r.message.find("rad/s"), std::string::npos) << r.message;
   sim.recording.imu().gyr_unit = GyrUnit::kCounts;
   EXPECT_THROW((void)calibrate_accelerometer(sim.recording), InputError);
 }
@@ -186,6 +197,33 @@ TEST(AccelerometerCalibration, NonFiniteSampleIsNamed) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.where().sample, 4321);
     EXPECT_EQ(e.where().column_name, "acc_y");
+  }
+}
+
+TEST(AccelerometerCalibration, GapsAndSaturationAreRefusedWithTheSample) {
+  sim::SimulationOptions so;
+  so.with_mag = false;
+  so.dropouts.push_back({30.0, 31.0});
+  const std::vector<Eigen::Quaterniond> cal = sim::calibration_poses();
+  std::vector<Eigen::Quaterniond> q{cal.front()};
+  q.insert(q.end(), cal.begin(), cal.end());
+  const auto gap = sim::simulate(sim::pose_sequence(q), so);
+  try {
+    (void)calibrate_accelerometer(gap.recording);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("gap"), std::string::npos) << e.what();
+    EXPECT_NEAR(gap.recording.t_s(*e.where().sample), 31.0, 0.011);
+  }
+  so.dropouts.clear();
+  so.sensor.acc.range = 9.7;  // clips gravity along each axis that points up
+  const auto clipped = sim::simulate(sim::pose_sequence(q), so);
+  try {
+    (void)calibrate_accelerometer(clipped.recording);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("saturates"), std::string::npos) << e.what();
+    EXPECT_TRUE(e.where().sample.has_value());
   }
 }
 

@@ -70,7 +70,9 @@ struct AccCalibrationOptions {
   /// D = I, b_a = 0 as Algorithm 1 (m/s² only).
   bool initialise_from_poses = true;
   /// Integrate the mean rate of the two samples that bound each step (exact to second order
-  /// for an instantaneous rate, as simulated), rather than the current sample (the thesis).
+  /// for an instantaneous rate, as simulated), rather than the sample that ends the step (the
+  /// orientation module's default: real gyroscopes average over the step before their sample;
+  /// the thesis' (5.1) integrates the sample that starts it).
   bool gyr_midpoint = false;
   /// [-] relative gyroscope scale and misalignment uncertainty, ≥ 0 (CalibrationData): a MEMS
   /// gyroscope's gain and axes are off by 0.1–3 %, which across a 90° turn between two poses
@@ -106,7 +108,13 @@ enum class CalibrationStatus {
   kOk,               ///< converged
   kNotConverged,     ///< the solver stopped without meeting ε₁ (see termination)
   kIllConditioned,   ///< too few orientations: the parameters are not determined
+  /// The solver converged but the model does not fit: the innovations are far larger than
+  /// their covariance says (a gyroscope in the wrong unit or scale, a sensor that moved in
+  /// its "still" poses), or the calibrated norms are clearly worse than the raw ones
+  kInconsistent,
 };
+/// @brief "ok", "not-converged", "ill-conditioned" or "inconsistent".
+[[nodiscard]] std::string to_string(CalibrationStatus s);
 
 /// @brief One still pose: its samples and mean raw accelerometer.
 struct StillPose {
@@ -122,6 +130,8 @@ struct AccCalibrationResult {
   AccCalibration calibration;    ///< D, b_a (meaningful unless kIllConditioned)
   CalibrationMatrix covariance = CalibrationMatrix::Zero();  ///< F⁻¹ over θ = [vec(D); b_a]
   double condition = 0.0;        ///< condition number of the Jacobi-scaled Fisher matrix
+  /// Σ εᵀS⁻¹ε / (3 · updates) at θ̂, ≈ 1 when the model fits (kInconsistent above 10)
+  double mean_normalized_innovation = 0.0;
   int iterations = 0;            ///< Gauss–Newton steps
   Termination termination = Termination::kMaxIterations;  ///< why the solver stopped
   double cost = 0.0;             ///< V(θ̂), (5.8)
@@ -136,7 +146,11 @@ struct AccCalibrationResult {
   AccCalibration initial;                                  ///< θ₀
   AccSampleSelection samples_used = AccSampleSelection::kAll;  ///< kAll or kStill
   Eigen::Index updates = 0;                 ///< accelerometer samples in the likelihood
-  int directions = 0;  ///< well-spread gravity directions seen (30° apart) in those samples
+  /// Well-spread gravity directions (30° apart) at those samples, as the gyroscope turns the
+  /// initial rest's gravity
+  int directions = 0;
+  /// The same for the still poses' mean accelerometer (with the starting point)
+  int pose_directions = 0;
   std::vector<StillPose> poses;             ///< still poses, the initial rest first
   /// [m/s²] rms over the still poses of |D⁻¹(ȳ_pose − b_a)| − |g|
   double static_norm_rms_error_m_s2 = 0.0;

@@ -107,6 +107,7 @@ struct LikelihoodEvaluation {
   CalibrationParameters gradient = CalibrationParameters::Zero();  ///< ∂V/∂θ
   CalibrationMatrix fisher = CalibrationMatrix::Zero();            ///< F(θ), see the file comment
   Eigen::Index updates = 0;  ///< accelerometer updates that entered V
+  double squared_innovations = 0.0;  ///< Σ ε_tᵀ S_t⁻¹ ε_t (≈ 3 · updates when the model fits)
 };
 
 /// @brief V(θ) alone (one filter run in double), +∞ when θ is not usable (singular D).
@@ -156,6 +157,8 @@ struct GaussNewtonResult {
   CalibrationParameters theta = CalibrationParameters::Zero();  ///< θ̂
   double cost = 0.0;                                            ///< V(θ̂)
   CalibrationMatrix fisher = CalibrationMatrix::Zero();         ///< F(θ̂)
+  /// Σ εᵀS⁻¹ε / (3 · updates) at θ̂: the mean normalised innovation, ≈ 1 when the model fits
+  double mean_normalized_innovation = 0.0;
   int iterations = 0;                                           ///< steps taken
   Termination termination = Termination::kMaxIterations;        ///< why it stopped
   std::vector<GaussNewtonIteration> history;                    ///< one entry per iteration
@@ -164,7 +167,7 @@ struct GaussNewtonResult {
 
 /// @brief Minimises V(θ) from θ₀ by Gauss–Newton with a backtracking line search (Algorithm 1,
 ///        steps 3–7).
-/// @throws mova::ConfigError for bad options or a non-finite V(θ₀)
+/// @throws mova::ConfigError for bad options, a non-finite V(θ₀) or no accelerometer update
 [[nodiscard]] GaussNewtonResult maximum_likelihood(const CalibrationData& data,
                                                    const CalibrationParameters& theta0,
                                                    const GaussNewtonOptions& options = {});
