@@ -15,11 +15,13 @@
 ///    symmetric square root and the EKF finds the rotation of D that the poses cannot.
 /// 3. Gauss–Newton on the likelihood (mova/calibration/likelihood.hpp), exact derivatives by
 ///    default.
-/// 4. The result: D, b_a, their covariance F⁻¹, the calibrated norms at the still poses.
+/// 4. The result: D, b_a, their covariance F⁻¹, the calibrated norms at the still poses, and a
+///    status: the condition of the problem, the convergence and the fit of the model are
+///    checked (CalibrationStatus).
 ///
 /// Which accelerometer samples enter the likelihood: the model assumes the sensor does not
-/// accelerate. With still poses between rotations by hand (≥ 6 well-spread poses after the
-/// initial rest) only the still samples are used, so the hand's accelerations (metres per
+/// accelerate. With still poses between rotations by hand (facing ≥ 6 well-spread directions,
+/// the initial rest included) only the still samples are used, so the hand's accelerations (metres per
 /// second squared at 7 rad/s) cannot bias the result; otherwise every sample of segment 2 is
 /// used, as in the thesis (a slow rotation on a fixed axis, its Monte Carlo).
 
