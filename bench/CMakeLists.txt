@@ -6,6 +6,11 @@ add_executable(mova_calibration_mc calibration_monte_carlo.cpp)
 target_link_libraries(mova_calibration_mc PRIVATE mova::mova Threads::Threads)
 mova_set_warnings(mova_calibration_mc)
 
+# Paper II's Table 6.1 (thesis 6.5.2).
+add_executable(mova_joint_mc joint_monte_carlo.cpp)
+target_link_libraries(mova_joint_mc PRIVATE mova::mova)
+mova_set_warnings(mova_joint_mc)
+
 # One executable for all Google Benchmark suites: bench/<area>_bench.cpp.
 file(GLOB MOVA_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 if(NOT MOVA_BENCH_SOURCES)

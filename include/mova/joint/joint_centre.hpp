@@ -1,0 +1,112 @@
+#pragma once
+/// @file
+/// @brief Joint-centre estimation from two IMUs on two links joined by a spherical joint
+///        (Paper II, thesis chapter 6, (6.1)–(6.23); methods.md §4).
+///
+/// Sign convention: r_i is the vector from the joint centre to the origin of sensor i,
+/// expressed in sensor i's frame, so that the rigid-body kinematics read (6.1)–(6.2)
+///   a_i = a0_i + ω_i × (ω_i × r_i) + ω̇_i × r_i = a0_i + K(ω_i, ω̇_i) r_i,
+/// and the joint centre seen from sensor i is −r_i. r = [r_1; r_2] ∈ R⁶, in metres.
+///
+/// Estimators:
+/// - LS (6.9)–(6.14): linear least squares on R_1 a_1 − R_2 a_2 = R_1 K_1 r_1 − R_2 K_2 r_2,
+///   needs the orientations R_i (sensor → a common frame).
+/// - SS (6.15)–(6.19): Gauss–Newton on e(k, r) = |a_1 − K_1 r_1| − |a_2 − K_2 r_2|, needs no
+///   orientation.
+/// - SA (6.20)–(6.23): Σ |e(k, r)|, by the thesis' sub-gradient descent (kept as the reference)
+///   or by iteratively reweighted Gauss–Newton (IRLS, weights 1/max(|e|, δ)), which converges in
+///   tens of iterations instead of thousands.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mova/core/recording.hpp"
+
+namespace mova::joint {
+
+/// @brief r = [r_1; r_2] [m].
+using JointVector = Eigen::Matrix<double, 6, 1>;
+
+/// @brief K(ω, ω̇) of (6.5): K r = ω × (ω × r) + ω̇ × r.
+[[nodiscard]] Eigen::Matrix3d kinematic_matrix(const Eigen::Vector3d& omega,
+                                               const Eigen::Vector3d& omega_dot);
+
+/// @brief Angular acceleration by the central difference (6.8), (ω(k+1) − ω(k−1)) / (t(k+1) −
+///        t(k−1)); one-sided at the two ends.
+/// @param t_s N ≥ 2 time stamps [s], strictly increasing
+/// @param gyr N×3 angular rate [rad/s]
+[[nodiscard]] Samples3 angular_acceleration(const Eigen::VectorXd& t_s, const Samples3& gyr);
+
+/// @brief The measurements the estimators use, one row per selected sample.
+struct JointData {
+  Samples3 acc1, gyr1, gyr_dot1;  ///< sensor 1: [m/s²], [rad/s], [rad/s²]
+  Samples3 acc2, gyr2, gyr_dot2;  ///< sensor 2
+  /// Orientations q (sensor → common frame, [w x y z]) of each sensor, for LS only; empty
+  /// otherwise.
+  Quaternions q1, q2;
+  [[nodiscard]] Eigen::Index size() const { return acc1.rows(); }
+  /// @brief Throws ConfigError when the arrays disagree in size or hold a non-finite value.
+  void validate() const;
+};
+
+/// @brief The estimators.
+enum class JointMethod {
+  kLeastSquares,    ///< LS, (6.14)
+  kSumOfSquares,    ///< SS, Gauss–Newton on (6.15)
+  kSumOfAbsolute,   ///< SA, the thesis' sub-gradient descent on (6.20)
+  kIrls,            ///< SA by iteratively reweighted Gauss–Newton
+};
+/// @brief "ls", "ss", "sa" or "irls".
+[[nodiscard]] std::string to_string(JointMethod m);
+
+/// @brief Settings of estimate_joint_centre().
+struct JointOptions {
+  JointMethod method = JointMethod::kSumOfSquares;  ///< estimator
+  int starts = 5;              ///< random starts of the iterative methods, the best kept, ≥ 1
+  double start_std_m = 1.0;    ///< [m] std of each start's components (thesis: N(0, I)), > 0
+  std::uint64_t seed = 1;      ///< seed of the starts
+  /// Start of the first run; the others are random. Empty (size 0) = random too.
+  Eigen::VectorXd initial_guess;
+  int max_iterations = 100;    ///< Gauss–Newton / IRLS iterations, ≥ 1
+  int subgradient_iterations = 5000;  ///< sub-gradient steps (SA), ≥ 1
+  double step_tol_m = 1e-10;   ///< [m] stop when a step is shorter, > 0
+  double irls_delta = 1e-6;    ///< [m/s²] smallest residual the IRLS weights divide by, > 0
+  /// Refused as not excited above this condition number of the (scaled) problem, > 1
+  double max_condition = 1e6;
+  /// @brief Throws ConfigError naming the violated constraint.
+  void validate() const;
+};
+
+/// @brief Result of estimate_joint_centre().
+struct JointResult {
+  JointMethod method = JointMethod::kSumOfSquares;
+  Eigen::Vector3d r1 = Eigen::Vector3d::Zero();  ///< [m] joint centre → sensor 1, sensor-1 frame
+  Eigen::Vector3d r2 = Eigen::Vector3d::Zero();  ///< [m] joint centre → sensor 2, sensor-2 frame
+  double cost = 0.0;       ///< the method's cost at the result (LS: Σ‖K̃r − ã‖², SS: Σe², SA: Σ|e|)
+  int iterations = 0;      ///< of the best start
+  bool converged = false;  ///< the best start met the step tolerance
+  Eigen::Index samples_used = 0;
+  /// Smallest singular value of the (LS) design or of the (SS) Jacobian at the result, divided
+  /// by √N [m/s² per m]: how well the motion excites r; near zero when it does not
+  double excitation = 0.0;
+  double condition = 0.0;  ///< its largest over its smallest singular value
+  bool well_conditioned = false;  ///< condition ≤ JointOptions::max_condition
+  /// Costs of the starts, in order (the spread shows multiple minima, thesis 6.5.5)
+  std::vector<double> start_costs;
+  /// @brief The joint centre in sensor i's frame, −r_i.
+  [[nodiscard]] Eigen::Vector3d joint_in_sensor1() const { return -r1; }
+  [[nodiscard]] Eigen::Vector3d joint_in_sensor2() const { return -r2; }
+};
+
+/// @brief Estimates r_1, r_2.
+/// @throws mova::ConfigError for bad options or data (LS without orientations, fewer than 2
+///         samples)
+[[nodiscard]] JointResult estimate_joint_centre(const JointData& data,
+                                                const JointOptions& options = {});
+
+/// @brief The SS residuals e(k, r) of (6.16), for cost-surface analysis.
+[[nodiscard]] Eigen::VectorXd joint_residuals(const JointData& data, const JointVector& r);
+
+}  // namespace mova::joint

@@ -1,0 +1,275 @@
+// Paper II's joint-centre estimators: LS (6.14), SS by Gauss–Newton (6.15)–(6.19), SA by
+// sub-gradient descent (6.20)–(6.23) and by IRLS.
+
+#include "mova/joint/joint_centre.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "mova/core/error.hpp"
+#include "mova/core/rotation.hpp"
+
+namespace mova::joint {
+
+Eigen::Matrix3d kinematic_matrix(const Eigen::Vector3d& w, const Eigen::Vector3d& d) {
+  Eigen::Matrix3d K;
+  K << -w.y() * w.y() - w.z() * w.z(), w.x() * w.y() - d.z(), w.x() * w.z() + d.y(),
+      w.x() * w.y() + d.z(), -w.x() * w.x() - w.z() * w.z(), w.y() * w.z() - d.x(),
+      w.x() * w.z() - d.y(), w.y() * w.z() + d.x(), -w.x() * w.x() - w.y() * w.y();
+  return K;
+}
+
+Samples3 angular_acceleration(const Eigen::VectorXd& t_s, const Samples3& gyr) {
+  const Eigen::Index n = t_s.size();
+  if (n < 2 || gyr.rows() != n)
+    throw ConfigError("angular_acceleration needs at least 2 samples and one rate per time stamp.");
+  Samples3 out(n, 3);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Eigen::Index a = std::max<Eigen::Index>(k - 1, 0), b = std::min<Eigen::Index>(k + 1, n - 1);
+    out.row(k) = (gyr.row(b) - gyr.row(a)) / (t_s(b) - t_s(a));
+  }
+  return out;
+}
+
+void JointData::validate() const {
+  const Eigen::Index n = acc1.rows();
+  for (const Samples3* s : {&gyr1, &gyr_dot1, &acc2, &gyr2, &gyr_dot2}) {
+    if (s->rows() != n)
+      throw ConfigError("JointData: every array needs one row per sample (acc1 has " +
+                        std::to_string(n) + "). Fix: select the same samples from both sensors.");
+  }
+  if ((q1.rows() != 0 && q1.rows() != n) || q1.rows() != q2.rows())
+    throw ConfigError("JointData: q1 and q2 need one row per sample, or none.");
+  for (const Samples3* s : {&acc1, &gyr1, &gyr_dot1, &acc2, &gyr2, &gyr_dot2}) {
+    if (!s->allFinite())
+      throw ConfigError("JointData: a non-finite value. Fix: remove NaN samples first.");
+  }
+}
+
+std::string to_string(JointMethod m) {
+  switch (m) {
+    case JointMethod::kLeastSquares:
+      return "ls";
+    case JointMethod::kSumOfSquares:
+      return "ss";
+    case JointMethod::kSumOfAbsolute:
+      return "sa";
+    case JointMethod::kIrls:
+      return "irls";
+  }
+  return "unknown";
+}
+
+void JointOptions::validate() const {
+  if (starts < 1) throw ConfigError("starts must be at least 1. Fix: e.g. 5.");
+  if (!(start_std_m > 0.0)) throw ConfigError("start_std_m must be positive [m]. Fix: e.g. 1.");
+  if (initial_guess.size() != 0 && initial_guess.size() != 6)
+    throw ConfigError("initial_guess must hold 6 values [r1; r2] in metres, or none.");
+  if (max_iterations < 1 || subgradient_iterations < 1)
+    throw ConfigError("the iteration counts must be at least 1.");
+  if (!(step_tol_m > 0.0) || !(irls_delta > 0.0) || !(max_condition > 1.0))
+    throw ConfigError("step_tol_m and irls_delta must be positive, max_condition above 1.");
+}
+
+namespace {
+
+// Residuals (6.16) and their Jacobian rows (6.17)–(6.18).
+void residuals_and_jacobian(const JointData& d, const JointVector& r, Eigen::VectorXd& e,
+                            Eigen::Matrix<double, Eigen::Dynamic, 6>* J) {
+  const Eigen::Index n = d.size();
+  e.resize(n);
+  if (J) J->resize(n, 6);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Eigen::Matrix3d K1 = kinematic_matrix(d.gyr1.row(k), d.gyr_dot1.row(k));
+    const Eigen::Matrix3d K2 = kinematic_matrix(d.gyr2.row(k), d.gyr_dot2.row(k));
+    const Eigen::Vector3d e1 = d.acc1.row(k).transpose() - K1 * r.head<3>();
+    const Eigen::Vector3d e2 = d.acc2.row(k).transpose() - K2 * r.tail<3>();
+    const double n1 = e1.norm(), n2 = e2.norm();
+    e(k) = n1 - n2;
+    if (J) {
+      J->block<1, 3>(k, 0) = n1 > 0 ? Eigen::RowVector3d(-(K1.transpose() * e1 / n1).transpose())
+                                    : Eigen::RowVector3d::Zero();
+      J->block<1, 3>(k, 3) = n2 > 0 ? Eigen::RowVector3d((K2.transpose() * e2 / n2).transpose())
+                                    : Eigen::RowVector3d::Zero();
+    }
+  }
+}
+
+double cost_of(JointMethod m, const Eigen::VectorXd& e) {
+  return m == JointMethod::kSumOfSquares ? e.squaredNorm() : e.cwiseAbs().sum();
+}
+
+struct Run {
+  JointVector r = JointVector::Zero();
+  double cost = std::numeric_limits<double>::infinity();
+  int iterations = 0;
+  bool converged = false;
+};
+
+// Gauss–Newton (SS) or IRLS (SA): weighted normal equations with a backtracking line search on
+// the method's own cost.
+Run gauss_newton(const JointData& d, JointVector r, const JointOptions& o) {
+  const bool irls = o.method == JointMethod::kIrls;
+  const JointMethod cost_method = irls ? JointMethod::kSumOfAbsolute : JointMethod::kSumOfSquares;
+  Eigen::VectorXd e, e_trial;
+  Eigen::Matrix<double, Eigen::Dynamic, 6> J;
+  residuals_and_jacobian(d, r, e, &J);
+  Run run;
+  double cost = cost_of(cost_method, e);
+  for (int it = 0; it < o.max_iterations; ++it) {
+    Eigen::VectorXd w = Eigen::VectorXd::Ones(e.size());
+    if (irls) w = e.cwiseAbs().cwiseMax(o.irls_delta).cwiseInverse();
+    const Eigen::Matrix<double, 6, 6> H = J.transpose() * w.asDiagonal() * J;
+    const JointVector g = J.transpose() * (w.asDiagonal() * e);
+    const JointVector step = -H.ldlt().solve(g);
+    if (!step.allFinite()) break;
+    double alpha = 1.0;
+    JointVector trial;
+    double trial_cost = std::numeric_limits<double>::infinity();
+    for (int ls = 0; ls < 30; ++ls, alpha *= 0.5) {
+      trial = r + alpha * step;
+      residuals_and_jacobian(d, trial, e_trial, nullptr);
+      trial_cost = cost_of(cost_method, e_trial);
+      if (trial_cost <= cost) break;
+    }
+    run.iterations = it + 1;
+    if (!(trial_cost <= cost)) {  // no decrease along the step: at the minimum
+      run.converged = (alpha * step).norm() < 1e-6;
+      break;
+    }
+    const double moved = (trial - r).norm();
+    r = trial;
+    cost = trial_cost;
+    residuals_and_jacobian(d, r, e, &J);
+    if (moved < o.step_tol_m) {
+      run.converged = true;
+      break;
+    }
+  }
+  run.r = r;
+  run.cost = cost;
+  return run;
+}
+
+// The thesis' sub-gradient descent on Σ|e| (6.21)–(6.23): steps of length α along the
+// normalised sub-gradient, the best point kept; α starts at a tenth of the start's spread and
+// halves whenever 20 steps in a row found no better point, until it is below the step tolerance.
+Run subgradient(const JointData& d, JointVector r, const JointOptions& o) {
+  Eigen::VectorXd e;
+  Eigen::Matrix<double, Eigen::Dynamic, 6> J;
+  Run best;
+  double alpha = 0.1 * o.start_std_m;
+  int since_better = 0;
+  for (int it = 0; it < o.subgradient_iterations; ++it) {
+    residuals_and_jacobian(d, r, e, &J);
+    const double cost = e.cwiseAbs().sum();
+    best.iterations = it + 1;
+    if (cost < best.cost) {
+      best.cost = cost;
+      best.r = r;
+      since_better = 0;
+    } else if (++since_better == 20) {
+      alpha *= 0.5;
+      since_better = 0;
+      r = best.r;
+      if (alpha < o.step_tol_m) {
+        best.converged = true;
+        break;
+      }
+      continue;
+    }
+    const JointVector g = J.transpose() * e.unaryExpr([](double x) {
+      return static_cast<double>((x > 0) - (x < 0));
+    });
+    const double gn = g.norm();
+    if (!(gn > 0.0)) {
+      best.converged = true;
+      break;
+    }
+    r -= alpha * g / gn;
+  }
+  return best;
+}
+
+// Smallest singular value / √N and condition of a design matrix.
+void excitation_of(const Eigen::MatrixXd& A, JointResult& out, double max_condition) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+  const auto& s = svd.singularValues();
+  out.excitation = s(s.size() - 1) / std::sqrt(static_cast<double>(std::max<Eigen::Index>(out.samples_used, 1)));
+  out.condition = s(s.size() - 1) > 0 ? s(0) / s(s.size() - 1) : std::numeric_limits<double>::infinity();
+  out.well_conditioned = out.condition <= max_condition;
+}
+
+}  // namespace
+
+Eigen::VectorXd joint_residuals(const JointData& data, const JointVector& r) {
+  Eigen::VectorXd e;
+  residuals_and_jacobian(data, r, e, nullptr);
+  return e;
+}
+
+JointResult estimate_joint_centre(const JointData& data, const JointOptions& options) {
+  options.validate();
+  data.validate();
+  if (data.size() < 2)
+    throw ConfigError("joint-centre estimation needs at least 2 samples. Fix: use more of the "
+                      "recording, or a lower rate threshold.");
+  JointResult out;
+  out.method = options.method;
+  out.samples_used = data.size();
+
+  if (options.method == JointMethod::kLeastSquares) {
+    if (data.q1.rows() != data.size())
+      throw ConfigError("LS needs the orientations of both sensors (q1, q2). Fix: estimate them "
+                        "with the orientation EKF, or use SS, SA or IRLS.");
+    const Eigen::Index n = data.size();
+    Eigen::MatrixXd A(3 * n, 6);
+    Eigen::VectorXd b(3 * n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Eigen::Matrix3d R1 = rotation_matrix(from_wxyz<double>(data.q1.row(k).transpose()));
+      const Eigen::Matrix3d R2 = rotation_matrix(from_wxyz<double>(data.q2.row(k).transpose()));
+      A.block<3, 3>(3 * k, 0) = R1 * kinematic_matrix(data.gyr1.row(k), data.gyr_dot1.row(k));
+      A.block<3, 3>(3 * k, 3) = -R2 * kinematic_matrix(data.gyr2.row(k), data.gyr_dot2.row(k));
+      b.segment<3>(3 * k) = R1 * data.acc1.row(k).transpose() - R2 * data.acc2.row(k).transpose();
+    }
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const JointVector r = svd.solve(b);  // the pseudo-inverse solution (6.14)
+    out.r1 = r.head<3>();
+    out.r2 = r.tail<3>();
+    out.cost = (A * r - b).squaredNorm();
+    out.converged = true;
+    excitation_of(A, out, options.max_condition);
+    return out;
+  }
+
+  std::mt19937_64 rng(options.seed);
+  std::normal_distribution<double> normal(0.0, options.start_std_m);
+  Run best;
+  for (int s = 0; s < options.starts; ++s) {
+    JointVector r0;
+    if (s == 0 && options.initial_guess.size() == 6) {
+      r0 = options.initial_guess;
+    } else {
+      for (int i = 0; i < 6; ++i) r0(i) = normal(rng);
+    }
+    const Run run = options.method == JointMethod::kSumOfAbsolute ? subgradient(data, r0, options)
+                                                                   : gauss_newton(data, r0, options);
+    out.start_costs.push_back(run.cost);
+    if (run.cost < best.cost) best = run;
+  }
+  out.r1 = best.r.head<3>();
+  out.r2 = best.r.tail<3>();
+  out.cost = best.cost;
+  out.iterations = best.iterations;
+  out.converged = best.converged;
+  Eigen::VectorXd e;
+  Eigen::Matrix<double, Eigen::Dynamic, 6> J;
+  residuals_and_jacobian(data, best.r, e, &J);
+  excitation_of(J, out, options.max_condition);
+  return out;
+}
+
+}  // namespace mova::joint

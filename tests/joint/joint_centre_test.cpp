@@ -1,0 +1,113 @@
+// Paper II's joint-centre estimators on data generated from (6.1)–(6.2): exact recovery without
+// noise, the kinematic matrix against cross products, and bad input.
+
+#include "mova/joint/joint_centre.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "mova/core/error.hpp"
+#include "mova/core/rotation.hpp"
+
+namespace mova::joint {
+namespace {
+
+const Eigen::Vector3d kR1(0.334, 0.0, 0.028), kR2(-0.325, 0.0, 0.028);  // thesis (6.24)–(6.25)
+
+// Ideal excitation (thesis 6.5.2) without noise; `planar` keeps every rotation about z.
+JointData simulate(int n, std::uint64_t seed, bool planar = false) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n01;
+  auto vec = [&](double s) {
+    return Eigen::Vector3d(planar ? 0.0 : s * n01(rng), planar ? 0.0 : s * n01(rng), s * n01(rng));
+  };
+  JointData d;
+  for (Samples3* s : {&d.acc1, &d.gyr1, &d.gyr_dot1, &d.acc2, &d.gyr2, &d.gyr_dot2}) s->resize(n, 3);
+  d.q1.resize(n, 4);
+  d.q2.resize(n, 4);
+  const Eigen::Vector3d g(0.0, 0.0, 9.82);
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::Vector3d w = vec(10.0), wd = vec(10.0);
+      const Eigen::Quaterniond q =
+          Eigen::Quaterniond(n01(rng), n01(rng), n01(rng), n01(rng)).normalized();
+      const Eigen::Vector3d r = i == 0 ? kR1 : kR2;
+      (i == 0 ? d.acc1 : d.acc2).row(k) =
+          (q.toRotationMatrix().transpose() * g + w.cross(w.cross(r)) + wd.cross(r)).transpose();
+      (i == 0 ? d.gyr1 : d.gyr2).row(k) = w.transpose();
+      (i == 0 ? d.gyr_dot1 : d.gyr_dot2).row(k) = wd.transpose();
+      (i == 0 ? d.q1 : d.q2).row(k) = to_wxyz(q).transpose();
+    }
+  }
+  return d;
+}
+
+TEST(JointCentre, KinematicMatrixIsTheRigidBodyAcceleration) {
+  const Eigen::Vector3d w(1.2, -0.4, 2.5), wd(-3.0, 0.7, 0.2), r(0.1, -0.3, 0.25);
+  EXPECT_LT((kinematic_matrix(w, wd) * r - (w.cross(w.cross(r)) + wd.cross(r))).norm(), 1e-14);
+}
+
+TEST(JointCentre, CentralDifferenceIsExactForAQuadraticRate) {
+  const Eigen::Index n = 50;
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0.0, 0.49);
+  Samples3 w(n, 3);
+  for (Eigen::Index k = 0; k < n; ++k) w.row(k) << 2 * t(k) * t(k), -t(k), 3.0;
+  const Samples3 wd = angular_acceleration(t, w);
+  for (Eigen::Index k = 1; k + 1 < n; ++k) {
+    EXPECT_NEAR(wd(k, 0), 4 * t(k), 1e-9);
+    EXPECT_NEAR(wd(k, 1), -1.0, 1e-9);
+    EXPECT_NEAR(wd(k, 2), 0.0, 1e-12);
+  }
+}
+
+TEST(JointCentre, EveryMethodRecoversTheJointWithoutNoise) {
+  const JointData d = simulate(300, 3);
+  for (const JointMethod m : {JointMethod::kLeastSquares, JointMethod::kSumOfSquares,
+                              JointMethod::kIrls, JointMethod::kSumOfAbsolute}) {
+    JointOptions o;
+    o.method = m;
+    const JointResult r = estimate_joint_centre(d, o);
+    const double tol = m == JointMethod::kSumOfAbsolute ? 1e-5 : 1e-9;
+    EXPECT_LT((r.r1 - kR1).norm(), tol) << to_string(m);
+    EXPECT_LT((r.r2 - kR2).norm(), tol) << to_string(m);
+    EXPECT_TRUE(r.converged) << to_string(m);
+    EXPECT_TRUE(r.well_conditioned) << to_string(m);
+    EXPECT_GT(r.excitation, 1.0) << to_string(m);
+    EXPECT_EQ(r.joint_in_sensor1(), -r.r1);
+    if (m != JointMethod::kLeastSquares) {
+      EXPECT_EQ(r.start_costs.size(), 5u);
+    }
+  }
+}
+
+TEST(JointCentre, RotationInOnePlaneIsReportedIllConditioned) {
+  const JointData d = simulate(300, 4, true);
+  JointOptions o;
+  const JointResult r = estimate_joint_centre(d, o);  // SS
+  EXPECT_FALSE(r.well_conditioned);
+  EXPECT_GT(r.condition, 1e6);
+  o.method = JointMethod::kLeastSquares;
+  EXPECT_FALSE(estimate_joint_centre(d, o).well_conditioned);
+}
+
+TEST(JointCentre, BadInputIsAConfigError) {
+  JointData d = simulate(20, 5);
+  JointOptions o;
+  o.method = JointMethod::kLeastSquares;
+  JointData no_q = d;
+  no_q.q1.resize(0, 4);
+  no_q.q2.resize(0, 4);
+  EXPECT_THROW((void)estimate_joint_centre(no_q, o), ConfigError);
+  JointData short_gyr = d;
+  short_gyr.gyr2.conservativeResize(10, 3);
+  EXPECT_THROW((void)estimate_joint_centre(short_gyr, {}), ConfigError);
+  d.acc1(3, 1) = std::nan("");
+  EXPECT_THROW((void)estimate_joint_centre(d, {}), ConfigError);
+  JointOptions bad;
+  bad.starts = 0;
+  EXPECT_THROW(bad.validate(), ConfigError);
+}
+
+}  // namespace
+}  // namespace mova::joint
