@@ -35,6 +35,7 @@ void add_demo_command(CLI::App& app);
 void add_orient_command(CLI::App& app);
 void add_tremor_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
+void add_joint_command(CLI::App& app);
 
 /// Writes `result` to `path` (atomically) when a path was given.
 void write_json_if_requested(const std::optional<std::filesystem::path>& path,

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   add_orient_command(app);
   add_tremor_command(app);
   add_calibrate_command(app);
+  add_joint_command(app);
   add_simulate_command(app);
   add_demo_command(app);
   try {

@@ -5,11 +5,16 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
 
+#include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
+#include "mova/core/stationary.hpp"
+#include "mova/orientation/estimate.hpp"
 #include "mova/core/rotation.hpp"
 
 namespace mova::joint {
@@ -102,6 +107,14 @@ double cost_of(JointMethod m, const Eigen::VectorXd& e) {
   return m == JointMethod::kSumOfSquares ? e.squaredNorm() : e.cwiseAbs().sum();
 }
 
+// IRLS minimises the smoothed absolute value Σ (√(δ² + e²) − δ), whose weights
+// 1/√(δ² + e²) make each step a weighted Gauss–Newton step. With δ a thousandth of the median
+// residual the minimiser is that of Σ|e| to far below the noise, and, unlike δ → 0, the cost
+// stays smooth, so the iteration converges in tens of steps instead of creeping.
+double smoothed_abs(const Eigen::VectorXd& e, double delta) {
+  return ((e.array().square() + delta * delta).sqrt() - delta).sum();
+}
+
 struct Run {
   JointVector r = JointVector::Zero();
   double cost = std::numeric_limits<double>::infinity();
@@ -110,18 +123,26 @@ struct Run {
 };
 
 // Gauss–Newton (SS) or IRLS (SA): weighted normal equations with a backtracking line search on
-// the method's own cost.
+// the cost being minimised (Σe², or the smoothed Σ|e|).
 Run gauss_newton(const JointData& d, JointVector r, const JointOptions& o) {
   const bool irls = o.method == JointMethod::kIrls;
-  const JointMethod cost_method = irls ? JointMethod::kSumOfAbsolute : JointMethod::kSumOfSquares;
   Eigen::VectorXd e, e_trial;
   Eigen::Matrix<double, Eigen::Dynamic, 6> J;
   residuals_and_jacobian(d, r, e, &J);
+  double delta = o.irls_delta;
+  if (irls) {
+    Eigen::VectorXd a = e.cwiseAbs();
+    std::nth_element(a.data(), a.data() + a.size() / 2, a.data() + a.size());
+    delta = std::max(o.irls_delta, 1e-3 * a(a.size() / 2));
+  }
+  auto objective = [&](const Eigen::VectorXd& res) {
+    return irls ? smoothed_abs(res, delta) : res.squaredNorm();
+  };
   Run run;
-  double cost = cost_of(cost_method, e);
+  double cost = objective(e);
   for (int it = 0; it < o.max_iterations; ++it) {
     Eigen::VectorXd w = Eigen::VectorXd::Ones(e.size());
-    if (irls) w = e.cwiseAbs().cwiseMax(o.irls_delta).cwiseInverse();
+    if (irls) w = (e.array().square() + delta * delta).rsqrt().matrix();
     const Eigen::Matrix<double, 6, 6> H = J.transpose() * w.asDiagonal() * J;
     const JointVector g = J.transpose() * (w.asDiagonal() * e);
     const JointVector step = -H.ldlt().solve(g);
@@ -132,7 +153,7 @@ Run gauss_newton(const JointData& d, JointVector r, const JointOptions& o) {
     for (int ls = 0; ls < 30; ++ls, alpha *= 0.5) {
       trial = r + alpha * step;
       residuals_and_jacobian(d, trial, e_trial, nullptr);
-      trial_cost = cost_of(cost_method, e_trial);
+      trial_cost = objective(e_trial);
       if (trial_cost <= cost) break;
     }
     run.iterations = it + 1;
@@ -141,16 +162,17 @@ Run gauss_newton(const JointData& d, JointVector r, const JointOptions& o) {
       break;
     }
     const double moved = (trial - r).norm();
+    const double decrease = cost - trial_cost;
     r = trial;
     cost = trial_cost;
     residuals_and_jacobian(d, r, e, &J);
-    if (moved < o.step_tol_m) {
+    if (moved < o.step_tol_m || decrease <= 1e-12 * cost) {
       run.converged = true;
       break;
     }
   }
   run.r = r;
-  run.cost = cost;
+  run.cost = cost_of(irls ? JointMethod::kSumOfAbsolute : JointMethod::kSumOfSquares, e);
   return run;
 }
 
@@ -270,6 +292,89 @@ JointResult estimate_joint_centre(const JointData& data, const JointOptions& opt
   residuals_and_jacobian(data, best.r, e, &J);
   excitation_of(J, out, options.max_condition);
   return out;
+}
+
+void JointDataOptions::validate() const {
+  if (!(threshold_rad_s >= 0.0) || !std::isfinite(threshold_rad_s))
+    throw ConfigError("threshold_rad_s must be finite and ≥ 0 [rad/s]. Fix: e.g. 1.2.");
+}
+
+JointData joint_data(const Recording& rec, const JointDataOptions& options,
+                     std::vector<Eigen::Index>* selected) {
+  options.validate();
+  const Location where{rec.provenance.source, std::nullopt, std::nullopt, {}, std::nullopt};
+  if (rec.imus.size() != 2) {
+    throw InputError("joint-centre estimation needs two IMUs, the recording has " +
+                         std::to_string(rec.imus.size()),
+                     where,
+                     "give a recording with acc1_…, gyr1_…, acc2_…, gyr2_… columns (see "
+                     "docs/file-formats.md)");
+  }
+  std::array<Samples3, 2> gyr, gyr_dot;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const ImuSamples& imu = rec.imus[i];
+    const std::string n = std::to_string(i + 1);
+    if (!imu.has_acc() || !imu.has_gyr())
+      throw InputError("sensor " + n + " lacks an accelerometer or a gyroscope", where,
+                       "both sensors need acc and gyr columns");
+    if (imu.acc_unit != AccUnit::kMetersPerSecond2 || imu.gyr_unit != GyrUnit::kRadPerSecond)
+      throw InputError("sensor " + n + " is in raw counts", where,
+                       "calibrate it first (mova calibrate) and give m/s² and rad/s");
+    require_finite(imu.acc, "the accelerometer of sensor " + n, "remove or repair the sample",
+                   "acc" + n + "_");
+    require_finite(imu.gyr, "the gyroscope of sensor " + n, "remove or repair the sample",
+                   "gyr" + n + "_");
+    gyr[i] = imu.gyr;
+    if (options.remove_gyr_bias) {
+      if (const auto bias = estimate_gyroscope_bias(rec, {}, i))
+        gyr[i] = gyr[i].rowwise() - bias->mean.transpose();
+    }
+    gyr_dot[i] = angular_acceleration(rec.t_s, gyr[i]);
+  }
+  Quaternions q[2];
+  if (options.orientations) {
+    const bool mag = rec.imus[0].has_mag() && rec.imus[1].has_mag();
+    if (!mag)
+      throw InputError("LS needs both orientations in one frame, and without magnetometers the "
+                       "two headings are unrelated",
+                       where, "give mag1_… and mag2_… columns, or use SS, SA or IRLS (no "
+                              "orientation needed)");
+    for (std::size_t i = 0; i < 2; ++i) q[i] = estimate_orientation(rec, {}, i).q_ns;
+  }
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index k = 0; k < rec.size(); ++k) {
+    if (std::max(gyr[0].row(k).norm(), gyr[1].row(k).norm()) > options.threshold_rad_s)
+      keep.push_back(k);
+  }
+  constexpr Eigen::Index kMinSamples = 20;
+  if (static_cast<Eigen::Index>(keep.size()) < kMinSamples) {
+    throw InputError("only " + std::to_string(keep.size()) + " samples turn faster than " +
+                         std::to_string(options.threshold_rad_s) + " rad/s (at least " +
+                         std::to_string(kMinSamples) + " are needed)",
+                     where, "move the links more, or lower the threshold (--threshold)");
+  }
+  JointData d;
+  const auto n = static_cast<Eigen::Index>(keep.size());
+  for (Samples3* s : {&d.acc1, &d.gyr1, &d.gyr_dot1, &d.acc2, &d.gyr2, &d.gyr_dot2}) s->resize(n, 3);
+  if (options.orientations) {
+    d.q1.resize(n, 4);
+    d.q2.resize(n, 4);
+  }
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Eigen::Index k = keep[static_cast<std::size_t>(j)];
+    d.acc1.row(j) = rec.imus[0].acc.row(k);
+    d.acc2.row(j) = rec.imus[1].acc.row(k);
+    d.gyr1.row(j) = gyr[0].row(k);
+    d.gyr2.row(j) = gyr[1].row(k);
+    d.gyr_dot1.row(j) = gyr_dot[0].row(k);
+    d.gyr_dot2.row(j) = gyr_dot[1].row(k);
+    if (options.orientations) {
+      d.q1.row(j) = q[0].row(k);
+      d.q2.row(j) = q[1].row(k);
+    }
+  }
+  if (selected) *selected = std::move(keep);
+  return d;
 }
 
 }  // namespace mova::joint

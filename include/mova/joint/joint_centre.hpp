@@ -14,8 +14,9 @@
 /// - SS (6.15)–(6.19): Gauss–Newton on e(k, r) = |a_1 − K_1 r_1| − |a_2 − K_2 r_2|, needs no
 ///   orientation.
 /// - SA (6.20)–(6.23): Σ |e(k, r)|, by the thesis' sub-gradient descent (kept as the reference)
-///   or by iteratively reweighted Gauss–Newton (IRLS, weights 1/max(|e|, δ)), which converges in
-///   tens of iterations instead of thousands.
+///   or by iteratively reweighted Gauss–Newton (IRLS) on the smoothed Σ (√(δ² + e²) − δ), δ a
+///   thousandth of the median residual, which converges in tens of iterations instead of
+///   thousands to the same point, far inside the noise.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -72,7 +73,7 @@ struct JointOptions {
   int max_iterations = 100;    ///< Gauss–Newton / IRLS iterations, ≥ 1
   int subgradient_iterations = 5000;  ///< sub-gradient steps (SA), ≥ 1
   double step_tol_m = 1e-10;   ///< [m] stop when a step is shorter, > 0
-  double irls_delta = 1e-6;    ///< [m/s²] smallest residual the IRLS weights divide by, > 0
+  double irls_delta = 1e-6;    ///< [m/s²] smallest smoothing δ of IRLS, > 0
   /// Refused as not excited above this condition number of the (scaled) problem, > 1
   double max_condition = 1e6;
   /// @brief Throws ConfigError naming the violated constraint.
@@ -105,6 +106,29 @@ struct JointResult {
 ///         samples)
 [[nodiscard]] JointResult estimate_joint_centre(const JointData& data,
                                                 const JointOptions& options = {});
+
+/// @brief How joint_data() turns a two-IMU recording into JointData.
+struct JointDataOptions {
+  /// [rad/s] samples are kept where either gyroscope turns faster than this (thesis 6.5.3:
+  /// 1.2), ≥ 0: slow samples carry no information on r but noise.
+  double threshold_rad_s = 1.2;
+  /// Subtract each gyroscope's bias, the mean of its longest still segment (3.30), when it has
+  /// one.
+  bool remove_gyr_bias = true;
+  /// Estimate both orientations with the EKF (needed by LS): 9D when both sensors have a
+  /// magnetometer (a common heading: magnetic north), else refused.
+  bool orientations = false;
+  /// @brief Throws ConfigError naming the violated constraint.
+  void validate() const;
+};
+
+/// @brief JointData from a recording of two IMUs (imus[0] = sensor 1, imus[1] = sensor 2),
+///        with ω̇ by (6.8) and the samples over the threshold.
+/// @param selected when given, receives the recording's index of every selected sample
+/// @throws mova::InputError for a recording without two IMUs with acc and gyr in SI units, or
+///         fewer than 20 samples over the threshold; ConfigError for bad options
+[[nodiscard]] JointData joint_data(const Recording& rec, const JointDataOptions& options = {},
+                                   std::vector<Eigen::Index>* selected = nullptr);
 
 /// @brief The SS residuals e(k, r) of (6.16), for cost-surface analysis.
 [[nodiscard]] Eigen::VectorXd joint_residuals(const JointData& data, const JointVector& r);
