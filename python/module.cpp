@@ -14,4 +14,5 @@ PYBIND11_MODULE(_mova, m) {
   mova::python::bind_orientation(m);
   mova::python::bind_tremor(m);
   mova::python::bind_calibration(m);
+  mova::python::bind_joint(m);
 }

@@ -48,13 +48,18 @@ struct JointCommand {
     const joint::JointData data = joint::joint_data(rec, d_opt);
     const joint::JointResult r = joint::estimate_joint_centre(data, o);
     if (!r.well_conditioned) {
+      const double weaker = std::min(r.excitation1, r.excitation2);
+      const std::string which =
+          weaker < 0.1 * std::max(r.excitation1, r.excitation2)
+              ? std::string(" Sensor ") + (r.excitation1 < r.excitation2 ? "1" : "2") +
+                    " hardly turned (excitation " + fixed(weaker, 4) + " against " +
+                    fixed(std::max(r.excitation1, r.excitation2), 4) + ")."
+              : std::string(" The links turned in one plane.");
       throw CommandFailure(
           "the joint centre is not determined by this motion: the condition number of the "
           "problem is " +
-          std::to_string(r.condition) + " (limit " + std::to_string(o.max_condition) +
-          "; excitation " + std::to_string(r.excitation) +
-          "). The links turned in one plane, or one sensor hardly turned. Fix: move both links "
-          "about all their axes (swings in two planes and circles).");
+          fixed(r.condition, 0) + " (limit " + fixed(o.max_condition, 0) + ")." + which +
+          " Fix: move both links about all their axes (swings in two planes, and circles).");
     }
     // Starts that ended at a clearly higher cost found other minima (thesis 6.5.5).
     int other_minima = 0;
@@ -86,6 +91,8 @@ struct JointCommand {
       out["samples_used"] = r.samples_used;
       out["threshold_rad_s"] = threshold;
       out["excitation"] = r.excitation;
+      out["excitation_sensor1"] = r.excitation1;
+      out["excitation_sensor2"] = r.excitation2;
       out["condition"] = r.condition;
       out["converged"] = r.converged;
       out["iterations"] = r.iterations;

@@ -216,12 +216,20 @@ Run subgradient(const JointData& d, JointVector r, const JointOptions& o) {
   return best;
 }
 
-// Smallest singular value / √N and condition of a design matrix.
+// Smallest singular value / √N and condition of a design matrix, for all six columns and for
+// each sensor's three.
 void excitation_of(const Eigen::MatrixXd& A, JointResult& out, double max_condition) {
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
-  const auto& s = svd.singularValues();
-  out.excitation = s(s.size() - 1) / std::sqrt(static_cast<double>(std::max<Eigen::Index>(out.samples_used, 1)));
-  out.condition = s(s.size() - 1) > 0 ? s(0) / s(s.size() - 1) : std::numeric_limits<double>::infinity();
+  const double root_n = std::sqrt(static_cast<double>(std::max<Eigen::Index>(out.samples_used, 1)));
+  auto smallest = [&](const Eigen::MatrixXd& M, double* condition) {
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M);
+    const auto& s = svd.singularValues();
+    const double lo = s(s.size() - 1);
+    if (condition) *condition = lo > 0 ? s(0) / lo : std::numeric_limits<double>::infinity();
+    return lo / root_n;
+  };
+  out.excitation = smallest(A, &out.condition);
+  out.excitation1 = smallest(A.leftCols(3), nullptr);
+  out.excitation2 = smallest(A.rightCols(3), nullptr);
   out.well_conditioned = out.condition <= max_condition;
 }
 

@@ -93,6 +93,10 @@ struct JointResult {
   /// by √N [m/s² per m]: how well the motion excites r; near zero when it does not
   double excitation = 0.0;
   double condition = 0.0;  ///< its largest over its smallest singular value
+  /// The same smallest singular value / √N for the columns of r_1 and of r_2 alone: which
+  /// sensor the motion failed to excite (thesis 6.5.5, Fig. 6.5: a flat valley along r_1 when
+  /// mostly sensor 2 turned)
+  double excitation1 = 0.0, excitation2 = 0.0;
   bool well_conditioned = false;  ///< condition ≤ JointOptions::max_condition
   /// Costs of the starts, in order (the spread shows multiple minima, thesis 6.5.5)
   std::vector<double> start_costs;

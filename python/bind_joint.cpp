@@ -1,0 +1,63 @@
+// Joint-centre estimation for Python (Paper II): mova.estimate_joint_centre(recording, ...) with
+// the names of `mova joint --json`.
+
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <string>
+
+#include "bindings.hpp"
+#include "mova/core/error.hpp"
+#include "mova/joint/joint_centre.hpp"
+
+namespace mova::python {
+
+void bind_joint(pybind11::module_& m) {
+  namespace py = pybind11;
+  m.def(
+      "estimate_joint_centre",
+      [](const py::object& recording, const std::string& method, double threshold_rad_s,
+         int starts, std::uint64_t seed) {
+        joint::JointOptions o;
+        if (method == "ls") o.method = joint::JointMethod::kLeastSquares;
+        else if (method == "ss") o.method = joint::JointMethod::kSumOfSquares;
+        else if (method == "sa") o.method = joint::JointMethod::kSumOfAbsolute;
+        else if (method == "irls") o.method = joint::JointMethod::kIrls;
+        else throw ConfigError("method must be 'ls', 'ss', 'sa' or 'irls', not '" + method + "'.");
+        o.starts = starts;
+        o.seed = seed;
+        joint::JointDataOptions d;
+        d.threshold_rad_s = threshold_rad_s;
+        d.orientations = o.method == joint::JointMethod::kLeastSquares;
+        const Recording rec = from_object(recording);
+        joint::JointResult r;
+        {
+          py::gil_scoped_release release;
+          r = joint::estimate_joint_centre(joint::joint_data(rec, d), o);
+        }
+        py::dict out;
+        out["method"] = joint::to_string(r.method);
+        out["r1"] = r.r1;
+        out["r2"] = r.r2;
+        out["joint_in_sensor1"] = r.joint_in_sensor1();
+        out["joint_in_sensor2"] = r.joint_in_sensor2();
+        out["cost"] = r.cost;
+        out["samples_used"] = r.samples_used;
+        out["excitation"] = r.excitation;
+        out["excitation_sensor1"] = r.excitation1;
+        out["excitation_sensor2"] = r.excitation2;
+        out["condition"] = r.condition;
+        out["well_conditioned"] = r.well_conditioned;
+        out["converged"] = r.converged;
+        out["iterations"] = r.iterations;
+        out["start_costs"] = r.start_costs;
+        return out;
+      },
+      py::arg("recording"), py::arg("method") = "irls", py::arg("threshold_rad_s") = 1.2,
+      py::arg("starts") = 5, py::arg("seed") = 1,
+      "Joint centre of two IMUs on two links (Paper II): r1, r2 [m] from the joint centre to each\n"
+      "sensor in its own frame (the joint is at -r_i), with the excitation of the motion.\n"
+      "recording needs imus = [sensor 1, sensor 2] (read_recording of acc1_/gyr1_/acc2_/gyr2_).");
+}
+
+}  // namespace mova::python
