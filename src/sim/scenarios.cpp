@@ -12,6 +12,7 @@
 #include "mova/core/rotation.hpp"
 #include "mova/sim/phone_task.hpp"
 #include "mova/sim/trajectory.hpp"
+#include "mova/sim/two_link.hpp"
 
 namespace mova::sim {
 namespace {
@@ -97,6 +98,30 @@ SimulatedRecording run_phone_to_ear(const ScenarioOptions& o) {
   return simulate_phone_task(task, base_simulation_options(o)).sim;
 }
 
+// Paper II: two IMUs on two links with the default TwoLinkOptions (random motion, the thesis'
+// r1, r2, no soft-tissue artefact). truth is sensor 1's; extra_truth has sensor 2's orientation
+// and the true r1, r2 (two_link_columns()).
+SimulatedRecording run_two_link(const ScenarioOptions& o) {
+  TwoLinkOptions link;
+  link.seed = o.seed ^ 0x9e3779b97f4a7c15ULL;  // a stream of its own, as random-motion's
+  link.duration_s = pick_duration(o, "two-link", 60.0, link.initial_rest_s + 2.0);
+  const SimulationOptions sim = base_simulation_options(o);
+  TwoLinkRecording two = simulate_two_link(link, sim);
+  SimulatedRecording out;
+  out.extra_truth = two_link_columns(two);
+  out.recording = std::move(two.recording);
+  out.truth = std::move(two.truth1);
+  out.sensor = sim.sensor;
+  out.frame = sim.frame;
+  out.g_up_n = g_up_n(sim.frame, sim.gravity_m_s2);
+  out.m_n = magnetic_field_n(sim.frame, sim.field_strength_uT, sim.dip_deg);
+  out.acc_noise_std = sim.sensor.acc.noise_std(sim.rate_hz);
+  out.gyr_noise_std = sim.sensor.gyr.noise_std(sim.rate_hz);
+  out.mag_noise_std = sim.sensor.mag.noise_std(sim.rate_hz);
+  out.seed = sim.seed;
+  return out;
+}
+
 std::map<std::string, Entry, std::less<>>& registry() {
   static std::map<std::string, Entry, std::less<>> r{
       {"static", {"sensor at rest in one tilted pose (default 60 s)", run_static}},
@@ -114,6 +139,10 @@ std::map<std::string, Entry, std::less<>>& registry() {
        {"Paper IV task: phone lifted to the ear and back, 3 cycles per hand, with a known tremor "
         "(46-64 s; truth columns true_tremor_*, held, cycle, hand)",
         run_phone_to_ear}},
+      {"two-link",
+       {"Paper II: two IMUs on two links joined by a spherical joint, 5 s rest then random "
+        "rotation of both (default 60 s; truth columns true2_q*, true_r1_*_m, true_r2_*_m)",
+        run_two_link}},
   };
   return r;
 }

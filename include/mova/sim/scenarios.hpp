@@ -4,8 +4,9 @@
 ///
 /// Built in: "static", "rotations" (Paper I), "poses" (calibration), "random-motion",
 /// "phone-to-ear" (Paper IV, mova/sim/phone_task.hpp; its task truth is in
-/// SimulatedRecording::extra_truth). Later
-/// areas add their own (two links, balance, tremor) with register_scenario().
+/// SimulatedRecording::extra_truth), "two-link" (Paper II, mova/sim/two_link.hpp: the recording
+/// holds two IMUs, truth is sensor 1's, extra_truth sensor 2's orientation and the true r1, r2).
+/// Later areas add their own (balance, tremor) with register_scenario().
 
 #include <cstdint>
 #include <functional>
