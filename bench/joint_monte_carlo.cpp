@@ -3,7 +3,12 @@
 // uniformly random orientation with the joint at rest (a0 = R_iᵀ g, g = [0 0 9.82]), noise
 // variances 1e-2 m²/s⁴ (acc), 1e-5 rad²/s² (gyr), 5e-2 rad²/s⁴ (ω̇), orientation errors of 5°
 // per axis for LS, r1 = [334 0 28] mm, r2 = [−325 0 28] mm, one start ~ N(0, I) m per run.
-// Usage: mova_joint_mc [--runs 100] [--samples 500] [--seed 1] [--check]
+// Then a Table 6.4-style run: the two-link simulator's random motion with soft-tissue
+// artefacts (6.29), every method on the same recordings.
+// Usage: mova_joint_mc [--runs 100] [--samples 500] [--seed 1] [--sta] [--sta-runs K] [--check]
+//   --sta adds the artefacts to the ideal-excitation table too; K defaults to runs / 5.
+//   --check: exit 1 when Table 6.1's Eavg exceeds the thesis' (within the Monte Carlo spread) or
+//   the 100 SS runs take 1 s or more.
 
 #include <chrono>
 #include <cmath>
@@ -15,6 +20,8 @@
 
 #include "mova/core/rotation.hpp"
 #include "mova/joint/joint_centre.hpp"
+#include "mova/sim/simulator.hpp"
+#include "mova/sim/two_link.hpp"
 
 namespace {
 
@@ -29,7 +36,8 @@ Eigen::Quaterniond random_rotation(std::mt19937_64& rng) {
   return Eigen::Quaterniond(n01(rng), n01(rng), n01(rng), n01(rng)).normalized();
 }
 
-JointData simulate(int n, std::mt19937_64& rng) {
+// H_i of (6.29) per run, elements ~ N(0, sta²) [m/rad]; zero without artefacts.
+JointData simulate(int n, std::mt19937_64& rng, double sta_std) {
   std::normal_distribution<double> n01;
   auto vec = [&](double s) { return Eigen::Vector3d(s * n01(rng), s * n01(rng), s * n01(rng)); };
   const Eigen::Vector3d g(0.0, 0.0, 9.82);
@@ -37,13 +45,16 @@ JointData simulate(int n, std::mt19937_64& rng) {
   for (Samples3* s : {&d.acc1, &d.gyr1, &d.gyr_dot1, &d.acc2, &d.gyr2, &d.gyr_dot2}) s->resize(n, 3);
   d.q1.resize(n, 4);
   d.q2.resize(n, 4);
+  Eigen::Matrix3d H[2];
+  for (auto& h : H)
+    for (int i = 0; i < 9; ++i) h(i / 3, i % 3) = sta_std * n01(rng);
   for (int k = 0; k < n; ++k) {
     for (int i = 0; i < 2; ++i) {
       const Eigen::Vector3d w = vec(10.0), wd = vec(10.0);
       const Eigen::Quaterniond q = random_rotation(rng);
       const Eigen::Vector3d r = i == 0 ? kR1 : kR2;
-      const Eigen::Vector3d a =
-          q.toRotationMatrix().transpose() * g + mova::joint::kinematic_matrix(w, wd) * r;
+      const Eigen::Vector3d a = q.toRotationMatrix().transpose() * g +
+                                mova::joint::kinematic_matrix(w, wd) * r + H[i] * wd;
       // The orientation LS is given, 5° off per axis.
       const Eigen::Quaterniond q_est = mova::quat_mul(
           q, mova::quat_from_rotvec<double>(vec(5.0 * 3.14159265358979323846 / 180.0)));
@@ -60,19 +71,25 @@ JointData simulate(int n, std::mt19937_64& rng) {
 
 int main(int argc, char** argv) {
   int runs = 100, samples = 500;
+  double sta = 0.0;
+  int sta_runs = 0;
   std::uint64_t seed = 1;
   bool check = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--check") {
       check = true;
-    } else if ((a == "--runs" || a == "--samples" || a == "--seed") && i + 1 < argc) {
+    } else if (a == "--sta") {
+      sta = 0.018 / 3.14159265358979323846;  // thesis 6.5.4: 18/π mm/rad
+    } else if ((a == "--runs" || a == "--samples" || a == "--seed" || a == "--sta-runs") &&
+               i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--runs") runs = std::stoi(v);
+      else if (a == "--sta-runs") sta_runs = std::stoi(v);
       else if (a == "--samples") samples = std::stoi(v);
       else seed = std::stoull(v);
     } else {
-      std::fprintf(stderr, "usage: %s [--runs M] [--samples N] [--seed S] [--check]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--runs M] [--samples N] [--seed S] [--sta] [--sta-runs K] [--check]\n", argv[0]);
       return 2;
     }
   }
@@ -98,7 +115,7 @@ int main(int argc, char** argv) {
     std::vector<double> e1, e2;
     double seconds = 0.0;
     for (int j = 0; j < runs; ++j) {
-      const JointData d = simulate(samples, rng);
+      const JointData d = simulate(samples, rng, sta);
       mova::joint::JointOptions o;
       o.method = row.method;
       o.starts = 1;
@@ -128,6 +145,48 @@ int main(int argc, char** argv) {
     if (row.method == JointMethod::kSumOfSquares && runs == 100 && samples == 500)
       pass = pass && seconds < 1.0;  // issue target: the 100-run SS reproduction in < 1 s
   }
+
+  // Table 6.4 style: the thesis added simulated soft-tissue artefacts (6.29) to its recording
+  // of hand-held motion; here the two-link simulator's random motion (100 Hz, MEMS sensors)
+  // with H_i ~ N(0, (18/π mm/rad)²) drawn per run.
+  if (sta_runs < 2) sta_runs = std::max(2, runs / 5);
+  std::printf("\nTable 6.4 style: simulated two-link motion (60 s, 100 Hz, MEMS) with soft-tissue "
+              "artefacts, %d runs; Eavg (Std) [mm]\n",
+              sta_runs);
+  std::vector<std::vector<double>> err(4);
+  const JointMethod methods[] = {JointMethod::kLeastSquares, JointMethod::kSumOfSquares,
+                                 JointMethod::kSumOfAbsolute, JointMethod::kIrls};
+  for (int j = 0; j < sta_runs; ++j) {
+    mova::sim::TwoLinkOptions link;
+    link.sta_std_m_per_rad = 0.018 / 3.14159265358979323846;
+    link.seed = seed * 104729ULL + static_cast<std::uint64_t>(j);
+    mova::sim::SimulationOptions so;
+    so.seed = link.seed;
+    const mova::sim::TwoLinkRecording two = mova::sim::simulate_two_link(link, so);
+    for (int m = 0; m < 4; ++m) {
+      mova::joint::JointDataOptions dopt;
+      dopt.orientations = methods[m] == JointMethod::kLeastSquares;
+      mova::joint::JointOptions o;
+      o.method = methods[m];
+      const mova::joint::JointResult r =
+          mova::joint::estimate_joint_centre(mova::joint::joint_data(two.recording, dopt), o);
+      err[static_cast<std::size_t>(m)].push_back(
+          1e3 * 0.5 * ((r.r1 - two.r1_m).norm() + (r.r2 - two.r2_m).norm()));
+    }
+  }
+  double mean[4];
+  for (int m = 0; m < 4; ++m) {
+    double mu = 0, sd = 0;
+    for (double v : err[static_cast<std::size_t>(m)]) mu += v / sta_runs;
+    for (double v : err[static_cast<std::size_t>(m)]) sd += (v - mu) * (v - mu) / sta_runs;
+    mean[m] = mu;
+    std::printf("%-5s mean of r1, r2 errors %.2f (%.2f)\n", mova::joint::to_string(methods[m]).c_str(),
+                mu, std::sqrt(sd));
+  }
+  std::printf("thesis Table 6.4 (its real recording + STA): LS 31.6/22.7, SS 17.6/11.2, SA 15.2/10.4\n");
+  const bool robust_wins = mean[2] <= mean[1] && mean[3] <= mean[1];
+  std::printf("SA and IRLS %s SS\n", robust_wins ? "at most" : "NOT at most");
+
   if (check) std::printf("%s\n", pass ? "all targets met" : "TARGET MISSED");
   return check && !pass ? 1 : 0;
 }

@@ -47,6 +47,8 @@ void bind_joint(pybind11::module_& m) {
         out["excitation_sensor1"] = r.excitation1;
         out["excitation_sensor2"] = r.excitation2;
         out["condition"] = r.condition;
+        out["r_std"] = r.r_std_m;
+        out["worst_std"] = r.worst_std_m;
         out["well_conditioned"] = r.well_conditioned;
         out["converged"] = r.converged;
         out["iterations"] = r.iterations;

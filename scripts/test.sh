@@ -22,6 +22,8 @@ echo "== BROAD orientation benchmark: mova orient on its 11 trials against VQF's
 echo "== Calibration: Paper I's Monte Carlo and Cramér-Rao study against the thesis' targets"
 build/release/bench/mova_calibration_mc --runs 200 --crlb-runs 100 --check |
   grep -E "^(roll|pitch|Gauss|largest|all targets|TARGET)"
+echo "== Joint centre: Paper II's Table 6.1 against the thesis"
+build/release/bench/mova_joint_mc --runs 100 --sta-runs 4 --check | grep -E "^(ls|ss|sa|irls|all targets|TARGET)"
 echo "== Tremor: severity recovered on the simulated task; CloudUPDRS spectra vs UPDRS scores"
 PYTHONPATH=build/release/python "$python_exe" bench/tremor_sim_eval.py --seeds 5 --check | tail -2
 PYTHONPATH=build/release/python "$python_exe" bench/cloudupdrs_eval.py | grep -E "^tremor items|within one task"

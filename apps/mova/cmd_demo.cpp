@@ -14,10 +14,12 @@
 #include "mova/io/reader.hpp"
 #include "mova/io/timing.hpp"
 #include "mova/io/writer.hpp"
+#include "mova/joint/joint_centre.hpp"
 #include "mova/orientation/estimate.hpp"
 #include "mova/sim/phone_task.hpp"
 #include "mova/sim/scenarios.hpp"
 #include "mova/sim/trajectory.hpp"
+#include "mova/sim/two_link.hpp"
 #include "mova/tremor/analysis.hpp"
 #include "report.hpp"
 
@@ -318,6 +320,36 @@ nlohmann::json calibration_stage(std::uint64_t seed) {
           {"inclination_rmse_deg_calibrated", cal.inclination_rmse_deg}};
 }
 
+// Stage 7: Paper II on the two-link simulator: the joint centre from two IMUs, by each method.
+nlohmann::json joint_stage(std::uint64_t seed) {
+  heading("7. Joint centre from two IMUs (Paper II): two links on a spherical joint, 60 s of "
+          "random motion at 100 Hz");
+  sim::TwoLinkOptions link;
+  link.seed = seed;
+  sim::SimulationOptions options;
+  options.seed = seed;
+  const sim::TwoLinkRecording two = sim::simulate_two_link(link, options);
+  std::cout << "  true r1 " << vec3(1e3 * two.r1_m, 1) << " mm, r2 " << vec3(1e3 * two.r2_m, 1)
+            << " mm (joint centre -> sensor, sensor frame)\n";
+  nlohmann::json out;
+  for (const joint::JointMethod m :
+       {joint::JointMethod::kLeastSquares, joint::JointMethod::kSumOfSquares,
+        joint::JointMethod::kIrls}) {
+    joint::JointDataOptions d;
+    d.orientations = m == joint::JointMethod::kLeastSquares;
+    joint::JointOptions o;
+    o.method = m;
+    const joint::JointResult r = joint::estimate_joint_centre(joint::joint_data(two.recording, d), o);
+    const double e1 = 1e3 * (r.r1 - two.r1_m).norm(), e2 = 1e3 * (r.r2 - two.r2_m).norm();
+    std::cout << "  " << joint::to_string(m) << ": r1 " << vec3(1e3 * r.r1, 1) << ", r2 "
+              << vec3(1e3 * r.r2, 1) << " mm; errors " << fixed(e1, 1) << " / " << fixed(e2, 1)
+              << " mm\n";
+    out[joint::to_string(m)] = {{"r1", to_json(r.r1)}, {"r2", to_json(r.r2)},
+                                {"error1_mm", e1}, {"error2_mm", e2}};
+  }
+  return out;
+}
+
 struct DemoCommand {
   fs::path output_dir = "mova-demo";
   std::optional<fs::path> data_dir;
@@ -338,6 +370,7 @@ struct DemoCommand {
     out["orientation"] = orientation_stage(seed);
     out["tremor"] = tremor_stage(seed, output_dir);
     out["calibration"] = calibration_stage(seed);
+    out["joint"] = joint_stage(seed);
     const fs::path summary = output_dir / "demo.json";
     io::write_json(summary, out);
     std::cout << "\nresults: " << summary.string() << "\n";

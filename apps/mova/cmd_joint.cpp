@@ -56,9 +56,10 @@ struct JointCommand {
                     fixed(std::max(r.excitation1, r.excitation2), 4) + ")."
               : std::string(" The links turned in one plane.");
       throw CommandFailure(
-          "the joint centre is not determined by this motion: the condition number of the "
-          "problem is " +
-          fixed(r.condition, 0) + " (limit " + fixed(o.max_condition, 0) + ")." + which +
+          "the joint centre is not determined by this motion: along its worst direction r is "
+          "uncertain by " +
+          fixed(1e3 * r.worst_std_m, 1) + " mm (limit " + fixed(1e3 * o.max_std_m, 1) +
+          " mm; condition number " + fixed(r.condition, 0) + ")." + which +
           " Fix: move both links about all their axes (swings in two planes, and circles).");
     }
     // Starts that ended at a clearly higher cost found other minima (thesis 6.5.5).
@@ -70,6 +71,8 @@ struct JointCommand {
               << ")\n"
               << "  r2 " << mm(r.r2) << "  (joint in sensor 2: " << mm(r.joint_in_sensor2())
               << ")\n"
+              << "  std " << mm(r.r_std_m.head<3>()) << " and " << mm(r.r_std_m.tail<3>())
+              << " (statistical; worst direction " << fixed(1e3 * r.worst_std_m, 2) << " mm)\n"
               << "  cost " << r.cost << ", " << r.iterations << " iterations, excitation "
               << fixed(r.excitation, 3) << ", condition " << fixed(r.condition, 1) << "\n";
     if (other_minima > 0)
@@ -94,6 +97,9 @@ struct JointCommand {
       out["excitation_sensor1"] = r.excitation1;
       out["excitation_sensor2"] = r.excitation2;
       out["condition"] = r.condition;
+      out["r1_std"] = to_json(Eigen::Vector3d(r.r_std_m.head<3>()));
+      out["r2_std"] = to_json(Eigen::Vector3d(r.r_std_m.tail<3>()));
+      out["worst_std"] = r.worst_std_m;
       out["converged"] = r.converged;
       out["iterations"] = r.iterations;
       out["start_costs"] = r.start_costs;

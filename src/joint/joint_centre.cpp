@@ -4,6 +4,8 @@
 #include "mova/joint/joint_centre.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <array>
@@ -75,8 +77,8 @@ void JointOptions::validate() const {
     throw ConfigError("initial_guess must hold 6 values [r1; r2] in metres, or none.");
   if (max_iterations < 1 || subgradient_iterations < 1)
     throw ConfigError("the iteration counts must be at least 1.");
-  if (!(step_tol_m > 0.0) || !(irls_delta > 0.0) || !(max_condition > 1.0))
-    throw ConfigError("step_tol_m and irls_delta must be positive, max_condition above 1.");
+  if (!(step_tol_m > 0.0) || !(irls_delta > 0.0) || !(max_condition > 1.0) || !(max_std_m > 0.0))
+    throw ConfigError("step_tol_m, irls_delta and max_std_m must be positive, max_condition above 1.");
 }
 
 namespace {
@@ -218,7 +220,8 @@ Run subgradient(const JointData& d, JointVector r, const JointOptions& o) {
 
 // Smallest singular value / √N and condition of a design matrix, for all six columns and for
 // each sensor's three.
-void excitation_of(const Eigen::MatrixXd& A, JointResult& out, double max_condition) {
+void excitation_of(const Eigen::MatrixXd& A, double residual_ss, JointResult& out,
+                   const JointOptions& o) {
   const double root_n = std::sqrt(static_cast<double>(std::max<Eigen::Index>(out.samples_used, 1)));
   auto smallest = [&](const Eigen::MatrixXd& M, double* condition) {
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(M);
@@ -230,7 +233,19 @@ void excitation_of(const Eigen::MatrixXd& A, JointResult& out, double max_condit
   out.excitation = smallest(A, &out.condition);
   out.excitation1 = smallest(A.leftCols(3), nullptr);
   out.excitation2 = smallest(A.rightCols(3), nullptr);
-  out.well_conditioned = out.condition <= max_condition;
+  const double dof = std::max<double>(1.0, static_cast<double>(A.rows()) - 6.0);
+  const Eigen::Matrix<double, 6, 6> AtA = A.transpose() * A;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(AtA);
+  const double lo = eig.eigenvalues().minCoeff();
+  if (lo > 0.0) {
+    const Eigen::Matrix<double, 6, 6> cov = (residual_ss / dof) * AtA.inverse();
+    out.r_std_m = cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+    out.worst_std_m = std::sqrt(residual_ss / dof / lo);
+  } else {
+    out.r_std_m.setConstant(std::numeric_limits<double>::infinity());
+    out.worst_std_m = std::numeric_limits<double>::infinity();
+  }
+  out.well_conditioned = out.condition <= o.max_condition && out.worst_std_m <= o.max_std_m;
 }
 
 }  // namespace
@@ -271,7 +286,7 @@ JointResult estimate_joint_centre(const JointData& data, const JointOptions& opt
     out.r2 = r.tail<3>();
     out.cost = (A * r - b).squaredNorm();
     out.converged = true;
-    excitation_of(A, out, options.max_condition);
+    excitation_of(A, out.cost, out, options);
     return out;
   }
 
@@ -298,7 +313,7 @@ JointResult estimate_joint_centre(const JointData& data, const JointOptions& opt
   Eigen::VectorXd e;
   Eigen::Matrix<double, Eigen::Dynamic, 6> J;
   residuals_and_jacobian(data, best.r, e, &J);
-  excitation_of(J, out, options.max_condition);
+  excitation_of(J, e.squaredNorm(), out, options);
   return out;
 }
 

@@ -648,5 +648,44 @@ TEST(Cli, CalibrateTheImuTkRecordingWithItsGyroscopeFromAnotherFile) {
   EXPECT_NEAR(std::sqrt(n2), 9.81744, 0.003);
 }
 
+TEST(Cli, JointCentreOfTheSimulatedTwoLinks) {
+  const test::TempDir dir;
+  const fs::path rec = dir / "two.csv";
+  ASSERT_EQ(mova("simulate two-link -o " + quoted(rec), dir).exit_code, 0);
+  const fs::path json = dir / "joint.json";
+  CliRun run = mova("joint " + quoted(rec) + " --json " + quoted(json), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = read_json(json);
+  for (const char* key : {"r1", "r2", "joint_in_sensor1", "joint_in_sensor2", "cost",
+                          "samples_used", "excitation", "method", "converged"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["method"], "irls");
+  // The scenario's truth: the thesis' r1 = [334 0 28] mm, r2 = [-325 0 28] mm; the MEMS
+  // gyroscopes' 1 % gain errors move the estimate by a few millimetres.
+  const double r1[3] = {0.334, 0.0, 0.028}, r2[3] = {-0.325, 0.0, 0.028};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(j["r1"][i].get<double>(), r1[i], 0.006);
+    EXPECT_NEAR(j["r2"][i].get<double>(), r2[i], 0.006);
+    EXPECT_DOUBLE_EQ(j["joint_in_sensor1"][i].get<double>(), -j["r1"][i].get<double>());
+  }
+  // One-plane swings: refused with the uncertainty, exit 1, no file.
+  const fs::path swing = dir / "swing.csv";
+  ASSERT_EQ(mova("simulate two-link-swing -o " + quoted(swing), dir).exit_code, 0);
+  const fs::path json2 = dir / "swing.json";
+  run = mova("joint " + quoted(swing) + " --method ss --json " + quoted(json2), dir);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("one plane"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(json2));
+  // One IMU, and a threshold nothing exceeds: bad input, exit 2.
+  const fs::path one = dir / "one.csv";
+  ASSERT_EQ(mova("simulate rotations -o " + quoted(one), dir).exit_code, 0);
+  run = mova("joint " + quoted(one), dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("two IMUs"), std::string::npos) << run.err;
+  run = mova("joint " + quoted(rec) + " --threshold 100", dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--threshold"), std::string::npos) << run.err;
+}
+
 }  // namespace
 }  // namespace mova

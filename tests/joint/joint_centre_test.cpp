@@ -9,6 +9,10 @@
 
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
+#include "mova/sim/simulator.hpp"
+#include "mova/sim/two_link.hpp"
+
+
 
 namespace mova::joint {
 namespace {
@@ -107,6 +111,62 @@ TEST(JointCentre, BadInputIsAConfigError) {
   JointOptions bad;
   bad.starts = 0;
   EXPECT_THROW(bad.validate(), ConfigError);
+}
+
+
+// --- on the two-link simulator (MEMS sensors: noise, biases, 1 % gyroscope gain errors) ------
+
+namespace sim_cases {
+
+struct Case {
+  double rate_hz;
+  double max_frequency_hz;
+};
+
+sim::TwoLinkRecording two_link(double rate_hz, double max_frequency_hz, sim::TwoLinkMotion motion,
+                               double sta = 0.0, std::uint64_t seed = 7) {
+  sim::TwoLinkOptions link;
+  link.motion = motion;
+  link.max_frequency_hz = max_frequency_hz;
+  link.sta_std_m_per_rad = sta;
+  link.seed = seed;
+  sim::SimulationOptions so;
+  so.rate_hz = rate_hz;
+  so.seed = seed;
+  return sim::simulate_two_link(link, so);
+}
+
+}  // namespace sim_cases
+
+TEST(JointCentreSimulated, RecoversTheJointAt100And40Hz) {
+  for (const auto& [rate, fmax] : {std::pair{100.0, 1.5}, std::pair{40.0, 1.5}, std::pair{100.0, 2.5}, std::pair{40.0, 2.0}}) {
+    const auto two = sim_cases::two_link(rate, fmax, sim::TwoLinkMotion::kRandom);
+    double max_rate = 0.0;
+    for (const auto& imu : two.recording.imus) max_rate = std::max(max_rate, imu.gyr.rowwise().norm().maxCoeff());
+    const JointData d = joint_data(two.recording);
+    for (const JointMethod m : {JointMethod::kSumOfSquares, JointMethod::kIrls}) {
+      JointOptions o;
+      o.method = m;
+      const JointResult r = estimate_joint_centre(d, o);
+      SCOPED_TRACE(to_string(m) + " at " + std::to_string(rate) + " Hz, max |w| " +
+                   std::to_string(max_rate) + " rad/s");
+      EXPECT_TRUE(r.well_conditioned);
+      // The simulator's MEMS gyroscope gains are off by up to 1 %, which moves r by about 1 % of
+      // its 0.33 m (measured 2.7-4.9 mm at 100 Hz); at 40 Hz the central difference (6.8) adds
+      // to it at 16 rad/s (measured 5.7 mm). A wrong sign, axis or factor fails by far.
+      const double tol = rate < 50.0 ? 0.008 : 0.006;
+      EXPECT_LT((r.r1 - two.r1_m).norm(), tol);
+      EXPECT_LT((r.r2 - two.r2_m).norm(), tol);
+      EXPECT_LT(r.worst_std_m, 0.001);
+    }
+  }
+}
+
+TEST(JointCentreSimulated, OnePlaneSwingIsRefusedAsUndetermined) {
+  const auto two = sim_cases::two_link(100.0, 1.5, sim::TwoLinkMotion::kSwingPlane);
+  const JointResult r = estimate_joint_centre(joint_data(two.recording), {});
+  EXPECT_FALSE(r.well_conditioned);
+  EXPECT_GT(r.worst_std_m, 0.005);
 }
 
 }  // namespace

@@ -74,8 +74,11 @@ struct JointOptions {
   int subgradient_iterations = 5000;  ///< sub-gradient steps (SA), ≥ 1
   double step_tol_m = 1e-10;   ///< [m] stop when a step is shorter, > 0
   double irls_delta = 1e-6;    ///< [m/s²] smallest smoothing δ of IRLS, > 0
-  /// Refused as not excited above this condition number of the (scaled) problem, > 1
+  /// Refused as not excited above this condition number of the problem, > 1
   double max_condition = 1e6;
+  /// [m] refused as not determined when r's standard deviation along its worst direction (from
+  /// the residuals, see JointResult::worst_std_m) exceeds this, > 0
+  double max_std_m = 0.005;
   /// @brief Throws ConfigError naming the violated constraint.
   void validate() const;
 };
@@ -97,7 +100,14 @@ struct JointResult {
   /// sensor the motion failed to excite (thesis 6.5.5, Fig. 6.5: a flat valley along r_1 when
   /// mostly sensor 2 turned)
   double excitation1 = 0.0, excitation2 = 0.0;
-  bool well_conditioned = false;  ///< condition ≤ JointOptions::max_condition
+  /// [m] standard deviations of r = [r_1; r_2], σ̂²(JᵀJ)⁻¹ with σ̂² the residuals' mean square
+  /// (the statistical spread only: gyroscope scale errors and soft tissue add to it)
+  JointVector r_std_m = JointVector::Zero();
+  /// [m] the standard deviation along the worst-determined direction of r (the largest
+  /// eigenvalue of that covariance): a motion in one plane leaves one direction undetermined
+  double worst_std_m = 0.0;
+  /// condition ≤ JointOptions::max_condition and worst_std_m ≤ JointOptions::max_std_m
+  bool well_conditioned = false;
   /// Costs of the starts, in order (the spread shows multiple minima, thesis 6.5.5)
   std::vector<double> start_costs;
   /// @brief The joint centre in sensor i's frame, −r_i.
