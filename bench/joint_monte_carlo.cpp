@@ -187,6 +187,30 @@ int main(int argc, char** argv) {
   const bool robust_wins = mean[2] <= mean[1] && mean[3] <= mean[1];
   std::printf("SA and IRLS %s SS\n", robust_wins ? "at most" : "NOT at most");
 
+
+  // Thesis 6.5.5: the cost surfaces over the x-coordinates of r1 and r2 (±40 mm around the truth)
+  // for the simulated circles (link 2 on a cone, link 1 swinging a little, as S6) and for the
+  // random motion: local minima and how flat the valley is along r1 (Figs. 6.4–6.5).
+  std::printf("\nCost surfaces (thesis 6.5.5), x of r1 and r2 within ±40 mm of the truth:\n");
+  for (const auto motion : {mova::sim::TwoLinkMotion::kRandom, mova::sim::TwoLinkMotion::kCircles}) {
+    mova::sim::TwoLinkOptions link;
+    link.motion = motion;
+    link.seed = seed;
+    mova::sim::SimulationOptions so;
+    so.seed = seed;
+    const mova::sim::TwoLinkRecording two = mova::sim::simulate_two_link(link, so);
+    mova::joint::JointVector truth;
+    truth << two.r1_m, two.r2_m;
+    const JointData d = mova::joint::joint_data(two.recording);
+    const mova::joint::CostSurface cs = mova::joint::cost_surface(d, truth, 0.04, 41);
+    const mova::joint::JointResult r = mova::joint::estimate_joint_centre(d, {});
+    std::printf("%-8s minima SS %d, SA %d; curvature along x1 / along x2: SS %.3f, SA %.3f; "
+                "excitation sensor 1 %.2f, sensor 2 %.2f; %s\n",
+                motion == mova::sim::TwoLinkMotion::kRandom ? "random" : "circles", cs.ss_minima,
+                cs.sa_minima, cs.ss_curvature_ratio, cs.sa_curvature_ratio, r.excitation1,
+                r.excitation2, r.well_conditioned ? "determined" : "refused as not determined");
+  }
+
   if (check) std::printf("%s\n", pass ? "all targets met" : "TARGET MISSED");
   return check && !pass ? 1 : 0;
 }

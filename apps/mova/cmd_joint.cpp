@@ -5,6 +5,7 @@
 #include "command.hpp"
 #include "input_options.hpp"
 #include "mova/core/error.hpp"
+#include "mova/io/reader.hpp"
 #include "mova/joint/joint_centre.hpp"
 #include "report.hpp"
 
@@ -34,6 +35,7 @@ struct JointCommand {
   double threshold = 1.2;
   int starts = 5;
   std::uint64_t seed = 1;
+  std::optional<std::filesystem::path> second_path;
 
   void run() const {
     joint::JointOptions o;
@@ -44,7 +46,11 @@ struct JointCommand {
     joint::JointDataOptions d_opt;
     d_opt.threshold_rad_s = threshold;
     d_opt.orientations = o.method == joint::JointMethod::kLeastSquares;
-    const Recording rec = input.read();
+    const Recording rec = second_path
+                              ? joint::merge_sensors(input.read(),
+                                                     io::read_recording(*second_path,
+                                                                        input.read_options()))
+                              : input.read();
     const joint::JointData data = joint::joint_data(rec, d_opt);
     const joint::JointResult r = joint::estimate_joint_centre(data, o);
     if (!r.well_conditioned) {
@@ -134,6 +140,9 @@ void add_joint_command(CLI::App& app) {
   sub->add_option("--starts", command->starts, "random starts, the best kept (default 5)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--seed", command->seed, "seed of the random starts");
+  sub->add_option("--second", command->second_path,
+                  "sensor 2 from this file (one sensor per file): interpolated onto REC's time "
+                  "stamps");
   sub->callback([command] { command->run(); });
 }
 

@@ -317,6 +317,113 @@ JointResult estimate_joint_centre(const JointData& data, const JointOptions& opt
   return out;
 }
 
+CostSurface cost_surface(const JointData& data, const JointVector& centre, double half_width_m,
+                         int steps) {
+  data.validate();
+  if (!(half_width_m > 0.0) || steps < 3 || steps % 2 == 0)
+    throw ConfigError("cost_surface: half_width_m must be positive and steps odd and ≥ 3.");
+  CostSurface out;
+  out.x1_m = Eigen::VectorXd::LinSpaced(steps, centre(0) - half_width_m, centre(0) + half_width_m);
+  out.x2_m = Eigen::VectorXd::LinSpaced(steps, centre(3) - half_width_m, centre(3) + half_width_m);
+  out.ss.resize(steps, steps);
+  out.sa.resize(steps, steps);
+  for (int i = 0; i < steps; ++i)
+    for (int j = 0; j < steps; ++j) {
+      JointVector r = centre;
+      r(0) = out.x1_m(i);
+      r(3) = out.x2_m(j);
+      const Eigen::VectorXd e = joint_residuals(data, r);
+      out.ss(i, j) = e.squaredNorm();
+      out.sa(i, j) = e.cwiseAbs().sum();
+    }
+  auto minima = [steps](const Eigen::MatrixXd& c) {
+    int count = 0;
+    for (int i = 1; i + 1 < steps; ++i)
+      for (int j = 1; j + 1 < steps; ++j) {
+        bool lowest = true;
+        for (int di = -1; di <= 1 && lowest; ++di)
+          for (int dj = -1; dj <= 1; ++dj)
+            if ((di != 0 || dj != 0) && c(i + di, j + dj) <= c(i, j)) lowest = false;
+        count += lowest ? 1 : 0;
+      }
+    return count;
+  };
+  auto curvature_ratio = [steps](const Eigen::MatrixXd& c) {
+    const int m = steps / 2;
+    const double d1 = c(m - 1, m) - 2 * c(m, m) + c(m + 1, m);
+    const double d2 = c(m, m - 1) - 2 * c(m, m) + c(m, m + 1);
+    return d2 != 0.0 ? d1 / d2 : std::numeric_limits<double>::infinity();
+  };
+  out.ss_minima = minima(out.ss);
+  out.sa_minima = minima(out.sa);
+  out.ss_curvature_ratio = curvature_ratio(out.ss);
+  out.sa_curvature_ratio = curvature_ratio(out.sa);
+  return out;
+}
+
+Recording merge_sensors(const Recording& first, const Recording& second) {
+  for (const Recording* r : {&first, &second}) {
+    if (r->imus.size() != 1 || !r->imu().has_acc() || !r->imu().has_gyr())
+      throw InputError("each file must hold one sensor with an accelerometer and a gyroscope",
+                       Location{r->provenance.source, std::nullopt, std::nullopt, {}, std::nullopt},
+                       "give one file per sensor, or one file with acc1_…, gyr1_…, acc2_…, gyr2_…");
+  }
+  const Eigen::VectorXd& t1 = first.t_s;
+  const Eigen::VectorXd& t2 = second.t_s;
+  const double lo = std::max(t1(0), t2(0)), hi = std::min(t1(t1.size() - 1), t2(t2.size() - 1));
+  if (!(hi - lo >= 1.0)) {
+    throw InputError("the two sensors' recordings overlap by " + std::to_string(std::max(0.0, hi - lo)) +
+                         " s",
+                     Location{second.provenance.source, std::nullopt, std::nullopt, {}, std::nullopt},
+                     "give recordings of the same session with time stamps on the same clock");
+  }
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index k = 0; k < t1.size(); ++k)
+    if (t1(k) >= lo && t1(k) <= hi) keep.push_back(k);
+  const auto n = static_cast<Eigen::Index>(keep.size());
+  Recording out;
+  out.t_s.resize(n);
+  out.imus.resize(2);
+  out.imus[0].acc.resize(n, 3);
+  out.imus[0].gyr.resize(n, 3);
+  out.imus[1].acc.resize(n, 3);
+  out.imus[1].gyr.resize(n, 3);
+  const bool mag = first.imu().has_mag() && second.imu().has_mag();
+  if (mag) {
+    out.imus[0].mag.resize(n, 3);
+    out.imus[1].mag.resize(n, 3);
+  }
+  Eigen::Index j = 0;  // t2(j) ≤ t < t2(j + 1)
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index k = keep[static_cast<std::size_t>(i)];
+    const double t = t1(k);
+    out.t_s(i) = t;
+    out.imus[0].acc.row(i) = first.imu().acc.row(k);
+    out.imus[0].gyr.row(i) = first.imu().gyr.row(k);
+    if (mag) out.imus[0].mag.row(i) = first.imu().mag.row(k);
+    while (j + 2 < t2.size() && t2(j + 1) <= t) ++j;
+    const double w = std::clamp((t - t2(j)) / (t2(j + 1) - t2(j)), 0.0, 1.0);
+    auto lerp = [&](const Samples3& s) { return ((1.0 - w) * s.row(j) + w * s.row(j + 1)).eval(); };
+    out.imus[1].acc.row(i) = lerp(second.imu().acc);
+    out.imus[1].gyr.row(i) = lerp(second.imu().gyr);
+    if (mag) out.imus[1].mag.row(i) = lerp(second.imu().mag);
+  }
+  for (std::size_t s = 0; s < 2; ++s) {
+    const ImuSamples& src = s == 0 ? first.imu() : second.imu();
+    out.imus[s].acc_unit = src.acc_unit;
+    out.imus[s].gyr_unit = src.gyr_unit;
+    out.imus[s].mag_unit = src.mag_unit;
+  }
+  out.nominal_rate_hz = first.nominal_rate_hz;
+  out.provenance.source = first.provenance.source + " + " + second.provenance.source;
+  out.provenance.format = first.provenance.format;
+  out.provenance.notes = first.provenance.notes;
+  out.provenance.notes.push_back("sensor 2 (" + second.provenance.source +
+                                 ") interpolated linearly onto sensor 1's time stamps, " +
+                                 std::to_string(lo) + "-" + std::to_string(hi) + " s");
+  return out;
+}
+
 void JointDataOptions::validate() const {
   if (!(threshold_rad_s >= 0.0) || !std::isfinite(threshold_rad_s))
     throw ConfigError("threshold_rad_s must be finite and ≥ 0 [rad/s]. Fix: e.g. 1.2.");

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -682,6 +683,46 @@ TEST(Cli, JointCentreOfTheSimulatedTwoLinks) {
   run = mova("joint " + quoted(one), dir);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("two IMUs"), std::string::npos) << run.err;
+  // The same two sensors from two files, sensor 2's clock 2 ms later: interpolated onto sensor 1's.
+  {
+    std::ifstream in(rec);
+    std::ofstream f1(dir / "s1.csv"), f2(dir / "s2.csv");
+    std::string line;
+    std::getline(in, line);
+    f1 << "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s\n";
+    f2 << "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s\n";
+    // Columns: t_s, acc1 (3), gyr1 (3), mag1 (3), acc2 (3), gyr2 (3), ...
+    std::vector<std::string> header;
+    std::stringstream hs(line);
+    for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
+    auto col = [&](const std::string& name) {
+      return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    };
+    const std::size_t a1 = col("acc1_x_m_s2"), g1 = col("gyr1_x_rad_s"), a2 = col("acc2_x_m_s2"),
+                      g2 = col("gyr2_x_rad_s");
+    ASSERT_LT(g2, header.size());
+    while (std::getline(in, line)) {
+      std::vector<std::string> v;
+      std::stringstream ls(line);
+      for (std::string c; std::getline(ls, c, ',');) v.push_back(c);
+      f1 << v[0];
+      for (std::size_t c : {a1, a1 + 1, a1 + 2, g1, g1 + 1, g1 + 2}) f1 << ',' << v[c];
+      f1 << '\n';
+      f2 << std::stod(v[0]) + 0.002;
+      for (std::size_t c : {a2, a2 + 1, a2 + 2, g2, g2 + 1, g2 + 2}) f2 << ',' << v[c];
+      f2 << '\n';
+    }
+  }
+  const fs::path json3 = dir / "two_files.json";
+  run = mova("joint " + quoted(dir / "s1.csv") + " --second " + quoted(dir / "s2.csv") +
+                 " --json " + quoted(json3),
+             dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json k = read_json(json3);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(k["r1"][i].get<double>(), r1[i], 0.006);
+    EXPECT_NEAR(k["r2"][i].get<double>(), r2[i], 0.006);
+  }
   run = mova("joint " + quoted(rec) + " --threshold 100", dir);
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("--threshold"), std::string::npos) << run.err;

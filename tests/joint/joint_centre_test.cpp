@@ -169,5 +169,48 @@ TEST(JointCentreSimulated, OnePlaneSwingIsRefusedAsUndetermined) {
   EXPECT_GT(r.worst_std_m, 0.005);
 }
 
+
+TEST(JointCentreSimulated, CostSurfaceShowsTheFlatValleyOfOneSensorTurning) {
+  // Thesis 6.5.5, Fig. 6.5: when mostly sensor 2 turns, the cost is nearly flat along r_1.
+  const auto circles = sim_cases::two_link(100.0, 1.5, sim::TwoLinkMotion::kCircles);
+  JointVector truth;
+  truth << circles.r1_m, circles.r2_m;
+  const CostSurface flat = cost_surface(joint_data(circles.recording), truth, 0.04, 21);
+  EXPECT_LT(flat.ss_curvature_ratio, 0.02);  // measured 0.004
+  const auto random = sim_cases::two_link(100.0, 1.5, sim::TwoLinkMotion::kRandom);
+  truth << random.r1_m, random.r2_m;
+  const CostSurface bowl = cost_surface(joint_data(random.recording), truth, 0.04, 21);
+  EXPECT_EQ(bowl.ss_minima, 1);
+  EXPECT_EQ(bowl.sa_minima, 1);
+  EXPECT_GT(bowl.ss_curvature_ratio, 0.05);  // measured 0.1
+  EXPECT_THROW((void)cost_surface(joint_data(random.recording), truth, 0.04, 20), ConfigError);
+}
+
+TEST(JointCentre, MergeSensorsInterpolatesTheSecondOntoTheFirst) {
+  Recording a, b;
+  a.t_s = Eigen::VectorXd::LinSpaced(301, 0.0, 3.0);  // 100 Hz
+  b.t_s = Eigen::VectorXd::LinSpaced(121, 0.5, 3.5);  // 40 Hz, later start
+  a.imus.resize(1);
+  b.imus.resize(1);
+  a.imu().acc = Samples3::Ones(301, 3);
+  a.imu().gyr = Samples3::Zero(301, 3);
+  b.imu().acc.resize(121, 3);
+  b.imu().gyr.resize(121, 3);
+  for (Eigen::Index k = 0; k < 121; ++k) {
+    b.imu().acc.row(k).setConstant(2.0 * b.t_s(k));  // linear: interpolation is exact
+    b.imu().gyr.row(k).setConstant(-b.t_s(k));
+  }
+  const Recording m = merge_sensors(a, b);
+  ASSERT_EQ(m.imus.size(), 2u);
+  EXPECT_NEAR(m.t_s(0), 0.5, 1e-12);
+  EXPECT_NEAR(m.t_s(m.size() - 1), 3.0, 1e-12);
+  for (Eigen::Index k = 0; k < m.size(); ++k) {
+    EXPECT_NEAR(m.imus[1].acc(k, 0), 2.0 * m.t_s(k), 1e-12);
+    EXPECT_NEAR(m.imus[1].gyr(k, 2), -m.t_s(k), 1e-12);
+  }
+  b.t_s.array() += 10.0;  // no overlap
+  EXPECT_THROW((void)merge_sensors(a, b), InputError);
+}
+
 }  // namespace
 }  // namespace mova::joint

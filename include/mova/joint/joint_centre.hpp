@@ -136,6 +136,13 @@ struct JointDataOptions {
   void validate() const;
 };
 
+/// @brief One recording of two IMUs from two recordings of one each (sensors that log to
+///        separate files): the second sensor's samples are interpolated linearly onto the first
+///        one's time stamps, within the span both cover (the rest is trimmed, and noted).
+/// @throws mova::InputError when a recording has not exactly one IMU with acc and gyr, or the
+///         two do not overlap by at least 1 s
+[[nodiscard]] Recording merge_sensors(const Recording& first, const Recording& second);
+
 /// @brief JointData from a recording of two IMUs (imus[0] = sensor 1, imus[1] = sensor 2),
 ///        with ω̇ by (6.8) and the samples over the threshold.
 /// @param selected when given, receives the recording's index of every selected sample
@@ -143,6 +150,24 @@ struct JointDataOptions {
 ///         fewer than 20 samples over the threshold; ConfigError for bad options
 [[nodiscard]] JointData joint_data(const Recording& rec, const JointDataOptions& options = {},
                                    std::vector<Eigen::Index>* selected = nullptr);
+
+/// @brief The SS and SA costs on a grid of the x-coordinates of r_1 and r_2 around a point, the
+///        other coordinates held (thesis 6.5.5, Figs. 6.4–6.5).
+struct CostSurface {
+  Eigen::VectorXd x1_m, x2_m;  ///< [m] grid of r_1's and r_2's x-coordinate
+  Eigen::MatrixXd ss, sa;      ///< costs, ss(i, j) at (x1_m(i), x2_m(j))
+  int ss_minima = 0, sa_minima = 0;  ///< grid points below all their 8 neighbours
+  /// Curvature of each cost along x1 over its curvature along x2 at the centre: far from 1 when
+  /// one sensor was hardly turned (a valley flat along that sensor's coordinate, Fig. 6.5)
+  double ss_curvature_ratio = 0.0, sa_curvature_ratio = 0.0;
+};
+
+/// @brief The cost surface of 6.5.5.
+/// @param centre the point [r_1; r_2] the grid is centred on (the estimate or the truth)
+/// @param half_width_m [m] the grid spans centre ± this along each axis, > 0
+/// @param steps points per axis, odd, ≥ 3
+[[nodiscard]] CostSurface cost_surface(const JointData& data, const JointVector& centre,
+                                       double half_width_m, int steps);
 
 /// @brief The SS residuals e(k, r) of (6.16), for cost-surface analysis.
 [[nodiscard]] Eigen::VectorXd joint_residuals(const JointData& data, const JointVector& r);
