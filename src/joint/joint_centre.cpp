@@ -110,7 +110,7 @@ double cost_of(JointMethod m, const Eigen::VectorXd& e) {
 }
 
 // IRLS minimises the smoothed absolute value Σ (√(δ² + e²) − δ), whose weights
-// 1/√(δ² + e²) make each step a weighted Gauss–Newton step. With δ a thousandth of the median
+// 1/√(δ² + e²) make each step a weighted Gauss–Newton step. With δ a hundredth of the median
 // residual the minimiser is that of Σ|e| to far below the noise, and, unlike δ → 0, the cost
 // stays smooth, so the iteration converges in tens of steps instead of creeping.
 double smoothed_abs(const Eigen::VectorXd& e, double delta) {
@@ -124,19 +124,19 @@ struct Run {
   bool converged = false;
 };
 
+double median_abs(const Eigen::VectorXd& e) {
+  Eigen::VectorXd a = e.cwiseAbs();
+  std::nth_element(a.data(), a.data() + a.size() / 2, a.data() + a.size());
+  return a(a.size() / 2);
+}
+
 // Gauss–Newton (SS) or IRLS (SA): weighted normal equations with a backtracking line search on
-// the cost being minimised (Σe², or the smoothed Σ|e|).
-Run gauss_newton(const JointData& d, JointVector r, const JointOptions& o) {
+// the cost being minimised (Σe², or the smoothed Σ|e| with a fixed δ).
+Run gauss_newton(const JointData& d, JointVector r, const JointOptions& o, double delta) {
   const bool irls = o.method == JointMethod::kIrls;
   Eigen::VectorXd e, e_trial;
   Eigen::Matrix<double, Eigen::Dynamic, 6> J;
   residuals_and_jacobian(d, r, e, &J);
-  double delta = o.irls_delta;
-  if (irls) {
-    Eigen::VectorXd a = e.cwiseAbs();
-    std::nth_element(a.data(), a.data() + a.size() / 2, a.data() + a.size());
-    delta = std::max(o.irls_delta, 1e-3 * a(a.size() / 2));
-  }
   auto objective = [&](const Eigen::VectorXd& res) {
     return irls ? smoothed_abs(res, delta) : res.squaredNorm();
   };
@@ -168,7 +168,7 @@ Run gauss_newton(const JointData& d, JointVector r, const JointOptions& o) {
     r = trial;
     cost = trial_cost;
     residuals_and_jacobian(d, r, e, &J);
-    if (moved < o.step_tol_m || decrease <= 1e-12 * cost) {
+    if (moved < o.step_tol_m || decrease <= 1e-10 * cost) {
       run.converged = true;
       break;
     }
@@ -176,6 +176,18 @@ Run gauss_newton(const JointData& d, JointVector r, const JointOptions& o) {
   run.r = r;
   run.cost = cost_of(irls ? JointMethod::kSumOfAbsolute : JointMethod::kSumOfSquares, e);
   return run;
+}
+
+// IRLS in two stages: δ from the start's residuals, then from those of the first result, so that
+// the smoothing ends a hundredth of the final residuals (a random start's residuals are ~100×
+// larger, and a δ fitted to them would make the cost closer to Huber's than to Σ|e|).
+Run irls(const JointData& d, const JointVector& r0, const JointOptions& o) {
+  const Run first =
+      gauss_newton(d, r0, o, std::max(o.irls_delta, 1e-2 * median_abs(joint_residuals(d, r0))));
+  Run second = gauss_newton(
+      d, first.r, o, std::max(o.irls_delta, 1e-2 * median_abs(joint_residuals(d, first.r))));
+  second.iterations += first.iterations;
+  return second;
 }
 
 // The thesis' sub-gradient descent on Σ|e| (6.21)–(6.23): steps of length α along the
@@ -301,7 +313,8 @@ JointResult estimate_joint_centre(const JointData& data, const JointOptions& opt
       for (int i = 0; i < 6; ++i) r0(i) = normal(rng);
     }
     const Run run = options.method == JointMethod::kSumOfAbsolute ? subgradient(data, r0, options)
-                                                                   : gauss_newton(data, r0, options);
+                    : options.method == JointMethod::kIrls     ? irls(data, r0, options)
+                                                               : gauss_newton(data, r0, options, 0.0);
     out.start_costs.push_back(run.cost);
     if (run.cost < best.cost) best = run;
   }

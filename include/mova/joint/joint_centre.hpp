@@ -15,7 +15,7 @@
 ///   orientation.
 /// - SA (6.20)–(6.23): Σ |e(k, r)|, by the thesis' sub-gradient descent (kept as the reference)
 ///   or by iteratively reweighted Gauss–Newton (IRLS) on the smoothed Σ (√(δ² + e²) − δ), δ a
-///   thousandth of the median residual, which converges in tens of iterations instead of
+///   hundredth of the median residual, which converges in tens of iterations instead of
 ///   thousands to the same point, far inside the noise.
 
 #include <Eigen/Core>
