@@ -243,10 +243,12 @@ Location where_in(const Recording& rec, std::string column = {},
 
 // A gyroscope whose rest noise, rest mean or largest rate no rad/s MEMS gyroscope shows was
 // probably given in deg/s, mrad/s or counts under a rad/s header.
+constexpr const char* kGyroscopeUnitFix =
+    "check the gyroscope's unit (a header suffix _deg_s converts degrees; --gyr-unit overrides "
+    "the header)";
+
 void check_gyroscope_unit(const Recording& rec, const AxisStatistics& rest, bool given) {
-  const std::string fix =
-      "check the gyroscope's unit (a header suffix _deg_s converts degrees; --gyr-unit "
-      "overrides the header)";
+  const std::string fix = kGyroscopeUnitFix;
   if (rest.std.maxCoeff() > kMaxRestGyrStd) {
     std::ostringstream msg;
     if (given) {
@@ -279,9 +281,7 @@ void check_gyroscope_range(const Recording& rec, const Samples3& gyr) {
     msg << "the gyroscope reads " << max_rate
         << " rad/s, more than any consumer gyroscope measures (2000 deg/s = 34.9 rad/s): it is "
            "probably not in rad/s";
-    throw InputError(msg.str(), where_in(rec, "gyr", k),
-                     "check the gyroscope's unit (a header suffix _deg_s converts degrees; "
-                     "--gyr-unit overrides the header)");
+    throw InputError(msg.str(), where_in(rec, "gyr", k), kGyroscopeUnitFix);
   }
 }
 
