@@ -1,0 +1,393 @@
+#include "mova/sysid/model.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../core/option_checks.hpp"
+#include "mova/core/error.hpp"
+
+namespace mova::sysid {
+
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+namespace {
+
+// Above this the least-squares part is numerically undetermined (double precision keeps about
+// 16 digits; the normal equations square the regressors' condition number).
+constexpr double kMaxPhiGramCondition = 1e12;
+
+Index latent_dimension(const IdentificationOptions& o, Index nx, Index ny) {
+  if (o.basis == BasisKind::kNone) return 0;
+  return sysid::latent_dimension(o.orders, o.latent_lags, nx, ny);
+}
+
+// Row r of a record as the file's line number, when the record came from a file.
+Location where(const std::string& source, Index first_row, Index row, std::string column = {}) {
+  Location at;
+  at.file = source;
+  if (first_row > 0) at.line = static_cast<std::size_t>(first_row + row);
+  at.sample = static_cast<std::size_t>(row);
+  at.column_name = std::move(column);
+  return at;
+}
+
+void require_finite(const Eigen::Ref<const MatrixXd>& m, const std::string& what,
+                    const std::string& source, Index first_row) {
+  for (Index c = 0; c < m.cols(); ++c)
+    for (Index r = 0; r < m.rows(); ++r)
+      if (!std::isfinite(m(r, c)))
+        throw InputError(what + " column " + std::to_string(c + 1) + " is not finite (" +
+                             detail::number(m(r, c)) + ")",
+                         where(source, first_row, r),
+                         "remove or fill the sample (a gap or a sensor dropout), or use a part "
+                         "of the record without it");
+}
+
+}  // namespace
+
+void IdentificationOptions::validate() const {
+  orders.validate();
+  lava.validate();
+  detail::require(latent_lags >= 1, "the latent lags must be >= 1" + detail::got(latent_lags) +
+                                        ". Fix: use --latent-lags 1 or more");
+  detail::require(domain_scale >= 1.0 && std::isfinite(domain_scale),
+                  "the basis domain scale must be >= 1 (the box must cover the training data)" +
+                      detail::got(domain_scale) + ". Fix: use 1.2 to 1.5");
+  if (basis != BasisKind::kNone)
+    detail::require(basis_functions >= 1, "the basis needs M >= 1 functions per variable" +
+                                              detail::got(basis_functions) + ". Fix: use --M 3");
+}
+
+Index IdentifiedModel::nonzero() const { return (z.array() != 0.0).count(); }
+
+IdentifiedModel identify(const std::vector<IdentificationData>& training,
+                         const IdentificationOptions& options) {
+  options.validate();
+  if (training.empty()) throw ConfigError("no training data. Fix: give at least one record");
+  const Index nx = training.front().input.cols();
+  const Index ny = training.front().output.cols();
+  if (ny < 1) throw ConfigError("the model needs at least one output column. Fix: name it");
+  if (nx < 1 && options.orders.nb > 0)
+    throw ConfigError("nb > 0 needs at least one input column. Fix: name the inputs or use nb 0");
+  const ArxOrders& orders = options.orders;
+  const int lag = orders.max_lag();
+  for (const IdentificationData& d : training) {
+    if (d.input.cols() != nx || d.output.cols() != ny)
+      throw InputError("the record has " + std::to_string(d.input.cols()) + " inputs and " +
+                           std::to_string(d.output.cols()) + " outputs, the first had " +
+                           std::to_string(nx) + " and " + std::to_string(ny),
+                       where(d.source, 0, 0), "give every record the same columns");
+    if (d.input.rows() != d.output.rows())
+      throw InputError("the input has " + std::to_string(d.input.rows()) +
+                           " samples but the output " + std::to_string(d.output.rows()),
+                       where(d.source, 0, 0), "give inputs and outputs of the same samples");
+    if (d.output.rows() <= lag)
+      throw InputError("the record has " + std::to_string(d.output.rows()) +
+                           " samples, too few for the orders (the regressor needs " +
+                           std::to_string(lag) + " samples of history)",
+                       where(d.source, 0, 0), "use a longer record or lower na, nb or nk");
+    require_finite(d.input, "input", d.source, d.first_row);
+    require_finite(d.output, "output", d.source, d.first_row);
+  }
+
+  IdentifiedModel model;
+  model.options = options;
+  model.options.progress = nullptr;
+  model.inputs = nx;
+  model.outputs = ny;
+  const Index n_phi = orders.size(nx, ny);
+  const Index dim = latent_dimension(options, nx, ny);
+  if (options.basis != BasisKind::kNone && dim == 0)
+    throw ConfigError(
+        "the latent part has no variables (na = 0 and nb = 0). Fix: use nb >= 1 "
+        "or --basis none");
+
+  Index total = 0;
+  for (const IdentificationData& d : training) total += d.output.rows() - lag;
+  if (dim > 0) {
+    MatrixXd variables(total, dim);
+    Index row = 0;
+    for (const IdentificationData& d : training)
+      for (Index t = lag; t < d.output.rows(); ++t, ++row) {
+        VectorXd v(dim);
+        latent_variables(orders, options.latent_lags, d.input, d.output, t, v);
+        variables.row(row) = v.transpose();
+      }
+    model.basis =
+        LatentBasis::fit(options.basis, options.basis_functions, variables, options.domain_scale);
+  }
+  if (total <= n_phi)
+    throw InputError("the training data have " + std::to_string(total) +
+                         " usable samples, not more than the " + std::to_string(n_phi) +
+                         " linear parameters",
+                     where(training.front().source, 0, 0), "use longer records or lower na, nb");
+
+  const Index n_gamma = model.basis.size();
+  Lava lava(n_phi, n_gamma, ny, options.lava);
+  VectorXd phi(n_phi), v(dim), gamma(n_gamma), y(ny);
+  Index done = 0;
+  for (const IdentificationData& d : training) {
+    for (Index t = lag; t < d.output.rows(); ++t, ++done) {
+      arx_regressor(orders, d.input, d.output, t, phi);
+      if (n_gamma > 0) {
+        latent_variables(orders, options.latent_lags, d.input, d.output, t, v);
+        if (model.basis.evaluate(v, gamma)) ++model.training_clamped;
+      }
+      y = d.output.row(t).transpose();
+      lava.update(phi, gamma, y);
+      if (options.progress && done % 2000 == 0) options.progress(done, total);
+    }
+  }
+  if (options.progress) options.progress(total, total);
+  model.training_samples = lava.samples();
+
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(lava.phi_gram(), Eigen::EigenvaluesOnly);
+  const double lmax = eig.eigenvalues().maxCoeff();
+  const double lmin = eig.eigenvalues().minCoeff();
+  model.phi_gram_condition = lmin > 0 ? lmax / lmin : std::numeric_limits<double>::infinity();
+  if (!(model.phi_gram_condition <= kMaxPhiGramCondition))
+    throw InputError(
+        "the ARX regressors are collinear: the condition number of the sum of "
+        "phi phi^T is " +
+            detail::number(model.phi_gram_condition) +
+            " (at most 1e12), so the linear parameters are not determined",
+        where(training.front().source, 0, 0),
+        "excite the system more (an input that is constant or varies too "
+        "slowly is not enough), lower na or nb, or drop a column that repeats "
+        "another");
+  model.theta = lava.theta();
+  model.z = lava.z();
+  return model;
+}
+
+namespace {
+
+void check_response_data(const IdentifiedModel& model, const Eigen::Ref<const MatrixXd>& input,
+                         const Eigen::Ref<const MatrixXd>& output, Index init) {
+  const Index lag = model.max_lag();
+  detail::require(init >= lag, "the simulation needs at least " + std::to_string(lag) +
+                                   " initial samples for the model's orders" + detail::got(init) +
+                                   ". Fix: use --init " + std::to_string(std::max<Index>(lag, 50)));
+  if (input.cols() != model.inputs || output.cols() != model.outputs)
+    throw InputError("the data have " + std::to_string(input.cols()) + " inputs and " +
+                         std::to_string(output.cols()) + " outputs, the model " +
+                         std::to_string(model.inputs) + " and " + std::to_string(model.outputs),
+                     {}, "give the columns the model was identified with");
+  if (input.rows() != output.rows())
+    throw InputError("the input has " + std::to_string(input.rows()) + " samples but the output " +
+                         std::to_string(output.rows()),
+                     {}, "give inputs and outputs of the same samples");
+  if (output.rows() <= init)
+    throw InputError("the data have " + std::to_string(output.rows()) +
+                         " samples, not more than the " + std::to_string(init) + " initial ones",
+                     {}, "use a longer record or a smaller --init");
+  require_finite(input, "input", {}, 0);
+  require_finite(output, "output", {}, 0);
+}
+
+// Free run when `feedback`, else one step ahead.
+ModelResponse respond(const IdentifiedModel& model, const Eigen::Ref<const MatrixXd>& input,
+                      const Eigen::Ref<const MatrixXd>& output, Index init, bool feedback) {
+  check_response_data(model, input, output, init);
+  const ArxOrders& orders = model.options.orders;
+  const Index n_phi = model.theta.cols();
+  const Index n_gamma = model.basis.size();
+  const Index dim = model.basis.dimension();
+  ModelResponse r;
+  r.output = output;
+  r.init = init;
+  VectorXd phi(n_phi), v(dim), gamma(n_gamma);
+  for (Index t = init; t < output.rows(); ++t) {
+    const Eigen::Ref<const MatrixXd> past =
+        feedback ? Eigen::Ref<const MatrixXd>(r.output) : Eigen::Ref<const MatrixXd>(output);
+    arx_regressor(orders, input, past, t, phi);
+    VectorXd y = model.theta * phi;
+    if (n_gamma > 0) {
+      latent_variables(orders, model.options.latent_lags, input, past, t, v);
+      if (model.basis.evaluate(v, gamma)) ++r.clamped;
+      y.noalias() += model.z * gamma;
+    }
+    if (!y.allFinite()) {  // an unstable model: report where, keep no garbage
+      r.diverged_at = t;
+      r.output.bottomRows(output.rows() - t).setConstant(std::numeric_limits<double>::quiet_NaN());
+      break;
+    }
+    r.output.row(t) = y.transpose();
+  }
+  return r;
+}
+
+}  // namespace
+
+ModelResponse simulate(const IdentifiedModel& model, const Eigen::Ref<const MatrixXd>& input,
+                       const Eigen::Ref<const MatrixXd>& output, Index init) {
+  return respond(model, input, output, init, true);
+}
+
+ModelResponse predict(const IdentifiedModel& model, const Eigen::Ref<const MatrixXd>& input,
+                      const Eigen::Ref<const MatrixXd>& output, Index init) {
+  return respond(model, input, output, init, false);
+}
+
+namespace {
+
+nlohmann::json rows_of(const MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Index r = 0; r < m.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// The name of each entry of φ, e.g. "y1(t-1)", "phi1_hat_rad(t)", "1".
+std::vector<std::string> regressor_names(const IdentifiedModel& m) {
+  const auto name = [](const std::vector<std::string>& names, const char* stem, Index i) {
+    return i < static_cast<Index>(names.size()) ? names[i] : stem + std::to_string(i + 1);
+  };
+  const auto at = [](int lag) {
+    return lag == 0 ? std::string("(t)") : "(t-" + std::to_string(lag) + ")";
+  };
+  std::vector<std::string> out;
+  const ArxOrders& o = m.options.orders;
+  for (int lag = 1; lag <= o.na; ++lag)
+    for (Index i = 0; i < m.outputs; ++i) out.push_back(name(m.output_names, "y", i) + at(lag));
+  for (int lag = 0; lag < o.nb; ++lag)
+    for (Index i = 0; i < m.inputs; ++i)
+      out.push_back(name(m.input_names, "x", i) + at(o.nk + lag));
+  if (o.intercept) out.emplace_back("1");
+  return out;
+}
+
+template <typename T>
+T field(const nlohmann::json& j, const char* key, const char* where) {
+  if (!j.is_object() || !j.contains(key))
+    throw ConfigError(std::string("the model file has no \"") + key + "\" in " + where +
+                      ". Fix: use a model written by mova identify");
+  try {
+    return j.at(key).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw ConfigError(std::string("the model file's \"") + key + "\" in " + where +
+                      " has the wrong type. Fix: use a model written by mova identify");
+  }
+}
+
+MatrixXd matrix_field(const nlohmann::json& j, const char* key, Index rows, Index cols) {
+  const auto values = field<std::vector<std::vector<double>>>(j, key, "the model");
+  const bool empty_ok = rows == 0 || cols == 0;
+  if (static_cast<Index>(values.size()) != rows && !(empty_ok && values.empty()))
+    throw ConfigError(std::string("the model's \"") + key + "\" has " +
+                      std::to_string(values.size()) + " rows, its config implies " +
+                      std::to_string(rows) + ". Fix: use a model written by mova identify");
+  MatrixXd m(rows, cols);
+  for (Index r = 0; r < static_cast<Index>(values.size()); ++r) {
+    if (static_cast<Index>(values[r].size()) != cols)
+      throw ConfigError(std::string("row ") + std::to_string(r + 1) + " of the model's \"" + key +
+                        "\" has " + std::to_string(values[r].size()) + " entries, its config " +
+                        "implies " + std::to_string(cols) +
+                        ". Fix: use a model written by mova identify");
+    for (Index c = 0; c < cols; ++c) m(r, c) = values[r][c];
+  }
+  if (!m.allFinite())
+    throw ConfigError(std::string("the model's \"") + key +
+                      "\" has a value that is not finite. Fix: identify the model again");
+  return m;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const IdentifiedModel& m) {
+  const IdentificationOptions& o = m.options;
+  nlohmann::json config = {{"na", o.orders.na},
+                           {"nb", o.orders.nb},
+                           {"nk", o.orders.nk},
+                           {"intercept", o.orders.intercept},
+                           {"basis", std::string(basis_name(o.basis))},
+                           {"M", o.basis_functions},
+                           {"latent_lags", o.latent_lags},
+                           {"domain_scale", o.domain_scale},
+                           {"sweeps", o.lava.sweeps},
+                           {"initial_covariance", o.lava.initial_covariance},
+                           {"n_inputs", m.inputs},
+                           {"n_outputs", m.outputs},
+                           {"inputs", m.input_names},
+                           {"outputs", m.output_names}};
+  nlohmann::json centre = nlohmann::json::array(), half = nlohmann::json::array();
+  for (Index k = 0; k < m.basis.dimension(); ++k) {
+    centre.push_back(m.basis.centre()(k));
+    half.push_back(m.basis.half_width()(k));
+  }
+  return {{"format", "mova identified model"},
+          {"version", 1},
+          {"config", config},
+          {"regressor", regressor_names(m)},
+          {"Theta", rows_of(m.theta)},
+          {"Z", rows_of(m.z)},
+          {"nz", m.nz()},
+          {"nonzero", m.nonzero()},
+          {"basis",
+           {{"kind", std::string(basis_name(m.basis.kind()))},
+            {"functions", m.basis.functions()},
+            {"size", m.basis.size()},
+            {"centre", centre},
+            {"half_width", half}}},
+          {"training",
+           {{"samples", m.training_samples},
+            {"clamped", m.training_clamped},
+            {"phi_gram_condition", m.phi_gram_condition}}}};
+}
+
+IdentifiedModel model_from_json(const nlohmann::json& j) {
+  const nlohmann::json config = field<nlohmann::json>(j, "config", "the model");
+  IdentifiedModel m;
+  IdentificationOptions& o = m.options;
+  o.orders.na = field<int>(config, "na", "config");
+  o.orders.nb = field<int>(config, "nb", "config");
+  o.orders.nk = field<int>(config, "nk", "config");
+  o.orders.intercept = field<bool>(config, "intercept", "config");
+  o.basis = basis_from_name(field<std::string>(config, "basis", "config"));
+  o.basis_functions = field<int>(config, "M", "config");
+  o.latent_lags = field<int>(config, "latent_lags", "config");
+  o.domain_scale = field<double>(config, "domain_scale", "config");
+  o.lava.sweeps = field<int>(config, "sweeps", "config");
+  o.lava.initial_covariance = field<double>(config, "initial_covariance", "config");
+  o.validate();
+  m.inputs = field<Index>(config, "n_inputs", "config");
+  m.outputs = field<Index>(config, "n_outputs", "config");
+  detail::require(m.inputs >= 0 && m.outputs >= 1,
+                  "the model's config needs n_inputs >= 0 and n_outputs >= 1. Fix: use a model "
+                  "written by mova identify");
+  m.input_names = field<std::vector<std::string>>(config, "inputs", "config");
+  m.output_names = field<std::vector<std::string>>(config, "outputs", "config");
+  m.theta = matrix_field(j, "Theta", m.outputs, o.orders.size(m.inputs, m.outputs));
+  const Index dim = latent_dimension(o, m.inputs, m.outputs);
+  if (dim > 0) {
+    const nlohmann::json basis = field<nlohmann::json>(j, "basis", "the model");
+    const auto centre = field<std::vector<double>>(basis, "centre", "basis");
+    const auto half = field<std::vector<double>>(basis, "half_width", "basis");
+    detail::require(
+        static_cast<Index>(centre.size()) == dim && static_cast<Index>(half.size()) == dim,
+        "the model's basis has " + std::to_string(centre.size()) +
+            " variables, its config implies " + std::to_string(dim) +
+            ". Fix: use a model written by mova identify");
+    m.basis =
+        LatentBasis(o.basis, o.basis_functions, Eigen::Map<const VectorXd>(centre.data(), dim),
+                    Eigen::Map<const VectorXd>(half.data(), dim));
+  }
+  m.z = matrix_field(j, "Z", m.outputs, m.basis.size());
+  if (j.contains("training")) {
+    const nlohmann::json& t = j["training"];
+    m.training_samples = t.value("samples", Index{0});
+    m.training_clamped = t.value("clamped", Index{0});
+    m.phi_gram_condition = t.value("phi_gram_condition", 0.0);
+  }
+  return m;
+}
+
+}  // namespace mova::sysid
