@@ -248,19 +248,26 @@ nlohmann::json rows_of(const MatrixXd& m) {
 
 // The name of each entry of φ, e.g. "y1(t-1)", "phi1_hat_rad(t)", "1".
 std::vector<std::string> regressor_names(const IdentifiedModel& m) {
-  const auto name = [](const std::vector<std::string>& names, const char* stem, Index i) {
-    return i < static_cast<Index>(names.size()) ? names[i] : stem + std::to_string(i + 1);
-  };
-  const auto at = [](int lag) {
-    return lag == 0 ? std::string("(t)") : "(t-" + std::to_string(lag) + ")";
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on operator+ of short strings.
+  const auto entry = [](const std::vector<std::string>& names, char stem, Index i, int lag) {
+    std::string text;
+    if (i < static_cast<Index>(names.size())) {
+      text = names[static_cast<std::size_t>(i)];
+    } else {
+      text.push_back(stem);
+      text.append(std::to_string(i + 1));
+    }
+    text.append(lag == 0 ? "(t" : "(t-");
+    if (lag != 0) text.append(std::to_string(lag));
+    text.push_back(')');
+    return text;
   };
   std::vector<std::string> out;
   const ArxOrders& o = m.options.orders;
   for (int lag = 1; lag <= o.na; ++lag)
-    for (Index i = 0; i < m.outputs; ++i) out.push_back(name(m.output_names, "y", i) + at(lag));
+    for (Index i = 0; i < m.outputs; ++i) out.push_back(entry(m.output_names, 'y', i, lag));
   for (int lag = 0; lag < o.nb; ++lag)
-    for (Index i = 0; i < m.inputs; ++i)
-      out.push_back(name(m.input_names, "x", i) + at(o.nk + lag));
+    for (Index i = 0; i < m.inputs; ++i) out.push_back(entry(m.input_names, 'x', i, o.nk + lag));
   if (o.intercept) out.emplace_back("1");
   return out;
 }
