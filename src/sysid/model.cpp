@@ -26,13 +26,18 @@ Index latent_dimension(const IdentificationOptions& o, Index nx, Index ny) {
   return sysid::latent_dimension(o.orders, o.latent_lags, nx, ny);
 }
 
-// Row r of a record as the file's line number, when the record came from a file.
-Location where(const std::string& source, Index first_row, Index row, std::string column = {}) {
+// Row r of a record, as the file's line number when the record came from a file.
+Location where(const std::string& source, Index first_row, Index row) {
   Location at;
   at.file = source;
-  if (first_row > 0) at.line = static_cast<std::size_t>(first_row + row);
-  at.sample = static_cast<std::size_t>(row);
-  at.column_name = std::move(column);
+  if (first_row > 0) at.line = first_row + row;
+  at.sample = row;
+  return at;
+}
+
+Location record(const std::string& source) {
+  Location at;
+  at.file = source;
   return at;
 }
 
@@ -81,16 +86,16 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
       throw InputError("the record has " + std::to_string(d.input.cols()) + " inputs and " +
                            std::to_string(d.output.cols()) + " outputs, the first had " +
                            std::to_string(nx) + " and " + std::to_string(ny),
-                       where(d.source, 0, 0), "give every record the same columns");
+                       record(d.source), "give every record the same columns");
     if (d.input.rows() != d.output.rows())
       throw InputError("the input has " + std::to_string(d.input.rows()) +
                            " samples but the output " + std::to_string(d.output.rows()),
-                       where(d.source, 0, 0), "give inputs and outputs of the same samples");
+                       record(d.source), "give inputs and outputs of the same samples");
     if (d.output.rows() <= lag)
       throw InputError("the record has " + std::to_string(d.output.rows()) +
                            " samples, too few for the orders (the regressor needs " +
                            std::to_string(lag) + " samples of history)",
-                       where(d.source, 0, 0), "use a longer record or lower na, nb or nk");
+                       record(d.source), "use a longer record or lower na, nb or nk");
     require_finite(d.input, "input", d.source, d.first_row);
     require_finite(d.output, "output", d.source, d.first_row);
   }
@@ -125,7 +130,7 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
     throw InputError("the training data have " + std::to_string(total) +
                          " usable samples, not more than the " + std::to_string(n_phi) +
                          " linear parameters",
-                     where(training.front().source, 0, 0), "use longer records or lower na, nb");
+                     record(training.front().source), "use longer records or lower na, nb");
 
   const Index n_gamma = model.basis.size();
   Lava lava(n_phi, n_gamma, ny, options.lava);
@@ -156,7 +161,7 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
         "phi phi^T is " +
             detail::number(model.phi_gram_condition) +
             " (at most 1e12), so the linear parameters are not determined",
-        where(training.front().source, 0, 0),
+        record(training.front().source),
         "excite the system more (an input that is constant or varies too "
         "slowly is not enough), lower na or nb, or drop a column that repeats "
         "another");
