@@ -11,6 +11,11 @@ add_executable(mova_joint_mc joint_monte_carlo.cpp)
 target_link_libraries(mova_joint_mc PRIVATE mova::mova)
 mova_set_warnings(mova_joint_mc)
 
+# Paper III's Tables 7.1-7.4 (thesis 7.3.1, 7.4.1): LAVA on the balance and servo controllers.
+add_executable(mova_lava_paper3 lava_paper3.cpp)
+target_link_libraries(mova_lava_paper3 PRIVATE mova::mova)
+mova_set_warnings(mova_lava_paper3)
+
 # One executable for all Google Benchmark suites: bench/<area>_bench.cpp.
 file(GLOB MOVA_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 if(NOT MOVA_BENCH_SOURCES)

@@ -17,9 +17,9 @@ using Eigen::VectorXd;
 
 namespace {
 
-// Above this the least-squares part is numerically undetermined (double precision keeps about
-// 16 digits; the normal equations square the regressors' condition number).
-constexpr double kMaxPhiGramCondition = 1e12;
+// Above this the least-squares part is numerically undetermined: double precision keeps about
+// 16 digits, and the normal equations square the regressors' condition number.
+constexpr double kMaxPhiGramCondition = 1e13;
 
 Index latent_dimension(const IdentificationOptions& o, Index nx, Index ny) {
   if (o.basis == BasisKind::kNone) return 0;
@@ -100,6 +100,23 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
     require_finite(d.output, "output", d.source, d.first_row);
   }
 
+  // A column that never changes carries no information and makes Θ undetermined.
+  for (Index c = 0; c < nx + ny; ++c) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const IdentificationData& d : training) {
+      const auto col = c < nx ? d.input.col(c) : d.output.col(c - nx);
+      lo = std::min(lo, col.minCoeff());
+      hi = std::max(hi, col.maxCoeff());
+    }
+    if (hi - lo <= 1e-12 * std::max(1.0, std::abs(hi)))
+      throw InputError(std::string(c < nx ? "input" : "output") + " column " +
+                           std::to_string((c < nx ? c : c - nx) + 1) +
+                           " is constant in the training data (" + detail::number(lo) +
+                           "): it excites nothing, and the ARX model is singular",
+                       record(training.front().source),
+                       "excite the system (vary that signal) or leave the column out");
+  }
+
   IdentifiedModel model;
   model.options = options;
   model.options.progress = nullptr;
@@ -151,20 +168,22 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
   if (options.progress) options.progress(total, total);
   model.training_samples = lava.samples();
 
-  const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(lava.phi_gram(), Eigen::EigenvaluesOnly);
+  // Scaled to a unit diagonal first, so that units (rad against 1) do not count, only
+  // regressors that repeat one another.
+  const VectorXd scale = lava.phi_gram().diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(
+      scale.asDiagonal() * lava.phi_gram() * scale.asDiagonal(), Eigen::EigenvaluesOnly);
   const double lmax = eig.eigenvalues().maxCoeff();
   const double lmin = eig.eigenvalues().minCoeff();
   model.phi_gram_condition = lmin > 0 ? lmax / lmin : std::numeric_limits<double>::infinity();
   if (!(model.phi_gram_condition <= kMaxPhiGramCondition))
-    throw InputError(
-        "the ARX regressors are collinear: the condition number of the sum of "
-        "phi phi^T is " +
-            detail::number(model.phi_gram_condition) +
-            " (at most 1e12), so the linear parameters are not determined",
-        record(training.front().source),
-        "excite the system more (an input that is constant or varies too "
-        "slowly is not enough), lower na or nb, or drop a column that repeats "
-        "another");
+    model.warnings.push_back(
+        "the ARX regressors are nearly collinear (condition number " +
+        detail::number(model.phi_gram_condition) +
+        " of their scaled Gram matrix): the prediction is determined, through the small ridge "
+        "of P(0), but the individual linear parameters are not. Lags of a smooth signal, or "
+        "an angle that is the integral of a rate in the inputs, do this; lower nb to interpret "
+        "Theta");
   model.theta = lava.theta();
   model.z = lava.z();
   return model;

@@ -194,7 +194,14 @@ TEST(Identify, BadDataGetClearErrors) {
 
   IdentificationData constant = linear_record(200, 1);
   constant.input.col(1).setConstant(2.0);  // collinear with the intercept
-  expect_input_error({constant}, arx(1, 1, 0), "collinear");
+  expect_input_error({constant}, arx(1, 1, 0), "input column 2 is constant");
+
+  // A repeated input is a warning: the prediction is still determined.
+  IdentificationData repeated = linear_record(200, 1);
+  repeated.input.col(1) = repeated.input.col(0);
+  const IdentifiedModel collinear = identify({repeated}, arx(1, 1, 0));
+  ASSERT_EQ(collinear.warnings.size(), 1u);
+  EXPECT_NE(collinear.warnings[0].find("collinear"), std::string::npos);
 
   test::expect_config_error([] { (void)identify({}, arx(1, 1, 0)); }, {"no training data"});
   IdentificationOptions no_latent = arx(0, 0, 0);

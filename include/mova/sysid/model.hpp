@@ -51,7 +51,9 @@ struct IdentifiedModel {
   std::vector<std::string> output_names;  ///< for the CLI and JSON (may be empty)
   Eigen::Index training_samples = 0;      ///< samples LAVA saw (each record less its history)
   Eigen::Index training_clamped = 0;      ///< of them, samples with a latent variable clamped
-  double phi_gram_condition = 0;          ///< condition number of Σ φφᵀ over the training data
+  double phi_gram_condition = 0;  ///< condition number of Σ φφᵀ over the training data, each
+                                  ///< regressor scaled to unit norm
+  std::vector<std::string> warnings;  ///< e.g. nearly collinear regressors (condition > 1e13)
 
   [[nodiscard]] Eigen::Index nz() const { return z.size(); }  ///< latent parameters ny · nγ
   [[nodiscard]] Eigen::Index nonzero() const;                 ///< ‖Z‖₀
@@ -62,9 +64,10 @@ struct IdentifiedModel {
 /// the next, the regressor history does not (each record's first max_lag() samples only fill it).
 /// @throws InputError for a record whose input and output have different lengths, that is not
 ///         longer than max_lag(), or that has a non-finite value (the record, row and column);
-///         ConfigError for bad options or no input/output columns; InputError when Σ φφᵀ is
-///         singular or its condition number is above 1e12 (collinear regressors, e.g. a
-///         constant input: too little excitation)
+///         ConfigError for bad options or no input/output columns; InputError for a column
+///         that is constant over the training data (no excitation). Nearly collinear
+///         regressors are a warning (IdentifiedModel::warnings), not an error: the ridge of
+///         P(0) keeps the prediction determined.
 [[nodiscard]] IdentifiedModel identify(const std::vector<IdentificationData>& training,
                                        const IdentificationOptions& options);
 
