@@ -17,8 +17,6 @@
 #include <string>
 #include <vector>
 
-#include "mova/biomech/segment_imu.hpp"
-#include "mova/orientation/estimate.hpp"
 #include "mova/sim/balance.hpp"
 #include "mova/sim/servo.hpp"
 #include "mova/sysid/balance_torque.hpp"
@@ -61,31 +59,14 @@ DataSet balance_data(bool nonlinear, std::uint64_t seed) {
   return {r.states.topRows(n), r.estimate.torque.topRows(n), s.torque_Nm.topRows(n)};
 }
 
-// The servo's φ̂ is the heading of the disk-mounted IMU from the orientation EKF (6D: the
-// rotation axis is vertical, so it is the integrated gyroscope corrected for tilt), unwrapped;
-// φ̇̂ is the gyroscope's vertical reading.
 DataSet servo_data(bool nonlinear, std::uint64_t seed) {
   mova::sim::ServoOptions o;
   o.seed = seed;
   o.nonlinear = nonlinear;
   const mova::sim::ServoSimulation s = mova::sim::simulate_servo(o);
-  const mova::Recording rec = mova::sim::servo_recording(s);
-  const mova::OrientationResult q = mova::estimate_orientation(
-      rec, mova::biomech::segment_orientation_options(1.0 / o.sample_time_s));
-  const Index n = rec.size();
-  MatrixXd input(n, 2);
-  double previous = 0, offset = 0;
-  for (Index t = 0; t < n; ++t) {
-    const double w = q.q_ns(t, 0), x = q.q_ns(t, 1), y = q.q_ns(t, 2), z = q.q_ns(t, 3);
-    double yaw = std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
-    if (t > 0 && yaw - previous > M_PI) offset -= 2 * M_PI;
-    if (t > 0 && yaw - previous < -M_PI) offset += 2 * M_PI;
-    previous = yaw;
-    input(t, 0) = yaw + offset;
-    input(t, 1) = rec.imus[0].gyr(t, 2);
-  }
-  input.col(0).array() -= input(0, 0) - s.phi_rad(0);  // the heading's zero is the start's
-  return {input, s.u_V, s.u_V};
+  const MatrixXd states =
+      mova::sysid::estimate_servo_states(mova::sim::servo_recording(s), s.phi_rad(0));
+  return {states, s.u_V, s.u_V};
 }
 
 struct Result {
