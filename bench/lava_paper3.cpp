@@ -84,7 +84,7 @@ Result evaluate(const DataSet& train, const DataSet& valid, int na, int nb, int 
   o.latent_lags = lags;
   const auto start = std::chrono::steady_clock::now();
   const mova::sysid::IdentifiedModel model =
-      mova::sysid::identify({{train.input, train.output, "estimation", 0}}, o);
+      mova::sysid::identify({{.input = train.input, .output = train.output}}, o);
   Result r;
   r.seconds = seconds_since(start);
   r.nz = model.nz();

@@ -41,16 +41,25 @@ Location record(const std::string& source) {
   return at;
 }
 
-void require_finite(const Eigen::Ref<const MatrixXd>& m, const std::string& what,
-                    const std::string& source, Index first_row) {
+// "input 2 'phi1_hat_rad'", or "input 2" without names.
+std::string column_label(const char* role, Index c, const std::vector<std::string>& names) {
+  std::string label = std::string(role) + " " + std::to_string(c + 1);
+  if (c < static_cast<Index>(names.size()))
+    label += " '" + names[static_cast<std::size_t>(c)] + "'";
+  return label;
+}
+
+void require_finite(const Eigen::Ref<const MatrixXd>& m, const char* role,
+                    const std::vector<std::string>& names, const std::string& source,
+                    Index first_row) {
   for (Index c = 0; c < m.cols(); ++c)
     for (Index r = 0; r < m.rows(); ++r)
       if (!std::isfinite(m(r, c)))
-        throw InputError(what + " column " + std::to_string(c + 1) + " is not finite (" +
-                             detail::number(m(r, c)) + ")",
-                         where(source, first_row, r),
-                         "remove or fill the sample (a gap or a sensor dropout), or use a part "
-                         "of the record without it");
+        throw InputError(
+            column_label(role, c, names) + " is not finite (" + detail::number(m(r, c)) + ")",
+            where(source, first_row, r),
+            "remove or fill the sample (a gap or a sensor dropout), or use a part "
+            "of the record without it");
 }
 
 }  // namespace
@@ -96,25 +105,31 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
                            " samples, too few for the orders (the regressor needs " +
                            std::to_string(lag) + " samples of history)",
                        record(d.source), "use a longer record or lower na, nb or nk");
-    require_finite(d.input, "input", d.source, d.first_row);
-    require_finite(d.output, "output", d.source, d.first_row);
+    require_finite(d.input, "input", d.input_names, d.source, d.first_row);
+    require_finite(d.output, "output", d.output_names, d.source, d.first_row);
   }
 
-  // A column that never changes carries no information and makes Θ undetermined.
+  // A column that never changes carries no information: an input makes Θ undetermined, an
+  // output leaves nothing to identify.
+  const IdentificationData& first = training.front();
   for (Index c = 0; c < nx + ny; ++c) {
+    const bool is_input = c < nx;
+    if (is_input && orders.nb == 0) continue;  // not in the model
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const IdentificationData& d : training) {
-      const auto col = c < nx ? d.input.col(c) : d.output.col(c - nx);
+      const auto col = is_input ? d.input.col(c) : d.output.col(c - nx);
       lo = std::min(lo, col.minCoeff());
       hi = std::max(hi, col.maxCoeff());
     }
-    if (hi - lo <= 1e-12 * std::max(1.0, std::abs(hi)))
-      throw InputError(std::string(c < nx ? "input" : "output") + " column " +
-                           std::to_string((c < nx ? c : c - nx) + 1) +
-                           " is constant in the training data (" + detail::number(lo) +
-                           "): it excites nothing, and the ARX model is singular",
-                       record(training.front().source),
-                       "excite the system (vary that signal) or leave the column out");
+    if (hi - lo > 1e-12 * std::max(1.0, std::abs(hi))) continue;
+    throw InputError((is_input ? column_label("input", c, first.input_names)
+                               : column_label("output", c - nx, first.output_names)) +
+                         " is constant (" + detail::number(lo) + ") over the training data" +
+                         (is_input ? ": it excites nothing, and the ARX model is singular"
+                                   : ": there is nothing to identify"),
+                     record(first.source),
+                     is_input ? "excite the system (vary that signal) or leave the column out"
+                              : "check the output column, or train on a record in which it varies");
   }
 
   IdentifiedModel model;
@@ -122,6 +137,8 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
   model.options.progress = nullptr;
   model.inputs = nx;
   model.outputs = ny;
+  model.input_names = first.input_names;
+  model.output_names = first.output_names;
   const Index n_phi = orders.size(nx, ny);
   const Index dim = latent_dimension(options, nx, ny);
   if (options.basis != BasisKind::kNone && dim == 0)
@@ -147,7 +164,7 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
     throw InputError("the training data have " + std::to_string(total) +
                          " usable samples, not more than the " + std::to_string(n_phi) +
                          " linear parameters",
-                     record(training.front().source), "use longer records or lower na, nb");
+                     record(first.source), "use longer records or lower na, nb");
 
   const Index n_gamma = model.basis.size();
   Lava lava(n_phi, n_gamma, ny, options.lava);
@@ -210,8 +227,8 @@ void check_response_data(const IdentifiedModel& model, const Eigen::Ref<const Ma
     throw InputError("the data have " + std::to_string(output.rows()) +
                          " samples, not more than the " + std::to_string(init) + " initial ones",
                      {}, "use a longer record or a smaller --init");
-  require_finite(input, "input", {}, 0);
-  require_finite(output, "output", {}, 0);
+  require_finite(input, "input", model.input_names, {}, 0);
+  require_finite(output, "output", model.output_names, {}, 0);
 }
 
 // Free run when `feedback`, else one step ahead.

@@ -194,7 +194,8 @@ TEST(Identify, BadDataGetClearErrors) {
 
   IdentificationData constant = linear_record(200, 1);
   constant.input.col(1).setConstant(2.0);  // collinear with the intercept
-  expect_input_error({constant}, arx(1, 1, 0), "input column 2 is constant");
+  constant.input_names = {"x1", "x2"};
+  expect_input_error({constant}, arx(1, 1, 0), "input 2 'x2' is constant");
 
   // A repeated input is a warning: the prediction is still determined.
   IdentificationData repeated = linear_record(200, 1);

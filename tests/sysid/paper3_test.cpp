@@ -40,8 +40,8 @@ Split servo(bool nonlinear) {
   const sim::ServoSimulation s = sim::simulate_servo(o);
   const MatrixXd x = estimate_servo_states(sim::servo_recording(s), s.phi_rad(0));
   const Index h = x.rows() / 2;  // first half estimation, second validation (7.4.1)
-  return {{x.topRows(h), s.u_V.head(h), "", 0},
-          {x.bottomRows(x.rows() - h), s.u_V.tail(x.rows() - h), "", 0}};
+  return {{.input = x.topRows(h), .output = s.u_V.head(h)},
+          {.input = x.bottomRows(x.rows() - h), .output = s.u_V.tail(x.rows() - h)}};
 }
 
 IdentificationData balance(bool nonlinear, std::uint64_t seed) {
@@ -51,7 +51,7 @@ IdentificationData balance(bool nonlinear, std::uint64_t seed) {
   const sim::BalanceSimulation s = sim::simulate_balance(o);
   const BalanceTorqueResult r = estimate_balance_torque(sim::balance_recording(s, o));
   const Index n = s.t_s.size() - 1;  // the last sample has no successor in (7.14)
-  return {r.states.topRows(n), r.estimate.torque.topRows(n), "", 0};
+  return {.input = r.states.topRows(n), .output = r.estimate.torque.topRows(n)};
 }
 
 TEST(PaperIII, ServoLinearControllerIsFoundLinear) {

@@ -33,10 +33,12 @@ struct IdentificationOptions {
 
 /// @brief One record of identification data: the model's inputs and outputs, row by row.
 struct IdentificationData {
-  Eigen::MatrixXd input;       ///< N × nx (Paper III: φ̂1, φ̂2, φ̇̂1, φ̇̂2)
-  Eigen::MatrixXd output;      ///< N × ny (Paper III: T̂1, T̂2)
-  std::string source;          ///< file name for messages ("" for data built in memory)
+  Eigen::MatrixXd input{};     ///< N × nx (Paper III: φ̂1, φ̂2, φ̇̂1, φ̇̂2)
+  Eigen::MatrixXd output{};    ///< N × ny (Paper III: T̂1, T̂2)
+  std::string source{};        ///< file name for messages ("" for data built in memory)
   Eigen::Index first_row = 0;  ///< line offset of row 0 in the file, for messages (header: 2)
+  std::vector<std::string> input_names{};   ///< column names for messages and the model (optional)
+  std::vector<std::string> output_names{};  ///< column names for messages and the model (optional)
 };
 
 /// @brief An identified model.
