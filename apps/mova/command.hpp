@@ -39,6 +39,7 @@ void add_calibrate_command(CLI::App& app);
 void add_joint_command(CLI::App& app);
 void add_torque_command(CLI::App& app);
 void add_frf_command(CLI::App& app);
+void add_identify_command(CLI::App& app);  ///< identify and simulate-model
 
 /// Throws ConfigError unless each given path's folder exists and can be written: checked
 /// before a command writes its first file, so that a bad second path leaves no first file.

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   add_joint_command(app);
   add_torque_command(app);
   add_frf_command(app);
+  add_identify_command(app);
   add_simulate_command(app);
   add_demo_command(app);
   try {
