@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <system_error>
+#include <vector>
 
 #include "command.hpp"
 #include "mova/calibration/accelerometer.hpp"
@@ -21,6 +22,7 @@
 #include "mova/sim/balance.hpp"
 #include "mova/sim/phone_task.hpp"
 #include "mova/sysid/balance_torque.hpp"
+#include "mova/sysid/model.hpp"
 #include "mova/sim/scenarios.hpp"
 #include "mova/sim/trajectory.hpp"
 #include "mova/sim/two_link.hpp"
@@ -405,6 +407,68 @@ nlohmann::json balance_stage(std::uint64_t seed, const fs::path& output_dir) {
           {"torque_fit_pct", {fit.fit_pct(0), fit.fit_pct(1)}}};
 }
 
+// Stage 9: Paper III's identification of the controller (Table 7.1, linear controller): two
+// shorter balance runs with different phases, the states and torques estimated from the IMUs
+// as in stage 8, and an ARX model T̂(t) = Θ [ŷ(t), ŷ(t−Δ), 1] fitted on the first run and
+// simulated on the second. Every 10th sample is used (Δ = 0.1 s, the controller's delay): at
+// 100 Hz the lagged states are collinear to about 1e-7 (φ̂ is the integral of the gyroscope's
+// φ̇̂, so φ̂(t−1) ≈ φ̂(t) − Ts φ̇̂(t−1)), and identify() refuses Σφφᵀ with a condition number of
+// 5e14 (its limit is 1e12).
+nlohmann::json identification_stage(std::uint64_t seed) {
+  heading(
+      "9. Identification of the controller (Paper III 7.3): ARX (na 0, nb 2) from the "
+      "IMU-derived states to the estimated torques, two 40 s runs (estimation, validation)");
+  constexpr Eigen::Index kStep = 10;
+  const auto every = [](const Eigen::MatrixXd& m, Eigen::Index rows) {
+    Eigen::MatrixXd out((rows + kStep - 1) / kStep, m.cols());
+    for (Eigen::Index k = 0; k < out.rows(); ++k) out.row(k) = m.row(k * kStep);
+    return out;
+  };
+  std::vector<sysid::IdentificationData> data;
+  std::vector<Eigen::MatrixXd> true_torque;
+  for (std::uint64_t run = 0; run < 2; ++run) {
+    sim::BalanceOptions o;
+    o.seed = seed + 100 + run;
+    o.duration_s = 40.0;
+    const sim::BalanceSimulation s = sim::simulate_balance(o);
+    const sysid::BalanceTorqueResult r =
+        sysid::estimate_balance_torque(sim::balance_recording(s, o));
+    // The last torque has no successor in (7.14) (it repeats the one before): left out.
+    const Eigen::Index n = r.states.rows() - 1;
+    data.push_back({every(r.states, n), every(r.estimate.torque, n), {}, 0});
+    true_torque.push_back(every(s.torque_Nm, n));
+  }
+  sysid::IdentificationOptions options;
+  options.orders.na = 0;
+  options.orders.nb = 2;
+  options.basis = sysid::BasisKind::kNone;
+  const sysid::IdentifiedModel model = sysid::identify({data[0]}, options);
+  const sysid::IdentificationData& val = data[1];
+  const Eigen::Index init = model.max_lag();
+  const sysid::ModelResponse response = sysid::simulate(model, val.input, val.output, init);
+  const Eigen::Index n = val.output.rows() - init;
+  const Eigen::MatrixXd simulated = response.output.bottomRows(n);
+  const Eigen::MatrixXd estimated = val.output.bottomRows(n);
+  const Eigen::MatrixXd truth = true_torque[1].bottomRows(n);
+  const sysid::FitMetrics fit = sysid::fit_metrics(estimated, simulated);
+  const sysid::FitMetrics fit_true = sysid::fit_metrics(truth, simulated);
+  std::cout << "  " << model.theta.cols() << " parameters per joint from " << model.training_samples
+            << " samples at " << fixed(kStep * 0.01, 2) << " s\n"
+            << "  validation FIT against the estimated torques: ankle " << fixed(fit.fit_pct(0), 1)
+            << " %, hip " << fixed(fit.fit_pct(1), 1)
+            << " % (Paper III reports 94-96 %, Table 7.1); against the true torques "
+            << fixed(fit_true.fit_pct(0), 1) << " / " << fixed(fit_true.fit_pct(1), 1) << " %\n";
+  return {{"na", 0},
+          {"nb", 2},
+          {"basis", "none"},
+          {"sample_time_s", kStep * 0.01},
+          {"training_samples", model.training_samples},
+          {"validation_samples", n},
+          {"fit_pct", {fit.fit_pct(0), fit.fit_pct(1)}},
+          {"rmse_Nm", {fit.rmse(0), fit.rmse(1)}},
+          {"fit_true_pct", {fit_true.fit_pct(0), fit_true.fit_pct(1)}}};
+}
+
 struct DemoCommand {
   fs::path output_dir = "mova-demo";
   std::optional<fs::path> data_dir;
@@ -427,6 +491,7 @@ struct DemoCommand {
     out["calibration"] = calibration_stage(seed);
     out["joint"] = joint_stage(seed);
     out["balance"] = balance_stage(seed, output_dir);
+    out["identification"] = identification_stage(seed);
     const fs::path summary = output_dir / "demo.json";
     io::write_json(summary, out);
     std::cout << "\nresults: " << summary.string() << "\n";

@@ -309,6 +309,15 @@ TEST(Cli, DemoRunsAndWritesItsSummary) {
   EXPECT_LT(total("online"), 0.2 * total("thesis"));
   EXPECT_LT(total("smoothed"), total("online"));
   EXPECT_NEAR(o["online"]["mag_rejected_s"].get<double>(), 20.0, 3.0);
+  // Stage 9: the linear controller identified by ARX (na 0, nb 2, every 10th sample) from the
+  // estimated states and torques; measured validation FIT 84.2 % (ankle) and 87.3 % (hip), the
+  // issue's bar is 80 % (Paper III's Table 7.1 has 94-96 %).
+  const auto& id = summary["identification"];
+  ASSERT_EQ(id["fit_pct"].size(), 2u);
+  for (int joint = 0; joint < 2; ++joint) {
+    EXPECT_GT(id["fit_pct"][joint].get<double>(), 80.0) << joint;
+    EXPECT_LE(id["fit_pct"][joint].get<double>(), 100.0) << joint;
+  }
 }
 
 // --- mova orient ------------------------------------------------------------------------------
