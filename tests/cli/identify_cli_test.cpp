@@ -321,6 +321,25 @@ TEST(IdentifyCli, FourierBasisWorks) {
   EXPECT_GT(m["validation"]["fit"][0].get<double>(), 99.0);
 }
 
+TEST(IdentifyCli, ValidationOutsideTheBasisDomainIsClampedWithAWarning) {
+  const test::TempDir dir;
+  const VectorXd u = noise(2000, 3);
+  const VectorXd v = 2.0 * noise(500, 4);  // twice the training input's range
+  write_table(dir / "train.csv", u, nonlinear_system(u));
+  write_table(dir / "val.csv", v, nonlinear_system(v));
+  const CliRun run = mova(identify_args(dir, kNonlinear), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json m = read_json(dir / "model.json");
+  const int clamped = m["validation"]["clamped"].get<int>();
+  EXPECT_GT(clamped, 0);
+  EXPECT_LE(clamped, 450);
+  EXPECT_TRUE(contains(run.err, std::to_string(clamped) +
+                                    " of 450 validation samples had a latent variable outside "
+                                    "the basis domain (clamped to its edge)"))
+      << run.err;
+  EXPECT_EQ(m["training"]["clamped"], 0);  // the domain covers the training data
+}
+
 TEST(IdentifyCli, WithoutValidationThereIsNoValidationBlock) {
   const test::TempDir dir;
   write_linear(dir);
