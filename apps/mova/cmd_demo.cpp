@@ -9,6 +9,7 @@
 
 #include "command.hpp"
 #include "mova/calibration/accelerometer.hpp"
+#include "mova/control/frf.hpp"
 #include "mova/core/allan.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/stationary.hpp"
@@ -18,14 +19,13 @@
 #include "mova/io/writer.hpp"
 #include "mova/joint/joint_centre.hpp"
 #include "mova/orientation/estimate.hpp"
-#include "mova/control/frf.hpp"
 #include "mova/sim/balance.hpp"
 #include "mova/sim/phone_task.hpp"
-#include "mova/sysid/balance_torque.hpp"
-#include "mova/sysid/model.hpp"
 #include "mova/sim/scenarios.hpp"
 #include "mova/sim/trajectory.hpp"
 #include "mova/sim/two_link.hpp"
+#include "mova/sysid/balance_torque.hpp"
+#include "mova/sysid/model.hpp"
 #include "mova/tremor/analysis.hpp"
 #include "report.hpp"
 
@@ -313,8 +313,9 @@ nlohmann::json calibration_stage(std::uint64_t seed) {
   const Recording calibrated = apply_calibration(use.recording, r.calibration, std::nullopt);
   const OrientationErrors cal =
       orientation_errors(estimate_orientation(calibrated, o).q_ns, use.truth.q_ns);
-  std::cout << "  60 s of hand motion, 6D filter: inclination RMSE " << fixed(raw.inclination_rmse_deg, 2)
-            << "° raw -> " << fixed(cal.inclination_rmse_deg, 2) << "° calibrated\n";
+  std::cout << "  60 s of hand motion, 6D filter: inclination RMSE "
+            << fixed(raw.inclination_rmse_deg, 2) << "° raw -> "
+            << fixed(cal.inclination_rmse_deg, 2) << "° calibrated\n";
   return {{"iterations", r.iterations},
           {"b_true", to_json(options.sensor.acc.bias)},
           {"b", to_json(r.calibration.b)},
@@ -328,8 +329,9 @@ nlohmann::json calibration_stage(std::uint64_t seed) {
 
 // Stage 7: Paper II on the two-link simulator: the joint centre from two IMUs, by each method.
 nlohmann::json joint_stage(std::uint64_t seed) {
-  heading("7. Joint centre from two IMUs (Paper II): two links on a spherical joint, 60 s of "
-          "random motion at 100 Hz");
+  heading(
+      "7. Joint centre from two IMUs (Paper II): two links on a spherical joint, 60 s of "
+      "random motion at 100 Hz");
   sim::TwoLinkOptions link;
   link.seed = seed;
   sim::SimulationOptions options;
@@ -345,13 +347,14 @@ nlohmann::json joint_stage(std::uint64_t seed) {
     d.orientations = m == joint::JointMethod::kLeastSquares;
     joint::JointOptions o;
     o.method = m;
-    const joint::JointResult r = joint::estimate_joint_centre(joint::joint_data(two.recording, d), o);
+    const joint::JointResult r =
+        joint::estimate_joint_centre(joint::joint_data(two.recording, d), o);
     const double e1 = 1e3 * (r.r1 - two.r1_m).norm(), e2 = 1e3 * (r.r2 - two.r2_m).norm();
     std::cout << "  " << joint::to_string(m) << ": r1 " << vec3(1e3 * r.r1, 1) << ", r2 "
               << vec3(1e3 * r.r2, 1) << " mm; errors " << fixed(e1, 1) << " / " << fixed(e2, 1)
               << " mm\n";
-    out[joint::to_string(m)] = {{"r1", to_json(r.r1)}, {"r2", to_json(r.r2)},
-                                {"error1_mm", e1}, {"error2_mm", e2}};
+    out[joint::to_string(m)] = {
+        {"r1", to_json(r.r1)}, {"r2", to_json(r.r2)}, {"error1_mm", e1}, {"error2_mm", e2}};
   }
   return out;
 }
@@ -359,8 +362,9 @@ nlohmann::json joint_stage(std::uint64_t seed) {
 // Stage 8: Paper III's balance experiment: the closed loop, the controller's FRF (2.44) from
 // the true signals, and the torques estimated from the two IMUs (7.14) against the truth.
 nlohmann::json balance_stage(std::uint64_t seed, const fs::path& output_dir) {
-  heading("8. Standing balance in closed loop (Paper III): double pendulum, delayed "
-          "neuromuscular controller, 27-sine torque disturbance, IMUs on legs and trunk, 80 s");
+  heading(
+      "8. Standing balance in closed loop (Paper III): double pendulum, delayed "
+      "neuromuscular controller, 27-sine torque disturbance, IMUs on legs and trunk, 80 s");
   sim::BalanceOptions o;
   o.seed = seed;
   const sim::BalanceSimulation s = sim::simulate_balance(o);
@@ -368,13 +372,14 @@ nlohmann::json balance_stage(std::uint64_t seed, const fs::path& output_dir) {
     return std::sqrt(x.squaredNorm() / static_cast<double>(x.size()));
   };
   const double deg = 180.0 / 3.14159265358979323846;
-  std::cout << "  linear loop with its 0.1 s delay decays at " << fixed(s.stability.decay_rate_1_s, 2)
-            << " 1/s; sway rms legs " << fixed(rms(s.phi_rad.col(0)) * deg, 1) << " deg, trunk "
+  std::cout << "  linear loop with its 0.1 s delay decays at "
+            << fixed(s.stability.decay_rate_1_s, 2) << " 1/s; sway rms legs "
+            << fixed(rms(s.phi_rad.col(0)) * deg, 1) << " deg, trunk "
             << fixed(rms(s.phi_rad.col(1)) * deg, 1) << " deg; torque rms ankle "
             << fixed(rms(s.torque_Nm.col(0)), 0) << " Nm, hip " << fixed(rms(s.torque_Nm.col(1)), 0)
             << " Nm\n";
   control::FrfOptions frf_options;
-  frf_options.skip_s = 20.0;  // the start-up transient
+  frf_options.skip_s = 20.0;            // the start-up transient
   frf_options.settle_after_s = {40.0};  // and the one after d2 changes sign (7.3)
   const control::FrequencyResponse frf = control::estimate_frf(
       s.disturbance_Nm, s.torque_Nm, s.phi_rad, 1.0 / o.sample_time_s, s.disturbance.f_hz,
@@ -383,8 +388,9 @@ nlohmann::json balance_stage(std::uint64_t seed, const fs::path& output_dir) {
   double worst = 0;
   for (Eigen::Index k = 0; k < frf.f_hz.size(); ++k) {
     const Eigen::Matrix2cd h = o.controller.frequency_response(2 * M_PI * frf.f_hz(k));
-    worst = std::max(worst, std::abs(std::abs(frf.H[static_cast<std::size_t>(k)](0, 0)) /
-                                         std::abs(h(0, 0)) - 1.0));
+    worst = std::max(
+        worst,
+        std::abs(std::abs(frf.H[static_cast<std::size_t>(k)](0, 0)) / std::abs(h(0, 0)) - 1.0));
   }
   std::cout << "  ankle FRF |H11| by the joint input-output method vs the controller's own: "
                "largest difference "
@@ -394,11 +400,12 @@ nlohmann::json balance_stage(std::uint64_t seed, const fs::path& output_dir) {
   io::write_recording_csv(path, rec);
   const sysid::BalanceTorqueResult r = sysid::estimate_balance_torque(rec);
   const Eigen::Index n = rec.size() - 1;
-  const sysid::FitMetrics fit = sysid::fit_metrics(s.torque_Nm.topRows(n), r.estimate.torque.topRows(n));
+  const sysid::FitMetrics fit =
+      sysid::fit_metrics(s.torque_Nm.topRows(n), r.estimate.torque.topRows(n));
   std::cout << "  torques from the IMUs (EKF states, inverse dynamics): RMSE "
             << fixed(fit.rmse(0), 1) << " / " << fixed(fit.rmse(1), 1) << " Nm, FIT "
-            << fixed(fit.fit_pct(0), 1) << " / " << fixed(fit.fit_pct(1), 1) << " %  (" << path.string()
-            << ")\n";
+            << fixed(fit.fit_pct(0), 1) << " / " << fixed(fit.fit_pct(1), 1) << " %  ("
+            << path.string() << ")\n";
   return {{"decay_rate_1_s", s.stability.decay_rate_1_s},
           {"sway_rms_deg", {rms(s.phi_rad.col(0)) * deg, rms(s.phi_rad.col(1)) * deg}},
           {"torque_rms_Nm", {rms(s.torque_Nm.col(0)), rms(s.torque_Nm.col(1))}},
@@ -409,21 +416,12 @@ nlohmann::json balance_stage(std::uint64_t seed, const fs::path& output_dir) {
 
 // Stage 9: Paper III's identification of the controller (Table 7.1, linear controller): two
 // shorter balance runs with different phases, the states and torques estimated from the IMUs
-// as in stage 8, and an ARX model T̂(t) = Θ [ŷ(t), ŷ(t−Δ), 1] fitted on the first run and
-// simulated on the second. Every 10th sample is used (Δ = 0.1 s, the controller's delay): at
-// 100 Hz the lagged states are collinear to about 1e-7 (φ̂ is the integral of the gyroscope's
-// φ̇̂, so φ̂(t−1) ≈ φ̂(t) − Ts φ̇̂(t−1)), and identify() refuses Σφφᵀ with a condition number of
-// 5e14 (its limit is 1e12).
+// as in stage 8, and a model T̂(t) = Θ [ŷ(t) … ŷ(t−5), 1] (+ Z γ(ŷ(t)) for LAVA) fitted on the
+// first run and simulated on the second.
 nlohmann::json identification_stage(std::uint64_t seed) {
   heading(
-      "9. Identification of the controller (Paper III 7.3): ARX (na 0, nb 2) from the "
+      "9. Identification of the controller (Paper III 7.3): ARX and LAVA (na 0, nb 6) from the "
       "IMU-derived states to the estimated torques, two 40 s runs (estimation, validation)");
-  constexpr Eigen::Index kStep = 10;
-  const auto every = [](const Eigen::MatrixXd& m, Eigen::Index rows) {
-    Eigen::MatrixXd out((rows + kStep - 1) / kStep, m.cols());
-    for (Eigen::Index k = 0; k < out.rows(); ++k) out.row(k) = m.row(k * kStep);
-    return out;
-  };
   std::vector<sysid::IdentificationData> data;
   std::vector<Eigen::MatrixXd> true_torque;
   for (std::uint64_t run = 0; run < 2; ++run) {
@@ -435,38 +433,44 @@ nlohmann::json identification_stage(std::uint64_t seed) {
         sysid::estimate_balance_torque(sim::balance_recording(s, o));
     // The last torque has no successor in (7.14) (it repeats the one before): left out.
     const Eigen::Index n = r.states.rows() - 1;
-    data.push_back({every(r.states, n), every(r.estimate.torque, n), {}, 0});
-    true_torque.push_back(every(s.torque_Nm, n));
+    data.push_back({.input = r.states.topRows(n), .output = r.estimate.torque.topRows(n)});
+    true_torque.push_back(s.torque_Nm.topRows(n));
   }
-  sysid::IdentificationOptions options;
-  options.orders.na = 0;
-  options.orders.nb = 2;
-  options.basis = sysid::BasisKind::kNone;
-  const sysid::IdentifiedModel model = sysid::identify({data[0]}, options);
-  const sysid::IdentificationData& val = data[1];
-  const Eigen::Index init = model.max_lag();
-  const sysid::ModelResponse response = sysid::simulate(model, val.input, val.output, init);
-  const Eigen::Index n = val.output.rows() - init;
-  const Eigen::MatrixXd simulated = response.output.bottomRows(n);
-  const Eigen::MatrixXd estimated = val.output.bottomRows(n);
-  const Eigen::MatrixXd truth = true_torque[1].bottomRows(n);
-  const sysid::FitMetrics fit = sysid::fit_metrics(estimated, simulated);
-  const sysid::FitMetrics fit_true = sysid::fit_metrics(truth, simulated);
-  std::cout << "  " << model.theta.cols() << " parameters per joint from " << model.training_samples
-            << " samples at " << fixed(kStep * 0.01, 2) << " s\n"
-            << "  validation FIT against the estimated torques: ankle " << fixed(fit.fit_pct(0), 1)
-            << " %, hip " << fixed(fit.fit_pct(1), 1)
-            << " % (Paper III reports 94-96 %, Table 7.1); against the true torques "
-            << fixed(fit_true.fit_pct(0), 1) << " / " << fixed(fit_true.fit_pct(1), 1) << " %\n";
-  return {{"na", 0},
-          {"nb", 2},
-          {"basis", "none"},
-          {"sample_time_s", kStep * 0.01},
-          {"training_samples", model.training_samples},
-          {"validation_samples", n},
-          {"fit_pct", {fit.fit_pct(0), fit.fit_pct(1)}},
-          {"rmse_Nm", {fit.rmse(0), fit.rmse(1)}},
-          {"fit_true_pct", {fit_true.fit_pct(0), fit_true.fit_pct(1)}}};
+  nlohmann::json out = nlohmann::json::object();
+  for (const sysid::BasisKind basis : {sysid::BasisKind::kNone, sysid::BasisKind::kLaplace}) {
+    sysid::IdentificationOptions options;
+    options.orders.na = 0;
+    options.orders.nb = 6;
+    options.basis = basis;
+    options.basis_functions = 3;
+    const sysid::IdentifiedModel model = sysid::identify({data[0]}, options);
+    const sysid::IdentificationData& val = data[1];
+    const Eigen::Index init = model.max_lag();
+    const sysid::ModelResponse response = sysid::simulate(model, val.input, val.output, init);
+    const Eigen::Index n = val.output.rows() - init;
+    const Eigen::MatrixXd simulated = response.output.bottomRows(n);
+    const sysid::FitMetrics fit = sysid::fit_metrics(val.output.bottomRows(n), simulated);
+    const sysid::FitMetrics fit_true = sysid::fit_metrics(true_torque[1].bottomRows(n), simulated);
+    const std::string name(basis == sysid::BasisKind::kNone ? "arx" : "lava");
+    std::cout << "  " << (basis == sysid::BasisKind::kNone ? "ARX " : "LAVA") << " ("
+              << model.theta.cols() << " linear, " << model.nz() << " latent parameters, "
+              << model.nonzero() << " non-zero): validation FIT ankle " << fixed(fit.fit_pct(0), 1)
+              << " %, hip " << fixed(fit.fit_pct(1), 1) << " % (against the true torques "
+              << fixed(fit_true.fit_pct(0), 1) << " / " << fixed(fit_true.fit_pct(1), 1) << " %)\n";
+    out[name] = {{"na", 0},
+                 {"nb", 6},
+                 {"nz", model.nz()},
+                 {"nonzero", model.nonzero()},
+                 {"training_samples", model.training_samples},
+                 {"validation_samples", n},
+                 {"fit_pct", {fit.fit_pct(0), fit.fit_pct(1)}},
+                 {"rmse_Nm", {fit.rmse(0), fit.rmse(1)}},
+                 {"fit_true_pct", {fit_true.fit_pct(0), fit_true.fit_pct(1)}}};
+  }
+  std::cout
+      << "  (Paper III reports 94-96 % for this controller, Table 7.1; docs/identification.md "
+         "says why ours is lower)\n";
+  return out;
 }
 
 struct DemoCommand {

@@ -309,7 +309,7 @@ struct IdentifyCommand {
       Table t = read_table(path, rate_hz, train_range, "--train-rows");
       t.input = columns(t, input_names, "input", kNameFix);
       t.output = columns(t, output_names, "output", kNameFix);
-      data.push_back({t.input, t.output, t.file, t.line(0)});
+      data.push_back({t.input, t.output, t.file, t.line(0), input_names, output_names});
       tables.push_back(std::move(t));
     }
     std::optional<Table> val;
@@ -337,8 +337,6 @@ struct IdentifyCommand {
     const double elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.progress) std::cerr << "\n";
-    model.input_names = input_names;
-    model.output_names = output_names;
 
     nlohmann::json out = sysid::to_json(model);
     nlohmann::json files = nlohmann::json::array();

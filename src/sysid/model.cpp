@@ -431,9 +431,11 @@ IdentifiedModel model_from_json(const nlohmann::json& j) {
   m.z = matrix_field(j, "Z", m.outputs, m.basis.size());
   if (j.contains("training")) {
     const nlohmann::json& t = j["training"];
-    m.training_samples = t.value("samples", Index{0});
-    m.training_clamped = t.value("clamped", Index{0});
-    m.phi_gram_condition = t.value("phi_gram_condition", 0.0);
+    // Informative only: read when present, with the same type checks as the rest.
+    if (t.contains("samples")) m.training_samples = field<Index>(t, "samples", "training");
+    if (t.contains("clamped")) m.training_clamped = field<Index>(t, "clamped", "training");
+    if (t.contains("phi_gram_condition"))
+      m.phi_gram_condition = field<double>(t, "phi_gram_condition", "training");
   }
   return m;
 }

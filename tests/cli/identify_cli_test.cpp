@@ -391,7 +391,7 @@ TEST(IdentifyCli, BadInputIsRefusedWithAFix) {
   expect_bad_input(dir,
                    "identify --train " + quoted(dir / "constant.csv") + " --input u --output y " +
                        kArx + " --json " + quoted(model),
-                   {"constant.csv", "collinear", "excite"}, model);
+                   {"constant.csv", "input 1 'u' is constant", "excite"}, model);
   // An unknown basis.
   expect_bad_input(dir,
                    "identify --train " + train +
