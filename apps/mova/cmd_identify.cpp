@@ -337,6 +337,8 @@ struct IdentifyCommand {
     const double elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.progress) std::cerr << "\n";
+    for (const std::string& warning : model.warnings)
+      std::cerr << "mova: warning: " << warning << "\n";
 
     nlohmann::json out = sysid::to_json(model);
     nlohmann::json files = nlohmann::json::array();
@@ -356,9 +358,14 @@ struct IdentifyCommand {
                 << ", latent lags " << latent_lags << " (" << model.basis.dimension()
                 << " latent variables)";
     }
-    std::cout << "\n  n_phi " << n_phi << ", n_gamma " << model.basis.size() << ", nz "
-              << model.nz() << ", ||Z||_0 " << model.nonzero() << " of " << model.nz()
-              << "; condition of sum phi phi^T " << model.phi_gram_condition << "\n";
+    std::cout
+        << "\n  n_phi " << n_phi << ", n_gamma " << model.basis.size() << ", nz " << model.nz()
+        << ", ||Z||_0 " << model.nonzero() << " of " << model.nz()
+        << "; condition of sum phi phi^T (scaled) "
+        << (std::isinf(model.phi_gram_condition)
+                ? std::string("> 1e16 (numerically singular)")
+                : (std::ostringstream() << std::setprecision(3) << model.phi_gram_condition).str())
+        << "\n";
 
     std::optional<sysid::ModelResponse> sim;
     std::optional<sysid::ModelResponse> pred;

@@ -195,9 +195,12 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
   model.phi_gram_condition = lmin > 0 ? lmax / lmin : std::numeric_limits<double>::infinity();
   if (!(model.phi_gram_condition <= kMaxPhiGramCondition))
     model.warnings.push_back(
-        "the ARX regressors are nearly collinear (condition number " +
-        detail::number(model.phi_gram_condition) +
-        " of their scaled Gram matrix): the prediction is determined, through the small ridge "
+        "the ARX regressors are nearly collinear (" +
+        (std::isinf(model.phi_gram_condition)
+             ? std::string("their scaled Gram matrix is numerically singular")
+             : "condition number " + detail::number(model.phi_gram_condition) +
+                   " of their scaled Gram matrix") +
+        "): the prediction is determined, through the small ridge "
         "of P(0), but the individual linear parameters are not. Lags of a smooth signal, or "
         "an angle that is the integral of a rate in the inputs, do this; lower nb to interpret "
         "Theta");
@@ -388,7 +391,8 @@ nlohmann::json to_json(const IdentifiedModel& m) {
           {"training",
            {{"samples", m.training_samples},
             {"clamped", m.training_clamped},
-            {"phi_gram_condition", m.phi_gram_condition}}}};
+            {"phi_gram_condition", m.phi_gram_condition},
+            {"warnings", m.warnings}}}};
 }
 
 IdentifiedModel model_from_json(const nlohmann::json& j) {
