@@ -11,6 +11,13 @@ add_executable(mova_joint_mc joint_monte_carlo.cpp)
 target_link_libraries(mova_joint_mc PRIVATE mova::mova)
 mova_set_warnings(mova_joint_mc)
 
+# System identification on the Silverbox and Cascaded Tanks benchmarks (Paper III's LAVA).
+add_executable(mova_sysid_benchmarks sysid_benchmarks.cpp)
+target_link_libraries(mova_sysid_benchmarks PRIVATE mova::mova)
+target_compile_definitions(mova_sysid_benchmarks PRIVATE
+  MOVA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+mova_set_warnings(mova_sysid_benchmarks)
+
 # One executable for all Google Benchmark suites: bench/<area>_bench.cpp.
 file(GLOB MOVA_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 if(NOT MOVA_BENCH_SOURCES)
