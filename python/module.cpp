@@ -17,4 +17,5 @@ PYBIND11_MODULE(_mova, m) {
   mova::python::bind_joint(m);
   mova::python::bind_control(m);
   mova::python::bind_balance(m);
+  mova::python::bind_sysid(m);
 }
