@@ -16,6 +16,13 @@ add_executable(mova_lava_paper3 lava_paper3.cpp)
 target_link_libraries(mova_lava_paper3 PRIVATE mova::mova)
 mova_set_warnings(mova_lava_paper3)
 
+# System identification on the Silverbox and Cascaded Tanks benchmarks (Paper III's LAVA).
+add_executable(mova_sysid_benchmarks sysid_benchmarks.cpp)
+target_link_libraries(mova_sysid_benchmarks PRIVATE mova::mova)
+target_compile_definitions(mova_sysid_benchmarks PRIVATE
+  MOVA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+mova_set_warnings(mova_sysid_benchmarks)
+
 # One executable for all Google Benchmark suites: bench/<area>_bench.cpp.
 file(GLOB MOVA_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 if(NOT MOVA_BENCH_SOURCES)
