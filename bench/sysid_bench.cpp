@@ -13,7 +13,9 @@
 #include <cmath>
 #include <random>
 
+#include "mova/sim/servo.hpp"
 #include "mova/sysid/lava.hpp"
+#include "mova/sysid/model.hpp"
 #include "mova/sysid/regressors.hpp"
 
 namespace {
@@ -72,5 +74,35 @@ BENCHMARK(BM_LavaUpdate)
     ->Args({5, 100000, 1})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
+
+// The realistic case: Table 7.4's nonlinear servo controller, (na, nb) = (0, 2) with M = 5
+// (nγ = 625 on [φ(t), φ̇(t), φ(t−1), φ̇(t−1)]), identified from 10^5 samples (2500 s) of the
+// simulated servo. Its Z is sparse (the thesis: 36 of 625 non-zero), so the coordinate descent
+// touches few columns of T and the rank-2 update dominates.
+void BM_LavaServo(benchmark::State& state) {
+  mova::sim::ServoOptions o;
+  o.nonlinear = true;
+  o.samples = state.range(0);
+  const mova::sim::ServoSimulation s = mova::sim::simulate_servo(o);
+  mova::sysid::IdentificationData data;
+  data.input.resize(s.phi_rad.size(), 2);
+  data.input << s.phi_rad, s.dphi_rad_s;
+  data.output = s.u_V;
+  mova::sysid::IdentificationOptions options;
+  options.orders = {0, 2, 0, true};
+  options.basis_functions = 5;
+  options.latent_lags = 2;
+  Eigen::Index nonzero = 0;
+  for (auto _ : state) {
+    const mova::sysid::IdentifiedModel model = mova::sysid::identify({data}, options);
+    nonzero = model.nonzero();
+    benchmark::DoNotOptimize(model.z.data());
+  }
+  state.counters["n_gamma"] = 625;
+  state.counters["nonzero"] = static_cast<double>(nonzero);
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+BENCHMARK(BM_LavaServo)->ArgNames({"N"})->Arg(100000)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace

@@ -97,11 +97,11 @@ void bind_sysid(pybind11::module_& m) {
             const VectorXd p = vector_of(phi, "phi");
             const VectorXd g = gamma.is_none() ? VectorXd() : vector_of(gamma, "gamma");
             const VectorXd out = vector_of(y, "y");
-            if (p.size() != lava.phi_gram().rows() || g.size() != lava.latent_gram().rows() ||
+            if (p.size() != lava.n_phi() || g.size() != lava.n_gamma() ||
                 out.size() != lava.z().rows())
               throw ConfigError(
-                  "Lava.update needs phi of " + std::to_string(lava.phi_gram().rows()) +
-                  ", gamma of " + std::to_string(lava.latent_gram().rows()) + " and y of " +
+                  "Lava.update needs phi of " + std::to_string(lava.n_phi()) +
+                  ", gamma of " + std::to_string(lava.n_gamma()) + " and y of " +
                   std::to_string(lava.z().rows()) + " entries (got " + std::to_string(p.size()) +
                   ", " + std::to_string(g.size()) + ", " + std::to_string(out.size()) +
                   "). Fix: give the sizes the estimator was made with");
@@ -117,7 +117,7 @@ void bind_sysid(pybind11::module_& m) {
           "phi_gram", [](const sysid::Lava& l) { return MatrixXd(l.phi_gram()); },
           "sum of phi phi^T")
       .def_property_readonly(
-          "latent_gram", [](const sysid::Lava& l) { return MatrixXd(l.latent_gram()); },
+          "latent_gram", &sysid::Lava::latent_gram,
           "the latent residual Gram T (ngamma x ngamma)");
 
   py::class_<sysid::LatentBasis>(m, "LatentBasis",

@@ -6,6 +6,7 @@
 /// cyclic coordinate descent after each sample. The recursion is methods.md §8's.
 
 #include <Eigen/Core>
+#include <vector>
 
 namespace mova::sysid {
 
@@ -20,12 +21,15 @@ struct LavaOptions {
 
 /// @brief The estimator's state: the data's second moments, the least-squares part and Z.
 ///
-/// Per sample it costs O(nγ²) (one rank-2 update of the latent residual Gram T) plus
-/// O(sweeps · nγ · (1 + changed Z entries)): T is kept up to date instead of being formed from
-/// its definition T = Ψγγ − ΨφγᵀH − HᵀΨφγ + HᵀΨφφH, which costs O(nφ nγ²). With H the
-/// recursive least-squares fit of γ on φ from P(0) = p0·I, that definition equals
-/// (Σ (γ − Hᵀφ)(γ − Hᵀφ)ᵀ-type residual Gram) − HᵀH / p0, and both parts have exact rank-one
-/// recursions. Memory: nγ² doubles for T (625 functions: 3.1 MB).
+/// Per sample it costs one symmetric rank-2 update of the latent residual Gram T (nγ²/2
+/// multiply-adds on its lower triangle) plus O(sweeps · nγ · |active|) for the coordinate
+/// descent, |active| the columns of Z that are non-zero. T is kept up to date instead of
+/// being formed from its definition T = Ψγγ − ΨφγᵀH − HᵀΨφγ + HᵀΨφφH, which costs O(nφ nγ²):
+/// with H the recursive least-squares fit of γ on φ from H(0) = 0, P(0) = p0·I, the definition
+/// equals V − HᵀH/p0, V = Ψγγ − ΨφγᵀPΨφγ the fit's residual Gram, and both parts have exact
+/// rank-one recursions (docs/identification.md). Only the lower triangle of T is kept, and
+/// the whole column for the functions in use, which the descent reads. Memory: nγ² doubles
+/// for T (625 functions: 3.1 MB).
 class Lava {
  public:
   /// @param n_phi nφ ≥ 1, @param n_gamma nγ ≥ 0 (0: plain recursive least squares),
@@ -46,11 +50,14 @@ class Lava {
   [[nodiscard]] Eigen::Index samples() const { return n_; }
   /// @brief Ψφφ = Σ φφᵀ: the ARX normal matrix (its conditioning tells whether Θ is determined).
   [[nodiscard]] const Eigen::MatrixXd& phi_gram() const { return psi_phi_phi_; }
-  /// @brief The latent residual Gram T (nγ × nγ), as maintained recursively.
-  [[nodiscard]] const Eigen::MatrixXd& latent_gram() const { return t_; }
+  /// @brief The latent residual Gram T (nγ × nγ), as maintained recursively (a copy).
+  [[nodiscard]] Eigen::MatrixXd latent_gram() const;
+  [[nodiscard]] Eigen::Index n_phi() const { return p_.rows(); }    ///< nφ
+  [[nodiscard]] Eigen::Index n_gamma() const { return t_.rows(); }  ///< nγ
 
  private:
   void update_z(Eigen::Index output);
+  void activate(Eigen::Index column);
 
   LavaOptions options_;
   Eigen::Index n_ = 0;
@@ -64,9 +71,12 @@ class Lava {
   Eigen::MatrixXd h_;                     // nφ × nγ
   Eigen::MatrixXd theta_bar_;             // ny × nφ
   Eigen::MatrixXd z_;                     // ny × nγ
-  Eigen::MatrixXd t_;                     // nγ × nγ
+  Eigen::MatrixXd t_;         // nγ × nγ: the lower triangle, and whole columns where active_
+  std::vector<char> active_;  // nγ: column j of t_ is whole (Z uses function j)
+  Eigen::MatrixXd tz_;        // nγ × ny: column i is T zᵢ (zᵢ row i of Z)
   // Per-sample scratch, kept to avoid allocations.
-  Eigen::VectorXd p_phi_, residual_, h_k_, rank2_, zeta_, rho_, weight_sq_;
+  Eigen::VectorXd p_phi_, k_, residual_, h_k_, rank2_, zeta_, rho_, weight_sq_;
+  Eigen::VectorXd theta_row_, psi_phi_theta_, lin_residual_;
 };
 
 }  // namespace mova::sysid
