@@ -5,6 +5,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <type_traits>
 
 #include "../core/option_checks.hpp"
 #include "mova/core/error.hpp"
@@ -121,7 +122,7 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
       lo = std::min(lo, col.minCoeff());
       hi = std::max(hi, col.maxCoeff());
     }
-    if (hi - lo > 1e-12 * std::max(1.0, std::abs(hi))) continue;
+    if (hi - lo > 1e-12 * std::max(std::abs(hi), std::abs(lo))) continue;
     throw InputError((is_input ? column_label("input", c, first.input_names)
                                : column_label("output", c - nx, first.output_names)) +
                          " is constant (" + detail::number(lo) + ") over the training data" +
@@ -166,13 +167,27 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
                          " linear parameters",
                      record(first.source), "use longer records or lower na, nb");
 
+  // LAVA's P(0) = p0·I is a ridge of I/p0 on the regressors, which biases Θ when they are
+  // small (signals of 1e-3 units: by tens of per cent). Each regressor is therefore divided
+  // by its rms over the training data, and Θ scaled back afterwards.
+  VectorXd phi(n_phi);
+  VectorXd rms = VectorXd::Zero(n_phi);
+  for (const IdentificationData& d : training)
+    for (Index t = lag; t < d.output.rows(); ++t) {
+      arx_regressor(orders, d.input, d.output, t, phi);
+      rms.array() += phi.array().square();
+    }
+  rms = (rms / static_cast<double>(total)).cwiseSqrt();
+  const VectorXd unit = (rms.array() > 0).select(rms.cwiseInverse(), 1.0);
+
   const Index n_gamma = model.basis.size();
   Lava lava(n_phi, n_gamma, ny, options.lava);
-  VectorXd phi(n_phi), v(dim), gamma(n_gamma), y(ny);
+  VectorXd v(dim), gamma(n_gamma), y(ny);
   Index done = 0;
   for (const IdentificationData& d : training) {
     for (Index t = lag; t < d.output.rows(); ++t, ++done) {
       arx_regressor(orders, d.input, d.output, t, phi);
+      phi.array() *= unit.array();
       if (n_gamma > 0) {
         latent_variables(orders, options.latent_lags, d.input, d.output, t, v);
         if (model.basis.evaluate(v, gamma)) ++model.training_clamped;
@@ -204,7 +219,7 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
         "of P(0), but the individual linear parameters are not. Lags of a smooth signal, or "
         "an angle that is the integral of a rate in the inputs, do this; lower nb to interpret "
         "Theta");
-  model.theta = lava.theta();
+  model.theta = lava.theta() * unit.asDiagonal();
   model.z = lava.z();
   return model;
 }
@@ -321,6 +336,13 @@ T field(const nlohmann::json& j, const char* key, const char* where) {
   if (!j.is_object() || !j.contains(key))
     throw ConfigError(std::string("the model file has no \"") + key + "\" in " + where +
                       ". Fix: use a model written by mova identify");
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    const nlohmann::json& value = j.at(key);
+    if (!value.is_number_integer() || value.get<double>() < -1e9 || value.get<double>() > 1e9)
+      throw ConfigError(std::string("the model file's \"") + key + "\" in " + where +
+                        " must be a whole number (got " + value.dump() +
+                        "). Fix: use a model written by mova identify");
+  }
   try {
     return j.at(key).get<T>();
   } catch (const nlohmann::json::exception&) {
@@ -391,7 +413,10 @@ nlohmann::json to_json(const IdentifiedModel& m) {
           {"training",
            {{"samples", m.training_samples},
             {"clamped", m.training_clamped},
-            {"phi_gram_condition", m.phi_gram_condition},
+            // null: numerically singular (JSON has no infinity)
+            {"phi_gram_condition", std::isfinite(m.phi_gram_condition)
+                                       ? nlohmann::json(m.phi_gram_condition)
+                                       : nlohmann::json(nullptr)},
             {"warnings", m.warnings}}}};
 }
 
@@ -412,8 +437,9 @@ IdentifiedModel model_from_json(const nlohmann::json& j) {
   o.validate();
   m.inputs = field<Index>(config, "n_inputs", "config");
   m.outputs = field<Index>(config, "n_outputs", "config");
-  detail::require(m.inputs >= 0 && m.outputs >= 1,
-                  "the model's config needs n_inputs >= 0 and n_outputs >= 1. Fix: use a model "
+  detail::require(m.inputs >= 0 && m.outputs >= 1 && m.inputs <= 10000 && m.outputs <= 10000,
+                  "the model's config needs 0 <= n_inputs <= 10000 and 1 <= n_outputs <= 10000. "
+                  "Fix: use a model "
                   "written by mova identify");
   m.input_names = field<std::vector<std::string>>(config, "inputs", "config");
   m.output_names = field<std::vector<std::string>>(config, "outputs", "config");
@@ -439,7 +465,9 @@ IdentifiedModel model_from_json(const nlohmann::json& j) {
     if (t.contains("samples")) m.training_samples = field<Index>(t, "samples", "training");
     if (t.contains("clamped")) m.training_clamped = field<Index>(t, "clamped", "training");
     if (t.contains("phi_gram_condition"))
-      m.phi_gram_condition = field<double>(t, "phi_gram_condition", "training");
+      m.phi_gram_condition = t["phi_gram_condition"].is_null()
+                                 ? std::numeric_limits<double>::infinity()
+                                 : field<double>(t, "phi_gram_condition", "training");
   }
   return m;
 }

@@ -11,11 +11,20 @@ namespace mova::sysid {
 
 using Eigen::Index;
 
+namespace {
+// Orders beyond this are typing errors (and would overflow the lag arithmetic).
+constexpr int kMaxOrder = 100000;
+}  // namespace
+
 void ArxOrders::validate() const {
-  const auto fix = ". Fix: give a non-negative order";
-  detail::require(na >= 0, "na must be >= 0" + detail::got(na) + fix);
-  detail::require(nb >= 0, "nb must be >= 0" + detail::got(nb) + fix);
-  detail::require(nk >= 0, "nk (input delay) must be >= 0" + detail::got(nk) + fix);
+  const auto fix = ". Fix: give an order from 0 to " + std::to_string(kMaxOrder);
+  detail::require(na >= 0 && na <= kMaxOrder,
+                  "na must be from 0 to " + std::to_string(kMaxOrder) + detail::got(na) + fix);
+  detail::require(nb >= 0 && nb <= kMaxOrder,
+                  "nb must be from 0 to " + std::to_string(kMaxOrder) + detail::got(nb) + fix);
+  detail::require(
+      nk >= 0 && nk <= kMaxOrder,
+      "nk (input delay) must be from 0 to " + std::to_string(kMaxOrder) + detail::got(nk) + fix);
   detail::require(na > 0 || nb > 0 || intercept,
                   "the regressor is empty (na = nb = 0 and no intercept). Fix: use na >= 1 or "
                   "nb >= 1");
@@ -73,8 +82,9 @@ BasisKind basis_from_name(std::string_view name) {
 }
 
 namespace {
-constexpr Index kMaxBasisSize = 100000;
-}
+// T is nγ² doubles: 10⁴ functions take 800 MB.
+constexpr Index kMaxBasisSize = 10000;
+}  // namespace
 
 LatentBasis::LatentBasis(BasisKind kind, int functions, Eigen::VectorXd centre,
                          Eigen::VectorXd half_width)
@@ -104,11 +114,13 @@ LatentBasis::LatentBasis(BasisKind kind, int functions, Eigen::VectorXd centre,
   }
   double size = 1;
   for (Index k = 0; k < centre_.size(); ++k) size *= functions_;
-  detail::require(size <= static_cast<double>(kMaxBasisSize),
-                  "the latent basis would have M^D = " + std::to_string(functions_) + "^" +
-                      std::to_string(centre_.size()) + " = " + detail::number(size) +
-                      " functions (at most " + std::to_string(kMaxBasisSize) +
-                      "). Fix: reduce M (--M) or the latent lags (--latent-lags)");
+  detail::require(
+      size <= static_cast<double>(kMaxBasisSize),
+      "the latent basis would have M^D = " + std::to_string(functions_) + "^" +
+          std::to_string(centre_.size()) + " = " + detail::number(size) +
+          " functions, and its Gram matrix " + detail::number(size * size * 8e-9) +
+          " GB (at most " + std::to_string(kMaxBasisSize) +
+          " functions, 0.8 GB). Fix: reduce M (--M) or the latent lags (--latent-lags)");
   size_ = static_cast<Index>(size);
 }
 

@@ -43,8 +43,9 @@ def regressor_matrix(u, y, na, nb, nk, intercept=True):
 
 @pytest.mark.parametrize("nk", [0, 1])
 def test_arx_equals_numpy_lstsq(nk):
-    # The recursive least squares starts from P(0) = 1e5 I, Theta(0) = 0: it is the ridge estimate
-    # (Phi^T Phi + 1e-5 I)^-1 Phi^T y, which is lstsq's to about 1e-5 / (N var(phi)) relative.
+    # The recursive least squares starts from P(0) = 1e5 I, Theta(0) = 0, on the regressors
+    # divided by their rms s: the ridge estimate (Phi^T Phi + 1e-5 S^2)^-1 Phi^T y, S = diag(s),
+    # which is lstsq's to about 1e-5 / N relative.
     rng = np.random.default_rng(3)
     u, y = arx_system(rng, 4000, nk=nk)
     model = mova.identify(train=[(u, y)], na=2, nb=2, nk=nk, basis="none")
@@ -53,7 +54,8 @@ def test_arx_equals_numpy_lstsq(nk):
     assert model.theta.shape == (1, 5)
     assert model.nz == 0 and model.nonzero == 0
     np.testing.assert_allclose(model.theta[0], theta_ls, rtol=1e-6, atol=1e-9)
-    ridge = np.linalg.solve(Phi.T @ Phi + 1e-5 * np.eye(5), Phi.T @ target)
+    s = np.sqrt(np.mean(Phi**2, axis=0))
+    ridge = np.linalg.solve(Phi.T @ Phi + 1e-5 * np.diag(s**2), Phi.T @ target)
     np.testing.assert_allclose(model.theta[0], ridge, rtol=1e-9, atol=1e-12)
 
 

@@ -70,6 +70,17 @@ TEST(Identify, ArxRecoversTheGeneratingCoefficientsFromSeveralRecords) {
   truth << 0.5, -0.2, 0.8, 0.0, 0.0, 0.3, 0.1;
   EXPECT_LT((m.theta.row(0).transpose() - truth).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_EQ(m.training_samples, 398 + 298);
+  // The same in units a thousand times smaller: the regressors are scaled before LAVA's ridge
+  // of P(0) acts (unscaled, this gave 30 % errors).
+  IdentificationData small_a = linear_record(400, 1), small_b = linear_record(300, 2);
+  for (IdentificationData* d : {&small_a, &small_b}) {
+    d->input *= 1e-3;
+    d->output *= 1e-3;
+  }
+  VectorXd small_truth = truth;
+  small_truth(6) *= 1e-3;  // the intercept is in the output's unit
+  const IdentifiedModel small = identify({small_a, small_b}, arx(2, 2, 1));
+  EXPECT_LT((small.theta.row(0).transpose() - small_truth).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_EQ(m.nz(), 0);
   // Its free run reproduces a fresh record of the same system.
   const IdentificationData v = linear_record(500, 3);
