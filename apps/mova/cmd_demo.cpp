@@ -447,6 +447,8 @@ nlohmann::json identification_stage(std::uint64_t seed) {
     const sysid::IdentificationData& val = data[1];
     const Eigen::Index init = model.max_lag();
     const sysid::ModelResponse response = sysid::simulate(model, val.input, val.output, init);
+    // na = 0: the simulation has no feedback and cannot diverge.
+    if (response.diverged_at >= 0) throw InternalError("demo stage 9: the ARX/LAVA run diverged");
     const Eigen::Index n = val.output.rows() - init;
     const Eigen::MatrixXd simulated = response.output.bottomRows(n);
     const sysid::FitMetrics fit = sysid::fit_metrics(val.output.bottomRows(n), simulated);
@@ -457,6 +459,9 @@ nlohmann::json identification_stage(std::uint64_t seed) {
               << model.nonzero() << " non-zero): validation FIT ankle " << fixed(fit.fit_pct(0), 1)
               << " %, hip " << fixed(fit.fit_pct(1), 1) << " % (against the true torques "
               << fixed(fit_true.fit_pct(0), 1) << " / " << fixed(fit_true.fit_pct(1), 1) << " %)\n";
+    if (basis == sysid::BasisKind::kNone)
+      for (const std::string& warning : model.warnings)
+        std::cout << "    note: " << warning << "\n";
     out[name] = {{"na", 0},
                  {"nb", 6},
                  {"nz", model.nz()},

@@ -208,6 +208,41 @@ nlohmann::json numbers(const Eigen::VectorXd& v) {
   return out;
 }
 
+// A column named twice, or both an input and an output (which would let the model read the
+// value it is to predict), is a usage error.
+void require_distinct_columns(const std::vector<std::string>& inputs,
+                              const std::vector<std::string>& outputs) {
+  std::vector<std::string> all = inputs;
+  all.insert(all.end(), outputs.begin(), outputs.end());
+  for (std::size_t i = 0; i < all.size(); ++i)
+    for (std::size_t k = i + 1; k < all.size(); ++k)
+      if (all[i] == all[k])
+        throw ConfigError("the column '" + all[i] + "' is named twice in --input/--output" +
+                          (i < inputs.size() && k >= inputs.size()
+                               ? " (as an input and as an output: the model would read the "
+                                 "value it is to predict)"
+                               : std::string()) +
+                          ". Fix: name each column once");
+}
+
+// The files a command writes must differ from one another and from the files it reads.
+void require_distinct_paths(std::initializer_list<const std::optional<std::filesystem::path>*> out,
+                            const std::vector<std::filesystem::path>& read) {
+  std::vector<std::filesystem::path> seen;
+  for (const std::filesystem::path& p : read) seen.push_back(std::filesystem::weakly_canonical(p));
+  const std::size_t inputs = seen.size();
+  for (const auto* p : out) {
+    if (!p->has_value()) continue;
+    const std::filesystem::path canonical = std::filesystem::weakly_canonical(**p);
+    for (std::size_t i = 0; i < seen.size(); ++i)
+      if (seen[i] == canonical)
+        throw ConfigError((*p)->string() + " is named twice (" +
+                          (i < inputs ? "as an input and as an output" : "for two outputs") +
+                          "): one would overwrite the other. Fix: give each output its own file");
+    seen.push_back(canonical);
+  }
+}
+
 std::string divergence_message(const Table& t, const sysid::ModelResponse& sim,
                                const std::string& wrote) {
   return "the free-run simulation diverged: the simulated output stopped being finite at "
@@ -215,8 +250,9 @@ std::string divergence_message(const Table& t, const sysid::ModelResponse& sim,
          std::to_string(sim.diverged_at) + " of the validation data (" + t.file + " line " +
          std::to_string(t.line(sim.diverged_at)) + "), so the model is unstable in free run" +
          wrote +
-         ". Try lower orders (--na, --nb), the linear model (--basis none), fewer basis "
-         "functions (--M), a larger --domain-scale, or more (and more varied) training data";
+         ". Identify it again with lower orders (--na, --nb), the linear model (--basis "
+         "none), fewer basis functions (--M), a larger --domain-scale, or more (and more "
+         "varied) training data";
 }
 
 void warn_clamped(const sysid::ModelResponse& r, Index samples) {
@@ -227,6 +263,12 @@ void warn_clamped(const sysid::ModelResponse& r, Index samples) {
   }
 }
 
+// FIT (7.9) divides by the output's spread: undefined (null in the JSON) when it does not vary.
+std::string fit_text(double fit_pct) {
+  return std::isfinite(fit_pct) ? fixed(fit_pct, 2) + " %"
+                                : std::string("undefined (the output does not vary)");
+}
+
 void print_metrics(const std::vector<std::string>& names, const sysid::FitMetrics* free_run,
                    const sysid::FitMetrics* one_step) {
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -234,11 +276,11 @@ void print_metrics(const std::vector<std::string>& names, const sysid::FitMetric
     std::cout << "    " << names[i] << ":";
     if (free_run != nullptr) {
       std::cout << " free run RMSE " << free_run->rmse(c) << ", FIT "
-                << fixed(free_run->fit_pct(c), 2) << " %";
+                << fit_text(free_run->fit_pct(c));
     }
     if (one_step != nullptr) {
       std::cout << (free_run != nullptr ? ";" : "") << " one step RMSE " << one_step->rmse(c)
-                << ", FIT " << fixed(one_step->fit_pct(c), 2) << " %";
+                << ", FIT " << fit_text(one_step->fit_pct(c));
     }
     std::cout << "\n";
   }
@@ -288,6 +330,7 @@ struct IdentifyCommand {
       throw ConfigError("--output names no column. Fix: e.g. --output y");
     }
     if (input_names.empty()) throw ConfigError("--input names no column. Fix: e.g. --input u");
+    require_distinct_columns(input_names, output_names);
     if (sim_path && !validate) {
       throw ConfigError(
           "-o writes the simulated validation data, but no --validate file was "
@@ -300,6 +343,11 @@ struct IdentifyCommand {
                         std::to_string(std::max<Index>(o.orders.max_lag(), 50)));
     }
     require_writable({&json_path, &sim_path});
+    {
+      std::vector<std::filesystem::path> read = train;
+      if (validate) read.push_back(*validate);
+      require_distinct_paths({&json_path, &sim_path}, read);
+    }
     const RowRange train_range = parse_rows(train_rows, "--train-rows");
     const RowRange validate_range = parse_rows(validate_rows, "--validate-rows");
 
@@ -489,6 +537,7 @@ struct SimulateModelCommand {
       throw ConfigError("mova simulate-model needs -o OUT.csv. Fix: add -o simulated.csv");
     }
     require_writable({&output, &json_path});
+    require_distinct_paths({&output, &json_path}, {model_path, data_path});
     const RowRange range = parse_rows(rows, "--rows");
     const nlohmann::json j = read_model_json(model_path);
     sysid::IdentifiedModel model;

@@ -200,7 +200,10 @@ TEST(IdentifyCli, TheJsonHasTheDocumentedFields) {
   // Latent variables y(t−1), u(t−1): nγ = 3² per output.
   EXPECT_EQ(m["nz"], 9);
   EXPECT_EQ(m["Z"][0].size(), 9u);
-  EXPECT_LE(m["nonzero"].get<int>(), 9);
+  int nonzero = 0;  // "nonzero" is ‖Z‖₀ of the "Z" written beside it
+  for (const auto& value : m["Z"][0]) nonzero += value.get<double>() != 0.0 ? 1 : 0;
+  EXPECT_EQ(m["nonzero"].get<int>(), nonzero);
+  EXPECT_GT(nonzero, 0);
   EXPECT_EQ(m["validation"]["file"], (dir / "val.csv").string());
   EXPECT_TRUE(m["validation"]["diverged_at"].is_null());
 }
@@ -331,8 +334,9 @@ TEST(IdentifyCli, ValidationOutsideTheBasisDomainIsClampedWithAWarning) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json m = read_json(dir / "model.json");
   const int clamped = m["validation"]["clamped"].get<int>();
-  EXPECT_GT(clamped, 0);
-  EXPECT_LE(clamped, 450);
+  // |v| beyond the box (1.3 × the training range) for about a third of the samples.
+  EXPECT_GT(clamped, 50);
+  EXPECT_LT(clamped, 400);
   EXPECT_TRUE(contains(run.err, std::to_string(clamped) +
                                     " of 450 validation samples had a latent variable outside "
                                     "the basis domain (clamped to its edge)"))
@@ -392,6 +396,28 @@ TEST(IdentifyCli, BadInputIsRefusedWithAFix) {
                    "identify --train " + quoted(dir / "constant.csv") + " --input u --output y " +
                        kArx + " --json " + quoted(model),
                    {"constant.csv", "input 1 'u' is constant", "excite"}, model);
+  // A column that is both an input and an output, and the same file for two outputs.
+  expect_bad_input(
+      dir,
+      "identify --train " + train + " --input u,y --output y " + kArx + " --json " + quoted(model),
+      {"'y' is named twice", "input and as an output"}, model);
+  expect_bad_input(dir,
+                   "identify --train " + train + " --validate " + val + " --input u --output y " +
+                       kArx + " --json " + quoted(model) + " -o " + quoted(model),
+                   {"named twice", "for two outputs"}, model);
+  // An absurd order and a basis too large to store.
+  expect_bad_input(dir,
+                   "identify --train " + train +
+                       " --input u --output y --na 0 --nb 2 --nk "
+                       "2147483647 --basis none --json " +
+                       quoted(model),
+                   {"nk", "from 0 to"}, model);
+  expect_bad_input(dir,
+                   "identify --train " + train +
+                       " --input u --output y --na 1 --nb 1 --M 316 "
+                       "--json " +
+                       quoted(model),
+                   {"GB", "--M"}, model);
   // An unknown basis.
   expect_bad_input(dir,
                    "identify --train " + train +

@@ -214,6 +214,9 @@ TEST(Identify, BadDataGetClearErrors) {
   const IdentifiedModel collinear = identify({repeated}, arx(1, 1, 0));
   ASSERT_EQ(collinear.warnings.size(), 1u);
   EXPECT_NE(collinear.warnings[0].find("collinear"), std::string::npos);
+  // It round-trips through JSON, where a singular matrix' infinite condition number is null.
+  const IdentifiedModel back = model_from_json(nlohmann::json::parse(to_json(collinear).dump()));
+  EXPECT_EQ(back.theta, collinear.theta);
 
   test::expect_config_error([] { (void)identify({}, arx(1, 1, 0)); }, {"no training data"});
   IdentificationOptions no_latent = arx(0, 0, 0);
