@@ -1,6 +1,7 @@
 // Paper III's identification experiments (thesis 7.3.1, 7.4.1) in brief: the trends of
 // Tables 7.1-7.4 on our simulations. bench/lava_paper3.cpp prints the full tables; the numbers
-// asserted here are what it measured (seed 1), with margins for other platforms' rounding.
+// quoted here are what it measured (seed 1; it scores balance models from sample 12 and servo
+// models from sample 2, this test from sample 6), and the margins cover that and rounding.
 
 #include <gtest/gtest.h>
 
@@ -68,7 +69,7 @@ TEST(PaperIII, ServoLinearControllerIsFoundLinear) {
 TEST(PaperIII, ServoNonlinearControllerNeedsTheLatentPart) {
   const Split d = servo(true);
   // Table 7.4: linear models 33-54 %, LAVA (1, 2) with 243 parameters 87.8 %.
-  // Ours: (1, 2) linear 66.4 %, with 243 latent parameters 95.3 % (49 non-zero).
+  // Ours: (1, 2) linear 66.4 %, with 243 latent parameters 95.4 % (49 non-zero).
   const double linear = validation_fit(d, 1, 2, 0, 2, 0);
   Index nonzero = 0;
   const double lava = validation_fit(d, 1, 2, 3, 2, 0, &nonzero);
@@ -91,7 +92,7 @@ TEST(PaperIII, BalanceControllersFromTheImuEstimates) {
   EXPECT_NEAR(validation_fit(lin, 0, 6, 3, 1, 0), nb6, 1.0);
 
   const Split nl{balance(true, 3), balance(true, 4)};
-  // Table 7.2: the nonlinear controller gains from the latent part (our 84.7 -> 85.2 % at the
+  // Table 7.2: the nonlinear controller gains from the latent part (our 84.8 -> 85.2 % at the
   // ankle with 162 parameters; the thesis 74.2 -> 76.8 %).
   EXPECT_GT(validation_fit(nl, 0, 6, 3, 1, 0), validation_fit(nl, 0, 6, 0, 1, 0) + 0.2);
 }
