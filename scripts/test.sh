@@ -14,7 +14,8 @@ echo "== Release build: tests, Python module, benchmarks, CLI"
 configure_and_build build/release -DCMAKE_BUILD_TYPE=Release -DMOVA_WERROR=ON
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 if [[ -x build/release/bench/mova_bench ]]; then
-  build/release/bench/mova_bench --benchmark_min_time=0.01 >/dev/null
+  # LAVA's benchmarks run 10^5 samples per iteration (about a minute together): not here.
+  build/release/bench/mova_bench --benchmark_min_time=0.01 --benchmark_filter=-Lava >/dev/null
 fi
 echo "== BROAD orientation benchmark: mova orient on its 11 trials against VQF's figures"
 "$python_exe" bench/broad_eval.py --mova build/release/apps/mova/mova \

@@ -18,6 +18,7 @@
 #include "mova/core/rotation.hpp"
 #include "mova/io/reader.hpp"
 #include "mova/orientation/estimate.hpp"
+#include "cli/cli_support.hpp"
 #include "test_support.hpp"
 
 namespace mova {
@@ -25,40 +26,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
-// Runs `mova ARGS` with stdout and stderr captured in `dir`.
-CliRun mova(const std::string& args, const test::TempDir& dir) {
-  const std::string command = std::string("'") + MOVA_CLI_PATH + "' " + args + " >'" +
-                              (dir / "stdout").string() + "' 2>'" + (dir / "stderr").string() + "'";
-  const int status = std::system(command.c_str());
-  CliRun run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = slurp(dir / "stdout");
-  run.err = slurp(dir / "stderr");
-  return run;
-}
-
-std::string quoted(const fs::path& path) {
-  // Built by appending: GCC 12 warns falsely (-Wrestrict) on "'" + std::string + "'".
-  std::string out(1, '\'');
-  out += path.string();
-  out += '\'';
-  return out;
-}
-
-nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(slurp(path)); }
+using test::CliRun;
+using test::mova;
+using test::quoted;
+using test::read_json;
+using test::slurp;
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
