@@ -26,8 +26,8 @@ struct LavaOptions {
 /// descent, |active| the columns of Z that are non-zero. T is kept up to date instead of
 /// being formed from its definition T = Ψγγ − ΨφγᵀH − HᵀΨφγ + HᵀΨφφH, which costs O(nφ nγ²):
 /// with H the recursive least-squares fit of γ on φ from H(0) = 0, P(0) = p0·I, the definition
-/// equals V − HᵀH/p0, V = Ψγγ − ΨφγᵀPΨφγ the fit's residual Gram, and both parts have exact
-/// rank-one recursions (docs/identification.md). Only the lower triangle of T is kept, and
+/// equals V − HᵀH/p0 with V = Ψγγ − ΨφγᵀPΨφγ, the fit's regularised cost (its residual Gram
+/// plus HᵀH/p0), and both parts have exact rank-one recursions (docs/identification.md). Only the lower triangle of T is kept, and
 /// the whole column for the functions in use, which the descent reads. Memory: nγ² doubles
 /// for T (625 functions: 3.1 MB).
 class Lava {
