@@ -16,15 +16,8 @@
 namespace mova::cli {
 namespace {
 
-std::vector<std::string> split(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream s(list);
-  for (std::string item; std::getline(s, item, ',');) out.push_back(item);
-  return out;
-}
-
 Eigen::MatrixXd columns(const Recording& rec, const std::string& list, const char* role) {
-  const std::vector<std::string> names = split(list);
+  const std::vector<std::string> names = split_commas(list);
   Eigen::MatrixXd out(rec.size(), static_cast<Eigen::Index>(names.size()));
   for (std::size_t c = 0; c < names.size(); ++c) {
     const ExtraColumn* col = rec.find_extra(names[c]);

@@ -31,12 +31,10 @@ namespace {
 using Eigen::Index;
 using Eigen::MatrixXd;
 
-std::vector<std::string> split(const std::string& list) {
-  std::vector<std::string> out;
-  std::stringstream s(list);
-  for (std::string item; std::getline(s, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
+// Column names from an option, empty items dropped ("u," is "u").
+std::vector<std::string> column_names(const std::string& list) {
+  std::vector<std::string> out = split_commas(list);
+  std::erase(out, std::string());
   return out;
 }
 
@@ -324,8 +322,8 @@ struct IdentifyCommand {
     o.domain_scale = domain_scale;
     o.lava.sweeps = sweeps;
     o.validate();
-    const std::vector<std::string> input_names = split(inputs);
-    const std::vector<std::string> output_names = split(outputs);
+    const std::vector<std::string> input_names = column_names(inputs);
+    const std::vector<std::string> output_names = column_names(outputs);
     if (output_names.empty()) {
       throw ConfigError("--output names no column. Fix: e.g. --output y");
     }

@@ -264,8 +264,7 @@ struct CompareCommand {
       for (const auto& p : paths) out.push_back(p.stem().string());
       return out;
     }
-    std::stringstream s(labels);
-    for (std::string item; std::getline(s, item, ',');) out.push_back(item);
+    out = split_commas(labels);
     if (out.size() != paths.size()) {
       throw ConfigError("--labels names " + std::to_string(out.size()) + " settings for " +
                         std::to_string(paths.size()) +

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <sstream>
 
 #include "command.hpp"
 #include "mova/core/error.hpp"
@@ -44,6 +45,13 @@ std::string unit_label(AccUnit unit) { return unit == AccUnit::kCounts ? "counts
 std::string unit_label(GyrUnit unit) { return unit == GyrUnit::kCounts ? "counts" : "rad/s"; }
 std::string unit_label(MagUnit unit) {
   return unit == MagUnit::kArbitrary ? "arbitrary units" : "uT";
+}
+
+std::vector<std::string> split_commas(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream s(list);
+  for (std::string item; std::getline(s, item, ',');) out.push_back(item);
+  return out;
 }
 
 std::string indent(const std::string& text, const std::string& prefix) {

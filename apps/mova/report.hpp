@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mova/core/allan.hpp"
 #include "mova/core/recording.hpp"
@@ -38,6 +39,9 @@ template <typename Derived>
 [[nodiscard]] std::string unit_label(AccUnit unit);
 [[nodiscard]] std::string unit_label(GyrUnit unit);
 [[nodiscard]] std::string unit_label(MagUnit unit);
+
+/// The comma-separated items of an option's value ("a,b" → {"a", "b"}; empty items kept).
+[[nodiscard]] std::vector<std::string> split_commas(const std::string& list);
 
 /// Every line of `text` prefixed with `prefix` (for the multi-line brief_report()s).
 [[nodiscard]] std::string indent(const std::string& text, const std::string& prefix = "  ");

@@ -151,10 +151,10 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
   for (const IdentificationData& d : training) total += d.output.rows() - lag;
   if (dim > 0) {
     MatrixXd variables(total, dim);
+    VectorXd v(dim);
     Index row = 0;
     for (const IdentificationData& d : training)
       for (Index t = lag; t < d.output.rows(); ++t, ++row) {
-        VectorXd v(dim);
         latent_variables(orders, options.latent_lags, d.input, d.output, t, v);
         variables.row(row) = v.transpose();
       }
