@@ -13,34 +13,91 @@ using Eigen::VectorXd;
 
 namespace {
 
-// The two loops that take the time (nγ = 625: ~95 % of it), written plainly so that the
-// compiler vectorises them, and cloned for AVX2 + FMA where the processor has them (chosen at
-// load time), which doubles their speed over the x86-64 baseline's SSE2.
+// The loops that take the time, written plainly so that the compiler vectorises them, and
+// cloned for AVX2 + FMA where the processor has them (chosen at load time): about twice the
+// speed of the x86-64 baseline's SSE2.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
 #define MOVA_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define MOVA_SIMD_CLONES
 #endif
 
-// T += e vᵀ + v eᵀ on the lower triangle of the column-major n × n matrix t, and on the whole
-// of the columns marked active.
-MOVA_SIMD_CLONES void symmetric_rank2_update(double* t, Index n, const double* e, const double* v,
-                                             const char* active) {
-  for (Index j = 0; j < n; ++j) {
-    double* column = t + j * n;
-    const double ej = e[j];
-    const double vj = v[j];
-    for (Index i = active[j] ? 0 : j; i < n; ++i) column[i] += e[i] * vj + v[i] * ej;
-  }
-}
-
-// T z is recomputed from T once in this many samples (and kept up to date in between).
-constexpr Index kTzRefreshSamples = 1000;
-
 // y += a x
 MOVA_SIMD_CLONES void add_scaled(double* y, const double* x, double a, Index n) {
   for (Index i = 0; i < n; ++i) y[i] += a * x[i];
 }
+
+// W += E Eᵀ on the lower triangle of the column-major n × n matrix w; e is n × k, column-major.
+// Sixteen rows of two columns at a time are summed over the k samples in registers, so that each
+// entry of W is read and written once per k samples instead of once per sample and each load
+// of e serves two columns: the update is bound by the processor's arithmetic, not the memory's
+// speed. (GCC does not vectorise such sums by itself, hence its vector types.)
+typedef double Lanes __attribute__((vector_size(32), aligned(8), may_alias));
+MOVA_SIMD_CLONES void add_gram_lower(double* w, const double* e, Index n, Index k) {
+  const auto dot = [&](Index i, Index j) {
+    double sum = 0.0;
+    for (Index s = 0; s < k; ++s) sum += e[s * n + i] * e[s * n + j];
+    return sum;
+  };
+  Index j = 0;
+  for (; j + 1 < n; j += 2) {
+    double* w0 = w + j * n;
+    double* w1 = w0 + n;
+    w0[j] += dot(j, j);
+    Index i = j + 1;
+    for (; i + 16 <= n; i += 16) {
+      Lanes a0{}, a1{}, a2{}, a3{}, b0{}, b1{}, b2{}, b3{};
+      for (Index s = 0; s < k; ++s) {
+        const double* es = e + s * n;
+        const double c0 = es[j], c1 = es[j + 1];
+        const Lanes* x = reinterpret_cast<const Lanes*>(es + i);
+        const Lanes x0 = x[0], x1 = x[1], x2 = x[2], x3 = x[3];
+        a0 += x0 * c0, a1 += x1 * c0, a2 += x2 * c0, a3 += x3 * c0;
+        b0 += x0 * c1, b1 += x1 * c1, b2 += x2 * c1, b3 += x3 * c1;
+      }
+      Lanes* y0 = reinterpret_cast<Lanes*>(w0 + i);
+      Lanes* y1 = reinterpret_cast<Lanes*>(w1 + i);
+      y0[0] += a0, y0[1] += a1, y0[2] += a2, y0[3] += a3;
+      y1[0] += b0, y1[1] += b1, y1[2] += b2, y1[3] += b3;
+    }
+    for (; i < n; ++i) w0[i] += dot(i, j), w1[i] += dot(i, j + 1);
+  }
+  if (j < n) w[j * n + j] += dot(j, j);  // the last column of an odd n: its diagonal only
+}
+
+// x += E c (the k samples of e, n × k column-major, that x has not had yet, with weights c);
+// then, if y is given, y += a x. One pass over x for the descent's first use of a column in a
+// sample (see Lava::update_z).
+MOVA_SIMD_CLONES void catch_up(double* x, const double* e, const double* c, Index n, Index k,
+                               double* y, double a) {
+  Index i = 0;
+  for (; i + 8 <= n; i += 8) {
+    Lanes* xi = reinterpret_cast<Lanes*>(x + i);
+    Lanes x0 = xi[0], x1 = xi[1];
+    for (Index s = 0; s < k; ++s) {
+      const Lanes* es = reinterpret_cast<const Lanes*>(e + s * n + i);
+      x0 += es[0] * c[s], x1 += es[1] * c[s];
+    }
+    xi[0] = x0, xi[1] = x1;
+    if (y != nullptr) {
+      Lanes* yi = reinterpret_cast<Lanes*>(y + i);
+      yi[0] += x0 * a, yi[1] += x1 * a;
+    }
+  }
+  for (; i < n; ++i) {
+    for (Index s = 0; s < k; ++s) x[i] += e[s * n + i] * c[s];
+    if (y != nullptr) y[i] += a * x[i];
+  }
+}
+
+// V's lower triangle takes the samples' rank-one terms this many at a time.
+constexpr Index kPendingSamples = 32;
+// A column of V stops being kept up to date once Z has not used it for this many samples
+// (completing it again costs about as much as this many samples of keeping it).
+constexpr Index kIdleSamples = 64;
+// V z is recomputed from V's columns once in this many samples (and carried in between); a
+// multiple of kPendingSamples, so that the columns are current then.
+constexpr Index kVzRefreshSamples = 32 * kPendingSamples;
 
 }  // namespace
 
@@ -68,17 +125,22 @@ Lava::Lava(Index n_phi, Index n_gamma, Index n_outputs, const LavaOptions& optio
   h_ = MatrixXd::Zero(n_phi, n_gamma);
   theta_bar_ = MatrixXd::Zero(n_outputs, n_phi);
   z_ = MatrixXd::Zero(n_outputs, n_gamma);
-  t_ = MatrixXd::Zero(n_gamma, n_gamma);
-  active_.assign(static_cast<std::size_t>(n_gamma), 0);
-  tz_ = MatrixXd::Zero(n_gamma, n_outputs);
-  for (VectorXd* v : {&p_phi_, &k_, &theta_row_, &psi_phi_theta_, &lin_residual_}) v->resize(n_phi);
-  for (VectorXd* v : {&residual_, &h_k_, &rank2_, &zeta_, &rho_, &weight_sq_}) v->resize(n_gamma);
+  v_lower_ = MatrixXd::Zero(n_gamma, n_gamma);
+  v_diagonal_ = VectorXd::Zero(n_gamma);
+  pending_ = MatrixXd::Zero(n_gamma, n_gamma == 0 ? 0 : kPendingSamples);
+  v_columns_.resize(static_cast<std::size_t>(n_gamma));
+  last_used_.assign(static_cast<std::size_t>(n_gamma), -1);
+  applied_.assign(static_cast<std::size_t>(n_gamma), 0);
+  vz_ = MatrixXd::Zero(n_gamma, n_outputs);
+  for (VectorXd* v : {&p_phi_, &k_, &theta_row_, &psi_phi_theta_, &lin_residual_, &hz_, &hu_})
+    v->resize(n_phi);
+  for (VectorXd* v : {&residual_, &zeta_, &rho_, &weight_sq_, &t_diagonal_}) v->resize(n_gamma);
 }
 
 void Lava::update(const Eigen::Ref<const VectorXd>& phi, const Eigen::Ref<const VectorXd>& gamma,
                   const Eigen::Ref<const VectorXd>& y) {
-  const Index n_gamma = t_.rows();
-  // 1. Second moments (only what step 4 reads: Ψγγ enters through T and its diagonal).
+  const Index n_gamma = v_lower_.rows();
+  // 1. Second moments (only what step 4 reads: Ψγγ enters through V and its diagonal).
   psi_phi_phi_.noalias() += phi * phi.transpose();
   psi_phi_gamma_.noalias() += phi * gamma.transpose();
   psi_phi_y_.noalias() += phi * y.transpose();
@@ -93,51 +155,93 @@ void Lava::update(const Eigen::Ref<const VectorXd>& phi, const Eigen::Ref<const 
   p_.noalias() -= k_ * p_phi_.transpose();
   residual_ = gamma;
   residual_.noalias() -= h_.transpose() * phi;  // a-priori error of the γ fit
-  h_k_.noalias() = h_.transpose() * k_;         // Hᵀk with the old H
   h_.noalias() += k_ * residual_.transpose();
   theta_row_ = y;
   theta_row_.noalias() -= theta_bar_ * phi;
   theta_bar_.noalias() += theta_row_ * k_.transpose();
 
   // 3. T = Ψγγ − ΨφγᵀH − HᵀΨφγ + HᵀΨφφH. With H = P Ψφγ (recursive least squares from
-  // H(0) = 0, P(0) = p0·I) this is V − HᵀH/p0, V = Ψγγ − ΨφγᵀPΨφγ the least-squares residual
-  // Gram. V grows by e eᵀ/(1 + φᵀPφ) (e the a-priori error), and HᵀH by g eᵀ + e gᵀ + kᵀk e eᵀ
-  // (g = Hᵀk): T += e vᵀ + v eᵀ, v = c₁/2 · e − g/p0.
+  // H(0) = 0, P(0) = p0·I) this is V − HᵀH/p0, V = Ψγγ − ΨφγᵀPΨφγ the fit's regularised cost,
+  // which grows by ẽẽᵀ, ẽ = e/√(1 + φᵀPφ) with e the a-priori error. T itself is never formed:
+  // the descent reads its diagonal, T z and the columns of the functions Z uses, each V's
+  // minus a term of rank nφ. V's diagonal and V z are kept current every sample; its lower
+  // triangle and the kept columns take the samples kPendingSamples at a time (they wait in
+  // pending_), a column earlier when the descent reads it.
   ++n_;
   if (n_gamma == 0) return;
   const double p0 = options_.initial_covariance;
-  const double c1 = 1.0 / denominator - k_.squaredNorm() / p0;
-  rank2_ = (0.5 * c1) * residual_ - h_k_ / p0;
-  symmetric_rank2_update(t_.data(), n_gamma, residual_.data(), rank2_.data(), active_.data());
+  residual_ /= std::sqrt(denominator);  // ẽ
+  v_diagonal_.array() += residual_.array().square();
+  pending_.col(pending_count_++) = residual_;
+  // V z follows V: O(nγ) instead of a column of V per non-zero entry of z.
+  for (Index i = 0; i < z_.rows(); ++i) vz_.col(i) += z_.row(i).dot(residual_) * residual_;
+  if (pending_count_ == pending_.cols()) flush_pending();
+  t_diagonal_ = v_diagonal_ - h_.colwise().squaredNorm().transpose() / p0;
   weight_sq_ = psi_gamma_gamma_diag_ / static_cast<double>(n_);
-  // T z follows T: (T + e vᵀ + v eᵀ) z = T z + e (vᵀz) + v (eᵀz), O(nγ) instead of a column of
-  // T per non-zero entry of z. Recomputed from T now and then, so that rounding cannot pile up.
-  for (Index i = 0; i < z_.rows(); ++i) {
-    if (n_ % kTzRefreshSamples == 0) {
-      tz_.col(i).setZero();
-      for (Index j = 0; j < n_gamma; ++j)
-        if (z_(i, j) != 0.0) add_scaled(tz_.col(i).data(), t_.col(j).data(), z_(i, j), n_gamma);
-    } else {
-      const double vz = z_.row(i).dot(rank2_), ez = z_.row(i).dot(residual_);
-      tz_.col(i) += vz * residual_ + ez * rank2_;
-    }
-  }
 
-  // 4. Z, output by output; then the columns no output uses any more stop being kept whole.
+  // 4. Z, output by output; then the columns no output has used for a while are let go.
   for (Index i = 0; i < z_.rows(); ++i) update_z(i);
-  for (Index j = 0; j < n_gamma; ++j)
-    if (active_[static_cast<std::size_t>(j)] && (z_.col(j).array() == 0.0).all())
-      active_[static_cast<std::size_t>(j)] = 0;
+  std::erase_if(active_, [&](Index j) {
+    const auto u = static_cast<std::size_t>(j);
+    if (!(z_.col(j).array() == 0.0).all()) last_used_[u] = n_;
+    if (n_ - last_used_[u] <= kIdleSamples) return false;
+    v_columns_[u] = VectorXd();
+    last_used_[u] = -1;
+    return true;
+  });
 }
 
-// Column j of T made whole: its part above the diagonal from row j of the lower triangle.
+// The pending samples go into V's lower triangle and the kept columns; and now and then V z is
+// recomputed from those columns, so that rounding cannot pile up in its recursion.
+void Lava::flush_pending() {
+  const Index n_gamma = v_lower_.rows();
+  for (const Index j : active_) bring_up_to_date(j, nullptr, 0.0);
+  add_gram_lower(v_lower_.data(), pending_.data(), n_gamma, pending_count_);
+  pending_count_ = 0;
+  for (const Index j : active_) applied_[static_cast<std::size_t>(j)] = 0;
+  if (n_ % kVzRefreshSamples != 0) return;
+  vz_.setZero();
+  for (Index i = 0; i < z_.rows(); ++i)
+    for (const Index j : active_)
+      if (z_(i, j) != 0.0)
+        add_scaled(vz_.col(i).data(), v_columns_[static_cast<std::size_t>(j)].data(), z_(i, j),
+                   n_gamma);
+}
+
+// Kept column j takes the pending samples it has not had; then y += a·V[:, j] if y is given.
+void Lava::bring_up_to_date(Index j, double* y, double a) {
+  const auto u = static_cast<std::size_t>(j);
+  const Index from = applied_[u], lag = pending_count_ - from;
+  double* column = v_columns_[u].data();
+  if (lag == 0) {
+    if (y != nullptr) add_scaled(y, column, a, v_lower_.rows());
+    return;
+  }
+  double weights[kPendingSamples];
+  for (Index s = 0; s < lag; ++s) weights[s] = pending_(j, from + s);
+  catch_up(column, pending_.col(from).data(), weights, v_lower_.rows(), lag, y, a);
+  applied_[u] = pending_count_;
+}
+
+// Column j of V made whole and current: its part on and below the diagonal from column j of
+// the lower triangle, the part above from row j, and the pending samples.
 void Lava::activate(Index j) {
-  for (Index i = 0; i < j; ++i) t_(i, j) = t_(j, i);
-  active_[static_cast<std::size_t>(j)] = 1;
+  const Index n_gamma = v_lower_.rows();
+  VectorXd& column = v_columns_[static_cast<std::size_t>(j)];
+  column.resize(n_gamma);
+  for (Index i = 0; i < j; ++i) column(i) = v_lower_(j, i);
+  column.tail(n_gamma - j) = v_lower_.col(j).tail(n_gamma - j);
+  if (pending_count_ > 0)
+    column.noalias() += pending_.leftCols(pending_count_) *
+                        pending_.row(j).head(pending_count_).transpose();
+  last_used_[static_cast<std::size_t>(j)] = n_;
+  applied_[static_cast<std::size_t>(j)] = pending_count_;
+  active_.push_back(j);
 }
 
 void Lava::update_z(Index i) {
-  const Index n_gamma = t_.rows();
+  const Index n_gamma = v_lower_.rows();
+  const double p0 = options_.initial_covariance;
   theta_row_ = theta_bar_.row(i).transpose();
   psi_phi_theta_.noalias() = psi_phi_phi_ * theta_row_;
   const double kappa =
@@ -148,17 +252,32 @@ void Lava::update_z(Index i) {
   lin_residual_ = psi_phi_y_.col(i) - psi_phi_theta_;
   rho_.noalias() -= h_.transpose() * lin_residual_;
 
-  // ζ = ρ − T z and η = κ − 2ρᵀz + zᵀTz.
-  zeta_ = rho_ - tz_.col(i);
-  double eta = kappa - 2 * z_.row(i).dot(rho_) + z_.row(i).dot(tz_.col(i));
+  // T z = V z − Hᵀ(H z)/p0; ζ = ρ − T z and η = κ − 2ρᵀz + zᵀTz. The descent changes ζ by
+  // T[:,j]δ = V[:,j]δ − Hᵀ(H[:,j]δ)/p0: zeta_ takes the first term, and the second is summed in
+  // hu_ = Σ H[:,j]δ/p0 and applied to ζ_j when it is read.
+  hz_.noalias() = h_ * z_.row(i).transpose();
+  rho_.noalias() += h_.transpose() * hz_ / p0;  // ρ + HᵀHz/p0, so that ζ = rho_ − V z
+  zeta_ = rho_ - vz_.col(i);
+  double eta = kappa - 2 * z_.row(i).dot(rho_) + z_.row(i).dot(vz_.col(i)) +
+               hz_.squaredNorm() / p0;
+  hu_.setZero();
+  bool hu_zero = true;
 
+  const Index n_phi = h_.rows();
+  double* const zeta = zeta_.data();
+  double* const hu = hu_.data();
   for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
     for (Index j = 0; j < n_gamma; ++j) {
-      const double beta = t_(j, j);
-      const double zj = z_(i, j);
-      const double alpha = eta + beta * zj * zj + 2 * zeta_(j) * zj;
-      const double g = zeta_(j) + beta * zj;
+      const double beta = t_diagonal_(j);
       const double w2 = weight_sq_(j);
+      const double zj = z_(i, j);
+      if (zj == 0.0 && !(beta > w2)) continue;  // it stays zero
+      const double* const hj = h_.data() + j * n_phi;
+      double zeta_j = zeta[j];
+      if (!hu_zero)
+        for (Index r = 0; r < n_phi; ++r) zeta_j -= hj[r] * hu[r];
+      const double alpha = eta + beta * zj * zj + 2 * zeta_j * zj;
+      const double g = zeta_j + beta * zj;
       double z_new = 0.0;
       if (beta > w2 && alpha * beta - g * g > 0 && alpha * w2 < g * g) {
         const double w = std::sqrt(w2);
@@ -168,13 +287,15 @@ void Lava::update_z(Index i) {
       }
       const double delta = zj - z_new;
       if (delta == 0.0) continue;
-      if (!active_[static_cast<std::size_t>(j)]) activate(j);
-      eta += beta * delta * delta + 2 * delta * zeta_(j);
-      add_scaled(zeta_.data(), t_.col(j).data(), delta, n_gamma);
+      if (last_used_[static_cast<std::size_t>(j)] < 0) activate(j);
+      eta += beta * delta * delta + 2 * delta * zeta_j;
+      bring_up_to_date(j, zeta, delta);
+      for (Index r = 0; r < n_phi; ++r) hu[r] += hj[r] * (delta / p0);
+      hu_zero = false;
       z_(i, j) = z_new;
     }
   }
-  tz_.col(i) = rho_ - zeta_;  // T z for the new z
+  vz_.col(i) = rho_ - zeta_;  // V z for the new z
 }
 
 MatrixXd Lava::theta() const {
@@ -183,6 +304,11 @@ MatrixXd Lava::theta() const {
   return theta;
 }
 
-MatrixXd Lava::latent_gram() const { return t_.selfadjointView<Eigen::Lower>(); }
+MatrixXd Lava::latent_gram() const {
+  MatrixXd v = v_lower_.selfadjointView<Eigen::Lower>();
+  v.noalias() += pending_.leftCols(pending_count_) * pending_.leftCols(pending_count_).transpose();
+  v.noalias() -= h_.transpose() * h_ / options_.initial_covariance;
+  return v;
+}
 
 }  // namespace mova::sysid

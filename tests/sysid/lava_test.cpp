@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -136,6 +137,35 @@ TEST(Lava, MatchesTheDirectFormOfEveryStep) {
   EXPECT_GT(nonzero, 2);
   EXPECT_LT(nonzero, 32);
   EXPECT_EQ(lava.samples(), 400);
+}
+
+// Lava keeps V's lower triangle 32 samples behind, keeps whole columns only for the functions
+// Z has used in the last 64 samples and recomputes V z once in 1024 samples. Over a long
+// record whose nonlinearity changes halfway, functions are let go and taken up again; every
+// sample must still equal the direct form's.
+TEST(Lava, MatchesTheDirectFormOverALongRecordWhoseNonlinearityChanges) {
+  Sequence s = nonlinear_sequence(2500, 6);
+  for (std::size_t t = 1250; t < s.y.size(); ++t) s.y[t](0) += 0.8 * std::cos(2 * s.phi[t](2));
+  Lava lava(6, 36, 2);
+  DirectLava direct(6, 36, 2);
+  std::vector<Index> last_nonzero(36, -1);
+  Index taken_up_again = 0;  // functions non-zero again after more than 64 samples at zero
+  double worst = 0.0;
+  for (std::size_t t = 0; t < s.y.size(); ++t) {
+    lava.update(s.phi[t], s.gamma[t], s.y[t]);
+    direct.update(s.phi[t], s.gamma[t], s.y[t]);
+    worst = std::max(worst, (lava.z() - direct.z).cwiseAbs().maxCoeff());
+    for (Index j = 0; j < 36; ++j) {
+      if ((direct.z.col(j).array() == 0.0).all()) continue;
+      const auto now = static_cast<Index>(t);
+      if (last_nonzero[j] >= 0 && now - last_nonzero[j] > 64) ++taken_up_again;
+      last_nonzero[j] = now;
+    }
+  }
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_LT((lava.theta() - direct.theta()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((lava.latent_gram() - direct.last_t).norm(), 1e-10 * direct.last_t.norm());
+  EXPECT_GT(taken_up_again, 0);
 }
 
 TEST(Lava, WithoutALatentPartIsRegularisedLeastSquares) {

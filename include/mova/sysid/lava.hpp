@@ -21,15 +21,17 @@ struct LavaOptions {
 
 /// @brief The estimator's state: the data's second moments, the least-squares part and Z.
 ///
-/// Per sample it costs one symmetric rank-2 update of the latent residual Gram T (nγ²/2
-/// multiply-adds on its lower triangle) plus O(sweeps · nγ · |active|) for the coordinate
-/// descent, |active| the columns of Z that are non-zero. T is kept up to date instead of
-/// being formed from its definition T = Ψγγ − ΨφγᵀH − HᵀΨφγ + HᵀΨφφH, which costs O(nφ nγ²):
-/// with H the recursive least-squares fit of γ on φ from H(0) = 0, P(0) = p0·I, the definition
+/// T = Ψγγ − ΨφγᵀH − HᵀΨφγ + HᵀΨφφH, whose definition costs O(nφ nγ²) per sample, is never
+/// formed: with H the recursive least-squares fit of γ on φ from H(0) = 0, P(0) = p0·I, it
 /// equals V − HᵀH/p0 with V = Ψγγ − ΨφγᵀPΨφγ, the fit's regularised cost (its residual Gram
-/// plus HᵀH/p0), and both parts have exact rank-one recursions (docs/identification.md). Only the lower triangle of T is kept, and
-/// the whole column for the functions in use, which the descent reads. Memory: nγ² doubles
-/// for T (625 functions: 3.1 MB).
+/// plus HᵀH/p0), which has an exact rank-one recursion (docs/identification.md). The descent
+/// reads T's diagonal, T z and the columns of the functions Z uses. V's diagonal and V z are
+/// kept current every sample; V's lower triangle, and the columns kept whole for Z, take the
+/// samples 32 at a time (a column earlier when the descent reads it), so that the O(nγ²) part
+/// runs at the processor's speed rather than the memory's. Per sample: nγ²/2 multiply-adds for
+/// the triangle, about nγ·|kept| to keep the columns, and sweeps · nγ · |changed| for the
+/// descent. Memory: nγ² doubles for the triangle plus nγ per kept column (625 functions:
+/// 3.1 MB plus 5 kB a column).
 class Lava {
  public:
   /// @param n_phi nφ ≥ 1, @param n_gamma nγ ≥ 0 (0: plain recursive least squares),
@@ -50,14 +52,16 @@ class Lava {
   [[nodiscard]] Eigen::Index samples() const { return n_; }
   /// @brief Ψφφ = Σ φφᵀ: the ARX normal matrix (its conditioning tells whether Θ is determined).
   [[nodiscard]] const Eigen::MatrixXd& phi_gram() const { return psi_phi_phi_; }
-  /// @brief The latent residual Gram T (nγ × nγ), as maintained recursively (a copy).
+  /// @brief The latent residual Gram T = V − HᵀH/p0 (nγ × nγ), from the recursion's V.
   [[nodiscard]] Eigen::MatrixXd latent_gram() const;
   [[nodiscard]] Eigen::Index n_phi() const { return p_.rows(); }    ///< nφ
-  [[nodiscard]] Eigen::Index n_gamma() const { return t_.rows(); }  ///< nγ
+  [[nodiscard]] Eigen::Index n_gamma() const { return v_lower_.rows(); }  ///< nγ
 
  private:
   void update_z(Eigen::Index output);
   void activate(Eigen::Index column);
+  void flush_pending();
+  void bring_up_to_date(Eigen::Index column, double* y, double a);
 
   LavaOptions options_;
   Eigen::Index n_ = 0;
@@ -71,12 +75,18 @@ class Lava {
   Eigen::MatrixXd h_;                     // nφ × nγ
   Eigen::MatrixXd theta_bar_;             // ny × nφ
   Eigen::MatrixXd z_;                     // ny × nγ
-  Eigen::MatrixXd t_;         // nγ × nγ: the lower triangle, and whole columns where active_
-  std::vector<char> active_;  // nγ: column j of t_ is whole (Z uses function j)
-  Eigen::MatrixXd tz_;        // nγ × ny: column i is T zᵢ (zᵢ row i of Z)
+  Eigen::MatrixXd v_lower_;     // nγ × nγ: V's lower triangle, without the pending samples
+  Eigen::MatrixXd pending_;     // nγ × 32: ẽ of the samples not yet in v_lower_
+  Eigen::Index pending_count_ = 0;
+  Eigen::VectorXd v_diagonal_;  // nγ: V's diagonal, current
+  std::vector<Eigen::VectorXd> v_columns_;  // nγ: V[:, j] for j in active_, current but for
+  std::vector<Eigen::Index> applied_;       // nγ: the pending samples from this one on
+  std::vector<Eigen::Index> active_;        // the functions whose column is kept
+  std::vector<Eigen::Index> last_used_;     // nγ: last sample Z used function j; −1 if not kept
+  Eigen::MatrixXd vz_;                      // nγ × ny: column i is V zᵢ (zᵢ row i of Z)
   // Per-sample scratch, kept to avoid allocations.
-  Eigen::VectorXd p_phi_, k_, residual_, h_k_, rank2_, zeta_, rho_, weight_sq_;
-  Eigen::VectorXd theta_row_, psi_phi_theta_, lin_residual_;
+  Eigen::VectorXd p_phi_, k_, residual_, zeta_, rho_, weight_sq_, t_diagonal_;
+  Eigen::VectorXd theta_row_, psi_phi_theta_, lin_residual_, hz_, hu_;
 };
 
 }  // namespace mova::sysid
