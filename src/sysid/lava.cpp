@@ -134,7 +134,8 @@ Lava::Lava(Index n_phi, Index n_gamma, Index n_outputs, const LavaOptions& optio
   vz_ = MatrixXd::Zero(n_gamma, n_outputs);
   for (VectorXd* v : {&p_phi_, &k_, &theta_row_, &psi_phi_theta_, &lin_residual_, &hz_, &hu_})
     v->resize(n_phi);
-  for (VectorXd* v : {&residual_, &zeta_, &rho_, &weight_sq_, &t_diagonal_}) v->resize(n_gamma);
+  for (VectorXd* v : {&residual_, &zeta_, &rho_, &weight_sq_, &t_diagonal_, &h_norm_})
+    v->resize(n_gamma);
 }
 
 void Lava::update(const Eigen::Ref<const VectorXd>& phi, const Eigen::Ref<const VectorXd>& gamma,
@@ -176,7 +177,8 @@ void Lava::update(const Eigen::Ref<const VectorXd>& phi, const Eigen::Ref<const 
   // V z follows V: O(nγ) instead of a column of V per non-zero entry of z.
   for (Index i = 0; i < z_.rows(); ++i) vz_.col(i) += z_.row(i).dot(residual_) * residual_;
   if (pending_count_ == pending_.cols()) flush_pending();
-  t_diagonal_ = v_diagonal_ - h_.colwise().squaredNorm().transpose() / p0;
+  h_norm_ = h_.colwise().norm().transpose();
+  t_diagonal_ = v_diagonal_ - h_norm_.cwiseAbs2() / p0;
   weight_sq_ = psi_gamma_gamma_diag_ / static_cast<double>(n_);
 
   // 4. Z, output by output; then the columns no output has used for a while are let go.
@@ -262,6 +264,7 @@ void Lava::update_z(Index i) {
                hz_.squaredNorm() / p0;
   hu_.setZero();
   bool hu_zero = true;
+  double hu_norm = 0.0;
 
   const Index n_phi = h_.rows();
   double* const zeta = zeta_.data();
@@ -271,9 +274,15 @@ void Lava::update_z(Index i) {
       const double beta = t_diagonal_(j);
       const double w2 = weight_sq_(j);
       const double zj = z_(i, j);
-      if (zj == 0.0 && !(beta > w2)) continue;  // it stays zero
-      const double* const hj = h_.data() + j * n_phi;
       double zeta_j = zeta[j];
+      if (zj == 0.0) {
+        // It stays zero unless β > w² and ζ_j² > η w² (α = η, g = ζ_j); the correction
+        // Hᵀhu is at most ‖H[:,j]‖ ‖hu‖, so most functions are settled without it.
+        if (!(beta > w2)) continue;
+        const double bound = std::abs(zeta_j) + h_norm_(j) * hu_norm;
+        if (bound * bound <= eta * w2) continue;
+      }
+      const double* const hj = h_.data() + j * n_phi;
       if (!hu_zero)
         for (Index r = 0; r < n_phi; ++r) zeta_j -= hj[r] * hu[r];
       const double alpha = eta + beta * zj * zj + 2 * zeta_j * zj;
@@ -292,6 +301,7 @@ void Lava::update_z(Index i) {
       bring_up_to_date(j, zeta, delta);
       for (Index r = 0; r < n_phi; ++r) hu[r] += hj[r] * (delta / p0);
       hu_zero = false;
+      hu_norm = hu_.norm() * (1 + 1e-12);
       z_(i, j) = z_new;
     }
   }

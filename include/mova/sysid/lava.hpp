@@ -85,7 +85,7 @@ class Lava {
   std::vector<Eigen::Index> last_used_;     // nγ: last sample Z used function j; −1 if not kept
   Eigen::MatrixXd vz_;                      // nγ × ny: column i is V zᵢ (zᵢ row i of Z)
   // Per-sample scratch, kept to avoid allocations.
-  Eigen::VectorXd p_phi_, k_, residual_, zeta_, rho_, weight_sq_, t_diagonal_;
+  Eigen::VectorXd p_phi_, k_, residual_, zeta_, rho_, weight_sq_, t_diagonal_, h_norm_;
   Eigen::VectorXd theta_row_, psi_phi_theta_, lin_residual_, hz_, hu_;
 };
 
