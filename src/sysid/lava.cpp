@@ -301,7 +301,7 @@ void Lava::update_z(Index i) {
       bring_up_to_date(j, zeta, delta);
       for (Index r = 0; r < n_phi; ++r) hu[r] += hj[r] * (delta / p0);
       hu_zero = false;
-      hu_norm = hu_.norm() * (1 + 1e-12);
+      hu_norm += std::abs(delta / p0) * h_norm_(j) * (1 + 1e-12);  // ‖hu‖, from above
       z_(i, j) = z_new;
     }
   }
