@@ -5,7 +5,7 @@
 // nγ = 81 and M = 5 nγ = 625 (the target: 10^5 samples in < 10 s), with the default 3
 // coordinate-descent sweeps per sample and with 1 (on Silverbox the sweeps do not change the
 // model, see mova_sysid_benchmarks). One iteration is the whole record on a fresh estimator;
-// the basis is evaluated inside the loop (O(nγ), small against the O(nγ²) update of T).
+// the basis is evaluated inside the loop (O(nγ), small against the O(nγ²) update of V).
 
 #include <benchmark/benchmark.h>
 
@@ -62,7 +62,7 @@ void BM_LavaUpdate(benchmark::State& state) {
   }
   state.counters["n_gamma"] = static_cast<double>(n_gamma);
   state.counters["nonzero"] = static_cast<double>(nonzero);
-  state.counters["T_MB"] = static_cast<double>(n_gamma * n_gamma) * 8.0 / 1e6;
+  state.counters["V_MB"] = static_cast<double>(n_gamma * n_gamma) * 8.0 / 1e6;
   state.SetItemsProcessed(state.iterations() * n);
 }
 
@@ -78,7 +78,7 @@ BENCHMARK(BM_LavaUpdate)
 // The realistic case: Table 7.4's nonlinear servo controller, (na, nb) = (0, 2) with M = 5
 // (nγ = 625 on [φ(t), φ̇(t), φ(t−1), φ̇(t−1)]), identified from 10^5 samples (2500 s) of the
 // simulated servo. Its Z is sparse (the thesis: 36 of 625 non-zero), so the coordinate descent
-// touches few columns of T and the rank-2 update dominates.
+// reads few columns of V.
 void BM_LavaServo(benchmark::State& state) {
   mova::sim::ServoOptions o;
   o.nonlinear = true;

@@ -26,7 +26,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 // methods.md §8 step by step, with T formed from its definition every sample: O(nφ nγ²) per
-// sample, the cost Lava avoids by a rank-2 update. Written separately from src/sysid/lava.cpp.
+// sample, the cost Lava avoids (see lava.hpp). Written separately from src/sysid/lava.cpp.
 class DirectLava {
  public:
   DirectLava(Index n_phi, Index n_gamma, Index ny)
