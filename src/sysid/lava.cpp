@@ -13,7 +13,7 @@ using Eigen::VectorXd;
 
 namespace {
 
-// The loops that take the time, written plainly so that the compiler vectorises them, and
+// The loops that take the time, plain loops that the compiler vectorises or GCC vector types,
 // cloned for AVX2 + FMA where the processor has them (chosen at load time): about twice the
 // speed of the x86-64 baseline's SSE2.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
@@ -263,8 +263,7 @@ void Lava::update_z(Index i) {
   double eta = kappa - 2 * z_.row(i).dot(rho_) + z_.row(i).dot(vz_.col(i)) +
                hz_.squaredNorm() / p0;
   hu_.setZero();
-  bool hu_zero = true;
-  double hu_norm = 0.0;
+  double hu_norm = 0.0;  // ‖hu‖ from above; 0 while hu = 0
 
   const Index n_phi = h_.rows();
   double* const zeta = zeta_.data();
@@ -283,7 +282,7 @@ void Lava::update_z(Index i) {
         if (bound * bound <= eta * w2) continue;
       }
       const double* const hj = h_.data() + j * n_phi;
-      if (!hu_zero)
+      if (hu_norm > 0)
         for (Index r = 0; r < n_phi; ++r) zeta_j -= hj[r] * hu[r];
       const double alpha = eta + beta * zj * zj + 2 * zeta_j * zj;
       const double g = zeta_j + beta * zj;
@@ -300,8 +299,7 @@ void Lava::update_z(Index i) {
       eta += beta * delta * delta + 2 * delta * zeta_j;
       bring_up_to_date(j, zeta, delta);
       for (Index r = 0; r < n_phi; ++r) hu[r] += hj[r] * (delta / p0);
-      hu_zero = false;
-      hu_norm += std::abs(delta / p0) * h_norm_(j) * (1 + 1e-12);  // ‖hu‖, from above
+      hu_norm += std::abs(delta / p0) * h_norm_(j) * (1 + 1e-12);
       z_(i, j) = z_new;
     }
   }
