@@ -92,8 +92,8 @@ MOVA_SIMD_CLONES void catch_up(double* x, const double* e, const double* c, Inde
 
 // V's lower triangle takes the samples' rank-one terms this many at a time.
 constexpr Index kPendingSamples = 32;
-// A column of V stops being kept up to date once Z has not used it for this many samples
-// (completing it again costs about as much as this many samples of keeping it).
+// A column of V is let go once Z has not used it for more than this many samples, so that a
+// function that is zero now and then is not completed again and again.
 constexpr Index kIdleSamples = 64;
 // V z is recomputed from V's columns once in this many samples (and carried in between); a
 // multiple of kPendingSamples, so that the columns are current then.
@@ -132,6 +132,7 @@ Lava::Lava(Index n_phi, Index n_gamma, Index n_outputs, const LavaOptions& optio
   last_used_.assign(static_cast<std::size_t>(n_gamma), -1);
   applied_.assign(static_cast<std::size_t>(n_gamma), 0);
   vz_ = MatrixXd::Zero(n_gamma, n_outputs);
+  y_error_.resize(n_outputs);
   for (VectorXd* v : {&p_phi_, &k_, &theta_row_, &psi_phi_theta_, &lin_residual_, &hz_, &hu_})
     v->resize(n_phi);
   for (VectorXd* v : {&residual_, &zeta_, &rho_, &weight_sq_, &t_diagonal_, &h_norm_})
@@ -157,9 +158,9 @@ void Lava::update(const Eigen::Ref<const VectorXd>& phi, const Eigen::Ref<const 
   residual_ = gamma;
   residual_.noalias() -= h_.transpose() * phi;  // a-priori error of the γ fit
   h_.noalias() += k_ * residual_.transpose();
-  theta_row_ = y;
-  theta_row_.noalias() -= theta_bar_ * phi;
-  theta_bar_.noalias() += theta_row_ * k_.transpose();
+  y_error_ = y;
+  y_error_.noalias() -= theta_bar_ * phi;
+  theta_bar_.noalias() += y_error_ * k_.transpose();
 
   // 3. T = Ψγγ − ΨφγᵀH − HᵀΨφγ + HᵀΨφφH. With H = P Ψφγ (recursive least squares from
   // H(0) = 0, P(0) = p0·I) this is V − HᵀH/p0, V = Ψγγ − ΨφγᵀPΨφγ the fit's regularised cost,
@@ -299,6 +300,7 @@ void Lava::update_z(Index i) {
       eta += beta * delta * delta + 2 * delta * zeta_j;
       bring_up_to_date(j, zeta, delta);
       for (Index r = 0; r < n_phi; ++r) hu[r] += hj[r] * (delta / p0);
+      // (1 + 1e-12): room for the rounding of hu's own sum, so the bound stays a bound.
       hu_norm += std::abs(delta / p0) * h_norm_(j) * (1 + 1e-12);
       z_(i, j) = z_new;
     }

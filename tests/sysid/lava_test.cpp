@@ -29,14 +29,14 @@ using Eigen::VectorXd;
 // sample, the cost Lava avoids (see lava.hpp). Written separately from src/sysid/lava.cpp.
 class DirectLava {
  public:
-  DirectLava(Index n_phi, Index n_gamma, Index ny)
+  DirectLava(Index n_phi, Index n_gamma, Index ny, double p0 = 1e5)
       : pff(MatrixXd::Zero(n_phi, n_phi)),
         pgg(MatrixXd::Zero(n_gamma, n_gamma)),
         pyy(MatrixXd::Zero(ny, ny)),
         pfg(MatrixXd::Zero(n_phi, n_gamma)),
         pfy(MatrixXd::Zero(n_phi, ny)),
         pgy(MatrixXd::Zero(n_gamma, ny)),
-        p(MatrixXd::Identity(n_phi, n_phi) * 1e5),
+        p(MatrixXd::Identity(n_phi, n_phi) * p0),
         h(MatrixXd::Zero(n_phi, n_gamma)),
         theta_bar(MatrixXd::Zero(ny, n_phi)),
         z(MatrixXd::Zero(ny, n_gamma)) {}
@@ -139,33 +139,54 @@ TEST(Lava, MatchesTheDirectFormOfEveryStep) {
   EXPECT_EQ(lava.samples(), 400);
 }
 
-// Lava keeps V's lower triangle 32 samples behind, keeps whole columns only for the functions
-// Z has used in the last 64 samples and recomputes V z once in 1024 samples. Over a long
-// record whose nonlinearity changes halfway, functions are let go and taken up again; every
-// sample must still equal the direct form's.
+// Lava keeps V's lower triangle up to 31 samples behind, keeps whole columns only for the
+// functions Z has used in the last 64 samples and recomputes V z once in 1024 samples. Over a
+// long record whose nonlinearity changes halfway, functions are let go and taken up again;
+// every sample must still equal the direct form's. With P(0) = I instead of 1e5·I the terms
+// HᵀH/p0 by which V differs from T are large, so that their signs and scale are checked too.
 TEST(Lava, MatchesTheDirectFormOverALongRecordWhoseNonlinearityChanges) {
   Sequence s = nonlinear_sequence(2500, 6);
   for (std::size_t t = 1250; t < s.y.size(); ++t) s.y[t](0) += 0.8 * std::cos(2 * s.phi[t](2));
-  Lava lava(6, 36, 2);
-  DirectLava direct(6, 36, 2);
-  std::vector<Index> last_nonzero(36, -1);
-  Index taken_up_again = 0;  // functions non-zero again after more than 64 samples at zero
-  double worst = 0.0;
-  for (std::size_t t = 0; t < s.y.size(); ++t) {
-    lava.update(s.phi[t], s.gamma[t], s.y[t]);
-    direct.update(s.phi[t], s.gamma[t], s.y[t]);
-    worst = std::max(worst, (lava.z() - direct.z).cwiseAbs().maxCoeff());
-    for (Index j = 0; j < 36; ++j) {
-      if ((direct.z.col(j).array() == 0.0).all()) continue;
-      const auto now = static_cast<Index>(t);
-      if (last_nonzero[j] >= 0 && now - last_nonzero[j] > 64) ++taken_up_again;
-      last_nonzero[j] = now;
+  for (const double p0 : {1e5, 1.0}) {
+    Lava lava(6, 36, 2, LavaOptions{3, p0});
+    DirectLava direct(6, 36, 2, p0);
+    Index released = 0, taken_up_after_release = 0, previous_kept = 0;
+    double worst = 0.0;
+    for (std::size_t t = 0; t < s.y.size(); ++t) {
+      lava.update(s.phi[t], s.gamma[t], s.y[t]);
+      direct.update(s.phi[t], s.gamma[t], s.y[t]);
+      worst = std::max(worst, (lava.z() - direct.z).cwiseAbs().maxCoeff());
+      if (lava.kept_columns() < previous_kept) ++released;
+      if (lava.kept_columns() > previous_kept && released > 0) ++taken_up_after_release;
+      previous_kept = lava.kept_columns();
+      // The V z recomputed from the kept columns at samples 1024 and 2048 is used.
+      if (t + 1 == 1024 || t + 1 == 2048) {
+        EXPECT_GT((lava.z().array() != 0.0).count(), 0);
+      }
     }
+    EXPECT_LT(worst, 1e-8) << "p0 " << p0;
+    EXPECT_LT((lava.theta() - direct.theta()).cwiseAbs().maxCoeff(), 1e-9) << "p0 " << p0;
+    EXPECT_LT((lava.latent_gram() - direct.last_t).norm(), 1e-10 * direct.last_t.norm());
+    EXPECT_GT(released, 0) << "p0 " << p0;
+    EXPECT_GT(taken_up_after_release, 0) << "p0 " << p0;
   }
-  EXPECT_LT(worst, 1e-8);
-  EXPECT_LT((lava.theta() - direct.theta()).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT((lava.latent_gram() - direct.last_t).norm(), 1e-10 * direct.last_t.norm());
-  EXPECT_GT(taken_up_again, 0);
+}
+
+// Odd sizes, one function, and blocks of 16 rows with tails: the triangle's kernel.
+TEST(Lava, MatchesTheDirectFormForOddAndTinyBases) {
+  for (const int m : {1, 7}) {
+    const Sequence s = nonlinear_sequence(300, m);
+    const Index n_gamma = static_cast<Index>(m) * m;
+    Lava lava(6, n_gamma, 2);
+    DirectLava direct(6, n_gamma, 2);
+    for (std::size_t t = 0; t < s.y.size(); ++t) {
+      lava.update(s.phi[t], s.gamma[t], s.y[t]);
+      direct.update(s.phi[t], s.gamma[t], s.y[t]);
+    }
+    EXPECT_LT((lava.latent_gram() - direct.last_t).norm(), 1e-10 * direct.last_t.norm()) << m;
+    EXPECT_LT((lava.z() - direct.z).cwiseAbs().maxCoeff(), 1e-9) << m;
+    EXPECT_LT((lava.theta() - direct.theta()).cwiseAbs().maxCoeff(), 1e-9) << m;
+  }
 }
 
 TEST(Lava, WithoutALatentPartIsRegularisedLeastSquares) {

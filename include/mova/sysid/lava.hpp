@@ -30,8 +30,8 @@ struct LavaOptions {
 /// samples 32 at a time (a column earlier when the descent reads it), so that the O(nγ²) part
 /// runs at the processor's speed rather than the memory's. Per sample: nγ²/2 multiply-adds for
 /// the triangle, about nγ·|kept| to keep the columns, and sweeps · nγ · |changed| for the
-/// descent. Memory: nγ² doubles for the triangle plus nγ per kept column (625 functions:
-/// 3.1 MB plus 5 kB a column).
+/// descent. Memory: nγ² doubles for the triangle, 32·nγ for the waiting samples and nγ per
+/// kept column (625 functions: 3.1 MB + 160 kB + 5 kB a column).
 class Lava {
  public:
   /// @param n_phi nφ ≥ 1, @param n_gamma nγ ≥ 0 (0: plain recursive least squares),
@@ -56,6 +56,10 @@ class Lava {
   [[nodiscard]] Eigen::MatrixXd latent_gram() const;
   [[nodiscard]] Eigen::Index n_phi() const { return p_.rows(); }    ///< nφ
   [[nodiscard]] Eigen::Index n_gamma() const { return v_lower_.rows(); }  ///< nγ
+  /// @brief Functions whose column of V is kept whole now (those Z uses or used lately).
+  [[nodiscard]] Eigen::Index kept_columns() const {
+    return static_cast<Eigen::Index>(active_.size());
+  }
 
  private:
   void update_z(Eigen::Index output);
@@ -79,14 +83,15 @@ class Lava {
   Eigen::MatrixXd pending_;     // nγ × 32: ẽ of the samples not yet in v_lower_
   Eigen::Index pending_count_ = 0;
   Eigen::VectorXd v_diagonal_;  // nγ: V's diagonal, current
-  std::vector<Eigen::VectorXd> v_columns_;  // nγ: V[:, j] for j in active_, current but for
-  std::vector<Eigen::Index> applied_;       // nγ: the pending samples from this one on
+  std::vector<Eigen::VectorXd> v_columns_;  // nγ: V[:, j] for j in active_, but for the
+                                            // pending samples from applied_[j] on
+  std::vector<Eigen::Index> applied_;       // nγ: how many pending samples column j has had
   std::vector<Eigen::Index> active_;        // the functions whose column is kept
   std::vector<Eigen::Index> last_used_;     // nγ: last sample Z used function j; −1 if not kept
   Eigen::MatrixXd vz_;                      // nγ × ny: column i is V zᵢ (zᵢ row i of Z)
   // Per-sample scratch, kept to avoid allocations.
   Eigen::VectorXd p_phi_, k_, residual_, zeta_, rho_, weight_sq_, t_diagonal_, h_norm_;
-  Eigen::VectorXd theta_row_, psi_phi_theta_, lin_residual_, hz_, hu_;
+  Eigen::VectorXd theta_row_, psi_phi_theta_, lin_residual_, hz_, hu_, y_error_;
 };
 
 }  // namespace mova::sysid
