@@ -15,6 +15,19 @@ namespace py = pybind11;
 
 namespace mova::python {
 
+namespace {
+// Each sensor stream's own time stamps (phone exports), as {sensor, source, t_s} namespaces.
+py::list streams_list(const Recording& recording) {
+  py::list streams;
+  for (const SensorStream& stream : recording.streams) {
+    streams.append(simple_namespace(py::arg("sensor") = stream.sensor,
+                                    py::arg("source") = stream.source, py::arg("t_s") = stream.t_s));
+  }
+  return streams;
+}
+}  // namespace
+
+
 py::object to_namespace(const Recording& recording) {
   const py::object simple_namespace = py::module_::import("types").attr("SimpleNamespace");
   py::list imus;
@@ -40,7 +53,8 @@ py::object to_namespace(const Recording& recording) {
                           py::arg("resampled") = recording.resampled,
                           py::arg("source") = recording.provenance.source,
                           py::arg("format") = recording.provenance.format,
-                          py::arg("notes") = recording.provenance.notes);
+                          py::arg("notes") = recording.provenance.notes,
+                          py::arg("streams") = streams_list(recording));
 }
 
 namespace {
@@ -75,6 +89,10 @@ io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
       options.resample = value.cast<bool>();
     else if (name == "allow_gaps")
       options.allow_gaps = value.cast<bool>();
+    else if (name == "from_s")
+      options.from_s = value.cast<double>();
+    else if (name == "to_s")
+      options.to_s = value.cast<double>();
     else if (name == "max_gap_periods")
       options.max_gap_periods = value.cast<double>();
     else if (name == "decimal_comma")
@@ -87,7 +105,7 @@ io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
     } else {
       throw ConfigError("read_recording: unknown option '" + name +
                         "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
-                        "allow_gaps, max_gap_periods, delimiter, decimal_comma");
+                        "allow_gaps, from_s, to_s, max_gap_periods, delimiter, decimal_comma");
     }
   }
   return options;
@@ -134,6 +152,13 @@ Recording from_object(const py::object& object) {
     if (unit("mag_unit", unit_suffix(MagUnit::kMicroTesla), unit_suffix(MagUnit::kArbitrary)))
       imu.mag_unit = MagUnit::kArbitrary;
     if (imu.has_acc() || imu.has_gyr() || imu.has_mag()) recording.imus.push_back(std::move(imu));
+  }
+  if (const py::object streams = get(object, "streams"); !streams.is_none()) {
+    for (const py::handle item : streams) {
+      recording.streams.push_back(SensorStream{item.attr("sensor").cast<std::string>(),
+                                               item.attr("source").cast<std::string>(),
+                                               item.attr("t_s").cast<Eigen::VectorXd>()});
+    }
   }
   if (const py::object extra = get(object, "extra"); !extra.is_none()) {
     for (const auto& [name, values] : extra.cast<py::dict>()) {
@@ -182,6 +207,70 @@ void bind_io(pybind11::module_& m) {
       },
       py::arg("recording"), py::arg("rate_hz"),
       "Linear interpolation of all channels and extra columns onto t0 + k / rate_hz.");
+  m.def(
+      "timing_report",
+      [](const py::object& recording, double gap_periods) {
+        io::TimingOptions options;
+        options.gap_periods = gap_periods;
+        const io::TimingReport report = io::analyse_timing(from_object(recording), options);
+        auto gaps_list = [](const std::vector<io::TimeGap>& gaps) {
+          py::list list;
+          for (const io::TimeGap& gap : gaps) {
+            list.append(py::dict(py::arg("sample") = gap.sample, py::arg("begin_s") = gap.begin_s,
+                                 py::arg("end_s") = gap.end_s,
+                                 py::arg("duration_s") = gap.duration_s));
+          }
+          return list;
+        };
+        py::list streams;
+        for (const io::StreamTiming& s : report.streams) {
+          streams.append(py::dict(
+              py::arg("sensor") = s.sensor, py::arg("source") = s.source,
+              py::arg("samples") = s.samples, py::arg("median_rate_hz") = s.median_rate_hz,
+              py::arg("regular") = s.regular, py::arg("longest_gap_s") = s.longest_gap_s(),
+              py::arg("total_gap_s") = s.total_gap_s(), py::arg("gaps") = gaps_list(s.gaps)));
+        }
+        return py::dict(py::arg("samples") = report.samples,
+                        py::arg("median_rate_hz") = report.median_rate_hz,
+                        py::arg("regular") = report.regular,
+                        py::arg("gaps") = gaps_list(report.gaps), py::arg("streams") = streams);
+      },
+      py::arg("recording"), py::arg("gap_periods") = io::TimingOptions{}.gap_periods,
+      "Timing of the recording's common time stamps and of each sensor stream (phone exports):
+"
+      "rate, regularity and gaps (steps longer than gap_periods median periods), as a dict.");
+  m.def(
+      "crop",
+      [](const py::object& recording, double from_s, double to_s) {
+        return to_namespace(io::crop(from_object(recording), from_s, to_s));
+      },
+      py::arg("recording"), py::arg("from_s"), py::arg("to_s"),
+      "The samples with from_s <= t <= to_s [s] (sensor streams too).");
+  m.def(
+      "drop_incomplete_samples",
+      [](const py::object& recording) {
+        return to_namespace(io::drop_incomplete_samples(from_object(recording)));
+      },
+      py::arg("recording"),
+      "Leave out the samples in which a sensor is NaN (inside a gap of its own stream).");
+  m.def(
+      "split",
+      [](const py::object& recording, bool at_gaps, double every_s, Eigen::Index min_samples) {
+        io::SplitOptions options;
+        options.at_gaps = at_gaps;
+        options.every_s = every_s;
+        options.min_samples = min_samples;
+        py::list pieces;
+        for (const Recording& piece : io::split(from_object(recording), options)) {
+          pieces.append(to_namespace(piece));
+        }
+        return pieces;
+      },
+      py::arg("recording"), py::arg("at_gaps") = true, py::arg("every_s") = 0.0,
+      py::arg("min_samples") = 2,
+      "Contiguous pieces of a recording: cut at every gap of any sensor (samples inside a
+"
+      "sensor's gap left out) and/or every every_s seconds; a list of recordings.");
   m.def(
       "default_resample_rate_hz",
       [](const Eigen::VectorXd& t_s) {

@@ -9,6 +9,7 @@
 #include "input_options.hpp"
 #include "mova/control/frf.hpp"
 #include "mova/core/error.hpp"
+#include "mova/io/timing.hpp"
 #include "mova/io/writer.hpp"
 #include "mova/signal/welch.hpp"
 #include "report.hpp"
@@ -50,6 +51,8 @@ struct FrfCommand {
     if (!output) throw ConfigError("mova frf needs -o FRF.csv. Fix: add -o frf.csv");
     require_writable({&output, &json_path});
     const Recording rec = input.read();
+    // Welch's segments are periods of the multisine: a gap would shift every later one.
+    io::require_contiguous(rec, "the frequency response");
     const Eigen::MatrixXd d = columns(rec, disturbance, "disturbance");
     const Eigen::MatrixXd T = columns(rec, controller_output, "output");
     const Eigen::MatrixXd phi = columns(rec, controller_input, "input");

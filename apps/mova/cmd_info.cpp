@@ -16,7 +16,8 @@ struct InfoCommand {
   std::optional<std::filesystem::path> json_path;
 
   void run() const {
-    // Gaps are listed, not refused: saying where they are is the point of `info`.
+    // Gaps are listed, not refused: saying where they are is the point of `info`. Samples in
+    // which a sensor has a gap of its own are left out of the statistics below (noted).
     InputOptions lenient = input;
     lenient.allow_gaps = true;
     const Recording rec = lenient.read();
@@ -63,10 +64,31 @@ struct InfoCommand {
     }
 
     std::cout << indent(timing.brief_report());
-    auto gaps = nlohmann::json::array();
-    for (const auto& gap : timing.gaps) {
-      gaps.push_back(
-          {{"sample", gap.sample}, {"t_s", rec.t_s(gap.sample)}, {"duration_s", gap.duration_s}});
+    auto gaps_json = [](const std::vector<io::TimeGap>& gaps) {
+      auto list = nlohmann::json::array();
+      for (const auto& gap : gaps) {
+        list.push_back({{"sample", gap.sample},
+                        {"t_s", gap.end_s},
+                        {"t_begin_s", gap.begin_s},
+                        {"duration_s", gap.duration_s}});
+      }
+      return list;
+    };
+    auto streams = nlohmann::json::array();
+    for (const io::StreamTiming& stream : timing.streams) {
+      streams.push_back({{"sensor", stream.sensor},
+                         {"source", stream.source},
+                         {"samples", stream.samples},
+                         {"first_s", stream.first_s},
+                         {"last_s", stream.last_s},
+                         {"median_rate_hz", stream.median_rate_hz},
+                         {"min_dt_s", stream.min_dt_s},
+                         {"max_dt_s", stream.max_dt_s},
+                         {"regular", stream.regular},
+                         {"gap_count", stream.gaps.size()},
+                         {"longest_gap_s", stream.longest_gap_s()},
+                         {"total_gap_s", stream.total_gap_s()},
+                         {"gaps", gaps_json(stream.gaps)}});
     }
     auto saturation = nlohmann::json::array();
     for (const auto& run : timing.saturation) {
@@ -78,7 +100,8 @@ struct InfoCommand {
     }
     out["timing"] = {{"median_dt_s", timing.median_dt_s}, {"min_dt_s", timing.min_dt_s},
                      {"max_dt_s", timing.max_dt_s},       {"median_rate_hz", timing.median_rate_hz},
-                     {"regular", timing.regular},         {"gaps", gaps},
+                     {"regular", timing.regular},         {"gaps", gaps_json(timing.gaps)},
+                     {"streams", streams},
                      {"saturation", saturation}};
 
     auto segments_json = nlohmann::json::array();

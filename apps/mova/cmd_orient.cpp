@@ -7,6 +7,7 @@
 #include "command.hpp"
 #include "input_options.hpp"
 #include "mova/core/error.hpp"
+#include "mova/io/timing.hpp"
 #include "mova/io/writer.hpp"
 #include "mova/orientation/estimate.hpp"
 #include "report.hpp"
@@ -50,7 +51,7 @@ struct OrientCommand {
 
   void run() const {
     const OrientationOptions o = options();
-    const Recording rec = input.read();
+    const Recording rec = input.read(/*use_mag=*/!no_mag);
     if (imu < 1 || imu > rec.imus.size()) {
       throw ConfigError("--imu " + std::to_string(imu) + " but the recording has " +
                         std::to_string(rec.imus.size()) + " IMU(s). Fix: use --imu 1" +
@@ -66,6 +67,10 @@ struct OrientCommand {
     table.rightCols<4>() = r.q_ns;
     io::write_csv_table(output, {"t_s", "qw", "qx", "qy", "qz"}, table);
     std::cout << r.brief_report();
+    if (r.segments.size() > 1) {
+      std::cout << r.segments.size() << " contiguous segments: the filter restarted after each "
+                << "gap; samples inside a gap of any sensor have no row\n";
+    }
     std::cout << "wrote " << output.string() << " (" << r.q_ns.rows() << " rows, q rotates sensor "
               << "coordinates into " << to_string(o.frame) << ") in " << fixed(elapsed_s, 3)
               << " s\n";
@@ -97,6 +102,14 @@ struct OrientCommand {
       out["share_mag_disturbed"] = share(kMagDisturbed);
       out["share_at_rest"] = share(kAtRest);
       out["final_gyr_bias_rad_s"] = to_json(r.gyr_bias.bottomRows<1>().transpose());
+      auto segments = nlohmann::json::array();
+      for (const io::SampleSpan& span : r.segments) {
+        segments.push_back({{"first_row", span.begin},
+                            {"rows", span.size()},
+                            {"t_begin_s", r.t_s(span.begin)},
+                            {"t_end_s", r.t_s(span.end - 1)}});
+      }
+      out["segments"] = segments;
       out["warnings"] = r.warnings;
       out["notes"] = rec.provenance.notes;
       out["elapsed_s"] = elapsed_s;

@@ -32,14 +32,12 @@ std::vector<Channel> channels_of(const ImuSamples& imu) {
 
 struct StatsCommand {
   InputOptions input;
-  double from_s = -std::numeric_limits<double>::infinity();
-  double to_s = std::numeric_limits<double>::infinity();
   bool allan = false;
   std::optional<std::filesystem::path> json_path;
 
   void run() const {
     Recording rec = input.read();
-    const SampleRange range = time_range(rec, from_s, to_s, 2);
+    const io::SampleSpan range{0, rec.size()};  // cropped by --from/--to on reading
     nlohmann::json out;
     out["file"] = rec.provenance.source;
     out["from_s"] = rec.t_s(range.begin);
@@ -69,7 +67,7 @@ struct StatsCommand {
 
   // Gyroscope bias (3.30) over the longest stationary segment inside the range.
   static nlohmann::json gyroscope_bias_json(const Recording& rec, std::size_t i,
-                                            const SampleRange& range) {
+                                            const io::SampleSpan& range) {
     const ImuSamples& imu = rec.imus[i];
     if (!imu.has_gyr()) return nullptr;
     if (imu.gyr_unit == GyrUnit::kCounts || (imu.has_acc() && imu.acc_unit == AccUnit::kCounts)) {
@@ -96,9 +94,12 @@ struct StatsCommand {
     return json;
   }
 
-  static nlohmann::json allan_json(const Recording& rec, const SampleRange& range) {
+  static nlohmann::json allan_json(const Recording& rec, const io::SampleSpan& range) {
     const io::TimingReport timing = io::analyse_timing(rec);
     const double rate_hz = timing.median_rate_hz;
+    if (!timing.gaps.empty()) {
+      io::require_contiguous(rec, "the Allan deviation");
+    }
     if (!timing.regular) {
       throw ConfigError(
           "the Allan deviation needs regular sampling, but the time steps of '" +
@@ -134,8 +135,6 @@ void add_stats_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "stats", "Per-axis mean, variance and covariance, gyroscope bias, Allan deviation");
   command->input.add_to(sub);
-  sub->add_option("--from", command->from_s, "[s] first time stamp to use");
-  sub->add_option("--to", command->to_s, "[s] last time stamp to use");
   sub->add_flag("--allan", command->allan,
                 "also compute the overlapping Allan deviation per axis, with noise density, "
                 "bias instability and rate random walk");

@@ -32,6 +32,7 @@ void add_info_command(CLI::App& app);
 void add_stats_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_resample_command(CLI::App& app);
+void add_split_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_orient_command(CLI::App& app);
 void add_tremor_command(CLI::App& app);

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "mova/core/error.hpp"
+#include "mova/io/timing.hpp"
 
 namespace mova::cli {
 
@@ -29,6 +30,10 @@ void InputOptions::add_to(CLI::App* command, bool with_allow_gaps_flag, bool wit
   command->add_option("--column", renames,
                       "rename a file column before recognition, FILE_NAME=mova_name "
                       "(e.g. --column AccX=acc_x_g); repeatable");
+  command->add_option("--from", from_s,
+                      "[s] crop: keep the samples from this time on (t as read, from 0 for "
+                      "epoch clocks), before gaps are checked");
+  command->add_option("--to", to_s, "[s] crop: keep the samples up to this time");
   if (with_resample_flag) {
     command->add_flag("--resample", resample,
                       "interpolate linearly onto a regular grid t0 + k/fs, fs = --rate or the "
@@ -36,7 +41,9 @@ void InputOptions::add_to(CLI::App* command, bool with_allow_gaps_flag, bool wit
   }
   if (with_allow_gaps_flag) {
     command->add_flag("--allow-gaps", allow_gaps,
-                      "accept gaps longer than 5 sample periods instead of refusing the file");
+                      "accept gaps (steps longer than 5 sample periods) in any sensor instead of "
+                      "refusing the file: the contiguous segments between them are processed, "
+                      "and samples in a gap of any sensor give no result");
   }
 }
 
@@ -48,6 +55,8 @@ io::ReadOptions InputOptions::read_options() const {
   options.mag_unit = mag_unit;
   options.allow_gaps = allow_gaps;
   options.resample = resample;
+  options.from_s = from_s;
+  options.to_s = to_s;
   for (const auto& rename : renames) {
     const auto eq = rename.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == rename.size()) {
@@ -60,28 +69,19 @@ io::ReadOptions InputOptions::read_options() const {
   return options;
 }
 
-Recording InputOptions::read() const { return io::read_recording(path, read_options()); }
+Recording InputOptions::read(bool use_mag) const {
+  Recording rec = io::read_recording(path, read_options());
+  if (!use_mag) {
+    for (ImuSamples& imu : rec.imus) imu.mag.resize(0, 3);
+    std::erase_if(rec.streams, [](const SensorStream& s) { return s.sensor == "mag"; });
+  }
+  return io::drop_incomplete_samples(rec);
+}
 
 void print_notes(const Recording& rec) {
   if (rec.provenance.notes.empty()) return;
   std::cout << "  notes:\n";
   for (const auto& note : rec.provenance.notes) std::cout << "    - " << note << "\n";
-}
-
-SampleRange time_range(const Recording& rec, double from_s, double to_s, Eigen::Index min_samples) {
-  const double* first = rec.t_s.data();
-  const double* last = first + rec.size();
-  SampleRange range{std::lower_bound(first, last, from_s) - first,
-                    std::upper_bound(first, last, to_s) - first};
-  if (range.end - range.begin < min_samples) {
-    throw ConfigError(
-        "the time range [" + std::to_string(from_s) + ", " + std::to_string(to_s) + "] s holds " +
-        std::to_string(std::max<Eigen::Index>(range.end - range.begin, 0)) + " samples, at least " +
-        std::to_string(min_samples) + " are needed; the recording spans " +
-        std::to_string(rec.t_s(0)) + " to " + std::to_string(rec.t_s(rec.size() - 1)) +
-        " s. Fix: choose --from/--to inside the recording");
-  }
-  return range;
 }
 
 }  // namespace mova::cli

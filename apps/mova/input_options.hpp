@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,24 +21,21 @@ struct InputOptions {
   std::vector<std::string> renames;  // "FILE_COLUMN=mova_name"
   bool allow_gaps = false;
   bool resample = false;
+  double from_s = -std::numeric_limits<double>::infinity();
+  double to_s = std::numeric_limits<double>::infinity();
 
   /// Adds the positional REC and the reading options to `command`; `--resample` unless the
   /// command always resamples.
   void add_to(CLI::App* command, bool with_allow_gaps_flag = true, bool with_resample_flag = true);
   [[nodiscard]] io::ReadOptions read_options() const;
-  [[nodiscard]] Recording read() const;
+  /// The recording, cropped to --from/--to. Samples in which a sensor has a gap of its own
+  /// (accepted with --allow-gaps) are left out, so that every sensor value is finite and the
+  /// recording is the contiguous segments between its time gaps; `use_mag` false drops the
+  /// magnetometer first (a command that does not use it loses no samples to its gaps).
+  [[nodiscard]] Recording read(bool use_mag = true) const;
 };
 
 /// Prints the reader's notes (conversions, assumptions, resampling) under a heading.
 void print_notes(const Recording& rec);
-
-/// The half-open sample range [begin, end) of the samples with from_s <= t <= to_s.
-struct SampleRange {
-  Eigen::Index begin = 0;
-  Eigen::Index end = 0;
-};
-/// Throws mova::ConfigError when the range holds fewer than `min_samples` samples.
-[[nodiscard]] SampleRange time_range(const Recording& rec, double from_s, double to_s,
-                                     Eigen::Index min_samples);
 
 }  // namespace mova::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add_info_command(app);
   add_stats_command(app);
   add_resample_command(app);
+  add_split_command(app);
   add_orient_command(app);
   add_tremor_command(app);
   add_calibrate_command(app);

@@ -109,6 +109,10 @@ void ReadOptions::validate() const {
     throw ConfigError("ReadOptions::max_gap_periods must be finite and > 1, got " +
                       fmt(max_gap_periods));
   }
+  if (std::isnan(from_s) || std::isnan(to_s) || !(from_s <= to_s)) {
+    throw ConfigError("the time range ReadOptions::from_s .. to_s must be two numbers with from_s "
+                      "<= to_s, got " + fmt(from_s) + " .. " + fmt(to_s));
+  }
   if (decimal_comma && delimiter == ',') {
     throw ConfigError("ReadOptions::decimal_comma needs a delimiter other than ','");
   }

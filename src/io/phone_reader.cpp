@@ -109,73 +109,25 @@ SensorFile read_sensor_file(const std::filesystem::path& path, Sensor sensor, bo
   return SensorFile{sensor, path, std::move(recording)};
 }
 
-std::string format_seconds(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3f", value);
-  return buffer;
-}
-
-// Put every sensor onto the first file's time stamps (the accelerometer's when there is one),
-// keeping only the span that all files cover.
+// Put every sensor onto the first file's time stamps (the accelerometer's when there is one);
+// io::merge_streams keeps each file's own time stamps and never interpolates across a gap.
 Recording merge(std::vector<SensorFile> files, const std::filesystem::path& folder,
-                const std::string& format, std::vector<std::string> notes) {
-  MOVA_ENSURE(!files.empty(), "merge needs at least one sensor file");
-  const Recording& base = files.front().recording;
-  double lo = base.t_s(0);
-  double hi = base.t_s(base.size() - 1);
-  for (const SensorFile& file : files) {
-    lo = std::max(lo, file.recording.t_s(0));
-    hi = std::min(hi, file.recording.t_s(file.recording.size() - 1));
+                const std::string& format, std::vector<std::string> notes,
+                const ReadOptions& options) {
+  std::vector<Recording> parts;
+  for (SensorFile& file : files) {
+    // Only the file's own sensor: a --column rename cannot smuggle in a second one.
+    ImuSamples& imu = file.recording.imus[0];
+    if (file.sensor != Sensor::kAcc) imu.acc.resize(0, 3);
+    if (file.sensor != Sensor::kGyr) imu.gyr.resize(0, 3);
+    if (file.sensor != Sensor::kMag) imu.mag.resize(0, 3);
+    parts.push_back(std::move(file.recording));
   }
-  Eigen::Index first = 0;
-  while (first < base.size() && base.t_s(first) < lo) ++first;
-  Eigen::Index last = base.size() - 1;
-  while (last >= 0 && base.t_s(last) > hi) --last;
-  if (last - first + 1 < 2) {
-    throw InputError("the sensor files do not overlap in time",
-                     Location{folder.string(), {}, {}, {}, {}},
-                     "export all sensors from the same recording session");
-  }
-  Recording out;
+  Recording out = merge_streams(parts, options.max_gap_periods);
   out.provenance.source = folder.string();
   out.provenance.format = format;
+  notes.insert(notes.end(), out.provenance.notes.begin(), out.provenance.notes.end());
   out.provenance.notes = std::move(notes);
-  out.t_s = base.t_s.segment(first, last - first + 1);
-  out.imus.resize(1);
-  for (const SensorFile& file : files) {
-    const Samples3& samples = channel(file.recording, file.sensor);
-    Samples3 merged =
-        &file == &files.front()
-            ? Samples3(samples.middleRows(first, out.size()))
-            : Samples3(detail::interpolate_rows(file.recording.t_s, samples, out.t_s));
-    ImuSamples& imu = out.imus[0];
-    const ImuSamples& from = file.recording.imu(0);
-    if (file.sensor == Sensor::kAcc) {
-      imu.acc = std::move(merged);
-      imu.acc_unit = from.acc_unit;
-    } else if (file.sensor == Sensor::kGyr) {
-      imu.gyr = std::move(merged);
-      imu.gyr_unit = from.gyr_unit;
-    } else {
-      imu.mag = std::move(merged);
-      imu.mag_unit = from.mag_unit;
-    }
-    for (const std::string& note : file.recording.provenance.notes) {
-      out.provenance.notes.push_back(file.path.filename().string() + ": " + note);
-    }
-    if (&file != &files.front()) {
-      out.provenance.notes.push_back(file.path.filename().string() +
-                                     " interpolated linearly onto the time stamps of " +
-                                     files.front().path.filename().string());
-    }
-  }
-  if (first > 0 || last < base.size() - 1) {
-    out.provenance.notes.push_back(
-        "trimmed to the time span all sensors cover, " + format_seconds(lo) + "–" +
-        format_seconds(hi) + " s: " + std::to_string(first) + " samples dropped at the start, " +
-        std::to_string(base.size() - 1 - last) + " at the end");
-  }
-  out.nominal_rate_hz = base.nominal_rate_hz;
   return out;
 }
 
@@ -222,7 +174,7 @@ Recording phyphox_export(const std::filesystem::path& folder, const ReadOptions&
   if (find_file(folder, "Linear Acceleration.csv")) {
     notes.emplace_back("Linear Acceleration.csv (gravity removed) not used");
   }
-  return merge(std::move(files), folder, "phyphox", std::move(notes));
+  return merge(std::move(files), folder, "phyphox", std::move(notes), options);
 }
 
 Recording sensor_logger_export(const std::filesystem::path& folder, const ReadOptions& options) {
@@ -257,7 +209,7 @@ Recording sensor_logger_export(const std::filesystem::path& folder, const ReadOp
   notes.emplace_back(
       "time stamps are Sensor Logger's seconds_elapsed (s since the start of the "
       "recording); the epoch clock 'time' [ns] is not used");
-  return merge(std::move(files), folder, "sensor-logger", std::move(notes));
+  return merge(std::move(files), folder, "sensor-logger", std::move(notes), options);
 }
 
 Recording read_by_format(const std::filesystem::path& path, const ReadOptions& options) {
@@ -312,7 +264,15 @@ Recording read_sensor_logger(const std::filesystem::path& folder, const ReadOpti
 
 Recording read_recording(const std::filesystem::path& path, const ReadOptions& options) {
   options.validate();
-  Recording recording = read_by_format(path, options);
+  // A time range is applied before the gaps are checked: a gap outside it does not matter.
+  const bool cropped = std::isfinite(options.from_s) || std::isfinite(options.to_s);
+  ReadOptions lenient = options;
+  lenient.allow_gaps = options.allow_gaps || cropped;
+  Recording recording = read_by_format(path, lenient);
+  if (cropped) {
+    recording = crop(recording, options.from_s, options.to_s);
+    if (!options.allow_gaps) require_no_gaps(recording, options.max_gap_periods);
+  }
   if (!options.resample) return recording;
   // A stated rate is the target; without one, the median rate rounded to a whole Hz.
   const double rate_hz =

@@ -484,7 +484,8 @@ TimeSteps time_steps(const Eigen::VectorXd& t, double gap_periods) {
   steps.median_dt = median(steps.dt);
   for (std::size_t k = 0; k < steps.dt.size(); ++k) {
     if (steps.dt[k] > gap_periods * steps.median_dt) {
-      steps.gaps.push_back(TimeGap{static_cast<Eigen::Index>(k + 1), steps.dt[k]});
+      const auto after = static_cast<Eigen::Index>(k + 1);
+      steps.gaps.push_back(TimeGap{after, steps.dt[k], t(after - 1), t(after)});
     }
   }
   return steps;
@@ -501,17 +502,18 @@ double check_time_stamps(const Eigen::VectorXd& t, const std::string& source,
   const TimeSteps steps = time_steps(t, max_gap_periods);
   if (!allow_gaps && !steps.gaps.empty()) {
     const TimeGap& gap = steps.gaps.front();
-    char what[160];
+    char what[200];
     std::snprintf(what, sizeof what,
-                  "a gap of %.9g s (%.3g median sample periods) in the time stamps", gap.duration_s,
-                  gap.duration_s / steps.median_dt);
+                  "a gap of %.6g s in the time stamps, from %.3f s to %.3f s (%.3g median sample "
+                  "periods; %zu gap(s) in all)",
+                  gap.duration_s, gap.begin_s, gap.end_s, gap.duration_s / steps.median_dt,
+                  steps.gaps.size());
     Location where{source, {}, {}, column_name, gap.sample};
     if (static_cast<std::size_t>(gap.sample) < lines.size()) {
       where.line = lines[static_cast<std::size_t>(gap.sample)];
     }
     throw InputError(what, where,
-                     "split the recording at the gap, or accept gaps (--allow-gaps, "
-                     "ReadOptions::allow_gaps); 'mova info' lists them");
+                     std::string(kGapFix));
   }
   return steps.median_dt;
 }

@@ -117,6 +117,13 @@ struct TimeSteps {
 };
 TimeSteps time_steps(const Eigen::VectorXd& t, double gap_periods);
 
+/// What to do about a gap: every gap message ends with it.
+inline constexpr std::string_view kGapFix =
+    "accept the gaps and process the contiguous segments between them (--allow-gaps, "
+    "ReadOptions::allow_gaps), keep a stretch without gaps (--from/--to, ReadOptions::from_s/"
+    "to_s), or write each segment to a file of its own (mova split --at-gaps); 'mova info' lists "
+    "the gaps of every sensor";
+
 /// Check that `t` (column `column_name` of `source`) is finite, strictly increasing and, unless
 /// `allow_gaps`, without gaps longer than `max_gap_periods` median periods. `lines` (may be
 /// empty) maps the sample index to the file line for the message. Returns the median step [s].

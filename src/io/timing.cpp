@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <utility>
+#include <filesystem>
 #include <sstream>
 
 #include "mova/core/checks.hpp"
@@ -60,37 +63,93 @@ Eigen::Index longest_hold(const Eigen::Ref<const Eigen::VectorXd>& column, doubl
   return longest;
 }
 
+// Length of the longest run of `value` in `column`.
+Eigen::Index longest_run_of(const Eigen::Ref<const Eigen::VectorXd>& column, double value) {
+  Eigen::Index longest = 0;
+  Eigen::Index run = 0;
+  for (Eigen::Index k = 0; k < column.size(); ++k) {
+    run = column(k) == value ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  return longest;
+}
+
 void find_saturation(const Samples3& samples, std::size_t imu, std::string_view sensor,
-                     std::size_t min_run, std::vector<SaturationRun>& out) {
+                     double min_range, std::size_t min_run, std::vector<SaturationRun>& out) {
   if (samples.rows() == 0) return;
+  const ClippingLevels levels = clipping_levels(samples, min_range, min_run);
   for (Eigen::Index axis = 0; axis < 3; ++axis) {
     const auto column = samples.col(axis);
-    // A constant channel (a sensor at rest, an unused axis) says nothing about clipping.
-    if (column.maxCoeff() == column.minCoeff()) continue;
-    // A sensor updated more slowly than the recording rate (e.g. BROAD's magnetometer) repeats
-    // every value; only a run at a rail longer than any such hold elsewhere suggests clipping.
-    const auto required =
-        std::max<Eigen::Index>(static_cast<Eigen::Index>(min_run),
-                               longest_hold(column, column.maxCoeff(), column.minCoeff()) + 1);
-    // Both rails: ADCs clip at +max and at −max (or −max − 1 count), not at the same |value|.
-    for (const double extreme : {column.maxCoeff(), column.minCoeff()}) {
-      if (extreme == 0.0) continue;
-      Eigen::Index k = 0;
-      while (k < column.size()) {
-        if (column(k) != extreme) {
+    for (const double level : {levels.upper(axis), levels.lower(axis)}) {
+      if (!std::isfinite(level)) continue;
+      for (Eigen::Index k = 0; k < column.size();) {
+        if (column(k) != level) {
           ++k;
           continue;
         }
         Eigen::Index end = k;
-        while (end < column.size() && column(end) == extreme) ++end;
-        if (end - k >= required) {
+        while (end < column.size() && column(end) == level) ++end;
+        if (end - k >= static_cast<Eigen::Index>(min_run)) {
           out.push_back(SaturationRun{
-              imu, std::string(sensor) + "_" + static_cast<char>('x' + axis), k, end - k, extreme});
+              imu, std::string(sensor) + "_" + static_cast<char>('x' + axis), k, end - k, level});
         }
         k = end;
       }
     }
   }
+}
+
+std::string span_text(const TimeGap& gap) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3f–%.3f s", gap.begin_s, gap.end_s);
+  return text;
+}
+
+// The sensor matrices of a recording with their names ("acc", "gyr2", ...).
+struct NamedSamples {
+  std::string name;
+  const Samples3* samples;
+};
+std::vector<NamedSamples> sensor_matrices(const Recording& recording) {
+  std::vector<NamedSamples> out;
+  const bool numbered = recording.imus.size() > 1;
+  for (std::size_t i = 0; i < recording.imus.size(); ++i) {
+    const ImuSamples& imu = recording.imus[i];
+    const std::string n = numbered ? std::to_string(i + 1) : "";
+    for (const auto& [word, m] : {std::pair{"acc", &imu.acc}, std::pair{"gyr", &imu.gyr},
+                                  std::pair{"mag", &imu.mag}}) {
+      if (m->rows() > 0) out.push_back({std::string(word) + n, m});
+    }
+  }
+  return out;
+}
+
+bool row_complete(const Recording& recording, Eigen::Index k) {
+  for (const NamedSamples& s : sensor_matrices(recording)) {
+    if (!s.samples->row(k).allFinite()) return false;
+  }
+  return true;
+}
+
+// The first sample at which a sensor is NaN (in a gap of its own stream), described.
+struct Missing {
+  std::string what;
+  std::string column;
+  Eigen::Index sample = 0;
+};
+std::optional<Missing> first_missing(const Recording& recording) {
+  for (const NamedSamples& s : sensor_matrices(recording)) {
+    for (Eigen::Index k = 0; k < s.samples->rows(); ++k) {
+      if (s.samples->row(k).allFinite()) continue;
+      Eigen::Index end = k;
+      while (end < s.samples->rows() && !s.samples->row(end).allFinite()) ++end;
+      char what[160];
+      std::snprintf(what, sizeof what, "%s has no samples from %.3f s to %.3f s (a gap of its own)",
+                    s.name.c_str(), recording.t_s(k), recording.t_s(end - 1));
+      return Missing{what, s.name, k};
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -110,26 +169,95 @@ void TimingOptions::validate() const {
   }
 }
 
+StreamTiming analyse_stream(const Eigen::VectorXd& t_s, std::string sensor, std::string source,
+                            const TimingOptions& options) {
+  options.validate();
+  MOVA_ENSURE(t_s.size() >= 2, "analyse_stream needs two time stamps");
+  detail::TimeSteps steps = detail::time_steps(t_s, options.gap_periods);
+  const std::vector<double>& dt = steps.dt;
+  StreamTiming timing;
+  timing.sensor = std::move(sensor);
+  timing.source = std::move(source);
+  timing.samples = t_s.size();
+  timing.first_s = t_s(0);
+  timing.last_s = t_s(t_s.size() - 1);
+  timing.median_dt_s = steps.median_dt;
+  timing.min_dt_s = *std::min_element(dt.begin(), dt.end());
+  timing.max_dt_s = *std::max_element(dt.begin(), dt.end());
+  timing.median_rate_hz = 1.0 / timing.median_dt_s;
+  // Regularity of the steps between gaps: a gap is reported as one, not as irregularity.
+  timing.regular = std::all_of(dt.begin(), dt.end(), [&](double d) {
+    return std::abs(d - timing.median_dt_s) <= options.regular_tolerance * timing.median_dt_s ||
+           d > options.gap_periods * timing.median_dt_s;
+  });
+  timing.gaps = std::move(steps.gaps);
+  return timing;
+}
+
+double StreamTiming::longest_gap_s() const {
+  double longest = 0.0;
+  for (const TimeGap& gap : gaps) longest = std::max(longest, gap.duration_s);
+  return longest;
+}
+
+double StreamTiming::total_gap_s() const {
+  double total = 0.0;
+  for (const TimeGap& gap : gaps) total += gap.duration_s;
+  return total;
+}
+
+std::string StreamTiming::summary_line() const {
+  std::ostringstream out;
+  out.precision(6);
+  out << (sensor == "all" ? std::string("all sensors") : sensor);
+  if (!source.empty() && sensor != "all") out << " (" << source << ")";
+  out << ": " << samples << " samples, " << median_rate_hz << " Hz, "
+      << (regular ? "regular" : "irregular") << ", ";
+  if (gaps.empty()) {
+    out << "no gaps";
+    return out.str();
+  }
+  out << gaps.size() << " gap(s), longest " << longest_gap_s() << " s, " << total_gap_s()
+      << " s in all:";
+  constexpr std::size_t kShown = 3;
+  char span[80];
+  for (std::size_t i = 0; i < std::min(kShown, gaps.size()); ++i) {
+    std::snprintf(span, sizeof span, "%s %.3f–%.3f s", i == 0 ? "" : ",", gaps[i].begin_s,
+                  gaps[i].end_s);
+    out << span;
+  }
+  if (gaps.size() > kShown) out << " and " << gaps.size() - kShown << " more";
+  return out.str();
+}
+
 TimingReport analyse_timing(const Recording& recording, const TimingOptions& options) {
   options.validate();
   require_time_stamps(recording);
-  detail::TimeSteps steps = detail::time_steps(recording.t_s, options.gap_periods);
-  const std::vector<double>& dt = steps.dt;
+  StreamTiming merged = analyse_stream(recording.t_s, "all", recording.provenance.source, options);
   TimingReport report;
-  report.samples = recording.size();
-  report.median_dt_s = steps.median_dt;
-  report.min_dt_s = *std::min_element(dt.begin(), dt.end());
-  report.max_dt_s = *std::max_element(dt.begin(), dt.end());
-  report.median_rate_hz = 1.0 / report.median_dt_s;
-  report.regular = std::all_of(dt.begin(), dt.end(), [&](double d) {
-    return std::abs(d - report.median_dt_s) <= options.regular_tolerance * report.median_dt_s;
-  });
-  report.gaps = std::move(steps.gaps);
+  report.samples = merged.samples;
+  report.median_dt_s = merged.median_dt_s;
+  report.min_dt_s = merged.min_dt_s;
+  report.max_dt_s = merged.max_dt_s;
+  report.median_rate_hz = merged.median_rate_hz;
+  report.regular = merged.regular;
+  report.gaps = merged.gaps;
+  if (recording.streams.empty()) {
+    report.streams.push_back(std::move(merged));
+  } else {
+    for (const SensorStream& stream : recording.streams) {
+      if (stream.t_s.size() < 2) continue;  // cropped to one sample: nothing to time
+      report.streams.push_back(analyse_stream(stream.t_s, stream.sensor, stream.source, options));
+    }
+  }
   for (std::size_t i = 0; i < recording.imus.size(); ++i) {
     const ImuSamples& imu = recording.imus[i];
-    find_saturation(imu.acc, i, "acc", options.saturation_min_run, report.saturation);
-    find_saturation(imu.gyr, i, "gyr", options.saturation_min_run, report.saturation);
-    find_saturation(imu.mag, i, "mag", options.saturation_min_run, report.saturation);
+    // Raw counts have no known range: no floor then.
+    const double acc_floor = imu.acc_unit == AccUnit::kCounts ? 0.0 : kMinAccRange_m_s2;
+    const double gyr_floor = imu.gyr_unit == GyrUnit::kCounts ? 0.0 : kMinGyrRange_rad_s;
+    find_saturation(imu.acc, i, "acc", acc_floor, options.saturation_min_run, report.saturation);
+    find_saturation(imu.gyr, i, "gyr", gyr_floor, options.saturation_min_run, report.saturation);
+    find_saturation(imu.mag, i, "mag", 0.0, options.saturation_min_run, report.saturation);
   }
   return report;
 }
@@ -137,19 +265,69 @@ TimingReport analyse_timing(const Recording& recording, const TimingOptions& opt
 std::string TimingReport::brief_report() const {
   std::ostringstream out;
   out.precision(6);
-  out << samples << " samples, median rate " << median_rate_hz << " Hz (dt " << median_dt_s * 1e3
-      << " ms, min " << min_dt_s * 1e3 << " ms, max " << max_dt_s * 1e3 << " ms), "
-      << (regular ? "regular" : "irregular") << "\n";
-  out << gaps.size() << " gap(s)";
-  for (const TimeGap& gap : gaps)
-    out << "\n  before sample " << gap.sample << ": " << gap.duration_s << " s";
-  out << "\n" << saturation.size() << " possible saturation run(s)";
+  const bool one_time_base = streams.size() == 1 && streams.front().sensor == "all";
+  if (one_time_base) {
+    out << streams.front().summary_line() << "\n";
+  } else {
+    for (const StreamTiming& stream : streams) out << stream.summary_line() << "\n";
+  }
+  out << (one_time_base ? "  " : "merged onto the first sensor's time stamps: ") << samples
+      << " samples, median rate " << median_rate_hz << " Hz (dt " << median_dt_s * 1e3
+      << " ms, min " << min_dt_s * 1e3 << " ms, max " << max_dt_s * 1e3 << " ms)";
+  if (!one_time_base) out << ", " << gaps.size() << " gap(s)";
+  out << "\n";
+  out << saturation.size() << " possible saturation run(s)";
   for (const SaturationRun& run : saturation) {
     out << "\n  IMU " << run.imu + 1 << " " << run.channel << ": " << run.length << " samples at "
         << run.value << " from sample " << run.first_sample;
   }
   out << "\n";
   return out.str();
+}
+
+bool ClippingLevels::any() const {
+  return upper.array().isFinite().any() || lower.array().isFinite().any();
+}
+
+double ClippingLevels::largest_magnitude() const {
+  double largest = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    if (std::isfinite(upper(a))) largest = std::max(largest, std::abs(upper(a)));
+    if (std::isfinite(lower(a))) largest = std::max(largest, std::abs(lower(a)));
+  }
+  return largest;
+}
+
+ClippingLevels clipping_levels(const Samples3& samples, double min_range, std::size_t min_run) {
+  MOVA_ENSURE(min_run >= 2, "clipping_levels: min_run >= 2");
+  ClippingLevels levels;
+  if (samples.rows() == 0) return levels;
+  for (Eigen::Index axis = 0; axis < 3; ++axis) {
+    const auto column = samples.col(axis);
+    const double hi = column.maxCoeff();
+    const double lo = column.minCoeff();
+    // A constant channel (a sensor at rest, an unused axis) says nothing about clipping.
+    if (hi == lo) continue;
+    const Eigen::Index required =
+        std::max<Eigen::Index>(static_cast<Eigen::Index>(min_run), longest_hold(column, hi, lo) + 1);
+    if (hi != 0.0 && std::abs(hi) >= min_range && longest_run_of(column, hi) >= required) {
+      levels.upper(axis) = hi;
+    }
+    if (lo != 0.0 && std::abs(lo) >= min_range && longest_run_of(column, lo) >= required) {
+      levels.lower(axis) = lo;
+    }
+  }
+  return levels;
+}
+
+std::vector<bool> clipped_samples(const Samples3& samples, const ClippingLevels& levels) {
+  std::vector<bool> hit(static_cast<std::size_t>(samples.rows()), false);
+  for (Eigen::Index k = 0; k < samples.rows(); ++k) {
+    hit[static_cast<std::size_t>(k)] =
+        (samples.row(k).transpose().array() >= levels.upper.array()).any() ||
+        (samples.row(k).transpose().array() <= levels.lower.array()).any();
+  }
+  return hit;
 }
 
 double default_resample_rate_hz(const Recording& recording) {
@@ -167,10 +345,18 @@ Recording resample(const Recording& recording, double rate_hz) {
   const detail::TimeSteps steps = detail::time_steps(recording.t_s, kGapPeriods);
   if (!steps.gaps.empty()) {
     const TimeGap& gap = steps.gaps.front();
-    throw InputError("cannot resample across a gap of " + number(gap.duration_s) +
-                         " s: the interpolated samples would be invented",
+    throw InputError("cannot resample across a gap of " + number(gap.duration_s) + " s (" +
+                         span_text(gap) + "): the interpolated samples would be invented",
                      Location{recording.provenance.source, {}, {}, "t_s", gap.sample},
-                     "split the recording at the gap and resample each part");
+                     "split the recording at its gaps (mova split --at-gaps, io::split) and "
+                     "resample each part");
+  }
+  if (const auto missing = first_missing(recording)) {
+    throw InputError("cannot resample: " + missing->what + ": the interpolated samples would be "
+                         "invented",
+                     Location{recording.provenance.source, {}, {}, missing->column, missing->sample},
+                     "split the recording at its gaps (mova split --at-gaps, io::split) and "
+                     "resample each part");
   }
   const Eigen::Index n_in = recording.size();
   const double t0 = recording.t_s(0);
@@ -228,6 +414,355 @@ Recording resample(const Recording& recording, double rate_hz) {
                 rate_hz, static_cast<long>(n), static_cast<long>(n_in));
   out.provenance.notes.emplace_back(note);
   return out;
+}
+
+void require_no_gaps(const Recording& recording, double gap_periods) {
+  require_time_stamps(recording);
+  TimingOptions options;
+  options.gap_periods = gap_periods;
+  const TimingReport report = analyse_timing(recording, options);
+  std::vector<const StreamTiming*> gapped;
+  for (const StreamTiming& stream : report.streams) {
+    if (!stream.gaps.empty()) gapped.push_back(&stream);
+  }
+  // The common time base has the gaps of the first stream and of the trimming; a gap there
+  // that no stream explains (one CSV file) is reported as the recording's.
+  if (gapped.empty() && report.gaps.empty()) return;
+  std::string what;
+  Location where{recording.provenance.source, {}, {}, "t_s", {}};
+  if (!gapped.empty()) {
+    const StreamTiming& s = *gapped.front();
+    const TimeGap& gap = s.gaps.front();
+    what = (s.sensor == "all" ? std::string("the recording") : s.sensor + " (" + s.source + ")") +
+           " has a gap of " + number(gap.duration_s) + " s, " + span_text(gap) + " (" +
+           std::to_string(s.gaps.size()) + " gap(s), " + number(s.total_gap_s()) + " s in all)";
+    for (std::size_t i = 1; i < gapped.size(); ++i) {
+      what += "; " + gapped[i]->sensor + " (" + gapped[i]->source + ") has " +
+              std::to_string(gapped[i]->gaps.size()) + " gap(s), the first " +
+              span_text(gapped[i]->gaps.front());
+    }
+    // The sample index of a sensor's own stream is not one of the recording's: left out then.
+    where.column_name = s.sensor == "all" ? "t_s" : s.sensor;
+    if (s.sensor == "all") where.sample = gap.sample;
+  } else {
+    const TimeGap& gap = report.gaps.front();
+    what = "the recording has a gap of " + number(gap.duration_s) + " s, " + span_text(gap);
+    where.sample = gap.sample;
+  }
+  throw InputError(what, where, std::string(detail::kGapFix));
+}
+
+Recording merge_streams(const std::vector<Recording>& parts, double gap_periods) {
+  MOVA_ENSURE(!parts.empty(), "merge_streams needs at least one part");
+  struct Part {
+    const Recording* recording;
+    std::string sensor;
+    const Samples3* samples;
+  };
+  std::vector<Part> named;
+  for (const Recording& part : parts) {
+    MOVA_ENSURE(part.imus.size() == 1, "merge_streams: each part has one IMU");
+    require_time_stamps(part);
+    const ImuSamples& imu = part.imus[0];
+    MOVA_ENSURE(imu.has_acc() + imu.has_gyr() + imu.has_mag() == 1,
+                "merge_streams: each part has one sensor");
+    named.push_back(imu.has_acc()   ? Part{&part, "acc", &imu.acc}
+                    : imu.has_gyr() ? Part{&part, "gyr", &imu.gyr}
+                                    : Part{&part, "mag", &imu.mag});
+  }
+  const Recording& base = parts.front();
+  double lo = base.t_s(0);
+  double hi = base.t_s(base.size() - 1);
+  for (const Recording& part : parts) {
+    lo = std::max(lo, part.t_s(0));
+    hi = std::min(hi, part.t_s(part.size() - 1));
+  }
+  Eigen::Index first = 0;
+  while (first < base.size() && base.t_s(first) < lo) ++first;
+  Eigen::Index last = base.size() - 1;
+  while (last >= 0 && base.t_s(last) > hi) --last;
+  const std::string folder = std::filesystem::path(base.provenance.source).parent_path().string();
+  if (last - first + 1 < 2) {
+    throw InputError("the sensor files do not overlap in time", Location{folder, {}, {}, {}, {}},
+                     "export all sensors from the same recording session");
+  }
+  auto file_name = [](const Recording& r) {
+    return std::filesystem::path(r.provenance.source).filename().string();
+  };
+  Recording out;
+  out.provenance.source = folder;
+  out.t_s = base.t_s.segment(first, last - first + 1);
+  out.imus.resize(1);
+  ImuSamples& imu = out.imus[0];
+  for (const Part& part : named) {
+    const Recording& from = *part.recording;
+    Samples3 merged;
+    if (&part == &named.front()) {
+      merged = part.samples->middleRows(first, out.size());
+    } else {
+      merged = detail::interpolate_rows(from.t_s, *part.samples, out.t_s);
+      // No sensor is interpolated across a gap of its own: NaN strictly inside each one.
+      const detail::TimeSteps steps = detail::time_steps(from.t_s, gap_periods);
+      Eigen::Index k = 0;
+      for (const TimeGap& gap : steps.gaps) {
+        while (k < out.size() && out.t_s(k) <= gap.begin_s) ++k;
+        for (; k < out.size() && out.t_s(k) < gap.end_s; ++k) merged.row(k).setConstant(NAN);
+      }
+    }
+    const ImuSamples& units = from.imus[0];
+    if (part.sensor == "acc") {
+      imu.acc = std::move(merged);
+      imu.acc_unit = units.acc_unit;
+    } else if (part.sensor == "gyr") {
+      imu.gyr = std::move(merged);
+      imu.gyr_unit = units.gyr_unit;
+    } else {
+      imu.mag = std::move(merged);
+      imu.mag_unit = units.mag_unit;
+    }
+    for (const std::string& note : from.provenance.notes) {
+      out.provenance.notes.push_back(file_name(from) + ": " + note);
+    }
+    if (&part != &named.front()) {
+      out.provenance.notes.push_back(file_name(from) +
+                                     " interpolated linearly onto the time stamps of " +
+                                     file_name(base) + " (never across a gap of its own)");
+    }
+    out.streams.push_back(SensorStream{part.sensor, file_name(from), from.t_s});
+  }
+  if (first > 0 || last < base.size() - 1) {
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "trimmed to the time span all sensors cover, %.3f–%.3f s: %ld samples dropped "
+                  "at the start, %ld at the end",
+                  lo, hi, static_cast<long>(first), static_cast<long>(base.size() - 1 - last));
+    out.provenance.notes.emplace_back(note);
+  }
+  out.nominal_rate_hz = base.nominal_rate_hz;
+  return out;
+}
+
+Recording slice_samples(const Recording& recording, Eigen::Index begin, Eigen::Index end) {
+  MOVA_ENSURE(0 <= begin && begin <= end && end <= recording.size(),
+              "slice_samples: the range must lie inside the recording");
+  const Eigen::Index n = end - begin;
+  Recording out;
+  out.t_s = recording.t_s.segment(begin, n);
+  out.imus.resize(recording.imus.size());
+  for (std::size_t i = 0; i < recording.imus.size(); ++i) {
+    const ImuSamples& from = recording.imus[i];
+    ImuSamples& imu = out.imus[i];
+    imu = ImuSamples{Samples3(), Samples3(), Samples3(), from.acc_unit, from.gyr_unit,
+                     from.mag_unit};
+    if (from.has_acc()) imu.acc = from.acc.middleRows(begin, n);
+    if (from.has_gyr()) imu.gyr = from.gyr.middleRows(begin, n);
+    if (from.has_mag()) imu.mag = from.mag.middleRows(begin, n);
+  }
+  for (const ExtraColumn& column : recording.extra) {
+    out.extra.push_back(ExtraColumn{column.name, column.values.segment(begin, n)});
+  }
+  if (n > 0) {
+    const double lo = out.t_s(0);
+    const double hi = out.t_s(n - 1);
+    for (const SensorStream& stream : recording.streams) {
+      // With the stream's samples just outside the range, so that a gap across an end of the
+      // range stays visible in the stream's own timing.
+      const double* t = stream.t_s.data();
+      const double* t_end = t + stream.t_s.size();
+      const auto b = std::max<std::ptrdiff_t>(std::upper_bound(t, t_end, lo) - t - 1, 0);
+      const auto e = std::min<std::ptrdiff_t>(std::lower_bound(t, t_end, hi) - t + 1,
+                                              stream.t_s.size());
+      out.streams.push_back(SensorStream{stream.sensor, stream.source, stream.t_s.segment(b, e - b)});
+    }
+  }
+  out.nominal_rate_hz = recording.nominal_rate_hz;
+  out.resampled = recording.resampled;
+  out.provenance = recording.provenance;
+  return out;
+}
+
+Recording crop(const Recording& recording, double from_s, double to_s) {
+  if (std::isnan(from_s) || std::isnan(to_s) || !(from_s <= to_s)) {
+    throw ConfigError("the time range from_s .. to_s must be two numbers with from_s <= to_s, got " +
+                      number(from_s) + " .. " + number(to_s));
+  }
+  const double* t = recording.t_s.data();
+  const double* t_end = t + recording.size();
+  const auto begin = std::lower_bound(t, t_end, from_s) - t;
+  const auto end = std::upper_bound(t, t_end, to_s) - t;
+  if (end - begin < 2) {
+    throw InputError("the time range " + number(from_s) + " .. " + number(to_s) + " s holds " +
+                         std::to_string(std::max<std::ptrdiff_t>(end - begin, 0)) +
+                         " sample(s); the recording spans " +
+                         (recording.size() > 0 ? number(recording.t_s(0)) + " .. " +
+                                                     number(recording.t_s(recording.size() - 1))
+                                               : std::string("nothing")) +
+                         " s",
+                     Location{recording.provenance.source, {}, {}, "t_s", {}},
+                     "choose a range (--from/--to, ReadOptions::from_s/to_s) inside the "
+                     "recording, with at least two samples");
+  }
+  Recording out = slice_samples(recording, begin, end);
+  if (begin > 0 || end < recording.size()) {
+    char note[160];
+    std::snprintf(note, sizeof note, "cropped to %.6g .. %.6g s: samples %ld to %ld of %ld kept",
+                  from_s, to_s, static_cast<long>(begin), static_cast<long>(end - 1),
+                  static_cast<long>(recording.size()));
+    out.provenance.notes.emplace_back(note);
+  }
+  return out;
+}
+
+Recording drop_incomplete_samples(const Recording& recording) {
+  std::vector<Eigen::Index> kept;
+  kept.reserve(static_cast<std::size_t>(recording.size()));
+  for (Eigen::Index k = 0; k < recording.size(); ++k) {
+    if (row_complete(recording, k)) kept.push_back(k);
+  }
+  if (static_cast<Eigen::Index>(kept.size()) == recording.size()) return recording;
+  // Say which sensor was missing where, span by span.
+  Recording out = recording;
+  for (const NamedSamples& s : sensor_matrices(recording)) {
+    std::string spans;
+    Eigen::Index count = 0;
+    std::size_t listed = 0;
+    for (Eigen::Index k = 0; k < s.samples->rows();) {
+      if (s.samples->row(k).allFinite()) {
+        ++k;
+        continue;
+      }
+      Eigen::Index end = k;
+      while (end < s.samples->rows() && !s.samples->row(end).allFinite()) ++end;
+      count += end - k;
+      if (++listed <= 3) {
+        char span[64];
+        std::snprintf(span, sizeof span, "%s%.3f–%.3f s", spans.empty() ? "" : ", ",
+                      recording.t_s(k), recording.t_s(end - 1));
+        spans += span;
+      }
+      k = end;
+    }
+    if (count == 0) continue;
+    if (listed > 3) spans += " and " + std::to_string(listed - 3) + " more";
+    out.provenance.notes.push_back(std::to_string(count) + " samples left out where " + s.name +
+                                   " has a gap of its own: " + spans);
+  }
+  const auto n = static_cast<Eigen::Index>(kept.size());
+  out.t_s.resize(n);
+  for (Eigen::Index j = 0; j < n; ++j) out.t_s(j) = recording.t_s(kept[static_cast<std::size_t>(j)]);
+  auto take = [&](const auto& from, auto& to) {
+    if (from.rows() == 0) return;
+    to.resize(n, from.cols());
+    for (Eigen::Index j = 0; j < n; ++j) to.row(j) = from.row(kept[static_cast<std::size_t>(j)]);
+  };
+  for (std::size_t i = 0; i < recording.imus.size(); ++i) {
+    take(recording.imus[i].acc, out.imus[i].acc);
+    take(recording.imus[i].gyr, out.imus[i].gyr);
+    take(recording.imus[i].mag, out.imus[i].mag);
+  }
+  for (std::size_t c = 0; c < recording.extra.size(); ++c) {
+    Eigen::MatrixXd column;
+    take(Eigen::MatrixXd(recording.extra[c].values), column);
+    out.extra[c].values = column.col(0);
+  }
+  return out;
+}
+
+std::vector<SampleSpan> contiguous_segments(const Recording& recording, double gap_periods) {
+  std::vector<SampleSpan> segments;
+  if (recording.size() < 2) {
+    if (recording.size() == 1) segments.push_back({0, 1});
+    return segments;
+  }
+  require_time_stamps(recording);
+  Eigen::Index begin = 0;
+  for (const TimeGap& gap : detail::time_steps(recording.t_s, gap_periods).gaps) {
+    segments.push_back({begin, gap.sample});
+    begin = gap.sample;
+  }
+  segments.push_back({begin, recording.size()});
+  return segments;
+}
+
+void require_contiguous(const Recording& recording, std::string_view method) {
+  const std::vector<SampleSpan> segments = contiguous_segments(recording);
+  if (segments.size() <= 1) return;
+  const Eigen::Index after = segments[1].begin;
+  const TimeGap gap{after, recording.t_s(after) - recording.t_s(after - 1),
+                    recording.t_s(after - 1), recording.t_s(after)};
+  throw InputError(std::string(method) + " needs a contiguous recording; this one has a gap of " +
+                       number(gap.duration_s) + " s, " + span_text(gap) + " (" +
+                       std::to_string(segments.size()) + " contiguous segments)",
+                   Location{recording.provenance.source, {}, {}, "t_s", after},
+                   "keep a stretch without gaps (--from/--to, ReadOptions::from_s/to_s), or split "
+                   "the recording (mova split --at-gaps) and analyse each piece");
+}
+
+void SplitOptions::validate() const {
+  if (!(every_s >= 0.0) || !std::isfinite(every_s)) {
+    throw ConfigError("SplitOptions::every_s must be finite and >= 0 (0 = no cut by duration), got " +
+                      number(every_s));
+  }
+  if (min_samples < 2) {
+    throw ConfigError("SplitOptions::min_samples must be >= 2, got " + std::to_string(min_samples));
+  }
+}
+
+std::vector<Recording> split(const Recording& recording, const SplitOptions& options) {
+  options.validate();
+  require_time_stamps(recording);
+  Recording complete;
+  if (options.at_gaps) {
+    complete = drop_incomplete_samples(recording);
+  } else {
+    require_no_gaps(recording);
+    complete = recording;
+  }
+  std::vector<SampleSpan> spans;
+  for (const SampleSpan& segment : contiguous_segments(complete)) {
+    if (options.every_s <= 0.0) {
+      spans.push_back(segment);
+      continue;
+    }
+    // Pieces of every_s from the start of each segment: [t0 + j·T, t0 + (j+1)·T).
+    Eigen::Index begin = segment.begin;
+    const double t0 = complete.t_s(segment.begin);
+    while (begin < segment.end) {
+      const auto piece = std::floor((complete.t_s(begin) - t0) / options.every_s);
+      const double piece_end = t0 + (piece + 1.0) * options.every_s;
+      Eigen::Index end = begin;
+      while (end < segment.end && complete.t_s(end) < piece_end) ++end;
+      spans.push_back({begin, end});
+      begin = end;
+    }
+  }
+  std::vector<Recording> pieces;
+  Eigen::Index skipped = 0;
+  for (const SampleSpan& span : spans) {
+    if (span.size() < options.min_samples) {
+      skipped += span.size();
+      continue;
+    }
+    Recording piece = slice_samples(complete, span.begin, span.end);
+    char note[160];
+    std::snprintf(note, sizeof note, "piece %zu of a split: %.3f–%.3f s (%ld samples)",
+                  pieces.size() + 1, piece.t_s(0), piece.t_s(piece.size() - 1),
+                  static_cast<long>(piece.size()));
+    piece.provenance.notes.emplace_back(note);
+    pieces.push_back(std::move(piece));
+  }
+  if (pieces.empty()) {
+    throw InputError("no piece of the split has " + std::to_string(options.min_samples) +
+                         " samples or more",
+                     Location{recording.provenance.source, {}, {}, {}, {}},
+                     "cut into longer pieces (--every, SplitOptions::every_s)");
+  }
+  if (skipped > 0) {
+    pieces.front().provenance.notes.push_back(
+        std::to_string(skipped) + " samples in pieces shorter than " +
+        std::to_string(options.min_samples) + " samples were left out");
+  }
+  return pieces;
 }
 
 }  // namespace mova::io

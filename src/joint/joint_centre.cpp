@@ -18,6 +18,7 @@
 #include "mova/core/stationary.hpp"
 #include "mova/orientation/estimate.hpp"
 #include "mova/core/rotation.hpp"
+#include "mova/io/timing.hpp"
 
 namespace mova::joint {
 
@@ -453,6 +454,8 @@ JointData joint_data(const Recording& rec, const JointDataOptions& options,
                      "give a recording with acc1_…, gyr1_…, acc2_…, gyr2_… columns (see "
                      "docs/file-formats.md)");
   }
+  // The angular accelerations are differences of neighbouring samples: not across a gap.
+  io::require_contiguous(rec, "the joint-centre estimate");
   std::array<Samples3, 2> gyr, gyr_dot;
   for (std::size_t i = 0; i < 2; ++i) {
     const ImuSamples& imu = rec.imus[i];

@@ -11,6 +11,7 @@
 #include "mova/core/error.hpp"
 #include "mova/core/frames.hpp"
 #include "mova/core/rotation.hpp"
+#include "mova/io/timing.hpp"
 
 namespace mova {
 namespace {
@@ -43,38 +44,6 @@ std::string fixed(double value, int digits) {
   s.precision(digits);
   s << value;
   return s.str();
-}
-
-// Per axis, the level at which a signal clips: the largest |value| when it is held for at
-// least 3 consecutive samples (a real signal does not repeat its extreme exactly) and is at
-// least `min_range` (no sensor has a smaller range; below it, a repeated extreme is coarse
-// quantisation, as in exported CSVs). Returns 0 per axis without clipping.
-Eigen::Vector3d clipping_levels(const Samples3& x, double min_range) {
-  Eigen::Vector3d level = Eigen::Vector3d::Zero();
-  for (int a = 0; a < 3; ++a) {
-    const double peak = x.col(a).cwiseAbs().maxCoeff();
-    if (peak < min_range) continue;
-    int run = 0;
-    for (Eigen::Index i = 0; i < x.rows(); ++i) {
-      run = std::abs(x(i, a)) == peak ? run + 1 : 0;
-      if (run >= 3) {
-        level(a) = peak;
-        break;
-      }
-    }
-  }
-  return level;
-}
-
-// Samples with any axis at its clipping level.
-std::vector<bool> at_clipping(const Samples3& x, const Eigen::Vector3d& level) {
-  std::vector<bool> hit(static_cast<std::size_t>(x.rows()), false);
-  for (Eigen::Index i = 0; i < x.rows(); ++i) {
-    for (int a = 0; a < 3; ++a) {
-      if (level(a) > 0.0 && std::abs(x(i, a)) >= level(a)) hit[static_cast<std::size_t>(i)] = true;
-    }
-  }
-  return hit;
 }
 
 // R_ns from the sensor-frame directions of up and (optionally) the magnetic field: the TRIAD
@@ -159,22 +128,22 @@ Prepared prepare(const Recording& rec, const ImuSamples& imu, const OrientationO
       p.options.magnetometer = MagnetometerUse::kNone;
     }
   }
-  // The smallest ranges of MEMS parts: ±2 g and ±125 °/s (2.2 rad/s).
-  const Eigen::Vector3d acc_level = clipping_levels(imu.acc, 1.9 * in.gravity_m_s2);
-  const Eigen::Vector3d gyr_level = clipping_levels(imu.gyr, 2.0);
-  p.acc_clipped = at_clipping(imu.acc, acc_level);
-  p.gyr_clipped = at_clipping(imu.gyr, gyr_level);
+  // The one saturation rule of io/timing.hpp (also what `mova info` reports).
+  const io::ClippingLevels acc_level = io::clipping_levels(imu.acc, io::kMinAccRange_m_s2);
+  const io::ClippingLevels gyr_level = io::clipping_levels(imu.gyr, io::kMinGyrRange_rad_s);
+  p.acc_clipped = io::clipped_samples(imu.acc, acc_level);
+  p.gyr_clipped = io::clipped_samples(imu.gyr, gyr_level);
   const auto n_acc = std::count(p.acc_clipped.begin(), p.acc_clipped.end(), true);
   const auto n_gyr = std::count(p.gyr_clipped.begin(), p.gyr_clipped.end(), true);
   if (n_acc > 0) {
-    p.warnings.push_back("the accelerometer clips at " + fixed(acc_level.maxCoeff(), 3) +
+    p.warnings.push_back("the accelerometer clips at " + fixed(acc_level.largest_magnitude(), 3) +
                          " m/s^2 on " + std::to_string(n_acc) +
                          " samples; they are left out of the accelerometer update");
   }
   if (n_gyr > 0) {
     const auto first = std::find(p.gyr_clipped.begin(), p.gyr_clipped.end(), true) -
                        p.gyr_clipped.begin();
-    p.warnings.push_back("the gyroscope clips at " + fixed(gyr_level.maxCoeff(), 3) +
+    p.warnings.push_back("the gyroscope clips at " + fixed(gyr_level.largest_magnitude(), 3) +
                          " rad/s on " + std::to_string(n_gyr) + " samples (first: sample " +
                          std::to_string(first) + ", t = " + fixed(rec.t_s(first), 3) +
                          " s): the orientation after it is unreliable; record with a larger "
@@ -356,9 +325,11 @@ std::string OrientationResult::brief_report() const {
   return s.str();
 }
 
-OrientationResult estimate_orientation(const Recording& rec, const OrientationOptions& options,
-                                       std::size_t imu_index) {
-  options.validate();
+namespace {
+
+// The filter over one contiguous stretch of samples (no time gap).
+OrientationResult estimate_contiguous(const Recording& rec, const OrientationOptions& options,
+                                      std::size_t imu_index) {
   const ImuSamples& imu = rec.imu(imu_index);
   check_input(rec, imu, options.magnetometer);
   Prepared p = prepare(rec, imu, options);
@@ -432,6 +403,73 @@ OrientationResult estimate_orientation(const Recording& rec, const OrientationOp
   }
   r.options = o;
   r.warnings = std::move(p.warnings);
+  r.segments = {io::SampleSpan{0, n}};
+  return r;
+}
+
+}  // namespace
+
+OrientationResult estimate_orientation(const Recording& rec, const OrientationOptions& options,
+                                       std::size_t imu_index) {
+  options.validate();
+  check_input(rec, rec.imu(imu_index), options.magnetometer);
+  std::vector<io::SampleSpan> segments;
+  for (const io::SampleSpan& span : io::contiguous_segments(rec)) {
+    // A gap short enough to integrate across joins the segment before it.
+    if (!segments.empty() &&
+        rec.t_s(span.begin) - rec.t_s(span.begin - 1) <= options.restart_after_gap_s) {
+      segments.back().end = span.end;
+    } else {
+      segments.push_back(span);
+    }
+  }
+  if (segments.size() == 1) return estimate_contiguous(rec, options, imu_index);
+  // A gap: the filter restarts after it as it does at the start (initial rest or fallback
+  // window); nothing is predicted across the gap.
+  OrientationResult r;
+  const Eigen::Index n = rec.size();
+  r.t_s = rec.t_s;
+  r.q_ns.resize(n, 4);
+  r.gyr_bias.resize(n, 3);
+  r.orientation_std_rad.resize(n, 3);
+  r.flags.assign(static_cast<std::size_t>(n), 0);
+  Eigen::Index kept = 0;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const io::SampleSpan span = segments[i];
+    const std::string where = "segment " + std::to_string(i + 1) + " (" +
+                              fixed(rec.t_s(span.begin), 3) + "–" +
+                              fixed(rec.t_s(span.end - 1), 3) + " s)";
+    if (span.size() < 2) {
+      r.warnings.push_back(where + ": a single sample between two gaps, left out");
+      continue;
+    }
+    OrientationResult part =
+        estimate_contiguous(io::slice_samples(rec, span.begin, span.end), options, imu_index);
+    if (i > 0) {
+      r.warnings.push_back("the filter restarted after a gap of " +
+                           fixed(rec.t_s(span.begin) - rec.t_s(span.begin - 1), 3) +
+                           " s, at t = " + fixed(rec.t_s(span.begin), 3) + " s");
+    }
+    for (const std::string& w : part.warnings) r.warnings.push_back(where + ": " + w);
+    if (r.segments.empty()) {
+      r.init = part.init;
+      r.options = part.options;
+      r.smoothed = part.smoothed;
+    }
+    const Eigen::Index m = span.size();
+    r.t_s.segment(kept, m) = part.t_s;
+    r.q_ns.middleRows(kept, m) = part.q_ns;
+    r.gyr_bias.middleRows(kept, m) = part.gyr_bias;
+    r.orientation_std_rad.middleRows(kept, m) = part.orientation_std_rad;
+    std::copy(part.flags.begin(), part.flags.end(), r.flags.begin() + kept);
+    r.segments.push_back(io::SampleSpan{kept, kept + m});
+    kept += m;
+  }
+  r.t_s.conservativeResize(kept);
+  r.q_ns.conservativeResize(kept, 4);
+  r.gyr_bias.conservativeResize(kept, 3);
+  r.orientation_std_rad.conservativeResize(kept, 3);
+  r.flags.resize(static_cast<std::size_t>(kept));
   return r;
 }
 

@@ -36,6 +36,7 @@ constexpr Member kMembers[] = {
     {"gravity_m_s2", &OrientationOptions::gravity_m_s2, nullptr},
     {"init_rest_max_start_s", &OrientationOptions::init_rest_max_start_s, nullptr},
     {"init_fallback_window_s", &OrientationOptions::init_fallback_window_s, nullptr},
+    {"restart_after_gap_s", &OrientationOptions::restart_after_gap_s, nullptr},
     {"gyr_noise_density_rad_s_sqrt_hz", &OrientationOptions::gyr_noise_density_rad_s_sqrt_hz, nullptr},
     {"gyr_scale_uncertainty", &OrientationOptions::gyr_scale_uncertainty, nullptr},
     {"gyr_midpoint", nullptr, &OrientationOptions::gyr_midpoint},
@@ -128,6 +129,7 @@ void OrientationOptions::validate() const {
   positive(gravity_m_s2, "gravity_m_s2");
   non_negative(init_rest_max_start_s, "init_rest_max_start_s");
   positive(init_fallback_window_s, "init_fallback_window_s");
+  positive(restart_after_gap_s, "restart_after_gap_s");
   stationary.validate();
   positive(gyr_noise_density_rad_s_sqrt_hz, "gyr_noise_density_rad_s_sqrt_hz");
   non_negative(gyr_scale_uncertainty, "gyr_scale_uncertainty");

@@ -217,7 +217,11 @@ TEST(AccelerometerCalibration, GapsAndSaturationAreRefusedWithTheSample) {
   }
   so.dropouts.clear();
   so.sensor.acc.range = 9.7;  // clips gravity along each axis that points up
-  const auto clipped = sim::simulate(sim::pose_sequence(q), so);
+  auto clipped = sim::simulate(sim::pose_sequence(q), so);
+  // In raw counts (1000 per g, the unit Paper I calibrates): a physical unit's floor of 1.9 g
+  // (io::clipping_levels) would hide a range this small, which no real accelerometer has.
+  clipped.recording.imu().acc *= 1000.0 / 9.80665;
+  clipped.recording.imu().acc_unit = AccUnit::kCounts;
   try {
     (void)calibrate_accelerometer(clipped.recording);
     FAIL() << "no error";

@@ -97,10 +97,11 @@ TEST(Cli, SimulateInfoStatsRecoverTheSimulatedSensor) {
       mova("stats " + quoted(rec) + " --from 12 --to 31 --json " + quoted(dir / "late.json"), dir)
           .exit_code,
       0);
+  // Sample indices count from the start of the crop (12 s = sample 1200 of the file).
   const auto segment = read_json(dir / "late.json")["imus"][0]["gyroscope_bias"]["segment"];
-  EXPECT_NEAR(segment["begin_sample"].get<double>(), 2800.0, 30.0);
-  EXPECT_NEAR(segment["begin_s"].get<double>(), segment["begin_sample"].get<double>() / 100.0,
-              1e-9);
+  EXPECT_NEAR(segment["begin_sample"].get<double>(), 2800.0 - 1200.0, 30.0);
+  EXPECT_NEAR(segment["begin_s"].get<double>(),
+              (segment["begin_sample"].get<double>() + 1200.0) / 100.0, 1e-9);
 }
 
 TEST(Cli, StatsAllanRecoversTheWhiteNoiseDensity) {

@@ -67,12 +67,26 @@ struct Provenance {
   std::vector<std::string> notes;  ///< conversions, assumptions, resampling, in plain words
 };
 
+/// @brief The time stamps of one sensor stream as the device delivered them, before the
+///        streams of an export were merged onto one time base (io::merge_streams).
+///
+/// Inside a gap of its own stream a merged sensor holds NaN: no sensor is interpolated across
+/// one of its own gaps.
+struct SensorStream {
+  std::string sensor;  ///< what the stream delivered: "acc", "gyr" or "mag"
+  std::string source;  ///< the file it was read from (its name within an export folder)
+  Eigen::VectorXd t_s;  ///< [s] its own time stamps, on the recording's clock
+};
+
 /// @brief A recording of one IMU (imus.size() == 1) or of two IMUs on two links
 ///        (imus.size() == 2, Paper II), all sampled at the same time stamps.
 struct Recording {
   Eigen::VectorXd t_s;             ///< time stamps [s], strictly increasing
   std::vector<ImuSamples> imus;    ///< one entry per sensor; `acc1_…` is imus[0]
   std::vector<ExtraColumn> extra;  ///< further numeric columns, in file order
+  /// The sensor streams merged onto t_s, each with its own time stamps (phone exports, one file
+  /// per sensor). Empty when every sensor was sampled at t_s (one CSV file).
+  std::vector<SensorStream> streams;
   double nominal_rate_hz = 0.0;    ///< stated rate, or the median rate of the time stamps
   bool resampled = false;          ///< true when the samples were interpolated onto a grid
   Provenance provenance;

@@ -5,6 +5,7 @@
 ///        mova::Recording on entry; every conversion and assumption is a provenance note.
 
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <string>
 
@@ -31,9 +32,16 @@ struct ReadOptions {
   /// Interpolate linearly onto t0 + k / fs (read_recording only): fs = rate_hz when given,
   /// else the median rate rounded to 1 Hz (see resample()). Noted in the provenance.
   bool resample = false;
-  bool allow_gaps = false;       ///< accept gaps longer than max_gap_periods (they are listed by
-                                 ///< analyse_timing); otherwise such a gap is an InputError
+  /// Accept gaps longer than max_gap_periods in any sensor stream (they are listed by
+  /// analyse_timing); otherwise such a gap is an InputError. An accepted gap of one sensor of
+  /// an export leaves that sensor NaN inside it (see merge_streams).
+  bool allow_gaps = false;
   double max_gap_periods = 5.0;  ///< [median sample periods] longest accepted step, > 1
+  /// [s] keep only the samples with from_s <= t <= to_s (read_recording only; t as read, i.e.
+  /// from 0 for epoch-based clocks), applied before gaps are checked and before resampling, so
+  /// that a gap outside the range does not matter. Not NaN; from_s <= to_s.
+  double from_s = -std::numeric_limits<double>::infinity();
+  double to_s = std::numeric_limits<double>::infinity();
   char delimiter = '\0';  ///< field separator; '\0' = ',' unless the header has only ';' or tab
   /// Numbers may be written "1,5". Always so when the separator is not ',' (phyphox's tab and
   /// semicolon exports, European spreadsheets); with the separator ',' it is a ConfigError.

@@ -1,10 +1,19 @@
 #pragma once
 /// @file
-/// @brief Time-stamp and quality analysis of a recording, and resampling onto a regular grid.
+/// @brief The operations on recordings, in one place for every area and both front-ends:
+///        per-sensor timing and quality analysis, merging sensor streams onto one time base,
+///        cropping, contiguous segments and splitting, and resampling onto a regular grid.
+///
+/// Gaps: a step in a stream's time stamps longer than TimingOptions::gap_periods (5) of its
+/// median periods. No sensor is interpolated across a gap of its own stream (merge_streams
+/// writes NaN there); drop_incomplete_samples() then leaves those samples out, and the
+/// recording is processed as the contiguous segments between its time gaps.
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mova/core/recording.hpp"
@@ -25,8 +34,32 @@ struct TimingOptions {
 
 /// @brief A step in the time stamps longer than TimingOptions::gap_periods median periods.
 struct TimeGap {
-  Eigen::Index sample = 0;  ///< index of the first sample after the gap
+  Eigen::Index sample = 0;  ///< index (in its stream) of the first sample after the gap
   double duration_s = 0.0;  ///< [s] t(sample) − t(sample − 1)
+  double begin_s = 0.0;     ///< [s] t(sample − 1): the last sample before the gap
+  double end_s = 0.0;       ///< [s] t(sample): the first sample after it
+};
+
+/// @brief Time-stamp statistics of one stream of samples: a sensor file of an export, or the
+///        common time stamps of a recording whose sensors were sampled together.
+struct StreamTiming {
+  std::string sensor;  ///< "acc", "gyr", "mag"; "all" for a recording with one time base
+  std::string source;  ///< file the stream was read from
+  Eigen::Index samples = 0;
+  double first_s = 0.0;         ///< [s] first time stamp
+  double last_s = 0.0;          ///< [s] last time stamp
+  double median_dt_s = 0.0;     ///< [s] median step
+  double min_dt_s = 0.0;        ///< [s]
+  double max_dt_s = 0.0;        ///< [s]
+  double median_rate_hz = 0.0;  ///< [Hz] 1 / median_dt_s
+  bool regular = false;  ///< every step within regular_tolerance of the median, gaps aside
+  std::vector<TimeGap> gaps;    ///< steps longer than gap_periods median periods
+
+  [[nodiscard]] double longest_gap_s() const;  ///< [s] 0 without gaps
+  [[nodiscard]] double total_gap_s() const;    ///< [s] summed durations of the gaps
+  /// @brief One line: sensor, file, samples, rate, regularity, gaps (count, longest, total and
+  ///        the first few spans in seconds).
+  [[nodiscard]] std::string summary_line() const;
 };
 
 /// @brief A run of identical samples at a channel's extreme value (probably clipped).
@@ -38,6 +71,36 @@ struct SaturationRun {
   double value = 0.0;             ///< the repeated value, in the stored unit
 };
 
+/// @brief Per axis, the levels at which a channel clips (+inf / −inf where it does not).
+struct ClippingLevels {
+  Eigen::Vector3d upper = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d lower = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  [[nodiscard]] bool any() const;                  ///< some axis clips
+  [[nodiscard]] double largest_magnitude() const;  ///< the largest finite |level| (0 if none)
+};
+
+/// @brief The one rule for saturation, shared by every area: an axis clips at its maximum
+///        (minimum) when that value is held for at least `min_run` consecutive samples — a real
+///        signal does not repeat its extreme exactly — and longer than any other value is held
+///        (a sensor updated more slowly than the recording repeats every value), and when
+///        |value| >= min_range (no sensor has a smaller range; below it a repeated extreme is
+///        coarse quantisation, as in exported CSVs). Both rails are checked (ADCs clip at +max
+///        and at −max or −max − 1 count).
+/// @param samples N×3, finite
+/// @param min_range [the samples' unit] 0 for no floor
+/// @param min_run [samples] >= 2
+[[nodiscard]] ClippingLevels clipping_levels(const Samples3& samples, double min_range,
+                                             std::size_t min_run = 3);
+
+/// @brief Per sample, whether any axis is at or beyond its clipping level.
+[[nodiscard]] std::vector<bool> clipped_samples(const Samples3& samples,
+                                                const ClippingLevels& levels);
+
+/// @brief The smallest ranges of MEMS parts (about ±2 g, ±125 °/s): the floors of
+///        clipping_levels for the accelerometer [m/s²] and the gyroscope [rad/s].
+inline constexpr double kMinAccRange_m_s2 = 1.9 * 9.80665;
+inline constexpr double kMinGyrRange_rad_s = 2.0;
+
 /// @brief Time-stamp statistics and warnings about a recording.
 struct TimingReport {
   Eigen::Index samples = 0;               ///< number of samples
@@ -48,8 +111,11 @@ struct TimingReport {
   bool regular = false;                   ///< every step within regular_tolerance of the median
   std::vector<TimeGap> gaps;              ///< steps longer than gap_periods median periods
   std::vector<SaturationRun> saturation;  ///< warnings: possibly clipped samples
+  /// Each sensor stream's own timing, before merging (Recording::streams), or one entry for
+  /// the recording's common time stamps ("all") when its sensors were sampled together.
+  std::vector<StreamTiming> streams;
 
-  /// @brief A few lines for a terminal: rate, regularity, gaps, saturation.
+  /// @brief A few lines for a terminal: one line per stream, the merged time base, saturation.
   [[nodiscard]] std::string brief_report() const;
 };
 
@@ -59,6 +125,76 @@ struct TimingReport {
 /// @throws mova::InputError for non-finite, repeated or decreasing time stamps (with the sample)
 [[nodiscard]] TimingReport analyse_timing(const Recording& recording,
                                           const TimingOptions& options = {});
+
+/// @brief Time-stamp statistics of one stream.
+/// @param t_s [s] finite, strictly increasing, at least two
+/// @param sensor, source for the report and messages
+[[nodiscard]] StreamTiming analyse_stream(const Eigen::VectorXd& t_s, std::string sensor,
+                                          std::string source, const TimingOptions& options = {});
+
+/// @brief Throws mova::InputError when any stream of the recording (or its common time
+///        stamps) has a gap: names the sensor, its file, the time span of the first gap, how
+///        many there are and the fixes (accept them and process the contiguous segments, crop,
+///        or split).
+void require_no_gaps(const Recording& recording, double gap_periods = TimingOptions{}.gap_periods);
+
+/// @brief Merge one-sensor recordings (a phone export's files, each a one-IMU recording with
+///        only its acc, gyr or mag) onto the time stamps of the first: the span all of them
+///        cover is kept, each other sensor is interpolated linearly between its own samples and
+///        is NaN inside its own gaps (never interpolated across one). Recording::streams keeps
+///        each part's own time stamps. Notes of the parts are kept, prefixed with their file.
+/// @param parts at least one; each with strictly increasing time stamps
+/// @param gap_periods [median periods of each part] what counts as a gap
+/// @throws mova::InputError when the parts do not overlap in time
+[[nodiscard]] Recording merge_streams(const std::vector<Recording>& parts,
+                                      double gap_periods = TimingOptions{}.gap_periods);
+
+/// @brief The samples with from_s <= t <= to_s (streams and extra columns too), with a note.
+/// @throws mova::ConfigError for a non-finite or empty range; mova::InputError when fewer than
+///         two samples fall inside (the message gives the recording's span)
+[[nodiscard]] Recording crop(const Recording& recording, double from_s, double to_s);
+
+/// @brief Samples [begin, end) of a recording (each stream cropped to their time span and the
+///        one sample of it just outside each end, so that a gap across an end stays visible).
+[[nodiscard]] Recording slice_samples(const Recording& recording, Eigen::Index begin,
+                                      Eigen::Index end);
+
+/// @brief Leaves out the samples in which any sensor is NaN (inside a gap of its own stream,
+///        see merge_streams), with a note naming each sensor and the spans left out.
+[[nodiscard]] Recording drop_incomplete_samples(const Recording& recording);
+
+/// @brief A half-open range of sample indices [begin, end).
+struct SampleSpan {
+  Eigen::Index begin = 0;
+  Eigen::Index end = 0;
+  [[nodiscard]] Eigen::Index size() const { return end - begin; }
+};
+
+/// @brief The contiguous segments of a recording: the sample ranges between its time gaps
+///        (steps longer than gap_periods median periods). One segment without gaps.
+[[nodiscard]] std::vector<SampleSpan> contiguous_segments(
+    const Recording& recording, double gap_periods = TimingOptions{}.gap_periods);
+
+/// @brief Throws mova::InputError when the recording's time stamps have a gap (after
+///        drop_incomplete_samples, where a sensor was missing): for methods that need one
+///        contiguous stretch. `method` names it in the message ("the joint-centre estimate").
+void require_contiguous(const Recording& recording, std::string_view method);
+
+/// @brief How split() cuts a recording.
+struct SplitOptions {
+  bool at_gaps = true;      ///< cut at every gap (samples with a sensor in a gap are left out)
+  double every_s = 0.0;     ///< [s] also cut into pieces of this duration, >= 0 (0 = no)
+  Eigen::Index min_samples = 2;  ///< pieces with fewer samples are left out, >= 2
+
+  /// @brief Throws mova::ConfigError naming the violated constraint.
+  void validate() const;
+};
+
+/// @brief Split a recording into contiguous pieces (each a Recording with its own notes).
+/// @throws mova::InputError when the recording has gaps and at_gaps is false, or when no
+///         piece has min_samples samples
+[[nodiscard]] std::vector<Recording> split(const Recording& recording,
+                                           const SplitOptions& options = {});
 
 /// @brief The median rate of the time stamps rounded to a whole Hz (at least 1 Hz).
 /// @param recording at least two samples

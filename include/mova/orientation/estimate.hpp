@@ -12,6 +12,7 @@
 
 #include "mova/core/recording.hpp"
 #include "mova/core/stationary.hpp"
+#include "mova/io/timing.hpp"
 #include "mova/orientation/ekf.hpp"
 #include "mova/orientation/options.hpp"
 
@@ -47,6 +48,9 @@ struct OrientationResult {
   bool smoothed = false;            ///< RTS smoother applied
   /// Things the user should know (no initial rest, magnetometer unusable, saturation...).
   std::vector<std::string> warnings;
+  /// The contiguous segments, as row ranges of this result: the filter restarted at the start
+  /// of each (one segment for a recording without time gaps).
+  std::vector<io::SampleSpan> segments;
 
   /// @brief Number of samples whose flags contain `flag`.
   [[nodiscard]] std::size_t count(OrientationFlag flag) const;
@@ -59,7 +63,11 @@ struct OrientationResult {
 /// Initialisation (options.initial_pose): TRIAD on the mean of the first stationary segment
 /// when it starts within options.init_rest_max_start_s (the segment's mean gyroscope is the
 /// initial bias); else from the first init_fallback_window_s of samples, with a warning and a
-/// wide prior. Each sample's dt is its own time step. Samples at an accelerometer's clipping
+/// wide prior. Each sample's dt is its own time step. A recording with gaps longer than
+/// options.restart_after_gap_s (and than 5 median periods, see io::contiguous_segments) is
+/// estimated segment by segment, the filter restarting after each such gap as at the start; a
+/// single sample between two gaps is left out (warned), so the result may have fewer rows than
+/// the recording. Samples at an accelerometer's clipping
 /// level are not used for the accelerometer update. Without a usable magnetometer (absent,
 /// constant, zero) a 9D request runs as 6D with a warning.
 /// @param rec recording with gyr [rad/s] and acc [m/s²]; mag in any unit, optional

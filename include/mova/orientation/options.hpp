@@ -51,6 +51,10 @@ struct OrientationOptions {
   double init_rest_max_start_s = 1.0;
   /// [s] without an initial rest, the first this-long of samples are averaged for TRIAD, > 0.
   double init_fallback_window_s = 0.05;
+  /// [s] a time step longer than this (and than 5 median periods: a gap, see
+  /// io::contiguous_segments) restarts the filter after it as at the start, > 0: across a longer
+  /// one the gyroscope cannot be integrated. Shorter gaps (dropped samples) are predicted across.
+  double restart_after_gap_s = 0.25;
   /// Detector for the initial rest (batch estimator only).
   StationaryOptions stationary = {};
 

@@ -1,0 +1,71 @@
+"""Per-sensor gaps of a phone export against NumPy: inside its own contiguous runs each sensor is
+numpy.interp of its samples onto the accelerometer's time stamps; inside its gaps it is NaN,
+where numpy.interp would have bridged the gap."""
+import numpy as np
+import pytest
+
+import mova
+
+
+def write_logger_file(path, t, xyz):
+    # Sensor Logger's CSV layout: time [ns since the epoch], seconds_elapsed, z, y, x.
+    ns = 1_700_000_000_000_000_000 + np.round(t * 1e9).astype(np.int64)
+    with open(path, "w") as f:
+        f.write("time,seconds_elapsed,z,y,x\n")
+        for k in range(len(t)):
+            f.write(f"{ns[k]},{t[k]:.9f},{xyz[k, 2]!r},{xyz[k, 1]!r},{xyz[k, 0]!r}\n")
+
+
+@pytest.fixture
+def gapped_export(tmp_path):
+    rng = np.random.default_rng(7)
+    t_acc = np.arange(0, 2001) / 100.0  # 20 s at 100 Hz
+    # The gyroscope runs on its own clock (offset 3 ms, jitter) and stops from 6 to 11 s.
+    t_gyr = np.arange(0, 1990) / 99.5 + 0.003 + rng.uniform(0, 1e-3, 1990)
+    t_gyr = t_gyr[(t_gyr < 6.0) | (t_gyr > 11.0)]
+    acc = rng.normal(size=(t_acc.size, 3)) + [0, 0, 9.81]
+    gyr = np.column_stack([np.sin(3 * t_gyr), np.cos(2 * t_gyr), 0.1 * t_gyr])
+    folder = tmp_path / "export"
+    folder.mkdir()
+    write_logger_file(folder / "TotalAcceleration.csv", t_acc, acc)
+    write_logger_file(folder / "Gyroscope.csv", t_gyr, gyr)
+    return folder, t_acc, t_gyr, gyr
+
+
+def test_no_sensor_is_interpolated_across_its_own_gap(gapped_export):
+    folder, _, t_gyr, gyr = gapped_export
+    with pytest.raises(mova.Error, match="Gyroscope.csv"):
+        mova.read_recording(folder)
+    rec = mova.read_recording(folder, allow_gaps=True)
+    last_before = t_gyr[t_gyr < 6.0][-1]
+    first_after = t_gyr[t_gyr > 11.0][0]
+    inside = (rec.t_s > last_before) & (rec.t_s < first_after)
+    assert np.isnan(rec.gyr[inside]).all()
+    assert np.isfinite(rec.gyr[~inside]).all()
+    for axis in range(3):
+        expected = np.interp(rec.t_s[~inside], t_gyr, gyr[:, axis])
+        np.testing.assert_allclose(rec.gyr[~inside, axis], expected, rtol=0, atol=1e-12)
+
+    timing = mova.timing_report(rec)
+    assert [s["sensor"] for s in timing["streams"]] == ["acc", "gyr"]
+    assert timing["streams"][0]["gaps"] == []
+    (gap,) = timing["streams"][1]["gaps"]
+    assert gap["begin_s"] == pytest.approx(last_before, abs=1e-9)
+    assert gap["end_s"] == pytest.approx(first_after, abs=1e-9)
+
+    complete = mova.drop_incomplete_samples(rec)
+    np.testing.assert_array_equal(complete.t_s, rec.t_s[~inside])
+    pieces = mova.split(rec)
+    assert len(pieces) == 2
+    assert pieces[0].t_s[-1] < 6.0 < 11.0 < pieces[1].t_s[0]
+    assert sum(p.t_s.size for p in pieces) == complete.t_s.size
+
+
+def test_a_crop_without_the_gap_reads_without_allow_gaps(gapped_export):
+    folder, t_acc, _, _ = gapped_export
+    rec = mova.read_recording(folder, from_s=12.0, to_s=19.0)
+    expected = t_acc[(t_acc >= 12.0) & (t_acc <= 19.0)]
+    np.testing.assert_allclose(rec.t_s, expected, atol=1e-9)
+    assert np.isfinite(rec.gyr).all()
+    cropped = mova.crop(mova.read_recording(folder, allow_gaps=True), 1.0, 2.0)
+    assert cropped.t_s[0] == pytest.approx(1.0) and cropped.t_s[-1] == pytest.approx(2.0)
