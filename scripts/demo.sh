@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Build mova (Release) and run the demo on simulated and bundled data.
+# Build the mova CLI and the Python module (Release, in build/release) and run the demo on
+# simulated and bundled data. build/release is configured exactly as scripts/test.sh configures
+# it (common.sh), so the two commands run in either order and share what they built.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 "$repo_root/scripts/install-deps.sh"
-configure_and_build "$repo_root/build/release" -DCMAKE_BUILD_TYPE=Release \
-  -DMOVA_BUILD_TESTS=OFF -DMOVA_BUILD_BENCH=OFF -DMOVA_BUILD_PYTHON=OFF
-"$repo_root/build/release/apps/mova/mova" demo "$@"
+configure "$release_dir" "${release_options[@]}"
+cmake --build "$release_dir" -j "$jobs" --target mova_cli mova_python
+"$release_dir/apps/mova/mova" demo "$@"

@@ -8,6 +8,10 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev zlib1g-dev libceres-dev
   googletest libgtest-dev libbenchmark-dev
   python3 python3-dev python3-numpy python3-scipy python3-pytest pybind11-dev python3-pybind11
+  # scripts/fuzz.sh: clang 14 and its runtime libraries, which hold libFuzzer
+  # (libclang_rt.fuzzer, the one -fsanitize=fuzzer links; libfuzzer-14-dev's libFuzzer.a is a
+  # standalone copy that clang does not use) and ASan/UBSan; clang only recommends them.
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -4,19 +4,26 @@
 #      (and smoke-run once), the CLI, the BROAD orientation gate (bench/broad_eval.py --check),
 #      the calibration Monte Carlo gate (mova_calibration_mc --check) and the tremor gates;
 #   2. the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer;
-#   3. install, then build and run examples/consumer against the installed package.
+#   3. the libFuzzer targets of fuzz/ (readers and loaders), 30 s each under ASan + UBSan;
+#   4. install, then build and run examples/consumer against the installed package.
+# Every option of each build is stated, whatever an earlier run (scripts/demo.sh) left in the
+# CMake cache; a stage fails when it finds no test to run.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 "$repo_root/scripts/install-deps.sh"
 cd "$repo_root"
 
 echo "== Release build: tests, Python module, benchmarks, CLI"
-configure_and_build build/release -DCMAKE_BUILD_TYPE=Release -DMOVA_WERROR=ON
-ctest --test-dir build/release --output-on-failure -j "$jobs"
-if [[ -x build/release/bench/mova_bench ]]; then
-  # LAVA's benchmarks run 10^5 samples per iteration (about a minute together): not here.
-  build/release/bench/mova_bench --benchmark_min_time=0.01 --benchmark_filter=-Lava >/dev/null
-fi
+configure_and_build "$release_dir" "${release_options[@]}"
+# The C++ tests and the Python oracle tests (one CTest test: pytest, which fails when it collects
+# no test) must both be there.
+require_tests build/release '\.' '^python_oracle_tests$'
+ctest --test-dir build/release --output-on-failure -j "$jobs" --no-tests=error
+# LAVA's benchmarks run 10^5 samples per iteration (about a minute together): not here.
+build/release/bench/mova_bench --benchmark_min_time=0.01 --benchmark_filter=-Lava >/dev/null
+echo "== Python: the README's line works with the module just built"
+PYTHONPATH=build/release/python "$python_exe" -c \
+  "import mova; print(mova.simulate('rotations').keys())"
 echo "== BROAD orientation benchmark: mova orient on its 11 trials against VQF's figures"
 "$python_exe" bench/broad_eval.py --mova build/release/apps/mova/mova \
   --variants online,smoothed,6d --check | tail -6
@@ -34,9 +41,14 @@ echo "== ASan + UBSan build: unit tests"
 # compile 2.7 times faster than at -O2 -g (src/calibration/likelihood.cpp: 93 s against 253 s).
 configure_and_build build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DMOVA_WERROR=ON \
-  -DMOVA_SANITIZE=ON -DMOVA_BUILD_BENCH=OFF -DMOVA_BUILD_PYTHON=OFF
+  -DMOVA_SANITIZE=ON -DMOVA_BUILD_TESTS=ON -DMOVA_BUILD_CLI=ON -DMOVA_BUILD_BENCH=OFF \
+  -DMOVA_BUILD_PYTHON=OFF
+require_tests build/sanitize '\.'
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build/sanitize --output-on-failure -j "$jobs"
+  ctest --test-dir build/sanitize --output-on-failure -j "$jobs" --no-tests=error
+
+echo "== Fuzzing: CSV/gzip and phone-export readers, model and calibration JSON, 30 s each"
+scripts/fuzz.sh 30
 
 echo "== Installed package: examples/consumer via find_package(mova)"
 rm -rf build/install build/consumer
