@@ -116,12 +116,20 @@ void write_csv_table(const std::filesystem::path& path, const std::vector<std::s
   std::string out;
   out.reserve(static_cast<std::size_t>(columns.size()) * 20 + 256);
   for (std::size_t c = 0; c < names.size(); ++c) {
-    if (names[c].find_first_of(",\"\n\r") != std::string::npos) {
+    if (names[c].find_first_of("\n\r") != std::string::npos) {
       throw ConfigError("write_csv_table: the column name '" + names[c] +
-                        "' contains a comma, quote or line break");
+                        "' contains a line break");
     }
     if (c > 0) out += ',';
-    out += names[c];
+    // A name with a comma or a quote (read_csv takes them from a ';' or tab separated file) is
+    // quoted, "" for a quote, so that it reads back as one name.
+    if (names[c].find_first_of(",\"") == std::string::npos) {
+      out += names[c];
+    } else {
+      out += '"';
+      for (const char ch : names[c]) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+      out += '"';
+    }
   }
   out += '\n';
   for (Eigen::Index r = 0; r < columns.rows(); ++r) {

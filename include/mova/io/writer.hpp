@@ -26,7 +26,8 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 /// @brief Write a table of named numeric columns as CSV (shortest round-trip decimal form,
 ///        `nan` for NaN), e.g. orientation output `t_s,qw,qx,qy,qz`.
 /// @param path destination `.csv`
-/// @param names one header name per column
+/// @param names one header name per column; one with a comma or a quote is written quoted (""
+///        for a quote), so that read_csv reads it back; a line break is a ConfigError
 /// @param columns N×k, one row per line
 /// @throws mova::ConfigError when names.size() != columns.cols()
 void write_csv_table(const std::filesystem::path& path, const std::vector<std::string>& names,
