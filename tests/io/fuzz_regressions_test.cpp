@@ -51,9 +51,12 @@ TEST(FuzzRegressions, ColumnNameWithACommaFromASemicolonFileIsWrittenAndReadBack
   write_recording_csv(dir / "written.csv", found);
   expect_same_extras(found, read_csv(dir / "written.csv"));
 
-  // The same with names a spreadsheet writes, and a quote inside a name (written as "").
+  // The same with names a spreadsheet writes, and a quote inside a name (written as ""). The
+  // header has a comma, so the separator is stated (a decimal comma comes with it).
   test::write_text(dir / "sheet.csv", "t_s;Temp, °C;note \"a\"\n0;21,5;1\n0,01;21,75;2\n");
-  const Recording sheet = read_csv(dir / "sheet.csv");
+  ReadOptions semicolon;
+  semicolon.delimiter = ';';
+  const Recording sheet = read_csv(dir / "sheet.csv", semicolon);
   ASSERT_EQ(sheet.extra.size(), 2U);
   EXPECT_EQ(sheet.extra[0].name, "Temp, °C");
   EXPECT_EQ(sheet.extra[1].name, "note \"a\"");
