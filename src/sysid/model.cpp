@@ -441,6 +441,10 @@ IdentifiedModel model_from_json(const nlohmann::json& j) {
                   "the model's config needs 0 <= n_inputs <= 10000 and 1 <= n_outputs <= 10000. "
                   "Fix: use a model "
                   "written by mova identify");
+  // As identify() requires: x(t - nk - j) has no row to index in a record without inputs.
+  detail::require(m.inputs >= 1 || o.orders.nb == 0,
+                  "the model's config has nb = " + std::to_string(o.orders.nb) +
+                      " and no inputs (n_inputs 0). Fix: use a model written by mova identify");
   m.input_names = field<std::vector<std::string>>(config, "inputs", "config");
   m.output_names = field<std::vector<std::string>>(config, "outputs", "config");
   m.theta = matrix_field(j, "Theta", m.outputs, o.orders.size(m.inputs, m.outputs));
