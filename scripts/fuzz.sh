@@ -17,6 +17,10 @@ if ! [[ $seconds =~ ^[0-9]+$ ]] || ((seconds == 0)); then
 fi
 
 build="$repo_root/build/fuzz"
+# The targets are built with -g1, and ccache puts the build folder into the key of objects with
+# debug information unless told not to: a clone in another folder would miss every cached object.
+# (Their debug information may then name the folder of the clone that compiled them first.)
+export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-true}"
 cmake -S "$repo_root/fuzz" -B "$build" -DCMAKE_CXX_COMPILER=clang++ >/dev/null
 cmake --build "$build" -j "$jobs" --target "${targets[@]/#/fuzz_}"
 
