@@ -4,13 +4,16 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <climits>
 #include <cmath>
+#include <csignal>
 #include <cstring>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -40,7 +43,59 @@ void append_number(std::string& out, double value) {
 
 }  // namespace
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+namespace {
+
+constexpr std::string_view kTemporaryMark = ".tmp-";
+
+// ".NAME.tmp-PID-N", the name part shortened so that the whole stays within NAME_MAX.
+std::string temporary_name(const std::filesystem::path& path, unsigned number) {
+  std::string suffix(kTemporaryMark);
+  suffix += std::to_string(::getpid());
+  suffix += '-';
+  suffix += std::to_string(number);
+  std::string name = ".";
+  name += path.filename().string();
+  if (name.size() + suffix.size() > NAME_MAX) name.resize(NAME_MAX - suffix.size());
+  return name + suffix;
+}
+
+bool all_digits(std::string_view text) {
+  return !text.empty() &&
+         std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// The PID of `entry` when it is a temporary of the destination named `name`, else 0.
+pid_t temporary_owner(std::string_view entry, std::string_view name) {
+  if (entry.size() < 2 || entry.front() != '.') return 0;
+  const std::size_t mark = entry.rfind(kTemporaryMark);
+  if (mark == std::string_view::npos || mark == 0) return 0;
+  const std::string_view stem = entry.substr(1, mark - 1);
+  // A shortened name part: the entry is exactly NAME_MAX long and begins the destination's name.
+  const bool same =
+      stem == name || (entry.size() == NAME_MAX && name.substr(0, stem.size()) == stem);
+  if (!same) return 0;
+  const std::string_view numbers = entry.substr(mark + kTemporaryMark.size());
+  const std::size_t dash = numbers.find('-');
+  if (dash == std::string_view::npos || !all_digits(numbers.substr(0, dash)) ||
+      !all_digits(numbers.substr(dash + 1))) {
+    return 0;
+  }
+  long long pid = 0;
+  const auto [end, error] = std::from_chars(numbers.data(), numbers.data() + dash, pid);
+  if (error != std::errc{} || end != numbers.data() + dash || pid <= 0 ||
+      pid > std::numeric_limits<pid_t>::max()) {
+    return 0;
+  }
+  return static_cast<pid_t>(pid);
+}
+
+struct Temporary {
+  std::string path;
+  std::filesystem::path destination;
+};
+
+// Writes, flushes and closes a temporary beside `path`; on failure it is removed.
+Temporary write_temporary(const std::filesystem::path& path, std::string_view content) {
   const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
   // Replacing a file keeps its permissions (a 0600 file stays private); a new file gets
   // 0666 minus the umask, as any output file would.
@@ -51,16 +106,7 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   std::string temporary;
   int fd = -1;
   for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    std::string suffix = ".tmp-";
-    suffix += std::to_string(::getpid());
-    suffix += '-';
-    suffix += std::to_string(counter.fetch_add(1));
-    // "." + name + suffix must stay within NAME_MAX: shorten the name part when needed.
-    std::string name = ".";
-    name += path.filename().string();
-    if (name.size() + suffix.size() > NAME_MAX) name.resize(NAME_MAX - suffix.size());
-    name += suffix;
-    temporary = (folder / name).string();
+    temporary = (folder / temporary_name(path, counter.fetch_add(1))).string();
     fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0 && errno != EEXIST) break;
   }
@@ -89,26 +135,89 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     ::unlink(temporary.c_str());
     fail(path, "cannot close the output", error);
   }
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+  return {temporary, path};
+}
+
+void move_into_place(const Temporary& temporary) {
+  if (::rename(temporary.path.c_str(), temporary.destination.c_str()) != 0) {
     const int error = errno;
-    ::unlink(temporary.c_str());
-    fail(path, "cannot move the finished output into place", error);
-  }
-  // The rename is durable only once the folder's entry is on disk too.
-  const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir >= 0) {
-    const bool synced = ::fsync(dir) == 0;
-    const int error = errno;
-    ::close(dir);
-    // EINVAL: the file system cannot sync folders (some network and FUSE ones); nothing to do.
-    if (!synced && error != EINVAL) {
-      fail(path, "the output is in place but its folder could not be flushed to disk", error);
-    }
+    ::unlink(temporary.path.c_str());
+    fail(temporary.destination, "cannot move the finished output into place", error);
   }
 }
 
-void write_csv_table(const std::filesystem::path& path, const std::vector<std::string>& names,
-                     const Eigen::Ref<const Eigen::MatrixXd>& columns) {
+// The renames are durable only once the folder's entries are on disk too.
+void sync_folder(const std::filesystem::path& path) {
+  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
+  const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir < 0) return;
+  const bool synced = ::fsync(dir) == 0;
+  const int error = errno;
+  ::close(dir);
+  // EINVAL: the file system cannot sync folders (some network and FUSE ones); nothing to do.
+  if (!synced && error != EINVAL) {
+    fail(path, "the output is in place but its folder could not be flushed to disk", error);
+  }
+}
+
+}  // namespace
+
+int remove_stale_temporaries(const std::filesystem::path& destination) {
+  const std::filesystem::path folder =
+      destination.has_parent_path() ? destination.parent_path() : ".";
+  const std::string name = destination.filename().string();
+  int removed = 0;
+  std::error_code error;
+  for (std::filesystem::directory_iterator it(folder, error), end; !error && it != end;
+       it.increment(error)) {
+    const std::string entry = it->path().filename().string();
+    const pid_t owner = temporary_owner(entry, name);
+    if (owner == 0 || owner == ::getpid()) continue;
+    // ESRCH: no such process, so nobody will finish or remove this temporary. (EPERM means the
+    // process exists under another user: leave its file alone.)
+    if (::kill(owner, 0) != 0 && errno == ESRCH && ::unlink(it->path().c_str()) == 0) ++removed;
+  }
+  return removed;
+}
+
+void FileTransaction::add(std::filesystem::path path, std::string content) {
+  files_.emplace_back(std::move(path), std::move(content));
+}
+
+void FileTransaction::commit() {
+  std::vector<std::pair<std::filesystem::path, std::string>> files;
+  files.swap(files_);
+  std::vector<Temporary> temporaries;
+  try {
+    for (const auto& [path, content] : files) {
+      remove_stale_temporaries(path);
+      temporaries.push_back(write_temporary(path, content));
+    }
+  } catch (...) {
+    for (const Temporary& temporary : temporaries) ::unlink(temporary.path.c_str());
+    throw;
+  }
+  for (std::size_t i = 0; i < temporaries.size(); ++i) {
+    try {
+      move_into_place(temporaries[i]);
+    } catch (...) {
+      for (std::size_t j = i + 1; j < temporaries.size(); ++j) {
+        ::unlink(temporaries[j].path.c_str());
+      }
+      throw;
+    }
+  }
+  for (const Temporary& temporary : temporaries) sync_folder(temporary.destination);
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+  FileTransaction transaction;
+  transaction.add(path, std::string(content));
+  transaction.commit();
+}
+
+std::string csv_table_text(const std::vector<std::string>& names,
+                           const Eigen::Ref<const Eigen::MatrixXd>& columns) {
   if (static_cast<Eigen::Index>(names.size()) != columns.cols()) {
     throw ConfigError("write_csv_table: " + std::to_string(names.size()) + " names for " +
                       std::to_string(columns.cols()) + " columns; give one name per column");
@@ -131,10 +240,15 @@ void write_csv_table(const std::filesystem::path& path, const std::vector<std::s
     }
     out += '\n';
   }
-  write_file_atomically(path, out);
+  return out;
 }
 
-void write_recording_csv(const std::filesystem::path& path, const Recording& recording) {
+void write_csv_table(const std::filesystem::path& path, const std::vector<std::string>& names,
+                     const Eigen::Ref<const Eigen::MatrixXd>& columns) {
+  write_file_atomically(path, csv_table_text(names, columns));
+}
+
+std::string recording_csv_text(const Recording& recording) {
   const Eigen::Index n = recording.size();
   std::vector<std::string> names{"t_s"};
   std::vector<const Samples3*> blocks;
@@ -201,11 +315,17 @@ void write_recording_csv(const std::filesystem::path& path, const Recording& rec
     c += 3;
   }
   for (const ExtraColumn& column : recording.extra) table.col(c++) = column.values;
-  write_csv_table(path, names, table);
+  return csv_table_text(names, table);
 }
 
+void write_recording_csv(const std::filesystem::path& path, const Recording& recording) {
+  write_file_atomically(path, recording_csv_text(recording));
+}
+
+std::string json_text(const nlohmann::json& value) { return value.dump(2) + "\n"; }
+
 void write_json(const std::filesystem::path& path, const nlohmann::json& value) {
-  write_file_atomically(path, value.dump(2) + "\n");
+  write_file_atomically(path, json_text(value));
 }
 
 }  // namespace mova::io
