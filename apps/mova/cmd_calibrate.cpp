@@ -13,7 +13,7 @@
 #include "mova/calibration/accelerometer.hpp"
 #include "mova/core/error.hpp"
 #include "mova/io/reader.hpp"
-#include "mova/io/writer.hpp"
+#include "output_files.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -139,6 +139,11 @@ struct CalibrateCommand {
       };
     }
     o.validate();
+    OutputFiles outputs;
+    outputs.add_input(input.path);
+    if (gyro_path) outputs.add_input(*gyro_path);
+    outputs.add_output(json_path, "--json");
+    outputs.check();
     Recording rec = input.read();
     if (gyro_path) {
       io::ReadOptions ro = input.read_options();
@@ -155,7 +160,11 @@ struct CalibrateCommand {
               << (fd ? "finite-difference" : "exact") << " derivatives)\n";
     print_notes(rec);
     // A result that is not trustworthy is written for inspection, with its status and message.
-    write_json_if_requested(json_path, calibration_json(r, rec, gravity, elapsed_s));
+    outputs.stage_json(json_path, calibration_json(r, rec, gravity, elapsed_s),
+                       "the accelerometer values are far too large or too small for --gravity "
+                       "(check the unit, --acc-unit)",
+                       /*allow_non_finite=*/!r.ok());
+    outputs.commit();
     if (!r.ok()) throw CommandFailure(r.message);
   }
 };
@@ -215,6 +224,11 @@ struct ApplyCalibrationCommand {
   bool keep_gyro_bias = false;
 
   void run() const {
+    OutputFiles outputs;
+    outputs.add_input(calibration_path);
+    outputs.add_input(input.path);
+    outputs.add_output(output, "-o");
+    outputs.check();
     const CalibrationFile f = read_calibration(calibration_path);
     if (f.status != "ok") {
       throw ConfigError("the calibration in " + calibration_path.string() + " is '" + f.status +
@@ -224,7 +238,10 @@ struct ApplyCalibrationCommand {
     const Recording rec = input.read();
     const Recording out = apply_calibration(
         rec, f.calibration, keep_gyro_bias ? std::nullopt : std::optional(f.gyro_bias));
-    io::write_recording_csv(output, out);
+    outputs.stage_recording(output, out,
+                            "the calibration's D is nearly singular or its values are far too "
+                            "large for this recording");
+    outputs.commit();
     std::cout << "wrote " << output.string() << " (" << out.size()
               << " samples, accelerometer in m/s²" << (keep_gyro_bias ? "" : ", gyroscope bias removed")
               << ")\n";
@@ -256,7 +273,7 @@ void add_calibrate_command(CLI::App& app) {
   sub->add_flag("--from-identity", command->from_identity,
                 "start from D = I, b = 0 (Algorithm 1) instead of the ellipsoid fit of the poses");
   sub->add_option("--max-iterations", command->max_iterations, "Gauss-Newton iterations at most")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->callback([command] { command->run(); });
 
   auto apply = std::make_shared<ApplyCalibrationCommand>();

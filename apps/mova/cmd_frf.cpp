@@ -9,8 +9,8 @@
 #include "input_options.hpp"
 #include "mova/control/frf.hpp"
 #include "mova/core/error.hpp"
-#include "mova/io/writer.hpp"
 #include "mova/signal/welch.hpp"
+#include "output_files.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -30,6 +30,19 @@ Eigen::MatrixXd columns(const Recording& rec, const std::string& list, const cha
                            " (a balance recording has d1_Nm,d2_Nm / T1_Nm,T2_Nm / "
                            "phi1_rad,phi2_rad; a servo one d_V / u_V / phi_rad)");
     }
+    // Checked here, where the file and the column are known: the library sees only a matrix.
+    for (Eigen::Index k = 0; k < col->values.size(); ++k) {
+      if (std::isfinite(col->values(k))) continue;
+      Location where;
+      where.file = rec.provenance.source;
+      where.column_name = names[c];
+      where.sample = k;
+      throw InputError("non-finite value (" + number(col->values(k)) + ") at t = " +
+                           number(rec.t_s(k)) + " s in the " + role + " column '" + names[c] + "'",
+                       where,
+                       "the FRF needs every sample of d, T and phi: repair the value, or cut the "
+                       "recording before or after it");
+    }
     out.col(static_cast<Eigen::Index>(c)) = col->values;
   }
   return out;
@@ -48,7 +61,11 @@ struct FrfCommand {
 
   void run() const {
     if (!output) throw ConfigError("mova frf needs -o FRF.csv. Fix: add -o frf.csv");
-    require_writable({&output, &json_path});
+    OutputFiles outputs;
+    outputs.add_input(input.path);
+    outputs.add_output(output, "-o");
+    outputs.add_output(json_path, "--json");
+    outputs.check();
     const Recording rec = input.read();
     const Eigen::MatrixXd d = columns(rec, disturbance, "disturbance");
     const Eigen::MatrixXd T = columns(rec, controller_output, "output");
@@ -92,27 +109,47 @@ struct FrfCommand {
     const control::FrequencyResponse frf =
         control::estimate_frf(d, T, phi, fs, f, segment, options);
 
-    std::ostringstream csv;
-    csv << "f_hz";
+    std::vector<std::string> names{"f_hz"};
     const Eigen::Index n_out = T.cols(), n_in = phi.cols();
     for (Eigen::Index i = 0; i < n_out; ++i) {
       for (Eigen::Index j = 0; j < n_in; ++j) {
-        csv << ",H" << i + 1 << j + 1 << "_mag,H" << i + 1 << j + 1 << "_phase_deg";
+        const std::string h = "H" + std::to_string(i + 1) + std::to_string(j + 1);
+        names.push_back(h + "_mag");
+        names.push_back(h + "_phase_deg");
       }
     }
-    csv << ",condition\n";
-    csv.precision(10);
+    names.emplace_back("condition");
+    Eigen::MatrixXd table(frf.f_hz.size(), static_cast<Eigen::Index>(names.size()));
     for (Eigen::Index k = 0; k < frf.f_hz.size(); ++k) {
-      csv << frf.f_hz(k);
+      Eigen::Index c = 0;
+      table(k, c++) = frf.f_hz(k);
       for (Eigen::Index i = 0; i < n_out; ++i) {
         for (Eigen::Index j = 0; j < n_in; ++j) {
           const std::complex<double> h = frf.H[static_cast<std::size_t>(k)](i, j);
-          csv << "," << std::abs(h) << "," << std::arg(h) * 180.0 / 3.14159265358979323846;
+          table(k, c++) = std::abs(h);
+          table(k, c++) = std::arg(h) * 180.0 / 3.14159265358979323846;
         }
       }
-      csv << "," << frf.condition(k) << "\n";
+      table(k, c) = frf.condition(k);
     }
-    io::write_file_atomically(*output, csv.str());
+    // A singular S_dphi gives an infinite condition number: that column may say so.
+    std::vector<bool> finite(names.size(), true);
+    finite.back() = false;
+    const std::string cause =
+        "the disturbance does not excite every channel in the periods used (--skip, "
+        "--settle-after, --period), or the columns hold values that are too large";
+    outputs.stage_table(*output, names, table, cause, finite);
+    const double max_condition = frf.condition.maxCoeff();
+    outputs.stage_json(
+        json_path,
+        {{"input", input.path.string()},
+         {"output", output->string()},
+         {"frequencies", frf.f_hz.size()},
+         {"segments", frf.segments},
+         {"max_condition",
+          std::isfinite(max_condition) ? nlohmann::json(max_condition) : nlohmann::json(nullptr)}},
+        cause);
+    outputs.commit();
     std::cout << "wrote " << output->string() << ": FRF (T = -H phi) at " << frf.f_hz.size()
               << " excited frequencies " << fixed(frf.f_hz(0), 3) << "-"
               << fixed(frf.f_hz(frf.f_hz.size() - 1), 3) << " Hz from " << frf.segments
@@ -124,11 +161,6 @@ struct FrfCommand {
                 << "): the disturbance channels do not excite independently in the periods "
                    "used; keep periods from both experiments (--skip, --settle-after)\n";
     }
-    write_json_if_requested(json_path, {{"input", input.path.string()},
-                                        {"output", output->string()},
-                                        {"frequencies", frf.f_hz.size()},
-                                        {"segments", frf.segments},
-                                        {"max_condition", frf.condition.maxCoeff()}});
   }
 };
 
@@ -151,9 +183,9 @@ void add_frf_command(CLI::App& app) {
   sub->add_option("--period", command->period_s,
                   "[s] period of the multisine; Welch segments are one period (balance: 20, "
                   "servo: 5)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--skip", command->skip_s, "[s] leading transient to leave out")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--settle-after", command->settle_after_s,
                   "[s] times at which the excitation changes (a balance recording: 40, where d2 "
                   "changes sign); the period after each is left out")

@@ -20,9 +20,9 @@
 #include "command.hpp"
 #include "mova/core/error.hpp"
 #include "mova/io/reader.hpp"
-#include "mova/io/writer.hpp"
 #include "mova/sysid/inverse_dynamics.hpp"
 #include "mova/sysid/model.hpp"
+#include "output_files.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -172,7 +172,7 @@ Recording slice(const Recording& rec, Index from, Index to) {
 
 // The validation file's rows with <output>_sim and <output>_pred (when given) added; columns of
 // those names from an earlier run are replaced.
-void write_responses(const std::filesystem::path& path, const Table& t,
+void stage_responses(OutputFiles& files, const std::filesystem::path& path, const Table& t,
                      const std::vector<std::string>& outputs, const MatrixXd& sim,
                      const MatrixXd* pred) {
   Recording rec = slice(t.rec, t.from, t.to);
@@ -189,7 +189,9 @@ void write_responses(const std::filesystem::path& path, const Table& t,
     rec.extra.push_back({outputs[i] + "_sim", sim.col(c)});
     if (pred != nullptr) rec.extra.push_back({outputs[i] + "_pred", pred->col(c)});
   }
-  io::write_recording_csv(path, rec);
+  // Rows before init are the measured outputs, the rest the model's: all finite unless the
+  // model diverged (which the commands refuse before this).
+  files.stage_recording(path, rec, "the model is unstable on these data", added);
 }
 
 // RMSE and FIT over rows [init, N) of a response that stayed finite.
@@ -200,9 +202,12 @@ sysid::FitMetrics response_metrics(const MatrixXd& measured, const sysid::ModelR
   return sysid::fit_metrics(truth, estimate);
 }
 
+// A metric that is undefined (the FIT of a constant output) is null.
 nlohmann::json numbers(const Eigen::VectorXd& v) {
   nlohmann::json out = nlohmann::json::array();
-  for (Index i = 0; i < v.size(); ++i) out.push_back(v(i));
+  for (Index i = 0; i < v.size(); ++i) {
+    out.push_back(std::isfinite(v(i)) ? nlohmann::json(v(i)) : nlohmann::json(nullptr));
+  }
   return out;
 }
 
@@ -224,23 +229,6 @@ void require_distinct_columns(const std::vector<std::string>& inputs,
 }
 
 // The files a command writes must differ from one another and from the files it reads.
-void require_distinct_paths(std::initializer_list<const std::optional<std::filesystem::path>*> out,
-                            const std::vector<std::filesystem::path>& read) {
-  std::vector<std::filesystem::path> seen;
-  for (const std::filesystem::path& p : read) seen.push_back(std::filesystem::weakly_canonical(p));
-  const std::size_t inputs = seen.size();
-  for (const auto* p : out) {
-    if (!p->has_value()) continue;
-    const std::filesystem::path canonical = std::filesystem::weakly_canonical(**p);
-    for (std::size_t i = 0; i < seen.size(); ++i)
-      if (seen[i] == canonical)
-        throw ConfigError((*p)->string() + " is named twice (" +
-                          (i < inputs ? "as an input and as an output" : "for two outputs") +
-                          "): one would overwrite the other. Fix: give each output its own file");
-    seen.push_back(canonical);
-  }
-}
-
 std::string divergence_message(const Table& t, const sysid::ModelResponse& sim,
                                const std::string& wrote) {
   return "the free-run simulation diverged: the simulated output stopped being finite at "
@@ -340,12 +328,12 @@ struct IdentifyCommand {
                         " samples of history the orders need. Fix: use --init " +
                         std::to_string(std::max<Index>(o.orders.max_lag(), 50)));
     }
-    require_writable({&json_path, &sim_path});
-    {
-      std::vector<std::filesystem::path> read = train;
-      if (validate) read.push_back(*validate);
-      require_distinct_paths({&json_path, &sim_path}, read);
-    }
+    OutputFiles destinations;
+    for (const std::filesystem::path& path : train) destinations.add_input(path);
+    if (validate) destinations.add_input(*validate);
+    destinations.add_output(json_path, "--json");
+    destinations.add_output(sim_path, "-o");
+    destinations.check();
     const RowRange train_range = parse_rows(train_rows, "--train-rows");
     const RowRange validate_range = parse_rows(validate_rows, "--validate-rows");
 
@@ -453,17 +441,25 @@ struct IdentifyCommand {
       warn_clamped(*sim, simulated);
     }
 
-    write_json_if_requested(json_path, out);
-    std::cout << "wrote " << json_path->string() << "\n";
+    const std::string cause =
+        "the training data do not determine the model (too little excitation for these orders "
+        "and basis: --na, --nb, --M)";
+    destinations.stage_json(json_path, out, cause);
     if (sim && sim->diverged_at >= 0) {
+      // The model is kept for inspection; the diverged simulation is not written.
+      destinations.commit();
+      std::cout << "wrote " << json_path->string() << "\n";
       throw CommandFailure(divergence_message(
           *val, *sim,
           "; " + json_path->string() + " has the model, with null free-run metrics" +
               (sim_path ? std::string(", and ") + sim_path->string() + " was not written"
                         : std::string())));
     }
+    if (sim_path)
+      stage_responses(destinations, *sim_path, *val, output_names, sim->output, &pred->output);
+    destinations.commit();
+    std::cout << "wrote " << json_path->string() << "\n";
     if (sim_path) {
-      write_responses(*sim_path, *val, output_names, sim->output, &pred->output);
       std::cout << "wrote " << sim_path->string() << ": the validation rows with the columns "
                 << joined(output_names) << " simulated (_sim) and predicted one step (_pred)\n";
     }
@@ -534,8 +530,12 @@ struct SimulateModelCommand {
     if (!output) {
       throw ConfigError("mova simulate-model needs -o OUT.csv. Fix: add -o simulated.csv");
     }
-    require_writable({&output, &json_path});
-    require_distinct_paths({&output, &json_path}, {model_path, data_path});
+    OutputFiles destinations;
+    destinations.add_input(model_path);
+    destinations.add_input(data_path);
+    destinations.add_output(output, "-o");
+    destinations.add_output(json_path, "--json");
+    destinations.check();
     const RowRange range = parse_rows(rows, "--rows");
     const nlohmann::json j = read_model_json(model_path);
     sysid::IdentifiedModel model;
@@ -586,7 +586,8 @@ struct SimulateModelCommand {
       out["rmse"] = nullptr;
       out["fit"] = nullptr;
       out["diverged_at"] = sim.diverged_at;
-      write_json_if_requested(json_path, out);
+      destinations.stage_json(json_path, out, "the model is unstable on these data");
+      destinations.commit();
       throw CommandFailure(divergence_message(
           t, sim,
           std::string("; ") + output->string() + " was not written" +
@@ -602,10 +603,11 @@ struct SimulateModelCommand {
                 << " samples had a latent variable clamped to the basis domain\n";
     }
     warn_clamped(sim, simulated);
-    write_responses(*output, t, model.output_names, sim.output, nullptr);
+    stage_responses(destinations, *output, t, model.output_names, sim.output, nullptr);
+    destinations.stage_json(json_path, out, "the model is unstable on these data");
+    destinations.commit();
     std::cout << "wrote " << output->string() << ": the rows with " << joined(model.output_names)
               << " simulated (_sim)\n";
-    write_json_if_requested(json_path, out);
   }
 };
 
@@ -636,27 +638,27 @@ void add_identify_command(CLI::App& app) {
   sub->add_option("--output", command->outputs, "output columns y, comma separated")->required();
   sub->add_option("--na", command->na, "past outputs in phi")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--nb", command->nb, "input lags in phi")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--nk", command->nk, "delay of the first input lag")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--latent-lags", command->latent_lags,
                   "lags of outputs and inputs in gamma, capped by na and nb (see below)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--M", command->functions, "basis functions per latent variable")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--basis", command->basis, "laplace, fourier or none (none: the ARX model)");
   sub->add_option("--init", command->init,
                   "validation samples that initialise the free run (measured outputs), left "
                   "out of the metrics; >= the orders' history")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--domain-scale", command->domain_scale,
                   "half-width of the basis domain per latent variable, times its largest "
                   "deviation from the mean in the training data (>= 1; 1.2-1.5)");
   sub->add_option("--sweeps", command->sweeps, "coordinate-descent passes over Z per sample")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--train-rows", command->train_rows,
                   "FROM:TO, 0-based data rows [FROM, TO) of every training file (Silverbox: "
                   "40650:105712)");
@@ -666,7 +668,7 @@ void add_identify_command(CLI::App& app) {
   sub->add_option("--rate", command->rate_hz,
                   "[Hz] sample rate of files without a time column (only for the -o file's t_s; "
                   "default: the row number)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--json", command->json_path, "the model and its validation (.json)")->required();
   sub->add_option("-o,--simulated", command->sim_path,
                   "the validation rows plus <output>_sim (free run) and <output>_pred (one "
@@ -689,11 +691,11 @@ void add_identify_command(CLI::App& app) {
   s->add_option("--init", sim->init,
                 "samples that initialise the free run (measured outputs), left out of the "
                 "metrics")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   s->add_option("--rows", sim->rows, "FROM:TO, 0-based data rows [FROM, TO) to use");
   s->add_option("--rate", sim->rate_hz,
                 "[Hz] sample rate of a file without a time column (only for the -o file's t_s)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   s->callback([sim] { sim->run(); });
 }
 

@@ -6,6 +6,7 @@
 #include "input_options.hpp"
 #include "mova/core/stationary.hpp"
 #include "mova/io/timing.hpp"
+#include "output_files.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -19,6 +20,10 @@ struct InfoCommand {
     // Gaps are listed, not refused: saying where they are is the point of `info`.
     InputOptions lenient = input;
     lenient.allow_gaps = true;
+    OutputFiles outputs;
+    outputs.add_input(input.path);
+    outputs.add_output(json_path, "--json");
+    outputs.check();
     const Recording rec = lenient.read();
     const io::TimingReport timing = io::analyse_timing(rec);
 
@@ -104,7 +109,9 @@ struct InfoCommand {
     }
     out["stationary"] = segments_json;
     print_notes(rec);
-    write_json_if_requested(json_path, out);
+    outputs.stage_json(json_path, out,
+                       "the time stamps or the rate (--rate) give no finite sample period");
+    outputs.commit();
   }
 };
 

@@ -7,6 +7,7 @@
 #include "mova/core/error.hpp"
 #include "mova/io/reader.hpp"
 #include "mova/joint/joint_centre.hpp"
+#include "output_files.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -46,6 +47,11 @@ struct JointCommand {
     joint::JointDataOptions d_opt;
     d_opt.threshold_rad_s = threshold;
     d_opt.orientations = o.method == joint::JointMethod::kLeastSquares;
+    OutputFiles outputs;
+    outputs.add_input(input.path);
+    if (second_path) outputs.add_input(*second_path);
+    outputs.add_output(json_path, "--json");
+    outputs.check();
     const Recording rec = second_path
                               ? joint::merge_sensors(input.read(),
                                                      io::read_recording(*second_path,
@@ -111,7 +117,12 @@ struct JointCommand {
       out["start_costs"] = r.start_costs;
       out["other_minima"] = other_minima;
       out["notes"] = rec.provenance.notes;
-      write_json_if_requested(json_path, out);
+      // A result that did not converge is written for inspection, whatever its numbers.
+      outputs.stage_json(json_path, out,
+                         "the gyroscope or accelerometer values are far too large (check the "
+                         "units, --acc-unit/--gyr-unit)",
+                         /*allow_non_finite=*/!r.converged);
+      outputs.commit();
     }
     if (!r.converged)
       throw CommandFailure("the solver did not converge in " + std::to_string(r.iterations) +
@@ -136,9 +147,9 @@ void add_joint_command(CLI::App& app) {
       ->check(CLI::IsMember({"ls", "ss", "sa", "irls"}));
   sub->add_option("--threshold", command->threshold,
                   "[rad/s] keep samples where a gyroscope turns faster (default 1.2)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--starts", command->starts, "random starts, the best kept (default 5)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--seed", command->seed, "seed of the random starts");
   sub->add_option("--second", command->second_path,
                   "sensor 2 from this file (one sensor per file): interpolated onto REC's time "

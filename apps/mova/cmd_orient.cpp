@@ -7,8 +7,8 @@
 #include "command.hpp"
 #include "input_options.hpp"
 #include "mova/core/error.hpp"
-#include "mova/io/writer.hpp"
 #include "mova/orientation/estimate.hpp"
+#include "output_files.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -50,6 +50,11 @@ struct OrientCommand {
 
   void run() const {
     const OrientationOptions o = options();
+    OutputFiles outputs;
+    outputs.add_input(input.path);
+    outputs.add_output(output, "-o");
+    outputs.add_output(json_path, "--json");
+    outputs.check();
     const Recording rec = input.read();
     if (imu < 1 || imu > rec.imus.size()) {
       throw ConfigError("--imu " + std::to_string(imu) + " but the recording has " +
@@ -64,13 +69,10 @@ struct OrientCommand {
     Eigen::MatrixXd table(r.q_ns.rows(), 5);
     table.col(0) = r.t_s;
     table.rightCols<4>() = r.q_ns;
-    io::write_csv_table(output, {"t_s", "qw", "qx", "qy", "qz"}, table);
-    std::cout << r.brief_report();
-    std::cout << "wrote " << output.string() << " (" << r.q_ns.rows() << " rows, q rotates sensor "
-              << "coordinates into " << to_string(o.frame) << ") in " << fixed(elapsed_s, 3)
-              << " s\n";
-    print_notes(rec);
-
+    const std::string cause =
+        "the sample period is too small or too large for the filter (the rate, --rate, or the "
+        "time stamps), or a tuning value (--param) is extreme";
+    outputs.stage_table(output, {"t_s", "qw", "qx", "qy", "qz"}, table, cause);
     if (json_path) {
       nlohmann::json out;
       out["file"] = rec.provenance.source;
@@ -100,8 +102,14 @@ struct OrientCommand {
       out["warnings"] = r.warnings;
       out["notes"] = rec.provenance.notes;
       out["elapsed_s"] = elapsed_s;
-      write_json_if_requested(json_path, out);
+      outputs.stage_json(json_path, out, cause);
     }
+    outputs.commit();
+    std::cout << r.brief_report();
+    std::cout << "wrote " << output.string() << " (" << r.q_ns.rows() << " rows, q rotates sensor "
+              << "coordinates into " << to_string(o.frame) << ") in " << fixed(elapsed_s, 3)
+              << " s\n";
+    print_notes(rec);
   }
 };
 

@@ -5,7 +5,7 @@
 #include "command.hpp"
 #include "input_options.hpp"
 #include "mova/io/timing.hpp"
-#include "mova/io/writer.hpp"
+#include "output_files.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -17,8 +17,14 @@ struct ResampleCommand {
 
   void run() {
     input.resample = true;
+    OutputFiles outputs;
+    outputs.add_input(input.path);
+    outputs.add_output(output, "-o");
+    outputs.check();
     const Recording rec = input.read();
-    io::write_recording_csv(output, rec);
+    outputs.stage_recording(output, rec,
+                            "the rate (--rate) is too high or too low for the time stamps");
+    outputs.commit();
     std::cout << "wrote " << output.string() << ": " << rec.size() << " samples at "
               << fixed(rec.nominal_rate_hz, 3) << " Hz (" << fixed(rec.duration_s(), 3) << " s)\n";
     print_notes(rec);

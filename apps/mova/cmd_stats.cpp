@@ -11,6 +11,7 @@
 #include "mova/core/stationary.hpp"
 #include "mova/core/statistics.hpp"
 #include "mova/io/timing.hpp"
+#include "output_files.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -38,6 +39,10 @@ struct StatsCommand {
   std::optional<std::filesystem::path> json_path;
 
   void run() const {
+    OutputFiles outputs;
+    outputs.add_input(input.path);
+    outputs.add_output(json_path, "--json");
+    outputs.check();
     Recording rec = input.read();
     const SampleRange range = time_range(rec, from_s, to_s, 2);
     nlohmann::json out;
@@ -64,7 +69,10 @@ struct StatsCommand {
     if (allan) out["allan"] = allan_json(rec, range);
     out["notes"] = rec.provenance.notes;
     print_notes(rec);
-    write_json_if_requested(json_path, out);
+    outputs.stage_json(json_path, out,
+                       "the samples or time stamps are too large or too small for the sums "
+                       "(check the units, --acc-unit/--gyr-unit, and the rate, --rate)");
+    outputs.commit();
   }
 
   // Gyroscope bias (3.30) over the longest stationary segment inside the range.
@@ -134,8 +142,8 @@ void add_stats_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "stats", "Per-axis mean, variance and covariance, gyroscope bias, Allan deviation");
   command->input.add_to(sub);
-  sub->add_option("--from", command->from_s, "[s] first time stamp to use");
-  sub->add_option("--to", command->to_s, "[s] last time stamp to use");
+  sub->add_option("--from", command->from_s, "[s] first time stamp to use")->check(finite_number());
+  sub->add_option("--to", command->to_s, "[s] last time stamp to use")->check(finite_number());
   sub->add_flag("--allan", command->allan,
                 "also compute the overlapping Allan deviation per axis, with noise density, "
                 "bias instability and rate random walk");

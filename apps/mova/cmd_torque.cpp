@@ -2,14 +2,16 @@
 // two IMUs (Paper III (7.13)–(7.15)).
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include "command.hpp"
 #include "input_options.hpp"
 #include "mova/core/error.hpp"
-#include "mova/io/writer.hpp"
 #include "mova/sysid/balance_torque.hpp"
+#include "output_files.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -28,7 +30,11 @@ struct TorqueCommand {
 
   void run() const {
     if (!output) throw ConfigError("mova torque needs -o OUT.csv. Fix: add -o torques.csv");
-    require_writable({&output, &json_path});
+    OutputFiles outputs;
+    outputs.add_input(input.path);
+    outputs.add_output(output, "-o");
+    outputs.add_output(json_path, "--json");
+    outputs.check();
     sysid::BalanceTorqueOptions o;
     o.body = biomech::winter_double_pendulum(mass_kg, height_m);
     o.solver = {lambda, window, overlap};
@@ -46,15 +52,19 @@ struct TorqueCommand {
     for (int c = 0; c < 4; ++c) rec.extra.push_back({names[c], r.states.col(c)});
     rec.extra.push_back({"T1_hat_Nm", r.estimate.torque.col(0)});
     rec.extra.push_back({"T2_hat_Nm", r.estimate.torque.col(1)});
-    io::write_recording_csv(*output, rec);
+    const std::string cause =
+        "the regularisation (--lambda) is too large or too small for the data, or the time "
+        "stamps are too far apart (resample first: mova resample REC --rate HZ -o OUT.csv)";
+    outputs.stage_recording(*output, rec, cause, {std::begin(names), std::end(names)});
 
-    std::cout << "wrote " << output->string() << ": " << rec.size() << " samples, Ts "
-              << fixed(r.sample_time_s, 4) << " s, lambda " << lambda << ", "
-              << (window == 0
-                      ? std::string("one problem over the whole record")
-                      : std::to_string(r.estimate.windows) + " windows of " +
-                            std::to_string(window) + " (overlap " + std::to_string(overlap) + ")")
-              << "\n  model residual rms " << r.estimate.model_residual_rms << "\n";
+    std::ostringstream report;
+    report << "wrote " << output->string() << ": " << rec.size() << " samples, Ts "
+           << fixed(r.sample_time_s, 4) << " s, lambda " << lambda << ", "
+           << (window == 0
+                   ? std::string("one problem over the whole record")
+                   : std::to_string(r.estimate.windows) + " windows of " + std::to_string(window) +
+                         " (overlap " + std::to_string(overlap) + ")")
+           << "\n  model residual rms " << number(r.estimate.model_residual_rms) << "\n";
     nlohmann::json out = {{"input", input.path.string()},
                           {"output", output->string()},
                           {"samples", rec.size()},
@@ -75,26 +85,34 @@ struct TorqueCommand {
       Eigen::MatrixXd truth(n, 2);
       truth << t1->values.head(n), t2->values.head(n);
       const sysid::FitMetrics fit = sysid::fit_metrics(truth, r.estimate.torque.topRows(n));
-      std::cout << "  against the true torques: RMSE ankle " << fixed(fit.rmse(0), 2) << " Nm, hip "
-                << fixed(fit.rmse(1), 2) << " Nm; FIT " << fixed(fit.fit_pct(0), 1) << " %, "
-                << fixed(fit.fit_pct(1), 1) << " %\n";
+      report << "  against the true torques: RMSE ankle " << fixed(fit.rmse(0), 2) << " Nm, hip "
+             << fixed(fit.rmse(1), 2) << " Nm; FIT " << fixed(fit.fit_pct(0), 1) << " %, "
+             << fixed(fit.fit_pct(1), 1) << " %\n";
       out["torque_rmse_Nm"] = {fit.rmse(0), fit.rmse(1)};
       out["torque_fit_pct"] = {fit.fit_pct(0), fit.fit_pct(1)};
       const char* truth_names[] = {"phi1_rad", "phi2_rad", "dphi1_rad_s", "dphi2_rad_s"};
+      // A truth column that is missing has no error: null in the JSON, "-" on the terminal.
       nlohmann::json state_rmse = nlohmann::json::array();
+      std::array<std::string, 4> shown;
       for (int c = 0; c < 4; ++c) {
         const ExtraColumn* col = rec.find_extra(truth_names[c]);
-        state_rmse.push_back(col ? std::sqrt((col->values - r.states.col(c)).squaredNorm() /
-                                             static_cast<double>(rec.size()))
-                                 : std::nan(""));
+        if (col == nullptr) {
+          state_rmse.push_back(nullptr);
+          shown[static_cast<std::size_t>(c)] = "-";
+          continue;
+        }
+        const double rmse = std::sqrt((col->values - r.states.col(c)).squaredNorm() /
+                                      static_cast<double>(rec.size()));
+        state_rmse.push_back(rmse);
+        shown[static_cast<std::size_t>(c)] = fixed(c < 2 ? rmse * 57.29578 : rmse, c < 2 ? 3 : 4);
       }
       out["state_rmse"] = state_rmse;
-      std::cout << "  state RMSE: phi " << fixed(state_rmse[0].get<double>() * 57.29578, 3) << ", "
-                << fixed(state_rmse[1].get<double>() * 57.29578, 3) << " deg; dphi "
-                << fixed(state_rmse[2].get<double>(), 4) << ", "
-                << fixed(state_rmse[3].get<double>(), 4) << " rad/s\n";
+      report << "  state RMSE: phi " << shown[0] << ", " << shown[1] << " deg; dphi " << shown[2]
+             << ", " << shown[3] << " rad/s\n";
     }
-    write_json_if_requested(json_path, out);
+    outputs.stage_json(json_path, out, cause);
+    outputs.commit();
+    std::cout << report.str();
   }
 };
 
@@ -111,21 +129,21 @@ void add_torque_command(CLI::App& app) {
                   "the recording plus phi*_hat, dphi*_hat and T*_hat_Nm columns (.csv)");
   sub->add_option("--json", command->json_path, "a summary (model, errors against the truth)");
   sub->add_option("--lambda", command->lambda, "smoothing of (7.14) (Paper III: 1e-4)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--window", command->window,
                   "samples per window; 0 solves the whole record at once (Paper III: 1000)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--overlap", command->overlap,
                   "overlap of windows [samples], >= 1 (Paper III: 50)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--acc-variance", command->acc_variance,
                   "[m^2/s^4] accelerometer variance the orientation filter assumes: sensor noise "
                   "plus the segment's own acceleration")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--mass", command->mass_kg, "[kg] body mass for Winter's segment table")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--height", command->height_m, "[m] body height for Winter's segment table")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->callback([command] { command->run(); });
 }
 

@@ -13,8 +13,8 @@
 #include "command.hpp"
 #include "input_options.hpp"
 #include "mova/core/error.hpp"
-#include "mova/io/writer.hpp"
 #include "mova/tremor/analysis.hpp"
+#include "output_files.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -188,8 +188,14 @@ nlohmann::json analysis_json(const Recording& rec, const TremorAnalysis& a) {
   return out;
 }
 
+// Why a tremor result could hold non-finite numbers.
+constexpr const char* kTremorCause =
+    "the sample rate (--rate) or the sensor values are far outside a phone's (check the units, "
+    "--acc-unit/--gyr-unit)";
+
 // One row per sample of every analysed cycle: the tremor signal for plotting.
-void write_signal_csv(const std::filesystem::path& path, const TremorAnalysis& a) {
+void stage_signal_csv(OutputFiles& outputs, const std::filesystem::path& path,
+                      const TremorAnalysis& a) {
   Eigen::Index rows = 0;
   for (const auto& s : a.signals) rows += s.signal.t_s.size();
   Eigen::MatrixXd table(rows, 9);
@@ -204,10 +210,11 @@ void write_signal_csv(const std::filesystem::path& path, const TremorAnalysis& a
           held ? 1e3 * s.amplitude_rms_m(k - s.held_offset) : std::nan(""), ts.v_v.row(k).norm();
     }
   }
-  io::write_csv_table(path,
+  // amplitude_rms_mm is NaN outside the held part of a cycle.
+  outputs.stage_table(path,
                       {"t_s", "cycle", "hand", "held", "tremor_x_mm", "tremor_y_mm", "amplitude_mm",
                        "amplitude_rms_mm", "voluntary_speed_m_s"},
-                      table);
+                      table, kTremorCause, {true, true, true, true, true, true, true, false, true});
 }
 
 struct TremorCommand {
@@ -223,6 +230,11 @@ struct TremorCommand {
           "mova tremor compare A B …)");
     }
     const TremorOptions options = flags.options(input.rate_hz);
+    OutputFiles outputs;
+    outputs.add_input(input.path);
+    outputs.add_output(json_path, "--json");
+    outputs.add_output(signal_path, "-o");
+    outputs.check();
     const Recording rec = input.read();
     const auto start = std::chrono::steady_clock::now();
     const TremorAnalysis a = tremor::analyse_tremor(rec, options);
@@ -232,15 +244,17 @@ struct TremorCommand {
     print_notes(rec);
     nlohmann::json out = analysis_json(rec, a);
     out["elapsed_s"] = elapsed_s;
-    write_json_if_requested(json_path, out);
+    outputs.stage_json(json_path, out, kTremorCause);
     const bool gyroscope_used = a.spectral.axes.size() == 6;
     if (!a.time_domain && gyroscope_used) {
+      outputs.commit();  // the spectra, for inspection
       throw CommandFailure(
           "no movement cycle could be analysed in the time domain (see the "
           "warnings above; the spectra are in the JSON)");
     }
+    if (signal_path && a.time_domain) stage_signal_csv(outputs, *signal_path, a);
+    outputs.commit();
     if (signal_path && a.time_domain) {
-      write_signal_csv(*signal_path, a);
       std::cout << "wrote " << signal_path->string() << "\n";
     } else if (signal_path) {
       std::cout << "no tremor signal written to " << signal_path->string()
@@ -280,6 +294,10 @@ struct CompareCommand {
     }
     const std::vector<std::string> names = label_list();
     TremorOptions options = flags.options(input.rate_hz);
+    OutputFiles outputs;
+    for (const auto& path : paths) outputs.add_input(path);
+    outputs.add_output(json_path, "--json");
+    outputs.check();
     std::vector<Recording> recordings;
     for (std::size_t i = 0; i < paths.size(); ++i) {
       InputOptions in = input;
@@ -402,7 +420,8 @@ struct CompareCommand {
     if (!warnings.empty()) {
       std::cout << "\n" << warnings.size() << " warning(s); see mova tremor FILE for each\n";
     }
-    write_json_if_requested(json_path, out);
+    outputs.stage_json(json_path, out, kTremorCause);
+    outputs.commit();
   }
 };
 
@@ -436,7 +455,7 @@ void add_tremor_command(CLI::App& app) {
   cmp->add_option("--labels", compare->labels,
                   "one label per recording, comma-separated (default: the file names)");
   cmp->add_option("--rate", compare->input.rate_hz, "[Hz] resample every recording onto this rate")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   compare->input.allow_gaps = true;
   compare->flags.add_to(cmp, false);
   cmp->add_option("--json", compare->json_path, "write the comparison as JSON to this file");

@@ -4,13 +4,7 @@
 // exit code 2.
 
 #include <CLI/CLI.hpp>
-#include <filesystem>
-#include <initializer_list>
-#include <optional>
 #include <stdexcept>
-#include <string>
-
-#include <nlohmann/json_fwd.hpp>
 
 namespace mova::cli {
 
@@ -40,13 +34,5 @@ void add_joint_command(CLI::App& app);
 void add_torque_command(CLI::App& app);
 void add_frf_command(CLI::App& app);
 void add_identify_command(CLI::App& app);  ///< identify and simulate-model
-
-/// Throws ConfigError unless each given path's folder exists and can be written: checked
-/// before a command writes its first file, so that a bad second path leaves no first file.
-void require_writable(std::initializer_list<const std::optional<std::filesystem::path>*> paths);
-
-/// Writes `result` to `path` (atomically) when a path was given.
-void write_json_if_requested(const std::optional<std::filesystem::path>& path,
-                             const nlohmann::json& result);
 
 }  // namespace mova::cli
