@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "mova/core/error.hpp"
+#include "report.hpp"
 
 namespace mova::cli {
 
@@ -18,7 +19,7 @@ void InputOptions::add_to(CLI::App* command, bool with_allow_gaps_flag, bool wit
       ->add_option("--rate", rate_hz,
                    "[Hz] sample rate of a file without a time column; with resampling, the "
                    "rate of the regular grid")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   command->add_option("--acc-unit", acc_unit,
                       "unit of the accelerometer columns (overrides "
                       "the header): m_s2, g, counts");
@@ -29,6 +30,10 @@ void InputOptions::add_to(CLI::App* command, bool with_allow_gaps_flag, bool wit
   command->add_option("--column", renames,
                       "rename a file column before recognition, FILE_NAME=mova_name "
                       "(e.g. --column AccX=acc_x_g); repeatable");
+  command->add_option("--max-decompressed-bytes", limits.max_decompressed_bytes,
+                      "the most a .gz file may inflate to (default 2 GiB = 2147483648)");
+  command->add_option("--max-cell-bytes", limits.max_cell_bytes,
+                      "the longest cell of a data line (default 1 MiB = 1048576)");
   if (with_resample_flag) {
     command->add_flag("--resample", resample,
                       "interpolate linearly onto a regular grid t0 + k/fs, fs = --rate or the "
@@ -48,6 +53,8 @@ io::ReadOptions InputOptions::read_options() const {
   options.mag_unit = mag_unit;
   options.allow_gaps = allow_gaps;
   options.resample = resample;
+  options.max_decompressed_bytes = limits.max_decompressed_bytes;
+  options.max_cell_bytes = limits.max_cell_bytes;
   for (const auto& rename : renames) {
     const auto eq = rename.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == rename.size()) {

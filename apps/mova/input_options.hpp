@@ -20,6 +20,7 @@ struct InputOptions {
   std::vector<std::string> renames;  // "FILE_COLUMN=mova_name"
   bool allow_gaps = false;
   bool resample = false;
+  io::ReadOptions limits;  // only max_decompressed_bytes and max_cell_bytes are set from flags
 
   /// Adds the positional REC and the reading options to `command`; `--resample` unless the
   /// command always resamples.

@@ -1,13 +1,13 @@
 #include "report.hpp"
 
-#include <unistd.h>
-
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "command.hpp"
 #include "mova/core/error.hpp"
-#include "mova/io/writer.hpp"
 
 namespace mova::cli {
 
@@ -72,23 +72,51 @@ std::string fixed(double value, int digits) {
   return buffer;
 }
 
-void require_writable(std::initializer_list<const std::optional<std::filesystem::path>*> paths) {
-  for (const auto* path : paths) {
-    if (path == nullptr || !path->has_value()) continue;
-    const std::filesystem::path folder =
-        (*path)->has_parent_path() ? (*path)->parent_path() : std::filesystem::path(".");
-    std::error_code error;
-    if (!std::filesystem::is_directory(folder, error) || ::access(folder.c_str(), W_OK) != 0) {
-      throw ConfigError("cannot write '" + (*path)->string() + "': the folder '" + folder.string() +
-                        "' does not exist or is not writable. Fix: create it "
-                        "or choose another path");
-    }
-  }
+std::string number(double value) {
+  if (std::isnan(value)) return "nan";  // printf writes "-nan" for some NaNs
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
 }
 
-void write_json_if_requested(const std::optional<std::filesystem::path>& path,
-                             const nlohmann::json& result) {
-  if (path) io::write_json(*path, result);
+std::string shortened(const std::string& text) {
+  constexpr std::size_t kShown = 40;
+  if (text.size() <= kShown) return text;
+  std::size_t cut = kShown;
+  // Do not cut a UTF-8 sequence in two.
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return text.substr(0, cut) + "… (" + std::to_string(text.size()) + " bytes)";
+}
+
+namespace {
+
+// A CLI11 check: `accept(value)` for a finite number, `requirement` in the message otherwise.
+CLI::Validator number_check(const std::string& name, const std::string& requirement,
+                            bool (*accept)(double)) {
+  return CLI::Validator(
+      [requirement, accept](std::string& input) -> std::string {
+        const char* begin = input.c_str();
+        char* end = nullptr;
+        const double value = std::strtod(begin, &end);
+        const bool parsed = end != begin && *end == '\0';  // an underflow reads as 0 or subnormal
+        if (parsed && std::isfinite(value) && accept(value)) return {};
+        return "'" + shortened(input) + "' is not " + requirement;
+      },
+      name);
+}
+
+}  // namespace
+
+CLI::Validator finite_number() {
+  return number_check("NUMBER", "a finite number", [](double) { return true; });
+}
+
+CLI::Validator positive_number() {
+  return number_check("POSITIVE", "a finite number > 0", [](double v) { return v > 0.0; });
+}
+
+CLI::Validator non_negative_number() {
+  return number_check("NONNEGATIVE", "a finite number >= 0", [](double v) { return v >= 0.0; });
 }
 
 }  // namespace mova::cli

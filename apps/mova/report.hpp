@@ -1,6 +1,7 @@
 #pragma once
 // Small helpers shared by the commands: JSON conversion of Eigen values and terminal formatting.
 
+#include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -45,6 +46,19 @@ template <typename Derived>
 
 /// Every line of `text` prefixed with `prefix` (for the multi-line brief_report()s).
 [[nodiscard]] std::string indent(const std::string& text, const std::string& prefix = "  ");
+
+/// A number for a message: six significant digits, %g style ("0.1", "1e+300", "1e-07", "nan");
+/// never an integer conversion that could overflow.
+[[nodiscard]] std::string number(double value);
+
+/// A message's echo of a value the user gave: at most 40 characters, then "… (N bytes)".
+[[nodiscard]] std::string shortened(const std::string& text);
+
+/// Option checks for CLI11 that accept only finite numbers and say so in a short message (CLI11's
+/// own ranges print the limits of a double with 309 digits and let "nan" through).
+[[nodiscard]] CLI::Validator finite_number();
+[[nodiscard]] CLI::Validator positive_number();      ///< finite and > 0
+[[nodiscard]] CLI::Validator non_negative_number();  ///< finite and >= 0
 
 /// Fixed-point formatting with `digits` after the point.
 [[nodiscard]] std::string fixed(double value, int digits);
