@@ -5,6 +5,8 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <string_view>
+#include <unordered_map>
 
 #include "mova/core/error.hpp"
 #include "mova/core/frames.hpp"
@@ -68,10 +70,9 @@ std::string known_units(ColumnKind kind) {
   return "uT, nT, gauss, au";
 }
 
-// The CLI option and the ReadOptions member that state a sensor's unit.
+// The ReadOptions member that states a sensor's unit (each front-end names it its own way).
 std::string unit_option(ColumnKind kind) {
-  const std::string word(sensor_word(kind));
-  return "--" + word + "-unit, ReadOptions::" + word + "_unit";
+  return "ReadOptions::" + std::string(sensor_word(kind)) + "_unit";
 }
 
 std::string number_text(double value) {
@@ -101,7 +102,7 @@ void ReadOptions::validate() const {
   check_unit(mag_unit, ColumnKind::kMag);
   if (!(rate_hz >= 0.0) || !std::isfinite(rate_hz)) {
     throw ConfigError(
-        "the sampling rate (--rate, ReadOptions::rate_hz) must be finite and >= 0 Hz (0 = no "
+        "the sampling rate (ReadOptions::rate_hz) must be finite and >= 0 Hz (0 = no "
         "stated rate), got " +
         fmt(rate_hz));
   }
@@ -111,6 +112,12 @@ void ReadOptions::validate() const {
   }
   if (decimal_comma && delimiter == ',') {
     throw ConfigError("ReadOptions::decimal_comma needs a delimiter other than ','");
+  }
+  if (max_decompressed_bytes == 0) {
+    throw ConfigError("ReadOptions::max_decompressed_bytes must be > 0 (default 2 GiB)");
+  }
+  if (max_cell_bytes == 0) {
+    throw ConfigError("ReadOptions::max_cell_bytes must be > 0 (default 1 MiB)");
   }
 }
 
@@ -124,13 +131,17 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   // names after ReadOptions::rename (what the columns are recognised and stored as).
   const std::vector<std::string> file_names = table.names;
   auto quoted_name = [&](std::size_t column) {
-    return "'" + file_names[column] + "'" +
-           (table.names[column] != file_names[column] ? " (read as '" + table.names[column] + "')"
-                                                      : "");
+    return "'" + shortened_cell(file_names[column]) + "'" +
+           (table.names[column] != file_names[column]
+                ? " (read as '" + shortened_cell(table.names[column]) + "')"
+                : "");
   };
   auto header_location = [&](std::size_t column) {
-    return Location{
-        source, table.header_line, static_cast<std::int64_t>(column + 1), file_names[column], {}};
+    return Location{source,
+                    table.header_line,
+                    static_cast<std::int64_t>(column + 1),
+                    shortened_cell(file_names[column]),
+                    {}};
   };
 
   Recording recording;
@@ -152,19 +163,23 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
     }
     roles[c] = classify_column(lower_names[c]);
   }
+  // A hash of the names seen: linear in the number of columns (a pairwise comparison took
+  // 24 s for a header of 200 000 columns).
+  std::unordered_map<std::string_view, std::size_t> first_with_name;
+  first_with_name.reserve(n_columns);
   for (std::size_t c = 0; c < n_columns; ++c) {
     if (lower_names[c].empty()) {
       throw InputError("a column has an empty name", header_location(c),
                        "give every column a name in the header line");
     }
-    for (std::size_t d = 0; d < c; ++d) {
-      if (lower_names[d] == lower_names[c]) {
-        throw InputError("duplicate column " + quoted_name(c) + " (also column " +
-                             std::to_string(d + 1) + " " + quoted_name(d) + ")",
-                         header_location(c),
-                         "rename or remove one of the two columns (--column "
-                         "FILE_NAME=new_name, ReadOptions::rename)");
-      }
+    const auto [seen, added] = first_with_name.emplace(lower_names[c], c);
+    if (!added) {
+      const std::size_t d = seen->second;
+      throw InputError("duplicate column " + quoted_name(c) + " (also column " +
+                           std::to_string(d + 1) + " " + quoted_name(d) + ")",
+                       header_location(c),
+                       "rename or remove one of the two columns (in the file, or with "
+                       "ReadOptions::rename)");
     }
   }
 
@@ -176,8 +191,7 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       throw InputError(
           "two time columns (" + quoted_name(*time_column) + " and " + quoted_name(c) + ")",
           header_location(c),
-          "remove one, or rename it (--column FILE_NAME=new_name, "
-          "ReadOptions::rename)");
+          "remove one, or rename it (in the file, or with ReadOptions::rename)");
     }
     if (!time_column || roles[c].time_rank < roles[*time_column].time_rank) time_column = c;
   }
@@ -275,9 +289,8 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
         }
         throw InputError("column " + missing + " is missing (" + have + " present)",
                          Location{source, table.header_line, {}, missing, {}},
-                         "add the missing axis, or name the file's column for it (--column "
-                         "FILE_NAME=" +
-                             missing.substr(0, missing.find(',')) + ", ReadOptions::rename)");
+                         "add the missing axis, or rename the file's column for it to " +
+                             missing.substr(0, missing.find(',')) + " (ReadOptions::rename)");
       }
     }
   }
@@ -296,7 +309,8 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   if (time_column && roles[*time_column].time_rank > 0) integer_columns.push_back(*time_column);
   // A decimal comma cannot be told from a separator in a comma-separated file; with any other
   // separator (phyphox's tab and semicolon exports, European spreadsheets) "1,5" is 1.5.
-  read_rows(text, table, options.decimal_comma || table.delimiter != ',', integer_columns);
+  read_rows(text, table, options.decimal_comma || table.delimiter != ',', integer_columns,
+            options.max_cell_bytes);
   const auto n = static_cast<Eigen::Index>(table.rows());
   if (n == 0) {
     throw InputError("the file has a header but no data lines",
@@ -310,7 +324,7 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   }
   auto cell_location = [&](std::size_t column, std::int64_t row) {
     return Location{source, table.line_of_row[static_cast<std::size_t>(row)],
-                    static_cast<std::int64_t>(column + 1), file_names[column], row};
+                    static_cast<std::int64_t>(column + 1), shortened_cell(file_names[column]), row};
   };
   auto bad_value = [&](const BadCell& bad) {
     return bad.text.empty() ? std::string("empty value")
@@ -371,9 +385,10 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
                           options.max_gap_periods, options.allow_gaps);
     recording.nominal_rate_hz = 1.0 / median_dt;
     if (options.rate_hz > 0.0 && !options.resample) {
-      notes.push_back("the stated rate " + fmt(options.rate_hz) +
-                      " Hz is not used: the file has time stamps ('" + table.names[c] +
-                      "'); ask for resampling (--resample) to interpolate onto that rate");
+      notes.push_back(
+          "the stated rate " + fmt(options.rate_hz) +
+          " Hz is not used: the file has time stamps ('" + table.names[c] +
+          "'); ask for resampling (ReadOptions::resample) to interpolate onto that rate");
     }
   } else if (options.rate_hz > 0.0) {
     recording.t_s =
@@ -383,8 +398,8 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   } else {
     throw InputError("no time column", Location{source, table.header_line, {}, {}, {}},
                      "add a time column named t_s (seconds), timestamp_ms or timestamp_ns, "
-                     "name one (--column FILE_NAME=t_s, ReadOptions::rename), or state the "
-                     "sampling rate (--rate, ReadOptions::rate_hz)");
+                     "rename the file's time column to t_s (ReadOptions::rename), or state the "
+                     "sampling rate (ReadOptions::rate_hz)");
   }
 
   // Sensors.
@@ -463,7 +478,7 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
 }
 
 Recording read_csv_file(const std::filesystem::path& path, const ReadOptions& options) {
-  const LoadedText loaded = load_text(path);
+  const LoadedText loaded = load_text(path, options.max_decompressed_bytes);
   return read_csv_table(loaded.text, read_header(loaded.text, path.string(), options.delimiter),
                         loaded.gzip ? "csv.gz" : "csv", options);
 }

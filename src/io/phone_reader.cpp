@@ -79,7 +79,7 @@ std::map<std::string, std::string> sensor_logger_names(Sensor sensor) {
 
 SensorFile read_sensor_file(const std::filesystem::path& path, Sensor sensor, bool phyphox,
                             const ReadOptions& options) {
-  const detail::LoadedText loaded = detail::load_text(path);
+  const detail::LoadedText loaded = detail::load_text(path, options.max_decompressed_bytes);
   detail::Table header = detail::read_header(loaded.text, path.string(), options.delimiter);
   const std::int64_t header_line = header.header_line;
   ReadOptions file_options = options;
@@ -96,15 +96,14 @@ SensorFile read_sensor_file(const std::filesystem::path& path, Sensor sensor, bo
                                                loaded.gzip ? "csv.gz" : "csv", file_options);
   if (recording.imus.empty() || channel(recording, sensor).rows() == 0) {
     const std::string word(detail::sensor_word(sensor));
-    throw InputError("no " + word + " x, y, z columns found",
-                     Location{path.string(), header_line, {}, {}, {}},
-                     (phyphox ? std::string("export the raw sensor data from phyphox as CSV "
-                                            "(columns like \"Time (s)\", \"Acceleration x "
-                                            "(m/s^2)\")")
-                              : std::string("export from Sensor Logger as CSV (columns time, "
-                                            "seconds_elapsed, z, y, x)")) +
-                         ", or name the file's columns (--column FILE_NAME=" + word +
-                         "_x_<unit>, ReadOptions::rename)");
+    throw InputError(
+        "no " + word + " x, y, z columns found", Location{path.string(), header_line, {}, {}, {}},
+        (phyphox ? std::string("export the raw sensor data from phyphox as CSV "
+                               "(columns like \"Time (s)\", \"Acceleration x "
+                               "(m/s^2)\")")
+                 : std::string("export from Sensor Logger as CSV (columns time, "
+                               "seconds_elapsed, z, y, x)")) +
+            ", or rename the file's columns to " + word + "_x_<unit>, … (ReadOptions::rename)");
   }
   return SensorFile{sensor, path, std::move(recording)};
 }

@@ -51,7 +51,7 @@ bool all_zero(const unsigned char* data, std::size_t size) {
 // trailer is reported instead of silently yielding a shorter table. Concatenated members are
 // valid gzip; zero bytes after the last member (tape or block padding) are ignored, as gzip -t
 // does.
-std::string load_gzip(std::FILE* file, const std::filesystem::path& path) {
+std::string load_gzip(std::FILE* file, const std::filesystem::path& path, std::uint64_t max_bytes) {
   z_stream stream{};
   // 15 + 32: a zlib or gzip header, detected automatically.
   if (inflateInit2(&stream, 15 + 32) != Z_OK) {
@@ -67,6 +67,20 @@ std::string load_gzip(std::FILE* file, const std::filesystem::path& path) {
     throw InputError(what, Location{path.string(), {}, {}, {}, {}},
                      "the .gz file is incomplete or corrupt: copy or download it again, or "
                      "check it with 'gzip -t'");
+  };
+  // Checked before each append, so that a small file that inflates to gigabytes (a "gzip bomb",
+  // or a damaged one) stops at the limit instead of filling the memory.
+  auto append = [&](std::size_t produced) {
+    if (text.size() + produced > max_bytes) {
+      inflateEnd(&stream);
+      throw InputError("the .gz file inflates to more than " + std::to_string(max_bytes) +
+                           " bytes (the limit, ReadOptions::max_decompressed_bytes)",
+                       Location{path.string(), {}, {}, {}, {}},
+                       "if the recording really is this large, raise the limit "
+                       "(ReadOptions::max_decompressed_bytes) or split it; otherwise the file "
+                       "is damaged or not a recording");
+    }
+    text.append(reinterpret_cast<const char*>(out_buffer.data()), produced);
   };
   while (true) {
     const std::size_t got = std::fread(in_buffer.data(), 1, in_buffer.size(), file);
@@ -93,8 +107,7 @@ std::string load_gzip(std::FILE* file, const std::filesystem::path& path) {
         damaged(std::string("the compressed data are damaged (zlib: ") +
                 (stream.msg != nullptr ? stream.msg : "error") + ")");
       }
-      text.append(reinterpret_cast<const char*>(out_buffer.data()),
-                  out_buffer.size() - stream.avail_out);
+      append(out_buffer.size() - stream.avail_out);
     }
   }
   // Drain output that did not fit in the last call.
@@ -103,7 +116,7 @@ std::string load_gzip(std::FILE* file, const std::filesystem::path& path) {
     stream.avail_out = static_cast<uInt>(out_buffer.size());
     status = inflate(&stream, Z_NO_FLUSH);
     const std::size_t produced = out_buffer.size() - stream.avail_out;
-    text.append(reinterpret_cast<const char*>(out_buffer.data()), produced);
+    append(produced);
     if (produced == 0) break;
   }
   if (status != Z_STREAM_END) damaged("the compressed stream ends early (truncated .gz)");
@@ -290,7 +303,15 @@ std::string_view trim_field(std::string_view field) {
   return field;
 }
 
-LoadedText load_text(const std::filesystem::path& path) {
+std::string shortened_cell(std::string_view cell) {
+  constexpr std::size_t kShown = 40;
+  if (cell.size() <= kShown) return std::string(cell);
+  std::size_t cut = kShown;
+  while (cut > 0 && (static_cast<unsigned char>(cell[cut]) & 0xC0) == 0x80) --cut;
+  return std::string(cell.substr(0, cut)) + "… (" + std::to_string(cell.size()) + " bytes)";
+}
+
+LoadedText load_text(const std::filesystem::path& path, std::uint64_t max_decompressed_bytes) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw InputError(
@@ -302,7 +323,8 @@ LoadedText load_text(const std::filesystem::path& path) {
   const std::size_t got = std::fread(magic.data(), 1, magic.size(), file.get());
   std::rewind(file.get());
   // By content, not by name: a gzip file named .csv is read too.
-  if (got == 2 && magic[0] == 0x1f && magic[1] == 0x8b) return {load_gzip(file.get(), path), true};
+  if (got == 2 && magic[0] == 0x1f && magic[1] == 0x8b)
+    return {load_gzip(file.get(), path, max_decompressed_bytes), true};
   if (to_lower(path.extension().string()) == ".gz") {
     if (got == 0) {
       throw InputError("the .gz file is empty", Location{path.string(), {}, {}, {}, {}},
@@ -367,7 +389,7 @@ Table read_header(std::string_view text, const std::string& source, char delimit
 }
 
 void read_rows(std::string_view text, Table& table, bool decimal_comma,
-               const std::vector<std::size_t>& integer_columns) {
+               const std::vector<std::size_t>& integer_columns, std::size_t max_cell_bytes) {
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   const std::size_t n_columns = table.names.size();
   // Reserve from the line count so that the columns rarely reallocate, but never more rows than
@@ -403,13 +425,24 @@ void read_rows(std::string_view text, Table& table, bool decimal_comma,
     const std::size_t n_fields =
         for_each_field(line, table.delimiter, [&](std::size_t index, std::string_view raw) {
           if (index >= n_columns) return;
+          if (raw.size() > max_cell_bytes) {
+            throw InputError(
+                "a cell of " + std::to_string(raw.size()) + " bytes, longer than the limit of " +
+                    std::to_string(max_cell_bytes) + " (ReadOptions::max_cell_bytes): '" +
+                    shortened_cell(raw) + "'",
+                Location{table.source, line_number, static_cast<std::int64_t>(index + 1),
+                         index < table.names.size() ? table.names[index] : "", row},
+                "the file is damaged or not a table of numbers; if the cell is "
+                "genuine, raise the limit (ReadOptions::max_cell_bytes)");
+          }
           const std::string_view field = trim_field(raw);
           double value = 0.0;
           bool out_of_range = false;
           if (!parse_double(field, decimal_comma, value, out_of_range)) {
             value = std::numeric_limits<double>::quiet_NaN();
             if (!table.first_bad[index]) {
-              table.first_bad[index] = BadCell{line_number, row, std::string(field), out_of_range};
+              table.first_bad[index] =
+                  BadCell{line_number, row, shortened_cell(field), out_of_range};
             }
             ++table.bad_count[index];
           }
@@ -510,8 +543,8 @@ double check_time_stamps(const Eigen::VectorXd& t, const std::string& source,
       where.line = lines[static_cast<std::size_t>(gap.sample)];
     }
     throw InputError(what, where,
-                     "split the recording at the gap, or accept gaps (--allow-gaps, "
-                     "ReadOptions::allow_gaps); 'mova info' lists them");
+                     "split the recording at the gap, or accept gaps (ReadOptions::allow_gaps); "
+                     "'mova info' lists them");
   }
   return steps.median_dt;
 }

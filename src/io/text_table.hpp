@@ -24,9 +24,10 @@ struct LoadedText {
 };
 
 /// The whole content of a file, inflated when it is gzip data (whatever its name). Throws
-/// InputError naming the file when it cannot be opened, when a `.gz` file is not gzip data, or
-/// when the compressed stream is damaged or truncated.
-LoadedText load_text(const std::filesystem::path& path);
+/// InputError naming the file when it cannot be opened, when a `.gz` file is not gzip data, when
+/// the compressed stream is damaged or truncated, or when it inflates to more than
+/// `max_decompressed_bytes` (ReadOptions::max_decompressed_bytes; inflation stops there).
+LoadedText load_text(const std::filesystem::path& path, std::uint64_t max_decompressed_bytes);
 
 /// At most the first `max_bytes` bytes of an uncompressed file (to look at its header).
 std::string load_head(const std::filesystem::path& path, std::size_t max_bytes);
@@ -57,11 +58,15 @@ struct ColumnRole {
 /// The one rule for read_csv and write_recording_csv.
 ColumnRole classify_column(const std::string& lower);
 
+/// A cell as a message quotes it: at most its first 40 bytes (not cutting a UTF-8 character),
+/// then "… (N bytes)".
+std::string shortened_cell(std::string_view cell);
+
 /// A cell that did not parse as a number.
 struct BadCell {
   std::int64_t line = 0;      ///< 1-based line in the file
   std::int64_t row = 0;       ///< 0-based data row (= sample index)
-  std::string text;           ///< the cell, trimmed
+  std::string text;           ///< the cell, trimmed, shortened_cell()
   bool out_of_range = false;  ///< a number, but beyond ±1.8e308
 };
 
@@ -87,9 +92,10 @@ Table read_header(std::string_view text, const std::string& source, char delimit
 
 /// Parse the data rows of `text` into `table` (which read_header filled). Columns whose index is
 /// in `integer_columns` are also parsed as 64-bit integers into table.ints (exact for epoch ns).
-/// Ragged rows throw InputError with the line; non-numeric cells are recorded in first_bad.
+/// Ragged rows and cells longer than `max_cell_bytes` throw InputError with the line;
+/// non-numeric cells are recorded in first_bad.
 void read_rows(std::string_view text, Table& table, bool decimal_comma,
-               const std::vector<std::size_t>& integer_columns);
+               const std::vector<std::size_t>& integer_columns, std::size_t max_cell_bytes);
 
 /// Parse one trimmed cell as a double (leading '+' allowed, "1,5" when `decimal_comma`;
 /// underflow gives ±0 as strtod does). Returns false for anything else; `out_of_range` tells a

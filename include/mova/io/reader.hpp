@@ -4,6 +4,8 @@
 ///        Sensor Logger export folders. Values are converted to the stored units of
 ///        mova::Recording on entry; every conversion and assumption is a provenance note.
 
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -38,6 +40,13 @@ struct ReadOptions {
   /// Numbers may be written "1,5". Always so when the separator is not ',' (phyphox's tab and
   /// semicolon exports, European spreadsheets); with the separator ',' it is a ConfigError.
   bool decimal_comma = false;
+  /// [bytes] the most a gzip-compressed file may inflate to, > 0 (default 2 GiB): a few MB of
+  /// .gz can hold gigabytes of text, so inflation stops at this size with an InputError. Raise
+  /// it for a genuine larger recording.
+  std::uint64_t max_decompressed_bytes = std::uint64_t{2} << 30;
+  /// [bytes] the longest cell of a data line, > 0 (default 1 MiB; a number needs a few dozen):
+  /// a longer one is an InputError (a damaged or binary file), and is not copied into messages.
+  std::size_t max_cell_bytes = std::size_t{1} << 20;
 
   /// @brief Throws mova::ConfigError naming the violated constraint.
   void validate() const;
