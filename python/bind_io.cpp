@@ -5,6 +5,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <regex>
+
 #include "bindings.hpp"
 #include "mova/core/error.hpp"
 #include "mova/io/reader.hpp"
@@ -79,15 +81,21 @@ io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
       options.max_gap_periods = value.cast<double>();
     else if (name == "decimal_comma")
       options.decimal_comma = value.cast<bool>();
+    else if (name == "max_decompressed_bytes")
+      options.max_decompressed_bytes = value.cast<std::uint64_t>();
+    else if (name == "max_cell_bytes")
+      options.max_cell_bytes = value.cast<std::size_t>();
     else if (name == "delimiter") {
       const auto text = value.cast<std::string>();
       if (text.size() != 1)
         throw ConfigError("delimiter must be one character, got '" + text + "'");
       options.delimiter = text[0];
     } else {
-      throw ConfigError("read_recording: unknown option '" + name +
-                        "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
-                        "allow_gaps, max_gap_periods, delimiter, decimal_comma");
+      throw ConfigError(
+          "read_recording: unknown option '" + name +
+          "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
+          "allow_gaps, max_gap_periods, delimiter, decimal_comma, max_decompressed_bytes, "
+          "max_cell_bytes");
     }
   }
   return options;
@@ -149,9 +157,24 @@ Recording from_object(const py::object& object) {
   return recording;
 }
 
+std::string with_python_names(const std::string& message) {
+  // Library messages name an option by its member ("ReadOptions::rate_hz"); from Python the
+  // option is the keyword of the same name ("rate_hz").
+  static const std::regex member(R"(\b[A-Z][A-Za-z]*Options::([a-z_0-9]+))");
+  return std::regex_replace(message, member, "$1");
+}
+
 void bind_io(pybind11::module_& m) {
-  // mova.Error: every mova::Error (InputError, ConfigError, …) raised from any binding.
-  py::register_exception<Error>(m, "Error", PyExc_ValueError);
+  // mova.Error: every mova::Error (InputError, ConfigError, …) raised from any binding, with
+  // the options named as Python names them.
+  static py::exception<Error> error_type(m, "Error", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr thrown) {
+    try {
+      if (thrown) std::rethrow_exception(thrown);
+    } catch (const Error& e) {
+      PyErr_SetString(error_type.ptr(), with_python_names(e.what()).c_str());
+    }
+  });
 
   m.def(
       "read_recording",
@@ -162,7 +185,8 @@ void bind_io(pybind11::module_& m) {
       "Read a .csv/.csv.gz file or a phyphox / Sensor Logger export folder.\n\n"
       "Options (keywords): rename (dict), acc_unit, gyr_unit, mag_unit, rate_hz [Hz],\n"
       "resample (onto t0 + k / rate_hz, or the median rate rounded to 1 Hz), allow_gaps,\n"
-      "max_gap_periods, delimiter, decimal_comma.\n"
+      "max_gap_periods, delimiter, decimal_comma, max_decompressed_bytes (default 2 GiB),\n"
+      "max_cell_bytes (default 1 MiB).\n"
       "Returns a namespace: t_s (N,) [s]; acc, gyr, mag (N, 3) of the first IMU in m/s², rad/s,\n"
       "µT (or None); imus (list, one per sensor, with *_unit); extra (dict name -> (N,));\n"
       "nominal_rate_hz, resampled, source, format, notes. Raises mova.Error on bad input.");

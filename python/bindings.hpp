@@ -3,6 +3,8 @@
 
 #include <pybind11/pybind11.h>
 
+#include <string>
+
 #include "mova/core/recording.hpp"
 
 namespace mova::python {
@@ -24,4 +26,7 @@ void bind_sysid(pybind11::module_& m);
 Recording from_object(const pybind11::object& object);
 /// The Python namespace read_recording returns (t_s, acc, gyr, mag, imus, extra, ...); bind_io.cpp.
 pybind11::object to_namespace(const Recording& recording);
+/// A library message with its option members ("ReadOptions::rate_hz") named as the Python
+/// keywords ("rate_hz"); what mova.Error carries. bind_io.cpp.
+std::string with_python_names(const std::string& message);
 }  // namespace mova::python

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "../core/option_checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/io/timing.hpp"
 #include "mova/orientation/estimate.hpp"
@@ -197,6 +198,21 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
   if (input.size() < 2) {
     throw InputError("the recording has fewer than 2 samples",
                      Location{input.provenance.source, {}, {}, {}, {}}, "record the whole task");
+  }
+  // A finite sample whose square overflows (|x| > 1e150) turns the spectra and norms into inf
+  // far from it (a filter spreads it backwards): named here, at its own sample of the file.
+  for (const auto& [samples, prefix] :
+       {std::pair{&input.imu().acc, "acc_"}, std::pair{&input.imu().gyr, "gyr_"}}) {
+    for (Eigen::Index k = 0; k < samples->rows(); ++k) {
+      for (Eigen::Index c = 0; c < samples->cols(); ++c) {
+        if (!(std::abs((*samples)(k, c)) > 1e150)) continue;
+        throw InputError(
+            "the value " + detail::number((*samples)(k, c)) +
+                " is too large to analyse (its square overflows a double)",
+            Location{input.provenance.source, {}, {}, prefix + std::string(1, "xyz"[c]), k},
+            "repair or remove the sample: no phone sensor reads such a value");
+      }
+    }
   }
   TremorAnalysis out;
   out.voluntary_filter = options.signal.voluntary_filter;

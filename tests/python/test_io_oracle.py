@@ -1,4 +1,5 @@
 """mova's io functions against NumPy: resampling = numpy.interp, exact CSV round trip, errors."""
+import gzip
 import math
 import types
 from pathlib import Path
@@ -154,3 +155,31 @@ def test_resample_read_option(tmp_path):
     assert rec.resampled and rec.nominal_rate_hz == 200.0
     with pytest.raises(mova.Error, match="allowed"):
         mova.read_recording(tmp_path / "r.csv", resample=True, rate_hz=1e12)
+
+
+def test_messages_name_the_python_keywords(tmp_path):
+    # The library names its options by member (ReadOptions::rate_hz); Python users set them by
+    # keyword, so the message must say rate_hz and rename, not the C++ member or a CLI flag.
+    path = tmp_path / "no_time.csv"
+    path.write_text("acc_x_m_s2,acc_y_m_s2,acc_z_m_s2\n0,0,9.8\n0,0,9.8\n")
+    with pytest.raises(mova.Error) as info:
+        mova.read_recording(path)
+    message = str(info.value)
+    assert "no time column" in message
+    assert "(rename)" in message and "(rate_hz)" in message, message
+    assert "ReadOptions::" not in message and "--" not in message, message
+    with pytest.raises(mova.Error, match=r"the sampling rate \(rate_hz\) must be finite"):
+        mova.read_recording(path, rate_hz=float("nan"))
+
+
+def test_read_limits_are_keywords(tmp_path):
+    path = tmp_path / "long.csv"
+    path.write_text("t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2\n0,0,0,9.8\n0.01," + "7" * 100 + ",0,9.8\n")
+    with pytest.raises(mova.Error, match=r"a cell of 100 bytes.*\(max_cell_bytes\)"):
+        mova.read_recording(path, max_cell_bytes=64)
+    gz = tmp_path / "r.csv.gz"
+    with gzip.open(gz, "wt") as out:
+        out.write("t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2\n" + "".join(f"{k / 100},0,0,9.8\n" for k in range(100)))
+    assert mova.read_recording(gz).acc.shape == (100, 3)
+    with pytest.raises(mova.Error, match=r"inflates to more than 100 bytes \(the limit, max_decompressed_bytes\)"):
+        mova.read_recording(gz, max_decompressed_bytes=100)
