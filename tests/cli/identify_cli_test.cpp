@@ -378,7 +378,7 @@ TEST(IdentifyCli, BadInputIsRefusedWithAFix) {
   expect_bad_input(dir,
                    "identify --train " + train + " --validate " + val + " --input u --output y " +
                        kArx + " --json " + quoted(model) + " -o " + quoted(model),
-                   {"named twice", "for two outputs"}, model);
+                   {"are the same file", "one would overwrite the other"}, model);
   // An absurd order and a basis too large to store.
   expect_bad_input(dir,
                    "identify --train " + train +

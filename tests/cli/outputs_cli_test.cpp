@@ -55,9 +55,9 @@ std::vector<std::string> commands_writing(const fs::path& rec, const fs::path& o
       "joint " + r + " --json " + o,
       "torque " + r + " -o " + o + " --json " + x,
       "frf " + r + " -o " + o + " --json " + x,
-      "identify --train " + r + " --input acc_x --output acc_y --json " + o,
-      "identify --train " + r + " --validate " + x + " --input acc_x --output acc_y --json " +
-          quoted(cal) + " -o " + o,
+      "identify --train " + r + " --input acc_x --output acc_y --na 2 --nb 2 --json " + o,
+      "identify --train " + r + " --validate " + x +
+          " --input acc_x --output acc_y --na 2 --nb 2 --json " + quoted(cal) + " -o " + o,
       "simulate-model " + quoted(cal) + " " + r + " -o " + o,
   };
 }

@@ -120,7 +120,9 @@ TEST(PhoneReader, MessagesNameTheFilesColumnsAndTheCliOptions) {
     static_cast<void>(read_recording(test::io_fixture_dir() / "sensor_logger", bad_unit));
     ADD_FAILURE() << "expected ConfigError";
   } catch (const ConfigError& error) {
-    EXPECT_NE(std::string(error.what()).find("--gyr-unit"), std::string::npos) << error.what();
+    // The library names the member; each front-end maps it to its own name (--gyr-unit).
+    EXPECT_NE(std::string(error.what()).find("ReadOptions::gyr_unit"), std::string::npos)
+        << error.what();
   }
 }
 

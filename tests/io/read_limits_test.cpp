@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
-#include <chrono>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -22,8 +22,9 @@ using test::write_text;
 
 constexpr const char* kHeader = "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2\n";
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+// Processor time, not wall-clock time: the bounds below must hold on a loaded machine too.
+double cpu_seconds_since(std::clock_t start) {
+  return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
 }
 
 // A header line and then `zero_bytes` zero bytes, gzip-compressed at level 1 (about 1000:1).
@@ -46,10 +47,10 @@ TEST(ReadLimits, AGzipBombStopsAtTheDecompressedSizeLimit) {
   ASSERT_LT(std::filesystem::file_size(path), std::uintmax_t{2} << 20);
   ReadOptions options;
   options.max_decompressed_bytes = std::uint64_t{8} << 20;
-  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t start = std::clock();
   const std::string message =
       input_error_message([&] { static_cast<void>(read_recording(path, options)); });
-  const double elapsed_s = seconds_since(start);
+  const double elapsed_s = cpu_seconds_since(start);
   EXPECT_NE(message.find(path.string()), std::string::npos) << message;
   EXPECT_NE(message.find("inflates to more than 8388608 bytes"), std::string::npos) << message;
   EXPECT_NE(message.find("ReadOptions::max_decompressed_bytes"), std::string::npos) << message;
@@ -113,13 +114,14 @@ TEST(ReadLimits, AHeaderOfManyColumnsIsReadInLinearTime) {
     row1 += ",2";
   }
   write_text(path, header + "\n" + row0 + "\n" + row1 + "\n");
-  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t start = std::clock();
   const Recording rec = read_recording(path);
-  const double elapsed_s = seconds_since(start);
+  const double elapsed_s = cpu_seconds_since(start);
   ASSERT_EQ(rec.extra.size(), static_cast<std::size_t>(kColumns - 1));
   EXPECT_EQ(rec.extra.back().name, "c199999");
   EXPECT_EQ(rec.extra.back().values(1), 2.0);
-  // The pairwise duplicate check took 24 s for this header; a hash takes well under a second.
+  // The pairwise duplicate check took 24 s for this header (over 20 s of processor time before
+  // the fix); a hash takes 0.3 s.
   EXPECT_LT(elapsed_s, 2.0);
 
   // A duplicate is still found, and named with the column it repeats.
