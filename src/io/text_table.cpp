@@ -80,6 +80,19 @@ std::string load_gzip(std::FILE* file, const std::filesystem::path& path, std::u
                        "(ReadOptions::max_decompressed_bytes) or split it; otherwise the file "
                        "is damaged or not a recording");
     }
+    // Text never holds a zero byte: a stream of them (the usual gzip bomb) or a binary file
+    // fails in its first block instead of at the size limit.
+    if (const void* zero = std::memchr(out_buffer.data(), 0, produced); zero != nullptr) {
+      const auto offset =
+          text.size() +
+          static_cast<std::size_t>(static_cast<const unsigned char*>(zero) - out_buffer.data());
+      inflateEnd(&stream);
+      throw InputError("the .gz file holds binary data, not text (a zero byte at byte " +
+                           std::to_string(offset) + " of its content)",
+                       Location{path.string(), {}, {}, {}, {}},
+                       "give a gzip-compressed CSV in UTF-8 (or ASCII) text; a UTF-16 export "
+                       "must be saved again as UTF-8");
+    }
     text.append(reinterpret_cast<const char*>(out_buffer.data()), produced);
   };
   while (true) {

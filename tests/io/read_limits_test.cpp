@@ -27,15 +27,18 @@ double cpu_seconds_since(std::clock_t start) {
   return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
 }
 
-// A header line and then `zero_bytes` zero bytes, gzip-compressed at level 1 (about 1000:1).
-void write_gzip_bomb(const std::filesystem::path& path, std::size_t zero_bytes) {
-  gzFile file = gzopen(path.c_str(), "wb1");
+// A header line and then `bytes` bytes of `pattern` repeated, gzip-compressed.
+void write_gzip_bomb(const std::filesystem::path& path, const std::string& pattern,
+                     std::size_t bytes) {
+  gzFile file = gzopen(path.c_str(), "wb6");
   ASSERT_NE(file, nullptr);
   ASSERT_GT(gzputs(file, kHeader), 0);
-  const std::vector<char> zeros(1 << 20, '\0');
-  for (std::size_t written = 0; written < zero_bytes; written += zeros.size()) {
-    ASSERT_EQ(gzwrite(file, zeros.data(), static_cast<unsigned>(zeros.size())),
-              static_cast<int>(zeros.size()));
+  std::string block;
+  while (block.size() < (std::size_t{1} << 20)) block += pattern;
+  block.resize(std::size_t{1} << 20);
+  for (std::size_t written = 0; written < bytes; written += block.size()) {
+    ASSERT_EQ(gzwrite(file, block.data(), static_cast<unsigned>(block.size())),
+              static_cast<int>(block.size()));
   }
   ASSERT_EQ(gzclose(file), Z_OK);
 }
@@ -43,8 +46,9 @@ void write_gzip_bomb(const std::filesystem::path& path, std::size_t zero_bytes) 
 TEST(ReadLimits, AGzipBombStopsAtTheDecompressedSizeLimit) {
   const TempDir dir;
   const auto path = dir / "bomb.csv.gz";
-  write_gzip_bomb(path, std::size_t{200} << 20);  // 200 MiB of zeros in about 200 kB
-  ASSERT_LT(std::filesystem::file_size(path), std::uintmax_t{2} << 20);
+  // 200 MiB of valid-looking rows ("0,0,0,9.8"; every row the same) in about 1 MB.
+  write_gzip_bomb(path, "0,0,0,9.8\n", std::size_t{200} << 20);
+  ASSERT_LT(std::filesystem::file_size(path), std::uintmax_t{4} << 20);
   ReadOptions options;
   options.max_decompressed_bytes = std::uint64_t{8} << 20;
   const std::clock_t start = std::clock();
@@ -54,8 +58,23 @@ TEST(ReadLimits, AGzipBombStopsAtTheDecompressedSizeLimit) {
   EXPECT_NE(message.find(path.string()), std::string::npos) << message;
   EXPECT_NE(message.find("inflates to more than 8388608 bytes"), std::string::npos) << message;
   EXPECT_NE(message.find("ReadOptions::max_decompressed_bytes"), std::string::npos) << message;
-  // Inflating 8 MiB takes milliseconds; inflating all 200 MiB and parsing it took seconds.
+  // Inflating 8 MiB takes milliseconds; inflating all 200 MiB and parsing it takes seconds.
   EXPECT_LT(elapsed_s, 1.0);
+}
+
+TEST(ReadLimits, AGzipOfZeroBytesIsRefusedAtTheFirstOne) {
+  const TempDir dir;
+  const auto path = dir / "zeros.csv.gz";
+  write_gzip_bomb(path, std::string(1, '\0'), std::size_t{64} << 20);
+  const std::clock_t start = std::clock();
+  const std::string message =
+      input_error_message([&] { static_cast<void>(read_recording(path)); });
+  EXPECT_LT(cpu_seconds_since(start), 0.5);  // one block inflated, not 64 MiB
+  EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+  // The header "t_s,…\n" is 37 bytes: the first zero is byte 37 of the content.
+  EXPECT_NE(message.find("binary data, not text (a zero byte at byte 37 of its content)"),
+            std::string::npos)
+      << message;
 }
 
 TEST(ReadLimits, TheDecompressedSizeLimitIsInclusive) {
