@@ -67,8 +67,7 @@ TEST(ReadLimits, AGzipOfZeroBytesIsRefusedAtTheFirstOne) {
   const auto path = dir / "zeros.csv.gz";
   write_gzip_bomb(path, std::string(1, '\0'), std::size_t{64} << 20);
   const std::clock_t start = std::clock();
-  const std::string message =
-      input_error_message([&] { static_cast<void>(read_recording(path)); });
+  const std::string message = input_error_message([&] { static_cast<void>(read_recording(path)); });
   EXPECT_LT(cpu_seconds_since(start), 0.5);  // one block inflated, not 64 MiB
   EXPECT_NE(message.find(path.string()), std::string::npos) << message;
   // The header "t_s,…\n" is 37 bytes: the first zero is byte 37 of the content.
