@@ -1,7 +1,6 @@
 // io::FileTransaction: several outputs renamed into place only when all are written, and the
 // temporaries of killed runs removed (issue 17, item 7).
 #include <gtest/gtest.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -52,19 +51,18 @@ TEST(FileTransaction, AllOutputsAppearTogether) {
 }
 
 TEST(FileTransaction, WhenOneOutputCannotBeWrittenNoneIsWritten) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root writes into read-only folders";
   const TempDir dir;
-  fs::create_directory(dir / "locked");
-  ::chmod((dir / "locked").c_str(), 0555);
   write_text(dir / "first.csv", "the old first\n");
   FileTransaction transaction;
   transaction.add(dir / "first.csv", "the new first\n");
-  transaction.add(dir / "locked" / "second.json", "{}\n");
-  EXPECT_THROW(transaction.commit(), InputError);
-  ::chmod((dir / "locked").c_str(), 0755);
+  // A folder that does not exist: the second temporary cannot be created (also as root, who
+  // may write into read-only folders).
+  transaction.add(dir / "missing" / "second.json", "{}\n");
+  const std::string message = test::input_error_message([&] { transaction.commit(); });
+  EXPECT_NE(message.find("second.json"), std::string::npos) << message;
   EXPECT_EQ(read_bytes(dir / "first.csv"), "the old first\n");
-  EXPECT_FALSE(fs::exists(dir / "locked" / "second.json"));
-  EXPECT_EQ(entries(dir.path()), 2u);  // first.csv and locked: the first temporary was removed
+  EXPECT_FALSE(fs::exists(dir / "missing"));
+  EXPECT_EQ(entries(dir.path()), 1u);  // first.csv only: its temporary was removed
 }
 
 TEST(FileTransaction, TemporariesOfEndedProcessesAreRemoved) {
