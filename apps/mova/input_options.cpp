@@ -72,7 +72,9 @@ Recording InputOptions::read() const { return io::read_recording(path, read_opti
 void print_notes(const Recording& rec) {
   if (rec.provenance.notes.empty()) return;
   std::cout << "  notes:\n";
-  for (const auto& note : rec.provenance.notes) std::cout << "    - " << note << "\n";
+  for (const auto& note : rec.provenance.notes) {
+    std::cout << "    - " << with_cli_flags(note) << "\n";
+  }
 }
 
 SampleRange time_range(const Recording& rec, double from_s, double to_s, Eigen::Index min_samples) {

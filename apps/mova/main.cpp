@@ -2,54 +2,13 @@
 // results to the file named by --json.
 
 #include <CLI/CLI.hpp>
-#include <cctype>
 #include <exception>
 #include <iostream>
-#include <string>
-#include <string_view>
-#include <utility>
 
 #include "command.hpp"
 #include "mova/core/error.hpp"
 #include "mova/version.hpp"
-
-namespace {
-
-// Library messages name an option by its member ("ReadOptions::rate_hz"); a CLI user sets it by
-// a flag. The one table of which flag sets which member (a member a CLI user cannot set stays as
-// it is).
-constexpr std::pair<std::string_view, std::string_view> kFlagOfMember[] = {
-    {"ReadOptions::rate_hz", "--rate"},
-    {"ReadOptions::rename", "--column"},
-    {"ReadOptions::acc_unit", "--acc-unit"},
-    {"ReadOptions::gyr_unit", "--gyr-unit"},
-    {"ReadOptions::mag_unit", "--mag-unit"},
-    {"ReadOptions::allow_gaps", "--allow-gaps"},
-    {"ReadOptions::resample", "--resample"},
-    {"ReadOptions::max_decompressed_bytes", "--max-decompressed-bytes"},
-    {"ReadOptions::max_cell_bytes", "--max-cell-bytes"},
-};
-
-// `message` with every member of the table named by its flag. A member name that is longer
-// than another and begins with it ("…rate_hz_max") is not a match of the shorter.
-std::string with_flags(std::string message) {
-  for (const auto& [member, flag] : kFlagOfMember) {
-    for (std::size_t at = message.find(member); at != std::string::npos;
-         at = message.find(member, at)) {
-      const std::size_t end = at + member.size();
-      const char next = end < message.size() ? message[end] : ' ';
-      if (std::isalnum(static_cast<unsigned char>(next)) || next == '_') {
-        at = end;
-        continue;
-      }
-      message.replace(at, member.size(), flag);
-      at += flag.size();
-    }
-  }
-  return message;
-}
-
-}  // namespace
+#include "report.hpp"
 
 int main(int argc, char** argv) {
   using namespace mova::cli;
@@ -92,10 +51,10 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitBadInput;
   } catch (const CommandFailure& e) {
-    std::cerr << "mova: " << with_flags(e.what()) << "\n";
+    std::cerr << "mova: " << with_cli_flags(e.what()) << "\n";
     return kExitFailure;
   } catch (const mova::Error& e) {
-    std::cerr << "mova: error: " << with_flags(e.what()) << "\n";
+    std::cerr << "mova: error: " << with_cli_flags(e.what()) << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "mova: internal error: " << e.what() << "\n";

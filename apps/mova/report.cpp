@@ -1,10 +1,13 @@
 #include "report.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <string_view>
+#include <utility>
 
 #include "command.hpp"
 #include "mova/core/error.hpp"
@@ -90,6 +93,21 @@ std::string shortened(const std::string& text) {
 
 namespace {
 
+// Library messages name an option by its member ("ReadOptions::rate_hz"); a CLI user sets it by
+// a flag. The one table of which flag sets which member (a member a CLI user cannot set stays as
+// it is).
+constexpr std::pair<std::string_view, std::string_view> kFlagOfMember[] = {
+    {"ReadOptions::rate_hz", "--rate"},
+    {"ReadOptions::rename", "--column"},
+    {"ReadOptions::acc_unit", "--acc-unit"},
+    {"ReadOptions::gyr_unit", "--gyr-unit"},
+    {"ReadOptions::mag_unit", "--mag-unit"},
+    {"ReadOptions::allow_gaps", "--allow-gaps"},
+    {"ReadOptions::resample", "--resample"},
+    {"ReadOptions::max_decompressed_bytes", "--max-decompressed-bytes"},
+    {"ReadOptions::max_cell_bytes", "--max-cell-bytes"},
+};
+
 // A CLI11 check: `accept(value)` for a finite number, `requirement` in the message otherwise.
 CLI::Validator number_check(const std::string& name, const std::string& requirement,
                             bool (*accept)(double)) {
@@ -106,6 +124,25 @@ CLI::Validator number_check(const std::string& name, const std::string& requirem
 }
 
 }  // namespace
+
+// `message` with every member of the table named by its flag. A member name that is longer
+// than another and begins with it ("…rate_hz_max") is not a match of the shorter.
+std::string with_cli_flags(std::string message) {
+  for (const auto& [member, flag] : kFlagOfMember) {
+    for (std::size_t at = message.find(member); at != std::string::npos;
+         at = message.find(member, at)) {
+      const std::size_t end = at + member.size();
+      const char next = end < message.size() ? message[end] : ' ';
+      if (std::isalnum(static_cast<unsigned char>(next)) || next == '_') {
+        at = end;
+        continue;
+      }
+      message.replace(at, member.size(), flag);
+      at += flag.size();
+    }
+  }
+  return message;
+}
 
 CLI::Validator finite_number() {
   return number_check("NUMBER", "a finite number", [](double) { return true; });

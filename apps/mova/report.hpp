@@ -51,6 +51,10 @@ template <typename Derived>
 /// never an integer conversion that could overflow.
 [[nodiscard]] std::string number(double value);
 
+/// `message` with the library's option members ("ReadOptions::rate_hz") named by the CLI flags
+/// that set them ("--rate"), from the one table in report.cpp; for errors and notes.
+[[nodiscard]] std::string with_cli_flags(std::string message);
+
 /// A message's echo of a value the user gave: at most 40 characters, then "… (N bytes)".
 [[nodiscard]] std::string shortened(const std::string& text);
 
