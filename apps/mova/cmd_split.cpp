@@ -109,7 +109,7 @@ void add_split_command(CLI::App& app) {
   sub->add_flag("--at-gaps", command->options.at_gaps,
                 "cut at every gap of any sensor (samples inside a sensor's gap are left out)");
   sub->add_option("--every", command->options.every_s, "[s] cut into pieces of this duration")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--min-samples", command->options.min_samples,
                   "pieces with fewer samples are left out (default 2)")
       ->check(CLI::Range(2, 1 << 30));

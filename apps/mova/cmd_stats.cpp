@@ -11,6 +11,7 @@
 #include "mova/core/stationary.hpp"
 #include "mova/core/statistics.hpp"
 #include "mova/io/timing.hpp"
+#include "output_files.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -36,6 +37,10 @@ struct StatsCommand {
   std::optional<std::filesystem::path> json_path;
 
   void run() const {
+    OutputFiles outputs;
+    outputs.add_input(input.path);
+    outputs.add_output(json_path, "--json");
+    outputs.check();
     Recording rec = input.read();
     const io::SampleSpan range{0, rec.size()};  // cropped by --from/--to on reading
     nlohmann::json out;
@@ -62,7 +67,10 @@ struct StatsCommand {
     if (allan) out["allan"] = allan_json(rec, range);
     out["notes"] = rec.provenance.notes;
     print_notes(rec);
-    write_json_if_requested(json_path, out);
+    outputs.stage_json(json_path, out,
+                       "the samples or time stamps are too large or too small for the sums "
+                       "(check the units, --acc-unit/--gyr-unit, and the rate, --rate)");
+    outputs.commit();
   }
 
   // Gyroscope bias (3.30) over the longest stationary segment inside the range.

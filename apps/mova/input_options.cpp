@@ -6,6 +6,7 @@
 
 #include "mova/core/error.hpp"
 #include "mova/io/timing.hpp"
+#include "report.hpp"
 
 namespace mova::cli {
 
@@ -19,7 +20,7 @@ void InputOptions::add_to(CLI::App* command, bool with_allow_gaps_flag, bool wit
       ->add_option("--rate", rate_hz,
                    "[Hz] sample rate of a file without a time column; with resampling, the "
                    "rate of the regular grid")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   command->add_option("--acc-unit", acc_unit,
                       "unit of the accelerometer columns (overrides "
                       "the header): m_s2, g, counts");
@@ -30,10 +31,17 @@ void InputOptions::add_to(CLI::App* command, bool with_allow_gaps_flag, bool wit
   command->add_option("--column", renames,
                       "rename a file column before recognition, FILE_NAME=mova_name "
                       "(e.g. --column AccX=acc_x_g); repeatable");
-  command->add_option("--from", from_s,
-                      "[s] crop: keep the samples from this time on (t as read, from 0 for "
-                      "epoch clocks), before gaps are checked");
-  command->add_option("--to", to_s, "[s] crop: keep the samples up to this time");
+  command
+      ->add_option("--from", from_s,
+                   "[s] crop: keep the samples from this time on (t as read, from 0 for epoch "
+                   "clocks), before gaps are checked")
+      ->check(finite_number());
+  command->add_option("--to", to_s, "[s] crop: keep the samples up to this time")
+      ->check(finite_number());
+  command->add_option("--max-decompressed-bytes", limits.max_decompressed_bytes,
+                      "the most a .gz file may inflate to (default 2 GiB = 2147483648)");
+  command->add_option("--max-cell-bytes", limits.max_cell_bytes,
+                      "the longest cell of a data line (default 1 MiB = 1048576)");
   if (with_resample_flag) {
     command->add_flag("--resample", resample,
                       "interpolate linearly onto a regular grid t0 + k/fs, fs = --rate or the "
@@ -57,6 +65,8 @@ io::ReadOptions InputOptions::read_options() const {
   options.resample = resample;
   options.from_s = from_s;
   options.to_s = to_s;
+  options.max_decompressed_bytes = limits.max_decompressed_bytes;
+  options.max_cell_bytes = limits.max_cell_bytes;
   for (const auto& rename : renames) {
     const auto eq = rename.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == rename.size()) {
@@ -81,7 +91,9 @@ Recording InputOptions::read(bool use_mag) const {
 void print_notes(const Recording& rec) {
   if (rec.provenance.notes.empty()) return;
   std::cout << "  notes:\n";
-  for (const auto& note : rec.provenance.notes) std::cout << "    - " << note << "\n";
+  for (const auto& note : rec.provenance.notes) {
+    std::cout << "    - " << with_cli_flags(note) << "\n";
+  }
 }
 
 }  // namespace mova::cli

@@ -23,6 +23,7 @@ struct InputOptions {
   bool resample = false;
   double from_s = -std::numeric_limits<double>::infinity();
   double to_s = std::numeric_limits<double>::infinity();
+  io::ReadOptions limits;  // only max_decompressed_bytes and max_cell_bytes are set from flags
 
   /// Adds the positional REC and the reading options to `command`; `--resample` unless the
   /// command always resamples.

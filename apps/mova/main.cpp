@@ -8,6 +8,7 @@
 #include "command.hpp"
 #include "mova/core/error.hpp"
 #include "mova/version.hpp"
+#include "report.hpp"
 
 int main(int argc, char** argv) {
   using namespace mova::cli;
@@ -51,10 +52,10 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitBadInput;
   } catch (const CommandFailure& e) {
-    std::cerr << "mova: " << e.what() << "\n";
+    std::cerr << "mova: " << with_cli_flags(e.what()) << "\n";
     return kExitFailure;
   } catch (const mova::Error& e) {
-    std::cerr << "mova: error: " << e.what() << "\n";
+    std::cerr << "mova: error: " << with_cli_flags(e.what()) << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "mova: internal error: " << e.what() << "\n";

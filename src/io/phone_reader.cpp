@@ -79,7 +79,7 @@ std::map<std::string, std::string> sensor_logger_names(Sensor sensor) {
 
 SensorFile read_sensor_file(const std::filesystem::path& path, Sensor sensor, bool phyphox,
                             const ReadOptions& options) {
-  const detail::LoadedText loaded = detail::load_text(path);
+  const detail::LoadedText loaded = detail::load_text(path, options.max_decompressed_bytes);
   detail::Table header = detail::read_header(loaded.text, path.string(), options.delimiter);
   const std::int64_t header_line = header.header_line;
   ReadOptions file_options = options;
@@ -103,8 +103,8 @@ SensorFile read_sensor_file(const std::filesystem::path& path, Sensor sensor, bo
                                             "(m/s^2)\")")
                               : std::string("export from Sensor Logger as CSV (columns time, "
                                             "seconds_elapsed, z, y, x)")) +
-                         ", or name the file's columns (--column FILE_NAME=" + word +
-                         "_x_<unit>, ReadOptions::rename)");
+                         ", or rename the file's columns to " + word +
+                         "_x_<unit>, … (ReadOptions::rename)");
   }
   return SensorFile{sensor, path, std::move(recording)};
 }

@@ -348,15 +348,13 @@ Recording resample(const Recording& recording, double rate_hz) {
     throw InputError("cannot resample across a gap of " + number(gap.duration_s) + " s (" +
                          span_text(gap) + "): the interpolated samples would be invented",
                      Location{recording.provenance.source, {}, {}, "t_s", gap.sample},
-                     "split the recording at its gaps (mova split --at-gaps, io::split) and "
-                     "resample each part");
+                     "split the recording at its gaps (io::split) and resample each part");
   }
   if (const auto missing = first_missing(recording)) {
     throw InputError("cannot resample: " + missing->what + ": the interpolated samples would be "
                          "invented",
                      Location{recording.provenance.source, {}, {}, missing->column, missing->sample},
-                     "split the recording at its gaps (mova split --at-gaps, io::split) and "
-                     "resample each part");
+                     "split the recording at its gaps (io::split) and resample each part");
   }
   const Eigen::Index n_in = recording.size();
   const double t0 = recording.t_s(0);
@@ -599,7 +597,7 @@ Recording crop(const Recording& recording, double from_s, double to_s) {
                                                : std::string("nothing")) +
                          " s",
                      Location{recording.provenance.source, {}, {}, "t_s", {}},
-                     "choose a range (--from/--to, ReadOptions::from_s/to_s) inside the "
+                     "choose a range (ReadOptions::from_s and ReadOptions::to_s) inside the "
                      "recording, with at least two samples");
   }
   Recording out = slice_samples(recording, begin, end);
@@ -694,8 +692,8 @@ void require_contiguous(const Recording& recording, std::string_view method) {
                        number(gap.duration_s) + " s, " + span_text(gap) + " (" +
                        std::to_string(segments.size()) + " contiguous segments)",
                    Location{recording.provenance.source, {}, {}, "t_s", after},
-                   "keep a stretch without gaps (--from/--to, ReadOptions::from_s/to_s), or split "
-                   "the recording (mova split --at-gaps) and analyse each piece");
+                   "keep a stretch without gaps (ReadOptions::from_s and ReadOptions::to_s), or "
+                   "split the recording (io::split) and analyse each piece");
 }
 
 void SplitOptions::validate() const {
@@ -755,7 +753,7 @@ std::vector<Recording> split(const Recording& recording, const SplitOptions& opt
     throw InputError("no piece of the split has " + std::to_string(options.min_samples) +
                          " samples or more",
                      Location{recording.provenance.source, {}, {}, {}, {}},
-                     "cut into longer pieces (--every, SplitOptions::every_s)");
+                     "cut into longer pieces (SplitOptions::every_s)");
   }
   if (skipped > 0) {
     pieces.front().provenance.notes.push_back(
