@@ -19,6 +19,9 @@ struct InfoCommand {
     // Gaps are listed, not refused: saying where they are is the point of `info`.
     InputOptions lenient = input;
     lenient.allow_gaps = true;
+    // Nor does it need the specific force: gravity-removed acceleration is listed as extra
+    // columns (linear_acc_*) with a note.
+    lenient.accept_linear_acceleration = true;
     const Recording rec = lenient.read();
     const io::TimingReport timing = io::analyse_timing(rec);
 

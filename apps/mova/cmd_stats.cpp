@@ -38,7 +38,11 @@ struct StatsCommand {
   std::optional<std::filesystem::path> json_path;
 
   void run() const {
-    Recording rec = input.read();
+    // Statistics need no specific force: gravity-removed acceleration is read as the extra
+    // columns linear_acc_* (noted), and the gyroscope and magnetometer as usual.
+    InputOptions accepting = input;
+    accepting.accept_linear_acceleration = true;
+    Recording rec = accepting.read();
     const SampleRange range = time_range(rec, from_s, to_s, 2);
     nlohmann::json out;
     out["file"] = rec.provenance.source;

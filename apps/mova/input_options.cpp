@@ -48,6 +48,7 @@ io::ReadOptions InputOptions::read_options() const {
   options.mag_unit = mag_unit;
   options.allow_gaps = allow_gaps;
   options.resample = resample;
+  options.accept_linear_acceleration = accept_linear_acceleration;
   for (const auto& rename : renames) {
     const auto eq = rename.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == rename.size()) {

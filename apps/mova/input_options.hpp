@@ -20,6 +20,9 @@ struct InputOptions {
   std::vector<std::string> renames;  // "FILE_COLUMN=mova_name"
   bool allow_gaps = false;
   bool resample = false;
+  /// Set by commands that do not need the accelerometer (info, stats): gravity-removed
+  /// acceleration is then read as extra columns instead of being refused.
+  bool accept_linear_acceleration = false;
 
   /// Adds the positional REC and the reading options to `command`; `--resample` unless the
   /// command always resamples.

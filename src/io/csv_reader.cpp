@@ -2,6 +2,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -9,6 +11,7 @@
 #include "mova/core/error.hpp"
 #include "mova/core/frames.hpp"
 #include "mova/io/reader.hpp"
+#include "column_names.hpp"
 #include "text_table.hpp"
 
 namespace mova::io {
@@ -87,6 +90,257 @@ std::string fmt(double value) {
   return out.str();
 }
 
+// The unit of a sensor whose column names have none (AccX, MagX), from the median norm of its
+// samples: at rest or in ordinary movement an accelerometer reads about 1 g and a magnetometer
+// the geomagnetic field, 25–65 µT. A gyroscope's rad/s and deg/s cannot be told apart so.
+const Unit* infer_unit(ColumnKind kind, double norm, const std::string& column,
+                       const Location& where, const std::string& who,
+                       std::vector<std::string>& notes) {
+  const std::string option = kind == ColumnKind::kAcc   ? "--acc-unit m_s2|g|counts"
+                             : kind == ColumnKind::kGyr ? "--gyr-unit rad_s|deg_s|counts"
+                                                        : "--mag-unit uT|nT|gauss|au";
+  const std::string word(sensor_word(kind));
+  const std::string fix = "state the unit (" + option + ", ReadOptions::" + word +
+                          "_unit), or name the columns with it (--column " +
+                          column.substr(1, column.find('\'', 1) - 1) + "=" + word + "_x_" +
+                          (kind == ColumnKind::kAcc   ? "g"
+                           : kind == ColumnKind::kGyr ? "deg_s"
+                                                      : "uT") +
+                          ", …; ReadOptions::rename)";
+  if (kind == ColumnKind::kGyr) {
+    throw InputError("the gyroscope columns (" + column +
+                         ", …) have no unit in their names, and rad/s cannot be told from deg/s "
+                         "by the values",
+                     where, fix);
+  }
+  const Unit* unit = nullptr;
+  if (kind == ColumnKind::kAcc) {
+    if (norm >= 0.5 && norm <= 2.0) unit = find_unit(kAccUnits, "g");
+    if (norm >= 5.0 && norm <= 20.0) unit = find_unit(kAccUnits, "m_s2");
+  } else {
+    if (norm >= 10.0 && norm <= 200.0) unit = find_unit(kMagUnits, "ut");
+    if (norm >= 0.1 && norm <= 2.0) unit = find_unit(kMagUnits, "gauss");
+    if (norm >= 1e4 && norm <= 2e5) unit = find_unit(kMagUnits, "nt");
+  }
+  if (unit == nullptr) {
+    throw InputError("the " + word + " columns (" + column + ", …) have no unit in their names, " +
+                         "and their median norm " + number_text(norm) + " fits no unit",
+                     where, fix);
+  }
+  notes.push_back(who + " has no unit in its column names: " + std::string(unit->words) +
+                  " assumed, since the median norm of its samples is " + number_text(norm) +
+                  (kind == ColumnKind::kAcc ? " (gravity is 1 g = 9.80665 m/s²)"
+                                            : " (the geomagnetic field is 25–65 µT)"));
+  return unit;
+}
+
+// What the layout of a known app or dataset adds to mova's naming rule (column_names.hpp).
+struct Layout {
+  std::optional<detail::DeviceMotionColumns> device_motion;  // summed into the accelerometer
+  std::vector<bool> consumed;      // columns used by device_motion (neither sensor nor extra)
+  std::vector<bool> unit_unknown;  // sensor columns whose name has no unit (AccX)
+  std::optional<std::size_t> inferred_time;  // a time column whose name has no unit
+  bool uncalibrated_acc = false;  // Sensor Logger's AccelerometerUncalibrated.csv
+  std::string who;                // the app, for the notes
+};
+
+bool is_free(const std::vector<std::string>& lower_names, const std::vector<bool>& named_by_user,
+             std::size_t c) {
+  if (named_by_user[c]) return false;
+  const ColumnRole role = detail::classify_column(lower_names[c]);
+  return role.kind == ColumnKind::kExtra || role.vendor;
+}
+
+std::string join_names(const std::vector<std::string>& list) {
+  std::string out;
+  for (const auto& item : list) out += (out.empty() ? "" : ", ") + item;
+  return out;
+}
+
+// Renames the columns of known layouts to mova's names (in `table.names` and `lower_names`),
+// leaving alone those the user renamed; the notes say what was assumed. Throws InputError for a
+// layout that cannot be read without a name or a unit from the user.
+Layout recognise_layout(detail::Table& table, const std::vector<std::string>& file_names,
+                        std::vector<std::string>& lower_names,
+                        const std::vector<bool>& named_by_user, const ReadOptions& options,
+                        std::vector<std::string>& notes) {
+  const std::size_t n_columns = lower_names.size();
+  Layout layout;
+  layout.consumed.assign(n_columns, false);
+  layout.unit_unknown.assign(n_columns, false);
+  auto where = [&](std::size_t c) {
+    return Location{table.source, table.header_line, static_cast<std::int64_t>(c + 1),
+                    file_names[c], {}};
+  };
+  auto rename_to = [&](std::size_t c, const std::string& name) {
+    table.names[c] = name;
+    lower_names[c] = detail::to_lower(name);
+  };
+  auto find = [&](std::string_view name) -> std::optional<std::size_t> {
+    for (std::size_t c = 0; c < n_columns; ++c) {
+      if (lower_names[c] == name && is_free(lower_names, named_by_user, c)) return c;
+    }
+    return std::nullopt;
+  };
+  const std::string file_name = std::filesystem::path(table.source).filename().string();
+
+  // iOS CoreMotion device motion: userAcceleration + gravity, summed below.
+  if (auto motion = detail::find_device_motion(lower_names)) {
+    bool free = true;
+    for (std::size_t a = 0; a < 3; ++a) {
+      free = free && !named_by_user[motion->user[a]] && !named_by_user[motion->gravity[a]];
+    }
+    if (free) {
+      for (std::size_t a = 0; a < 3; ++a) {
+        layout.consumed[motion->user[a]] = true;
+        layout.consumed[motion->gravity[a]] = true;
+      }
+      layout.device_motion = motion;
+      layout.who = "iOS CoreMotion device motion";
+    }
+  }
+
+  // Per-sensor files whose axes are plain x, y, z: the file name tells the sensor.
+  const auto x = find("x");
+  const auto y = find("y");
+  const auto z = find("z");
+  if (x && y && z) {
+    const bool logger = find("seconds_elapsed").has_value();
+    const detail::FileQuantity quantity = detail::quantity_of_file(table.source, logger);
+    std::string stem;
+    std::string suffix;
+    std::string assumed;
+    switch (quantity) {
+      case detail::FileQuantity::kNone:
+        throw InputError(
+            "the columns 'x', 'y', 'z' do not say which sensor they hold, and neither does the "
+            "file name '" + file_name + "'",
+            where(*x),
+            "name the columns (e.g. --column x=acc_x_m_s2 --column y=acc_y_m_s2 --column "
+            "z=acc_z_m_s2, or gyr_x_rad_s …, mag_x_uT …; ReadOptions::rename), or name the "
+            "file after its sensor (Accelerometer.csv, Gyroscope.csv, Magnetometer.csv)");
+      case detail::FileQuantity::kSpecificForce:
+        stem = "acc";
+        suffix = logger ? "m_s2" : "";
+        break;
+      case detail::FileQuantity::kLinearAcceleration:
+        stem = "linear_acc";
+        suffix = "m_s2";
+        break;
+      case detail::FileQuantity::kGravity:
+        stem = "gravity";
+        suffix = "m_s2";
+        break;
+      case detail::FileQuantity::kUncalibratedAcceleration:
+        stem = "acc";
+        layout.uncalibrated_acc = true;
+        break;
+      case detail::FileQuantity::kAngularRate:
+        stem = "gyr";
+        suffix = "rad_s";
+        assumed = logger ? "" : " (rad/s assumed: the unit of Android's sensor API)";
+        break;
+      case detail::FileQuantity::kMagneticField:
+        stem = "mag";
+        suffix = "uT";
+        assumed = logger ? "" : " (µT assumed: the unit of Android's sensor API)";
+        break;
+    }
+    std::vector<std::string> as;
+    for (const auto& [column, axis] :
+         {std::pair{*x, 'x'}, std::pair{*y, 'y'}, std::pair{*z, 'z'}}) {
+      rename_to(column, stem + "_" + axis + (suffix.empty() ? "" : "_" + suffix));
+      layout.unit_unknown[column] = suffix.empty();
+      as.push_back(table.names[column]);
+    }
+    layout.who = logger ? "Sensor Logger" : "per-sensor file";
+    notes.push_back("columns 'x', 'y', 'z' read as " + join_names(as) + ", told by the file name '" +
+                    file_name + "'" + (logger ? " (a Sensor Logger export)" : "") + assumed);
+    if (logger) {
+      if (const auto elapsed = find("seconds_elapsed")) {
+        rename_to(*elapsed, "t_s");
+        notes.push_back(
+            "time from Sensor Logger's seconds_elapsed (s since the start of the recording); "
+            "its epoch clock 'time' [ns] is kept as an extra column");
+      }
+    }
+  }
+
+  // The names of known apps and datasets (phyphox, EuRoC/ASL, AccX-style loggers).
+  std::map<std::string, std::vector<std::string>> renamed;  // layout → "'file name' as name"
+  for (std::size_t c = 0; c < n_columns; ++c) {
+    if (named_by_user[c] || layout.consumed[c]) continue;
+    if (detail::classify_column(lower_names[c]).kind != ColumnKind::kExtra &&
+        !detail::classify_column(lower_names[c]).vendor) {
+      continue;  // mova's own name
+    }
+    const auto vendor = detail::vendor_column_name(lower_names[c]);
+    if (!vendor) continue;
+    std::string name = vendor->name;
+    bool unknown = vendor->unit_unknown;
+    // CoreMotion's rotationRate is in rad/s and its magneticField in µT.
+    if (unknown && layout.device_motion && (name[0] == 'g' || name[0] == 'm')) {
+      name += name[0] == 'g' ? "_rad_s" : "_uT";
+      unknown = false;
+    }
+    rename_to(c, name);
+    layout.unit_unknown[c] = unknown;
+    renamed[vendor->layout].push_back("'" + file_names[c] + "' as " + name);
+  }
+  for (const auto& [who, list] : renamed) {
+    notes.push_back("columns read by their " + who + " names: " + join_names(list));
+  }
+
+  // Acceleration with gravity removed is never the accelerometer.
+  std::vector<std::string> linear;
+  for (std::size_t c = 0; c < n_columns; ++c) {
+    if (lower_names[c].rfind("linear_acc_", 0) != 0) continue;
+    if (!options.accept_linear_acceleration) {
+      throw InputError(
+          "column '" + file_names[c] +
+              "' is acceleration with gravity removed (linear acceleration), not the specific "
+              "force that orientation, calibration and tremor analysis need",
+          where(c),
+          "record the acceleration including gravity (phyphox: \"Acceleration with g\"; Sensor "
+          "Logger: TotalAcceleration, or Accelerometer together with Gravity); 'mova info' and "
+          "'mova stats' read this file as it is (ReadOptions::accept_linear_acceleration)");
+    }
+    linear.push_back(table.names[c]);
+  }
+  if (!linear.empty()) {
+    notes.push_back("acceleration with gravity removed kept as the extra columns " +
+                    join_names(linear) + ", not as the accelerometer");
+  }
+
+  // A time column without a unit: the unit is told by the step between its stamps (below).
+  bool has_time = false;
+  for (std::size_t c = 0; c < n_columns; ++c) {
+    has_time = has_time || detail::classify_column(lower_names[c]).kind == ColumnKind::kTime;
+  }
+  if (!has_time) {
+    for (const std::string_view name : {"timestamp", "timestamps", "time", "ts", "time_stamp"}) {
+      if (const auto c = find(name)) {
+        layout.inferred_time = *c;
+        lower_names[*c] = "timestamp_ns";  // parsed as 64-bit integers; the unit is chosen later
+        break;
+      }
+    }
+  }
+  return layout;
+}
+
+// The median over the samples of |(a, b, c)| for three columns (NaN cells skipped).
+double median_norm(const detail::Table& table, const std::array<std::size_t, 3>& columns) {
+  std::vector<double> norms;
+  norms.reserve(table.rows());
+  for (std::size_t k = 0; k < table.rows(); ++k) {
+    double sum = 0.0;
+    for (const std::size_t c : columns) sum += table.values[c][k] * table.values[c][k];
+    if (std::isfinite(sum)) norms.push_back(std::sqrt(sum));
+  }
+  return norms.empty() ? std::numeric_limits<double>::quiet_NaN() : detail::median(norms);
+}
+
 }  // namespace
 
 void ReadOptions::validate() const {
@@ -143,15 +397,19 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   for (const auto& [from, to] : options.rename) rename[to_lower(trim_field(from))] = to;
   std::vector<ColumnRole> roles(n_columns);
   std::vector<std::string> lower_names(n_columns);
+  std::vector<bool> named_by_user(n_columns, false);
   for (std::size_t c = 0; c < n_columns; ++c) {
     lower_names[c] = to_lower(table.names[c]);
     if (const auto it = rename.find(lower_names[c]); it != rename.end()) {
       notes.push_back("column '" + table.names[c] + "' read as '" + it->second + "'");
       table.names[c] = it->second;
       lower_names[c] = to_lower(it->second);
+      named_by_user[c] = true;
     }
-    roles[c] = classify_column(lower_names[c]);
   }
+  const Layout layout =
+      recognise_layout(table, file_names, lower_names, named_by_user, options, notes);
+  for (std::size_t c = 0; c < n_columns; ++c) roles[c] = classify_column(lower_names[c]);
   for (std::size_t c = 0; c < n_columns; ++c) {
     if (lower_names[c].empty()) {
       throw InputError("a column has an empty name", header_location(c),
@@ -192,6 +450,7 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   // Sensor columns: slot[imu][sensor][axis] = column.
   std::array<std::array<std::array<std::optional<std::size_t>, 3>, 3>, 2> slot{};
   std::array<std::array<const Unit*, 3>, 2> unit_of{};
+  std::array<std::array<bool, 3>, 2> unit_to_infer{};  // a vendor name without a unit (AccX)
   bool plain = false;
   bool numbered = false;
   for (std::size_t c = 0; c < n_columns; ++c) {
@@ -246,6 +505,9 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
     }
     sensor_unit = unit;
     cell = c;
+    if (layout.unit_unknown[c] && override_unit.empty()) {
+      unit_to_infer[static_cast<std::size_t>(role.imu)][sensor] = true;
+    }
   }
   if (plain && numbered) {
     throw InputError("the header mixes numbered (acc1_…) and unnumbered (acc_…) sensor columns",
@@ -280,6 +542,16 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
                              missing.substr(0, missing.find(',')) + ", ReadOptions::rename)");
       }
     }
+  }
+  if (layout.device_motion) {
+    if (slot[0][0][0]) {
+      throw InputError("the file has both accelerometer columns (" + quoted_name(*slot[0][0][0]) +
+                           ", …) and CoreMotion's userAcceleration and gravity",
+                       header_location(*slot[0][0][0]),
+                       "remove one of them, or rename the accelerometer columns (--column "
+                       "FILE_NAME=new_name, ReadOptions::rename)");
+    }
+    n_imus = std::max(n_imus, 1);
   }
   if (n_imus == 2) {
     const bool first_empty = std::none_of(slot[0].begin(), slot[0].end(),
@@ -341,7 +613,21 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
     } else {
       // Divided, not multiplied by 1e-3 / 1e-9 (not exact in binary): the result is the
       // correctly rounded quotient.
-      const double per_second = rank == 1 ? 1e3 : 1e9;
+      double per_second = rank == 1 ? 1e3 : 1e9;
+      std::string unit_words = rank == 1 ? "ms" : "ns";
+      if (layout.inferred_time == c) {
+        // No unit in the name: phone and IMU rates are 1 Hz–1 kHz, so the median step tells s
+        // (< 1), ms (1–1000), µs (10³–10⁶) and ns (≥ 10⁶) apart.
+        std::vector<double> steps(values.size() - 1);
+        for (std::size_t k = 1; k < values.size(); ++k) steps[k - 1] = values[k] - values[k - 1];
+        const double step = median(steps);
+        per_second = step < 1.0 ? 1.0 : step < 1e3 ? 1e3 : step < 1e6 ? 1e6 : 1e9;
+        unit_words = per_second == 1.0 ? "s" : per_second == 1e3 ? "ms" : per_second == 1e6 ? "µs" : "ns";
+        notes.push_back("the time column '" + file_names[c] + "' has no unit in its name: read as " +
+                        unit_words + ", since its median step is " + fmt(step) + " (" +
+                        fmt(per_second / step) + " Hz); name it if that is wrong (--column " +
+                        file_names[c] + "=t_s, =timestamp_ms or =timestamp_ns)");
+      }
       // Subtract in integers when possible: epoch nanoseconds exceed double's 2^53.
       if (table.ints_exact[0]) {
         const std::int64_t first = table.ints[0][0];
@@ -362,9 +648,9 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       }
       const std::string first_text =
           table.ints_exact[0] ? std::to_string(table.ints[0][0]) : fmt(values[0]);
-      notes.push_back("time from '" + table.names[c] + "' in " + (rank == 1 ? "ms" : "ns") +
-                      ", made relative to the first sample (its stamp " + first_text +
-                      (rank == 1 ? " ms" : " ns") + " is t = 0)");
+      notes.push_back("time from '" + table.names[c] + "' in " + unit_words +
+                      ", made relative to the first sample (its stamp " + first_text + " " +
+                      unit_words + " is t = 0)");
     }
     const double median_dt =
         check_time_stamps(recording.t_s, source, table.line_of_row, file_names[c],
@@ -394,6 +680,24 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
     for (std::size_t sensor = 0; sensor < 3; ++sensor) {
       if (!slot[imu][sensor][0]) continue;
       const Unit* unit = unit_of[imu][sensor];
+      const std::string who = std::string(sensor_word(static_cast<ColumnKind>(sensor + 2))) +
+                              (n_imus == 2 ? std::to_string(imu + 1) : "");
+      double sign = 1.0;
+      if (unit_to_infer[imu][sensor]) {
+        const std::array<std::size_t, 3> columns{*slot[imu][sensor][0], *slot[imu][sensor][1],
+                                                 *slot[imu][sensor][2]};
+        for (const std::size_t c : columns) require_numeric(c);
+        unit = infer_unit(static_cast<ColumnKind>(sensor + 2), median_norm(table, columns),
+                          quoted_name(columns[0]), header_location(columns[0]), who, notes);
+        // Sensor Logger's AccelerometerUncalibrated.csv is in g only on iOS without "Standardise
+        // Units & Frames", and then with iOS' sign: a device at rest reads −1 g upwards.
+        if (layout.uncalibrated_acc && sensor == 0 && unit->scale != 1.0) {
+          sign = -1.0;
+          notes.push_back(who +
+                          " in g: Sensor Logger on iOS without \"Standardise Units & Frames\", "
+                          "whose sign is the opposite of the specific force; negated");
+        }
+      }
       Samples3 matrix(n, 3);
       for (std::size_t axis = 0; axis < 3; ++axis) {
         const std::size_t c = *slot[imu][sensor][axis];
@@ -407,11 +711,9 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
                              cell_location(c, k),
                              "sensor samples must be finite: remove the line, or repair the value");
           }
-          matrix(k, static_cast<Eigen::Index>(axis)) = v * unit->scale;
+          matrix(k, static_cast<Eigen::Index>(axis)) = sign * v * unit->scale;
         }
       }
-      const std::string who = std::string(sensor_word(static_cast<ColumnKind>(sensor + 2))) +
-                              (n_imus == 2 ? std::to_string(imu + 1) : "");
       const bool overridden = !(sensor == 0   ? options.acc_unit
                                 : sensor == 1 ? options.gyr_unit
                                               : options.mag_unit)
@@ -420,7 +722,7 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       if (overridden) {
         notes.push_back(who + " read as " + std::string(unit->words) + " (stated in the options" +
                         (suffix.empty() ? "" : "; the header said '" + suffix + "'") + ")");
-      } else if (suffix.empty()) {
+      } else if (suffix.empty() && !unit_to_infer[imu][sensor]) {
         notes.push_back(who + " has no unit suffix: assumed " + std::string(unit->words));
       }
       if (unit->scale != 1.0) {
@@ -441,13 +743,48 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       }
     }
   }
+  if (const auto& motion = layout.device_motion) {
+    // thesis: the accelerometer measures the specific force, +|g| upwards at rest. CoreMotion's
+    // userAcceleration and gravity are in g and sum to what the accelerometer reads, with the
+    // opposite sign (at rest, screen up, gravity = (0, 0, −1) g: Apple's UIAcceleration and
+    // CMDeviceMotion documentation), hence f = −(user + gravity) · g0.
+    const double scale = motion->in_g ? -kStandardGravity : -1.0;
+    Samples3 force(n, 3);
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      for (const std::size_t c : {motion->user[axis], motion->gravity[axis]}) require_numeric(c);
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const auto row = static_cast<std::size_t>(k);
+        const double sum = table.values[motion->user[axis]][row] +
+                           table.values[motion->gravity[axis]][row];
+        if (!std::isfinite(sum)) {
+          throw InputError("non-finite userAcceleration or gravity value",
+                           cell_location(motion->user[axis], k),
+                           "sensor samples must be finite: remove the line, or repair the value");
+        }
+        force(k, static_cast<Eigen::Index>(axis)) = scale * sum;
+      }
+    }
+    recording.imus[0].acc = std::move(force);
+    recording.imus[0].acc_unit = AccUnit::kMetersPerSecond2;
+    notes.push_back(
+        "iOS CoreMotion device motion: the accelerometer is the specific force −(userAcceleration "
+        "+ gravity)" +
+        std::string(motion->in_g ? " × 9.80665 m/s² (" +
+                                       std::string(motion->unit_stated ? "" : "unit g assumed, ") +
+                                       "CoreMotion's unit)"
+                                 : " (in m/s², as the names say)") +
+        ", columns " + quoted_name(motion->user[0]) + " … and " + quoted_name(motion->gravity[0]) +
+        " …: CoreMotion gives both with the opposite sign (gravity = (0, 0, −1) g at rest, screen "
+        "up); its attitude quaternion [w x y z], kept as extra columns, maps device to reference "
+        "frame (Z vertical), so it turns this specific force to (0, 0, +9.81) m/s² at rest");
+  }
   if (n_imus == 0) {
     notes.push_back("no sensor columns: loaded as a table of extra columns");
   }
 
   // Extra columns.
   for (std::size_t c = 0; c < n_columns; ++c) {
-    if (roles[c].kind != ColumnKind::kExtra) continue;
+    if (roles[c].kind != ColumnKind::kExtra || layout.consumed[c]) continue;
     if (table.bad_count[c] == n) {
       notes.push_back("column '" + table.names[c] + "' dropped: it holds no numbers");
       continue;

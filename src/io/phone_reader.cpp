@@ -54,6 +54,7 @@ std::map<std::string, std::string> phyphox_names(const std::vector<std::string>&
     }
     std::string suffix;
     if (unit == "m/s^2" || unit == "m/s²") suffix = "m_s2";
+    if (unit == "g") suffix = "g";
     if (unit == "rad/s") suffix = "rad_s";
     if (unit == "deg/s" || unit == "°/s") suffix = "deg_s";
     if (unit == "µt" || unit == "μt" || unit == "ut") suffix = "uT";
@@ -77,15 +78,25 @@ std::map<std::string, std::string> sensor_logger_names(Sensor sensor) {
   return rename;
 }
 
-SensorFile read_sensor_file(const std::filesystem::path& path, Sensor sensor, bool phyphox,
+// How a per-sensor file's columns are named before the CSV reader recognises them.
+enum class FileNames {
+  kPhyphox,       // phyphox_names
+  kSensorLogger,  // sensor_logger_names: x, y, z in the sensor's SI unit
+  kOwnLayout,     // the CSV reader's own layouts (the file name tells the sensor and unit)
+};
+
+SensorFile read_sensor_file(const std::filesystem::path& path, Sensor sensor, FileNames names,
                             const ReadOptions& options) {
+  const bool phyphox = names == FileNames::kPhyphox;
   const detail::LoadedText loaded = detail::load_text(path);
   detail::Table header = detail::read_header(loaded.text, path.string(), options.delimiter);
   const std::int64_t header_line = header.header_line;
   ReadOptions file_options = options;
   file_options.delimiter = header.delimiter;
   // The app's names first; the user's renames (--column) win over them.
-  file_options.rename = phyphox ? phyphox_names(header.names, sensor) : sensor_logger_names(sensor);
+  file_options.rename = phyphox                            ? phyphox_names(header.names, sensor)
+                         : names == FileNames::kSensorLogger ? sensor_logger_names(sensor)
+                                                             : std::map<std::string, std::string>{};
   for (const auto& [from, to] : options.rename) {
     const std::string key = detail::to_lower(detail::trim_field(from));
     std::erase_if(file_options.rename,
@@ -208,7 +219,7 @@ Recording phyphox_export(const std::filesystem::path& folder, const ReadOptions&
        {"Magnetometer.csv", Sensor::kMag}}};
   for (const auto& [name, sensor] : names) {
     if (const auto path = find_file(folder, name)) {
-      files.push_back(read_sensor_file(*path, sensor, true, options));
+      files.push_back(read_sensor_file(*path, sensor, FileNames::kPhyphox, options));
     }
   }
   if (files.empty()) {
@@ -225,28 +236,147 @@ Recording phyphox_export(const std::filesystem::path& folder, const ReadOptions&
   return merge(std::move(files), folder, "phyphox", std::move(notes));
 }
 
+// Sensor Logger's sign of acceleration and gravity: Android's (the specific force; gravity +z
+// when lying screen up), or iOS' opposite one unless "Standardise Units & Frames" was on
+// (awesome-sensor-logger, CROSSPLATFORM.md and COORDINATES.md). Told by Metadata.csv's
+// `platform` and `standardisation`; nullopt without it.
+struct LoggerPlatform {
+  double sign = 1.0;  // multiplies Accelerometer + Gravity to give the specific force
+  std::string words;  // for the notes
+};
+
+std::optional<LoggerPlatform> sensor_logger_platform(const std::filesystem::path& folder) {
+  const auto path = find_file(folder, "Metadata.csv");
+  if (!path) return std::nullopt;
+  const std::string text = detail::load_head(*path, 1 << 16);
+  const detail::Table header = detail::read_header(text, path->string(), ',');
+  // The one data line, split as a header is (names are trimmed and unquoted).
+  std::size_t second = text.find('\n');
+  if (second == std::string::npos) return std::nullopt;
+  const std::string rest = text.substr(second + 1);
+  if (rest.find_first_not_of(" \t\r\n") == std::string::npos) return std::nullopt;
+  const detail::Table values = detail::read_header(rest, path->string(), ',');
+  std::string platform;
+  std::string standardised;
+  for (std::size_t c = 0; c < header.names.size() && c < values.names.size(); ++c) {
+    const std::string name = detail::to_lower(header.names[c]);
+    if (name == "platform") platform = detail::to_lower(values.names[c]);
+    if (name == "standardisation") standardised = detail::to_lower(values.names[c]);
+  }
+  if (platform == "android") return LoggerPlatform{1.0, "Android (Metadata.csv)"};
+  if (platform == "ios") {
+    if (standardised == "true" || standardised == "1" || standardised == "yes") {
+      return LoggerPlatform{1.0, "iOS with \"Standardise Units & Frames\" (Metadata.csv)"};
+    }
+    return LoggerPlatform{-1.0, "iOS without \"Standardise Units & Frames\" (Metadata.csv)"};
+  }
+  return std::nullopt;
+}
+
+// Accelerometer.csv (gravity removed) + Gravity.csv, on the accelerometer's time stamps inside
+// the span that both cover: the acceleration including gravity, times `sign`.
+SensorFile add_gravity(SensorFile linear, const SensorFile& gravity, const LoggerPlatform& platform,
+                       const std::filesystem::path& folder) {
+  const Recording& acc = linear.recording;
+  const Recording& grav = gravity.recording;
+  const double lo = grav.t_s(0);
+  const double hi = grav.t_s(grav.size() - 1);
+  Eigen::Index first = 0;
+  while (first < acc.size() && acc.t_s(first) < lo) ++first;
+  Eigen::Index last = acc.size() - 1;
+  while (last >= 0 && acc.t_s(last) > hi) --last;
+  if (last - first + 1 < 2) {
+    throw InputError("Accelerometer.csv and Gravity.csv do not overlap in time",
+                     Location{folder.string(), {}, {}, {}, {}},
+                     "export both sensors from the same recording session");
+  }
+  const Eigen::Index count = last - first + 1;
+  Recording sum;
+  sum.t_s = acc.t_s.segment(first, count);
+  sum.nominal_rate_hz = acc.nominal_rate_hz;
+  sum.imus.resize(1);
+  sum.imus[0].acc =
+      platform.sign * (acc.imu(0).acc.middleRows(first, count) +
+                       detail::interpolate_rows(grav.t_s, grav.imu(0).acc, sum.t_s));
+  sum.provenance.notes = acc.provenance.notes;
+  for (const auto& note : grav.provenance.notes) sum.provenance.notes.push_back("Gravity: " + note);
+  sum.provenance.notes.push_back(
+      "the acceleration including gravity is Accelerometer.csv + Gravity.csv (interpolated "
+      "linearly onto Accelerometer.csv's time stamps" +
+      std::string(first > 0 || last < acc.size() - 1
+                      ? "; " + std::to_string(acc.size() - count) +
+                            " samples outside Gravity.csv's span dropped"
+                      : "") +
+      ")" +
+      (platform.sign < 0 ? ", negated: " + platform.words +
+                               " gives both with the opposite sign of the specific force"
+                         : ", with Android's sign, that of the specific force: " +
+                               platform.words));
+  return SensorFile{Sensor::kAcc, linear.path, std::move(sum)};
+}
+
 Recording sensor_logger_export(const std::filesystem::path& folder, const ReadOptions& options) {
   require_folder(folder);
   std::vector<SensorFile> files;
   std::vector<std::string> notes;
-  if (const auto total = find_file(folder, "TotalAcceleration.csv")) {
-    files.push_back(read_sensor_file(*total, Sensor::kAcc, false, options));
+  // The acceleration including gravity, from the first of: TotalAcceleration.csv (Android's
+  // accelerometer), AccelerometerUncalibrated.csv (the raw accelerometer; iOS writes it in g with
+  // the opposite sign unless standardised), Accelerometer.csv + Gravity.csv (iOS' device motion).
+  const auto total = find_file(folder, "TotalAcceleration.csv");
+  const auto uncalibrated = find_file(folder, "AccelerometerUncalibrated.csv");
+  const auto linear = find_file(folder, "Accelerometer.csv");
+  const auto gravity = find_file(folder, "Gravity.csv");
+  bool linear_kept = false;
+  if (total) {
+    files.push_back(read_sensor_file(*total, Sensor::kAcc, FileNames::kSensorLogger, options));
     notes.emplace_back(
         "Sensor Logger export: TotalAcceleration.csv (including gravity) is the specific force, "
-        "in m/s²; Accelerometer.csv (gravity removed) is not used");
-  } else if (find_file(folder, "Accelerometer.csv")) {
-    throw InputError(
-        "Accelerometer.csv of Sensor Logger has gravity removed and "
-        "TotalAcceleration.csv is missing",
-        Location{folder.string(), {}, {}, {}, {}},
-        "enable 'Total Acceleration' in Sensor Logger and record again; "
-        "orientation and calibration need the acceleration including gravity");
+        "in m/s²" +
+        std::string(linear ? "; Accelerometer.csv (gravity removed) is not used" : ""));
+  } else if (uncalibrated) {
+    // The CSV reader's own layout: the unit (g or m/s²) and with it the sign are told by the
+    // samples' norm.
+    files.push_back(read_sensor_file(*uncalibrated, Sensor::kAcc, FileNames::kOwnLayout, options));
+    notes.emplace_back(
+        "Sensor Logger export without TotalAcceleration.csv: AccelerometerUncalibrated.csv (the "
+        "raw accelerometer, including gravity) is the specific force");
+  } else if (linear && gravity) {
+    const auto platform = sensor_logger_platform(folder);
+    if (!platform) {
+      throw InputError(
+          "Accelerometer.csv + Gravity.csv give the acceleration including gravity, but its sign "
+          "depends on the platform (iOS writes both negated) and Metadata.csv, which says it, is "
+          "missing or has no 'platform'",
+          Location{folder.string(), {}, {}, {}, {}},
+          "copy Metadata.csv of the same export into the folder, or record TotalAcceleration "
+          "(Android) or AccelerometerUncalibrated");
+    }
+    files.push_back(add_gravity(
+        read_sensor_file(*linear, Sensor::kAcc, FileNames::kSensorLogger, options),
+        read_sensor_file(*gravity, Sensor::kAcc, FileNames::kSensorLogger, options), *platform,
+        folder));
+    notes.emplace_back(
+        "Sensor Logger export without TotalAcceleration.csv: the specific force is "
+        "Accelerometer.csv (gravity removed) + Gravity.csv");
+  } else if (linear) {
+    if (!options.accept_linear_acceleration) {
+      throw InputError(
+          "Accelerometer.csv of Sensor Logger has gravity removed, and neither "
+          "TotalAcceleration.csv, AccelerometerUncalibrated.csv nor Gravity.csv is there",
+          Location{folder.string(), {}, {}, {}, {}},
+          "record again with 'Total Acceleration' (Android), 'Gravity' or 'Accelerometer "
+          "Uncalibrated' enabled in Sensor Logger: orientation and calibration need the "
+          "acceleration including gravity; 'mova info' and 'mova stats' read the folder as it is "
+          "(ReadOptions::accept_linear_acceleration)");
+    }
+    files.push_back(read_sensor_file(*linear, Sensor::kAcc, FileNames::kSensorLogger, options));
+    linear_kept = true;
   }
   for (const auto& [name, sensor] :
        {std::pair<std::string_view, Sensor>{"Gyroscope.csv", Sensor::kGyr},
         std::pair<std::string_view, Sensor>{"Magnetometer.csv", Sensor::kMag}}) {
     if (const auto path = find_file(folder, name)) {
-      files.push_back(read_sensor_file(*path, sensor, false, options));
+      files.push_back(read_sensor_file(*path, sensor, FileNames::kSensorLogger, options));
     }
   }
   if (files.empty()) {
@@ -257,13 +387,43 @@ Recording sensor_logger_export(const std::filesystem::path& folder, const ReadOp
   notes.emplace_back(
       "time stamps are Sensor Logger's seconds_elapsed (s since the start of the "
       "recording); the epoch clock 'time' [ns] is not used");
-  return merge(std::move(files), folder, "sensor-logger", std::move(notes));
+  Recording out = merge(std::move(files), folder, "sensor-logger", std::move(notes));
+  if (linear_kept) {
+    // Never the accelerometer: the extra columns say what it is.
+    ImuSamples& imu = out.imu(0);
+    for (Eigen::Index axis = 0; axis < 3; ++axis) {
+      out.extra.push_back(ExtraColumn{std::string("linear_acc_") + static_cast<char>('x' + axis) +
+                                          "_m_s2",
+                                      imu.acc.col(axis)});
+    }
+    imu.acc.resize(0, 3);
+    out.provenance.notes.emplace_back(
+        "Accelerometer.csv has gravity removed: kept as the extra columns linear_acc_x_m_s2, "
+        "linear_acc_y_m_s2, linear_acc_z_m_s2, not as the accelerometer");
+  }
+  return out;
 }
 
 Recording read_by_format(const std::filesystem::path& path, const ReadOptions& options) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    if (find_file(path, "TotalAcceleration.csv")) return sensor_logger_export(path, options);
+    for (const std::string_view name :
+         {"TotalAcceleration.csv", "AccelerometerUncalibrated.csv", "Gravity.csv"}) {
+      if (find_file(path, name)) return sensor_logger_export(path, options);
+    }
+    // phyphox's export of one experiment: "Raw Data.csv" (and meta/). EuRoC/ASL: imu0/data.csv.
+    if (const auto raw = find_file(path, "Raw Data.csv")) {
+      Recording recording = detail::read_csv_file(*raw, options);
+      recording.provenance.format = "phyphox";
+      return recording;
+    }
+    for (const char* imu : {"imu0/data.csv", "mav0/imu0/data.csv"}) {
+      if (std::filesystem::is_regular_file(path / imu, ec)) {
+        Recording recording = detail::read_csv_file(path / imu, options);
+        recording.provenance.format = "euroc";
+        return recording;
+      }
+    }
     for (const std::string_view name : {"Accelerometer.csv", "Gyroscope.csv", "Magnetometer.csv"}) {
       if (const auto file = find_file(path, name)) {
         // The header is all that tells the two apps apart: read the start of the file only.
@@ -278,7 +438,8 @@ Recording read_by_format(const std::filesystem::path& path, const ReadOptions& o
     throw InputError("the folder is not a phyphox or Sensor Logger export",
                      Location{path.string(), {}, {}, {}, {}},
                      "give a .csv/.csv.gz file, or the unzipped export folder (with "
-                     "Accelerometer.csv / TotalAcceleration.csv, Gyroscope.csv, Magnetometer.csv)");
+                     "Accelerometer.csv / TotalAcceleration.csv, Gyroscope.csv, Magnetometer.csv, "
+                     "or phyphox's Raw Data.csv, or EuRoC's imu0/data.csv)");
   }
   const std::string name = detail::to_lower(path.filename().string());
   auto ends_with = [&](std::string_view suffix) {

@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "mova/core/checks.hpp"
+#include "column_names.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova::io::detail {
@@ -228,7 +229,10 @@ std::string_view sensor_word(ColumnKind kind) {
   return kind == ColumnKind::kAcc ? "acc" : kind == ColumnKind::kGyr ? "gyr" : "mag";
 }
 
-ColumnRole classify_column(const std::string& lower) {
+namespace {
+
+// mova's own names (docs/file-formats.md).
+ColumnRole classify_mova_name(const std::string& lower) {
   ColumnRole role;
   if (lower == "t" || lower == "t_s" || lower == "time_s") {
     role.kind = ColumnKind::kTime;
@@ -265,6 +269,20 @@ ColumnRole classify_column(const std::string& lower) {
     role.axis = axis - 'x';
     role.suffix = pos < lower.size() ? lower.substr(pos + 1) : std::string();
     return role;
+  }
+  return role;
+}
+
+}  // namespace
+
+ColumnRole classify_column(const std::string& lower) {
+  ColumnRole role = classify_mova_name(lower);
+  if (role.kind != ColumnKind::kExtra) return role;
+  // The names of known apps and datasets read as what they denote, so that the writer never
+  // writes an extra column that would be read back as a sensor.
+  if (const auto vendor = vendor_column_name(lower)) {
+    role = classify_mova_name(to_lower(vendor->name));
+    role.vendor = true;
   }
   return role;
 }

@@ -50,10 +50,12 @@ struct ColumnRole {
   std::string suffix;  ///< unit suffix as written (lower case), empty when the name has none
   int time_rank = 0;   ///< 0 seconds, 1 timestamp_ms, 2 timestamp_ns (lower wins)
   bool numbered = false;
+  bool vendor = false;  ///< an app's or dataset's name (column_names.hpp), not mova's own
 };
 
 /// What a lower-case header name denotes: a time name (t, t_s, time_s, timestamp_ms,
-/// timestamp_ns), a sensor name <acc|gyr|gyro|mag>[1|2]_<x|y|z>[_<unit>], or an extra column.
+/// timestamp_ns), a sensor name <acc|gyr|gyro|mag>[1|2]_<x|y|z>[_<unit>], one of the names of
+/// known apps and datasets that vendor_column_name translates (role.vendor), or an extra column.
 /// The one rule for read_csv and write_recording_csv.
 ColumnRole classify_column(const std::string& lower);
 

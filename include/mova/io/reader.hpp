@@ -38,6 +38,12 @@ struct ReadOptions {
   /// Numbers may be written "1,5". Always so when the separator is not ',' (phyphox's tab and
   /// semicolon exports, European spreadsheets); with the separator ',' it is a ConfigError.
   bool decimal_comma = false;
+  /// Accept acceleration with gravity removed (phyphox "Linear Acceleration", Sensor Logger's
+  /// Accelerometer.csv without Gravity.csv) for a command that does not need the accelerometer
+  /// (`mova info`, `mova stats`): it is kept as the extra columns linear_acc_{x,y,z}_m_s2, never
+  /// as the accelerometer, and noted. Otherwise (default) such a file is an InputError, since
+  /// orientation, calibration and tremor need the specific force.
+  bool accept_linear_acceleration = false;
 
   /// @brief Throws mova::ConfigError naming the violated constraint.
   void validate() const;
