@@ -72,7 +72,10 @@ bool split_unit(std::string_view name, std::string_view& base, std::string_view&
 // mova's unit suffix for a unit as apps write it; the text itself (so that the reader names it
 // in its "unknown unit" error) when it is none of these.
 std::string suffix_of_unit(std::string_view unit, Quantity quantity) {
-  const std::string compact = without_separators(unit);
+  std::string compact;  // "rad s^-1" → "rads^-1", "m*s^-2" → "ms^-2"
+  for (const char c : unit) {
+    if (c != ' ' && c != '*') compact += c;
+  }
   auto any_of = [&](std::initializer_list<std::string_view> list) {
     return std::find(list.begin(), list.end(), compact) != list.end();
   };
@@ -127,11 +130,14 @@ std::optional<VendorName> vendor_column_name(std::string_view lower) {
   std::string_view unit;
   const bool has_unit = split_unit(lower, base, unit);
   if (!has_unit) base = trim_spaces(lower);
+  auto starts = [&](std::string_view word) { return base.rfind(word, 0) == 0; };
   const std::string layout =
-      base.rfind("w_rs_s", 0) == 0 || base.rfind("a_rs_s", 0) == 0 || base == "#timestamp"
-          ? "EuRoC/ASL"
-      : has_unit && lower.back() == ')' ? "phyphox-style"
-                                        : "logger-style";
+      starts("w_rs_s") || starts("a_rs_s") || base == "#timestamp" ? "EuRoC/ASL"
+      : has_unit && lower.back() == ')' &&
+              (starts("time") || starts("acceleration ") || starts("linear acceleration ") ||
+               starts("gyroscope ") || starts("magnetic field "))
+          ? "phyphox"
+          : "logger-style";
 
   // Time: "Time (s)" (phyphox), "#timestamp [ns]" (EuRoC/ASL), "timestamp (ms)".
   if (has_unit) {

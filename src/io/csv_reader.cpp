@@ -283,8 +283,9 @@ Layout recognise_layout(detail::Table& table, const std::vector<std::string>& fi
       name += name[0] == 'g' ? "_rad_s" : "_uT";
       unknown = false;
     }
-    rename_to(c, name);
     layout.unit_unknown[c] = unknown;
+    if (name == lower_names[c]) continue;  // mova's spelling already (linear_acc_x_m_s2)
+    rename_to(c, name);
     renamed[vendor->layout].push_back("'" + file_names[c] + "' as " + name);
   }
   for (const auto& [who, list] : renamed) {

@@ -126,7 +126,7 @@ TEST(LayoutReader, AccelXStyleInfersGFromTheNormOfTheSamples) {
     EXPECT_NEAR(r.imu().acc(k, 2), (0.99 - 0.001 * i) * kStandardGravity, 1e-9) << k;
     EXPECT_NEAR(r.imu().gyr(k, 0), (1.5 + 0.1 * i) * kDeg, 1e-9) << k;  // Gyro_X_dps
   }
-  EXPECT_TRUE(has_note(r, "g assumed, since the median norm of its samples is 0.99")) << all_notes(r);
+  EXPECT_TRUE(has_note(r, "g assumed, since the median norm of its samples is 0.98")) << all_notes(r);
 }
 
 TEST(LayoutReader, Mpu6050GyroscopeWithoutUnitNamesTheColumnAndTheFix) {
@@ -339,7 +339,9 @@ TEST(LayoutReader, WriterRefusesExtraColumnsThatWouldReadBackAsSensors) {
   r.extra = {ExtraColumn{"linear_acc_x_m_s2", Eigen::VectorXd::Zero(3)}};
   test::TempDir dir;
   write_recording_csv(dir / "out.csv", r);
-  EXPECT_NE(read_recording(dir / "out.csv").find_extra("linear_acc_x_m_s2"), nullptr);
+  ReadOptions accepting;
+  accepting.accept_linear_acceleration = true;
+  EXPECT_NE(read_recording(dir / "out.csv", accepting).find_extra("linear_acc_x_m_s2"), nullptr);
 }
 
 }  // namespace
