@@ -102,8 +102,8 @@ std::string suffix_of_unit(std::string_view unit, Quantity quantity) {
 
 // mova's suffixes as loggers append them after the axis ("accel_x_mps2").
 constexpr std::array<std::string_view, 12> kTrailingSuffixes{
-    "_m_s2", "_mps2", "_g", "_counts", "_rad_s", "_radps", "_deg_s", "_dps",
-    "_ut",   "_nt",   "_gauss", "_au"};
+    "_m_s2",  "_mps2", "_g",  "_counts", "_rad_s", "_radps",
+    "_deg_s", "_dps",  "_ut", "_nt",     "_gauss", "_au"};
 
 // "<sensor word><separator?><axis>" → the quantity and axis.
 bool split_axis(std::string_view base, Quantity& quantity, char& axis) {
@@ -224,8 +224,8 @@ std::string flatten_name(std::string_view lower) {
 }
 
 std::optional<DeviceMotionColumns> find_device_motion(const std::vector<std::string>& lower) {
-  static constexpr std::array<std::string_view, 4> kUserPrefixes{
-      "user_acc_", "user_acceleration_", "useracceleration_", "useracc_"};
+  static constexpr std::array<std::string_view, 4> kUserPrefixes{"user_acc_", "user_acceleration_",
+                                                                 "useracceleration_", "useracc_"};
   static constexpr std::array<std::string_view, 1> kGravityPrefixes{"gravity_"};
   DeviceMotionColumns found;
   std::array<std::optional<std::size_t>, 3> user{};

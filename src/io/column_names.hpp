@@ -29,11 +29,11 @@ std::optional<VendorName> vendor_column_name(std::string_view lower);
 
 /// The quantity of the x, y, z columns of a per-sensor file, told by the file's name.
 enum class FileQuantity {
-  kNone,                     ///< the name says nothing
-  kSpecificForce,            ///< acceleration including gravity
-  kLinearAcceleration,       ///< gravity removed
-  kGravity,                  ///< the gravity estimate alone
-  kUncalibratedAcceleration, ///< Sensor Logger's raw accelerometer (unit and sign by platform)
+  kNone,                      ///< the name says nothing
+  kSpecificForce,             ///< acceleration including gravity
+  kLinearAcceleration,        ///< gravity removed
+  kGravity,                   ///< the gravity estimate alone
+  kUncalibratedAcceleration,  ///< Sensor Logger's raw accelerometer (unit and sign by platform)
   kAngularRate,
   kMagneticField,
 };

@@ -8,10 +8,10 @@
 #include <optional>
 #include <sstream>
 
+#include "column_names.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/frames.hpp"
 #include "mova/io/reader.hpp"
-#include "column_names.hpp"
 #include "text_table.hpp"
 
 namespace mova::io {
@@ -140,8 +140,8 @@ struct Layout {
   std::vector<bool> consumed;      // columns used by device_motion (neither sensor nor extra)
   std::vector<bool> unit_unknown;  // sensor columns whose name has no unit (AccX)
   std::optional<std::size_t> inferred_time;  // a time column whose name has no unit
-  bool uncalibrated_acc = false;  // Sensor Logger's AccelerometerUncalibrated.csv
-  std::string who;                // the app, for the notes
+  bool uncalibrated_acc = false;             // Sensor Logger's AccelerometerUncalibrated.csv
+  std::string who;                           // the app, for the notes
 };
 
 bool is_free(const std::vector<std::string>& lower_names, const std::vector<bool>& named_by_user,
@@ -169,8 +169,8 @@ Layout recognise_layout(detail::Table& table, const std::vector<std::string>& fi
   layout.consumed.assign(n_columns, false);
   layout.unit_unknown.assign(n_columns, false);
   auto where = [&](std::size_t c) {
-    return Location{table.source, table.header_line, static_cast<std::int64_t>(c + 1),
-                    file_names[c], {}};
+    return Location{
+        table.source, table.header_line, static_cast<std::int64_t>(c + 1), file_names[c], {}};
   };
   auto rename_to = [&](std::size_t c, const std::string& name) {
     table.names[c] = name;
@@ -214,7 +214,8 @@ Layout recognise_layout(detail::Table& table, const std::vector<std::string>& fi
       case detail::FileQuantity::kNone:
         throw InputError(
             "the columns 'x', 'y', 'z' do not say which sensor they hold, and neither does the "
-            "file name '" + file_name + "'",
+            "file name '" +
+                file_name + "'",
             where(*x),
             "name the columns (e.g. --column x=acc_x_m_s2 --column y=acc_y_m_s2 --column "
             "z=acc_z_m_s2, or gyr_x_rad_s …, mag_x_uT …; ReadOptions::rename), or name the "
@@ -254,8 +255,9 @@ Layout recognise_layout(detail::Table& table, const std::vector<std::string>& fi
       as.push_back(table.names[column]);
     }
     layout.who = logger ? "Sensor Logger" : "per-sensor file";
-    notes.push_back("columns 'x', 'y', 'z' read as " + join_names(as) + ", told by the file name '" +
-                    file_name + "'" + (logger ? " (a Sensor Logger export)" : "") + assumed);
+    notes.push_back("columns 'x', 'y', 'z' read as " + join_names(as) +
+                    ", told by the file name '" + file_name + "'" +
+                    (logger ? " (a Sensor Logger export)" : "") + assumed);
     if (logger) {
       if (const auto elapsed = find("seconds_elapsed")) {
         rename_to(*elapsed, "t_s");
@@ -623,11 +625,15 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
         for (std::size_t k = 1; k < values.size(); ++k) steps[k - 1] = values[k] - values[k - 1];
         const double step = median(steps);
         per_second = step < 1.0 ? 1.0 : step < 1e3 ? 1e3 : step < 1e6 ? 1e6 : 1e9;
-        unit_words = per_second == 1.0 ? "s" : per_second == 1e3 ? "ms" : per_second == 1e6 ? "µs" : "ns";
-        notes.push_back("the time column '" + file_names[c] + "' has no unit in its name: read as " +
-                        unit_words + ", since its median step is " + fmt(step) + " (" +
-                        fmt(per_second / step) + " Hz); name it if that is wrong (--column " +
-                        file_names[c] + "=t_s, =timestamp_ms or =timestamp_ns)");
+        unit_words = per_second == 1.0   ? "s"
+                     : per_second == 1e3 ? "ms"
+                     : per_second == 1e6 ? "µs"
+                                         : "ns";
+        notes.push_back(
+            "the time column '" + file_names[c] + "' has no unit in its name: read as " +
+            unit_words + ", since its median step is " + number_text(step) + " (" +
+            number_text(per_second / step) + " Hz); name it if that is wrong (--column " +
+            file_names[c] + "=t_s, =timestamp_ms or =timestamp_ns)");
       }
       // Subtract in integers when possible: epoch nanoseconds exceed double's 2^53.
       if (table.ints_exact[0]) {
@@ -755,8 +761,8 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       for (const std::size_t c : {motion->user[axis], motion->gravity[axis]}) require_numeric(c);
       for (Eigen::Index k = 0; k < n; ++k) {
         const auto row = static_cast<std::size_t>(k);
-        const double sum = table.values[motion->user[axis]][row] +
-                           table.values[motion->gravity[axis]][row];
+        const double sum =
+            table.values[motion->user[axis]][row] + table.values[motion->gravity[axis]][row];
         if (!std::isfinite(sum)) {
           throw InputError("non-finite userAcceleration or gravity value",
                            cell_location(motion->user[axis], k),

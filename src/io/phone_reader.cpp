@@ -94,9 +94,9 @@ SensorFile read_sensor_file(const std::filesystem::path& path, Sensor sensor, Fi
   ReadOptions file_options = options;
   file_options.delimiter = header.delimiter;
   // The app's names first; the user's renames (--column) win over them.
-  file_options.rename = phyphox                            ? phyphox_names(header.names, sensor)
-                         : names == FileNames::kSensorLogger ? sensor_logger_names(sensor)
-                                                             : std::map<std::string, std::string>{};
+  file_options.rename = phyphox                             ? phyphox_names(header.names, sensor)
+                        : names == FileNames::kSensorLogger ? sensor_logger_names(sensor)
+                                                            : std::map<std::string, std::string>{};
   for (const auto& [from, to] : options.rename) {
     const std::string key = detail::to_lower(detail::trim_field(from));
     std::erase_if(file_options.rename,
@@ -295,9 +295,8 @@ SensorFile add_gravity(SensorFile linear, const SensorFile& gravity, const Logge
   sum.t_s = acc.t_s.segment(first, count);
   sum.nominal_rate_hz = acc.nominal_rate_hz;
   sum.imus.resize(1);
-  sum.imus[0].acc =
-      platform.sign * (acc.imu(0).acc.middleRows(first, count) +
-                       detail::interpolate_rows(grav.t_s, grav.imu(0).acc, sum.t_s));
+  sum.imus[0].acc = platform.sign * (acc.imu(0).acc.middleRows(first, count) +
+                                     detail::interpolate_rows(grav.t_s, grav.imu(0).acc, sum.t_s));
   sum.provenance.notes = acc.provenance.notes;
   for (const auto& note : grav.provenance.notes) sum.provenance.notes.push_back("Gravity: " + note);
   sum.provenance.notes.push_back(
@@ -310,8 +309,7 @@ SensorFile add_gravity(SensorFile linear, const SensorFile& gravity, const Logge
       ")" +
       (platform.sign < 0 ? ", negated: " + platform.words +
                                " gives both with the opposite sign of the specific force"
-                         : ", with Android's sign, that of the specific force: " +
-                               platform.words));
+                         : ", with Android's sign, that of the specific force: " + platform.words));
   return SensorFile{Sensor::kAcc, linear.path, std::move(sum)};
 }
 
@@ -351,10 +349,10 @@ Recording sensor_logger_export(const std::filesystem::path& folder, const ReadOp
           "copy Metadata.csv of the same export into the folder, or record TotalAcceleration "
           "(Android) or AccelerometerUncalibrated");
     }
-    files.push_back(add_gravity(
-        read_sensor_file(*linear, Sensor::kAcc, FileNames::kSensorLogger, options),
-        read_sensor_file(*gravity, Sensor::kAcc, FileNames::kSensorLogger, options), *platform,
-        folder));
+    files.push_back(
+        add_gravity(read_sensor_file(*linear, Sensor::kAcc, FileNames::kSensorLogger, options),
+                    read_sensor_file(*gravity, Sensor::kAcc, FileNames::kSensorLogger, options),
+                    *platform, folder));
     notes.emplace_back(
         "Sensor Logger export without TotalAcceleration.csv: the specific force is "
         "Accelerometer.csv (gravity removed) + Gravity.csv");
@@ -392,9 +390,8 @@ Recording sensor_logger_export(const std::filesystem::path& folder, const ReadOp
     // Never the accelerometer: the extra columns say what it is.
     ImuSamples& imu = out.imu(0);
     for (Eigen::Index axis = 0; axis < 3; ++axis) {
-      out.extra.push_back(ExtraColumn{std::string("linear_acc_") + static_cast<char>('x' + axis) +
-                                          "_m_s2",
-                                      imu.acc.col(axis)});
+      out.extra.push_back(ExtraColumn{
+          std::string("linear_acc_") + static_cast<char>('x' + axis) + "_m_s2", imu.acc.col(axis)});
     }
     imu.acc.resize(0, 3);
     out.provenance.notes.emplace_back(

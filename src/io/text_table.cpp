@@ -13,8 +13,8 @@
 #include <limits>
 #include <memory>
 
-#include "mova/core/checks.hpp"
 #include "column_names.hpp"
+#include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova::io::detail {

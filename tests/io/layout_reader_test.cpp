@@ -126,7 +126,8 @@ TEST(LayoutReader, AccelXStyleInfersGFromTheNormOfTheSamples) {
     EXPECT_NEAR(r.imu().acc(k, 2), (0.99 - 0.001 * i) * kStandardGravity, 1e-9) << k;
     EXPECT_NEAR(r.imu().gyr(k, 0), (1.5 + 0.1 * i) * kDeg, 1e-9) << k;  // Gyro_X_dps
   }
-  EXPECT_TRUE(has_note(r, "g assumed, since the median norm of its samples is 0.98")) << all_notes(r);
+  EXPECT_TRUE(has_note(r, "g assumed, since the median norm of its samples is 0.98"))
+      << all_notes(r);
 }
 
 TEST(LayoutReader, Mpu6050GyroscopeWithoutUnitNamesTheColumnAndTheFix) {
@@ -262,10 +263,9 @@ TEST(LayoutReader, SensorLoggerGravityRemovedOnlyIsAcceptedForStatistics) {
 
 // CoreMotion's attitude quaternion [w x y z] as a rotation matrix (Hamilton, scalar first).
 Eigen::Matrix3d attitude(const Recording& r, Eigen::Index k) {
-  const Eigen::Quaterniond q(r.find_extra("attitude_w")->values(k),
-                             r.find_extra("attitude_x")->values(k),
-                             r.find_extra("attitude_y")->values(k),
-                             r.find_extra("attitude_z")->values(k));
+  const Eigen::Quaterniond q(
+      r.find_extra("attitude_w")->values(k), r.find_extra("attitude_x")->values(k),
+      r.find_extra("attitude_y")->values(k), r.find_extra("attitude_z")->values(k));
   return q.normalized().toRotationMatrix();
 }
 
@@ -302,8 +302,8 @@ TEST(LayoutReader, CoreMotionDeviceMotionSpecificForceIsMinusUserPlusGravity) {
   Eigen::Vector3d gravity_part;
   for (int a = 0; a < 3; ++a) {
     gravity_part(a) =
-        -9.80665 * parts.find_extra(std::string("gravity_") + static_cast<char>('x' + a) + "_g")
-                       ->values(0);
+        -9.80665 *
+        parts.find_extra(std::string("gravity_") + static_cast<char>('x' + a) + "_g")->values(0);
   }
   EXPECT_LT((attitude(r, 0) * gravity_part - up).norm(), 1e-6);
   // With the opposite sign the check fails by 2 g: the test can tell the conventions apart.
