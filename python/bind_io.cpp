@@ -79,6 +79,8 @@ io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
       options.max_gap_periods = value.cast<double>();
     else if (name == "decimal_comma")
       options.decimal_comma = value.cast<bool>();
+    else if (name == "accept_linear_acceleration")
+      options.accept_linear_acceleration = value.cast<bool>();
     else if (name == "delimiter") {
       const auto text = value.cast<std::string>();
       if (text.size() != 1)
@@ -87,7 +89,8 @@ io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
     } else {
       throw ConfigError("read_recording: unknown option '" + name +
                         "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
-                        "allow_gaps, max_gap_periods, delimiter, decimal_comma");
+                        "allow_gaps, max_gap_periods, delimiter, decimal_comma, "
+                        "accept_linear_acceleration");
     }
   }
   return options;
