@@ -141,7 +141,11 @@ TEST(PhoneReader, SensorLoggerWithoutTotalAccelerationIsAnError) {
   }
   const std::string message =
       test::input_error_message([&] { static_cast<void>(read_recording(dir.path())); });
-  EXPECT_NE(message.find("TotalAcceleration.csv is missing"), std::string::npos) << message;
+  // Neither TotalAcceleration.csv, AccelerometerUncalibrated.csv nor Gravity.csv (the fallbacks,
+  // tests/io/layout_reader_test.cpp) is there.
+  EXPECT_NE(message.find("has gravity removed, and neither TotalAcceleration.csv"),
+            std::string::npos)
+      << message;
   EXPECT_NE(message.find(dir.path().string()), std::string::npos) << message;
 }
 
