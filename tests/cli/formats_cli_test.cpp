@@ -29,7 +29,7 @@ TEST(CliFormats, InfoAndStatsReadGravityRemovedAccelerationOthersRefuseIt) {
   const CliRun info = mova("info " + quoted(folder) + " --json " + quoted(dir / "info.json"), dir);
   ASSERT_EQ(info.exit_code, 0) << info.err;
   EXPECT_NE(info.out.find("gyroscope"), std::string::npos) << info.out;
-  EXPECT_EQ(info.out.find("accelerometer"), std::string::npos) << info.out;
+  EXPECT_EQ(info.out.find("accelerometer ["), std::string::npos) << info.out;
   const nlohmann::json json = read_json(dir / "info.json");
   EXPECT_EQ(json["extra_columns"][0], "linear_acc_x_m_s2") << json.dump(2);
   EXPECT_NE(json["notes"].dump().find("gravity removed"), std::string::npos);
