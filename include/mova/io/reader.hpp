@@ -72,7 +72,17 @@ struct ReadOptions {
 /// Columns recognised (case-insensitive): time `t`, `t_s`, `time_s` [s], `timestamp_ms`,
 /// `timestamp_ns` (made relative to the first sample); `acc[1|2]_{x,y,z}_{m_s2,mps2,g,counts}`,
 /// `gyr|gyro[1|2]_{x,y,z}_{rad_s,radps,deg_s,dps,counts}`,
-/// `mag[1|2]_{x,y,z}_{uT,nT,gauss,au}`. Every other numeric column is kept in
+/// `mag[1|2]_{x,y,z}_{uT,nT,gauss,au}`. The names of known apps and datasets are read too, each
+/// noted: phyphox (`"Time (s)"`, `"Acceleration x (m/s^2)"`, `(g)`, `"Gyroscope x (deg/s)"`),
+/// EuRoC/ASL (`#timestamp [ns]`, `w_RS_S_x [rad s^-1]`, `a_RS_S_x [m s^-2]`), logger styles
+/// (`AccX`, `Accel_X`, `GyroX (dps)`; an accelerometer or magnetometer without a unit takes it
+/// from the median norm of its samples, a gyroscope without one is an InputError), per-sensor
+/// `x, y, z` files named after their sensor (Sensor Logger's `seconds_elapsed` is the time), a
+/// time column without a unit (`timestamp`, `time`: s, ms, µs or ns by its median step), and
+/// iOS CoreMotion device motion (`user_acc_x_g` / `userAcceleration.x` + `gravity_x_g`: the
+/// accelerometer is −(user + gravity) · 9.80665 m/s²). Gravity-removed acceleration
+/// (`"Linear Acceleration x (m/s^2)"`) is an InputError unless
+/// ReadOptions::accept_linear_acceleration. Every other numeric column is kept in
 /// Recording::extra (NaN allowed); an entirely non-numeric one is dropped with a note. A file
 /// without sensor columns loads as a recording with only extra columns (for system
 /// identification data).
@@ -95,8 +105,13 @@ struct ReadOptions {
 /// @brief Read a Sensor Logger export folder (TotalAcceleration.csv — the specific force,
 ///        including gravity — Gyroscope.csv, Magnetometer.csv; columns `time` [ns, epoch],
 ///        `seconds_elapsed`, `z`, `y`, `x`). Merged onto the accelerometer's time stamps as in
-///        read_phyphox. A folder with only Accelerometer.csv (gravity removed) is an
-///        InputError: orientation and calibration need the specific force.
+///        read_phyphox. Without TotalAcceleration.csv the specific force is
+///        AccelerometerUncalibrated.csv (g with iOS' sign or m/s², told by its norm), else
+///        Accelerometer.csv + Gravity.csv with the sign that Metadata.csv's platform and
+///        standardisation give (an InputError without it). A folder with only Accelerometer.csv
+///        (gravity removed) is an InputError, unless ReadOptions::accept_linear_acceleration,
+///        which keeps it as the extra columns linear_acc_*: orientation and calibration need the
+///        specific force.
 /// @param folder the unzipped export
 /// @param options rate/gap/unit options
 [[nodiscard]] Recording read_sensor_logger(const std::filesystem::path& folder,
