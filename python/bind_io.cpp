@@ -103,6 +103,8 @@ io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
       options.max_decompressed_bytes = value.cast<std::uint64_t>();
     else if (name == "max_cell_bytes")
       options.max_cell_bytes = value.cast<std::size_t>();
+    else if (name == "accept_linear_acceleration")
+      options.accept_linear_acceleration = value.cast<bool>();
     else if (name == "delimiter") {
       const auto text = value.cast<std::string>();
       if (text.size() != 1)
@@ -113,7 +115,7 @@ io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
           "read_recording: unknown option '" + name +
           "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
           "allow_gaps, from_s, to_s, max_gap_periods, delimiter, decimal_comma, "
-          "max_decompressed_bytes, max_cell_bytes");
+          "max_decompressed_bytes, max_cell_bytes, accept_linear_acceleration");
     }
   }
   return options;

@@ -25,6 +25,9 @@ struct InfoCommand {
     outputs.add_input(input.path);
     outputs.add_output(json_path, "--json");
     outputs.check();
+    // Nor does it need the specific force: gravity-removed acceleration is listed as extra
+    // columns (linear_acc_*) with a note.
+    lenient.accept_linear_acceleration = true;
     const Recording rec = lenient.read();
     const io::TimingReport timing = io::analyse_timing(rec);
 

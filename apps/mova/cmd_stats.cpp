@@ -41,7 +41,11 @@ struct StatsCommand {
     outputs.add_input(input.path);
     outputs.add_output(json_path, "--json");
     outputs.check();
-    Recording rec = input.read();
+    // Statistics need no specific force: gravity-removed acceleration is read as the extra
+    // columns linear_acc_* (noted), and the gyroscope and magnetometer as usual.
+    InputOptions accepting = input;
+    accepting.accept_linear_acceleration = true;
+    Recording rec = accepting.read();
     const io::SampleSpan range{0, rec.size()};  // cropped by --from/--to on reading
     nlohmann::json out;
     out["file"] = rec.provenance.source;

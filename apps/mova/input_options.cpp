@@ -67,6 +67,7 @@ io::ReadOptions InputOptions::read_options() const {
   options.to_s = to_s;
   options.max_decompressed_bytes = limits.max_decompressed_bytes;
   options.max_cell_bytes = limits.max_cell_bytes;
+  options.accept_linear_acceleration = accept_linear_acceleration;
   for (const auto& rename : renames) {
     const auto eq = rename.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == rename.size()) {

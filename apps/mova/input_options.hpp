@@ -24,6 +24,9 @@ struct InputOptions {
   double from_s = -std::numeric_limits<double>::infinity();
   double to_s = std::numeric_limits<double>::infinity();
   io::ReadOptions limits;  // only max_decompressed_bytes and max_cell_bytes are set from flags
+  /// Set by commands that do not need the accelerometer (info, stats): gravity-removed
+  /// acceleration is then read as extra columns instead of being refused.
+  bool accept_linear_acceleration = false;
 
   /// Adds the positional REC and the reading options to `command`; `--resample` unless the
   /// command always resamples.
