@@ -154,8 +154,14 @@ struct CalibrateCommand {
     std::cout << "in " << fixed(elapsed_s, 2) << " s ("
               << (fd ? "finite-difference" : "exact") << " derivatives)\n";
     print_notes(rec);
+    // Raw counts cannot be checked: the checks look at the recording as calibrated.
+    const std::vector<Warning> warnings =
+        r.ok() ? plausibility_warnings(apply_calibration(rec, r.calibration, std::nullopt)) : std::vector<Warning>{};
+    print_warnings(warnings);
+    nlohmann::json out = calibration_json(r, rec, gravity, elapsed_s);
+    add_warnings_json(out, warnings);
     // A result that is not trustworthy is written for inspection, with its status and message.
-    write_json_if_requested(json_path, calibration_json(r, rec, gravity, elapsed_s));
+    write_json_if_requested(json_path, out);
     if (!r.ok()) throw CommandFailure(r.message);
   }
 };

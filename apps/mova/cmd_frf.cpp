@@ -124,11 +124,15 @@ struct FrfCommand {
                 << "): the disturbance channels do not excite independently in the periods "
                    "used; keep periods from both experiments (--skip, --settle-after)\n";
     }
-    write_json_if_requested(json_path, {{"input", input.path.string()},
-                                        {"output", output->string()},
-                                        {"frequencies", frf.f_hz.size()},
-                                        {"segments", frf.segments},
-                                        {"max_condition", frf.condition.maxCoeff()}});
+    nlohmann::json out = {{"input", input.path.string()},
+                          {"output", output->string()},
+                          {"frequencies", frf.f_hz.size()},
+                          {"segments", frf.segments},
+                          {"max_condition", frf.condition.maxCoeff()}};
+    const std::vector<Warning> warnings = plausibility_warnings(rec);
+    print_warnings(warnings);
+    add_warnings_json(out, warnings);
+    write_json_if_requested(json_path, out);
   }
 };
 

@@ -104,6 +104,9 @@ struct InfoCommand {
     }
     out["stationary"] = segments_json;
     print_notes(rec);
+    const std::vector<Warning> warnings = plausibility_warnings(rec);
+    print_warnings(warnings);
+    add_warnings_json(out, warnings);
     write_json_if_requested(json_path, out);
   }
 };

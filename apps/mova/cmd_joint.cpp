@@ -86,6 +86,8 @@ struct JointCommand {
                 << " starts ended in another minimum with a higher cost; the lowest is kept\n";
     std::cout << "  " << kSignConvention << "\n";
     print_notes(rec);
+    const std::vector<Warning> warnings = plausibility_warnings(rec);
+    print_warnings(warnings);
     if (json_path) {
       nlohmann::json out;
       out["file"] = rec.provenance.source;
@@ -111,6 +113,7 @@ struct JointCommand {
       out["start_costs"] = r.start_costs;
       out["other_minima"] = other_minima;
       out["notes"] = rec.provenance.notes;
+      add_warnings_json(out, warnings);
       write_json_if_requested(json_path, out);
     }
     if (!r.converged)

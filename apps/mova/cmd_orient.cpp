@@ -1,6 +1,7 @@
 // mova orient REC -o Q.csv: orientation of every sample with the EKF of methods.md §2
 // (thesis 3.2), optionally RTS-smoothed; writes t_s,qw,qx,qy,qz.
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 
@@ -70,6 +71,15 @@ struct OrientCommand {
               << "coordinates into " << to_string(o.frame) << ") in " << fixed(elapsed_s, 3)
               << " s\n";
     print_notes(rec);
+    std::vector<Warning> warnings = plausibility_warnings(rec);
+    const bool bias_flagged = std::any_of(warnings.begin(), warnings.end(),
+                                          [](const Warning& w) { return w.code == "gyr_bias_large"; });
+    if (auto w = check_gyroscope_bias(r.gyr_bias.bottomRows<1>().transpose(),
+                                      "the filter's final gyroscope bias estimate");
+        w && !bias_flagged) {
+      warnings.push_back(*w);
+    }
+    print_warnings(warnings);
 
     if (json_path) {
       nlohmann::json out;
@@ -98,6 +108,7 @@ struct OrientCommand {
       out["share_at_rest"] = share(kAtRest);
       out["final_gyr_bias_rad_s"] = to_json(r.gyr_bias.bottomRows<1>().transpose());
       out["warnings"] = r.warnings;
+      add_warnings_json(out, warnings, "orientation");
       out["notes"] = rec.provenance.notes;
       out["elapsed_s"] = elapsed_s;
       write_json_if_requested(json_path, out);

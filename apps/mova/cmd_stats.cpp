@@ -64,6 +64,12 @@ struct StatsCommand {
     if (allan) out["allan"] = allan_json(rec, range);
     out["notes"] = rec.provenance.notes;
     print_notes(rec);
+    std::vector<Warning> warnings = plausibility_warnings(rec);
+    if (allan) {
+      for (Warning& w : check_allan_input(rec, range.begin, range.end)) warnings.push_back(w);
+    }
+    print_warnings(warnings);
+    add_warnings_json(out, warnings);
     write_json_if_requested(json_path, out);
   }
 

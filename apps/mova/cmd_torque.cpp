@@ -94,6 +94,9 @@ struct TorqueCommand {
                 << fixed(state_rmse[2].get<double>(), 4) << ", "
                 << fixed(state_rmse[3].get<double>(), 4) << " rad/s\n";
     }
+    const std::vector<Warning> warnings = plausibility_warnings(rec);
+    print_warnings(warnings);
+    add_warnings_json(out, warnings);
     write_json_if_requested(json_path, out);
   }
 };

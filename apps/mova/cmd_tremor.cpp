@@ -230,7 +230,10 @@ struct TremorCommand {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << rec.provenance.source << "\n" << a.brief_report();
     print_notes(rec);
+    const std::vector<Warning> warnings = plausibility_warnings(rec);
+    print_warnings(warnings);
     nlohmann::json out = analysis_json(rec, a);
+    add_warnings_json(out, warnings, "tremor");
     out["elapsed_s"] = elapsed_s;
     write_json_if_requested(json_path, out);
     const bool gyroscope_used = a.spectral.axes.size() == 6;

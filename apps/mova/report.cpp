@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <iostream>
 #include <sstream>
 
 #include "command.hpp"
@@ -89,6 +90,58 @@ void require_writable(std::initializer_list<const std::optional<std::filesystem:
 void write_json_if_requested(const std::optional<std::filesystem::path>& path,
                              const nlohmann::json& result) {
   if (path) io::write_json(*path, result);
+}
+
+// ---- Plausibility warnings (issue 17) ----
+
+std::string flag_for_option(const std::string& member) {
+  if (member == "ReadOptions::acc_unit") return "--acc-unit";
+  if (member == "ReadOptions::gyr_unit") return "--gyr-unit";
+  if (member == "ReadOptions::mag_unit") return "--mag-unit";
+  return "";
+}
+
+std::vector<Warning> plausibility_warnings(const Recording& rec) { return check_plausibility(rec); }
+
+namespace {
+std::string cli_fix(const Warning& w) {
+  const std::string flag = flag_for_option(w.option);
+  if (flag.empty()) return "";
+  return w.value.empty() ? " (see " + flag + ")" : " (fix: " + flag + " " + w.value + ")";
+}
+}  // namespace
+
+void print_warnings(const std::vector<Warning>& warnings) {
+  if (warnings.empty()) return;
+  std::cout << "warnings:\n";
+  for (const Warning& w : warnings) {
+    std::cout << "  - [" << w.code << "] " << w.message << cli_fix(w) << "\n";
+  }
+}
+
+void add_warnings_json(nlohmann::json& out, const std::vector<Warning>& warnings,
+                       const std::string& plain_code) {
+  auto list = nlohmann::json::array();
+  if (out.contains("warnings")) {
+    for (const auto& item : out["warnings"]) {
+      list.push_back(item.is_string() ? nlohmann::json{{"code", plain_code}, {"message", item}}
+                                      : item);
+    }
+  }
+  for (const Warning& w : warnings) {
+    nlohmann::json j = to_json(w);
+    const std::string flag = flag_for_option(w.option);
+    if (!flag.empty()) j["flag"] = flag;
+    list.push_back(j);
+  }
+  out["warnings"] = list;
+}
+
+std::vector<Warning> as_warnings(const std::vector<std::string>& messages,
+                                 const std::string& code) {
+  std::vector<Warning> out;
+  for (const std::string& m : messages) out.push_back({code, m, "", ""});
+  return out;
 }
 
 }  // namespace mova::cli

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mova/core/allan.hpp"
+#include "mova/core/plausibility.hpp"
 #include "mova/core/recording.hpp"
 #include "mova/core/stationary.hpp"
 #include "mova/core/statistics.hpp"
@@ -48,5 +49,28 @@ template <typename Derived>
 
 /// Fixed-point formatting with `digits` after the point.
 [[nodiscard]] std::string fixed(double value, int digits);
+
+
+// ---- Plausibility warnings (issue 17): shown in every command's summary and JSON. ----
+
+/// This CLI's flag for a library option member ("ReadOptions::gyr_unit" → "--gyr-unit"), or
+/// "" when the option has no flag.
+[[nodiscard]] std::string flag_for_option(const std::string& member);
+
+/// check_plausibility() of a recording, with the library's default thresholds.
+[[nodiscard]] std::vector<Warning> plausibility_warnings(const Recording& rec);
+
+/// Prints "warnings:" and one line per warning, "  - [code] message (fix: --flag value)";
+/// nothing when there is none.
+void print_warnings(const std::vector<Warning>& warnings);
+
+/// Appends the warnings to out["warnings"] as {code, message[, option, value, flag]} objects.
+/// Plain-text warnings already there (a result's own) become {code: plain_code, message}.
+void add_warnings_json(nlohmann::json& out, const std::vector<Warning>& warnings,
+                       const std::string& plain_code = "note");
+
+/// Plain-text warnings of a library result as Warning objects with one code.
+[[nodiscard]] std::vector<Warning> as_warnings(const std::vector<std::string>& messages,
+                                               const std::string& code);
 
 }  // namespace mova::cli

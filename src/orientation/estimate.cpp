@@ -10,6 +10,7 @@
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/frames.hpp"
+#include "mova/core/plausibility.hpp"
 #include "mova/core/rotation.hpp"
 
 namespace mova {
@@ -418,9 +419,14 @@ OrientationResult estimate_orientation(const Recording& rec, const OrientationOp
   }
   const double acc_share = static_cast<double>(r.count(kAccUsed)) / static_cast<double>(n);
   if (acc_share < 0.2) {
+    // A gyroscope in a wrong unit turns the prediction away from gravity, so the gate rejects
+    // a sound accelerometer: blame the gyroscope when its unit check says so.
+    const auto gyr_unit = gyroscope_unit_warning(check_gyroscope_unit(rec, {}, imu_index));
     p.warnings.push_back("the accelerometer passed the gate on only " + fixed(100 * acc_share, 1) +
-                         " % of the samples: the inclination rests on the gyroscope; check "
-                         "--acc-unit and |g|");
+                         " % of the samples: the inclination rests on the gyroscope; " +
+                         (gyr_unit ? "the likely cause: " + gyr_unit->message
+                                   : std::string("check ReadOptions::acc_unit and "
+                                                 "OrientationOptions::gravity_m_s2")));
   }
   if (with_mag) {
     const double disturbed = static_cast<double>(r.count(kMagDisturbed)) / static_cast<double>(n);
