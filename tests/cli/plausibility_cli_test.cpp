@@ -104,7 +104,8 @@ TEST(CliPlausibility, AnAccelerometerInMetresPerSecondSquaredReadAsG) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("[acc_norm_off]"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("--acc-unit m_s2"), std::string::npos) << run.out;
-  const nlohmann::json* w = warning_with_code(read_json(dir / "s.json"), "acc_norm_off");
+  const nlohmann::json stats = read_json(dir / "s.json");
+  const nlohmann::json* w = warning_with_code(stats, "acc_norm_off");
   ASSERT_NE(w, nullptr);
   EXPECT_EQ((*w)["value"], "m_s2");
 }
@@ -119,6 +120,23 @@ TEST(CliPlausibility, StatsAllanOnMovingDataIsFlagged) {
   const nlohmann::json j = read_json(dir / "s.json");
   EXPECT_NE(warning_with_code(j, "allan_moving"), nullptr) << j["warnings"].dump();
   EXPECT_NE(warning_with_code(j, "allan_short"), nullptr) << j["warnings"].dump();
+}
+
+TEST(CliPlausibility, JointNamesEachImuWhoseAccelerometerIsInTheWrongUnit) {
+  const test::TempDir dir;
+  const fs::path rec = dir / "two-link.csv";
+  ASSERT_EQ(mova("simulate two-link -o " + quoted(rec), dir).exit_code, 0);
+  const CliRun run =
+      mova("joint " + quoted(rec) + " --acc-unit g --json " + quoted(dir / "j.json"), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("[acc_norm_off] IMU 1:"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("[acc_norm_off] IMU 2:"), std::string::npos) << run.out;
+  const nlohmann::json j = read_json(dir / "j.json");
+  int flagged = 0;
+  for (const auto& w : j["warnings"]) {
+    if (w["code"] == "acc_norm_off" && w["value"] == "m_s2") ++flagged;
+  }
+  EXPECT_EQ(flagged, 2) << j["warnings"].dump();
 }
 
 }  // namespace

@@ -215,12 +215,20 @@ TEST(Plausibility, OrientationBlamesTheGyroscopeUnitWhenTheGateRejectsTheAcceler
     return "";
   };
   EXPECT_EQ(gate_warning(estimate_orientation(rec)), "");
+  // A gate of 0.2 % rejects nearly every sample of the simulated accelerometer (its bias and
+  // scale errors move |y| by ~1 %): the warning fires whatever the gyroscope, and must name
+  // the accelerometer when the gyroscope is right and the gyroscope when it is not.
+  OrientationOptions strict;
+  strict.acc_gate_rel = 0.002;
+  const std::string right = gate_warning(estimate_orientation(rec, strict));
+  ASSERT_FALSE(right.empty());
+  EXPECT_NE(right.find("ReadOptions::acc_unit"), std::string::npos) << right;
+  EXPECT_EQ(right.find("gyr_unit"), std::string::npos) << right;
   rec.imu().gyr *= 1.0 / kDegPerRad;
-  const std::string w = gate_warning(estimate_orientation(rec));
-  if (!w.empty()) {  // when the gate rejects, the gyroscope's unit must be named
-    EXPECT_NE(w.find("ReadOptions::gyr_unit = \"rad_s\""), std::string::npos) << w;
-    EXPECT_EQ(w.find("acc_unit"), std::string::npos) << w;
-  }
+  const std::string wrong = gate_warning(estimate_orientation(rec, strict));
+  ASSERT_FALSE(wrong.empty());
+  EXPECT_NE(wrong.find("ReadOptions::gyr_unit = \"rad_s\""), std::string::npos) << wrong;
+  EXPECT_EQ(wrong.find("acc_unit"), std::string::npos) << wrong;
 }
 
 // --- options and JSON ---------------------------------------------------------------------------
