@@ -155,8 +155,8 @@ struct CalibrateCommand {
               << (fd ? "finite-difference" : "exact") << " derivatives)\n";
     print_notes(rec);
     // Raw counts cannot be checked: the checks look at the recording as calibrated.
-    const std::vector<Warning> warnings =
-        r.ok() ? plausibility_warnings(apply_calibration(rec, r.calibration, std::nullopt)) : std::vector<Warning>{};
+    std::vector<Warning> warnings;
+    if (r.ok()) warnings = plausibility_warnings(apply_calibration(rec, r.calibration, std::nullopt));
     print_warnings(warnings);
     nlohmann::json out = calibration_json(r, rec, gravity, elapsed_s);
     add_warnings_json(out, warnings);

@@ -53,7 +53,8 @@ double median(std::vector<double> v) {
 // m/s², and an accelerometer in a wrong unit (×9.81 or ÷9.81) must not hide its rests.
 Samples3 normalised_acc(const Samples3& acc, double gravity_m_s2) {
   std::vector<double> norms(static_cast<std::size_t>(acc.rows()));
-  for (Eigen::Index k = 0; k < acc.rows(); ++k) norms[static_cast<std::size_t>(k)] = acc.row(k).norm();
+  for (Eigen::Index k = 0; k < acc.rows(); ++k)
+    norms[static_cast<std::size_t>(k)] = acc.row(k).norm();
   const double m = median(std::move(norms));
   return m > 0.0 ? Samples3(acc * (gravity_m_s2 / m)) : acc;
 }
@@ -128,8 +129,8 @@ std::optional<Warning> acc_norm_warning(const Recording& rec, std::size_t i,
     return std::nullopt;
   }
   // The accelerometer alone decides rest here: a gyroscope in a wrong unit must not hide it.
-  const StationaryResult rest = detect_stationary(
-      rec.t_s, normalised_acc(imu.acc, o.gravity_m_s2), Samples3(0, 3), o.stationary);
+  const StationaryResult rest = detect_stationary(rec.t_s, normalised_acc(imu.acc, o.gravity_m_s2),
+                                                  Samples3(0, 3), o.stationary);
   if (rest.segments.empty()) return std::nullopt;
   double sum = 0.0;
   Eigen::Index count = 0;
@@ -144,8 +145,8 @@ std::optional<Warning> acc_norm_warning(const Recording& rec, std::size_t i,
             imu_label(rec, i) + "the accelerometer reads " + fmt(norm, 3) + " m/s^2 at rest (" +
                 std::to_string(rest.segments.size()) + " still stretch(es), " +
                 fmt(rest.stationary_duration_s(), 1) + " s), " +
-                fmt(100.0 * std::abs(ratio - 1.0), 1) + " % from |g| = " +
-                fmt(o.gravity_m_s2, 3) + " m/s^2",
+                fmt(100.0 * std::abs(ratio - 1.0), 1) + " % from |g| = " + fmt(o.gravity_m_s2, 3) +
+                " m/s^2",
             "", ""};
   if (std::abs(norm - 1.0) < 0.1) {
     w.message += ": the values look like g read as m/s^2. Fix: ReadOptions::acc_unit = \"g\"";
@@ -169,8 +170,8 @@ std::optional<Warning> rest_bias_warning(const Recording& rec, std::size_t i,
                                          const PlausibilityOptions& o) {
   const ImuSamples& imu = rec.imus[i];
   if (!checkable(imu)) return std::nullopt;
-  const StationaryResult rest = detect_stationary(
-      rec.t_s, normalised_acc(imu.acc, o.gravity_m_s2), Samples3(0, 3), o.stationary);
+  const StationaryResult rest = detect_stationary(rec.t_s, normalised_acc(imu.acc, o.gravity_m_s2),
+                                                  Samples3(0, 3), o.stationary);
   const auto longest = rest.longest();
   if (!longest) return std::nullopt;
   const Eigen::Index third = longest->count() / 3;
@@ -185,8 +186,7 @@ std::optional<Warning> rest_bias_warning(const Recording& rec, std::size_t i,
   // Were the mean a real rotation, gravity would turn by |ω⊥|·Δt between the thirds' centres.
   const Eigen::Vector3d up = up_first.normalized();
   const double perpendicular = (mean - mean.dot(up) * up).norm();
-  const double span_s =
-      rec.t_s(longest->end - 1 - third / 2) - rec.t_s(longest->begin + third / 2);
+  const double span_s = rec.t_s(longest->end - 1 - third / 2) - rec.t_s(longest->begin + third / 2);
   const double expected_deg = perpendicular * span_s * kDegPerRad;
   // Below 8° the turn could hide in the accelerometer's drift; a turn of more than a quarter
   // of the expected one means the mean may be a real slow rotation. Either way: no verdict.
@@ -221,14 +221,13 @@ void PlausibilityOptions::validate() const {
   using detail::require_positive;
   stationary.validate();
   const auto in_open_unit = [](double v, const char* name) {
-    require(std::isfinite(v) && v > 0.0 && v < 1.0,
-            std::string("PlausibilityOptions::") + name + " must lie in (0, 1)" + detail::got(v) +
-                ". Fix: give a fraction such as 0.05");
+    require(std::isfinite(v) && v > 0.0 && v < 1.0, std::string("PlausibilityOptions::") + name +
+                                                        " must lie in (0, 1)" + detail::got(v) +
+                                                        ". Fix: give a fraction such as 0.05");
   };
   require_positive(gravity_m_s2, "PlausibilityOptions::gravity_m_s2", "use |g| = 9.81");
   in_open_unit(acc_norm_tolerance, "acc_norm_tolerance");
-  require_positive(gyr_bias_max_rad_s, "PlausibilityOptions::gyr_bias_max_rad_s",
-                   "use 0.1 rad/s");
+  require_positive(gyr_bias_max_rad_s, "PlausibilityOptions::gyr_bias_max_rad_s", "use 0.1 rad/s");
   require_positive(quiet_window_s, "PlausibilityOptions::quiet_window_s", "use 0.1 s");
   in_open_unit(quiet_norm_tolerance, "quiet_norm_tolerance");
   require_positive(quiet_acc_std_max_m_s2, "PlausibilityOptions::quiet_acc_std_max_m_s2",
@@ -246,8 +245,7 @@ void PlausibilityOptions::validate() const {
   require(std::isfinite(scale_tolerance) && scale_tolerance > 1.0,
           "PlausibilityOptions::scale_tolerance must be finite and > 1" +
               detail::got(scale_tolerance) + ". Fix: use 1.5");
-  require_positive(allan_min_duration_s, "PlausibilityOptions::allan_min_duration_s",
-                   "use 600 s");
+  require_positive(allan_min_duration_s, "PlausibilityOptions::allan_min_duration_s", "use 600 s");
   require(std::isfinite(allan_min_rest_fraction) && allan_min_rest_fraction > 0.0 &&
               allan_min_rest_fraction <= 1.0,
           "PlausibilityOptions::allan_min_rest_fraction must lie in (0, 1]" +
@@ -270,7 +268,8 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
   const Samples3 acc_mean = moving_mean(imu.acc, std::max<Eigen::Index>(half, 1));
   const Eigen::Index window = 2 * std::max<Eigen::Index>(half, 1) + 1;
   Eigen::VectorXd spread2 = Eigen::VectorXd::Zero(n);
-  for (int a = 0; a < 3; ++a) spread2 += moving_std(imu.acc.col(a), window).array().square().matrix();
+  for (int a = 0; a < 3; ++a)
+    spread2 += moving_std(imu.acc.col(a), window).array().square().matrix();
 
   std::vector<double> norms(static_cast<std::size_t>(n));
   for (Eigen::Index k = 0; k < n; ++k) norms[static_cast<std::size_t>(k)] = imu.acc.row(k).norm();
@@ -321,15 +320,14 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
   for (const Interval& iv : intervals) r.total_rotation_deg += iv.turn_deg;
   if (r.intervals < o.min_intervals || r.total_rotation_deg < o.min_total_rotation_deg) {
     r.reason = "too little rotation between quiet instants (" + std::to_string(quiet.size()) +
-               " quiet samples, " + std::to_string(r.intervals) +
-               " interval(s), " + fmt(r.total_rotation_deg, 0) + " deg in all; needed " +
+               " quiet samples, " + std::to_string(r.intervals) + " interval(s), " +
+               fmt(r.total_rotation_deg, 0) + " deg in all; needed " +
                std::to_string(o.min_intervals) + " and " + fmt(o.min_total_rotation_deg, 0) +
                " deg)";
     return r;
   }
 
-  const Eigen::Vector3d bias =
-      rest_bias(rec, imu, o.stationary).value_or(Eigen::Vector3d::Zero());
+  const Eigen::Vector3d bias = rest_bias(rec, imu, o.stationary).value_or(Eigen::Vector3d::Zero());
   for (Interval& iv : intervals) integrate_blocks(rec.t_s, imu.gyr, bias, iv);
   const auto misfit = [&](double log10_scale) {
     return mean_misfit_deg(up, intervals, std::pow(10.0, log10_scale));
@@ -350,8 +348,9 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
   r.residual_deg = best;
   const double mean_turn = r.total_rotation_deg / r.intervals;
   if (best > o.max_relative_residual * mean_turn) {
-    r.reason = "no scale of the gyroscope explains the accelerometer's gravity turns (best misfit " +
-               fmt(best, 1) + " deg of " + fmt(mean_turn, 1) + " deg on average)";
+    r.reason =
+        "no scale of the gyroscope explains the accelerometer's gravity turns (best misfit " +
+        fmt(best, 1) + " deg of " + fmt(mean_turn, 1) + " deg on average)";
     return r;
   }
   const auto near = [&](double target) {
@@ -376,17 +375,15 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
 
 std::optional<Warning> gyroscope_unit_warning(const GyrUnitCheck& check,
                                               const std::string& imu_label) {
-  const std::string evidence =
-      " over " + std::to_string(check.intervals) + " intervals (" +
-      fmt(check.total_rotation_deg, 0) + " deg of gravity turn; misfit " +
-      fmt(check.residual_unscaled_deg, 1) + " deg as stored, " + fmt(check.residual_deg, 1) +
-      " deg scaled)";
+  const std::string evidence = " over " + std::to_string(check.intervals) + " intervals (" +
+                               fmt(check.total_rotation_deg, 0) + " deg of gravity turn; misfit " +
+                               fmt(check.residual_unscaled_deg, 1) + " deg as stored, " +
+                               fmt(check.residual_deg, 1) + " deg scaled)";
   const std::string ratio = fmt(check.scale, check.scale < 0.1 ? 4 : 2);
   switch (check.verdict) {
     case GyrUnitVerdict::kRadPerSecondAsDeg:
       return Warning{"gyr_unit_mismatch",
-                     imu_label +
-                         "the gyroscope turns " + ratio +
+                     imu_label + "the gyroscope turns " + ratio +
                          " times too little for the attitude change the accelerometer shows" +
                          evidence +
                          ": its values look like rad/s read as deg/s. Fix: "
@@ -414,8 +411,7 @@ std::optional<Warning> gyroscope_unit_warning(const GyrUnitCheck& check,
 }
 
 std::optional<Warning> check_gyroscope_bias(const Eigen::Vector3d& bias_rad_s,
-                                            const std::string& what,
-                                            const PlausibilityOptions& o) {
+                                            const std::string& what, const PlausibilityOptions& o) {
   o.validate();
   const double norm = bias_rad_s.norm();
   if (!(norm > o.gyr_bias_max_rad_s)) return std::nullopt;

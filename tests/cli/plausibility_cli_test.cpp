@@ -40,7 +40,8 @@ Recordings simulate_rotations(const test::TempDir& dir) {
     const std::string from = std::string("gyr_") + axis + "_rad_s";
     const auto at = text.find(from);
     EXPECT_NE(at, std::string::npos) << text.substr(0, 200);
-    if (at != std::string::npos) text.replace(at, from.size(), std::string("gyr_") + axis + "_deg_s");
+    if (at != std::string::npos)
+      text.replace(at, from.size(), std::string("gyr_") + axis + "_deg_s");
   }
   std::ofstream(r.mislabelled, std::ios::binary) << text;
   return r;
@@ -74,9 +75,9 @@ TEST(CliPlausibility, AGyroscopeInRadPerSecondLabelledDegreesIsNamedByInfoAndOri
   }
 
   // The same file with the right unit given: no warning about the gyroscope.
-  run = mova("info " + quoted(rec.mislabelled) + " --gyr-unit rad_s --json " +
-                 quoted(dir / "fixed.json"),
-             dir);
+  run = mova(
+      "info " + quoted(rec.mislabelled) + " --gyr-unit rad_s --json " + quoted(dir / "fixed.json"),
+      dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(run.out.find("[gyr_unit_mismatch]"), std::string::npos) << run.out;
   EXPECT_TRUE(read_json(dir / "fixed.json")["warnings"].empty());
@@ -86,7 +87,8 @@ TEST(CliPlausibility, ACorrectRecordingHasAnEmptyWarningsArray) {
   const test::TempDir dir;
   const Recordings rec = simulate_rotations(dir);
   for (const std::string cmd : {"info", "stats"}) {
-    const CliRun run = mova(cmd + " " + quoted(rec.right) + " --json " + quoted(dir / "j.json"), dir);
+    const CliRun run =
+        mova(cmd + " " + quoted(rec.right) + " --json " + quoted(dir / "j.json"), dir);
     ASSERT_EQ(run.exit_code, 0) << run.err;
     EXPECT_EQ(run.out.find("warnings:"), std::string::npos) << cmd << "\n" << run.out;
     const nlohmann::json j = read_json(dir / "j.json");
@@ -98,9 +100,8 @@ TEST(CliPlausibility, ACorrectRecordingHasAnEmptyWarningsArray) {
 TEST(CliPlausibility, AnAccelerometerInMetresPerSecondSquaredReadAsG) {
   const test::TempDir dir;
   const Recordings rec = simulate_rotations(dir);
-  const CliRun run = mova("stats " + quoted(rec.right) + " --acc-unit g --json " +
-                              quoted(dir / "s.json"),
-                          dir);
+  const CliRun run =
+      mova("stats " + quoted(rec.right) + " --acc-unit g --json " + quoted(dir / "s.json"), dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("[acc_norm_off]"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("--acc-unit m_s2"), std::string::npos) << run.out;
@@ -114,7 +115,8 @@ TEST(CliPlausibility, StatsAllanOnMovingDataIsFlagged) {
   const test::TempDir dir;
   const fs::path rec = dir / "moving.csv";
   ASSERT_EQ(mova("simulate random-motion -o " + quoted(rec), dir).exit_code, 0);
-  const CliRun run = mova("stats " + quoted(rec) + " --allan --json " + quoted(dir / "s.json"), dir);
+  const CliRun run =
+      mova("stats " + quoted(rec) + " --allan --json " + quoted(dir / "s.json"), dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("[allan_moving]"), std::string::npos) << run.out;
   const nlohmann::json j = read_json(dir / "s.json");

@@ -244,7 +244,8 @@ TEST(Plausibility, OptionsAreValidated) {
 }
 
 TEST(Plausibility, WarningToJson) {
-  const nlohmann::json j = to_json(Warning{"gyr_unit_mismatch", "m", "ReadOptions::gyr_unit", "rad_s"});
+  const nlohmann::json j =
+      to_json(Warning{"gyr_unit_mismatch", "m", "ReadOptions::gyr_unit", "rad_s"});
   EXPECT_EQ(j["code"], "gyr_unit_mismatch");
   EXPECT_EQ(j["message"], "m");
   EXPECT_EQ(j["option"], "ReadOptions::gyr_unit");

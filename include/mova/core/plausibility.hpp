@@ -64,8 +64,9 @@ struct PlausibilityOptions {
   /// in the sensor frame, in (0, 180): large enough that a few degrees of linear acceleration
   /// or gyroscope drift cannot decide the outcome.
   double min_interval_rotation_deg = 20.0;
-  /// [s] longest interval between two quiet instants, > 0. Over 4 s an uncalibrated bias of
-  /// 1 °/s adds 4° of drift.
+  /// [s] longest interval between two quiet instants, > 0. Long enough to span a fast turn
+  /// between two pauses (BROAD's slow-rotation trials); the gyroscope's mean over the longest
+  /// rest is removed first, so only its drift accumulates (well under 1° over 10 s for MEMS).
   double max_interval_s = 10.0;
   /// Fewest intervals for a verdict on the gyroscope unit, ≥ 1.
   int min_intervals = 4;
@@ -90,11 +91,11 @@ struct PlausibilityOptions {
 
 /// @brief What check_gyroscope_unit() concluded.
 enum class GyrUnitVerdict {
-  kUndecided,            ///< too little rotation at quiet instants, or no scale explains it
-  kConsistent,           ///< the stored rad/s agree with the accelerometer
-  kRadPerSecondAsDeg,    ///< stored values ≈ π/180 too small: the file held rad/s, read as deg/s
-  kDegPerSecondAsRad,    ///< stored values ≈ 180/π too large: the file held deg/s, read as rad/s
-  kOtherScale,           ///< stored values off by another factor (a wrong gain, counts)
+  kUndecided,          ///< too little rotation at quiet instants, or no scale explains it
+  kConsistent,         ///< the stored rad/s agree with the accelerometer
+  kRadPerSecondAsDeg,  ///< stored values ≈ π/180 too small: the file held rad/s, read as deg/s
+  kDegPerSecondAsRad,  ///< stored values ≈ 180/π too large: the file held deg/s, read as rad/s
+  kOtherScale,         ///< stored values off by another factor (a wrong gain, counts)
 };
 
 /// @brief Result of check_gyroscope_unit().
@@ -104,11 +105,11 @@ struct GyrUnitCheck {
   /// matches the gravity turn the accelerometer shows (1 when consistent; ≈ 57.3 for rad/s read
   /// as deg/s); NaN when there were too few intervals to fit it.
   double scale = 0.0;
-  int intervals = 0;                ///< intervals between quiet instants used
-  double total_rotation_deg = 0.0;  ///< [deg] sum of the gravity turns over the intervals
-  double residual_deg = 0.0;        ///< [deg] mean misfit at `scale`
+  int intervals = 0;                   ///< intervals between quiet instants used
+  double total_rotation_deg = 0.0;     ///< [deg] sum of the gravity turns over the intervals
+  double residual_deg = 0.0;           ///< [deg] mean misfit at `scale`
   double residual_unscaled_deg = 0.0;  ///< [deg] mean misfit at scale 1 (the stored values)
-  std::string reason;  ///< why the check is undecided (empty otherwise)
+  std::string reason;                  ///< why the check is undecided (empty otherwise)
 };
 
 /// @brief Whether the gyroscope's unit agrees with the accelerometer of IMU `imu_index`.
