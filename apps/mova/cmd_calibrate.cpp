@@ -156,7 +156,9 @@ struct CalibrateCommand {
     print_notes(rec);
     // Raw counts cannot be checked: the checks look at the recording as calibrated.
     std::vector<Warning> warnings;
-    if (r.ok()) warnings = plausibility_warnings(apply_calibration(rec, r.calibration, std::nullopt));
+    if (r.ok()) {
+      warnings = plausibility_warnings(apply_calibration(rec, r.calibration, std::nullopt));
+    }
     print_warnings(warnings);
     nlohmann::json out = calibration_json(r, rec, gravity, elapsed_s);
     add_warnings_json(out, warnings);

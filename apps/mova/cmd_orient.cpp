@@ -72,8 +72,9 @@ struct OrientCommand {
               << " s\n";
     print_notes(rec);
     std::vector<Warning> warnings = plausibility_warnings(rec);
-    const bool bias_flagged = std::any_of(
-        warnings.begin(), warnings.end(), [](const Warning& w) { return w.code == "gyr_bias_large"; });
+    const bool bias_flagged = std::any_of(warnings.begin(), warnings.end(), [](const Warning& w) {
+      return w.code == "gyr_bias_large";
+    });
     if (auto w = check_gyroscope_bias(r.gyr_bias.bottomRows<1>().transpose(),
                                       "the filter's final gyroscope bias estimate");
         w && !bias_flagged) {
