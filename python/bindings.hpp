@@ -18,6 +18,7 @@ void bind_joint(pybind11::module_& m);
 void bind_control(pybind11::module_& m);
 void bind_balance(pybind11::module_& m);
 void bind_sysid(pybind11::module_& m);
+void bind_plausibility(pybind11::module_& m);
 
 /// A Recording from a Python object with t_s and acc/gyr/mag arrays (what read_recording
 /// returns, or any namespace like it), checked; defined in bind_io.cpp.

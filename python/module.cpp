@@ -18,4 +18,5 @@ PYBIND11_MODULE(_mova, m) {
   mova::python::bind_control(m);
   mova::python::bind_balance(m);
   mova::python::bind_sysid(m);
+  mova::python::bind_plausibility(m);
 }

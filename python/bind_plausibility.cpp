@@ -1,0 +1,73 @@
+// Plausibility checks (mova/core/plausibility.hpp): the warnings as a list of dicts.
+
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "mova/core/plausibility.hpp"
+
+namespace py = pybind11;
+
+namespace mova::python {
+namespace {
+
+py::dict to_dict(const Warning& w) {
+  py::dict d;
+  d["code"] = w.code;
+  d["message"] = w.message;
+  d["option"] = w.option;
+  d["value"] = w.value;
+  return d;
+}
+
+const char* verdict_name(GyrUnitVerdict v) {
+  switch (v) {
+    case GyrUnitVerdict::kConsistent:
+      return "consistent";
+    case GyrUnitVerdict::kRadPerSecondAsDeg:
+      return "rad_s_read_as_deg_s";
+    case GyrUnitVerdict::kDegPerSecondAsRad:
+      return "deg_s_read_as_rad_s";
+    case GyrUnitVerdict::kOtherScale:
+      return "other_scale";
+    case GyrUnitVerdict::kUndecided:
+      break;
+  }
+  return "undecided";
+}
+
+}  // namespace
+
+void bind_plausibility(py::module_& m) {
+  m.def(
+      "check_plausibility",
+      [](const py::object& recording) {
+        py::list out;
+        for (const Warning& w : check_plausibility(from_object(recording))) out.append(to_dict(w));
+        return out;
+      },
+      py::arg("recording"),
+      "Plausibility warnings of a recording (gyroscope unit, accelerometer norm at rest, "
+      "gyroscope bias): a list of dicts code, message, option, value.");
+  m.def(
+      "check_gyroscope_unit",
+      [](const py::object& recording, std::size_t imu) {
+        const GyrUnitCheck c = check_gyroscope_unit(from_object(recording), {}, imu);
+        py::dict d;
+        d["verdict"] = verdict_name(c.verdict);
+        d["scale"] = c.scale;
+        d["intervals"] = c.intervals;
+        d["total_rotation_deg"] = c.total_rotation_deg;
+        d["residual_deg"] = c.residual_deg;
+        d["residual_unscaled_deg"] = c.residual_unscaled_deg;
+        d["reason"] = c.reason;
+        return d;
+      },
+      py::arg("recording"), py::arg("imu") = 0,
+      "Whether the gyroscope's unit agrees with the gravity turns the accelerometer shows: "
+      "verdict, scale (the factor the stored gyroscope needs; ~57.3 for rad/s read as deg/s), "
+      "intervals, total_rotation_deg, residual_deg, residual_unscaled_deg, reason.");
+}
+
+}  // namespace mova::python
