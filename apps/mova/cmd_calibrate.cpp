@@ -160,8 +160,16 @@ struct CalibrateCommand {
     std::cout << "in " << fixed(elapsed_s, 2) << " s ("
               << (fd ? "finite-difference" : "exact") << " derivatives)\n";
     print_notes(rec);
+    // Raw counts cannot be checked: the checks look at the recording as calibrated.
+    std::vector<Warning> warnings;
+    if (r.ok()) {
+      warnings = plausibility_warnings(apply_calibration(rec, r.calibration, std::nullopt));
+    }
+    print_warnings(warnings);
+    nlohmann::json out = calibration_json(r, rec, gravity, elapsed_s);
+    add_warnings_json(out, warnings);
     // A result that is not trustworthy is written for inspection, with its status and message.
-    outputs.stage_json(json_path, calibration_json(r, rec, gravity, elapsed_s),
+    outputs.stage_json(json_path, out,
                        "the accelerometer values are far too large or too small for --gravity "
                        "(check the unit, --acc-unit)",
                        /*allow_non_finite=*/!r.ok());

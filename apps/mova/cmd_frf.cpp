@@ -143,15 +143,16 @@ struct FrfCommand {
         "--settle-after, --period), or the columns hold values that are too large";
     outputs.stage_table(*output, names, table, cause, finite);
     const double max_condition = frf.condition.maxCoeff();
-    outputs.stage_json(
-        json_path,
-        {{"input", input.path.string()},
-         {"output", output->string()},
-         {"frequencies", frf.f_hz.size()},
-         {"segments", frf.segments},
-         {"max_condition",
-          std::isfinite(max_condition) ? nlohmann::json(max_condition) : nlohmann::json(nullptr)}},
-        cause);
+    nlohmann::json out = {
+        {"input", input.path.string()},
+        {"output", output->string()},
+        {"frequencies", frf.f_hz.size()},
+        {"segments", frf.segments},
+        {"max_condition",
+         std::isfinite(max_condition) ? nlohmann::json(max_condition) : nlohmann::json(nullptr)}};
+    const std::vector<Warning> warnings = plausibility_warnings(rec);
+    add_warnings_json(out, warnings);
+    outputs.stage_json(json_path, out, cause);
     outputs.commit();
     std::cout << "wrote " << output->string() << ": FRF (T = -H phi) at " << frf.f_hz.size()
               << " excited frequencies " << fixed(frf.f_hz(0), 3) << "-"
@@ -164,6 +165,7 @@ struct FrfCommand {
                 << "): the disturbance channels do not excite independently in the periods "
                    "used; keep periods from both experiments (--skip, --settle-after)\n";
     }
+    print_warnings(warnings);
   }
 };
 

@@ -135,6 +135,9 @@ struct InfoCommand {
     }
     out["stationary"] = segments_json;
     print_notes(rec);
+    const std::vector<Warning> warnings = plausibility_warnings(rec);
+    print_warnings(warnings);
+    add_warnings_json(out, warnings);
     outputs.stage_json(json_path, out,
                        "the time stamps or the rate (--rate) give no finite sample period");
     outputs.commit();

@@ -92,6 +92,8 @@ struct JointCommand {
                 << " starts ended in another minimum with a higher cost; the lowest is kept\n";
     std::cout << "  " << kSignConvention << "\n";
     print_notes(rec);
+    const std::vector<Warning> warnings = plausibility_warnings(rec);
+    print_warnings(warnings);
     if (json_path) {
       nlohmann::json out;
       out["file"] = rec.provenance.source;
@@ -117,6 +119,7 @@ struct JointCommand {
       out["start_costs"] = r.start_costs;
       out["other_minima"] = other_minima;
       out["notes"] = rec.provenance.notes;
+      add_warnings_json(out, warnings);
       // A result that did not converge is written for inspection, whatever its numbers.
       outputs.stage_json(json_path, out,
                          "the gyroscope or accelerometer values are far too large (check the "

@@ -1,6 +1,7 @@
 // mova orient REC -o Q.csv: orientation of every sample with the EKF of methods.md §2
 // (thesis 3.2), optionally RTS-smoothed; writes t_s,qw,qx,qy,qz.
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 
@@ -70,6 +71,15 @@ struct OrientCommand {
     Eigen::MatrixXd table(r.q_ns.rows(), 5);
     table.col(0) = r.t_s;
     table.rightCols<4>() = r.q_ns;
+    std::vector<Warning> warnings = plausibility_warnings(rec);
+    const bool bias_flagged = std::any_of(warnings.begin(), warnings.end(), [](const Warning& w) {
+      return w.code == "gyr_bias_large";
+    });
+    if (auto w = check_gyroscope_bias(r.gyr_bias.bottomRows<1>().transpose(),
+                                      "the filter's final gyroscope bias estimate");
+        w && !bias_flagged) {
+      warnings.push_back(*w);
+    }
     const std::string cause =
         "the sample period is too small or too large for the filter (the rate, --rate, or the "
         "time stamps), or a tuning value (--param) is extreme";
@@ -109,6 +119,7 @@ struct OrientCommand {
       }
       out["segments"] = segments;
       out["warnings"] = r.warnings;
+      add_warnings_json(out, warnings, "orientation");
       out["notes"] = rec.provenance.notes;
       out["elapsed_s"] = elapsed_s;
       outputs.stage_json(json_path, out, cause);
@@ -123,6 +134,7 @@ struct OrientCommand {
               << "coordinates into " << to_string(o.frame) << ") in " << fixed(elapsed_s, 3)
               << " s\n";
     print_notes(rec);
+    print_warnings(warnings);
   }
 };
 

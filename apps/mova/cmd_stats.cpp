@@ -71,6 +71,12 @@ struct StatsCommand {
     if (allan) out["allan"] = allan_json(rec, range);
     out["notes"] = rec.provenance.notes;
     print_notes(rec);
+    std::vector<Warning> warnings = plausibility_warnings(rec);
+    if (allan) {
+      for (Warning& w : check_allan_input(rec, range.begin, range.end)) warnings.push_back(w);
+    }
+    print_warnings(warnings);
+    add_warnings_json(out, warnings);
     outputs.stage_json(json_path, out,
                        "the samples or time stamps are too large or too small for the sums "
                        "(check the units, --acc-unit/--gyr-unit, and the rate, --rate)");

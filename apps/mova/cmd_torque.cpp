@@ -110,9 +110,12 @@ struct TorqueCommand {
       report << "  state RMSE: phi " << shown[0] << ", " << shown[1] << " deg; dphi " << shown[2]
              << ", " << shown[3] << " rad/s\n";
     }
+    const std::vector<Warning> warnings = plausibility_warnings(rec);
+    add_warnings_json(out, warnings);
     outputs.stage_json(json_path, out, cause);
     outputs.commit();
     std::cout << report.str();
+    print_warnings(warnings);
   }
 };
 
