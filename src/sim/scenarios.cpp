@@ -10,6 +10,7 @@
 #include "checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
+#include "mova/sim/held_phone.hpp"
 #include "mova/sim/phone_task.hpp"
 #include "mova/sim/trajectory.hpp"
 #include "mova/sim/two_link.hpp"
@@ -98,6 +99,14 @@ SimulatedRecording run_phone_to_ear(const ScenarioOptions& o) {
   return simulate_phone_task(task, base_simulation_options(o)).sim;
 }
 
+// A phone held in the hand with no rest (postural tremor): 1 mm at 5 Hz on slow sway.
+SimulatedRecording run_held_phone(const ScenarioOptions& o) {
+  HeldPhoneOptions held;
+  held.seed = o.seed ^ 0x9e3779b97f4a7c15ULL;  // a stream of its own, as random-motion's
+  held.duration_s = pick_duration(o, "held-phone", 60.0, 2.0);
+  return simulate_held_phone(held, base_simulation_options(o));
+}
+
 // Paper II: two IMUs on two links with the default TwoLinkOptions (random motion, the thesis'
 // r1, r2, no soft-tissue artefact). truth is sensor 1's; extra_truth has sensor 2's orientation
 // and the true r1, r2 (two_link_columns()).
@@ -137,6 +146,10 @@ std::map<std::string, Entry, std::less<>>& registry() {
       {"random-motion",
        {"5 s rest, then smooth random rotation (~0.8 rad) and translation (~0.2 m) (default 60 s)",
         run_random_motion}},
+      {"held-phone",
+       {"a phone held in the hand, never at rest: 1 mm tremor at 5 Hz on slow sway (default "
+        "60 s; truth columns true_tremor_*)",
+        run_held_phone}},
       {"phone-to-ear",
        {"Paper IV task: phone lifted to the ear and back, 3 cycles per hand, with a known tremor "
         "(46-64 s; truth columns true_tremor_*, held, cycle, hand)",
