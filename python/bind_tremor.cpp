@@ -67,10 +67,54 @@ py::dict severity_dict(const tremor::TremorSummary& s) {
   return d;
 }
 
+py::object finite_or_none(double v) {
+  return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
+}
+
+py::dict postural_dict(const tremor::PosturalResult& p) {
+  py::dict d;
+  d["amplitude_mm"] = finite_or_none(1e3 * p.amplitude_m);
+  d["rms_3d_mm"] = finite_or_none(1e3 * p.rms_3d_m);
+  d["frequency_hz"] = finite_or_none(p.frequency_hz);
+  d["band_hz"] = py::make_tuple(p.band_low_hz, p.band_high_hz);
+  d["window_s"] = p.window_s;
+  py::list windows;
+  for (const tremor::PosturalWindow& w : p.windows) {
+    py::dict wd;
+    wd["t_start_s"] = w.t_start_s;
+    wd["t_end_s"] = w.t_end_s;
+    wd["amplitude_mm"] = 1e3 * w.amplitude_m;
+    wd["rms_3d_mm"] = 1e3 * w.rms_3d_m;
+    wd["frequency_hz"] = finite_or_none(w.frequency_hz);
+    wd["axis_n"] = Eigen::Vector3d(w.axis_n);
+    windows.append(wd);
+  }
+  d["windows"] = windows;
+  return d;
+}
+
 }  // namespace
 
 void bind_tremor(py::module_& m) {
   using py::arg;
+  m.def(
+      "tremor_displacement",
+      [](const Eigen::MatrixXd& acc_n, double rate_hz, std::pair<double, double> band,
+         int band_order, double drift_cutoff_hz, int drift_order) {
+        tremor::PosturalOptions o;
+        o.band_low_hz = band.first;
+        o.band_high_hz = band.second;
+        o.band_order = band_order;
+        o.drift_cutoff_hz = drift_cutoff_hz;
+        o.drift_order = drift_order;
+        return tremor::tremor_displacement(acc_n, rate_hz, o);
+      },
+      arg("acc_n"), arg("rate_hz"), py::kw_only(), arg("band") = std::make_pair(3.0, 12.0),
+      arg("band_order") = 8, arg("drift_cutoff_hz") = 1.0, arg("drift_order") = 4,
+      "The held phone's tremor displacement [m] (N×3) from navigation-frame acceleration with\n"
+      "gravity removed (acc_n, N×3 m/s², one contiguous regular part): linear detrend,\n"
+      "zero-phase Butterworth band-pass (band_order high-pass and low-pass sections), then twice\n"
+      "cumulative trapezoid, linear detrend and a zero-phase drift high-pass.");
   m.def(
       "tremor_spectra",
       [](const Samples3& acc, double rate_hz, const std::optional<Samples3>& gyr,
@@ -141,7 +185,16 @@ void bind_tremor(py::module_& m) {
           signals.append(sd);
         }
         d["signals"] = signals;
-        d["warnings"] = a.warnings;
+        py::list warnings;
+        for (const tremor::TremorWarning& w : a.warnings) {
+          py::dict wd;
+          wd["code"] = w.code;
+          wd["message"] = w.message;
+          warnings.append(wd);
+        }
+        d["warnings"] = warnings;
+        d["parts"] = a.parts;
+        d["postural"] = a.postural ? py::object(postural_dict(*a.postural)) : py::none();
         d["report"] = a.brief_report();
         return d;
       },

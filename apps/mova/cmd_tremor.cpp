@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "command.hpp"
@@ -71,6 +72,12 @@ struct AnalysisFlags {
     }
     o.spectral.band_low_hz = low;
     o.spectral.band_high_hz = high;
+    // The held phone's displacement is band-passed to the same band; its band-pass needs a
+    // lower edge above the drift high-pass (1 Hz).
+    if (low > o.postural.drift_cutoff_hz) {
+      o.postural.band_low_hz = low;
+      o.postural.band_high_hz = high;
+    }
     o.resample_rate_hz = rate_hz;
     if (cycles != "auto") o.cycle_ranges = tremor::parse_time_ranges(cycles);
     if (!hand.empty()) o.hands = tremor::parse_hands(hand);
@@ -138,6 +145,40 @@ nlohmann::json severity_json(const TremorSummary* s) {
   return j;
 }
 
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json warnings_json(const std::vector<tremor::TremorWarning>& warnings) {
+  auto out = nlohmann::json::array();
+  for (const tremor::TremorWarning& w : warnings) {
+    out.push_back({{"code", w.code}, {"message", w.message}});
+  }
+  return out;
+}
+
+// The held phone's postural tremor: per window and over the recording (not the thesis' d_mean).
+nlohmann::json postural_json(const tremor::PosturalResult& p) {
+  auto windows = nlohmann::json::array();
+  for (const tremor::PosturalWindow& w : p.windows) {
+    windows.push_back({{"t_start_s", w.t_start_s},
+                       {"t_end_s", w.t_end_s},
+                       {"amplitude_mm", mm(w.amplitude_m)},
+                       {"rms_3d_mm", mm(w.rms_3d_m)},
+                       {"frequency_hz", finite_or_null(w.frequency_hz)}});
+  }
+  return {{"definition",
+           "peak amplitude of the dominant sinusoid: sqrt(2) x RMS of the band-passed tremor "
+           "displacement along its principal axis (gravity removed by the orientation filter, "
+           "integrated twice); not the thesis' d_mean"},
+          {"band_hz", {p.band_low_hz, p.band_high_hz}},
+          {"window_s", p.window_s},
+          {"amplitude_mm", mm(p.amplitude_m)},
+          {"rms_3d_mm", mm(p.rms_3d_m)},
+          {"frequency_hz", finite_or_null(p.frequency_hz)},
+          {"windows", windows}};
+}
+
 nlohmann::json analysis_json(const Recording& rec, const TremorAnalysis& a) {
   nlohmann::json out;
   out["file"] = rec.provenance.source;
@@ -183,7 +224,9 @@ nlohmann::json analysis_json(const Recording& rec, const TremorAnalysis& a) {
   nlohmann::json hands = nlohmann::json::object();
   for (const TremorSummary& s : a.hands) hands[who(s)] = severity_json(&s);
   out["hands"] = hands;
-  out["warnings"] = a.warnings;
+  out["postural"] = a.postural ? postural_json(*a.postural) : nlohmann::json(nullptr);
+  out["parts"] = a.parts;
+  out["warnings"] = warnings_json(a.warnings);
   out["notes"] = rec.provenance.notes;
   return out;
 }
@@ -233,18 +276,14 @@ struct TremorCommand {
     nlohmann::json out = analysis_json(rec, a);
     out["elapsed_s"] = elapsed_s;
     write_json_if_requested(json_path, out);
-    const bool gyroscope_used = a.spectral.axes.size() == 6;
-    if (!a.time_domain && gyroscope_used) {
-      throw CommandFailure(
-          "no movement cycle could be analysed in the time domain (see the "
-          "warnings above; the spectra are in the JSON)");
-    }
+    // Without a cycle the spectra (and, with a gyroscope, the postural amplitude) are the
+    // result: exit 0, the warnings say why there is no severity.
     if (signal_path && a.time_domain) {
       write_signal_csv(*signal_path, a);
       std::cout << "wrote " << signal_path->string() << "\n";
     } else if (signal_path) {
       std::cout << "no tremor signal written to " << signal_path->string()
-                << ": without a gyroscope only the spectra are computed\n";
+                << ": no movement cycle was analysed (see the warnings)\n";
     }
     std::cout << "analysed in " << fixed(elapsed_s, 3) << " s\n";
   }
@@ -280,27 +319,46 @@ struct CompareCommand {
     }
     const std::vector<std::string> names = label_list();
     TremorOptions options = flags.options(input.rate_hz);
-    std::vector<Recording> recordings;
+    // A session that cannot be read or analysed becomes a row with its reason; the others are
+    // still compared.
+    std::vector<std::optional<Recording>> recordings(paths.size());
+    std::vector<std::string> errors(paths.size());
     for (std::size_t i = 0; i < paths.size(); ++i) {
       InputOptions in = input;
       in.path = paths[i];
-      recordings.push_back(in.read());
+      try {
+        recordings[i] = in.read();
+      } catch (const InputError& e) {
+        errors[i] = std::string("cannot be read: ") + e.what();
+      }
     }
     // d_mean, d_std and d_95 depend on the ring width (d_95 is a multiple of it): every session
     // is analysed at the widest ring any of them needed to be irreducible.
-    std::vector<TremorAnalysis> analyses;
+    std::vector<std::optional<TremorAnalysis>> analyses(paths.size());
     for (;;) {
-      analyses.clear();
       double widest = options.markov.state_radius_m;
       for (std::size_t i = 0; i < recordings.size(); ++i) {
+        analyses[i].reset();
+        if (!errors[i].empty()) continue;
         std::cerr << "[" << i + 1 << "/" << paths.size() << "] " << names[i] << ": "
                   << paths[i].string() << "\n";
-        analyses.push_back(tremor::analyse_tremor(recordings[i], options));
-        const TremorAnalysis& a = analyses.back();
+        try {
+          analyses[i] = tremor::analyse_tremor(*recordings[i], options);
+        } catch (const InputError& e) {
+          errors[i] = std::string("cannot be analysed: ") + e.what();
+          continue;
+        }
+        const TremorAnalysis& a = *analyses[i];
         if (!a.time_domain) {
-          throw CommandFailure(paths[i].string() +
-                               ": no time-domain tremor severity (see: mova tremor " +
-                               paths[i].string() + "), so the sessions cannot be compared");
+          errors[i] = "no time-domain tremor severity";
+          for (const tremor::TremorWarning& w : a.warnings) {
+            if (w.code == "no_gyroscope" || w.code == "no_cycles" ||
+                w.code == "no_cycle_analysed" || w.code == "no_rest_before_cycle") {
+              errors[i] += "; " + w.message;
+            }
+          }
+          analyses[i].reset();
+          continue;
         }
         widest = std::max(widest, a.all->markov.estimate.state_radius_m);
         for (const TremorSummary& h : a.hands) {
@@ -312,18 +370,24 @@ struct CompareCommand {
                 << " mm: analysing every session at that width\n";
       options.set_state_radius(widest);
     }
-    // Groups: each hand that every session has; else all cycles pooled.
+    std::vector<std::size_t> analysed;
+    for (std::size_t i = 0; i < analyses.size(); ++i) {
+      if (analyses[i]) analysed.push_back(i);
+    }
+    // Groups: each hand that every analysed session has; else all cycles pooled.
     std::vector<Hand> groups;
     for (Hand h : {Hand::kRight, Hand::kLeft}) {
-      bool everywhere = true;
-      for (const auto& a : analyses) {
+      bool everywhere = !analysed.empty();
+      for (std::size_t i : analysed) {
+        const TremorAnalysis& a = *analyses[i];
         everywhere = everywhere && std::any_of(a.hands.begin(), a.hands.end(),
                                                [h](const TremorSummary& s) { return s.hand == h; });
       }
       if (everywhere) groups.push_back(h);
     }
     if (groups.empty()) groups.push_back(Hand::kUnknown);
-    const auto summary = [](const TremorAnalysis& a, Hand h) -> const TremorSummary& {
+    const auto summary = [&analyses](std::size_t i, Hand h) -> const TremorSummary& {
+      const TremorAnalysis& a = *analyses[i];
       if (h == Hand::kUnknown) return *a.all;
       return *std::find_if(a.hands.begin(), a.hands.end(),
                            [h](const TremorSummary& s) { return s.hand == h; });
@@ -332,7 +396,11 @@ struct CompareCommand {
     nlohmann::json out;
     out["sessions"] = nlohmann::json::array();
     for (std::size_t i = 0; i < paths.size(); ++i) {
-      out["sessions"].push_back({{"label", names[i]}, {"file", paths[i].string()}});
+      out["sessions"].push_back(
+          {{"label", names[i]},
+           {"file", paths[i].string()},
+           {"analysed", analyses[i].has_value()},
+           {"error", errors[i].empty() ? nlohmann::json(nullptr) : nlohmann::json(errors[i])}});
     }
     std::cout << "Tremor severity (thesis Table 8.3), 95 % bootstrap intervals over cycles; rings "
               << fixed(1e3 * options.markov.state_radius_m, 2) << " mm, voluntary filter "
@@ -345,9 +413,14 @@ struct CompareCommand {
       std::cout << "\n" << (h == Hand::kUnknown ? "All cycles" : group + " hand") << "\n";
       std::cout << "  setting         d_mean [mm]          d_std [mm]           d_95 [mm]\n";
       nlohmann::json rows = nlohmann::json::array();
-      std::size_t best = 0;
-      for (std::size_t i = 0; i < analyses.size(); ++i) {
-        const TremorSummary& s = summary(analyses[i], h);
+      std::optional<std::size_t> best;
+      for (std::size_t i = 0; i < paths.size(); ++i) {
+        if (!analyses[i]) {
+          std::cout << "  " << names[i] << ": not analysed (" << errors[i] << ")\n";
+          rows.push_back({{"label", names[i]}, {"error", errors[i]}});
+          continue;
+        }
+        const TremorSummary& s = summary(i, h);
         const auto& m = s.markov;
         const auto cell = [&m](double v, const tremor::Interval& ci) {
           char buf[64];
@@ -367,17 +440,22 @@ struct CompareCommand {
         std::cout << line;
         nlohmann::json row = severity_json(&s);
         row["label"] = names[i];
+        row["error"] = nullptr;
         rows.push_back(row);
-        if (m.estimate.d_mean_m < summary(analyses[best], h).markov.estimate.d_mean_m) best = i;
+        if (!best || m.estimate.d_mean_m < summary(*best, h).markov.estimate.d_mean_m) best = i;
+      }
+      if (!best) {
+        hands[group] = {{"rows", rows}, {"best", nullptr}, {"best_versus", nlohmann::json::array()}};
+        continue;
       }
       // The best setting has the smallest d_mean; it is clearly better than another one when
       // its interval lies wholly below the other's.
-      const auto& b = summary(analyses[best], h).markov;
+      const auto& b = summary(*best, h).markov;
       nlohmann::json versus = nlohmann::json::array();
-      std::cout << "  best: " << names[best] << " (smallest d_mean)\n";
-      for (std::size_t i = 0; i < analyses.size(); ++i) {
-        if (i == best) continue;
-        const auto& o = summary(analyses[i], h).markov;
+      std::cout << "  best: " << names[*best] << " (smallest d_mean)\n";
+      for (std::size_t i : analysed) {
+        if (i == *best) continue;
+        const auto& o = summary(i, h).markov;
         const bool known = b.available && o.available;
         const bool separated = known && b.d_mean_m.high < o.d_mean_m.low;
         const double difference = 1e3 * (o.estimate.d_mean_m - b.estimate.d_mean_m);
@@ -391,18 +469,25 @@ struct CompareCommand {
                           {"larger_than_intervals",
                            known ? nlohmann::json(separated) : nlohmann::json(nullptr)}});
       }
-      hands[group] = {{"rows", rows}, {"best", names[best]}, {"best_versus", versus}};
+      hands[group] = {{"rows", rows}, {"best", names[*best]}, {"best_versus", versus}};
     }
     out["hands"] = hands;
     auto warnings = nlohmann::json::array();
-    for (std::size_t i = 0; i < analyses.size(); ++i) {
-      for (const auto& w : analyses[i].warnings) warnings.push_back(names[i] + ": " + w);
+    for (std::size_t i : analysed) {
+      for (const auto& w : analyses[i]->warnings) {
+        warnings.push_back({{"session", names[i]}, {"code", w.code}, {"message", w.message}});
+      }
     }
     out["warnings"] = warnings;
     if (!warnings.empty()) {
       std::cout << "\n" << warnings.size() << " warning(s); see mova tremor FILE for each\n";
     }
     write_json_if_requested(json_path, out);
+    if (analysed.empty()) {
+      throw CommandFailure(
+          "no session could be analysed (each row above says why), so there is nothing to "
+          "compare");
+    }
   }
 };
 

@@ -10,11 +10,20 @@
 #include "mova/core/error.hpp"
 #include "mova/io/timing.hpp"
 #include "mova/orientation/estimate.hpp"
+#include "mova/signal/welch.hpp"
+#include "parts.hpp"
 
 namespace mova::tremor {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A step longer than this many median periods is a gap (the readers' default,
+// io::TimingOptions::gap_periods): nothing is computed across it.
+constexpr double kGapPeriods = 5.0;
+
+void warn(TremorAnalysis& out, const char* code, std::string message) {
+  out.warnings.push_back(TremorWarning{code, std::move(message)});
+}
 
 std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   char buf[256];
@@ -51,12 +60,12 @@ Recording regular_recording(const Recording& rec, const TremorOptions& o, Tremor
   out.resampled_hz = rate;
   out.rate_hz = rate;
   if (needed) {
-    out.warnings.push_back(
-        format("irregular time stamps (steps %.1f-%.1f ms): resampled onto %.0f Hz by linear "
-               "interpolation before the analysis",
-               1e3 * timing.min_dt_s, 1e3 * timing.max_dt_s, rate));
+    warn(out, "resampled",
+         format("irregular time stamps (steps %.1f-%.1f ms): resampled onto %.0f Hz by linear "
+                "interpolation before the analysis",
+                1e3 * timing.min_dt_s, 1e3 * timing.max_dt_s, rate));
   } else {
-    out.warnings.push_back(format("resampled onto %.0f Hz as requested", rate));
+    warn(out, "resampled", format("resampled onto %.0f Hz as requested", rate));
   }
   return regular;
 }
@@ -110,7 +119,7 @@ Quaternions orientation_from_first_rest(const Recording& rec, const OrientationO
   }
   cropped.extra.clear();
   const OrientationResult q = estimate_orientation(cropped, options);
-  for (const std::string& w : q.warnings) out.warnings.push_back(w);
+  for (const std::string& w : q.warnings) warn(out, "orientation", w);
   Quaternions all(rec.size(), 4);
   all.topRows(b).rowwise() = q.q_ns.row(0);
   all.bottomRows(n) = q.q_ns;
@@ -156,6 +165,157 @@ TremorSummary summarise(Hand hand, const std::vector<const CycleSignal*>& member
   return s;
 }
 
+// Samples [begin, end) of a recording (one IMU; extra columns are not needed here).
+Recording slice_recording(const Recording& rec, detail::IndexRange r) {
+  Recording part;
+  const Eigen::Index n = r.end - r.begin;
+  part.t_s = rec.t_s.segment(r.begin, n);
+  part.imus.push_back(rec.imu());
+  for (Samples3* m : {&part.imu().acc, &part.imu().gyr, &part.imu().mag}) {
+    if (m->rows() > 0) *m = m->middleRows(r.begin, n).eval();
+  }
+  part.nominal_rate_hz = rec.nominal_rate_hz;
+  part.resampled = rec.resampled;
+  part.provenance = rec.provenance;
+  return part;
+}
+
+// The message of an InputError without its fix: where the fix names the task's cycles (record
+// rests, give cycle ranges) it leads nowhere for a phone that is held throughout.
+std::string without_fix(const InputError& e) {
+  std::string message = e.what();
+  if (const auto pos = message.rfind(". Fix: "); pos != std::string::npos) message.resize(pos);
+  return message;
+}
+
+std::string part_name(const Recording& part) {
+  return format("part %.2f-%.2f s", part.t_s(0), part.t_s(part.size() - 1));
+}
+
+// The contiguous parts of the recording, each regular: one part is resampled only when needed
+// (as the thesis' method assumes one period); several parts are all resampled onto one rate, so
+// that their spectra share one frequency grid.
+std::vector<Recording> regular_parts(const Recording& rec, const TremorOptions& o,
+                                     TremorAnalysis& out) {
+  const std::vector<detail::IndexRange> ranges = detail::contiguous_parts(rec.t_s, kGapPeriods);
+  if (ranges.size() == 1) return {regular_recording(rec, o, out)};
+  const double rate =
+      o.resample_rate_hz > 0.0 ? o.resample_rate_hz : io::default_resample_rate_hz(rec);
+  double longest = 0.0;
+  double at = 0.0;
+  for (std::size_t i = 1; i < ranges.size(); ++i) {
+    const double gap = rec.t_s(ranges[i].begin) - rec.t_s(ranges[i].begin - 1);
+    if (gap > longest) {
+      longest = gap;
+      at = rec.t_s(ranges[i].begin - 1);
+    }
+  }
+  warn(out, "gaps",
+       format("the recording has %.0f time gaps (the longest %.2f s, after t = %.2f s): it is "
+              "analysed as ",
+              static_cast<double>(ranges.size() - 1), longest, at) +
+           std::to_string(ranges.size()) +
+           format(" contiguous parts, each resampled onto %.0f Hz; no spectrum, cycle or window "
+                  "spans a gap",
+                  rate));
+  std::vector<Recording> parts;
+  for (const detail::IndexRange& r : ranges) {
+    if (r.end - r.begin < 2) continue;  // one sample between two gaps: nothing to analyse
+    parts.push_back(io::resample(slice_recording(rec, r), rate));
+  }
+  out.resampled_hz = rate;
+  out.rate_hz = rate;
+  out.parts = ranges.size();
+  return parts;
+}
+
+// Welch's segments pooled over the parts: the average of every segment's periodogram, so each
+// part weighs by its number of segments, and no segment spans a gap (8.1)–(8.3). A part
+// shorter than one segment is left out with a warning.
+SpectralResult pooled_spectra(const std::vector<Recording>& parts, double rate_hz,
+                              const SpectralOptions& o, TremorAnalysis& out) {
+  const Eigen::Index segment =
+      o.welch.segment_samples > 0 ? o.welch.segment_samples : std::lround(2.0 * rate_hz);
+  std::vector<SpectralResult> spectra;
+  for (const Recording& part : parts) {
+    if (part.size() < segment) {
+      warn(out, "short_part",
+           part_name(part) + format(" is shorter than one Welch segment (%.2f s): left out of "
+                                    "the spectra",
+                                    static_cast<double>(segment) / rate_hz));
+      continue;
+    }
+    spectra.push_back(tremor_spectra(part.imu(), rate_hz, o));
+  }
+  if (spectra.empty()) {
+    throw InputError(
+        format("no contiguous part of the recording lasts one Welch segment (%.2f s)",
+               static_cast<double>(segment) / rate_hz),
+        Location{}, "record at least a few seconds without a gap");
+  }
+  if (spectra.size() == 1) return spectra.front();
+  SpectralResult pooled = spectra.front();
+  for (std::size_t axis = 0; axis < pooled.axes.size(); ++axis) {
+    AxisSpectrum& a = pooled.axes[axis];
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(a.spectrum.psd.size());
+    Eigen::Index segments = 0;
+    for (const SpectralResult& s : spectra) {
+      const signal::PowerSpectrum& p = s.axes[axis].spectrum;
+      sum += static_cast<double>(p.segments) * p.psd;
+      segments += p.segments;
+    }
+    a.spectrum.psd = sum / static_cast<double>(segments);
+    a.spectrum.segments = segments;
+    a.power = signal::band_power(a.spectrum.f_hz, a.spectrum.psd, o.band_low_hz, o.band_high_hz);
+    a.dominant_frequency_hz =
+        a.power > 0.0 ? signal::dominant_frequency(a.spectrum.f_hz, a.spectrum.psd,
+                                                   o.band_low_hz, o.band_high_hz)
+                      : kNaN;
+  }
+  return pooled;
+}
+
+// The explicit ranges that belong to this part; a range that starts in it but ends after it
+// spans a gap.
+std::vector<TimeRange> ranges_in(const Recording& part, const std::vector<TimeRange>& ranges,
+                                 bool only_part) {
+  if (only_part) return ranges;
+  const double t0 = part.t_s(0);
+  const double t1 = part.t_s(part.size() - 1);
+  std::vector<TimeRange> in;
+  for (const TimeRange& r : ranges) {
+    if (r.start_s < t0 || r.start_s > t1) continue;
+    if (r.end_s > t1) {
+      throw InputError(format("the cycle range %.2f:%.2f s spans a time gap (the contiguous part "
+                              "ends at %.2f s)",
+                              r.start_s, r.end_s, t1),
+                       Location{}, "give ranges that lie within a contiguous part");
+    }
+    in.push_back(r);
+  }
+  return in;
+}
+
+// The postural tremor of the held phone over every part: orientation of each part by the
+// filter (methods.md §2), then postural_tremor().
+PosturalResult postural_over_parts(const std::vector<Recording>& parts,
+                                   const OrientationOptions& orientation,
+                                   const TremorOptions& o, TremorAnalysis& out) {
+  std::vector<PosturalPart> inputs;
+  for (const Recording& part : parts) {
+    const OrientationResult q = estimate_orientation(part, orientation);
+    const std::string where = parts.size() > 1 ? part_name(part) + ": " : std::string();
+    for (const std::string& w : q.warnings) warn(out, "orientation", where + w);
+    inputs.push_back(PosturalPart{part.t_s, part.imu().acc, q.q_ns});
+  }
+  PosturalResult r = postural_tremor(inputs, out.rate_hz, o.postural);
+  for (const std::string& w : r.warnings) warn(out, "postural", w);
+  if (r.windows.empty()) {
+    warn(out, "postural", "no part is long enough for a postural window: no amplitude");
+  }
+  return r;
+}
+
 }  // namespace
 
 void TremorOptions::set_state_radius(double state_radius_m) {
@@ -179,6 +339,7 @@ void TremorOptions::validate() const {
   frequency.validate();
   markov.validate();
   bootstrap.validate();
+  postural.validate();
   if (!(std::isfinite(amplitude_window_s) && amplitude_window_s > 0.0)) {
     throw ConfigError("amplitude_window_s must be finite and > 0");
   }
@@ -200,67 +361,117 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
   }
   TremorAnalysis out;
   out.voluntary_filter = options.signal.voluntary_filter;
-  Recording rec = regular_recording(input, options, out);
-  if (rec.imu().has_gyr() &&
-      (rec.imu().gyr.colwise().maxCoeff() - rec.imu().gyr.colwise().minCoeff()).maxCoeff() == 0.0) {
-    rec.imu().gyr.resize(0, 3);
-    out.warnings.push_back(
-        "the gyroscope reads the same value at every sample (disconnected or not recorded): it "
-        "is treated as absent");
+  Recording checked = input;
+  if (checked.imus.size() > 1) checked.imus.resize(1);
+  if (checked.imu().has_gyr() &&
+      (checked.imu().gyr.colwise().maxCoeff() - checked.imu().gyr.colwise().minCoeff())
+              .maxCoeff() == 0.0) {
+    checked.imu().gyr.resize(0, 3);
+    warn(out, "gyroscope_constant",
+         "the gyroscope reads the same value at every sample (disconnected or not recorded): it "
+         "is treated as absent");
   }
-  const ImuSamples& imu = rec.imu();
-  out.spectral = tremor_spectra(imu, out.rate_hz, options.spectral);
+  const std::vector<Recording> parts = regular_parts(checked, options, out);
+  out.spectral = pooled_spectra(parts, out.rate_hz, options.spectral, out);
 
-  if (!imu.has_gyr()) {
-    out.warnings.push_back(
-        "no gyroscope: only the spectral analysis is possible; d_mean, d_std, d_95 and the "
-        "tremor frequency are not computed. The time-domain tremor signal (8.4) needs the "
-        "phone's orientation at every sample to remove gravity from the acceleration: on its "
-        "way to the ear the phone turns by tens of degrees, and from the accelerometer alone "
-        "that turn of gravity (up to 9.8 m/s^2) cannot be told apart from the movement");
+  if (!checked.imu().has_gyr()) {
+    warn(out, "no_gyroscope",
+         "no gyroscope: only the spectral analysis is possible; d_mean, d_std, d_95, the tremor "
+         "frequency and the postural displacement amplitude are not computed. The time-domain "
+         "tremor signal (8.4) needs the phone's orientation at every sample to remove gravity "
+         "from the acceleration: on its way to the ear the phone turns by tens of degrees, and "
+         "from the accelerometer alone that turn of gravity (up to 9.8 m/s^2) cannot be told "
+         "apart from the movement; in a held phone a tilt tremor of 1 degree alone puts 0.17 "
+         "m/s^2 of gravity into the band");
     return out;
   }
 
-  CycleSegmentation seg = options.cycle_ranges.empty()
-                              ? find_movement_cycles(rec, options.cycles)
-                              : cycles_from_ranges(rec, options.cycle_ranges, options.cycles);
-  assign_hands(seg.cycles, options.hands);
-  out.cycles = seg.cycles;
-  out.warnings.insert(out.warnings.end(), seg.warnings.begin(), seg.warnings.end());
-
   OrientationOptions orientation = options.orientation;
-  if (!imu.has_mag() && orientation.magnetometer != MagnetometerUse::kNone) {
+  if (!checked.imu().has_mag() && orientation.magnetometer != MagnetometerUse::kNone) {
     orientation.magnetometer = MagnetometerUse::kNone;
-    out.warnings.push_back(
-        "no magnetometer: the orientation is estimated from the gyroscope and accelerometer "
-        "(6D), so its heading drifts with the gyroscope bias. The tremor amplitudes do not "
-        "depend on the heading; only the small heading drift within each cycle enters them");
+    warn(out, "no_magnetometer",
+         "no magnetometer: the orientation is estimated from the gyroscope and accelerometer "
+         "(6D), so its heading drifts with the gyroscope bias. The tremor amplitudes do not "
+         "depend on the heading; only the small heading drift within each cycle enters them");
   }
-  const Quaternions q_ns = orientation_from_first_rest(rec, orientation, out.cycles.front(), out);
+
+  // Cycles and their tremor signals, part by part; begin/end are then shifted to the analysed
+  // samples (the parts one after the other).
   const auto window =
       std::max<Eigen::Index>(1, std::lround(options.amplitude_window_s * out.rate_hz) | 1);
-  for (std::size_t i = 0; i < out.cycles.size(); ++i) {
-    const MovementCycle& c = out.cycles[i];
-    const Eigen::Index n = c.end - c.begin;
-    CycleSignal cs;
-    cs.cycle = i;
+  Eigen::Index offset = 0;
+  for (const Recording& part : parts) {
+    const Eigen::Index part_offset = offset;
+    offset += part.size();
+    const std::string where = parts.size() > 1 ? " in " + part_name(part) : std::string();
+    CycleSegmentation seg;
+    if (options.cycle_ranges.empty()) {
+      try {
+        seg = find_movement_cycles(part, options.cycles);
+      } catch (const InputError& e) {
+        warn(out, "no_cycles",
+             "no lift-to-ear cycle found" + where + ": " + without_fix(e) +
+                 ". The time-domain severity (d_mean, d_std, d_95) needs lifts that start and "
+                 "end with the phone at rest on a table; the postural tremor of the held phone "
+                 "is given instead (not the thesis' d_mean)");
+        continue;
+      }
+    } else {
+      const std::vector<TimeRange> ranges =
+          ranges_in(part, options.cycle_ranges, parts.size() == 1);
+      if (ranges.empty()) continue;
+      seg = cycles_from_ranges(part, ranges, options.cycles);
+    }
+    for (const std::string& w : seg.warnings) warn(out, "cycles", w + where);
+    if (seg.cycles.empty()) continue;
+    Quaternions q_ns;
     try {
-      cs.signal = tremor_signal(rec.t_s.segment(c.begin, n), imu.acc.middleRows(c.begin, n),
-                                q_ns.middleRows(c.begin, n), options.signal);
+      q_ns = orientation_from_first_rest(part, orientation, seg.cycles.front(), out);
     } catch (const InputError& e) {
-      out.warnings.push_back(cycle_name(c, i) + " was left out: " + e.what());
+      warn(out, "no_rest_before_cycle",
+           std::string("the cycles") + where + " were left out: " + e.what());
+      for (MovementCycle& c : seg.cycles) {
+        for (Eigen::Index* k : {&c.begin, &c.end, &c.held_begin, &c.held_end}) *k += part_offset;
+        out.cycles.push_back(c);
+      }
       continue;
     }
-    cs.held_offset = c.held_begin - c.begin;
-    cs.held_count = c.held_end - c.held_begin;
-    cs.amplitude_rms_m =
-        moving_rms(cs.signal.amplitude_m.segment(cs.held_offset, cs.held_count), window);
-    for (const std::string& w : cs.signal.warnings)
-      out.warnings.push_back(cycle_name(c, i) + ": " + w);
-    out.signals.push_back(std::move(cs));
+    const ImuSamples& imu = part.imu();
+    for (MovementCycle c : seg.cycles) {
+      const std::size_t i = out.cycles.size();
+      const Eigen::Index n = c.end - c.begin;
+      CycleSignal cs;
+      cs.cycle = i;
+      cs.held_offset = c.held_begin - c.begin;
+      cs.held_count = c.held_end - c.held_begin;
+      bool analysed = true;
+      try {
+        cs.signal = tremor_signal(part.t_s.segment(c.begin, n), imu.acc.middleRows(c.begin, n),
+                                  q_ns.middleRows(c.begin, n), options.signal);
+      } catch (const InputError& e) {
+        warn(out, "cycle_left_out", cycle_name(c, i) + " was left out: " + e.what());
+        analysed = false;
+      }
+      for (Eigen::Index* k : {&c.begin, &c.end, &c.held_begin, &c.held_end}) *k += part_offset;
+      out.cycles.push_back(c);
+      if (!analysed) continue;
+      cs.amplitude_rms_m =
+          moving_rms(cs.signal.amplitude_m.segment(cs.held_offset, cs.held_count), window);
+      for (const std::string& w : cs.signal.warnings) {
+        warn(out, "cycles", cycle_name(c, i) + ": " + w);
+      }
+      out.signals.push_back(std::move(cs));
+    }
   }
+  if (!out.cycles.empty()) assign_hands(out.cycles, options.hands);
+
   if (out.signals.empty()) {
-    out.warnings.push_back("no cycle could be analysed in the time domain (see above)");
+    if (!out.cycles.empty()) {
+      warn(out, "no_cycle_analysed",
+           "no cycle could be analysed in the time domain (see above); the postural tremor of "
+           "the held phone is given instead");
+    }
+    out.postural = postural_over_parts(parts, orientation, options, out);
     return out;
   }
 
@@ -277,9 +488,9 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
   const auto report = [&out](const TremorSummary& s) {
     const std::string who =
         s.hand == Hand::kUnknown ? "all cycles" : std::string(hand_name(s.hand)) + " hand";
-    for (const auto& w : s.markov.estimate.warnings) out.warnings.push_back(who + ": " + w);
-    for (const auto& w : s.markov.warnings) out.warnings.push_back(who + ": " + w);
-    for (const auto& w : s.frequency.warnings) out.warnings.push_back(who + ": " + w);
+    for (const auto& w : s.markov.estimate.warnings) warn(out, "severity", who + ": " + w);
+    for (const auto& w : s.markov.warnings) warn(out, "severity", who + ": " + w);
+    for (const auto& w : s.frequency.warnings) warn(out, "severity", who + ": " + w);
   };
   report(*out.all);
   for (const TremorSummary& s : out.hands) report(s);
@@ -327,7 +538,27 @@ std::string TremorAnalysis::brief_report() const {
   } else {
     r += "Time domain: not computed (see the warnings)\n";
   }
-  for (const std::string& w : warnings) r += "warning: " + w + "\n";
+  if (postural) {
+    r += format("Postural tremor of the held phone (%.1f-%.1f Hz displacement, gravity removed by "
+                "the orientation filter; not the thesis' d_mean):\n",
+                postural->band_low_hz, postural->band_high_hz);
+    if (postural->windows.empty()) {
+      r += "  no window (see the warnings)\n";
+    } else {
+      r += format("  over the recording: amplitude %.3f mm (peak, sqrt(2) RMS along the principal "
+                  "axis), 3-D RMS %.3f mm, frequency %.2f Hz\n",
+                  1e3 * postural->amplitude_m, 1e3 * postural->rms_3d_m, postural->frequency_hz);
+      double low = postural->windows.front().amplitude_m;
+      double high = low;
+      for (const PosturalWindow& w : postural->windows) {
+        low = std::min(low, w.amplitude_m);
+        high = std::max(high, w.amplitude_m);
+      }
+      r += format("  %.0f windows: amplitude %.3f-%.3f mm\n",
+                  static_cast<double>(postural->windows.size()), 1e3 * low, 1e3 * high);
+    }
+  }
+  for (const TremorWarning& w : warnings) r += "warning [" + w.code + "]: " + w.message + "\n";
   return r;
 }
 

@@ -425,6 +425,13 @@ TEST(Cli, OrientReadsBroadAsItIs) {
   EXPECT_LT(orientation_errors(q, ref.q_ref, ref.moving).total_rmse_deg, 0.83);
 }
 
+bool has_warning_code(const nlohmann::json& j, const std::string& code) {
+  for (const auto& w : j["warnings"]) {
+    if (w["code"] == code && !w["message"].get<std::string>().empty()) return true;
+  }
+  return false;
+}
+
 TEST(Cli, TremorOfTheSimulatedTaskWritesTheNamedJsonFieldsAndTheSignal) {
   const test::TempDir dir;
   const fs::path rec = dir / "task.csv";
@@ -498,10 +505,13 @@ TEST(Cli, TremorBadInputIsClear) {
   EXPECT_NE(run.err.find("LOW:HIGH in Hz"), std::string::npos) << run.err;
   run = mova("tremor " + quoted(rec) + " --state-radius-mm 100", dir);
   EXPECT_EQ(run.exit_code, 2);
-  // A cycle range too short for the method: the JSON is written, the exit code says failure.
+  // A cycle range too short for the method: the spectra and the postural amplitude, exit 0,
+  // and warnings that say the cycle was left out (issue 17).
   run = mova("tremor " + quoted(rec) + " --cycles 10:10.6 --json " + quoted(json), dir);
-  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
-  EXPECT_TRUE(fs::exists(json));
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  ASSERT_TRUE(fs::exists(json));
+  EXPECT_TRUE(has_warning_code(read_json(json), "cycle_left_out"));
+  EXPECT_TRUE(has_warning_code(read_json(json), "no_cycle_analysed"));
   fs::remove(json);
   run = mova("tremor " + quoted(rec) + " --cycles 5:4", dir);
   EXPECT_EQ(run.exit_code, 2);
@@ -512,9 +522,74 @@ TEST(Cli, TremorBadInputIsClear) {
   const fs::path still = dir / "still.csv";
   ASSERT_EQ(mova("simulate static --duration 20 -o " + quoted(still), dir).exit_code, 0);
   run = mova("tremor " + quoted(still) + " --json " + quoted(json), dir);
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.err.find("no closed movement cycle"), std::string::npos) << run.err;
-  EXPECT_FALSE(fs::exists(json));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("no closed movement cycle"), std::string::npos) << run.out;
+  const nlohmann::json j = read_json(json);
+  EXPECT_TRUE(has_warning_code(j, "no_cycles"));
+  EXPECT_TRUE(j["d_mean_mm"].is_null());
+  // Still on the table: the postural amplitude is the sensor noise's, far below 0.05 mm.
+  EXPECT_LT(j["postural"]["amplitude_mm"].get<double>(), 0.05);
+}
+
+TEST(Cli, TremorOfAHeldPhoneWithNoRestGivesSpectraAndThePosturalAmplitude) {
+  const test::TempDir dir;
+  const fs::path rec = dir / "held.csv";
+  // The simulator's held phone: 1 mm peak tremor at 5 Hz on slow sway, never at rest.
+  ASSERT_EQ(mova("simulate held-phone --seed 2 -o " + quoted(rec), dir).exit_code, 0);
+  const fs::path json = dir / "held.json";
+  const CliRun run = mova("tremor " + quoted(rec) + " --json " + quoted(json), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("not the thesis' d_mean"), std::string::npos) << run.out;
+  const nlohmann::json j = read_json(json);
+  EXPECT_FALSE(j["time_domain"].get<bool>());
+  EXPECT_TRUE(has_warning_code(j, "no_cycles"));
+  for (const char* axis : {"acc_x", "acc_y", "acc_z", "gyr_x", "gyr_y", "gyr_z"}) {
+    EXPECT_GT(j["spectral"][axis]["power"].get<double>(), 0.0) << axis;
+  }
+  const nlohmann::json& p = j["postural"];
+  EXPECT_NEAR(p["amplitude_mm"].get<double>(), 1.0, 0.1);
+  EXPECT_NEAR(p["frequency_hz"].get<double>(), 5.0, 0.2);
+  ASSERT_EQ(p["windows"].size(), 6u);
+  for (const auto& w : p["windows"]) {
+    EXPECT_NEAR(w["amplitude_mm"].get<double>(), 1.0, 0.1);
+    EXPECT_LT(w["t_start_s"].get<double>(), w["t_end_s"].get<double>());
+  }
+  EXPECT_NE(p["definition"].get<std::string>().find("not the thesis' d_mean"), std::string::npos);
+}
+
+TEST(Cli, TremorCompareKeepsAFailedSessionAsARowWithItsReason) {
+  const test::TempDir dir;
+  const fs::path task = dir / "task.csv";
+  const fs::path held = dir / "held.csv";
+  ASSERT_EQ(mova("simulate phone-to-ear --seed 3 -o " + quoted(task), dir).exit_code, 0);
+  ASSERT_EQ(mova("simulate held-phone --seed 2 -o " + quoted(held), dir).exit_code, 0);
+  const fs::path cmp = dir / "cmp.json";
+  CliRun run = mova("tremor compare " + quoted(task) + " " + quoted(held) +
+                        " --labels good,held --bootstrap 100 --json " + quoted(cmp),
+                    dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  nlohmann::json c = read_json(cmp);
+  EXPECT_TRUE(c["sessions"][0]["analysed"].get<bool>());
+  EXPECT_TRUE(c["sessions"][0]["error"].is_null());
+  EXPECT_FALSE(c["sessions"][1]["analysed"].get<bool>());
+  EXPECT_NE(c["sessions"][1]["error"].get<std::string>().find("no lift-to-ear cycle"),
+            std::string::npos);
+  const nlohmann::json& rows = c["hands"]["all"]["rows"];
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_GT(rows[0]["d_mean_mm"].get<double>(), 0.5);
+  EXPECT_TRUE(rows[1].contains("error"));
+  EXPECT_EQ(c["hands"]["all"]["best"], "good");
+  EXPECT_NE(run.out.find("held: not analysed"), std::string::npos) << run.out;
+  // No session can be analysed (one unreadable, one without cycles): exit 1, JSON written.
+  fs::remove(cmp);
+  run = mova("tremor compare " + quoted(dir / "missing.csv") + " " + quoted(held) +
+                 " --json " + quoted(cmp),
+             dir);
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  ASSERT_TRUE(fs::exists(cmp));
+  c = read_json(cmp);
+  EXPECT_FALSE(c["sessions"][0]["error"].is_null());
+  EXPECT_FALSE(c["sessions"][1]["error"].is_null());
 }
 
 TEST(Cli, TremorOfAnAccelerometerOnlyPhoneRecordingGivesTheSpectra) {

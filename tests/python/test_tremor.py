@@ -6,6 +6,7 @@ import pathlib
 
 import numpy as np
 import pytest
+import scipy.integrate
 import scipy.signal
 
 import mova
@@ -94,7 +95,8 @@ def test_cloudupdrs_recording_is_resampled_and_matches_scipy():
     result = mova.analyse_tremor(rec)
     # Irregular stamps (dt 3-19 ms): resampled onto the median rate, 100 Hz, by numpy.interp.
     assert result["resampled_hz"] == 100.0
-    assert any("resampled onto 100 Hz" in w for w in result["warnings"])
+    assert any(w["code"] == "resampled" and "resampled onto 100 Hz" in w["message"]
+               for w in result["warnings"])
     t = rec.t_s
     grid = t[0] + np.arange(int(np.floor((t[-1] - t[0]) * 100.0 + 1e-9)) + 1) / 100.0
     signals = {f"acc_{a}": np.interp(grid, t, rec.acc[:, i]) for i, a in enumerate("xyz")}
@@ -102,4 +104,45 @@ def test_cloudupdrs_recording_is_resampled_and_matches_scipy():
     # Accelerometer only: no time domain, and a warning that says why.
     assert result["time_domain"] is False
     assert result["all"] is None
-    assert any("no gyroscope" in w for w in result["warnings"])
+    assert any(w["code"] == "no_gyroscope" and "no gyroscope" in w["message"]
+               for w in result["warnings"])
+    assert result["postural"] is None
+
+
+def scipy_tremor_displacement(acc_n, fs, band=(3.0, 12.0), order=8, drift_hz=1.0, drift_order=4):
+    """The held phone's displacement chain (tremor/postural.hpp) written with SciPy."""
+    band_sos = np.vstack([scipy.signal.butter(order, band[0], "high", fs=fs, output="sos"),
+                          scipy.signal.butter(order, band[1], "low", fs=fs, output="sos")])
+    drift = scipy.signal.butter(drift_order, drift_hz, "high", fs=fs, output="sos")
+    x = scipy.signal.sosfiltfilt(band_sos, scipy.signal.detrend(acc_n, axis=0), axis=0)
+    for _ in range(2):
+        x = scipy.integrate.cumulative_trapezoid(x, dx=1.0 / fs, axis=0, initial=0)
+        x = scipy.signal.sosfiltfilt(drift, scipy.signal.detrend(x, axis=0), axis=0)
+    return x
+
+
+@pytest.mark.parametrize("fs,band", [(100.0, (3.0, 12.0)), (200.0, (4.0, 10.0))])
+def test_tremor_displacement_matches_scipy(fs, band):
+    rng = np.random.default_rng(7)
+    n = int(30 * fs)
+    t = np.arange(n) / fs
+    acc = rng.normal(0.0, 0.3, (n, 3)) + np.outer(np.sin(2 * np.pi * 5.3 * t), [1.0, -0.4, 0.2])
+    acc += np.outer(0.2 * np.sin(2 * np.pi * 0.2 * t), [0.3, 1.0, 0.0])  # slow voluntary part
+    ours = mova.tremor_displacement(acc, fs, band=band)
+    assert_close(ours, scipy_tremor_displacement(acc, fs, band), rtol=1e-9)
+
+
+def test_held_phone_gives_the_postural_amplitude_and_says_why_there_is_no_severity():
+    sim = mova.simulate("held-phone", seed=3)
+    rec = {"t_s": sim["t"], "acc": sim["acc"], "gyr": sim["gyr"], "mag": sim["mag"]}
+    result = mova.analyse_tremor(rec)
+    assert result["time_domain"] is False
+    assert any(w["code"] == "no_cycles" for w in result["warnings"])
+    postural = result["postural"]
+    # Simulator truth: a 1 mm peak sinusoid at 5 Hz along a fixed direction.
+    truth = np.column_stack([sim["extra_truth"][f"true_tremor_{a}_m"] for a in "xyz"])
+    peak_mm = 1e3 * np.sqrt(2.0) * np.sqrt(np.mean(np.sum(truth ** 2, axis=1)))
+    assert peak_mm == pytest.approx(1.0, rel=1e-3)
+    assert postural["amplitude_mm"] == pytest.approx(peak_mm, rel=0.1)
+    assert postural["frequency_hz"] == pytest.approx(5.0, abs=0.2)
+    assert len(postural["windows"]) == 6

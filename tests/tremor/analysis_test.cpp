@@ -45,6 +45,12 @@ bool has_warning(const std::vector<std::string>& warnings, const std::string& te
                      [&](const std::string& w) { return w.find(text) != std::string::npos; });
 }
 
+bool has_warning(const std::vector<tremor::TremorWarning>& warnings, const std::string& text) {
+  return std::any_of(warnings.begin(), warnings.end(), [&](const tremor::TremorWarning& w) {
+    return w.message.find(text) != std::string::npos;
+  });
+}
+
 TEST(TremorCycles, FindsTheSixCyclesAndTheirLiftOffWithinATenthOfASecond) {
   const sim::PhoneTaskRecording s = simulate(1);
   const tremor::CycleSegmentation seg = tremor::find_movement_cycles(s.sim.recording);
@@ -121,7 +127,16 @@ TEST(TremorCycles, NoRestAndAnOpenEndAreReported) {
     *m = m->middleRows(b, n).eval();
   moving.extra.clear();
   EXPECT_THROW((void)tremor::find_movement_cycles(moving), InputError);
-  EXPECT_THROW((void)tremor::analyse_tremor(moving), InputError);
+  // The whole analysis goes on (issue 17): the spectra, a warning that says why there is no
+  // severity, and the postural tremor of the held phone instead.
+  const tremor::TremorAnalysis a = tremor::analyse_tremor(moving);
+  EXPECT_FALSE(a.time_domain);
+  EXPECT_EQ(a.spectral.axes.size(), 6u);
+  ASSERT_FALSE(a.warnings.empty());
+  EXPECT_TRUE(std::any_of(a.warnings.begin(), a.warnings.end(),
+                          [](const tremor::TremorWarning& w) { return w.code == "no_cycles"; }));
+  EXPECT_TRUE(has_warning(a.warnings, "never at rest"));
+  EXPECT_TRUE(a.postural.has_value());
 }
 
 // The recording with every rest between cycles cut to `rest_s` (samples removed from the middle

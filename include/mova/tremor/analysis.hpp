@@ -16,6 +16,7 @@
 #include "mova/tremor/cycles.hpp"
 #include "mova/tremor/frequency.hpp"
 #include "mova/tremor/markov.hpp"
+#include "mova/tremor/postural.hpp"
 #include "mova/tremor/spectral.hpp"
 #include "mova/tremor/tremor_signal.hpp"
 
@@ -44,6 +45,9 @@ struct TremorOptions {
   BootstrapOptions bootstrap;  ///< intervals over cycles
   /// [s] window of the moving RMS of the amplitude over time, > 0.
   double amplitude_window_s = 1.0;
+  /// Postural tremor of a phone that is held throughout (no cycle analysed): band, windows
+  /// (postural.hpp). Its band is independent of `spectral`'s.
+  PosturalOptions postural;
   /// [m/s] voluntary speed that separates kinetic tremor (moving to or from the ear) from
   /// postural tremor (holding the phone still, at the ear), > 0.
   double postural_speed_m_s = 0.05;
@@ -53,6 +57,15 @@ struct TremorOptions {
   void set_state_radius(double state_radius_m);
   /// @brief Throws ConfigError naming the violated constraint.
   void validate() const;
+};
+
+/// @brief Something the user should know about the analysis.
+struct TremorWarning {
+  /// Stable identifier for tools: resampled, gaps, short_part, gyroscope_constant,
+  /// no_gyroscope, no_magnetometer, orientation, cycles, no_cycles, no_rest_before_cycle,
+  /// cycle_left_out, no_cycle_analysed, severity, postural (docs/tremor.md).
+  std::string code;
+  std::string message;  ///< in plain words
 };
 
 /// @brief The time-domain signal of one cycle.
@@ -83,14 +96,19 @@ struct TremorAnalysis {
   std::optional<double> resampled_hz;  ///< [Hz] the rate resampled onto; nullopt if not
   double rate_hz = 0.0;                ///< [Hz] rate of the analysed samples
   VoluntaryFilter voluntary_filter = VoluntaryFilter::kButterworth;  ///< filter used (8.4.4)
-  std::vector<MovementCycle> cycles;  ///< all cycles found or given (indices of the analysed
-                                      ///< samples)
+  /// All cycles found or given; begin/end are indices of the analysed samples, the contiguous
+  /// parts (resampled if needed) one after the other.
+  std::vector<MovementCycle> cycles;
   /// False without a gyroscope (or when no cycle could be analysed); the reason is in warnings.
   bool time_domain = false;
   std::vector<CycleSignal> signals;   ///< cycles that were analysed, in time order
   std::optional<TremorSummary> all;   ///< all analysed cycles pooled
   std::vector<TremorSummary> hands;   ///< per hand, right before left, when hands are known
-  std::vector<std::string> warnings;  ///< in plain words, for the report
+  /// Postural tremor (postural.hpp) when the recording has a gyroscope but no cycle could be
+  /// analysed (a phone held throughout): not the thesis' d_mean. nullopt otherwise.
+  std::optional<PosturalResult> postural;
+  std::size_t parts = 1;  ///< contiguous parts between time gaps, analysed one by one
+  std::vector<TremorWarning> warnings;  ///< for the report, each with a code
 
   /// @brief A few lines for a terminal: spectra, cycles, severity per hand, warnings.
   [[nodiscard]] std::string brief_report() const;
@@ -98,18 +116,22 @@ struct TremorAnalysis {
 
 /// @brief The tremor analysis of IMU 0 of a recording, thesis chapter 8.
 ///
-/// Steps: resample when needed (and say so); spectra (8.1)–(8.3) of the whole recording; then,
-/// when there is a gyroscope, cycles (at the rests or as given) and their hands, orientation
-/// (methods.md §2), per cycle the tremor signal (8.4)–(8.13), and per hand and pooled the
-/// frequency (8.15)–(8.17), the chain (8.18)–(8.30) with bootstrap intervals over cycles, and the
-/// kinetic and postural amplitude. A cycle that cannot be analysed (shorter than the
-/// Savitzky–Golay window, …) is left out with a warning; an accelerometer-only recording gets
-/// the spectra and a warning.
+/// Steps: split at time gaps (steps longer than 5 median periods) into contiguous parts that
+/// are analysed one by one (nothing spans a gap); resample when needed (and say so); spectra
+/// (8.1)–(8.3), Welch's segments pooled over the parts; then, when there is a gyroscope, cycles
+/// (at the rests or as given) and their hands, orientation (methods.md §2), per cycle the tremor
+/// signal (8.4)–(8.13), and per hand and pooled the frequency (8.15)–(8.17), the chain
+/// (8.18)–(8.30) with bootstrap intervals over cycles, and the kinetic and postural amplitude.
+/// A cycle that cannot be analysed (shorter than the Savitzky–Golay window, …) is left out with
+/// a warning. When no cycle is found (no rest, no closed cycle) or none could be analysed, the
+/// warnings say why and the postural tremor of the held phone (postural_tremor()) is given
+/// instead; an accelerometer-only recording gets the spectra and a warning.
 /// @param rec acc [m/s²] required; gyr [rad/s] for the time domain; mag optional
 /// @param options settings (validated)
 /// @throws InputError when the recording cannot be analysed at all (no accelerometer, raw counts,
-///         non-finite samples, too short for the spectra, no rest to define the navigation
-///         frame, no closed cycle, hands that do not fit the cycles); ConfigError for bad options
+///         non-finite samples, no part as long as one Welch segment, explicit cycles outside
+///         the recording or across a gap, hands that do not fit the cycles); ConfigError for
+///         bad options
 [[nodiscard]] TremorAnalysis analyse_tremor(const Recording& rec,
                                             const TremorOptions& options = {});
 

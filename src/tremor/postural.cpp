@@ -1,0 +1,228 @@
+#include "mova/tremor/postural.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "mova/core/checks.hpp"
+#include "mova/core/error.hpp"
+#include "mova/signal/butterworth.hpp"
+#include "mova/signal/detrend.hpp"
+#include "mova/signal/integrate.hpp"
+#include "mova/signal/welch.hpp"
+
+namespace mova::tremor {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f s", s);
+  return buf;
+}
+
+void require_order(int order, const char* name) {
+  if (order < 1 || order > 10) {
+    throw ConfigError(std::string("PosturalOptions::") + name + " = " + std::to_string(order) +
+                      " must be in [1, 10]");
+  }
+}
+
+void require_positive(double value, const char* name) {
+  if (!(std::isfinite(value) && value > 0.0)) {
+    throw ConfigError(std::string("PosturalOptions::") + name + " = " + std::to_string(value) +
+                      " must be finite and > 0");
+  }
+}
+
+// One integration step of the chain: cumulative trapezoid from 0, linear detrend, drift
+// high-pass (the integral of a band-limited signal drifts by its unknown initial value and by
+// whatever noise is left below the band).
+Eigen::MatrixXd integrate_without_drift(const Eigen::MatrixXd& x, double rate_hz,
+                                        const signal::Sos& drift) {
+  Eigen::MatrixXd integral(x.rows(), x.cols());
+  for (Eigen::Index c = 0; c < x.cols(); ++c) {
+    integral.col(c) = signal::cumulative_trapezoid(x.col(c), 1.0 / rate_hz);
+  }
+  return signal::sosfiltfilt(drift, signal::detrend_columns(integral));
+}
+
+// Amplitude, 3-D RMS, principal axis and periodogram (along the axis) of one window.
+struct WindowSpectrum {
+  PosturalWindow window;
+  signal::PowerSpectrum spectrum;
+};
+
+WindowSpectrum analyse_window(const Eigen::MatrixXd& d, const Eigen::VectorXd& t, double rate_hz,
+                              Eigen::Index nfft, const PosturalOptions& o) {
+  WindowSpectrum out;
+  PosturalWindow& w = out.window;
+  const Eigen::Index n = d.rows();
+  w.t_start_s = t(0);
+  w.t_end_s = t(n - 1);
+  w.samples = n;
+  const Eigen::MatrixXd centred = d.rowwise() - d.colwise().mean();
+  const Eigen::Matrix3d covariance = centred.transpose() * centred / static_cast<double>(n);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(covariance);
+  // Eigenvalues ascending: the last is the principal one.
+  w.axis_n = eig.eigenvectors().col(2);
+  w.amplitude_m = std::sqrt(2.0 * std::max(0.0, eig.eigenvalues()(2)));
+  w.rms_3d_m = std::sqrt(std::max(0.0, covariance.trace()));
+  signal::WelchOptions periodogram;
+  periodogram.window = signal::WindowType::kHannSymmetric;
+  periodogram.segment_samples = n;
+  periodogram.overlap_fraction = 0.0;
+  periodogram.nfft = nfft;  // zero-padded: the peak to a small fraction of 1/window
+  periodogram.segment_detrend = signal::DetrendType::kConstant;
+  periodogram.signal_detrend = signal::DetrendType::kNone;
+  periodogram.scaling = signal::SpectralScaling::kDensity;
+  const Eigen::VectorXd along = centred * w.axis_n;
+  out.spectrum = signal::welch(along, rate_hz, periodogram);
+  w.frequency_hz = w.amplitude_m > 0.0
+                       ? signal::dominant_frequency(out.spectrum.f_hz, out.spectrum.psd,
+                                                    o.band_low_hz, o.band_high_hz)
+                       : kNaN;
+  return out;
+}
+
+}  // namespace
+
+void PosturalOptions::validate() const {
+  require_positive(band_low_hz, "band_low_hz");
+  if (!(std::isfinite(band_high_hz) && band_high_hz > band_low_hz)) {
+    throw ConfigError("PosturalOptions::band_high_hz must be finite and > band_low_hz");
+  }
+  require_order(band_order, "band_order");
+  require_positive(drift_cutoff_hz, "drift_cutoff_hz");
+  if (drift_cutoff_hz >= band_low_hz) {
+    throw ConfigError(
+        "PosturalOptions::drift_cutoff_hz must be below band_low_hz: the drift high-pass must "
+        "not cut into the tremor band");
+  }
+  require_order(drift_order, "drift_order");
+  require_positive(window_s, "window_s");
+  if (!(std::isfinite(edge_s) && edge_s >= 0.0)) {
+    throw ConfigError("PosturalOptions::edge_s must be finite and >= 0");
+  }
+  require_positive(min_window_s, "min_window_s");
+  require_positive(gravity_m_s2, "gravity_m_s2");
+}
+
+Eigen::MatrixXd tremor_displacement(const Eigen::Ref<const Eigen::MatrixXd>& acc_n,
+                                    double rate_hz, const PosturalOptions& options) {
+  options.validate();
+  if (!(std::isfinite(rate_hz) && rate_hz > 2.0 * options.band_high_hz)) {
+    throw ConfigError("the postural tremor band ends at " + std::to_string(options.band_high_hz) +
+                      " Hz, not below the Nyquist frequency of " + std::to_string(0.5 * rate_hz) +
+                      " Hz. Fix: lower the band's upper edge or record faster");
+  }
+  require_finite(acc_n, "the navigation-frame acceleration",
+                 "remove or interpolate the bad samples first", "acc_");
+  signal::Sos band(2 * ((options.band_order + 1) / 2), 6);
+  const signal::Sos high = signal::butterworth(options.band_order, options.band_low_hz, rate_hz,
+                                               /*highpass=*/true);
+  const signal::Sos low = signal::butterworth(options.band_order, options.band_high_hz, rate_hz);
+  band << high, low;
+  const signal::Sos drift =
+      signal::butterworth(options.drift_order, options.drift_cutoff_hz, rate_hz, true);
+  const Eigen::Index needed =
+      std::max(signal::sosfiltfilt_padlen(band), signal::sosfiltfilt_padlen(drift)) + 1;
+  if (acc_n.rows() < needed) {
+    throw InputError("a contiguous part of " + std::to_string(acc_n.rows()) +
+                         " samples is too short for the tremor band-pass (it needs " +
+                         std::to_string(needed) + ")",
+                     Location{}, "record the phone held for several seconds without a gap");
+  }
+  const Eigen::MatrixXd banded =
+      signal::sosfiltfilt(band, signal::detrend_columns(acc_n, signal::DetrendType::kLinear));
+  const Eigen::MatrixXd velocity = integrate_without_drift(banded, rate_hz, drift);
+  return integrate_without_drift(velocity, rate_hz, drift);
+}
+
+PosturalResult postural_tremor(const std::vector<PosturalPart>& parts, double rate_hz,
+                               const PosturalOptions& options) {
+  options.validate();
+  PosturalResult out;
+  out.band_low_hz = options.band_low_hz;
+  out.band_high_hz = options.band_high_hz;
+  out.window_s = options.window_s;
+  const auto edge = static_cast<Eigen::Index>(std::lround(options.edge_s * rate_hz));
+  const auto min_window = static_cast<Eigen::Index>(std::ceil(options.min_window_s * rate_hz));
+  const auto target = std::max<Eigen::Index>(1, std::lround(options.window_s * rate_hz));
+  // One FFT length for every window (so that their periodograms add up): at least 8 times the
+  // longest window (equal windows of a part are shorter than 1.5 target).
+  Eigen::Index nfft = 256;
+  while (nfft < 8 * (target + target / 2 + 1)) nfft *= 2;
+
+  Eigen::VectorXd summed_psd;
+  Eigen::VectorXd f_hz;
+  double amplitude_sq = 0.0;
+  double rms_sq = 0.0;
+  Eigen::Index total = 0;
+  const Eigen::Vector3d g_up(0.0, 0.0, options.gravity_m_s2);
+  for (const PosturalPart& part : parts) {
+    const Eigen::Index n = part.t_s.size();
+    if (part.acc_s.rows() != n || part.q_ns.rows() != n) {
+      throw InputError("a postural part has " + std::to_string(n) + " time stamps, " +
+                           std::to_string(part.acc_s.rows()) + " accelerometer and " +
+                           std::to_string(part.q_ns.rows()) + " orientation samples",
+                       Location{}, "give one orientation and one acceleration per time stamp");
+    }
+    if (n == 0) continue;
+    const Eigen::Index usable = n - 2 * edge;
+    if (usable < min_window) {
+      out.warnings.push_back("the part " + seconds(part.t_s(0)) + "-" + seconds(part.t_s(n - 1)) +
+                             " is too short for a postural window (" +
+                             seconds(options.min_window_s + 2.0 * options.edge_s) +
+                             " needed): left out");
+      continue;
+    }
+    require_finite(part.q_ns, "the orientation", "estimate it again", std::nullopt);
+    Eigen::MatrixXd acc_n(n, 3);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Eigen::Quaterniond q(part.q_ns(k, 0), part.q_ns(k, 1), part.q_ns(k, 2),
+                                 part.q_ns(k, 3));
+      acc_n.row(k) = (q.normalized() * Eigen::Vector3d(part.acc_s.row(k).transpose()) - g_up)
+                         .transpose();
+    }
+    const Eigen::MatrixXd d = tremor_displacement(acc_n, rate_hz, options);
+    const Eigen::Index count = std::max<Eigen::Index>(
+        1, std::lround(static_cast<double>(usable) / static_cast<double>(target)));
+    for (Eigen::Index w = 0; w < count; ++w) {
+      const Eigen::Index b = edge + w * usable / count;
+      const Eigen::Index e = edge + (w + 1) * usable / count;
+      const WindowSpectrum ws =
+          analyse_window(d.middleRows(b, e - b), part.t_s.segment(b, e - b), rate_hz, nfft,
+                         options);
+      const double weight = static_cast<double>(ws.window.samples);
+      if (summed_psd.size() == 0) {
+        summed_psd = Eigen::VectorXd::Zero(ws.spectrum.psd.size());
+        f_hz = ws.spectrum.f_hz;
+      }
+      summed_psd += weight * ws.spectrum.psd;
+      amplitude_sq += weight * ws.window.amplitude_m * ws.window.amplitude_m;
+      rms_sq += weight * ws.window.rms_3d_m * ws.window.rms_3d_m;
+      total += ws.window.samples;
+      out.windows.push_back(ws.window);
+    }
+  }
+  if (total == 0) {
+    out.amplitude_m = out.rms_3d_m = out.frequency_hz = kNaN;
+    return out;
+  }
+  out.amplitude_m = std::sqrt(amplitude_sq / static_cast<double>(total));
+  out.rms_3d_m = std::sqrt(rms_sq / static_cast<double>(total));
+  out.frequency_hz = summed_psd.maxCoeff() > 0.0
+                         ? signal::dominant_frequency(f_hz, summed_psd, options.band_low_hz,
+                                                      options.band_high_hz)
+                         : kNaN;
+  return out;
+}
+
+}  // namespace mova::tremor
