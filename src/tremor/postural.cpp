@@ -53,10 +53,29 @@ Eigen::MatrixXd integrate_without_drift(const Eigen::MatrixXd& x, double rate_hz
   return signal::sosfiltfilt(drift, signal::detrend_columns(integral));
 }
 
-// Amplitude, 3-D RMS, principal axis and periodogram (along the axis) of one window.
+// The largest eigenvalue of the covariance of the rows of x (N×3), and its eigenvector.
+double principal_variance(const Eigen::MatrixXd& x, Eigen::Vector3d* axis = nullptr) {
+  const Eigen::MatrixXd centred = x.rowwise() - x.colwise().mean();
+  const Eigen::Matrix3d covariance =
+      centred.transpose() * centred / static_cast<double>(x.rows());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(covariance);
+  if (axis != nullptr) *axis = eig.eigenvectors().col(2);  // eigenvalues ascending
+  return std::max(0.0, eig.eigenvalues()(2));
+}
+
+// The amplitude gain of the cumulative trapezoid at frequency f, applied twice: for
+// x = π f / fs the trapezoid rule integrates a sinusoid with gain (x / tan x) relative to the
+// exact integral (4.2 % low at 8 Hz and 100 Hz after two integrations).
+double trapezoid_gain_twice(double f_hz, double rate_hz) {
+  const double x = 3.14159265358979323846 * f_hz / rate_hz;
+  const double g = x / std::tan(x);
+  return g * g;
+}
+
+// Amplitude, 3-D RMS, frequency and summed periodogram of one window.
 struct WindowSpectrum {
   PosturalWindow window;
-  signal::PowerSpectrum spectrum;
+  signal::PowerSpectrum spectrum;  ///< trace of the spectral matrix: Σ of the three axes' PSDs
 };
 
 WindowSpectrum analyse_window(const Eigen::MatrixXd& d, const Eigen::VectorXd& t, double rate_hz,
@@ -67,13 +86,21 @@ WindowSpectrum analyse_window(const Eigen::MatrixXd& d, const Eigen::VectorXd& t
   w.t_start_s = t(0);
   w.t_end_s = t(n - 1);
   w.samples = n;
+  (void)principal_variance(d, &w.axis_n);
+  // The principal axis is found in sub-windows of axis_window_s: the estimated navigation
+  // frame turns slowly about the vertical (heading drift with the gyroscope bias, a few °/s
+  // for a phone), which would spread one sinusoid over several axes of a 10 s window.
+  const auto sub_target = std::max<Eigen::Index>(2, std::lround(o.axis_window_s * rate_hz));
+  const Eigen::Index subs = std::max<Eigen::Index>(
+      1, std::lround(static_cast<double>(n) / static_cast<double>(sub_target)));
+  double principal = 0.0;
+  for (Eigen::Index k = 0; k < subs; ++k) {
+    const Eigen::Index b = k * n / subs;
+    const Eigen::Index e = (k + 1) * n / subs;
+    principal += static_cast<double>(e - b) * principal_variance(d.middleRows(b, e - b));
+  }
   const Eigen::MatrixXd centred = d.rowwise() - d.colwise().mean();
-  const Eigen::Matrix3d covariance = centred.transpose() * centred / static_cast<double>(n);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(covariance);
-  // Eigenvalues ascending: the last is the principal one.
-  w.axis_n = eig.eigenvectors().col(2);
-  w.amplitude_m = std::sqrt(2.0 * std::max(0.0, eig.eigenvalues()(2)));
-  w.rms_3d_m = std::sqrt(std::max(0.0, covariance.trace()));
+  const double total_variance = centred.squaredNorm() / static_cast<double>(n);
   signal::WelchOptions periodogram;
   periodogram.window = signal::WindowType::kHannSymmetric;
   periodogram.segment_samples = n;
@@ -82,12 +109,23 @@ WindowSpectrum analyse_window(const Eigen::MatrixXd& d, const Eigen::VectorXd& t
   periodogram.segment_detrend = signal::DetrendType::kConstant;
   periodogram.signal_detrend = signal::DetrendType::kNone;
   periodogram.scaling = signal::SpectralScaling::kDensity;
-  const Eigen::VectorXd along = centred * w.axis_n;
-  out.spectrum = signal::welch(along, rate_hz, periodogram);
-  w.frequency_hz = w.amplitude_m > 0.0
+  // The trace of the spectral matrix does not depend on the frame's rotation.
+  for (int axis = 0; axis < 3; ++axis) {
+    signal::PowerSpectrum p = signal::welch(centred.col(axis), rate_hz, periodogram);
+    if (axis == 0) {
+      out.spectrum = std::move(p);
+    } else {
+      out.spectrum.psd += p.psd;
+    }
+  }
+  w.frequency_hz = total_variance > 0.0
                        ? signal::dominant_frequency(out.spectrum.f_hz, out.spectrum.psd,
                                                     o.band_low_hz, o.band_high_hz)
                        : kNaN;
+  const double gain = std::isfinite(w.frequency_hz) ? trapezoid_gain_twice(w.frequency_hz, rate_hz)
+                                                    : 1.0;
+  w.amplitude_m = std::sqrt(2.0 * principal / static_cast<double>(n)) / gain;
+  w.rms_3d_m = std::sqrt(total_variance) / gain;
   return out;
 }
 
@@ -111,6 +149,7 @@ void PosturalOptions::validate() const {
     throw ConfigError("PosturalOptions::edge_s must be finite and >= 0");
   }
   require_positive(min_window_s, "min_window_s");
+  require_positive(axis_window_s, "axis_window_s");
   require_positive(gravity_m_s2, "gravity_m_s2");
 }
 

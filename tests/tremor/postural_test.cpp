@@ -25,7 +25,7 @@ bool has_code(const tremor::TremorAnalysis& a, const std::string& code) {
                      [&](const tremor::TremorWarning& w) { return w.code == code; });
 }
 
-SimulatedRecording held_phone(double amplitude_mm, double frequency_hz, std::uint64_t seed,
+sim::SimulatedRecording held_phone(double amplitude_mm, double frequency_hz, std::uint64_t seed,
                               std::vector<sim::TimeInterval> dropouts = {}) {
   sim::HeldPhoneOptions held;
   held.tremor_amplitude_mm = amplitude_mm;
@@ -54,10 +54,16 @@ TEST(TremorDisplacement, RecoversTheDisplacementOfASinusoidalAcceleration) {
         -0.05 * std::pow(2.0 * kPi * 0.3, 2) * std::sin(2.0 * kPi * 0.3 * t), 0.0;
   }
   const Eigen::MatrixXd d = tremor::tremor_displacement(acc, rate);
-  const Eigen::Index edge = 200;  // the filters' start-up, 2 s
+  const Eigen::Index edge = 500;  // the zero-phase filters' transients at the ends, 5 s
   const Eigen::Index m = n - 2 * edge;
-  const double error = (d.col(0).segment(edge, m) - truth.segment(edge, m)).cwiseAbs().maxCoeff();
-  EXPECT_LT(error, 0.01 * amplitude);
+  // The trapezoid rule integrates sin(w t) with the gain x / tan x, x = w T / 2 (hand
+  // computation of its frequency response), twice: 0.9763 at 6 Hz and 100 Hz.
+  const double x = 0.5 * w / rate;
+  const double gain = std::pow(x / std::tan(x), 2);
+  EXPECT_NEAR(gain, 0.9763, 1e-4);
+  const double error =
+      (d.col(0).segment(edge, m) - gain * truth.segment(edge, m)).cwiseAbs().maxCoeff();
+  EXPECT_LT(error, 0.002 * amplitude);
   EXPECT_LT(d.col(1).segment(edge, m).cwiseAbs().maxCoeff(), 1e-3 * amplitude);
   EXPECT_LT(d.col(2).cwiseAbs().maxCoeff(), 1e-12);
 }
@@ -81,7 +87,7 @@ TEST(PosturalTremor, HeldPhoneRecoversTheTrueAmplitudeAndFrequency) {
     std::uint64_t seed;
   };
   for (const Case c : {Case{1.0, 5.0, 1}, Case{2.5, 8.0, 2}, Case{0.5, 4.2, 3}}) {
-    const SimulatedRecording s = held_phone(c.amplitude_mm, c.frequency_hz, c.seed);
+    const sim::SimulatedRecording s = held_phone(c.amplitude_mm, c.frequency_hz, c.seed);
     const tremor::TremorAnalysis a = tremor::analyse_tremor(s.recording);
     SCOPED_TRACE(c.amplitude_mm);
     EXPECT_FALSE(a.time_domain);
@@ -103,7 +109,7 @@ TEST(PosturalTremor, HeldPhoneRecoversTheTrueAmplitudeAndFrequency) {
 }
 
 TEST(PosturalTremor, NoSpectrumOrWindowSpansAGap) {
-  const SimulatedRecording s = held_phone(1.0, 5.0, 4, {{25.0, 28.0}});
+  const sim::SimulatedRecording s = held_phone(1.0, 5.0, 4, {{25.0, 28.0}});
   const tremor::TremorAnalysis a = tremor::analyse_tremor(s.recording);
   EXPECT_EQ(a.parts, 2u);
   EXPECT_TRUE(has_code(a, "gaps"));
@@ -126,7 +132,7 @@ TEST(PosturalTremor, NoSpectrumOrWindowSpansAGap) {
 }
 
 TEST(PosturalTremor, WithoutGyroscopeOnlyTheSpectraAndWhy) {
-  SimulatedRecording s = held_phone(1.0, 5.0, 5);
+  sim::SimulatedRecording s = held_phone(1.0, 5.0, 5);
   s.recording.imu().gyr.resize(0, 3);
   const tremor::TremorAnalysis a = tremor::analyse_tremor(s.recording);
   EXPECT_EQ(a.spectral.axes.size(), 3u);

@@ -13,9 +13,14 @@
 ///
 /// Amplitude of a window: the peak amplitude of the dominant sinusoid, √2 · the RMS of the
 /// band-passed displacement along its principal axis (the eigenvector of the largest eigenvalue
-/// of its 3×3 covariance); a sinusoid of peak A along any fixed direction gives A. The 3-D RMS
-/// (√ trace of the covariance) is given beside it. Frequency: the peak in the band of the
-/// Hann-windowed, zero-padded periodogram of the displacement along the principal axis.
+/// of its 3×3 covariance), the axis found anew in every sub-window of axis_window_s (2 s) so that
+/// a slowly turning heading does not spread the sinusoid over several axes; a sinusoid of peak A
+/// along any fixed direction gives A. The 3-D RMS (√ trace of the covariance) is given beside
+/// it. Frequency: the peak in the band of the sum of the three axes' Hann-windowed, zero-padded
+/// periodograms (the trace of the spectral matrix, which no rotation of the frame changes). Both
+/// amplitudes are divided by the trapezoid rule's gain at that frequency, ((x / tan x))² with
+/// x = π f / fs for the two integrations (0.984 at 5 Hz, 0.958 at 8 Hz, at 100 Hz), which is
+/// exact for a narrow-band tremor.
 
 #include <Eigen/Core>
 #include <string>
@@ -44,6 +49,9 @@ struct PosturalOptions {
   /// [s] left out at both ends of each contiguous part, ≥ 0: the zero-phase filters' start-up
   /// transients (about 1 s for the 3 Hz edge of order 8).
   double edge_s = 1.0;
+  /// [s] sub-window in which the principal axis is found, > 0: the estimated heading may turn
+  /// by a few °/s (gyroscope bias about the vertical), 2 s keeps that turn within ~10°.
+  double axis_window_s = 2.0;
   /// [s] shortest window, > 0; a part whose usable length (after edge_s) is shorter gives no
   /// window (a warning says so).
   double min_window_s = 2.0;
@@ -75,10 +83,11 @@ struct PosturalWindow {
   double t_start_s = 0.0;     ///< [s] first sample's time
   double t_end_s = 0.0;       ///< [s] last sample's time
   Eigen::Index samples = 0;   ///< samples in the window
-  double amplitude_m = 0.0;   ///< [m] √2 · RMS along the principal axis (see the file comment)
+  double amplitude_m = 0.0;   ///< [m] √2 · RMS along the principal axes (see the file comment)
   double rms_3d_m = 0.0;      ///< [m] 3-D RMS of the displacement
-  double frequency_hz = 0.0;  ///< [Hz] spectral peak in the band along the principal axis
-  Eigen::Vector3d axis_n = Eigen::Vector3d::UnitX();  ///< principal axis, navigation frame
+  double frequency_hz = 0.0;  ///< [Hz] peak in the band of the three axes' summed periodograms
+  Eigen::Vector3d axis_n = Eigen::Vector3d::UnitX();  ///< principal axis of the whole window, nav
+                                                      ///< frame (sign arbitrary)
 };
 
 /// @brief Result of postural_tremor().
