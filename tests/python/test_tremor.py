@@ -3,6 +3,7 @@ reference call), on a synthetic tremor and on a real CloudUPDRS phone recording;
 analysis' handling of an accelerometer-only recording."""
 import os
 import pathlib
+import types
 
 import numpy as np
 import pytest
@@ -134,7 +135,7 @@ def test_tremor_displacement_matches_scipy(fs, band):
 
 def test_held_phone_gives_the_postural_amplitude_and_says_why_there_is_no_severity():
     sim = mova.simulate("held-phone", seed=3)
-    rec = {"t_s": sim["t"], "acc": sim["acc"], "gyr": sim["gyr"], "mag": sim["mag"]}
+    rec = types.SimpleNamespace(t_s=sim["t"], acc=sim["acc"], gyr=sim["gyr"], mag=sim["mag"])
     result = mova.analyse_tremor(rec)
     assert result["time_domain"] is False
     assert any(w["code"] == "no_cycles" for w in result["warnings"])
