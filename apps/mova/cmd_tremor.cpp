@@ -445,7 +445,8 @@ struct CompareCommand {
         if (!best || m.estimate.d_mean_m < summary(*best, h).markov.estimate.d_mean_m) best = i;
       }
       if (!best) {
-        hands[group] = {{"rows", rows}, {"best", nullptr}, {"best_versus", nlohmann::json::array()}};
+        hands[group] = {
+            {"rows", rows}, {"best", nullptr}, {"best_versus", nlohmann::json::array()}};
         continue;
       }
       // The best setting has the smallest d_mean; it is clearly better than another one when

@@ -49,7 +49,8 @@ std::array<SwayComponent, 3> draw_sway(std::mt19937_64& rng) {
 
 Eigen::Vector3d sway_at(const std::array<SwayComponent, 3>& sway, double scale, double t) {
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  for (const SwayComponent& c : sway) v += scale * c.weight * std::sin(c.omega * t + c.phase) * c.axis;
+  for (const SwayComponent& c : sway)
+    v += scale * c.weight * std::sin(c.omega * t + c.phase) * c.axis;
   return v;
 }
 
@@ -98,8 +99,9 @@ SimulatedRecording simulate_held_phone(const HeldPhoneOptions& options,
     return p0 + sway_at(position_sway, sway_m, t) + tremor_at(t);
   };
   const auto orientation = [=](double t) -> Eigen::Quaterniond {
-    const Eigen::Vector3d theta = sway_at(rotation_sway, sway_rad, t) +
-                                  tremor_rad * std::sin(omega0 * t + tremor_phase_lag) * tremor_axis;
+    const Eigen::Vector3d theta =
+        sway_at(rotation_sway, sway_rad, t) +
+        tremor_rad * std::sin(omega0 * t + tremor_phase_lag) * tremor_axis;
     const double angle = theta.norm();
     if (angle < 1e-15) return q0;
     return q0 * Eigen::Quaterniond(Eigen::AngleAxisd(angle, theta / angle));
@@ -113,14 +115,13 @@ SimulatedRecording simulate_held_phone(const HeldPhoneOptions& options,
 
   const Eigen::VectorXd& t = out.recording.t_s;
   const Eigen::Index n = t.size();
-  std::array<ExtraColumn, 5> truth{ExtraColumn{"true_tremor_x_m", Eigen::VectorXd(n)},
-                                   ExtraColumn{"true_tremor_y_m", Eigen::VectorXd(n)},
-                                   ExtraColumn{"true_tremor_z_m", Eigen::VectorXd(n)},
-                                   ExtraColumn{"true_tremor_amplitude_m",
-                                               Eigen::VectorXd::Constant(n, amplitude_m)},
-                                   ExtraColumn{"true_tremor_frequency_hz",
-                                               Eigen::VectorXd::Constant(
-                                                   n, options.tremor_frequency_hz)}};
+  std::array<ExtraColumn, 5> truth{
+      ExtraColumn{"true_tremor_x_m", Eigen::VectorXd(n)},
+      ExtraColumn{"true_tremor_y_m", Eigen::VectorXd(n)},
+      ExtraColumn{"true_tremor_z_m", Eigen::VectorXd(n)},
+      ExtraColumn{"true_tremor_amplitude_m", Eigen::VectorXd::Constant(n, amplitude_m)},
+      ExtraColumn{"true_tremor_frequency_hz",
+                  Eigen::VectorXd::Constant(n, options.tremor_frequency_hz)}};
   // The tremor in the recording's navigation frame: the position above is in `sim.frame`.
   for (Eigen::Index k = 0; k < n; ++k) {
     const Eigen::Vector3d d = tremor_at(t(k));

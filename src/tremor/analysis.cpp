@@ -248,10 +248,9 @@ SpectralResult pooled_spectra(const std::vector<Recording>& parts, double rate_h
     spectra.push_back(tremor_spectra(part.imu(), rate_hz, o));
   }
   if (spectra.empty()) {
-    throw InputError(
-        format("no contiguous part of the recording lasts one Welch segment (%.2f s)",
-               static_cast<double>(segment) / rate_hz),
-        Location{}, "record at least a few seconds without a gap");
+    throw InputError(format("no contiguous part of the recording lasts one Welch segment (%.2f s)",
+                            static_cast<double>(segment) / rate_hz),
+                     Location{}, "record at least a few seconds without a gap");
   }
   if (spectra.size() == 1) return spectra.front();
   SpectralResult pooled = spectra.front();
@@ -267,10 +266,10 @@ SpectralResult pooled_spectra(const std::vector<Recording>& parts, double rate_h
     a.spectrum.psd = sum / static_cast<double>(segments);
     a.spectrum.segments = segments;
     a.power = signal::band_power(a.spectrum.f_hz, a.spectrum.psd, o.band_low_hz, o.band_high_hz);
-    a.dominant_frequency_hz =
-        a.power > 0.0 ? signal::dominant_frequency(a.spectrum.f_hz, a.spectrum.psd,
-                                                   o.band_low_hz, o.band_high_hz)
-                      : kNaN;
+    a.dominant_frequency_hz = a.power > 0.0
+                                  ? signal::dominant_frequency(a.spectrum.f_hz, a.spectrum.psd,
+                                                               o.band_low_hz, o.band_high_hz)
+                                  : kNaN;
   }
   return pooled;
 }
@@ -299,8 +298,8 @@ std::vector<TimeRange> ranges_in(const Recording& part, const std::vector<TimeRa
 // The postural tremor of the held phone over every part: orientation of each part by the
 // filter (methods.md §2), then postural_tremor().
 PosturalResult postural_over_parts(const std::vector<Recording>& parts,
-                                   const OrientationOptions& orientation,
-                                   const TremorOptions& o, TremorAnalysis& out) {
+                                   const OrientationOptions& orientation, const TremorOptions& o,
+                                   TremorAnalysis& out) {
   std::vector<PosturalPart> inputs;
   for (const Recording& part : parts) {
     const OrientationResult q = estimate_orientation(part, orientation);
@@ -539,15 +538,17 @@ std::string TremorAnalysis::brief_report() const {
     r += "Time domain: not computed (see the warnings)\n";
   }
   if (postural) {
-    r += format("Postural tremor of the held phone (%.1f-%.1f Hz displacement, gravity removed by "
-                "the orientation filter; not the thesis' d_mean):\n",
-                postural->band_low_hz, postural->band_high_hz);
+    r += format(
+        "Postural tremor of the held phone (%.1f-%.1f Hz displacement, gravity removed by "
+        "the orientation filter; not the thesis' d_mean):\n",
+        postural->band_low_hz, postural->band_high_hz);
     if (postural->windows.empty()) {
       r += "  no window (see the warnings)\n";
     } else {
-      r += format("  over the recording: amplitude %.3f mm (peak, sqrt(2) RMS along the principal "
-                  "axis), 3-D RMS %.3f mm, frequency %.2f Hz\n",
-                  1e3 * postural->amplitude_m, 1e3 * postural->rms_3d_m, postural->frequency_hz);
+      r += format(
+          "  over the recording: amplitude %.3f mm (peak, sqrt(2) RMS along the principal "
+          "axis), 3-D RMS %.3f mm, frequency %.2f Hz\n",
+          1e3 * postural->amplitude_m, 1e3 * postural->rms_3d_m, postural->frequency_hz);
       double low = postural->windows.front().amplitude_m;
       double high = low;
       for (const PosturalWindow& w : postural->windows) {

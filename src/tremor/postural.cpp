@@ -56,8 +56,7 @@ Eigen::MatrixXd integrate_without_drift(const Eigen::MatrixXd& x, double rate_hz
 // The largest eigenvalue of the covariance of the rows of x (N×3), and its eigenvector.
 double principal_variance(const Eigen::MatrixXd& x, Eigen::Vector3d* axis = nullptr) {
   const Eigen::MatrixXd centred = x.rowwise() - x.colwise().mean();
-  const Eigen::Matrix3d covariance =
-      centred.transpose() * centred / static_cast<double>(x.rows());
+  const Eigen::Matrix3d covariance = centred.transpose() * centred / static_cast<double>(x.rows());
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(covariance);
   if (axis != nullptr) *axis = eig.eigenvectors().col(2);  // eigenvalues ascending
   return std::max(0.0, eig.eigenvalues()(2));
@@ -122,8 +121,8 @@ WindowSpectrum analyse_window(const Eigen::MatrixXd& d, const Eigen::VectorXd& t
                        ? signal::dominant_frequency(out.spectrum.f_hz, out.spectrum.psd,
                                                     o.band_low_hz, o.band_high_hz)
                        : kNaN;
-  const double gain = std::isfinite(w.frequency_hz) ? trapezoid_gain_twice(w.frequency_hz, rate_hz)
-                                                    : 1.0;
+  const double gain =
+      std::isfinite(w.frequency_hz) ? trapezoid_gain_twice(w.frequency_hz, rate_hz) : 1.0;
   w.amplitude_m = std::sqrt(2.0 * principal / static_cast<double>(n)) / gain;
   w.rms_3d_m = std::sqrt(total_variance) / gain;
   return out;
@@ -153,8 +152,8 @@ void PosturalOptions::validate() const {
   require_positive(gravity_m_s2, "gravity_m_s2");
 }
 
-Eigen::MatrixXd tremor_displacement(const Eigen::Ref<const Eigen::MatrixXd>& acc_n,
-                                    double rate_hz, const PosturalOptions& options) {
+Eigen::MatrixXd tremor_displacement(const Eigen::Ref<const Eigen::MatrixXd>& acc_n, double rate_hz,
+                                    const PosturalOptions& options) {
   options.validate();
   if (!(std::isfinite(rate_hz) && rate_hz > 2.0 * options.band_high_hz)) {
     throw ConfigError("the postural tremor band ends at " + std::to_string(options.band_high_hz) +
@@ -227,8 +226,8 @@ PosturalResult postural_tremor(const std::vector<PosturalPart>& parts, double ra
     for (Eigen::Index k = 0; k < n; ++k) {
       const Eigen::Quaterniond q(part.q_ns(k, 0), part.q_ns(k, 1), part.q_ns(k, 2),
                                  part.q_ns(k, 3));
-      acc_n.row(k) = (q.normalized() * Eigen::Vector3d(part.acc_s.row(k).transpose()) - g_up)
-                         .transpose();
+      acc_n.row(k) =
+          (q.normalized() * Eigen::Vector3d(part.acc_s.row(k).transpose()) - g_up).transpose();
     }
     const Eigen::MatrixXd d = tremor_displacement(acc_n, rate_hz, options);
     const Eigen::Index count = std::max<Eigen::Index>(
@@ -236,9 +235,8 @@ PosturalResult postural_tremor(const std::vector<PosturalPart>& parts, double ra
     for (Eigen::Index w = 0; w < count; ++w) {
       const Eigen::Index b = edge + w * usable / count;
       const Eigen::Index e = edge + (w + 1) * usable / count;
-      const WindowSpectrum ws =
-          analyse_window(d.middleRows(b, e - b), part.t_s.segment(b, e - b), rate_hz, nfft,
-                         options);
+      const WindowSpectrum ws = analyse_window(d.middleRows(b, e - b), part.t_s.segment(b, e - b),
+                                               rate_hz, nfft, options);
       const double weight = static_cast<double>(ws.window.samples);
       if (summed_psd.size() == 0) {
         summed_psd = Eigen::VectorXd::Zero(ws.spectrum.psd.size());
@@ -257,10 +255,10 @@ PosturalResult postural_tremor(const std::vector<PosturalPart>& parts, double ra
   }
   out.amplitude_m = std::sqrt(amplitude_sq / static_cast<double>(total));
   out.rms_3d_m = std::sqrt(rms_sq / static_cast<double>(total));
-  out.frequency_hz = summed_psd.maxCoeff() > 0.0
-                         ? signal::dominant_frequency(f_hz, summed_psd, options.band_low_hz,
-                                                      options.band_high_hz)
-                         : kNaN;
+  out.frequency_hz =
+      summed_psd.maxCoeff() > 0.0
+          ? signal::dominant_frequency(f_hz, summed_psd, options.band_low_hz, options.band_high_hz)
+          : kNaN;
   return out;
 }
 

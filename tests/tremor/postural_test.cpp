@@ -26,7 +26,7 @@ bool has_code(const tremor::TremorAnalysis& a, const std::string& code) {
 }
 
 sim::SimulatedRecording held_phone(double amplitude_mm, double frequency_hz, std::uint64_t seed,
-                              std::vector<sim::TimeInterval> dropouts = {}) {
+                                   std::vector<sim::TimeInterval> dropouts = {}) {
   sim::HeldPhoneOptions held;
   held.tremor_amplitude_mm = amplitude_mm;
   held.tremor_frequency_hz = frequency_hz;
@@ -69,8 +69,7 @@ TEST(TremorDisplacement, RecoversTheDisplacementOfASinusoidalAcceleration) {
 }
 
 TEST(TremorDisplacement, BadInputIsRefused) {
-  EXPECT_THROW((void)tremor::tremor_displacement(Eigen::MatrixXd::Zero(20, 3), 100.0),
-               InputError);
+  EXPECT_THROW((void)tremor::tremor_displacement(Eigen::MatrixXd::Zero(20, 3), 100.0), InputError);
   EXPECT_THROW((void)tremor::tremor_displacement(Eigen::MatrixXd::Zero(2000, 3), 20.0),
                ConfigError);
   tremor::PosturalOptions o;

@@ -28,9 +28,9 @@ struct HeldPhoneOptions {
   /// Unit direction u of the tremor displacement in the navigation frame (normalised here; not
   /// zero).
   Eigen::Vector3d tremor_direction_n = Eigen::Vector3d(0.6, 0.3, 0.74);
-  double rotation_deg = 0.5;         ///< [deg] rotational tremor amplitude, in [0, 5]
-  double sway_amplitude_m = 0.03;    ///< [m] largest amplitude of each sway component, [0, 0.2]
-  double sway_rotation_deg = 8.0;    ///< [deg] largest amplitude of each sway rotation, [0, 45]
+  double rotation_deg = 0.5;       ///< [deg] rotational tremor amplitude, in [0, 5]
+  double sway_amplitude_m = 0.03;  ///< [m] largest amplitude of each sway component, [0, 0.2]
+  double sway_rotation_deg = 8.0;  ///< [deg] largest amplitude of each sway rotation, [0, 45]
   std::uint64_t seed = 1;  ///< seed of the sway and the axes; the noise uses SimulationOptions'
 
   /// @brief Throws ConfigError naming the violated constraint and a fix.

@@ -101,13 +101,13 @@ struct TremorAnalysis {
   std::vector<MovementCycle> cycles;
   /// False without a gyroscope (or when no cycle could be analysed); the reason is in warnings.
   bool time_domain = false;
-  std::vector<CycleSignal> signals;   ///< cycles that were analysed, in time order
-  std::optional<TremorSummary> all;   ///< all analysed cycles pooled
-  std::vector<TremorSummary> hands;   ///< per hand, right before left, when hands are known
+  std::vector<CycleSignal> signals;  ///< cycles that were analysed, in time order
+  std::optional<TremorSummary> all;  ///< all analysed cycles pooled
+  std::vector<TremorSummary> hands;  ///< per hand, right before left, when hands are known
   /// Postural tremor (postural.hpp) when the recording has a gyroscope but no cycle could be
   /// analysed (a phone held throughout): not the thesis' d_mean. nullopt otherwise.
   std::optional<PosturalResult> postural;
-  std::size_t parts = 1;  ///< contiguous parts between time gaps, analysed one by one
+  std::size_t parts = 1;                ///< contiguous parts between time gaps, analysed one by one
   std::vector<TremorWarning> warnings;  ///< for the report, each with a code
 
   /// @brief A few lines for a terminal: spectra, cycles, severity per hand, warnings.

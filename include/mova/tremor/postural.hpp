@@ -43,7 +43,7 @@ struct PosturalOptions {
   /// [Hz] cut-off of the zero-phase high-pass after each integration (drift removal), > 0 and
   /// < band_low_hz; default 1 Hz (its 4th order leaves 3 Hz at 99.98 %).
   double drift_cutoff_hz = 1.0;
-  int drift_order = 4;  ///< Butterworth order of the drift high-pass, in [1, 10]
+  int drift_order = 4;     ///< Butterworth order of the drift high-pass, in [1, 10]
   double window_s = 10.0;  ///< [s] analysis window, > 0; each part is cut into equal windows
                            ///< of about this length
   /// [s] left out at both ends of each contiguous part, ≥ 0: the zero-phase filters' start-up
@@ -118,7 +118,7 @@ struct PosturalPart {
 /// @param rate_hz [Hz] sampling rate
 /// @param options settings (validated)
 /// @throws InputError for mismatched sizes or non-finite samples; ConfigError for bad options
-[[nodiscard]] PosturalResult postural_tremor(const std::vector<PosturalPart>& parts,
-                                             double rate_hz, const PosturalOptions& options = {});
+[[nodiscard]] PosturalResult postural_tremor(const std::vector<PosturalPart>& parts, double rate_hz,
+                                             const PosturalOptions& options = {});
 
 }  // namespace mova::tremor
