@@ -582,8 +582,8 @@ TEST(Cli, TremorCompareKeepsAFailedSessionAsARowWithItsReason) {
   EXPECT_NE(run.out.find("held: not analysed"), std::string::npos) << run.out;
   // No session can be analysed (one unreadable, one without cycles): exit 1, JSON written.
   fs::remove(cmp);
-  run = mova("tremor compare " + quoted(dir / "missing.csv") + " " + quoted(held) +
-                 " --json " + quoted(cmp),
+  run = mova("tremor compare " + quoted(dir / "missing.csv") + " " + quoted(held) + " --json " +
+                 quoted(cmp),
              dir);
   EXPECT_EQ(run.exit_code, 1) << run.err;
   ASSERT_TRUE(fs::exists(cmp));
