@@ -210,8 +210,12 @@ void bind_tremor(py::module_& m) {
       "Returns a dict: spectral, rate_hz, resampled_hz, cycles, time_domain, all (pooled\n"
       "severity: d_mean_mm, d_std_mm, d_95_mm, their *_ci, invariant_distribution,\n"
       "frequency_hz, …), hands {'right': …, 'left': …}, signals (per analysed cycle, held\n"
-      "samples: t_s, p_t2d [m], amplitude_m, amplitude_rms_m, voluntary_velocity), warnings,\n"
-      "report. Without a gyroscope only the spectra are computed (time_domain False).");
+      "samples: t_s, p_t2d [m], amplitude_m, amplitude_rms_m, voluntary_velocity), warnings\n"
+      "([{code, message}]), parts (contiguous parts between time gaps), postural (a phone held\n"
+      "with no cycle: amplitude_mm, rms_3d_mm, frequency_hz over the recording and windows\n"
+      "[{t_start_s, t_end_s, amplitude_mm, rms_3d_mm, frequency_hz, axis_n}]; not the thesis'\n"
+      "d_mean; None otherwise), report. Without a gyroscope only the spectra are computed\n"
+      "(time_domain False, postural None).");
 }
 
 }  // namespace mova::python

@@ -1,6 +1,7 @@
 // mova tremor REC --json OUT.json: the tremor analysis of a phone recording of Paper IV's task
 // (thesis chapter 8): spectra of every axis, and with a gyroscope the time-domain tremor signal,
-// its Markov-chain severity d_mean/d_std/d_95 with bootstrap intervals, and its frequency.
+// its Markov-chain severity d_mean/d_std/d_95 with bootstrap intervals, and its frequency; a
+// phone held with no cycle gets the postural displacement amplitude instead.
 // mova tremor compare A B …: the severity of several sessions side by side (thesis Table 8.3).
 
 #include <chrono>
@@ -498,9 +499,10 @@ void add_tremor_command(CLI::App& app) {
   auto command = std::make_shared<TremorCommand>();
   CLI::App* sub = app.add_subcommand(
       "tremor",
-      "Tremor of a phone recording of the lift-to-ear task (Paper IV): spectra per axis, and "
-      "with a gyroscope the time-domain tremor, its severity d_mean/d_std/d_95 (Markov chain, "
-      "with 95 % intervals) and frequency, per hand");
+      "Tremor of a phone recording (Paper IV): spectra per axis, and with a gyroscope the "
+      "time-domain tremor of the lift-to-ear cycles, its severity d_mean/d_std/d_95 (Markov "
+      "chain, with 95 % intervals) and frequency, per hand; a phone held with no cycle gets "
+      "the postural displacement amplitude and frequency per 10 s window instead");
   // Gaps reach the analysis, whose resampling refuses them with where they are and what to do.
   command->input.allow_gaps = true;
   command->input.add_to(sub, false, false);
