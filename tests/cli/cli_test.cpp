@@ -557,6 +557,34 @@ TEST(Cli, TremorOfAHeldPhoneWithNoRestGivesSpectraAndThePosturalAmplitude) {
   EXPECT_NE(p["definition"].get<std::string>().find("not the thesis' d_mean"), std::string::npos);
 }
 
+TEST(Cli, TremorOfARecordingWithAGapAnalysesEachPartAndNoWindowSpansTheGap) {
+  const test::TempDir dir;
+  const fs::path full = dir / "held.csv";
+  ASSERT_EQ(mova("simulate held-phone --seed 4 -o " + quoted(full), dir).exit_code, 0);
+  // Drop the samples of 25-28 s: a 3 s gap in the time stamps.
+  std::istringstream in(slurp(full));
+  std::ofstream out(dir / "gap.csv");
+  std::string line;
+  std::getline(in, line);
+  out << line << "\n";
+  while (std::getline(in, line)) {
+    const double t = std::stod(line.substr(0, line.find(',')));
+    if (t < 25.0 || t >= 28.0) out << line << "\n";
+  }
+  out.close();
+  const fs::path json = dir / "gap.json";
+  const CliRun run = mova("tremor " + quoted(dir / "gap.csv") + " --json " + quoted(json), dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = read_json(json);
+  EXPECT_EQ(j["parts"], 2);
+  EXPECT_TRUE(has_warning_code(j, "gaps"));
+  ASSERT_FALSE(j["postural"]["windows"].empty());
+  for (const auto& w : j["postural"]["windows"]) {
+    EXPECT_TRUE(w["t_end_s"].get<double>() < 25.0 || w["t_start_s"].get<double>() >= 28.0);
+    EXPECT_NEAR(w["amplitude_mm"].get<double>(), 1.0, 0.1);  // the simulator's 1 mm
+  }
+}
+
 TEST(Cli, TremorCompareKeepsAFailedSessionAsARowWithItsReason) {
   const test::TempDir dir;
   const fs::path task = dir / "task.csv";
