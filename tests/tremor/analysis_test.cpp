@@ -284,6 +284,33 @@ TEST(TremorAnalysis, IrregularStampsAreResampledAndSaid) {
   EXPECT_TRUE(a.time_domain);
 }
 
+TEST(TremorAnalysis, AGapInARestSplitsTheRecordingAndEveryCycleIsStillAnalysed) {
+  sim::PhoneTaskOptions task;
+  task.seed = 1;
+  std::vector<sim::TimeInterval> cycles;
+  (void)sim::phone_task_trajectory(task, NavFrame::kEnu, &cycles);
+  sim::SimulationOptions so;
+  so.seed = 101;
+  // 1 s lost in the middle of the 4 s rest after the third cycle.
+  so.dropouts = {{cycles[2].end_s + 1.5, cycles[2].end_s + 2.5}};
+  const sim::PhoneTaskRecording s = sim::simulate_phone_task(task, so);
+  tremor::TremorOptions o;
+  o.bootstrap.resamples = 50;
+  o.hands = tremor::parse_hands("right,left");
+  const tremor::TremorAnalysis a = tremor::analyse_tremor(s.sim.recording, o);
+  EXPECT_EQ(a.parts, 2u);
+  EXPECT_TRUE(a.time_domain);
+  ASSERT_EQ(a.cycles.size(), 6u);
+  EXPECT_EQ(a.signals.size(), 6u);
+  EXPECT_EQ(a.cycles[3].hand, Hand::kLeft);
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_NEAR(a.cycles[i].held_start_s, s.task.cycles[i].start_s, 0.1) << i;
+    // The tremor signal's time stamps are those of the cycle (indices shifted across parts).
+    EXPECT_NEAR(a.signals[i].signal.t_s(0), a.cycles[i].start_s, 1e-9) << i;
+  }
+  EXPECT_FALSE(a.postural.has_value());
+}
+
 TEST(TremorAnalysis, TooSmallARadiusIsEnlargedAndReported) {
   tremor::TremorOptions o;
   o.markov.state_radius_m = 0.02e-3;  // 20 µm rings: the rare large amplitudes are not revisited
