@@ -225,7 +225,7 @@ std::vector<Recording> regular_parts(const Recording& rec, const TremorOptions& 
   }
   out.resampled_hz = rate;
   out.rate_hz = rate;
-  out.parts = ranges.size();
+  out.parts = parts.size();
   return parts;
 }
 

@@ -107,7 +107,7 @@ struct TremorAnalysis {
   /// Postural tremor (postural.hpp) when the recording has a gyroscope but no cycle could be
   /// analysed (a phone held throughout): not the thesis' d_mean. nullopt otherwise.
   std::optional<PosturalResult> postural;
-  std::size_t parts = 1;                ///< contiguous parts between time gaps, analysed one by one
+  std::size_t parts = 1;                ///< contiguous parts between gaps (≥ 2 samples each)
   std::vector<TremorWarning> warnings;  ///< for the report, each with a code
 
   /// @brief A few lines for a terminal: spectra, cycles, severity per hand, warnings.
