@@ -45,6 +45,12 @@ bool has_warning(const std::vector<std::string>& warnings, const std::string& te
                      [&](const std::string& w) { return w.find(text) != std::string::npos; });
 }
 
+bool has_warning(const std::vector<tremor::TremorWarning>& warnings, const std::string& text) {
+  return std::any_of(warnings.begin(), warnings.end(), [&](const tremor::TremorWarning& w) {
+    return w.message.find(text) != std::string::npos;
+  });
+}
+
 TEST(TremorCycles, FindsTheSixCyclesAndTheirLiftOffWithinATenthOfASecond) {
   const sim::PhoneTaskRecording s = simulate(1);
   const tremor::CycleSegmentation seg = tremor::find_movement_cycles(s.sim.recording);
@@ -121,7 +127,16 @@ TEST(TremorCycles, NoRestAndAnOpenEndAreReported) {
     *m = m->middleRows(b, n).eval();
   moving.extra.clear();
   EXPECT_THROW((void)tremor::find_movement_cycles(moving), InputError);
-  EXPECT_THROW((void)tremor::analyse_tremor(moving), InputError);
+  // The whole analysis goes on (issue 17): the spectra, a warning that says why there is no
+  // severity, and the postural tremor of the held phone instead.
+  const tremor::TremorAnalysis a = tremor::analyse_tremor(moving);
+  EXPECT_FALSE(a.time_domain);
+  EXPECT_EQ(a.spectral.axes.size(), 6u);
+  ASSERT_FALSE(a.warnings.empty());
+  EXPECT_TRUE(std::any_of(a.warnings.begin(), a.warnings.end(),
+                          [](const tremor::TremorWarning& w) { return w.code == "no_cycles"; }));
+  EXPECT_TRUE(has_warning(a.warnings, "never at rest"));
+  EXPECT_TRUE(a.postural.has_value());
 }
 
 // The recording with every rest between cycles cut to `rest_s` (samples removed from the middle
@@ -267,6 +282,33 @@ TEST(TremorAnalysis, IrregularStampsAreResampledAndSaid) {
   EXPECT_EQ(*a.resampled_hz, 100.0);
   EXPECT_TRUE(has_warning(a.warnings, "irregular time stamps"));
   EXPECT_TRUE(a.time_domain);
+}
+
+TEST(TremorAnalysis, AGapInARestSplitsTheRecordingAndEveryCycleIsStillAnalysed) {
+  sim::PhoneTaskOptions task;
+  task.seed = 1;
+  std::vector<sim::TimeInterval> cycles;
+  (void)sim::phone_task_trajectory(task, NavFrame::kEnu, &cycles);
+  sim::SimulationOptions so;
+  so.seed = 101;
+  // 1 s lost in the middle of the 4 s rest after the third cycle.
+  so.dropouts = {{cycles[2].end_s + 1.5, cycles[2].end_s + 2.5}};
+  const sim::PhoneTaskRecording s = sim::simulate_phone_task(task, so);
+  tremor::TremorOptions o;
+  o.bootstrap.resamples = 50;
+  o.hands = tremor::parse_hands("right,left");
+  const tremor::TremorAnalysis a = tremor::analyse_tremor(s.sim.recording, o);
+  EXPECT_EQ(a.parts, 2u);
+  EXPECT_TRUE(a.time_domain);
+  ASSERT_EQ(a.cycles.size(), 6u);
+  EXPECT_EQ(a.signals.size(), 6u);
+  EXPECT_EQ(a.cycles[3].hand, Hand::kLeft);
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_NEAR(a.cycles[i].held_start_s, s.task.cycles[i].start_s, 0.1) << i;
+    // The tremor signal's time stamps are those of the cycle (indices shifted across parts).
+    EXPECT_NEAR(a.signals[i].signal.t_s(0), a.cycles[i].start_s, 1e-9) << i;
+  }
+  EXPECT_FALSE(a.postural.has_value());
 }
 
 TEST(TremorAnalysis, TooSmallARadiusIsEnlargedAndReported) {
