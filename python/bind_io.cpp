@@ -20,6 +20,7 @@ namespace mova::python {
 namespace {
 // Each sensor stream's own time stamps (phone exports), as {sensor, source, t_s} namespaces.
 py::list streams_list(const Recording& recording) {
+  const py::object simple_namespace = py::module_::import("types").attr("SimpleNamespace");
   py::list streams;
   for (const SensorStream& stream : recording.streams) {
     streams.append(simple_namespace(py::arg("sensor") = stream.sensor,
@@ -28,7 +29,6 @@ py::list streams_list(const Recording& recording) {
   return streams;
 }
 }  // namespace
-
 
 py::object to_namespace(const Recording& recording) {
   const py::object simple_namespace = py::module_::import("types").attr("SimpleNamespace");
@@ -262,8 +262,7 @@ void bind_io(pybind11::module_& m) {
                         py::arg("gaps") = gaps_list(report.gaps), py::arg("streams") = streams);
       },
       py::arg("recording"), py::arg("gap_periods") = io::TimingOptions{}.gap_periods,
-      "Timing of the recording's common time stamps and of each sensor stream (phone exports):
-"
+      "Timing of the recording's common time stamps and of each sensor stream (phone exports):\n"
       "rate, regularity and gaps (steps longer than gap_periods median periods), as a dict.");
   m.def(
       "crop",
@@ -294,8 +293,7 @@ void bind_io(pybind11::module_& m) {
       },
       py::arg("recording"), py::arg("at_gaps") = true, py::arg("every_s") = 0.0,
       py::arg("min_samples") = 2,
-      "Contiguous pieces of a recording: cut at every gap of any sensor (samples inside a
-"
+      "Contiguous pieces of a recording: cut at every gap of any sensor (samples inside a\n"
       "sensor's gap left out) and/or every every_s seconds; a list of recordings.");
   m.def(
       "default_resample_rate_hz",

@@ -391,11 +391,17 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   // The names as written in the file, for every message and Location; table.names become the
   // names after ReadOptions::rename (what the columns are recognised and stored as).
   const std::vector<std::string> file_names = table.names;
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on the operator+ chain.
   auto quoted_name = [&](std::size_t column) {
-    return "'" + shortened_cell(file_names[column]) + "'" +
-           (table.names[column] != file_names[column]
-                ? " (read as '" + shortened_cell(table.names[column]) + "')"
-                : "");
+    std::string quoted = "'";
+    quoted += shortened_cell(file_names[column]);
+    quoted += "'";
+    if (table.names[column] != file_names[column]) {
+      quoted += " (read as '";
+      quoted += shortened_cell(table.names[column]);
+      quoted += "')";
+    }
+    return quoted;
   };
   auto header_location = [&](std::size_t column) {
     return Location{source,

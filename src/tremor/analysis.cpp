@@ -367,7 +367,7 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
       for (Eigen::Index c = 0; c < samples->cols(); ++c) {
         if (!(std::abs((*samples)(k, c)) > 1e150)) continue;
         throw InputError(
-            "the value " + detail::number((*samples)(k, c)) +
+            "the value " + mova::detail::number((*samples)(k, c)) +
                 " is too large to analyse (its square overflows a double)",
             Location{input.provenance.source, {}, {}, prefix + std::string(1, "xyz"[c]), k},
             "repair or remove the sample: no phone sensor reads such a value");

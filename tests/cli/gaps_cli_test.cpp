@@ -96,7 +96,8 @@ TEST(CliGaps, OrientRefusesAGyroscopeGapAndWithAllowGapsRestartsAfterIt) {
   }
   bool warned = false;
   for (const auto& w : out["warnings"]) {
-    warned = warned || w.get<std::string>().find("restarted after a gap") != std::string::npos;
+    warned = warned ||
+             w["message"].get<std::string>().find("restarted after a gap") != std::string::npos;
   }
   EXPECT_TRUE(warned) << out["warnings"];
 }

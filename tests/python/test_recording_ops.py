@@ -22,7 +22,7 @@ def gapped_export(tmp_path):
     t_acc = np.arange(0, 2001) / 100.0  # 20 s at 100 Hz
     # The gyroscope runs on its own clock (offset 3 ms, jitter) and stops from 6 to 11 s.
     t_gyr = np.arange(0, 1990) / 99.5 + 0.003 + rng.uniform(0, 1e-3, 1990)
-    t_gyr = t_gyr[(t_gyr < 6.0) | (t_gyr > 11.0)]
+    t_gyr = np.round(t_gyr[(t_gyr < 6.0) | (t_gyr > 11.0)], 9)  # as written, to the ns
     acc = rng.normal(size=(t_acc.size, 3)) + [0, 0, 9.81]
     gyr = np.column_stack([np.sin(3 * t_gyr), np.cos(2 * t_gyr), 0.1 * t_gyr])
     folder = tmp_path / "export"
