@@ -135,7 +135,8 @@ TEST(Plausibility, AccelerometerInGReadAsMetresPerSecondSquared) {
 TEST(Plausibility, AccelerometerInMetresPerSecondSquaredReadAsG) {
   Recording rec = rotations();
   rec.imu().acc *= 9.80665;
-  const Warning* acc = find_code(check_plausibility(rec), "acc_norm_off");
+  const std::vector<Warning> w = check_plausibility(rec);  // kept: find_code points into it
+  const Warning* acc = find_code(w, "acc_norm_off");
   ASSERT_NE(acc, nullptr);
   EXPECT_EQ(acc->value, "m_s2");
 }
@@ -143,14 +144,15 @@ TEST(Plausibility, AccelerometerInMetresPerSecondSquaredReadAsG) {
 TEST(Plausibility, AccelerometerEightPercentOffAsksForACalibration) {
   Recording rec = rotations();
   rec.imu().acc *= 1.08;  // beyond the 5 % tolerance, no unit explains it
-  const Warning* acc = find_code(check_plausibility(rec), "acc_norm_off");
+  const std::vector<Warning> w = check_plausibility(rec);  // kept: find_code points into it
+  const Warning* acc = find_code(w, "acc_norm_off");
   ASSERT_NE(acc, nullptr);
   EXPECT_TRUE(acc->value.empty());
   EXPECT_NE(acc->message.find("calibrate"), std::string::npos) << acc->message;
   // 2 % (plus the simulated sensor's own ≤ 1 % scale and ~10 mg bias): inside the tolerance.
   rec.imu().acc *= 1.02 / 1.08;
-  const std::vector<Warning> w = check_plausibility(rec);
-  EXPECT_EQ(find_code(w, "acc_norm_off"), nullptr) << codes(w);
+  const std::vector<Warning> inside = check_plausibility(rec);
+  EXPECT_EQ(find_code(inside, "acc_norm_off"), nullptr) << codes(inside);
 }
 
 // --- gyroscope bias -----------------------------------------------------------------------------
