@@ -124,13 +124,6 @@ std::vector<NamedSamples> sensor_matrices(const Recording& recording) {
   return out;
 }
 
-bool row_complete(const Recording& recording, Eigen::Index k) {
-  for (const NamedSamples& s : sensor_matrices(recording)) {
-    if (!s.samples->row(k).allFinite()) return false;
-  }
-  return true;
-}
-
 // The first sample at which a sensor is NaN (in a gap of its own stream), described.
 struct Missing {
   std::string what;
@@ -612,15 +605,19 @@ Recording crop(const Recording& recording, double from_s, double to_s) {
 }
 
 Recording drop_incomplete_samples(const Recording& recording) {
+  const std::vector<NamedSamples> sensors = sensor_matrices(recording);
   std::vector<Eigen::Index> kept;
   kept.reserve(static_cast<std::size_t>(recording.size()));
   for (Eigen::Index k = 0; k < recording.size(); ++k) {
-    if (row_complete(recording, k)) kept.push_back(k);
+    if (std::all_of(sensors.begin(), sensors.end(),
+                    [k](const NamedSamples& s) { return s.samples->row(k).allFinite(); })) {
+      kept.push_back(k);
+    }
   }
   if (static_cast<Eigen::Index>(kept.size()) == recording.size()) return recording;
   // Say which sensor was missing where, span by span.
   Recording out = recording;
-  for (const NamedSamples& s : sensor_matrices(recording)) {
+  for (const NamedSamples& s : sensors) {
     std::string spans;
     Eigen::Index count = 0;
     std::size_t listed = 0;

@@ -19,6 +19,7 @@
 #include "mova/io/reader.hpp"
 #include "mova/orientation/estimate.hpp"
 #include "cli/cli_support.hpp"
+#include "io/io_test_support.hpp"
 #include "test_support.hpp"
 
 namespace mova {
@@ -32,9 +33,7 @@ using test::quoted;
 using test::read_json;
 using test::slurp;
 
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+using test::write_text;
 
 TEST(Cli, HelpListsEveryCommandAndTheExitCodes) {
   const test::TempDir dir;

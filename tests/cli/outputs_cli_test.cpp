@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli/cli_support.hpp"
+#include "io/io_test_support.hpp"
 #include "test_support.hpp"
 
 namespace mova {
@@ -24,9 +25,7 @@ using test::mova;
 using test::quoted;
 using test::slurp;
 
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+using test::write_text;
 
 // A short recording with a time column and all three sensors.
 fs::path simulated_recording(const test::TempDir& dir) {
