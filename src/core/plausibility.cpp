@@ -66,7 +66,8 @@ bool checkable(const ImuSamples& imu) {
 
 struct Interval {
   Eigen::Index i = 0, j = 0;  // quiet instants, i < j
-  double turn_deg = 0.0;      // angle between the gravity directions at i and j
+  double turn_deg = 0.0;      // the larger turn of the gravity and field directions from i to j
+  bool field = false;         // the field direction is usable at i and j
   // Gyroscope rotation vectors [rad] (trapezoidal rates, bias removed) summed over blocks of
   // ~10 ms: within a block the axis hardly moves, so summing them costs no accuracy that
   // matters here and makes each trial scale ~3x cheaper at 300 Hz.
@@ -91,10 +92,12 @@ void integrate_blocks(const Eigen::VectorXd& t, const Samples3& gyr, const Eigen
   }
 }
 
-// Mean misfit angle [deg] between the gravity directions at the ends of each interval and those
-// predicted by the gyroscope scaled by `scale`.
-double mean_misfit_deg(const Samples3& up, const std::vector<Interval>& intervals, double scale) {
+// Mean misfit angle [deg] between the gravity (and field) directions at the ends of each
+// interval and those predicted by the gyroscope scaled by `scale`.
+double mean_misfit_deg(const Samples3& up, const Samples3& north,
+                       const std::vector<Interval>& intervals, double scale) {
   double sum = 0.0;
+  int terms = 0;
   for (const Interval& iv : intervals) {
     Eigen::Quaterniond q_ik = Eigen::Quaterniond::Identity();  // frame k → frame i
     for (const Eigen::Vector3d& step : iv.steps) {
@@ -103,10 +106,34 @@ double mean_misfit_deg(const Samples3& up, const std::vector<Interval>& interval
         q_ik = q_ik * Eigen::Quaterniond(Eigen::AngleAxisd(angle, step.normalized()));
       }
     }
-    const Eigen::Vector3d predicted = q_ik.conjugate() * Eigen::Vector3d(up.row(iv.i).transpose());
-    sum += angle_deg(predicted, up.row(iv.j).transpose());
+    const Eigen::Quaterniond q_ki = q_ik.conjugate();
+    sum += angle_deg(q_ki * Eigen::Vector3d(up.row(iv.i).transpose()), up.row(iv.j).transpose());
+    ++terms;
+    if (iv.field) {
+      sum += angle_deg(q_ki * Eigen::Vector3d(north.row(iv.i).transpose()),
+                       north.row(iv.j).transpose());
+      ++terms;
+    }
   }
-  return sum / static_cast<double>(intervals.size());
+  return sum / static_cast<double>(terms);
+}
+
+// Unit field directions at the samples (rows of NaN where the field is not usable: no
+// magnetometer, one with NaN, or an averaged norm off the median by more than the tolerance).
+Samples3 field_directions(const ImuSamples& imu, Eigen::Index half, double norm_tolerance) {
+  const Eigen::Index n = imu.acc.rows();
+  Samples3 north = Samples3::Constant(n, 3, std::numeric_limits<double>::quiet_NaN());
+  if (!imu.has_mag() || imu.mag.rows() != n || !imu.mag.allFinite()) return north;
+  const Samples3 mean = moving_mean(imu.mag, half);
+  std::vector<double> norms(static_cast<std::size_t>(n));
+  for (Eigen::Index k = 0; k < n; ++k) norms[static_cast<std::size_t>(k)] = mean.row(k).norm();
+  const double reference = median(norms);
+  if (!(reference > 0.0)) return north;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double norm = mean.row(k).norm();
+    if (std::abs(norm - reference) <= norm_tolerance * reference) north.row(k) = mean.row(k) / norm;
+  }
+  return north;
 }
 
 // The gyroscope mean over the longest stationary stretch, or nullopt.
@@ -230,6 +257,8 @@ void PlausibilityOptions::validate() const {
   require_positive(gyr_bias_max_rad_s, "PlausibilityOptions::gyr_bias_max_rad_s", "use 0.1 rad/s");
   require_positive(quiet_window_s, "PlausibilityOptions::quiet_window_s", "use 0.1 s");
   in_open_unit(quiet_norm_tolerance, "quiet_norm_tolerance");
+  in_open_unit(field_norm_tolerance, "field_norm_tolerance");
+  require_positive(max_dip_change_deg, "PlausibilityOptions::max_dip_change_deg", "use 5 deg");
   require_positive(quiet_acc_std_max_m_s2, "PlausibilityOptions::quiet_acc_std_max_m_s2",
                    "use 0.5 m/s^2");
   require(std::isfinite(min_interval_rotation_deg) && min_interval_rotation_deg > 0.0 &&
@@ -284,6 +313,21 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
   }
   Samples3 up(n, 3);
   for (Eigen::Index k = 0; k < n; ++k) up.row(k) = acc_mean.row(k).normalized();
+  const Samples3 north =
+      field_directions(imu, std::max<Eigen::Index>(half, 1), o.field_norm_tolerance);
+  // The field direction can be used between i and j when it is known at both and the dip (its
+  // angle to gravity) stayed put; then the turn of the two directions that is larger counts.
+  const auto field_usable = [&](Eigen::Index i, Eigen::Index j) {
+    if (!north.row(i).allFinite() || !north.row(j).allFinite()) return false;
+    const double dip_i = angle_deg(up.row(i).transpose(), north.row(i).transpose());
+    const double dip_j = angle_deg(up.row(j).transpose(), north.row(j).transpose());
+    return std::abs(dip_i - dip_j) <= o.max_dip_change_deg;
+  };
+  const auto turn = [&](Eigen::Index i, Eigen::Index j) {
+    const double gravity = angle_deg(up.row(i).transpose(), up.row(j).transpose());
+    if (!field_usable(i, j)) return gravity;
+    return std::max(gravity, angle_deg(north.row(i).transpose(), north.row(j).transpose()));
+  };
 
   // Non-overlapping intervals: from each anchor, the first quiet instant within max_interval_s
   // where gravity has turned enough; the next anchor is that instant.
@@ -293,12 +337,11 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
     const Eigen::Index i = quiet[a];
     std::size_t b = a + 1;
     for (; b < quiet.size() && rec.t_s(quiet[b]) - rec.t_s(i) <= o.max_interval_s; ++b) {
-      const double turn = angle_deg(up.row(i).transpose(), up.row(quiet[b]).transpose());
-      if (turn >= o.min_interval_rotation_deg) break;
+      if (turn(i, quiet[b]) >= o.min_interval_rotation_deg) break;
     }
     if (b < quiet.size() && rec.t_s(quiet[b]) - rec.t_s(i) <= o.max_interval_s) {
       const Eigen::Index j = quiet[b];
-      intervals.push_back({i, j, angle_deg(up.row(i).transpose(), up.row(j).transpose()), {}});
+      intervals.push_back({i, j, turn(i, j), field_usable(i, j), {}});
       a = b;
     } else {
       // No partner: the next anchor is a quiet instant at least a window later.
@@ -317,7 +360,10 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
     intervals = std::move(kept);
   }
   r.intervals = static_cast<int>(intervals.size());
-  for (const Interval& iv : intervals) r.total_rotation_deg += iv.turn_deg;
+  for (const Interval& iv : intervals) {
+    r.total_rotation_deg += iv.turn_deg;
+    r.field_intervals += iv.field ? 1 : 0;
+  }
   if (r.intervals < o.min_intervals || r.total_rotation_deg < o.min_total_rotation_deg) {
     r.reason = "too little rotation between quiet instants (" + std::to_string(quiet.size()) +
                " quiet samples, " + std::to_string(r.intervals) + " interval(s), " +
@@ -330,7 +376,7 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
   const Eigen::Vector3d bias = rest_bias(rec, imu, o.stationary).value_or(Eigen::Vector3d::Zero());
   for (Interval& iv : intervals) integrate_blocks(rec.t_s, imu.gyr, bias, iv);
   const auto misfit = [&](double log10_scale) {
-    return mean_misfit_deg(up, intervals, std::pow(10.0, log10_scale));
+    return mean_misfit_deg(up, north, intervals, std::pow(10.0, log10_scale));
   };
   // Coarse grid over six decades, then a finer one around the best point.
   double best_log = 0.0, best = misfit(0.0);
@@ -349,7 +395,8 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
   const double mean_turn = r.total_rotation_deg / r.intervals;
   if (best > o.max_relative_residual * mean_turn) {
     r.reason =
-        "no scale of the gyroscope explains the accelerometer's gravity turns (best misfit " +
+        "no scale of the gyroscope explains the turns the accelerometer and magnetometer show "
+        "(best misfit " +
         fmt(best, 1) + " deg of " + fmt(mean_turn, 1) + " deg on average)";
     return r;
   }
@@ -376,15 +423,23 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
 std::optional<Warning> gyroscope_unit_warning(const GyrUnitCheck& check,
                                               const std::string& imu_label) {
   const std::string evidence = " over " + std::to_string(check.intervals) + " intervals (" +
-                               fmt(check.total_rotation_deg, 0) + " deg of gravity turn; misfit " +
+                               fmt(check.total_rotation_deg, 0) + " deg of turn" +
+                               (check.field_intervals > 0
+                                    ? ", the magnetometer's in " +
+                                          std::to_string(check.field_intervals) + " of them"
+                                    : std::string()) +
+                               "; misfit " +
                                fmt(check.residual_unscaled_deg, 1) + " deg as stored, " +
                                fmt(check.residual_deg, 1) + " deg scaled)";
   const std::string ratio = fmt(check.scale, check.scale < 0.1 ? 4 : 2);
+  const std::string change = " the attitude change the accelerometer" +
+                             std::string(check.field_intervals > 0 ? " and magnetometer show"
+                                                                   : " shows");
   switch (check.verdict) {
     case GyrUnitVerdict::kRadPerSecondAsDeg:
       return Warning{"gyr_unit_mismatch",
                      imu_label + "the gyroscope turns " + ratio +
-                         " times too little for the attitude change the accelerometer shows" +
+                         " times too little for" + change +
                          evidence +
                          ": its values look like rad/s read as deg/s. Fix: "
                          "ReadOptions::gyr_unit = \"rad_s\"",
@@ -392,7 +447,7 @@ std::optional<Warning> gyroscope_unit_warning(const GyrUnitCheck& check,
     case GyrUnitVerdict::kDegPerSecondAsRad:
       return Warning{"gyr_unit_mismatch",
                      imu_label + "the gyroscope turns " + fmt(1.0 / check.scale, 1) +
-                         " times too much for the attitude change the accelerometer shows" +
+                         " times too much for" + change +
                          evidence +
                          ": its values look like deg/s read as rad/s. Fix: "
                          "ReadOptions::gyr_unit = \"deg_s\"",
@@ -400,7 +455,7 @@ std::optional<Warning> gyroscope_unit_warning(const GyrUnitCheck& check,
     case GyrUnitVerdict::kOtherScale:
       return Warning{"gyr_scale_mismatch",
                      imu_label + "the gyroscope must be scaled by " + ratio +
-                         " to match the attitude change the accelerometer shows" + evidence +
+                         " to match" + change + evidence +
                          ": check its unit (ReadOptions::gyr_unit) and gain",
                      "ReadOptions::gyr_unit", ""};
     case GyrUnitVerdict::kUndecided:

@@ -17,7 +17,10 @@
 #include "mova/calibration/accelerometer.hpp"
 #include "mova/io/reader.hpp"
 #include "mova/orientation/estimate.hpp"
+#include "mova/core/rotation.hpp"
 #include "mova/sim/scenarios.hpp"
+#include "mova/sim/simulator.hpp"
+#include "mova/sim/trajectory.hpp"
 #include "test_support.hpp"
 
 namespace mova {
@@ -97,6 +100,65 @@ TEST(GyroscopeUnit, WithoutRotationTheCheckIsUndecidedAndSilent) {
   EXPECT_EQ(c.verdict, GyrUnitVerdict::kUndecided);
   EXPECT_NE(c.reason.find("too little rotation"), std::string::npos) << c.reason;
   EXPECT_FALSE(gyroscope_unit_warning(c).has_value());
+}
+
+// A phone turned on a table, about the vertical only: gravity stays put in the sensor frame and
+// only the magnetometer sees the turns. Its hard iron is calibrated away, as phones deliver it
+// (Android's TYPE_MAGNETIC_FIELD, iOS' calibrated field); an uncalibrated one fails the dip test
+// and is not used (NoWarningOnAnySimulatorScenario below covers that).
+Recording turns_on_a_table(bool with_mag) {
+  std::vector<Eigen::Quaterniond> poses;
+  for (const double yaw_deg : {0.0, 90.0, 200.0, 300.0, 40.0, 160.0, 260.0, 10.0}) {
+    poses.push_back(quat_from_euler<double>(Eigen::Vector3d(0.0, 0.0, yaw_deg / kDegPerRad)));
+  }
+  sim::PoseSequenceOptions timing;
+  timing.hold_s = 3.0;
+  timing.transition_s = 2.0;
+  sim::SimulationOptions options;
+  options.with_mag = with_mag;
+  options.sensor.mag.bias.setZero();
+  return sim::simulate(sim::pose_sequence(poses, timing), options).recording;
+}
+
+TEST(GyroscopeUnit, TurnsAboutTheVerticalAreSeenByTheMagnetometer) {
+  // The truth: the simulator's gyroscope is in rad/s (≤ 1 % scale error).
+  const GyrUnitCheck right = check_gyroscope_unit(turns_on_a_table(true));
+  EXPECT_EQ(right.verdict, GyrUnitVerdict::kConsistent) << right.reason;
+  EXPECT_NEAR(right.scale, 1.0, 0.1);
+  EXPECT_GE(right.field_intervals, 4);
+
+  Recording wrong = turns_on_a_table(true);
+  wrong.imu().gyr *= kDegPerRad;  // a file in deg/s taken for rad/s
+  const GyrUnitCheck c = check_gyroscope_unit(wrong);
+  ASSERT_EQ(c.verdict, GyrUnitVerdict::kDegPerSecondAsRad) << c.reason;
+  EXPECT_NEAR(c.scale * kDegPerRad, 1.0, 0.1);
+  const auto w = gyroscope_unit_warning(c);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_EQ(w->value, "deg_s");
+  EXPECT_NE(w->message.find("accelerometer and magnetometer show"), std::string::npos)
+      << w->message;
+
+  // Without the magnetometer the same turns cannot be told: gravity never moved.
+  Recording blind = turns_on_a_table(false);
+  blind.imu().gyr *= kDegPerRad;
+  const GyrUnitCheck undecided = check_gyroscope_unit(blind);
+  EXPECT_EQ(undecided.verdict, GyrUnitVerdict::kUndecided);
+  EXPECT_NE(undecided.reason.find("too little rotation"), std::string::npos) << undecided.reason;
+}
+
+TEST(GyroscopeUnit, ADisturbedFieldIsNotUsed) {
+  // A magnet carried with the phone (a hard iron of 25 ± 15 µT along its x axis) while it
+  // turns: the field's norm and dip change with the heading, so the magnetometer may constrain
+  // few intervals, and the check must not be misled into a pass or a wrong scale.
+  Recording rec = turns_on_a_table(true);
+  rec.imu().gyr *= kDegPerRad;
+  for (Eigen::Index k = 0; k < rec.size(); ++k) {
+    rec.imu().mag(k, 0) += 25.0 + 15.0 * std::sin(0.7 * rec.t_s(k));
+  }
+  const GyrUnitCheck c = check_gyroscope_unit(rec);
+  EXPECT_TRUE(c.verdict == GyrUnitVerdict::kDegPerSecondAsRad ||
+              c.verdict == GyrUnitVerdict::kUndecided)
+      << static_cast<int>(c.verdict) << " scale " << c.scale << " " << c.reason;
 }
 
 TEST(GyroscopeUnit, RawCountsAreUndecided) {

@@ -68,6 +68,14 @@ struct PlausibilityOptions {
   /// between two pauses (BROAD's slow-rotation trials); the gyroscope's mean over the longest
   /// rest is removed first, so only its drift accumulates (well under 1° over 10 s for MEMS).
   double max_interval_s = 10.0;
+  /// [1] the magnetometer shows the field's direction at a quiet instant when its averaged norm
+  /// is within this fraction of the recording's median norm, in (0, 1): a disturbance (iron
+  /// nearby) changes the norm as well as the direction.
+  double field_norm_tolerance = 0.1;
+  /// [deg] the magnetometer counts in an interval only when the angle between gravity and the
+  /// field (the dip) differs by at most this at its two ends, > 0: a rotation keeps that angle,
+  /// a disturbance does not.
+  double max_dip_change_deg = 5.0;
   /// Fewest intervals for a verdict on the gyroscope unit, ≥ 1.
   int min_intervals = 4;
   /// [deg] least total gravity turn over the intervals for a verdict, > 0.
@@ -106,22 +114,29 @@ struct GyrUnitCheck {
   /// as deg/s); NaN when there were too few intervals to fit it.
   double scale = 0.0;
   int intervals = 0;                   ///< intervals between quiet instants used
-  double total_rotation_deg = 0.0;     ///< [deg] sum of the gravity turns over the intervals
+  int field_intervals = 0;             ///< of those, the ones the magnetometer constrained too
+  /// [deg] sum over the intervals of the larger of the gravity and field turns
+  double total_rotation_deg = 0.0;
   double residual_deg = 0.0;           ///< [deg] mean misfit at `scale`
   double residual_unscaled_deg = 0.0;  ///< [deg] mean misfit at scale 1 (the stored values)
   std::string reason;                  ///< why the check is undecided (empty otherwise)
 };
 
-/// @brief Whether the gyroscope's unit agrees with the accelerometer of IMU `imu_index`.
+/// @brief Whether the gyroscope's unit agrees with the accelerometer (and the magnetometer) of
+///        IMU `imu_index`.
 ///
 /// At quiet instants (the averaged accelerometer norm near its median, little spread) the
 /// accelerometer shows the gravity direction g_s in the sensor frame. Between two such instants
 /// i < j that are at most max_interval_s apart and between which gravity turned by at least
 /// min_interval_rotation_deg, the gyroscope, scaled by s and integrated (trapezoidal rates, the
-/// rest bias removed), gives the rotation R_ij, which must map g_i onto g_j: g_j ≈ R_ijᵀ g_i
-/// (only the rotation perpendicular to gravity is seen). The scale s minimising the mean misfit
-/// angle is found on a logarithmic grid from 10⁻³ to 10³ and refined; its distance from 1 and
-/// from 180/π decides the verdict.
+/// rest bias removed), gives the rotation R_ij, which must map g_i onto g_j: g_j ≈ R_ijᵀ g_i.
+/// Gravity shows only the rotation perpendicular to it; a magnetometer whose samples are all
+/// finite adds the field direction m_s where it is undisturbed (its norm near the median, the
+/// dip kept between i and j), which must map likewise, m_j ≈ R_ijᵀ m_i. It sees turns about the
+/// vertical (a phone turned on a table), and an interval counts when gravity or the field
+/// turned by min_interval_rotation_deg. The scale s minimising the mean misfit angle (over both
+/// directions) is found on a logarithmic grid from 10⁻³ to 10³ and refined; its distance from 1
+/// and from 180/π decides the verdict.
 /// @param rec the recording; acc in m/s² and gyr in rad/s (counts give kUndecided)
 /// @param options thresholds (validated)
 /// @param imu_index which IMU
