@@ -27,7 +27,7 @@ AccSampleSelection parse_samples(const std::string& s) {
 py::dict result_dict(const AccCalibrationResult& r) {
   py::dict d;
   d["status"] = to_string(r.status);
-  d["message"] = r.message;
+  d["message"] = with_python_names(r.message);
   d["acc_unit"] = std::string(unit_suffix(r.calibration.unit));
   d["D"] = Eigen::Matrix3d(r.calibration.D);
   d["b"] = Eigen::Vector3d(r.calibration.b);

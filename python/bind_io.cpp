@@ -55,7 +55,7 @@ py::object to_namespace(const Recording& recording) {
                           py::arg("resampled") = recording.resampled,
                           py::arg("source") = recording.provenance.source,
                           py::arg("format") = recording.provenance.format,
-                          py::arg("notes") = recording.provenance.notes,
+                          py::arg("notes") = with_python_names(recording.provenance.notes),
                           py::arg("streams") = streams_list(recording));
 }
 
@@ -184,11 +184,39 @@ Recording from_object(const py::object& object) {
   return recording;
 }
 
-std::string with_python_names(const std::string& message) {
-  // Library messages name an option by its member ("ReadOptions::rate_hz"); from Python the
-  // option is the keyword of the same name ("rate_hz").
-  static const std::regex member(R"(\b[A-Z][A-Za-z]*Options::([a-z_0-9]+))");
-  return std::regex_replace(message, member, "$1");
+std::string with_python_names(std::string message) {
+  // Library messages name an option by its member ("ReadOptions::rate_hz") and a function by
+  // its area ("io::split"); from Python the option is the keyword of the same name ("rate_hz")
+  // and the function mova's ("mova.split"), except where this table says otherwise. The CLI's
+  // table is kFlagOfMember (apps/mova/report.cpp).
+  static constexpr std::pair<std::string_view, std::string_view> kPythonName[] = {
+      {"OrientationOptions::magnetometer = none", "magnetometer='none'"},
+      {"IdentificationOptions::basis = none", "basis='none'"},
+      {"IdentificationOptions::basis_functions", "M"},
+      {"sysid::simulate(init)", "init"},
+      {"AccCalibrationOptions::initial_rest empty", "stationary=None"},
+      {"AccCalibrationOptions::initial_rest", "stationary"},
+      {"AccCalibrationOptions::initialise_from_poses = true", "from_identity=False"},
+      {"TremorOptions::cycle_ranges", "cycles"},
+      {"SpectralOptions::band_high_hz", "band"},
+      {"io::analyse_timing", "mova.timing_report"},
+  };
+  for (const auto& [member, name] : kPythonName) {
+    for (std::size_t at = message.find(member); at != std::string::npos;
+         at = message.find(member, at + name.size())) {
+      message.replace(at, member.size(), name);
+    }
+  }
+  static const std::regex option(R"(\b[A-Z][A-Za-z]*Options::([a-z_0-9]+))");
+  static const std::regex function(R"(\b(?:io|core|calibration|orientation|joint|sim|sysid|tremor)::([a-z_0-9]+))");
+  return std::regex_replace(std::regex_replace(message, option, "$1"), function, "mova.$1");
+}
+
+std::vector<std::string> with_python_names(const std::vector<std::string>& messages) {
+  std::vector<std::string> out;
+  out.reserve(messages.size());
+  for (const std::string& m : messages) out.push_back(with_python_names(m));
+  return out;
 }
 
 void bind_io(pybind11::module_& m) {

@@ -70,8 +70,8 @@ void bind_orientation(py::module_& m) {
                                        : py::object(py::none());
         d["magnetometer"] = to_string(r.options.magnetometer);
         d["smoothed"] = r.smoothed;
-        d["warnings"] = r.warnings;
-        d["report"] = r.brief_report();
+        d["warnings"] = with_python_names(r.warnings);
+        d["report"] = with_python_names(r.brief_report());
         return d;
       },
       arg("recording"), py::kw_only(), arg("frame") = "enu", arg("magnetometer") = py::none(),

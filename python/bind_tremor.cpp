@@ -189,13 +189,13 @@ void bind_tremor(py::module_& m) {
         for (const tremor::TremorWarning& w : a.warnings) {
           py::dict wd;
           wd["code"] = w.code;
-          wd["message"] = w.message;
+          wd["message"] = with_python_names(w.message);
           warnings.append(wd);
         }
         d["warnings"] = warnings;
         d["parts"] = a.parts;
         d["postural"] = a.postural ? py::object(postural_dict(*a.postural)) : py::none();
-        d["report"] = a.brief_report();
+        d["report"] = with_python_names(a.brief_report());
         return d;
       },
       arg("recording"), py::kw_only(), arg("cycles") = std::vector<std::pair<double, double>>{},

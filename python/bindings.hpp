@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 
 #include <string>
+#include <vector>
 
 #include "mova/core/recording.hpp"
 
@@ -29,5 +30,7 @@ Recording from_object(const pybind11::object& object);
 pybind11::object to_namespace(const Recording& recording);
 /// A library message with its option members ("ReadOptions::rate_hz") named as the Python
 /// keywords ("rate_hz"); what mova.Error carries. bind_io.cpp.
-std::string with_python_names(const std::string& message);
+std::string with_python_names(std::string message);
+/// with_python_names of each message.
+std::vector<std::string> with_python_names(const std::vector<std::string>& messages);
 }  // namespace mova::python

@@ -80,7 +80,7 @@ nlohmann::json calibration_json(const AccCalibrationResult& r, const Recording& 
   out["cost"] = r.cost;
   out["initial_cost"] = r.initial_cost;
   out["status"] = to_string(r.status);
-  out["message"] = r.message;
+  out["message"] = with_cli_flags(r.message);
   out["converged"] = r.termination == Termination::kNewtonDecrement;
   out["mean_normalized_innovation"] = r.mean_normalized_innovation;
   out["gyro_bias_unit"] = "rad_s";
@@ -156,7 +156,7 @@ struct CalibrateCommand {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.solver.progress) std::cerr << "\n";
     if (r.status == CalibrationStatus::kIllConditioned) throw CommandFailure(r.message);
-    std::cout << r.brief_report() << "\n";
+    std::cout << with_cli_flags(r.brief_report()) << "\n";
     std::cout << "in " << fixed(elapsed_s, 2) << " s ("
               << (fd ? "finite-difference" : "exact") << " derivatives)\n";
     print_notes(rec);

@@ -125,7 +125,7 @@ struct OrientCommand {
       outputs.stage_json(json_path, out, cause);
     }
     outputs.commit();
-    std::cout << r.brief_report();
+    std::cout << with_cli_flags(r.brief_report());
     if (r.segments.size() > 1) {
       std::cout << r.segments.size() << " contiguous segments: the filter restarted after each "
                 << "gap; samples inside a gap of any sensor have no row\n";

@@ -153,7 +153,7 @@ nlohmann::json finite_or_null(double v) {
 nlohmann::json warnings_json(const std::vector<tremor::TremorWarning>& warnings) {
   auto out = nlohmann::json::array();
   for (const tremor::TremorWarning& w : warnings) {
-    out.push_back({{"code", w.code}, {"message", w.message}});
+    out.push_back({{"code", w.code}, {"message", with_cli_flags(w.message)}});
   }
   return out;
 }
@@ -284,7 +284,7 @@ struct TremorCommand {
     const TremorAnalysis a = tremor::analyse_tremor(rec, options);
     const double elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cout << rec.provenance.source << "\n" << a.brief_report();
+    std::cout << rec.provenance.source << "\n" << with_cli_flags(a.brief_report());
     print_notes(rec);
     const std::vector<Warning> warnings = plausibility_warnings(rec);
     print_warnings(warnings);
@@ -350,7 +350,7 @@ struct CompareCommand {
       try {
         recordings[i] = in.read();
       } catch (const InputError& e) {
-        errors[i] = std::string("cannot be read: ") + e.what();
+        errors[i] = "cannot be read: " + with_cli_flags(e.what());
       }
     }
     // d_mean, d_std and d_95 depend on the ring width (d_95 is a multiple of it): every session
@@ -366,7 +366,7 @@ struct CompareCommand {
         try {
           analyses[i] = tremor::analyse_tremor(*recordings[i], options);
         } catch (const InputError& e) {
-          errors[i] = std::string("cannot be analysed: ") + e.what();
+          errors[i] = "cannot be analysed: " + with_cli_flags(e.what());
           continue;
         }
         const TremorAnalysis& a = *analyses[i];
@@ -375,7 +375,7 @@ struct CompareCommand {
           for (const tremor::TremorWarning& w : a.warnings) {
             if (w.code == "no_gyroscope" || w.code == "no_cycles" ||
                 w.code == "no_cycle_analysed" || w.code == "no_rest_before_cycle") {
-              errors[i] += "; " + w.message;
+              errors[i] += "; " + with_cli_flags(w.message);
             }
           }
           analyses[i].reset();
@@ -497,7 +497,7 @@ struct CompareCommand {
     auto warnings = nlohmann::json::array();
     for (std::size_t i : analysed) {
       for (const auto& w : analyses[i]->warnings) {
-        warnings.push_back({{"session", names[i]}, {"code", w.code}, {"message", w.message}});
+        warnings.push_back({{"session", names[i]}, {"code", w.code}, {"message", with_cli_flags(w.message)}});
       }
     }
     out["warnings"] = warnings;

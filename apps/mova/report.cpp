@@ -113,6 +113,25 @@ constexpr std::pair<std::string_view, std::string_view> kFlagOfMember[] = {
     {"io::split", "mova split --at-gaps"},
     {"io::analyse_timing", "mova info"},
     {"OrientationOptions::restart_after_gap_s", "--param restart_after_gap_s"},
+    {"OrientationOptions::magnetometer = none", "--no-mag"},
+    {"ReadOptions::accept_linear_acceleration", "mova info and mova stats do"},
+    {"JointDataOptions::threshold_rad_s", "--threshold"},
+    {"IdentificationOptions::basis_functions", "--M"},
+    {"IdentificationOptions::latent_lags", "--latent-lags"},
+    {"IdentificationOptions::basis = none", "--basis none"},
+    {"sysid::simulate(init)", "--init"},
+    {"AccCalibrationOptions::initial_rest empty", "--stationary out"},
+    {"AccCalibrationOptions::initial_rest", "--stationary T0:T1"},
+    {"AccCalibrationOptions::initialise_from_poses = true", "without --from-identity"},
+    {"GaussNewtonOptions::max_iterations", "--max-iterations"},
+    {"TremorOptions::cycle_ranges", "--cycles START:END,…"},
+    {"TremorOptions::hands", "--hand"},
+    {"SpectralOptions::band_high_hz", "--band"},
+    {"calibration::calibrate_accelerometer", "mova calibrate"},
+    {"core::detect_stationary", "mova info"},
+    {"sim::simulate_balance", "mova simulate balance"},
+    {"io::resample", "mova resample"},
+    {"sysid::identify", "mova identify"},
 };
 
 // A CLI11 check: `accept(value)` for a finite number, `requirement` in the message otherwise.
@@ -166,9 +185,9 @@ CLI::Validator non_negative_number() {
 // ---- Plausibility warnings (issue 17) ----
 
 std::string flag_for_option(const std::string& member) {
-  if (member == "ReadOptions::acc_unit") return "--acc-unit";
-  if (member == "ReadOptions::gyr_unit") return "--gyr-unit";
-  if (member == "ReadOptions::mag_unit") return "--mag-unit";
+  for (const auto& [name, flag] : kFlagOfMember) {
+    if (name == member) return std::string(flag);
+  }
   return "";
 }
 
@@ -186,7 +205,7 @@ void print_warnings(const std::vector<Warning>& warnings) {
   if (warnings.empty()) return;
   std::cout << "warnings:\n";
   for (const Warning& w : warnings) {
-    std::cout << "  - [" << w.code << "] " << w.message << cli_fix(w) << "\n";
+    std::cout << "  - [" << w.code << "] " << with_cli_flags(w.message) << cli_fix(w) << "\n";
   }
 }
 
@@ -195,12 +214,15 @@ void add_warnings_json(nlohmann::json& out, const std::vector<Warning>& warnings
   auto list = nlohmann::json::array();
   if (out.contains("warnings")) {
     for (const auto& item : out["warnings"]) {
-      list.push_back(item.is_string() ? nlohmann::json{{"code", plain_code}, {"message", item}}
-                                      : item);
+      list.push_back(item.is_string()
+                         ? nlohmann::json{{"code", plain_code},
+                                          {"message", with_cli_flags(item.get<std::string>())}}
+                         : item);
     }
   }
   for (const Warning& w : warnings) {
     nlohmann::json j = to_json(w);
+    j["message"] = with_cli_flags(w.message);
     const std::string flag = flag_for_option(w.option);
     if (!flag.empty()) j["flag"] = flag;
     list.push_back(j);

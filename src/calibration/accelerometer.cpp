@@ -244,8 +244,8 @@ Location where_in(const Recording& rec, std::string column = {},
 // A gyroscope whose rest noise, rest mean or largest rate no rad/s MEMS gyroscope shows was
 // probably given in deg/s, mrad/s or counts under a rad/s header.
 constexpr const char* kGyroscopeUnitFix =
-    "check the gyroscope's unit (a header suffix _deg_s converts degrees; --gyr-unit overrides "
-    "the header)";
+    "check the gyroscope's unit (a header suffix _deg_s converts degrees; ReadOptions::gyr_unit "
+    "overrides the header)";
 
 void check_gyroscope_unit(const Recording& rec, const AxisStatistics& rest, bool given) {
   const std::string fix = kGyroscopeUnitFix;
@@ -256,8 +256,8 @@ void check_gyroscope_unit(const Recording& rec, const AxisStatistics& rest, bool
              "gyroscope's spread there is "
           << rest.std.maxCoeff() << " rad/s";
       throw InputError(msg.str(), where_in(rec, "gyr", rest.begin),
-                       "give an interval when the sensor lay still (mova info lists the still "
-                       "segments), or leave --stationary out");
+                       "give an interval when the sensor lay still (core::detect_stationary lists the "
+                       "still segments), or leave AccCalibrationOptions::initial_rest empty");
     }
     msg << "the gyroscope's noise at rest is " << rest.std.maxCoeff()
         << " rad/s, where a MEMS gyroscope shows 0.001-0.05 rad/s: it is probably not in rad/s";
@@ -301,7 +301,7 @@ StationarySegment segment_of(const Recording& rec, const TimeSpan& span) {
         << std::max<Eigen::Index>(0, s.end - s.begin) << " samples";
     throw InputError(msg.str(), where_in(rec),
                      "give an interval of at least 10 samples inside the recording, when the sensor lay "
-                     "still (mova info lists the still segments)");
+                     "still (core::detect_stationary lists the still segments)");
   }
   s.begin_s = t(s.begin);
   s.end_s = t(s.end - 1);
@@ -372,8 +372,7 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   if (imu.gyr_unit == GyrUnit::kCounts) {
     throw InputError("the gyroscope is in raw counts", where_in(rec, "gyr"),
                      "the accelerometer calibration needs the gyroscope in rad/s: convert it with "
-                     "its own calibration (e.g. mova calibrate --gyro FILE with a gyroscope in "
-                     "rad/s)");
+                     "its own calibration first");
   }
   require_finite(imu.acc, "the accelerometer", "remove or repair the sample", "acc_");
   require_finite(imu.gyr, "the gyroscope", "remove or repair the sample", "gyr_");
@@ -407,7 +406,7 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   } else {
     throw InputError("no stationary segment: the sensor never lay still for 1 s", where_in(rec),
                      "record the sensor at rest on a table for a few seconds first, then turn it "
-                     "into different orientations (or give the rest with --stationary T0:T1)");
+                     "into different orientations (or give the rest: AccCalibrationOptions::initial_rest)");
   }
   if (result.initial_rest.end >= n - 10) {
     throw InputError("nothing follows the initial rest: the sensor was never turned",
@@ -438,8 +437,8 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   if (!options.initialise_from_poses && counts) {
     throw ConfigError(
         "the start from D = I, b = 0 (Algorithm 1) needs an accelerometer in m/s²; this one "
-        "reports counts. Fix: leave --from-identity out (the ellipsoid fit of the poses starts "
-        "it)");
+        "reports counts. Fix: start from the ellipsoid fit of the poses "
+        "(AccCalibrationOptions::initialise_from_poses = true)");
   }
   if (start.kind == CalibrationStart::kIdentity && counts) {
     throw InputError(
@@ -587,7 +586,7 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
         << (gn.history.empty() ? kNaN : gn.history.back().decrement)
         << ", the mean normalised innovation " << result.mean_normalized_innovation
         << " where 1 is expected). Fix: check that the gyroscope is in rad/s and that the sensor "
-           "lay still in the poses; more iterations (--max-iterations) help only when the cost "
+           "lay still in the poses; more iterations (GaussNewtonOptions::max_iterations) help only when the cost "
            "was still falling steadily.";
     result.status = CalibrationStatus::kNotConverged;
     result.message = msg.str();

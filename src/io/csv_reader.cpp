@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <optional>
 #include <sstream>
 #include <string_view>
@@ -14,6 +15,7 @@
 #include "mova/core/error.hpp"
 #include "mova/core/frames.hpp"
 #include "mova/io/reader.hpp"
+#include "mova/io/timing.hpp"
 #include "text_table.hpp"
 
 namespace mova::io {
@@ -97,17 +99,17 @@ std::string fmt(double value) {
 const Unit* infer_unit(ColumnKind kind, double norm, const std::string& column,
                        const Location& where, const std::string& who,
                        std::vector<std::string>& notes) {
-  const std::string option = kind == ColumnKind::kAcc   ? "--acc-unit m_s2|g|counts"
-                             : kind == ColumnKind::kGyr ? "--gyr-unit rad_s|deg_s|counts"
-                                                        : "--mag-unit uT|nT|gauss|au";
+  const std::string units = kind == ColumnKind::kAcc   ? "m_s2, g or counts"
+                            : kind == ColumnKind::kGyr ? "rad_s, deg_s or counts"
+                                                       : "uT, nT, gauss or au";
   const std::string word(sensor_word(kind));
-  const std::string fix = "state the unit (" + option + ", ReadOptions::" + word +
-                          "_unit), or name the columns with it (--column " +
+  const std::string fix = "state the unit (ReadOptions::" + word + "_unit: " + units +
+                          "), or name the columns with it (ReadOptions::rename: " +
                           column.substr(1, column.find('\'', 1) - 1) + "=" + word + "_x_" +
                           (kind == ColumnKind::kAcc   ? "g"
                            : kind == ColumnKind::kGyr ? "deg_s"
                                                       : "uT") +
-                          ", …; ReadOptions::rename)";
+                          ", …)";
   if (kind == ColumnKind::kGyr) {
     throw InputError("the gyroscope columns (" + column +
                          ", …) have no unit in their names, and rad/s cannot be told from deg/s "
@@ -218,8 +220,8 @@ Layout recognise_layout(detail::Table& table, const std::vector<std::string>& fi
             "file name '" +
                 file_name + "'",
             where(*x),
-            "name the columns (e.g. --column x=acc_x_m_s2 --column y=acc_y_m_s2 --column "
-            "z=acc_z_m_s2, or gyr_x_rad_s …, mag_x_uT …; ReadOptions::rename), or name the "
+            "name the columns (ReadOptions::rename: x=acc_x_m_s2, y=acc_y_m_s2, z=acc_z_m_s2, "
+            "or gyr_x_rad_s …, mag_x_uT …), or name the "
             "file after its sensor (Accelerometer.csv, Gyroscope.csv, Magnetometer.csv)");
       case detail::FileQuantity::kSpecificForce:
         stem = "acc";
@@ -306,8 +308,9 @@ Layout recognise_layout(detail::Table& table, const std::vector<std::string>& fi
               "force that orientation, calibration and tremor analysis need",
           where(c),
           "record the acceleration including gravity (phyphox: \"Acceleration with g\"; Sensor "
-          "Logger: TotalAcceleration, or Accelerometer together with Gravity); 'mova info' and "
-          "'mova stats' read this file as it is (ReadOptions::accept_linear_acceleration)");
+          "Logger: TotalAcceleration, or Accelerometer together with Gravity); the timing and "
+          "noise statistics can read this file as it is "
+          "(ReadOptions::accept_linear_acceleration)");
     }
     linear.push_back(table.names[c]);
   }
@@ -381,6 +384,103 @@ void ReadOptions::validate() const {
     throw ConfigError("ReadOptions::max_cell_bytes must be > 0 (default 1 MiB)");
   }
 }
+
+namespace {
+
+// A multi-rate file (each sensor on lines of its own, read into `all` with NaN on the other
+// lines): each sensor's lines become a stream of its own, with its own gap check, merged onto
+// the densest stream's time stamps as the files of an export are (merge_streams). `rows[s]`
+// lists the lines of sensor s (acc, gyr, mag); empty: every line. Extra columns are kept at the
+// lines of the densest stream.
+Recording merge_sensor_lines(Recording all, const std::array<std::vector<Eigen::Index>, 3>& rows,
+                             const std::vector<std::int64_t>& line_of_row,
+                             const std::string& time_name, const ReadOptions& options) {
+  const std::string& source = all.provenance.source;
+  const ImuSamples& imu = all.imus[0];
+  const Samples3* samples[3] = {&imu.acc, &imu.gyr, &imu.mag};
+  struct Stream {
+    std::size_t sensor;
+    std::vector<Eigen::Index> rows;
+  };
+  std::vector<Stream> streams;
+  for (std::size_t sensor = 0; sensor < 3; ++sensor) {
+    if (samples[sensor]->rows() == 0) continue;
+    std::vector<Eigen::Index> lines = rows[sensor];
+    if (lines.empty()) {
+      lines.resize(static_cast<std::size_t>(all.size()));
+      std::iota(lines.begin(), lines.end(), Eigen::Index{0});
+    }
+    streams.push_back({sensor, std::move(lines)});
+  }
+  // The densest stream is the time base (the accelerometer's among equals).
+  std::stable_sort(streams.begin(), streams.end(),
+                   [](const Stream& a, const Stream& b) { return a.rows.size() > b.rows.size(); });
+  std::vector<Recording> parts;
+  std::string summary = "each sensor has lines of its own (a multi-rate file):";
+  for (const Stream& stream : streams) {
+    const auto m = static_cast<Eigen::Index>(stream.rows.size());
+    const std::string word(sensor_word(static_cast<ColumnKind>(stream.sensor + 2)));
+    Recording part;
+    part.provenance.source = source;
+    part.t_s.resize(m);
+    std::vector<std::int64_t> lines(stream.rows.size());
+    Samples3 values(m, 3);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const Eigen::Index row = stream.rows[static_cast<std::size_t>(i)];
+      part.t_s(i) = all.t_s(row);
+      lines[static_cast<std::size_t>(i)] = line_of_row[static_cast<std::size_t>(row)];
+      values.row(i) = samples[stream.sensor]->row(row);
+    }
+    const double median_dt = detail::check_time_stamps(part.t_s, source, lines,
+                                               time_name + " (" + word + " lines)",
+                                               options.max_gap_periods, options.allow_gaps);
+    part.nominal_rate_hz = 1.0 / median_dt;
+    part.imus.resize(1);
+    ImuSamples& own = part.imus[0];
+    if (stream.sensor == 0) {
+      own.acc = std::move(values);
+      own.acc_unit = imu.acc_unit;
+    } else if (stream.sensor == 1) {
+      own.gyr = std::move(values);
+      own.gyr_unit = imu.gyr_unit;
+    } else {
+      own.mag = std::move(values);
+      own.mag_unit = imu.mag_unit;
+    }
+    summary += (&stream == &streams.front() ? " " : ", ") + word + " on " + std::to_string(m) +
+               " lines (" + number_text(part.nominal_rate_hz) + " Hz)";
+    parts.push_back(std::move(part));
+  }
+  Recording merged = merge_streams(parts, options.max_gap_periods);
+  // The extra columns at the base stream's lines that the merge kept (a contiguous range).
+  const Eigen::VectorXd& base_t = parts.front().t_s;
+  const auto first = static_cast<std::size_t>(
+      std::lower_bound(base_t.data(), base_t.data() + base_t.size(), merged.t_s(0)) -
+      base_t.data());
+  const std::vector<Eigen::Index>& base_rows = streams.front().rows;
+  for (ExtraColumn& column : all.extra) {
+    Eigen::VectorXd kept(merged.size());
+    for (Eigen::Index i = 0; i < merged.size(); ++i) {
+      kept(i) = column.values(base_rows[first + static_cast<std::size_t>(i)]);
+    }
+    column.values = std::move(kept);
+  }
+  merged.extra = std::move(all.extra);
+  merged.provenance.format = all.provenance.format;
+  std::vector<std::string> notes = std::move(all.provenance.notes);
+  notes.push_back(summary + "; each is a stream of its own" +
+                  (merged.extra.empty()
+                       ? std::string()
+                       : std::string(", the extra columns are taken on the ") +
+                             std::string(sensor_word(
+                                 static_cast<ColumnKind>(streams.front().sensor + 2))) +
+                             " lines"));
+  notes.insert(notes.end(), merged.provenance.notes.begin(), merged.provenance.notes.end());
+  merged.provenance.notes = std::move(notes);
+  return merged;
+}
+
+}  // namespace
 
 namespace detail {
 
@@ -574,8 +674,8 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       throw InputError("the file has both accelerometer columns (" + quoted_name(*slot[0][0][0]) +
                            ", …) and CoreMotion's userAcceleration and gravity",
                        header_location(*slot[0][0][0]),
-                       "remove one of them, or rename the accelerometer columns (--column "
-                       "FILE_NAME=new_name, ReadOptions::rename)");
+                       "remove one of them, or rename the accelerometer columns "
+                       "(ReadOptions::rename)");
     }
     n_imus = std::max(n_imus, 1);
   }
@@ -622,11 +722,70 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
           ? "write a number in every time and sensor cell, with '.' as the decimal point (a "
             "decimal comma is read when the separator is ';' or a tab)"
           : "write a number in every time and sensor cell ('.' or ',' as the decimal point)";
-  auto require_numeric = [&](std::size_t column) {
-    if (const auto& bad = table.first_bad[column]) {
-      throw InputError(bad_value(*bad), cell_location(column, bad->row), number_fix);
+  // A non-numeric cell; an empty one too unless `empty_allowed` (a multi-rate file's sensor
+  // columns, whose rows without that sensor's sample are empty).
+  auto require_numeric = [&](std::size_t column, bool empty_allowed = false) {
+    const auto& bad = table.first_bad[column];
+    const auto& empty = table.first_empty[column];
+    if (empty && !empty_allowed && (!bad || empty->row < bad->row)) {
+      throw InputError(bad_value(*empty), cell_location(column, empty->row), number_fix);
     }
+    if (bad) throw InputError(bad_value(*bad), cell_location(column, bad->row), number_fix);
   };
+
+  // ---- sensors with rows of their own (a multi-rate file) ----
+  // A file that logs each sensor at its own rate leaves the other sensors' cells empty on a
+  // row: the rows where a sensor's three cells are filled are its stream, read as an export's
+  // file would be (merge_streams). A row with one or two of the three filled is an error.
+  std::array<std::array<std::vector<Eigen::Index>, 3>, 2> own_rows;  // empty: every row
+  std::optional<std::size_t> first_sparse;  // a column of the first sensor with empty cells
+  for (std::size_t imu = 0; imu < 2; ++imu) {
+    for (std::size_t sensor = 0; sensor < 3; ++sensor) {
+      const auto& axes = slot[imu][sensor];
+      if (!axes[0]) continue;
+      const bool any_empty = std::any_of(axes.begin(), axes.end(), [&](const auto& c) {
+        return table.first_empty[*c].has_value();
+      });
+      if (!any_empty) continue;
+      if (!first_sparse) first_sparse = *axes[0];
+      std::vector<Eigen::Index>& rows = own_rows[imu][sensor];
+      for (Eigen::Index k = 0; k < n; ++k) {
+        int filled = 0;
+        for (const auto& c : axes) {
+          const std::vector<bool>& empty = table.empty[*c];
+          filled += empty.empty() || !empty[static_cast<std::size_t>(k)] ? 1 : 0;
+        }
+        if (filled == 3) rows.push_back(k);
+        if (filled == 1 || filled == 2) {
+          const auto missing = std::find_if(axes.begin(), axes.end(), [&](const auto& c) {
+            return !table.empty[*c].empty() && table.empty[*c][static_cast<std::size_t>(k)];
+          });
+          throw InputError("empty value, while the same sensor's other axes on the line are filled",
+                           cell_location(**missing, k),
+                           "fill in the missing value, or leave all three axes of the sensor empty "
+                           "on a line without a sample of it");
+        }
+      }
+      if (rows.size() < 2) {
+        throw InputError(std::string(sensor_word(static_cast<ColumnKind>(sensor + 2))) +
+                             " has a sample on " + std::to_string(rows.size()) + " of " +
+                             std::to_string(n) + " lines",
+                         cell_location(*axes[0], table.first_empty[*axes[0]]->row),
+                         "a sensor needs at least two samples; remove its columns if it was not "
+                         "recorded");
+      }
+    }
+  }
+  const bool multi_rate = first_sparse.has_value();
+  if (multi_rate && (n_imus == 2 || layout.device_motion || !time_column)) {
+    throw InputError(
+        "empty value: some lines have no sample of this sensor" +
+            std::string(!time_column ? ", and the file has no time column to place them"
+                                     : "; sensors with lines of their own are read in files of "
+                                       "one IMU with accelerometer, gyroscope or magnetometer "
+                                       "columns"),
+        cell_location(*first_sparse, table.first_empty[*first_sparse]->row), number_fix);
+  }
 
   // Time.
   if (time_column) {
@@ -645,9 +804,12 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       if (layout.inferred_time == c) {
         // No unit in the name: phone and IMU rates are 1 Hz–1 kHz, so the median step tells s
         // (< 1), ms (1–1000), µs (10³–10⁶) and ns (≥ 10⁶) apart.
-        std::vector<double> steps(values.size() - 1);
-        for (std::size_t k = 1; k < values.size(); ++k) steps[k - 1] = values[k] - values[k - 1];
-        const double step = median(steps);
+        // Positive steps only: the sensors of a multi-rate file may share a stamp.
+        std::vector<double> steps;
+        for (std::size_t k = 1; k < values.size(); ++k) {
+          if (values[k] > values[k - 1]) steps.push_back(values[k] - values[k - 1]);
+        }
+        const double step = steps.empty() ? 1.0 : median(steps);
         per_second = step < 1.0 ? 1.0 : step < 1e3 ? 1e3 : step < 1e6 ? 1e6 : 1e9;
         unit_words = per_second == 1.0   ? "s"
                      : per_second == 1e3 ? "ms"
@@ -656,7 +818,7 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
         notes.push_back(
             "the time column '" + file_names[c] + "' has no unit in its name: read as " +
             unit_words + ", since its median step is " + number_text(step) + " (" +
-            number_text(per_second / step) + " Hz); name it if that is wrong (--column " +
+            number_text(per_second / step) + " Hz); name it if that is wrong (ReadOptions::rename: " +
             file_names[c] + "=t_s, =timestamp_ms or =timestamp_ns)");
       }
       // Subtract in integers when possible: epoch nanoseconds exceed double's 2^53.
@@ -683,10 +845,13 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
                       ", made relative to the first sample (its stamp " + first_text + " " +
                       unit_words + " is t = 0)");
     }
-    const double median_dt =
-        check_time_stamps(recording.t_s, source, table.line_of_row, file_names[c],
-                          options.max_gap_periods, options.allow_gaps);
-    recording.nominal_rate_hz = 1.0 / median_dt;
+    // A multi-rate file's stamps are checked per sensor stream (below).
+    if (!multi_rate) {
+      const double median_dt =
+          check_time_stamps(recording.t_s, source, table.line_of_row, file_names[c],
+                            options.max_gap_periods, options.allow_gaps);
+      recording.nominal_rate_hz = 1.0 / median_dt;
+    }
     if (options.rate_hz > 0.0 && !options.resample) {
       notes.push_back(
           "the stated rate " + fmt(options.rate_hz) +
@@ -718,7 +883,7 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       if (unit_to_infer[imu][sensor]) {
         const std::array<std::size_t, 3> columns{*slot[imu][sensor][0], *slot[imu][sensor][1],
                                                  *slot[imu][sensor][2]};
-        for (const std::size_t c : columns) require_numeric(c);
+        for (const std::size_t c : columns) require_numeric(c, multi_rate);
         unit = infer_unit(static_cast<ColumnKind>(sensor + 2), median_norm(table, columns),
                           quoted_name(columns[0]), header_location(columns[0]), who, notes);
         // Sensor Logger's AccelerometerUncalibrated.csv is in g only on iOS without "Standardise
@@ -733,12 +898,15 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       Samples3 matrix(n, 3);
       for (std::size_t axis = 0; axis < 3; ++axis) {
         const std::size_t c = *slot[imu][sensor][axis];
-        require_numeric(c);
+        require_numeric(c, multi_rate);
         const std::vector<double>& values = table.values[c];
+        const std::vector<bool>& empty = table.empty[c];
         for (Eigen::Index k = 0; k < n; ++k) {
           const double v = values[static_cast<std::size_t>(k)];
+          // An empty cell of a multi-rate file: no sample of this sensor on the line (NaN).
+          const bool no_sample = !empty.empty() && empty[static_cast<std::size_t>(k)];
           // Not mova::require_finite: the message needs the file line of the cell.
-          if (!std::isfinite(v)) {
+          if (!no_sample && !std::isfinite(v)) {
             throw InputError("non-finite value '" + number_text(v) + "' in a sensor column",
                              cell_location(c, k),
                              "sensor samples must be finite: remove the line, or repair the value");
@@ -821,12 +989,20 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       notes.push_back("column '" + table.names[c] + "' dropped: it holds no numbers");
       continue;
     }
-    if (const auto& bad = table.first_bad[c]) {
+    std::optional<BadCell> bad = table.first_bad[c];
+    // A multi-rate file leaves cells empty on the lines of other sensors: NaN there.
+    const auto& empty = table.first_empty[c];
+    if (empty && !multi_rate && (!bad || empty->row < bad->row)) bad = empty;
+    if (bad) {
       throw InputError(bad_value(*bad), cell_location(c, bad->row),
                        "write a number (or nan) in every cell of a numeric column");
     }
     recording.extra.push_back(
         ExtraColumn{table.names[c], Eigen::Map<const Eigen::VectorXd>(table.values[c].data(), n)});
+  }
+  if (multi_rate) {
+    return merge_sensor_lines(std::move(recording), own_rows[0], table.line_of_row,
+                              file_names[*time_column], options);
   }
   return recording;
 }

@@ -316,8 +316,8 @@ Recording sensor_logger_export(const std::filesystem::path& folder, const ReadOp
           Location{folder.string(), {}, {}, {}, {}},
           "record again with 'Total Acceleration' (Android), 'Gravity' or 'Accelerometer "
           "Uncalibrated' enabled in Sensor Logger: orientation and calibration need the "
-          "acceleration including gravity; 'mova info' and 'mova stats' read the folder as it is "
-          "(ReadOptions::accept_linear_acceleration)");
+          "acceleration including gravity; the timing and noise statistics can read the folder as "
+          "it is (ReadOptions::accept_linear_acceleration)");
     }
     files.push_back(read_sensor_file(*linear, Sensor::kAcc, FileNames::kSensorLogger, options));
     linear_kept = true;

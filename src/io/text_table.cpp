@@ -432,7 +432,9 @@ void read_rows(std::string_view text, Table& table, bool decimal_comma,
   table.values.assign(n_columns, {});
   for (auto& column : table.values) column.reserve(n_lines);
   table.first_bad.assign(n_columns, std::nullopt);
+  table.first_empty.assign(n_columns, std::nullopt);
   table.bad_count.assign(n_columns, 0);
+  table.empty.assign(n_columns, {});
   std::vector<int> integer_slot(n_columns, -1);
   table.ints.assign(integer_columns.size(), {});
   table.ints_exact.assign(integer_columns.size(), true);
@@ -471,7 +473,15 @@ void read_rows(std::string_view text, Table& table, bool decimal_comma,
           bool out_of_range = false;
           if (!parse_double(field, decimal_comma, value, out_of_range)) {
             value = std::numeric_limits<double>::quiet_NaN();
-            if (!table.first_bad[index]) {
+            if (field.empty()) {
+              std::vector<bool>& empty = table.empty[index];
+              if (empty.empty()) {
+                table.first_empty[index] = BadCell{line_number, row, "", false};
+                empty.reserve(n_lines);
+              }
+              empty.resize(static_cast<std::size_t>(row) + 1, false);
+              empty.back() = true;
+            } else if (!table.first_bad[index]) {
               table.first_bad[index] =
                   BadCell{line_number, row, shortened_cell(field), out_of_range};
             }
@@ -496,6 +506,9 @@ void read_rows(std::string_view text, Table& table, bool decimal_comma,
               "'; remove the extra or fill in the missing values");
     }
     table.line_of_row.push_back(line_number);
+  }
+  for (std::vector<bool>& empty : table.empty) {
+    if (!empty.empty()) empty.resize(table.rows(), false);
   }
 }
 

@@ -80,8 +80,11 @@ struct Table {
   std::vector<std::vector<double>> values;      ///< one vector per column (NaN where bad)
   std::vector<std::vector<std::int64_t>> ints;  ///< integer parse of the columns asked for
   std::vector<bool> ints_exact;                 ///< per asked-for column: every cell was an integer
-  std::vector<std::optional<BadCell>> first_bad;  ///< first non-numeric cell per column
-  std::vector<std::int64_t> bad_count;            ///< number of non-numeric cells per column
+  std::vector<std::optional<BadCell>> first_bad;    ///< first non-numeric, non-empty cell
+  std::vector<std::optional<BadCell>> first_empty;  ///< first empty cell per column
+  std::vector<std::int64_t> bad_count;  ///< number of non-numeric cells per column, empty ones too
+  /// Per column, which rows are empty; sized (to the rows) only for a column with an empty cell.
+  std::vector<std::vector<bool>> empty;
   std::vector<std::int64_t> line_of_row;          ///< 1-based file line of each data row
   std::int64_t header_line = 1;                   ///< 1-based line of the header
   [[nodiscard]] std::size_t rows() const { return line_of_row.size(); }
@@ -95,7 +98,7 @@ Table read_header(std::string_view text, const std::string& source, char delimit
 /// Parse the data rows of `text` into `table` (which read_header filled). Columns whose index is
 /// in `integer_columns` are also parsed as 64-bit integers into table.ints (exact for epoch ns).
 /// Ragged rows and cells longer than `max_cell_bytes` throw InputError with the line;
-/// non-numeric cells are recorded in first_bad.
+/// non-numeric cells are NaN, recorded in first_bad (or first_empty and empty when empty).
 void read_rows(std::string_view text, Table& table, bool decimal_comma,
                const std::vector<std::size_t>& integer_columns, std::size_t max_cell_bytes);
 

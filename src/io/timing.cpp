@@ -330,7 +330,7 @@ double default_resample_rate_hz(const Recording& recording) {
 
 Recording resample(const Recording& recording, double rate_hz) {
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) {
-    throw ConfigError("the resampling rate (--rate) must be finite and > 0 Hz, got " +
+    throw ConfigError("the resampling rate (ReadOptions::rate_hz) must be finite and > 0 Hz, got " +
                       number(rate_hz));
   }
   require_time_stamps(recording);
@@ -362,7 +362,7 @@ Recording resample(const Recording& recording, double rate_hz) {
   if (!(count >= 2.0)) {
     throw ConfigError("resampling at " + number(rate_hz) + " Hz over the recording's span of " +
                       number(span) + " s gives " + number(count) +
-                      " sample; at least 2 are needed. Fix: choose a rate (--rate) above " +
+                      " sample; at least 2 are needed. Fix: choose a rate (ReadOptions::rate_hz) above " +
                       number(1.0 / span) + " Hz");
   }
   if (count > limit) {
@@ -370,7 +370,7 @@ Recording resample(const Recording& recording, double rate_hz) {
                       number(span) + " s gives " + number(count) + " samples, more than the " +
                       number(limit) + " allowed (the larger of 1e6 and " + number(kMaxUpsampling) +
                       " × the " + std::to_string(n_in) + " samples read, at most " +
-                      number(kMaxResampledSamples) + "). Fix: choose a rate (--rate) of at most " +
+                      number(kMaxResampledSamples) + "). Fix: choose a rate (ReadOptions::rate_hz) of at most " +
                       number(std::floor(limit / span)) + " Hz");
   }
   const auto n = static_cast<Eigen::Index>(count);
@@ -472,16 +472,28 @@ Recording merge_streams(const std::vector<Recording>& parts, double gap_periods)
   while (first < base.size() && base.t_s(first) < lo) ++first;
   Eigen::Index last = base.size() - 1;
   while (last >= 0 && base.t_s(last) > hi) --last;
-  const std::string folder = std::filesystem::path(base.provenance.source).parent_path().string();
+  // The streams of one multi-rate file are named by their sensor, the files of an export by
+  // their names.
+  const bool one_file = std::all_of(parts.begin(), parts.end(), [&](const Recording& part) {
+    return part.provenance.source == base.provenance.source;
+  });
+  const std::string source =
+      one_file ? base.provenance.source
+               : std::filesystem::path(base.provenance.source).parent_path().string();
   if (last - first + 1 < 2) {
-    throw InputError("the sensor files do not overlap in time", Location{folder, {}, {}, {}, {}},
-                     "export all sensors from the same recording session");
+    throw InputError(one_file ? "the sensors of the file do not overlap in time"
+                              : "the sensor files do not overlap in time",
+                     Location{source, {}, {}, {}, {}},
+                     "record all sensors in the same session");
   }
   auto file_name = [](const Recording& r) {
     return std::filesystem::path(r.provenance.source).filename().string();
   };
+  auto label = [&](const Part& part) {
+    return one_file ? part.sensor : file_name(*part.recording);
+  };
   Recording out;
-  out.provenance.source = folder;
+  out.provenance.source = source;
   out.t_s = base.t_s.segment(first, last - first + 1);
   out.imus.resize(1);
   ImuSamples& imu = out.imus[0];
@@ -512,12 +524,11 @@ Recording merge_streams(const std::vector<Recording>& parts, double gap_periods)
       imu.mag_unit = units.mag_unit;
     }
     for (const std::string& note : from.provenance.notes) {
-      out.provenance.notes.push_back(file_name(from) + ": " + note);
+      out.provenance.notes.push_back(label(part) + ": " + note);
     }
     if (&part != &named.front()) {
-      out.provenance.notes.push_back(file_name(from) +
-                                     " interpolated linearly onto the time stamps of " +
-                                     file_name(base) + " (never across a gap of its own)");
+      out.provenance.notes.push_back(label(part) + " interpolated linearly onto the time stamps of " +
+                                     label(named.front()) + " (never across a gap of its own)");
     }
     out.streams.push_back(SensorStream{part.sensor, file_name(from), from.t_s});
   }

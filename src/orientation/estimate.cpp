@@ -100,18 +100,19 @@ void check_input(const Recording& rec, const ImuSamples& imu, MagnetometerUse ma
                                  "recording has no ") +
                          (imu.has_gyr() ? "accelerometer" : "gyroscope"),
                      in_file(rec),
-                     "name the columns with --column (e.g. --column gyr_x=GyroX) or record both");
+                     "name the columns (ReadOptions::rename, e.g. GyroX=gyr_x_rad_s) or record both");
   }
   if (imu.acc_unit == AccUnit::kCounts || imu.gyr_unit == GyrUnit::kCounts) {
     throw InputError("orientation needs acc in m/s^2 and gyr in rad/s, not raw counts",
                      in_file(rec),
-                     "calibrate first (mova calibrate, Paper I) or state the unit with "
-                     "--acc-unit/--gyr-unit");
+                     "calibrate first (calibration::calibrate_accelerometer, Paper I) or state the "
+                     "unit (ReadOptions::acc_unit, ReadOptions::gyr_unit)");
   }
   require_finite(imu.gyr, "the gyroscope", "remove or repair the sample", "gyr_");
   require_finite(imu.acc, "the accelerometer", "remove or repair the sample", "acc_");
   if (imu.has_mag() && magnetometer != MagnetometerUse::kNone) {
-    require_finite(imu.mag, "the magnetometer", "remove or repair the sample, or use --no-mag",
+    require_finite(imu.mag, "the magnetometer", "remove or repair the sample, or leave the magnetometer out "
+                   "(OrientationOptions::magnetometer = none)",
                    "mag_");
   }
   require_increasing(rec.t_s, "the sample times", "sort the file by time, or drop duplicates",
@@ -182,7 +183,7 @@ void initialise(const Recording& rec, const ImuSamples& imu, Prepared& p, Orient
                          " m/s^2 at the start, far from |g| = " + fixed(o.gravity_m_s2, 3) +
                          ": the vertical cannot be found",
                      {rec.provenance.source, std::nullopt, std::nullopt, "acc", begin},
-                     "check the accelerometer unit (--acc-unit) and that the sensor is not in "
+                     "check the accelerometer unit (ReadOptions::acc_unit) and that the sensor is not in "
                      "free fall at the start");
   }
   // The field: the mean of the non-zero samples (a magnetometer that starts late reads 0).

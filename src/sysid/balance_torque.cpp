@@ -21,7 +21,7 @@ BalanceTorqueResult estimate_balance_torque(const Recording& rec,
         "torque estimation needs two IMUs (acc1_*, gyr1_* on the legs and acc2_*, "
         "gyr2_* on the trunk); the recording has " +
             std::to_string(rec.imus.size()),
-        where, "record one IMU per segment (mova simulate balance writes such a file)");
+        where, "record one IMU per segment (as sim::simulate_balance does)");
   }
   const ExtraColumn* d1 = rec.find_extra("d1_Nm");
   const ExtraColumn* d2 = rec.find_extra("d2_Nm");
@@ -40,7 +40,7 @@ BalanceTorqueResult estimate_balance_torque(const Recording& rec,
     throw InputError("the time stamps are not regular (steps " + std::to_string(timing.min_dt_s) +
                          " to " + std::to_string(timing.max_dt_s) +
                          " s): the discrete model (7.13) needs one sample period",
-                     where, "resample first: mova resample REC --rate HZ -o OUT.csv");
+                     where, "resample first (io::resample)");
   }
   const double Ts = timing.median_dt_s;
   const double rate = 1.0 / Ts;

@@ -69,13 +69,13 @@ void IdentificationOptions::validate() const {
   orders.validate();
   lava.validate();
   detail::require(latent_lags >= 1, "the latent lags must be >= 1" + detail::got(latent_lags) +
-                                        ". Fix: use --latent-lags 1 or more");
+                                        ". Fix: use 1 or more (IdentificationOptions::latent_lags)");
   detail::require(domain_scale >= 1.0 && std::isfinite(domain_scale),
                   "the basis domain scale must be >= 1 (the box must cover the training data)" +
                       detail::got(domain_scale) + ". Fix: use 1.2 to 1.5");
   if (basis != BasisKind::kNone)
     detail::require(basis_functions >= 1, "the basis needs M >= 1 functions per variable" +
-                                              detail::got(basis_functions) + ". Fix: use --M 3");
+                                              detail::got(basis_functions) + ". Fix: use 3 (IdentificationOptions::basis_functions)");
 }
 
 Index IdentifiedModel::nonzero() const { return (z.array() != 0.0).count(); }
@@ -145,7 +145,7 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
   if (options.basis != BasisKind::kNone && dim == 0)
     throw ConfigError(
         "the latent part has no variables (na = 0 and nb = 0). Fix: use nb >= 1 "
-        "or --basis none");
+        "or no basis (IdentificationOptions::basis = none)");
 
   Index total = 0;
   for (const IdentificationData& d : training) total += d.output.rows() - lag;
@@ -231,7 +231,8 @@ void check_response_data(const IdentifiedModel& model, const Eigen::Ref<const Ma
   const Index lag = model.max_lag();
   detail::require(init >= lag, "the simulation needs at least " + std::to_string(lag) +
                                    " initial samples for the model's orders" + detail::got(init) +
-                                   ". Fix: use --init " + std::to_string(std::max<Index>(lag, 50)));
+                                   ". Fix: start after " + std::to_string(std::max<Index>(lag, 50)) +
+                                   " samples (sysid::simulate(init))");
   if (input.cols() != model.inputs || output.cols() != model.outputs)
     throw InputError("the data have " + std::to_string(input.cols()) + " inputs and " +
                          std::to_string(output.cols()) + " outputs, the model " +
@@ -244,7 +245,7 @@ void check_response_data(const IdentifiedModel& model, const Eigen::Ref<const Ma
   if (output.rows() <= init)
     throw InputError("the data have " + std::to_string(output.rows()) +
                          " samples, not more than the " + std::to_string(init) + " initial ones",
-                     {}, "use a longer record or a smaller --init");
+                     {}, "use a longer record or fewer initial samples (sysid::simulate(init))");
   require_finite(input, "input", model.input_names, {}, 0);
   require_finite(output, "output", model.output_names, {}, 0);
 }
@@ -335,19 +336,19 @@ template <typename T>
 T field(const nlohmann::json& j, const char* key, const char* where) {
   if (!j.is_object() || !j.contains(key))
     throw ConfigError(std::string("the model file has no \"") + key + "\" in " + where +
-                      ". Fix: use a model written by mova identify");
+                      ". Fix: use a model written by sysid::identify");
   if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
     const nlohmann::json& value = j.at(key);
     if (!value.is_number_integer() || value.get<double>() < -1e9 || value.get<double>() > 1e9)
       throw ConfigError(std::string("the model file's \"") + key + "\" in " + where +
                         " must be a whole number (got " + value.dump() +
-                        "). Fix: use a model written by mova identify");
+                        "). Fix: use a model written by sysid::identify");
   }
   try {
     return j.at(key).get<T>();
   } catch (const nlohmann::json::exception&) {
     throw ConfigError(std::string("the model file's \"") + key + "\" in " + where +
-                      " has the wrong type. Fix: use a model written by mova identify");
+                      " has the wrong type. Fix: use a model written by sysid::identify");
   }
 }
 
@@ -357,14 +358,14 @@ MatrixXd matrix_field(const nlohmann::json& j, const char* key, Index rows, Inde
   if (static_cast<Index>(values.size()) != rows && !(empty_ok && values.empty()))
     throw ConfigError(std::string("the model's \"") + key + "\" has " +
                       std::to_string(values.size()) + " rows, its config implies " +
-                      std::to_string(rows) + ". Fix: use a model written by mova identify");
+                      std::to_string(rows) + ". Fix: use a model written by sysid::identify");
   MatrixXd m(rows, cols);
   for (Index r = 0; r < static_cast<Index>(values.size()); ++r) {
     if (static_cast<Index>(values[r].size()) != cols)
       throw ConfigError(std::string("row ") + std::to_string(r + 1) + " of the model's \"" + key +
                         "\" has " + std::to_string(values[r].size()) + " entries, its config " +
                         "implies " + std::to_string(cols) +
-                        ". Fix: use a model written by mova identify");
+                        ". Fix: use a model written by sysid::identify");
     for (Index c = 0; c < cols; ++c) m(r, c) = values[r][c];
   }
   if (!m.allFinite())
@@ -440,11 +441,11 @@ IdentifiedModel model_from_json(const nlohmann::json& j) {
   detail::require(m.inputs >= 0 && m.outputs >= 1 && m.inputs <= 10000 && m.outputs <= 10000,
                   "the model's config needs 0 <= n_inputs <= 10000 and 1 <= n_outputs <= 10000. "
                   "Fix: use a model "
-                  "written by mova identify");
+                  "written by sysid::identify");
   // As identify() requires: x(t - nk - j) has no row to index in a record without inputs.
   detail::require(m.inputs >= 1 || o.orders.nb == 0,
                   "the model's config has nb = " + std::to_string(o.orders.nb) +
-                      " and no inputs (n_inputs 0). Fix: use a model written by mova identify");
+                      " and no inputs (n_inputs 0). Fix: use a model written by sysid::identify");
   m.input_names = field<std::vector<std::string>>(config, "inputs", "config");
   m.output_names = field<std::vector<std::string>>(config, "outputs", "config");
   m.theta = matrix_field(j, "Theta", m.outputs, o.orders.size(m.inputs, m.outputs));
@@ -457,7 +458,7 @@ IdentifiedModel model_from_json(const nlohmann::json& j) {
         static_cast<Index>(centre.size()) == dim && static_cast<Index>(half.size()) == dim,
         "the model's basis has " + std::to_string(centre.size()) +
             " variables, its config implies " + std::to_string(dim) +
-            ". Fix: use a model written by mova identify");
+            ". Fix: use a model written by sysid::identify");
     m.basis =
         LatentBasis(o.basis, o.basis_functions, Eigen::Map<const VectorXd>(centre.data(), dim),
                     Eigen::Map<const VectorXd>(half.data(), dim));

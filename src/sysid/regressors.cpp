@@ -120,7 +120,8 @@ LatentBasis::LatentBasis(BasisKind kind, int functions, Eigen::VectorXd centre,
           std::to_string(centre_.size()) + " = " + detail::number(size) +
           " functions, and its Gram matrix " + detail::number(size * size * 8e-9) +
           " GB (at most " + std::to_string(kMaxBasisSize) +
-          " functions, 0.8 GB). Fix: reduce M (--M) or the latent lags (--latent-lags)");
+          " functions, 0.8 GB). Fix: reduce M (IdentificationOptions::basis_functions) or the latent "
+          "lags (IdentificationOptions::latent_lags)");
   size_ = static_cast<Index>(size);
 }
 

@@ -109,7 +109,7 @@ Quaternions orientation_from_first_rest(const Recording& rec, const OrientationO
             format("%.1f s", options.stationary.min_duration_s) + " still) finds none before it",
         Location{rec.provenance.source, {}, {}, {}, {}},
         "start the recording with the phone lying still on the table for about 2 s, or begin "
-        "the first --cycles range earlier");
+        "the first of the cycles given (TremorOptions::cycle_ranges) earlier");
   }
   Recording cropped = rec;
   const Eigen::Index b = rest->begin;

@@ -206,7 +206,7 @@ CycleSegmentation find_movement_cycles(const Recording& rec, const CycleOptions&
                      "the task starts and ends with the phone lying still on the table (at "
                      "least " +
                          seconds(options.stationary.min_duration_s) +
-                         "); record that, or give the cycles as --cycles START:END,…");
+                         "); record that, or give the cycles (TremorOptions::cycle_ranges)");
   }
   if (rests.front().begin > 0 && t(rests.front().begin) - t(0) >= options.min_cycle_s) {
     out.warnings.push_back("the recording starts while the phone moves (until " +
@@ -237,7 +237,7 @@ CycleSegmentation find_movement_cycles(const Recording& rec, const CycleOptions&
       out.warnings.push_back("cycle " + std::to_string(number) + " (" + seconds(c.start_s) + "-" +
                              seconds(c.end_s) + ") lasts " + seconds(moving_s) +
                              ", longer than one lift to the ear: check it is one cycle, or give "
-                             "the cycles as --cycles");
+                             "the cycles (TremorOptions::cycle_ranges)");
     }
     out.cycles.push_back(c);
   }
@@ -253,7 +253,7 @@ CycleSegmentation find_movement_cycles(const Recording& rec, const CycleOptions&
                          " that starts and ends at rest",
                      Location{},
                      "each cycle must start and end with the phone lying still on the table; "
-                     "or give the cycles as --cycles START:END,…");
+                     "or give the cycles (TremorOptions::cycle_ranges)");
   }
   return out;
 }
@@ -309,7 +309,8 @@ CycleSegmentation cycles_from_ranges(const Recording& rec, const std::vector<Tim
     out.cycles.push_back(c);
   }
   if (out.cycles.empty()) {
-    throw InputError("no cycle ranges were given", Location{}, "give --cycles auto or START:END,…");
+    throw InputError("no cycle ranges were given", Location{}, "give at least one range (TremorOptions::cycle_ranges), or none to find "
+                     "the cycles at the rests");
   }
   return out;
 }
@@ -327,8 +328,8 @@ void assign_hands(std::vector<MovementCycle>& cycles, const std::vector<Hand>& h
         "found " + std::to_string(n) + " cycles (" + list.str() + ") but the hand order names " +
             std::to_string(h) + " hands: the cycles cannot be split into equal blocks",
         Location{},
-        "give one hand per cycle (" + std::to_string(n) + " comma-separated, e.g. --hand " +
-            example_per_cycle(n) + ") or choose the cycles with --cycles START:END,…");
+        "give one hand per cycle (" + std::to_string(n) + " in TremorOptions::hands, e.g. " +
+            example_per_cycle(n) + ") or choose the cycles (TremorOptions::cycle_ranges)");
   }
   const std::size_t block = n / h;
   for (std::size_t i = 0; i < n; ++i) cycles[i].hand = hands[i / block];

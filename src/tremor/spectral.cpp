@@ -46,7 +46,8 @@ SpectralResult tremor_spectra(const ImuSamples& imu, double rate_hz,
   if (options.band_high_hz > 0.5 * rate_hz) {
     throw ConfigError("the tremor band ends at " + std::to_string(options.band_high_hz) +
                       " Hz, above the Nyquist frequency " + std::to_string(0.5 * rate_hz) +
-                      " Hz of this recording. Fix: lower the band's upper edge (--band)");
+                      " Hz of this recording. Fix: lower the band's upper edge "
+                      "(SpectralOptions::band_high_hz)");
   }
   if (!imu.has_acc()) {
     throw InputError("the recording has no accelerometer", Location{},
@@ -55,7 +56,7 @@ SpectralResult tremor_spectra(const ImuSamples& imu, double rate_hz,
   if (imu.acc_unit != AccUnit::kMetersPerSecond2 ||
       (imu.has_gyr() && imu.gyr_unit != GyrUnit::kRadPerSecond)) {
     throw InputError("the accelerometer or gyroscope is in raw counts", Location{},
-                     "calibrate the sensor first (mova calibrate) or give the columns in SI units "
+                     "calibrate the sensor first (calibration::calibrate_accelerometer) or give the columns in SI units "
                      "(acc in m/s^2, gyr in rad/s): the tremor power is reported in SI units");
   }
 

@@ -152,8 +152,8 @@ TremorSignal tremor_signal(const Eigen::VectorXd& t_s, const Samples3& acc_s,
             "frequency, " +
             number(options.lowest_tremor_frequency_hz) + " Hz)",
         Location{},
-        "give a cycle that covers the whole lift to the ear and back (--cycles "
-        "START:END), with the phone at rest at both ends");
+        "give a cycle that covers the whole lift to the ear and back "
+        "(TremorOptions::cycle_ranges), with the phone at rest at both ends");
   }
 
   // (8.4): R̂ᵀ of the thesis (R^{SG} = navigation → sensor) transposed is R(q_ns) here.

@@ -4,10 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "cli_support.hpp"
+#include "io/io_test_support.hpp"
 #include "io/sensor_logger_fixture.hpp"
 #include "mova/io/reader.hpp"
+#include "mova/io/writer.hpp"
 #include "mova/sim/scenarios.hpp"
 
 namespace mova::test {
@@ -100,6 +105,65 @@ TEST(CliGaps, OrientRefusesAGyroscopeGapAndWithAllowGapsRestartsAfterIt) {
              w["message"].get<std::string>().find("restarted after a gap") != std::string::npos;
   }
   EXPECT_TRUE(warned) << out["warnings"];
+}
+
+// The same recording as one ordinary CSV and as a multi-rate file: acc and gyr on lines of their
+// own (sharing stamps), mag at a fifth of the rate on lines of its own.
+void write_multi_rate(const std::filesystem::path& path, const Recording& rec) {
+  std::string text = "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,"
+                     "mag_x_uT,mag_y_uT,mag_z_uT\n";
+  char line[256];
+  const ImuSamples& imu = rec.imu();
+  for (Eigen::Index k = 0; k < rec.size(); ++k) {
+    const double t = rec.t_s(k);
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,,,,,,\n", t, imu.acc(k, 0),
+                  imu.acc(k, 1), imu.acc(k, 2));
+    text += line;
+    std::snprintf(line, sizeof line, "%.17g,,,,%.17g,%.17g,%.17g,,,\n", t, imu.gyr(k, 0),
+                  imu.gyr(k, 1), imu.gyr(k, 2));
+    text += line;
+    if (k % 5 == 0) {
+      std::snprintf(line, sizeof line, "%.17g,,,,,,,%.17g,%.17g,%.17g\n", t, imu.mag(k, 0),
+                    imu.mag(k, 1), imu.mag(k, 2));
+      text += line;
+    }
+  }
+  write_text(path, text);
+}
+
+TEST(CliGaps, AMultiRateFileIsReadAsOneStreamPerSensor) {
+  TempDir dir;
+  const sim::SimulatedRecording sim = sim::simulate_scenario("rotations");
+  io::write_recording_csv(dir / "single.csv", sim.recording);
+  write_multi_rate(dir / "events.csv", sim.recording);
+
+  const CliRun info = mova("info " + quoted(dir / "events.csv"), dir);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("mag (events.csv): "), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find(" 20 Hz, regular, no gaps"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("each sensor has lines of its own"), std::string::npos) << info.out;
+
+  // The orientation from the multi-rate file (its magnetometer at 20 Hz, interpolated) matches
+  // the one from every sample of the same recording.
+  for (const char* name : {"single", "events"}) {
+    const CliRun orient = mova("orient " + quoted(dir / (std::string(name) + ".csv")) + " -o " +
+                                   quoted(dir / (std::string(name) + "_q.csv")),
+                               dir);
+    ASSERT_EQ(orient.exit_code, 0) << orient.err;
+  }
+  const Recording single = io::read_recording(dir / "single_q.csv");
+  const Recording events = io::read_recording(dir / "events_q.csv");
+  ASSERT_GE(events.size(), single.size() - 5);
+  double worst_deg = 0.0;
+  for (Eigen::Index k = 0; k < events.size(); ++k) {
+    ASSERT_NEAR(events.t_s(k), single.t_s(k), 1e-9);
+    double dot = 0.0;
+    for (const char* q : {"qw", "qx", "qy", "qz"}) {
+      dot += events.find_extra(q)->values(k) * single.find_extra(q)->values(k);
+    }
+    worst_deg = std::max(worst_deg, 2.0 * std::acos(std::min(1.0, std::abs(dot))) * 180.0 / M_PI);
+  }
+  EXPECT_LT(worst_deg, 1.0);
 }
 
 TEST(CliGaps, CropAroundTheGapsOrSplitAtThem) {

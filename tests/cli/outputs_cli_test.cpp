@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -274,6 +275,29 @@ TEST(CliMessages, LibraryMessagesNameTheCliFlags) {
   EXPECT_NE(run.err.find("(--column)"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("(--rate)"), std::string::npos) << run.err;
   EXPECT_EQ(run.err.find("ReadOptions::"), std::string::npos) << run.err;
+}
+
+// The same for messages of the orientation and tremor areas (their members, mapped by
+// kFlagOfMember in apps/mova/report.cpp).
+TEST(CliMessages, OrientationAndTremorMessagesNameTheCliFlags) {
+  const test::TempDir dir;
+  const fs::path rec = dir / "acc_only.csv";
+  std::string text = "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2\n";
+  for (int k = 0; k < 400; ++k) {
+    text += std::to_string(k / 50.0) + ",0.01," + std::to_string(0.02 * std::sin(k)) + ",9.81\n";
+  }
+  write_text(rec, text);
+  const CliRun orient = mova("orient " + quoted(rec) + " -o " + quoted(dir / "q.csv"), dir);
+  EXPECT_EQ(orient.exit_code, 2);
+  EXPECT_NE(orient.err.find("(--column, e.g. GyroX=gyr_x_rad_s)"), std::string::npos)
+      << orient.err;
+  EXPECT_EQ(orient.err.find("Options::"), std::string::npos) << orient.err;
+
+  const CliRun tremor = mova("tremor " + quoted(rec) + " --band 3:40", dir);
+  EXPECT_EQ(tremor.exit_code, 2);
+  EXPECT_NE(tremor.err.find("above the Nyquist frequency"), std::string::npos) << tremor.err;
+  EXPECT_NE(tremor.err.find("(--band)"), std::string::npos) << tremor.err;
+  EXPECT_EQ(tremor.err.find("Options::"), std::string::npos) << tremor.err;
 }
 
 }  // namespace

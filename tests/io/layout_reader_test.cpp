@@ -137,8 +137,11 @@ TEST(LayoutReader, Mpu6050GyroscopeWithoutUnitNamesTheColumnAndTheFix) {
       test::input_error_message([&] { static_cast<void>(read_recording(path)); }, &where);
   EXPECT_EQ(where.column_name, "GyroX") << message;
   EXPECT_NE(message.find("'GyroX'"), std::string::npos) << message;
-  EXPECT_NE(message.find("--gyr-unit"), std::string::npos) << message;
-  EXPECT_NE(message.find("--column GyroX=gyr_x_deg_s"), std::string::npos) << message;
+  // The library names the options by member; each front-end maps them to its own names.
+  EXPECT_NE(message.find("ReadOptions::gyr_unit: rad_s, deg_s or counts"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("ReadOptions::rename: GyroX=gyr_x_deg_s"), std::string::npos) << message;
+  EXPECT_EQ(message.find("--"), std::string::npos) << message;
 
   ReadOptions stated;
   stated.gyr_unit = "deg_s";
@@ -156,7 +159,7 @@ TEST(LayoutReader, Mpu6050GyroscopeWithoutUnitNamesTheColumnAndTheFix) {
   const std::string counts = test::input_error_message(
       [&] { static_cast<void>(read_recording(dir / "raw.csv")); }, &where);
   EXPECT_EQ(where.column_name, "AccX") << counts;
-  EXPECT_NE(counts.find("--acc-unit"), std::string::npos) << counts;
+  EXPECT_NE(counts.find("ReadOptions::acc_unit"), std::string::npos) << counts;
   EXPECT_NE(counts.find("fits no unit"), std::string::npos) << counts;
 }
 
@@ -178,7 +181,7 @@ TEST(LayoutReader, PerSensorFileTimestampsXyzNamedByItsFile) {
   const std::string message = test::input_error_message(
       [&] { static_cast<void>(read_recording(dir / "data.csv")); }, &where);
   EXPECT_EQ(where.column_name, "x") << message;
-  EXPECT_NE(message.find("--column x=acc_x_m_s2"), std::string::npos) << message;
+  EXPECT_NE(message.find("ReadOptions::rename: x=acc_x_m_s2"), std::string::npos) << message;
 }
 
 TEST(LayoutReader, SensorLoggerFilesReadOneByOne) {

@@ -85,7 +85,8 @@ struct Recording {
   std::vector<ImuSamples> imus;    ///< one entry per sensor; `acc1_…` is imus[0]
   std::vector<ExtraColumn> extra;  ///< further numeric columns, in file order
   /// The sensor streams merged onto t_s, each with its own time stamps (phone exports, one file
-  /// per sensor). Empty when every sensor was sampled at t_s (one CSV file).
+  /// per sensor, or each sensor of a multi-rate file). Empty when every sensor was sampled at
+  /// t_s (one CSV file whose lines all hold every sensor).
   std::vector<SensorStream> streams;
   double nominal_rate_hz = 0.0;    ///< stated rate, or the median rate of the time stamps
   bool resampled = false;          ///< true when the samples were interpolated onto a grid

@@ -142,7 +142,9 @@ void require_no_gaps(const Recording& recording, double gap_periods = TimingOpti
 ///        only its acc, gyr or mag) onto the time stamps of the first: the span all of them
 ///        cover is kept, each other sensor is interpolated linearly between its own samples and
 ///        is NaN inside its own gaps (never interpolated across one). Recording::streams keeps
-///        each part's own time stamps. Notes of the parts are kept, prefixed with their file.
+///        each part's own time stamps. Notes of the parts are kept, prefixed with their file
+///        (with their sensor when all parts come from one file: the streams of a multi-rate
+///        file; the result's source is then that file, otherwise the parts' folder).
 /// @param parts at least one; each with strictly increasing time stamps
 /// @param gap_periods [median periods of each part] what counts as a gap
 /// @throws mova::InputError when the parts do not overlap in time
