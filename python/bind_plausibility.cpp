@@ -58,6 +58,7 @@ void bind_plausibility(py::module_& m) {
         d["verdict"] = verdict_name(c.verdict);
         d["scale"] = c.scale;
         d["intervals"] = c.intervals;
+        d["field_intervals"] = c.field_intervals;
         d["total_rotation_deg"] = c.total_rotation_deg;
         d["residual_deg"] = c.residual_deg;
         d["residual_unscaled_deg"] = c.residual_unscaled_deg;
@@ -65,9 +66,11 @@ void bind_plausibility(py::module_& m) {
         return d;
       },
       py::arg("recording"), py::arg("imu") = 0,
-      "Whether the gyroscope's unit agrees with the gravity turns the accelerometer shows: "
-      "verdict, scale (the factor the stored gyroscope needs; ~57.3 for rad/s read as deg/s), "
-      "intervals, total_rotation_deg, residual_deg, residual_unscaled_deg, reason.");
+      "Whether the gyroscope's unit agrees with the turns the accelerometer (gravity) and an "
+      "undisturbed magnetometer (the field) show: verdict, scale (the factor the stored "
+      "gyroscope needs; ~57.3 for rad/s read as deg/s), intervals, field_intervals (those the "
+      "magnetometer constrained too), total_rotation_deg, residual_deg, residual_unscaled_deg, "
+      "reason.");
 }
 
 }  // namespace mova::python
