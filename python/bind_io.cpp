@@ -208,7 +208,8 @@ std::string with_python_names(std::string message) {
     }
   }
   static const std::regex option(R"(\b[A-Z][A-Za-z]*Options::([a-z_0-9]+))");
-  static const std::regex function(R"(\b(?:io|core|calibration|orientation|joint|sim|sysid|tremor)::([a-z_0-9]+))");
+  static const std::regex function(
+      R"(\b(?:io|core|calibration|orientation|joint|sim|sysid|tremor)::([a-z_0-9]+))");
   return std::regex_replace(std::regex_replace(message, option, "$1"), function, "mova.$1");
 }
 

@@ -497,7 +497,8 @@ struct CompareCommand {
     auto warnings = nlohmann::json::array();
     for (std::size_t i : analysed) {
       for (const auto& w : analyses[i]->warnings) {
-        warnings.push_back({{"session", names[i]}, {"code", w.code}, {"message", with_cli_flags(w.message)}});
+        warnings.push_back(
+            {{"session", names[i]}, {"code", w.code}, {"message", with_cli_flags(w.message)}});
       }
     }
     out["warnings"] = warnings;

@@ -255,9 +255,10 @@ void check_gyroscope_unit(const Recording& rec, const AxisStatistics& rest, bool
       msg << "the sensor was not at rest in the interval given for the initial rest: the "
              "gyroscope's spread there is "
           << rest.std.maxCoeff() << " rad/s";
-      throw InputError(msg.str(), where_in(rec, "gyr", rest.begin),
-                       "give an interval when the sensor lay still (core::detect_stationary lists the "
-                       "still segments), or leave AccCalibrationOptions::initial_rest empty");
+      throw InputError(
+          msg.str(), where_in(rec, "gyr", rest.begin),
+          "give an interval when the sensor lay still (core::detect_stationary lists the "
+          "still segments), or leave AccCalibrationOptions::initial_rest empty");
     }
     msg << "the gyroscope's noise at rest is " << rest.std.maxCoeff()
         << " rad/s, where a MEMS gyroscope shows 0.001-0.05 rad/s: it is probably not in rad/s";
@@ -299,9 +300,10 @@ StationarySegment segment_of(const Recording& rec, const TimeSpan& span) {
     std::ostringstream msg;
     msg << "the initial rest " << span.begin_s << ":" << span.end_s << " s holds "
         << std::max<Eigen::Index>(0, s.end - s.begin) << " samples";
-    throw InputError(msg.str(), where_in(rec),
-                     "give an interval of at least 10 samples inside the recording, when the sensor lay "
-                     "still (core::detect_stationary lists the still segments)");
+    throw InputError(
+        msg.str(), where_in(rec),
+        "give an interval of at least 10 samples inside the recording, when the sensor lay "
+        "still (core::detect_stationary lists the still segments)");
   }
   s.begin_s = t(s.begin);
   s.end_s = t(s.end - 1);
@@ -404,9 +406,10 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   } else if (!segments.empty()) {
     result.initial_rest = segments.front();
   } else {
-    throw InputError("no stationary segment: the sensor never lay still for 1 s", where_in(rec),
-                     "record the sensor at rest on a table for a few seconds first, then turn it "
-                     "into different orientations (or give the rest: AccCalibrationOptions::initial_rest)");
+    throw InputError(
+        "no stationary segment: the sensor never lay still for 1 s", where_in(rec),
+        "record the sensor at rest on a table for a few seconds first, then turn it "
+        "into different orientations (or give the rest: AccCalibrationOptions::initial_rest)");
   }
   if (result.initial_rest.end >= n - 10) {
     throw InputError("nothing follows the initial rest: the sensor was never turned",
@@ -586,8 +589,8 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
         << (gn.history.empty() ? kNaN : gn.history.back().decrement)
         << ", the mean normalised innovation " << result.mean_normalized_innovation
         << " where 1 is expected). Fix: check that the gyroscope is in rad/s and that the sensor "
-           "lay still in the poses; more iterations (GaussNewtonOptions::max_iterations) help only when the cost "
-           "was still falling steadily.";
+           "lay still in the poses; more iterations (GaussNewtonOptions::max_iterations) help only "
+           "when the cost was still falling steadily.";
     result.status = CalibrationStatus::kNotConverged;
     result.message = msg.str();
   } else if (result.mean_normalized_innovation > kMaxMeanNormalizedInnovation ||

@@ -422,24 +422,22 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
 
 std::optional<Warning> gyroscope_unit_warning(const GyrUnitCheck& check,
                                               const std::string& imu_label) {
-  const std::string evidence = " over " + std::to_string(check.intervals) + " intervals (" +
-                               fmt(check.total_rotation_deg, 0) + " deg of turn" +
-                               (check.field_intervals > 0
-                                    ? ", the magnetometer's in " +
-                                          std::to_string(check.field_intervals) + " of them"
-                                    : std::string()) +
-                               "; misfit " +
-                               fmt(check.residual_unscaled_deg, 1) + " deg as stored, " +
-                               fmt(check.residual_deg, 1) + " deg scaled)";
+  const std::string evidence =
+      " over " + std::to_string(check.intervals) + " intervals (" +
+      fmt(check.total_rotation_deg, 0) + " deg of turn" +
+      (check.field_intervals > 0
+           ? ", the magnetometer's in " + std::to_string(check.field_intervals) + " of them"
+           : std::string()) +
+      "; misfit " + fmt(check.residual_unscaled_deg, 1) + " deg as stored, " +
+      fmt(check.residual_deg, 1) + " deg scaled)";
   const std::string ratio = fmt(check.scale, check.scale < 0.1 ? 4 : 2);
-  const std::string change = " the attitude change the accelerometer" +
-                             std::string(check.field_intervals > 0 ? " and magnetometer show"
-                                                                   : " shows");
+  const std::string change =
+      " the attitude change the accelerometer" +
+      std::string(check.field_intervals > 0 ? " and magnetometer show" : " shows");
   switch (check.verdict) {
     case GyrUnitVerdict::kRadPerSecondAsDeg:
       return Warning{"gyr_unit_mismatch",
-                     imu_label + "the gyroscope turns " + ratio +
-                         " times too little for" + change +
+                     imu_label + "the gyroscope turns " + ratio + " times too little for" + change +
                          evidence +
                          ": its values look like rad/s read as deg/s. Fix: "
                          "ReadOptions::gyr_unit = \"rad_s\"",
@@ -447,16 +445,14 @@ std::optional<Warning> gyroscope_unit_warning(const GyrUnitCheck& check,
     case GyrUnitVerdict::kDegPerSecondAsRad:
       return Warning{"gyr_unit_mismatch",
                      imu_label + "the gyroscope turns " + fmt(1.0 / check.scale, 1) +
-                         " times too much for" + change +
-                         evidence +
+                         " times too much for" + change + evidence +
                          ": its values look like deg/s read as rad/s. Fix: "
                          "ReadOptions::gyr_unit = \"deg_s\"",
                      "ReadOptions::gyr_unit", "deg_s"};
     case GyrUnitVerdict::kOtherScale:
       return Warning{"gyr_scale_mismatch",
-                     imu_label + "the gyroscope must be scaled by " + ratio +
-                         " to match" + change + evidence +
-                         ": check its unit (ReadOptions::gyr_unit) and gain",
+                     imu_label + "the gyroscope must be scaled by " + ratio + " to match" + change +
+                         evidence + ": check its unit (ReadOptions::gyr_unit) and gain",
                      "ReadOptions::gyr_unit", ""};
     case GyrUnitVerdict::kUndecided:
     case GyrUnitVerdict::kConsistent:

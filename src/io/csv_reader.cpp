@@ -431,9 +431,9 @@ Recording merge_sensor_lines(Recording all, const std::array<std::vector<Eigen::
       lines[static_cast<std::size_t>(i)] = line_of_row[static_cast<std::size_t>(row)];
       values.row(i) = samples[stream.sensor]->row(row);
     }
-    const double median_dt = detail::check_time_stamps(part.t_s, source, lines,
-                                               time_name + " (" + word + " lines)",
-                                               options.max_gap_periods, options.allow_gaps);
+    const double median_dt =
+        detail::check_time_stamps(part.t_s, source, lines, time_name + " (" + word + " lines)",
+                                  options.max_gap_periods, options.allow_gaps);
     part.nominal_rate_hz = 1.0 / median_dt;
     part.imus.resize(1);
     ImuSamples& own = part.imus[0];
@@ -468,13 +468,13 @@ Recording merge_sensor_lines(Recording all, const std::array<std::vector<Eigen::
   merged.extra = std::move(all.extra);
   merged.provenance.format = all.provenance.format;
   std::vector<std::string> notes = std::move(all.provenance.notes);
-  notes.push_back(summary + "; each is a stream of its own" +
-                  (merged.extra.empty()
-                       ? std::string()
-                       : std::string(", the extra columns are taken on the ") +
-                             std::string(sensor_word(
-                                 static_cast<ColumnKind>(streams.front().sensor + 2))) +
-                             " lines"));
+  notes.push_back(
+      summary + "; each is a stream of its own" +
+      (merged.extra.empty()
+           ? std::string()
+           : std::string(", the extra columns are taken on the ") +
+                 std::string(sensor_word(static_cast<ColumnKind>(streams.front().sensor + 2))) +
+                 " lines"));
   notes.insert(notes.end(), merged.provenance.notes.begin(), merged.provenance.notes.end());
   merged.provenance.notes = std::move(notes);
   return merged;
@@ -815,11 +815,12 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
                      : per_second == 1e3 ? "ms"
                      : per_second == 1e6 ? "µs"
                                          : "ns";
-        notes.push_back(
-            "the time column '" + file_names[c] + "' has no unit in its name: read as " +
-            unit_words + ", since its median step is " + number_text(step) + " (" +
-            number_text(per_second / step) + " Hz); name it if that is wrong (ReadOptions::rename: " +
-            file_names[c] + "=t_s, =timestamp_ms or =timestamp_ns)");
+        notes.push_back("the time column '" + file_names[c] +
+                        "' has no unit in its name: read as " + unit_words +
+                        ", since its median step is " + number_text(step) + " (" +
+                        number_text(per_second / step) +
+                        " Hz); name it if that is wrong (ReadOptions::rename: " + file_names[c] +
+                        "=t_s, =timestamp_ms or =timestamp_ns)");
       }
       // Subtract in integers when possible: epoch nanoseconds exceed double's 2^53.
       if (table.ints_exact[0]) {

@@ -360,17 +360,19 @@ Recording resample(const Recording& recording, double rate_hz) {
   const double limit =
       std::min(kMaxResampledSamples, std::max(1e6, kMaxUpsampling * static_cast<double>(n_in)));
   if (!(count >= 2.0)) {
-    throw ConfigError("resampling at " + number(rate_hz) + " Hz over the recording's span of " +
-                      number(span) + " s gives " + number(count) +
-                      " sample; at least 2 are needed. Fix: choose a rate (ReadOptions::rate_hz) above " +
-                      number(1.0 / span) + " Hz");
+    throw ConfigError(
+        "resampling at " + number(rate_hz) + " Hz over the recording's span of " + number(span) +
+        " s gives " + number(count) +
+        " sample; at least 2 are needed. Fix: choose a rate (ReadOptions::rate_hz) above " +
+        number(1.0 / span) + " Hz");
   }
   if (count > limit) {
     throw ConfigError("resampling at " + number(rate_hz) + " Hz over the recording's span of " +
                       number(span) + " s gives " + number(count) + " samples, more than the " +
                       number(limit) + " allowed (the larger of 1e6 and " + number(kMaxUpsampling) +
                       " × the " + std::to_string(n_in) + " samples read, at most " +
-                      number(kMaxResampledSamples) + "). Fix: choose a rate (ReadOptions::rate_hz) of at most " +
+                      number(kMaxResampledSamples) +
+                      "). Fix: choose a rate (ReadOptions::rate_hz) of at most " +
                       number(std::floor(limit / span)) + " Hz");
   }
   const auto n = static_cast<Eigen::Index>(count);
@@ -483,8 +485,7 @@ Recording merge_streams(const std::vector<Recording>& parts, double gap_periods)
   if (last - first + 1 < 2) {
     throw InputError(one_file ? "the sensors of the file do not overlap in time"
                               : "the sensor files do not overlap in time",
-                     Location{source, {}, {}, {}, {}},
-                     "record all sensors in the same session");
+                     Location{source, {}, {}, {}, {}}, "record all sensors in the same session");
   }
   auto file_name = [](const Recording& r) {
     return std::filesystem::path(r.provenance.source).filename().string();
@@ -527,7 +528,8 @@ Recording merge_streams(const std::vector<Recording>& parts, double gap_periods)
       out.provenance.notes.push_back(label(part) + ": " + note);
     }
     if (&part != &named.front()) {
-      out.provenance.notes.push_back(label(part) + " interpolated linearly onto the time stamps of " +
+      out.provenance.notes.push_back(label(part) +
+                                     " interpolated linearly onto the time stamps of " +
                                      label(named.front()) + " (never across a gap of its own)");
     }
     out.streams.push_back(SensorStream{part.sensor, file_name(from), from.t_s});

@@ -464,8 +464,9 @@ JointData joint_data(const Recording& rec, const JointDataOptions& options,
       throw InputError("sensor " + n + " lacks an accelerometer or a gyroscope", where,
                        "both sensors need acc and gyr columns");
     if (imu.acc_unit != AccUnit::kMetersPerSecond2 || imu.gyr_unit != GyrUnit::kRadPerSecond)
-      throw InputError("sensor " + n + " is in raw counts", where,
-                       "calibrate it first (calibration::calibrate_accelerometer) and give m/s² and rad/s");
+      throw InputError(
+          "sensor " + n + " is in raw counts", where,
+          "calibrate it first (calibration::calibrate_accelerometer) and give m/s² and rad/s");
     require_finite(imu.acc, "the accelerometer of sensor " + n, "remove or repair the sample",
                    "acc" + n + "_");
     require_finite(imu.gyr, "the gyroscope of sensor " + n, "remove or repair the sample",
@@ -494,10 +495,11 @@ JointData joint_data(const Recording& rec, const JointDataOptions& options,
   }
   constexpr Eigen::Index kMinSamples = 20;
   if (static_cast<Eigen::Index>(keep.size()) < kMinSamples) {
-    throw InputError("only " + std::to_string(keep.size()) + " samples turn faster than " +
-                         std::to_string(options.threshold_rad_s) + " rad/s (at least " +
-                         std::to_string(kMinSamples) + " are needed)",
-                     where, "move the links more, or lower the threshold (JointDataOptions::threshold_rad_s)");
+    throw InputError(
+        "only " + std::to_string(keep.size()) + " samples turn faster than " +
+            std::to_string(options.threshold_rad_s) + " rad/s (at least " +
+            std::to_string(kMinSamples) + " are needed)",
+        where, "move the links more, or lower the threshold (JointDataOptions::threshold_rad_s)");
   }
   JointData d;
   const auto n = static_cast<Eigen::Index>(keep.size());

@@ -96,11 +96,12 @@ void check_input(const Recording& rec, const ImuSamples& imu, MagnetometerUse ma
                      in_file(rec), "record for longer");
   }
   if (!imu.has_gyr() || !imu.has_acc()) {
-    throw InputError(std::string("orientation needs a gyroscope and an accelerometer; the "
-                                 "recording has no ") +
-                         (imu.has_gyr() ? "accelerometer" : "gyroscope"),
-                     in_file(rec),
-                     "name the columns (ReadOptions::rename, e.g. GyroX=gyr_x_rad_s) or record both");
+    throw InputError(
+        std::string("orientation needs a gyroscope and an accelerometer; the "
+                    "recording has no ") +
+            (imu.has_gyr() ? "accelerometer" : "gyroscope"),
+        in_file(rec),
+        "name the columns (ReadOptions::rename, e.g. GyroX=gyr_x_rad_s) or record both");
   }
   if (imu.acc_unit == AccUnit::kCounts || imu.gyr_unit == GyrUnit::kCounts) {
     throw InputError("orientation needs acc in m/s^2 and gyr in rad/s, not raw counts",
@@ -111,7 +112,8 @@ void check_input(const Recording& rec, const ImuSamples& imu, MagnetometerUse ma
   require_finite(imu.gyr, "the gyroscope", "remove or repair the sample", "gyr_");
   require_finite(imu.acc, "the accelerometer", "remove or repair the sample", "acc_");
   if (imu.has_mag() && magnetometer != MagnetometerUse::kNone) {
-    require_finite(imu.mag, "the magnetometer", "remove or repair the sample, or leave the magnetometer out "
+    require_finite(imu.mag, "the magnetometer",
+                   "remove or repair the sample, or leave the magnetometer out "
                    "(OrientationOptions::magnetometer = none)",
                    "mag_");
   }
@@ -179,12 +181,13 @@ void initialise(const Recording& rec, const ImuSamples& imu, Prepared& p, Orient
   const Eigen::Index count = end - begin;
   const Eigen::Vector3d acc_mean = imu.acc.middleRows(begin, count).colwise().mean().transpose();
   if (acc_mean.norm() < 0.5 * o.gravity_m_s2) {
-    throw InputError("the accelerometer reads " + fixed(acc_mean.norm(), 3) +
-                         " m/s^2 at the start, far from |g| = " + fixed(o.gravity_m_s2, 3) +
-                         ": the vertical cannot be found",
-                     {rec.provenance.source, std::nullopt, std::nullopt, "acc", begin},
-                     "check the accelerometer unit (ReadOptions::acc_unit) and that the sensor is not in "
-                     "free fall at the start");
+    throw InputError(
+        "the accelerometer reads " + fixed(acc_mean.norm(), 3) +
+            " m/s^2 at the start, far from |g| = " + fixed(o.gravity_m_s2, 3) +
+            ": the vertical cannot be found",
+        {rec.provenance.source, std::nullopt, std::nullopt, "acc", begin},
+        "check the accelerometer unit (ReadOptions::acc_unit) and that the sensor is not in "
+        "free fall at the start");
   }
   // The field: the mean of the non-zero samples (a magnetometer that starts late reads 0).
   Eigen::Vector3d mag_mean = Eigen::Vector3d::Zero();

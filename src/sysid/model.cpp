@@ -68,14 +68,16 @@ void require_finite(const Eigen::Ref<const MatrixXd>& m, const char* role,
 void IdentificationOptions::validate() const {
   orders.validate();
   lava.validate();
-  detail::require(latent_lags >= 1, "the latent lags must be >= 1" + detail::got(latent_lags) +
-                                        ". Fix: use 1 or more (IdentificationOptions::latent_lags)");
+  detail::require(latent_lags >= 1,
+                  "the latent lags must be >= 1" + detail::got(latent_lags) +
+                      ". Fix: use 1 or more (IdentificationOptions::latent_lags)");
   detail::require(domain_scale >= 1.0 && std::isfinite(domain_scale),
                   "the basis domain scale must be >= 1 (the box must cover the training data)" +
                       detail::got(domain_scale) + ". Fix: use 1.2 to 1.5");
   if (basis != BasisKind::kNone)
-    detail::require(basis_functions >= 1, "the basis needs M >= 1 functions per variable" +
-                                              detail::got(basis_functions) + ". Fix: use 3 (IdentificationOptions::basis_functions)");
+    detail::require(basis_functions >= 1,
+                    "the basis needs M >= 1 functions per variable" + detail::got(basis_functions) +
+                        ". Fix: use 3 (IdentificationOptions::basis_functions)");
 }
 
 Index IdentifiedModel::nonzero() const { return (z.array() != 0.0).count(); }
@@ -231,7 +233,8 @@ void check_response_data(const IdentifiedModel& model, const Eigen::Ref<const Ma
   const Index lag = model.max_lag();
   detail::require(init >= lag, "the simulation needs at least " + std::to_string(lag) +
                                    " initial samples for the model's orders" + detail::got(init) +
-                                   ". Fix: start after " + std::to_string(std::max<Index>(lag, 50)) +
+                                   ". Fix: start after " +
+                                   std::to_string(std::max<Index>(lag, 50)) +
                                    " samples (sysid::simulate(init))");
   if (input.cols() != model.inputs || output.cols() != model.outputs)
     throw InputError("the data have " + std::to_string(input.cols()) + " inputs and " +

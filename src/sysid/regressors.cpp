@@ -114,14 +114,14 @@ LatentBasis::LatentBasis(BasisKind kind, int functions, Eigen::VectorXd centre,
   }
   double size = 1;
   for (Index k = 0; k < centre_.size(); ++k) size *= functions_;
-  detail::require(
-      size <= static_cast<double>(kMaxBasisSize),
-      "the latent basis would have M^D = " + std::to_string(functions_) + "^" +
-          std::to_string(centre_.size()) + " = " + detail::number(size) +
-          " functions, and its Gram matrix " + detail::number(size * size * 8e-9) +
-          " GB (at most " + std::to_string(kMaxBasisSize) +
-          " functions, 0.8 GB). Fix: reduce M (IdentificationOptions::basis_functions) or the latent "
-          "lags (IdentificationOptions::latent_lags)");
+  detail::require(size <= static_cast<double>(kMaxBasisSize),
+                  "the latent basis would have M^D = " + std::to_string(functions_) + "^" +
+                      std::to_string(centre_.size()) + " = " + detail::number(size) +
+                      " functions, and its Gram matrix " + detail::number(size * size * 8e-9) +
+                      " GB (at most " + std::to_string(kMaxBasisSize) +
+                      " functions, 0.8 GB). Fix: reduce M (IdentificationOptions::basis_functions) "
+                      "or the latent "
+                      "lags (IdentificationOptions::latent_lags)");
   size_ = static_cast<Index>(size);
 }
 

@@ -309,7 +309,8 @@ CycleSegmentation cycles_from_ranges(const Recording& rec, const std::vector<Tim
     out.cycles.push_back(c);
   }
   if (out.cycles.empty()) {
-    throw InputError("no cycle ranges were given", Location{}, "give at least one range (TremorOptions::cycle_ranges), or none to find "
+    throw InputError("no cycle ranges were given", Location{},
+                     "give at least one range (TremorOptions::cycle_ranges), or none to find "
                      "the cycles at the rests");
   }
   return out;

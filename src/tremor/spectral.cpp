@@ -56,7 +56,8 @@ SpectralResult tremor_spectra(const ImuSamples& imu, double rate_hz,
   if (imu.acc_unit != AccUnit::kMetersPerSecond2 ||
       (imu.has_gyr() && imu.gyr_unit != GyrUnit::kRadPerSecond)) {
     throw InputError("the accelerometer or gyroscope is in raw counts", Location{},
-                     "calibrate the sensor first (calibration::calibrate_accelerometer) or give the columns in SI units "
+                     "calibrate the sensor first (calibration::calibrate_accelerometer) or give "
+                     "the columns in SI units "
                      "(acc in m/s^2, gyr in rad/s): the tremor power is reported in SI units");
   }
 

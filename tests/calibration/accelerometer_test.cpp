@@ -141,7 +141,8 @@ TEST(AccelerometerCalibration, NoInitialRestIsAnInputError) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no stationary segment"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("AccCalibrationOptions::initial_rest"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("AccCalibrationOptions::initial_rest"), std::string::npos)
+        << e.what();
   }
 }
 

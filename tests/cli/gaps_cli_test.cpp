@@ -110,8 +110,9 @@ TEST(CliGaps, OrientRefusesAGyroscopeGapAndWithAllowGapsRestartsAfterIt) {
 // The same recording as one ordinary CSV and as a multi-rate file: acc and gyr on lines of their
 // own (sharing stamps), mag at a fifth of the rate on lines of its own.
 void write_multi_rate(const std::filesystem::path& path, const Recording& rec) {
-  std::string text = "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,"
-                     "mag_x_uT,mag_y_uT,mag_z_uT\n";
+  std::string text =
+      "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,"
+      "mag_x_uT,mag_y_uT,mag_z_uT\n";
   char line[256];
   const ImuSamples& imu = rec.imu();
   for (Eigen::Index k = 0; k < rec.size(); ++k) {

@@ -289,8 +289,7 @@ TEST(CliMessages, OrientationAndTremorMessagesNameTheCliFlags) {
   write_text(rec, text);
   const CliRun orient = mova("orient " + quoted(rec) + " -o " + quoted(dir / "q.csv"), dir);
   EXPECT_EQ(orient.exit_code, 2);
-  EXPECT_NE(orient.err.find("(--column, e.g. GyroX=gyr_x_rad_s)"), std::string::npos)
-      << orient.err;
+  EXPECT_NE(orient.err.find("(--column, e.g. GyroX=gyr_x_rad_s)"), std::string::npos) << orient.err;
   EXPECT_EQ(orient.err.find("Options::"), std::string::npos) << orient.err;
 
   const CliRun tremor = mova("tremor " + quoted(rec) + " --band 3:40", dir);

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "mova/calibration/accelerometer.hpp"
+#include "mova/core/rotation.hpp"
 #include "mova/io/reader.hpp"
 #include "mova/orientation/estimate.hpp"
-#include "mova/core/rotation.hpp"
 #include "mova/sim/scenarios.hpp"
 #include "mova/sim/simulator.hpp"
 #include "mova/sim/trajectory.hpp"

@@ -23,8 +23,9 @@ namespace {
 // lines inside `mag_hole` (seconds).
 std::string multi_rate_csv(double duration_s, double hole_begin_s = -1.0,
                            double hole_end_s = -1.0) {
-  std::string text = "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,"
-                     "mag_x_uT,mag_y_uT,mag_z_uT,temperature\n";
+  std::string text =
+      "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,"
+      "mag_x_uT,mag_y_uT,mag_z_uT,temperature\n";
   char line[200];
   for (int k = 0; k * 0.01 <= duration_s + 1e-9; ++k) {
     const double t = 0.01 * k;

@@ -225,7 +225,8 @@ TEST(Identify, BadDataGetClearErrors) {
                             {"no variables"});
   const IdentifiedModel m = identify({linear_record(300, 1)}, arx(2, 2, 1));
   const IdentificationData v = linear_record(100, 2);
-  test::expect_config_error([&] { (void)simulate(m, v.input, v.output, 1); }, {"after 50 samples (sysid::simulate(init))"});
+  test::expect_config_error([&] { (void)simulate(m, v.input, v.output, 1); },
+                            {"after 50 samples (sysid::simulate(init))"});
 }
 
 }  // namespace
