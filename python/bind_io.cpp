@@ -190,16 +190,19 @@ std::string with_python_names(std::string message) {
   // and the function mova's ("mova.split"), except where this table says otherwise. The CLI's
   // table is kFlagOfMember (apps/mova/report.cpp).
   static constexpr std::pair<std::string_view, std::string_view> kPythonName[] = {
-      {"OrientationOptions::magnetometer = none", "magnetometer='none'"},
-      {"IdentificationOptions::basis = none", "basis='none'"},
       {"IdentificationOptions::basis_functions", "M"},
       {"sysid::simulate(init)", "init"},
       {"AccCalibrationOptions::initial_rest empty", "stationary=None"},
       {"AccCalibrationOptions::initial_rest", "stationary"},
       {"AccCalibrationOptions::initialise_from_poses = true", "from_identity=False"},
       {"TremorOptions::cycle_ranges", "cycles"},
+      {"BootstrapOptions::resamples", "bootstrap"},
+      {"TremorOptions::resample_rate_hz", "rate_hz"},
+      {"ArxOrders::na", "na"},
+      {"ArxOrders::nb", "nb"},
       {"SpectralOptions::band_high_hz", "band"},
       {"io::analyse_timing", "mova.timing_report"},
+      {"core::estimate_gyroscope_bias", "mova.gyroscope_bias"},
   };
   for (const auto& [member, name] : kPythonName) {
     for (std::size_t at = message.find(member); at != std::string::npos;
@@ -207,6 +210,8 @@ std::string with_python_names(std::string message) {
       message.replace(at, member.size(), name);
     }
   }
+  static const std::regex assignment(R"(\b[A-Z][A-Za-z]*Options::([a-z_0-9]+) = ([a-z_0-9]+))");
+  message = std::regex_replace(message, assignment, "$1='$2'");
   static const std::regex option(R"(\b[A-Z][A-Za-z]*Options::([a-z_0-9]+))");
   static const std::regex function(
       R"(\b(?:io|core|calibration|orientation|joint|sim|sysid|tremor)::([a-z_0-9]+))");
@@ -242,7 +247,8 @@ void bind_io(pybind11::module_& m) {
       "Options (keywords): rename (dict), acc_unit, gyr_unit, mag_unit, rate_hz [Hz],\n"
       "resample (onto t0 + k / rate_hz, or the median rate rounded to 1 Hz), allow_gaps,\n"
       "max_gap_periods, delimiter, decimal_comma, max_decompressed_bytes (default 2 GiB),\n"
-      "max_cell_bytes (default 1 MiB).\n"
+      "max_cell_bytes (default 1 MiB), from_s and to_s [s] (keep from_s <= t <= to_s),\n"
+      "accept_linear_acceleration.\n"
       "Returns a namespace: t_s (N,) [s]; acc, gyr, mag (N, 3) of the first IMU in m/s², rad/s,\n"
       "µT (or None); imus (list, one per sensor, with *_unit); extra (dict name -> (N,));\n"
       "nominal_rate_hz, resampled, source, format, notes. Raises mova.Error on bad input.");

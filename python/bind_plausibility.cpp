@@ -12,11 +12,12 @@ namespace py = pybind11;
 namespace mova::python {
 namespace {
 
+// The option as the Python keyword that sets it (ReadOptions::gyr_unit → gyr_unit).
 py::dict to_dict(const Warning& w) {
   py::dict d;
   d["code"] = w.code;
-  d["message"] = w.message;
-  d["option"] = w.option;
+  d["message"] = with_python_names(w.message);
+  d["option"] = with_python_names(w.option);
   d["value"] = w.value;
   return d;
 }

@@ -145,7 +145,7 @@ struct CalibrateCommand {
     if (gyro_path) outputs.add_input(*gyro_path);
     outputs.add_output(json_path, "--json");
     outputs.check();
-    Recording rec = input.read();
+    Recording rec = input.read(InputOptions::Mag::kLeaveOut);  // Paper I uses acc and gyr only
     if (gyro_path) {
       io::ReadOptions ro = input.read_options();
       take_gyroscope(rec, io::read_recording(*gyro_path, ro));

@@ -67,7 +67,7 @@ struct FrfCommand {
     outputs.add_output(output, "-o");
     outputs.add_output(json_path, "--json");
     outputs.check();
-    const Recording rec = input.read();
+    const Recording rec = input.read(InputOptions::Mag::kLeaveOut);
     // Welch's segments are periods of the multisine: a gap would shift every later one.
     io::require_contiguous(rec, "the frequency response");
     const Eigen::MatrixXd d = columns(rec, disturbance, "disturbance");

@@ -57,7 +57,7 @@ struct OrientCommand {
     outputs.add_output(output, "-o");
     outputs.add_output(json_path, "--json");
     outputs.check();
-    const Recording rec = input.read(/*use_mag=*/!no_mag);
+    const Recording rec = input.read(no_mag ? InputOptions::Mag::kLeaveOut : InputOptions::Mag::kUse);
     if (imu < 1 || imu > rec.imus.size()) {
       throw ConfigError("--imu " + std::to_string(imu) + " but the recording has " +
                         std::to_string(rec.imus.size()) + " IMU(s). Fix: use --imu 1" +

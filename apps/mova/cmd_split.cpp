@@ -3,9 +3,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <string>
 #include <system_error>
+#include <vector>
 
 #include "command.hpp"
 #include "input_options.hpp"
@@ -48,6 +51,23 @@ struct SplitCommand {
       throw ConfigError("-o " + output_dir.string() +
                         " is the recording's own folder. Fix: write the pieces to another folder");
     }
+    // Pieces of an earlier split would mix with this one's (part004 of a run of 11 beside the 3
+    // of this run): refused, not overwritten piece by piece.
+    const std::string stem = stem_of(input.path);
+    std::vector<std::string> earlier;
+    for (const auto& entry : fs::directory_iterator(output_dir, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind(stem + "_part", 0) == 0 && entry.path().extension() == ".csv") {
+        earlier.push_back(name);
+      }
+    }
+    if (!earlier.empty()) {
+      std::sort(earlier.begin(), earlier.end());
+      throw ConfigError("-o " + output_dir.string() + " already holds " +
+                        std::to_string(earlier.size()) + " piece(s) of an earlier split (" +
+                        earlier.front() + (earlier.size() > 1 ? ", …" : "") +
+                        "). Fix: remove them, or give another folder");
+    }
     // Read leniently: the gaps are what --at-gaps cuts at; split() refuses them otherwise.
     InputOptions lenient = input;
     lenient.allow_gaps = true;
@@ -67,7 +87,6 @@ struct SplitCommand {
       throw ConfigError("cannot write into " + output_dir.string() + ": " + ec.message() +
                         ". Fix: give a folder that can be written");
     }
-    const std::string stem = stem_of(input.path);
     std::vector<fs::path> names;
     try {
       for (std::size_t i = 0; i < pieces.size(); ++i) {

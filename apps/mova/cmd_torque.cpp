@@ -40,7 +40,7 @@ struct TorqueCommand {
     o.solver = {lambda, window, overlap};
     o.acc_noise_variance_m2_s4 = acc_variance;
     o.solver.validate();
-    Recording rec = input.read();
+    Recording rec = input.read(InputOptions::Mag::kLeaveOut);
     const sysid::BalanceTorqueResult r = sysid::estimate_balance_torque(rec, o);
 
     // A file that went through mova torque before gets fresh estimates, not a second copy.

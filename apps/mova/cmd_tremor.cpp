@@ -4,6 +4,7 @@
 // phone held with no cycle gets the postural displacement amplitude instead.
 // mova tremor compare A B …: the severity of several sessions side by side (thesis Table 8.3).
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -279,7 +280,7 @@ struct TremorCommand {
     outputs.add_output(json_path, "--json");
     outputs.add_output(signal_path, "-o");
     outputs.check();
-    const Recording rec = input.read();
+    const Recording rec = input.read(InputOptions::Mag::kUnlessGapped);
     const auto start = std::chrono::steady_clock::now();
     const TremorAnalysis a = tremor::analyse_tremor(rec, options);
     const double elapsed_s =
@@ -348,7 +349,7 @@ struct CompareCommand {
       InputOptions in = input;
       in.path = paths[i];
       try {
-        recordings[i] = in.read();
+        recordings[i] = in.read(InputOptions::Mag::kUnlessGapped);
       } catch (const InputError& e) {
         errors[i] = "cannot be read: " + with_cli_flags(e.what());
       }
@@ -508,6 +509,14 @@ struct CompareCommand {
     outputs.stage_json(json_path, out, kTremorCause);
     outputs.commit();
     if (analysed.empty()) {
+      // Only bad input (exit 2) when no session could even be read.
+      const bool none_read = std::all_of(errors.begin(), errors.end(), [](const std::string& e) {
+        return e.rfind("cannot be read", 0) == 0;
+      });
+      if (none_read) {
+        throw InputError("no session could be read (each row above says why)", Location{},
+                         "give recordings that mova info can read");
+      }
       throw CommandFailure(
           "no session could be analysed (each row above says why), so there is nothing to "
           "compare");

@@ -80,11 +80,19 @@ io::ReadOptions InputOptions::read_options() const {
   return options;
 }
 
-Recording InputOptions::read(bool use_mag) const {
+Recording InputOptions::read(Mag mag) const {
   Recording rec = io::read_recording(path, read_options());
-  if (!use_mag) {
+  const bool gapped = std::any_of(rec.imus.begin(), rec.imus.end(), [](const ImuSamples& imu) {
+    return imu.has_mag() && !imu.mag.allFinite();
+  });
+  if (mag == Mag::kLeaveOut || (mag == Mag::kUnlessGapped && gapped)) {
     for (ImuSamples& imu : rec.imus) imu.mag.resize(0, 3);
     std::erase_if(rec.streams, [](const SensorStream& s) { return s.sensor == "mag"; });
+    if (mag == Mag::kUnlessGapped) {
+      rec.provenance.notes.push_back(
+          "the magnetometer has gaps of its own: left out, so that the other sensors keep their "
+          "samples inside them (this command needs it only for the heading)");
+    }
   }
   return io::drop_incomplete_samples(rec);
 }

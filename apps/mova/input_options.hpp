@@ -32,11 +32,16 @@ struct InputOptions {
   /// command always resamples.
   void add_to(CLI::App* command, bool with_allow_gaps_flag = true, bool with_resample_flag = true);
   [[nodiscard]] io::ReadOptions read_options() const;
+  /// What a command does with the magnetometer.
+  enum class Mag {
+    kUse,           ///< its gaps cost samples like any sensor's
+    kLeaveOut,      ///< dropped first: the command does not use it, so its gaps cost nothing
+    kUnlessGapped,  ///< used when it has no gap, else dropped (noted): it helps, is not needed
+  };
   /// The recording, cropped to --from/--to. Samples in which a sensor has a gap of its own
   /// (accepted with --allow-gaps) are left out, so that every sensor value is finite and the
-  /// recording is the contiguous segments between its time gaps; `use_mag` false drops the
-  /// magnetometer first (a command that does not use it loses no samples to its gaps).
-  [[nodiscard]] Recording read(bool use_mag = true) const;
+  /// recording is the contiguous segments between its time gaps.
+  [[nodiscard]] Recording read(Mag mag = Mag::kUse) const;
 };
 
 /// Prints the reader's notes (conversions, assumptions, resampling) under a heading.

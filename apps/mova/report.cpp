@@ -110,6 +110,7 @@ constexpr std::pair<std::string_view, std::string_view> kFlagOfMember[] = {
     {"ReadOptions::from_s", "--from"},
     {"ReadOptions::to_s", "--to"},
     {"SplitOptions::every_s", "--every"},
+    {"SplitOptions::at_gaps", "--at-gaps"},
     {"io::split", "mova split --at-gaps"},
     {"io::analyse_timing", "mova info"},
     {"OrientationOptions::restart_after_gap_s", "--param restart_after_gap_s"},
@@ -119,6 +120,12 @@ constexpr std::pair<std::string_view, std::string_view> kFlagOfMember[] = {
     {"IdentificationOptions::basis_functions", "--M"},
     {"IdentificationOptions::latent_lags", "--latent-lags"},
     {"IdentificationOptions::basis = none", "--basis none"},
+    {"IdentificationOptions::domain_scale", "--domain-scale"},
+    {"ArxOrders::na", "--na"},
+    {"ArxOrders::nb", "--nb"},
+    {"AccCalibrationOptions::gravity_m_s2", "--gravity"},
+    {"BootstrapOptions::resamples", "--bootstrap"},
+    {"TremorOptions::resample_rate_hz", "--rate"},
     {"sysid::simulate(init)", "--init"},
     {"AccCalibrationOptions::initial_rest empty", "--stationary out"},
     {"AccCalibrationOptions::initial_rest", "--stationary T0:T1"},
@@ -131,6 +138,7 @@ constexpr std::pair<std::string_view, std::string_view> kFlagOfMember[] = {
     {"core::detect_stationary", "mova info"},
     {"sim::simulate_balance", "mova simulate balance"},
     {"io::resample", "mova resample"},
+    {"core::estimate_gyroscope_bias", "mova stats measures it over the longest rest"},
     {"sysid::identify", "mova identify"},
 };
 
@@ -151,19 +159,22 @@ CLI::Validator number_check(const std::string& name, const std::string& requirem
 
 }  // namespace
 
-// `message` with every member of the table named by its flag. A member name that is longer
-// than another and begins with it ("…rate_hz_max") is not a match of the shorter.
+// `message` with every member of the table named by its flag, and "member = value" as
+// "flag value". A member name that is longer than another and begins with it ("…rate_hz_max")
+// is not a match of the shorter.
 std::string with_cli_flags(std::string message) {
+  constexpr std::string_view kAssign = " = ";
   for (const auto& [member, flag] : kFlagOfMember) {
     for (std::size_t at = message.find(member); at != std::string::npos;
          at = message.find(member, at)) {
-      const std::size_t end = at + member.size();
+      std::size_t end = at + member.size();
       const char next = end < message.size() ? message[end] : ' ';
       if (std::isalnum(static_cast<unsigned char>(next)) || next == '_') {
         at = end;
         continue;
       }
-      message.replace(at, member.size(), flag);
+      if (message.compare(end, kAssign.size(), kAssign) == 0) end += kAssign.size() - 1;
+      message.replace(at, end - at, flag);
       at += flag.size();
     }
   }
@@ -205,7 +216,11 @@ void print_warnings(const std::vector<Warning>& warnings) {
   if (warnings.empty()) return;
   std::cout << "warnings:\n";
   for (const Warning& w : warnings) {
-    std::cout << "  - [" << w.code << "] " << with_cli_flags(w.message) << cli_fix(w) << "\n";
+    const std::string text = with_cli_flags(w.message);
+    const std::string flag = flag_for_option(w.option);
+    // The fix is appended unless the message gives it already.
+    const bool named = !flag.empty() && text.find(flag) != std::string::npos;
+    std::cout << "  - [" << w.code << "] " << text << (named ? "" : cli_fix(w)) << "\n";
   }
 }
 

@@ -66,9 +66,13 @@ std::string to_string(CalibrationStart s) {
 
 void AccCalibrationOptions::validate() const {
   if (!(gravity_m_s2 > 0.0) || !std::isfinite(gravity_m_s2))
-    throw ConfigError("gravity must be positive and finite [m/s²]. Fix: e.g. 9.81.");
+    throw ConfigError(
+        "gravity (AccCalibrationOptions::gravity_m_s2) must be positive and finite [m/s²]. Fix: "
+        "e.g. 9.81.");
   if (initial_rest && !(initial_rest->end_s > initial_rest->begin_s))
-    throw ConfigError("the initial rest must end after it begins. Fix: give T0:T1 with T0 < T1.");
+    throw ConfigError(
+        "the initial rest (AccCalibrationOptions::initial_rest) must end after it begins. Fix: "
+        "an end after the start.");
   if (!(gyr_scale_uncertainty >= 0.0) || !std::isfinite(gyr_scale_uncertainty))
     throw ConfigError("gyr_scale_uncertainty must be finite and ≥ 0. Fix: e.g. 0.01.");
   if (!(max_condition > 1.0))

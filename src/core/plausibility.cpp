@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -93,11 +94,12 @@ void integrate_blocks(const Eigen::VectorXd& t, const Samples3& gyr, const Eigen
 }
 
 // Mean misfit angle [deg] between the gravity (and field) directions at the ends of each
-// interval and those predicted by the gyroscope scaled by `scale`.
+// interval and those predicted by the gyroscope scaled by `scale`: per interval the larger of
+// the two, as its turn is the larger of the two turns (a turn about the vertical misses the
+// field by as much as it turned, and gravity not at all).
 double mean_misfit_deg(const Samples3& up, const Samples3& north,
                        const std::vector<Interval>& intervals, double scale) {
   double sum = 0.0;
-  int terms = 0;
   for (const Interval& iv : intervals) {
     Eigen::Quaterniond q_ik = Eigen::Quaterniond::Identity();  // frame k → frame i
     for (const Eigen::Vector3d& step : iv.steps) {
@@ -107,15 +109,15 @@ double mean_misfit_deg(const Samples3& up, const Samples3& north,
       }
     }
     const Eigen::Quaterniond q_ki = q_ik.conjugate();
-    sum += angle_deg(q_ki * Eigen::Vector3d(up.row(iv.i).transpose()), up.row(iv.j).transpose());
-    ++terms;
+    double misfit =
+        angle_deg(q_ki * Eigen::Vector3d(up.row(iv.i).transpose()), up.row(iv.j).transpose());
     if (iv.field) {
-      sum += angle_deg(q_ki * Eigen::Vector3d(north.row(iv.i).transpose()),
-                       north.row(iv.j).transpose());
-      ++terms;
+      misfit = std::max(misfit, angle_deg(q_ki * Eigen::Vector3d(north.row(iv.i).transpose()),
+                                          north.row(iv.j).transpose()));
     }
+    sum += misfit;
   }
-  return sum / static_cast<double>(terms);
+  return sum / static_cast<double>(intervals.size());
 }
 
 // Unit field directions at the samples (rows of NaN where the field is not usable: no
@@ -136,12 +138,16 @@ Samples3 field_directions(const ImuSamples& imu, Eigen::Index half, double norm_
   return north;
 }
 
-// The gyroscope mean over the longest stationary stretch, or nullopt.
-std::optional<Eigen::Vector3d> rest_bias(const Recording& rec, const ImuSamples& imu,
-                                         const StationaryOptions& stationary) {
+// The gyroscope mean over the longest stationary stretch that `still` accepts, or nullopt.
+std::optional<Eigen::Vector3d> rest_bias(
+    const Recording& rec, const ImuSamples& imu, const StationaryOptions& stationary,
+    const std::function<bool(const StationarySegment&)>& still) {
   const StationaryResult rest = detect_stationary(rec.t_s, imu.acc, imu.gyr, stationary);
-  const auto longest = rest.longest();
-  if (!longest) return std::nullopt;
+  const StationarySegment* longest = nullptr;
+  for (const StationarySegment& s : rest.segments) {
+    if ((longest == nullptr || s.count() > longest->count()) && still(s)) longest = &s;
+  }
+  if (longest == nullptr) return std::nullopt;
   return Eigen::Vector3d(imu.gyr.middleRows(longest->begin, longest->count()).colwise().mean());
 }
 
@@ -176,17 +182,17 @@ std::optional<Warning> acc_norm_warning(const Recording& rec, std::size_t i,
                 " m/s^2",
             "", ""};
   if (std::abs(norm - 1.0) < 0.1) {
-    w.message += ": the values look like g read as m/s^2. Fix: ReadOptions::acc_unit = \"g\"";
+    w.message += ": the values look like g read as m/s^2. Fix: ReadOptions::acc_unit = g";
     w.option = "ReadOptions::acc_unit";
     w.value = "g";
   } else if (std::abs(ratio / o.gravity_m_s2 - 1.0) < 0.1) {
-    w.message += ": the values look like m/s^2 read as g. Fix: ReadOptions::acc_unit = \"m_s2\"";
+    w.message += ": the values look like m/s^2 read as g. Fix: ReadOptions::acc_unit = m_s2";
     w.option = "ReadOptions::acc_unit";
     w.value = "m_s2";
   } else {
     w.message +=
         ": check ReadOptions::acc_unit, or calibrate the accelerometer "
-        "(calibrate_accelerometer, Paper I) and apply the calibration";
+        "(calibration::calibrate_accelerometer, Paper I) and apply the calibration";
   }
   return w;
 }
@@ -373,7 +379,21 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
     return r;
   }
 
-  const Eigen::Vector3d bias = rest_bias(rec, imu, o.stationary).value_or(Eigen::Vector3d::Zero());
+  // The rest the bias comes from must not have turned the field either: a gyroscope that reads
+  // far too little passes the rest detector's rate test while the phone turns about the
+  // vertical, which the accelerometer does not see.
+  const auto still_field = [&](const StationarySegment& s) {
+    for (Eigen::Index k = s.begin; k < s.end; ++k) {
+      if (north.row(s.begin).allFinite() && north.row(k).allFinite() &&
+          angle_deg(north.row(s.begin).transpose(), north.row(k).transpose()) >
+              0.25 * o.min_interval_rotation_deg) {
+        return false;
+      }
+    }
+    return true;
+  };
+  const Eigen::Vector3d bias =
+      rest_bias(rec, imu, o.stationary, still_field).value_or(Eigen::Vector3d::Zero());
   for (Interval& iv : intervals) integrate_blocks(rec.t_s, imu.gyr, bias, iv);
   const auto misfit = [&](double log10_scale) {
     return mean_misfit_deg(up, north, intervals, std::pow(10.0, log10_scale));
@@ -440,14 +460,14 @@ std::optional<Warning> gyroscope_unit_warning(const GyrUnitCheck& check,
                      imu_label + "the gyroscope turns " + ratio + " times too little for" + change +
                          evidence +
                          ": its values look like rad/s read as deg/s. Fix: "
-                         "ReadOptions::gyr_unit = \"rad_s\"",
+                         "ReadOptions::gyr_unit = rad_s",
                      "ReadOptions::gyr_unit", "rad_s"};
     case GyrUnitVerdict::kDegPerSecondAsRad:
       return Warning{"gyr_unit_mismatch",
                      imu_label + "the gyroscope turns " + fmt(1.0 / check.scale, 1) +
                          " times too much for" + change + evidence +
                          ": its values look like deg/s read as rad/s. Fix: "
-                         "ReadOptions::gyr_unit = \"deg_s\"",
+                         "ReadOptions::gyr_unit = deg_s",
                      "ReadOptions::gyr_unit", "deg_s"};
     case GyrUnitVerdict::kOtherScale:
       return Warning{"gyr_scale_mismatch",
@@ -471,7 +491,7 @@ std::optional<Warning> check_gyroscope_bias(const Eigen::Vector3d& bias_rad_s,
                      " deg/s), beyond the " + fmt(o.gyr_bias_max_rad_s, 2) +
                      " rad/s a MEMS gyroscope shows: check the gyroscope unit "
                      "(ReadOptions::gyr_unit), or remove the bias measured over a rest "
-                     "(estimate_gyroscope_bias)",
+                     "(core::estimate_gyroscope_bias)",
                  "ReadOptions::gyr_unit", ""};
 }
 

@@ -522,6 +522,11 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   std::vector<ColumnRole> roles(n_columns);
   std::vector<std::string> lower_names(n_columns);
   std::vector<bool> named_by_user(n_columns, false);
+  // pandas' to_csv writes its index as a first column without a name.
+  if (n_columns > 1 && table.names[0].empty()) {
+    table.names[0] = "index";
+    notes.push_back("the first column has no name (an index, as pandas writes): kept as 'index'");
+  }
   for (std::size_t c = 0; c < n_columns; ++c) {
     lower_names[c] = to_lower(table.names[c]);
     if (const auto it = rename.find(lower_names[c]); it != rename.end()) {
@@ -910,7 +915,9 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
           if (!no_sample && !std::isfinite(v)) {
             throw InputError("non-finite value '" + number_text(v) + "' in a sensor column",
                              cell_location(c, k),
-                             "sensor samples must be finite: remove the line, or repair the value");
+                             "sensor samples must be finite: remove the line, or repair the "
+                             "value; a line without a sample of this sensor (a multi-rate file) "
+                             "leaves its three cells empty");
           }
           matrix(k, static_cast<Eigen::Index>(axis)) = sign * v * unit->scale;
         }

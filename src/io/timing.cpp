@@ -264,7 +264,7 @@ std::string TimingReport::brief_report() const {
   } else {
     for (const StreamTiming& stream : streams) out << stream.summary_line() << "\n";
   }
-  out << (one_time_base ? "  " : "merged onto the first sensor's time stamps: ") << samples
+  out << (one_time_base ? "  " : "merged onto one time base: ") << samples
       << " samples, median rate " << median_rate_hz << " Hz (dt " << median_dt_s * 1e3
       << " ms, min " << min_dt_s * 1e3 << " ms, max " << max_dt_s * 1e3 << " ms)";
   if (!one_time_base) out << ", " << gaps.size() << " gap(s)";
@@ -409,7 +409,7 @@ Recording resample(const Recording& recording, double rate_hz) {
   return out;
 }
 
-void require_no_gaps(const Recording& recording, double gap_periods) {
+void require_no_gaps(const Recording& recording, double gap_periods, std::string_view fix) {
   require_time_stamps(recording);
   TimingOptions options;
   options.gap_periods = gap_periods;
@@ -434,15 +434,21 @@ void require_no_gaps(const Recording& recording, double gap_periods) {
               std::to_string(gapped[i]->gaps.size()) + " gap(s), the first " +
               span_text(gapped[i]->gaps.front());
     }
-    // The sample index of a sensor's own stream is not one of the recording's: left out then.
-    where.column_name = s.sensor == "all" ? "t_s" : s.sensor;
-    if (s.sensor == "all") where.sample = gap.sample;
+    // A sensor's own stream is named by its file (an export's) and the message; its sample
+    // index is not one of the recording's: left out then.
+    if (s.sensor == "all") {
+      where.sample = gap.sample;
+    } else {
+      where.column_name.clear();
+      const std::filesystem::path source(recording.provenance.source);
+      if (source.filename() != s.source) where.file = (source / s.source).string();
+    }
   } else {
     const TimeGap& gap = report.gaps.front();
     what = "the recording has a gap of " + number(gap.duration_s) + " s, " + span_text(gap);
     where.sample = gap.sample;
   }
-  throw InputError(what, where, std::string(detail::kGapFix));
+  throw InputError(what, where, std::string(fix.empty() ? detail::kGapFix : fix));
 }
 
 Recording merge_streams(const std::vector<Recording>& parts, double gap_periods) {
@@ -590,6 +596,26 @@ Recording crop(const Recording& recording, double from_s, double to_s) {
     throw ConfigError("the time range from_s .. to_s must be two numbers with from_s <= to_s, got " +
                       number(from_s) + " .. " + number(to_s));
   }
+  // An end of the range inside a gap of one sensor's stream moves to the gap's edge, as a
+  // recording is trimmed at its start and end to the span every sensor covers.
+  std::vector<std::string> moved;
+  for (const SensorStream& stream : recording.streams) {
+    if (stream.t_s.size() < 2) continue;
+    for (const TimeGap& gap : detail::time_steps(stream.t_s, kGapPeriods).gaps) {
+      const std::string where = stream.sensor + " (" + stream.source + ") has a gap " +
+                                span_text(gap);
+      if (gap.begin_s < from_s && from_s < gap.end_s) {
+        from_s = gap.end_s;
+        moved.push_back("the range starts inside a gap: " + where + "; it starts at " +
+                        number(from_s) + " s");
+      }
+      if (gap.begin_s < to_s && to_s < gap.end_s) {
+        to_s = gap.begin_s;
+        moved.push_back("the range ends inside a gap: " + where + "; it ends at " +
+                        number(to_s) + " s");
+      }
+    }
+  }
   const double* t = recording.t_s.data();
   const double* t_end = t + recording.size();
   const auto begin = std::lower_bound(t, t_end, from_s) - t;
@@ -614,6 +640,7 @@ Recording crop(const Recording& recording, double from_s, double to_s) {
                   static_cast<long>(recording.size()));
     out.provenance.notes.emplace_back(note);
   }
+  out.provenance.notes.insert(out.provenance.notes.end(), moved.begin(), moved.end());
   return out;
 }
 
@@ -723,7 +750,9 @@ std::vector<Recording> split(const Recording& recording, const SplitOptions& opt
   if (options.at_gaps) {
     complete = drop_incomplete_samples(recording);
   } else {
-    require_no_gaps(recording);
+    require_no_gaps(recording, TimingOptions{}.gap_periods,
+                    "cut at the gaps as well (SplitOptions::at_gaps), or keep a stretch without "
+                    "gaps (ReadOptions::from_s and ReadOptions::to_s)");
     complete = recording;
   }
   std::vector<SampleSpan> spans;

@@ -72,7 +72,8 @@ void IdentificationOptions::validate() const {
                   "the latent lags must be >= 1" + detail::got(latent_lags) +
                       ". Fix: use 1 or more (IdentificationOptions::latent_lags)");
   detail::require(domain_scale >= 1.0 && std::isfinite(domain_scale),
-                  "the basis domain scale must be >= 1 (the box must cover the training data)" +
+                  "the basis domain scale (IdentificationOptions::domain_scale) must be >= 1 (the "
+                  "box must cover the training data)" +
                       detail::got(domain_scale) + ". Fix: use 1.2 to 1.5");
   if (basis != BasisKind::kNone)
     detail::require(basis_functions >= 1,
@@ -146,7 +147,8 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
   const Index dim = latent_dimension(options, nx, ny);
   if (options.basis != BasisKind::kNone && dim == 0)
     throw ConfigError(
-        "the latent part has no variables (na = 0 and nb = 0). Fix: use nb >= 1 "
+        "the latent part has no variables (ArxOrders::na = 0 and ArxOrders::nb = 0). Fix: use "
+        "ArxOrders::nb >= 1 "
         "or no basis (IdentificationOptions::basis = none)");
 
   Index total = 0;

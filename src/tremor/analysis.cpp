@@ -326,7 +326,16 @@ void TremorOptions::set_state_radius(double state_radius_m) {
 void TremorOptions::validate() const {
   spectral.validate();
   if (!(std::isfinite(resample_rate_hz) && resample_rate_hz >= 0.0)) {
-    throw ConfigError("the resampling rate must be finite and >= 0 Hz (0: only when needed)");
+    throw ConfigError(
+        "the resampling rate (TremorOptions::resample_rate_hz) must be finite and >= 0 Hz (0: "
+        "only when needed)");
+  }
+  for (const TimeRange& r : cycle_ranges) {
+    if (!(std::isfinite(r.start_s) && std::isfinite(r.end_s) && r.end_s > r.start_s)) {
+      throw ConfigError("a cycle range (TremorOptions::cycle_ranges) must end after it starts, "
+                        "got " + std::to_string(r.start_s) + " to " + std::to_string(r.end_s) +
+                        " s. Fix: give each range as start, end in seconds with end > start");
+    }
   }
   cycles.validate();
   orientation.validate();

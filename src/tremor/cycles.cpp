@@ -141,8 +141,8 @@ std::vector<Hand> parse_hands(std::string_view text) {
       out.push_back(Hand::kLeft);
     } else {
       throw ConfigError("unknown hand '" + word + "' in '" + std::string(text) +
-                        "'. Fix: give right or left, or a comma-separated order such as "
-                        "right,left");
+                        "' (TremorOptions::hands). Fix: give right or left, or a comma-separated "
+                        "order such as right,left");
     }
     pos = comma + 1;
   }
@@ -160,8 +160,8 @@ std::vector<TimeRange> parse_time_ranges(std::string_view text) {
     if (std::sscanf(item.c_str(), " %lf : %lf %c", &r.start_s, &r.end_s, &tail) != 2 ||
         !std::isfinite(r.start_s) || !std::isfinite(r.end_s) || r.end_s <= r.start_s) {
       throw ConfigError("bad cycle range '" + item + "' in '" + std::string(text) +
-                        "'. Fix: give START:END in seconds with END > START, ranges separated "
-                        "by commas, e.g. 2.5:8.1,11:16.4");
+                        "' (TremorOptions::cycle_ranges). Fix: give START:END in seconds with "
+                        "END > START, ranges separated by commas, e.g. 2.5:8.1,11:16.4");
     }
     out.push_back(r);
     pos = comma + 1;

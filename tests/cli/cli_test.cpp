@@ -618,6 +618,11 @@ TEST(Cli, TremorCompareKeepsAFailedSessionAsARowWithItsReason) {
   c = read_json(cmp);
   EXPECT_FALSE(c["sessions"][0]["error"].is_null());
   EXPECT_FALSE(c["sessions"][1]["error"].is_null());
+  // None can even be read: bad input, exit 2.
+  run = mova("tremor compare " + quoted(dir / "missing.csv") + " " + quoted(dir / "nope.csv"),
+             dir);
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("no session could be read"), std::string::npos) << run.err;
 }
 
 TEST(Cli, TremorOfAnAccelerometerOnlyPhoneRecordingGivesTheSpectra) {

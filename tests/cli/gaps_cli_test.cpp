@@ -167,6 +167,21 @@ TEST(CliGaps, AMultiRateFileIsReadAsOneStreamPerSensor) {
   EXPECT_LT(worst_deg, 1.0);
 }
 
+// A command that does not use the magnetometer loses nothing to its gaps: calibrate (Paper I
+// uses acc and gyr) was refused, the gyroscope blamed for a gap only the magnetometer had.
+TEST(CliGaps, AMagnetometerGapDoesNotStopACommandThatDoesNotUseIt) {
+  TempDir dir;
+  sim::ScenarioOptions so;
+  so.rate_hz = 100.0;
+  const sim::SimulatedRecording sim = sim::simulate_scenario("poses", so);
+  write_logger_export(dir / "export", sim.recording, {}, {{40.0, 43.0}});
+  const CliRun run = mova("calibrate " + quoted(dir / "export") + " --allow-gaps --json " +
+                              quoted(dir / "cal.json"),
+                          dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(read_json(dir / "cal.json")["status"], "ok");
+}
+
 TEST(CliGaps, CropAroundTheGapsOrSplitAtThem) {
   TempDir dir;
   write_gapped_export(dir / "export");
@@ -200,6 +215,18 @@ TEST(CliGaps, CropAroundTheGapsOrSplitAtThem) {
   run = mova("split " + quoted(dir / "export") + " --every 20 -o " + quoted(dir / "p2"), dir);
   EXPECT_EQ(run.exit_code, 2) << run.out;  // gaps, and not --at-gaps
   EXPECT_NE(run.err.find("gyr (Gyroscope.csv) has a gap of 30 s"), std::string::npos) << run.err;
+  // The fix is split's own flag (split has no --allow-gaps), and no column is named.
+  EXPECT_NE(run.err.find("cut at the gaps as well (--at-gaps)"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("--allow-gaps"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("column 'gyr'"), std::string::npos) << run.err;
+  // A second split into the folder of the first would mix their pieces: refused.
+  run = mova("split " + quoted(dir / "export") + " --at-gaps --every 5 -o " + quoted(dir / "parts"),
+             dir);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("already holds 4 piece(s) of an earlier split (export_part001.csv, …)"),
+            std::string::npos)
+      << run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "parts" / "export_part005.csv"));
 }
 
 }  // namespace

@@ -138,6 +138,19 @@ TEST(GyroscopeUnit, TurnsAboutTheVerticalAreSeenByTheMagnetometer) {
   EXPECT_NE(w->message.find("accelerometer and magnetometer show"), std::string::npos)
       << w->message;
 
+  // A gyroscope that reads too little (rad/s read as deg/s) or a gain of 2: missed at first,
+  // when the misfit of gravity (0 in a turn about the vertical) diluted the field's.
+  Recording small = turns_on_a_table(true);
+  small.imu().gyr /= kDegPerRad;
+  const GyrUnitCheck too_little = check_gyroscope_unit(small);
+  ASSERT_EQ(too_little.verdict, GyrUnitVerdict::kRadPerSecondAsDeg) << too_little.reason;
+  EXPECT_NEAR(too_little.scale / kDegPerRad, 1.0, 0.1);
+  Recording doubled = turns_on_a_table(true);
+  doubled.imu().gyr *= 2.0;
+  const GyrUnitCheck gain = check_gyroscope_unit(doubled);
+  ASSERT_EQ(gain.verdict, GyrUnitVerdict::kOtherScale) << gain.reason;
+  EXPECT_NEAR(gain.scale, 0.5, 0.05);
+
   // Without the magnetometer the same turns cannot be told: gravity never moved.
   Recording blind = turns_on_a_table(false);
   blind.imu().gyr *= kDegPerRad;
@@ -291,7 +304,7 @@ TEST(Plausibility, OrientationBlamesTheGyroscopeUnitWhenTheGateRejectsTheAcceler
   rec.imu().gyr *= 1.0 / kDegPerRad;
   const std::string wrong = gate_warning(estimate_orientation(rec, strict));
   ASSERT_FALSE(wrong.empty());
-  EXPECT_NE(wrong.find("ReadOptions::gyr_unit = \"rad_s\""), std::string::npos) << wrong;
+  EXPECT_NE(wrong.find("ReadOptions::gyr_unit = rad_s"), std::string::npos) << wrong;
   EXPECT_EQ(wrong.find("acc_unit"), std::string::npos) << wrong;
 }
 

@@ -110,6 +110,28 @@ TEST(MultiRateFile, AGapOfOneSensorIsItsOwnAndIsNotInterpolatedAcross) {
   EXPECT_NEAR(timing.streams[2].gaps[0].begin_s, 0.95, 1e-9);
 }
 
+// What pandas writes for an outer merge of two sensor tables on their time stamps: its index as
+// an unnamed first column, and the cells of the sensor without a sample empty.
+TEST(MultiRateFile, APandasOuterMergeWithItsIndexColumnIsRead) {
+  const test::TempDir dir;
+  std::string text = ",timestamp_ms,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,"
+                     "gyr_z_rad_s\n";
+  for (int k = 0; k < 100; ++k) {
+    text += std::to_string(2 * k) + "," + std::to_string(10 * k) + ",0,0,9.81,,,\n";
+    text += std::to_string(2 * k + 1) + "," + std::to_string(10 * k + 5) + ",,,,0.1,0,0\n";
+  }
+  test::write_text(dir / "merged.csv", text);
+  const Recording r = read_recording(dir / "merged.csv");
+  ASSERT_EQ(r.streams.size(), 2U);
+  EXPECT_NEAR(analyse_timing(r).streams[1].median_rate_hz, 100.0, 1e-9);
+  ASSERT_EQ(r.size(), 99);  // acc at 10, 20, …, 990 ms: inside the gyroscope's 5–995 ms
+  EXPECT_NEAR(r.t_s(0), 0.01, 1e-12);
+  EXPECT_NEAR(r.imu().gyr(0, 0), 0.1, 1e-12);
+  ASSERT_EQ(r.extra.size(), 1U);
+  EXPECT_EQ(r.extra[0].name, "index");
+  EXPECT_EQ(r.extra[0].values(0), 2.0);  // the index of the accelerometer's line at 10 ms
+}
+
 TEST(MultiRateFile, APartlyFilledSensorIsAnErrorWithItsLine) {
   const test::TempDir dir;
   test::write_text(dir / "events.csv",

@@ -152,17 +152,37 @@ TEST(RecordingOps, CroppingBeforeTheGapCheckKeepsAStretchWithoutGaps) {
   EXPECT_TRUE(rec.imu().gyr.allFinite());
   EXPECT_NEAR(rec.imu().gyr(0, 0), 0.505, 1e-12);
   // The streams are cropped too: a crop that holds a gap still names it.
-  options.to_s = 8.0;
+  options.to_s = 15.0;
   Location where;
   const std::string message =
       test::input_error_message([&] { (void)read_recording(dir / "export", options); }, &where);
-  EXPECT_EQ(where.column_name, "gyr");
+  EXPECT_TRUE(where.column_name.empty());
+  EXPECT_EQ(where.file, (dir / "export" / "Gyroscope.csv").string());
   EXPECT_NE(message.find("gyr (Gyroscope.csv) has a gap of 8.5 s, 5.000–13.500 s"),
             std::string::npos)
       << message;
   EXPECT_NE(message.find("mag (Magnetometer.csv) has 1 gap(s), the first 2.000–4.400 s"),
             std::string::npos)
       << message;
+  // An end inside one sensor's gap moves to the gap's edge (noted), as the span all sensors
+  // cover is kept at a recording's ends: 6–20 s starts at 13.5 s, where the gyroscope resumes.
+  options.from_s = 6.0;
+  options.to_s = 20.0;
+  const Recording late = read_recording(dir / "export", options);
+  EXPECT_NEAR(late.t_s(0), 13.5, 1e-12);
+  EXPECT_TRUE(late.imu().gyr.allFinite());
+  const auto& notes = late.provenance.notes;
+  EXPECT_TRUE(std::any_of(notes.begin(), notes.end(), [](const std::string& note) {
+    return note.find("the range starts inside a gap: gyr (Gyroscope.csv) has a gap") !=
+           std::string::npos;
+  })) << notes.back();
+  // 0.5–8 s ends at 5 s; what is left still holds the magnetometer's gap, and only that one.
+  options.from_s = 0.5;
+  options.to_s = 8.0;
+  const std::string mag_only =
+      test::input_error_message([&] { (void)read_recording(dir / "export", options); });
+  EXPECT_NE(mag_only.find("mag (Magnetometer.csv) has a gap"), std::string::npos) << mag_only;
+  EXPECT_EQ(mag_only.find("gyr"), std::string::npos) << mag_only;
   // A range without two samples says where the recording is.
   options.from_s = 30.0;
   options.to_s = 40.0;

@@ -4,6 +4,7 @@ with_python_names in python/bind_io.cpp). Here: the Python side, for areas beyon
 that no library message names a CLI flag or command itself."""
 import pathlib
 import re
+import types
 
 import numpy as np
 import pytest
@@ -69,3 +70,17 @@ def test_identification_basis_too_large_names_m_and_latent_lags():
     message = str(info.value)
     assert "(M)" in message and "(latent_lags)" in message, message
     assert "Options::" not in message and "--" not in message, message
+
+
+def test_tremor_settings_name_the_keywords():
+    t, acc = still_recording(n=1000)
+    rec = types.SimpleNamespace(t_s=t, acc=acc, gyr=np.zeros_like(acc), mag=None)
+    with pytest.raises(mova.Error) as info:
+        mova.analyse_tremor(rec, cycles=[(5.0, 3.0)])
+    message = str(info.value)
+    assert "a cycle range (cycles) must end after it starts" in message, message
+    with pytest.raises(mova.Error) as info:
+        mova.analyse_tremor(rec, bootstrap=1)
+    message = str(info.value)
+    assert "bootstrap must be >= 10" in message, message
+    assert "Options::" not in message, message

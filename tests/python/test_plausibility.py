@@ -27,8 +27,10 @@ def test_rad_per_second_read_as_degrees_is_found():
     assert c["verdict"] == "rad_s_read_as_deg_s"
     assert c["scale"] == pytest.approx(np.degrees(1.0), rel=0.1)  # 57.3
     codes = {w["code"]: w for w in mova.check_plausibility(rec)}
-    assert codes["gyr_unit_mismatch"]["option"] == "ReadOptions::gyr_unit"
+    assert codes["gyr_unit_mismatch"]["option"] == "gyr_unit"
     assert codes["gyr_unit_mismatch"]["value"] == "rad_s"
+    message = codes["gyr_unit_mismatch"]["message"]
+    assert "Fix: gyr_unit='rad_s'" in message and "Options::" not in message, message
 
 
 def test_accelerometer_in_g_read_as_metres_per_second_squared():

@@ -134,9 +134,10 @@ struct TimingReport {
 
 /// @brief Throws mova::InputError when any stream of the recording (or its common time
 ///        stamps) has a gap: names the sensor, its file, the time span of the first gap, how
-///        many there are and the fixes (accept them and process the contiguous segments, crop,
-///        or split).
-void require_no_gaps(const Recording& recording, double gap_periods = TimingOptions{}.gap_periods);
+///        many there are and the fixes: `fix`, or when empty the general ones (accept them and
+///        process the contiguous segments, crop, or split).
+void require_no_gaps(const Recording& recording, double gap_periods = TimingOptions{}.gap_periods,
+                     std::string_view fix = {});
 
 /// @brief Merge one-sensor recordings (a phone export's files, each a one-IMU recording with
 ///        only its acc, gyr or mag) onto the time stamps of the first: the span all of them
@@ -152,6 +153,8 @@ void require_no_gaps(const Recording& recording, double gap_periods = TimingOpti
                                       double gap_periods = TimingOptions{}.gap_periods);
 
 /// @brief The samples with from_s <= t <= to_s (streams and extra columns too), with a note.
+///        An end that falls inside a gap of a sensor's own stream moves to that gap's edge
+///        (noted), as the span all sensors cover is kept at a recording's start and end.
 /// @throws mova::ConfigError for a non-finite or empty range; mova::InputError when fewer than
 ///         two samples fall inside (the message gives the recording's span)
 [[nodiscard]] Recording crop(const Recording& recording, double from_s, double to_s);
