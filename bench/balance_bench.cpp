@@ -7,9 +7,9 @@
 
 #include <chrono>
 
+#include "mova/balance/torque.hpp"
 #include "mova/sim/balance.hpp"
 #include "mova/sim/servo.hpp"
-#include "mova/sysid/balance_torque.hpp"
 
 namespace {
 
@@ -28,7 +28,7 @@ void BM_BalanceBaselineRk4(benchmark::State& state) {
   const mova::biomech::DoublePendulum plant(mova::biomech::winter_double_pendulum());
   const mova::control::LinearSystem lin = plant.linearise();
   Eigen::Matrix<double, 8, 8> A = Eigen::Matrix<double, 8, 8>::Zero();
-  A.topLeftCorner<4, 4>() = lin.A - lin.B * mova::control::joint_pd_gain(1500, 400, 600, 150);
+  A.topLeftCorner<4, 4>() = lin.A - lin.B * mova::balance::joint_pd_gain(1500, 400, 600, 150);
   A.block<2, 2>(4, 6).setIdentity();
   A.block<2, 2>(6, 4) = -100.0 * Eigen::Matrix2d::Identity();
   double total = 0;
@@ -65,12 +65,12 @@ BENCHMARK(BM_SimulateBalance)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 void BM_BalanceTorque(benchmark::State& state) {
   const mova::sim::BalanceOptions o;
   const mova::Recording rec = mova::sim::balance_recording(mova::sim::simulate_balance(o), o);
-  mova::sysid::BalanceTorqueOptions t;
+  mova::balance::BalanceTorqueOptions t;
   t.solver.window_samples = state.range(0);
   double total = 0;
   for (auto _ : state) {
-    total +=
-        seconds_of([&] { benchmark::DoNotOptimize(mova::sysid::estimate_balance_torque(rec, t)); });
+    total += seconds_of(
+        [&] { benchmark::DoNotOptimize(mova::balance::estimate_balance_torque(rec, t)); });
   }
   if (g_sim_s > 0)
     state.counters["x_sim"] = total / static_cast<double>(state.iterations()) / g_sim_s;

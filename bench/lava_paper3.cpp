@@ -17,9 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "mova/balance/servo_states.hpp"
+#include "mova/balance/torque.hpp"
 #include "mova/sim/balance.hpp"
 #include "mova/sim/servo.hpp"
-#include "mova/sysid/balance_torque.hpp"
+#include "mova/sysid/metrics.hpp"
 #include "mova/sysid/model.hpp"
 
 namespace {
@@ -53,7 +55,7 @@ DataSet balance_data(bool nonlinear, std::uint64_t seed) {
   o.controller.nonlinear = nonlinear;
   const mova::sim::BalanceSimulation s = mova::sim::simulate_balance(o);
   const mova::Recording rec = mova::sim::balance_recording(s, o);
-  const mova::sysid::BalanceTorqueResult r = mova::sysid::estimate_balance_torque(rec);
+  const mova::balance::BalanceTorqueResult r = mova::balance::estimate_balance_torque(rec);
   // N = 8000 as in 7.3.1: the last sample has no successor in (7.14).
   const Index n = rec.size() - 1;
   return {r.states.topRows(n), r.estimate.torque.topRows(n), s.torque_Nm.topRows(n)};
@@ -65,7 +67,7 @@ DataSet servo_data(bool nonlinear, std::uint64_t seed) {
   o.nonlinear = nonlinear;
   const mova::sim::ServoSimulation s = mova::sim::simulate_servo(o);
   const MatrixXd states =
-      mova::sysid::estimate_servo_states(mova::sim::servo_recording(s), s.phi_rad(0));
+      mova::balance::estimate_servo_states(mova::sim::servo_recording(s), s.phi_rad(0));
   return {states, s.u_V, s.u_V};
 }
 

@@ -5,11 +5,11 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "mova/balance/neuromuscular.hpp"
+#include "mova/balance/torque.hpp"
 #include "mova/biomech/pendulum.hpp"
-#include "mova/control/neuromuscular.hpp"
 #include "mova/sim/balance.hpp"
 #include "mova/sim/servo.hpp"
-#include "mova/sysid/balance_torque.hpp"
 
 namespace mova::python {
 
@@ -50,7 +50,7 @@ void bind_balance(pybind11::module_& m) {
   m.def(
       "sigmoid_nonlinearity",
       [](const Eigen::VectorXd& phi_rad, double gain, double flatness, double threshold_rad) {
-        const control::SigmoidNonlinearity g{gain, flatness, threshold_rad};
+        const balance::SigmoidNonlinearity g{gain, flatness, threshold_rad};
         g.validate();
         return Eigen::VectorXd(phi_rad.unaryExpr([&](double x) { return g(x); }));
       },
@@ -112,15 +112,15 @@ void bind_balance(pybind11::module_& m) {
       "estimate_balance_torque",
       [](const py::object& recording, double smoothing, Eigen::Index window, Eigen::Index overlap,
          double acc_variance, double mass_kg, double height_m) {
-        sysid::BalanceTorqueOptions o;
+        balance::BalanceTorqueOptions o;
         o.body = biomech::winter_double_pendulum(mass_kg, height_m);
         o.solver = {smoothing, window, overlap};
         o.acc_noise_variance_m2_s4 = acc_variance;
         const Recording rec = from_object(recording);
-        sysid::BalanceTorqueResult r;
+        balance::BalanceTorqueResult r;
         {
           py::gil_scoped_release release;
-          r = sysid::estimate_balance_torque(rec, o);
+          r = balance::estimate_balance_torque(rec, o);
         }
         py::dict out;
         out["states"] = r.states;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "mova/balance/torque.hpp"
 #include "mova/calibration/accelerometer.hpp"
 #include "mova/control/frf.hpp"
 #include "mova/core/allan.hpp"
@@ -24,7 +25,7 @@
 #include "mova/sim/scenarios.hpp"
 #include "mova/sim/trajectory.hpp"
 #include "mova/sim/two_link.hpp"
-#include "mova/sysid/balance_torque.hpp"
+#include "mova/sysid/metrics.hpp"
 #include "mova/sysid/model.hpp"
 #include "mova/tremor/analysis.hpp"
 #include "report.hpp"
@@ -398,7 +399,7 @@ nlohmann::json balance_stage(std::uint64_t seed, const fs::path& output_dir) {
   const Recording rec = sim::balance_recording(s, o);
   const fs::path path = output_dir / "balance.csv";
   io::write_recording_csv(path, rec);
-  const sysid::BalanceTorqueResult r = sysid::estimate_balance_torque(rec);
+  const balance::BalanceTorqueResult r = balance::estimate_balance_torque(rec);
   const Eigen::Index n = rec.size() - 1;
   const sysid::FitMetrics fit =
       sysid::fit_metrics(s.torque_Nm.topRows(n), r.estimate.torque.topRows(n));
@@ -429,8 +430,8 @@ nlohmann::json identification_stage(std::uint64_t seed) {
     o.seed = seed + 100 + run;
     o.duration_s = 40.0;
     const sim::BalanceSimulation s = sim::simulate_balance(o);
-    const sysid::BalanceTorqueResult r =
-        sysid::estimate_balance_torque(sim::balance_recording(s, o));
+    const balance::BalanceTorqueResult r =
+        balance::estimate_balance_torque(sim::balance_recording(s, o));
     // The last torque has no successor in (7.14) (it repeats the one before): left out.
     const Eigen::Index n = r.states.rows() - 1;
     data.push_back({.input = r.states.topRows(n), .output = r.estimate.torque.topRows(n)});

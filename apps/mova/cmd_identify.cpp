@@ -20,7 +20,7 @@
 #include "command.hpp"
 #include "mova/core/error.hpp"
 #include "mova/io/reader.hpp"
-#include "mova/sysid/inverse_dynamics.hpp"
+#include "mova/sysid/metrics.hpp"
 #include "mova/sysid/model.hpp"
 #include "output_files.hpp"
 #include "report.hpp"

@@ -9,8 +9,9 @@
 
 #include "command.hpp"
 #include "input_options.hpp"
+#include "mova/balance/torque.hpp"
 #include "mova/core/error.hpp"
-#include "mova/sysid/balance_torque.hpp"
+#include "mova/sysid/metrics.hpp"
 #include "output_files.hpp"
 #include "report.hpp"
 
@@ -35,13 +36,13 @@ struct TorqueCommand {
     outputs.add_output(output, "-o");
     outputs.add_output(json_path, "--json");
     outputs.check();
-    sysid::BalanceTorqueOptions o;
+    balance::BalanceTorqueOptions o;
     o.body = biomech::winter_double_pendulum(mass_kg, height_m);
     o.solver = {lambda, window, overlap};
     o.acc_noise_variance_m2_s4 = acc_variance;
     o.solver.validate();
     Recording rec = input.read();
-    const sysid::BalanceTorqueResult r = sysid::estimate_balance_torque(rec, o);
+    const balance::BalanceTorqueResult r = balance::estimate_balance_torque(rec, o);
 
     // A file that went through mova torque before gets fresh estimates, not a second copy.
     const char* names[] = {"phi1_hat_rad",    "phi2_hat_rad", "dphi1_hat_rad_s",

@@ -1,4 +1,4 @@
-#include "mova/control/neuromuscular.hpp"
+#include "mova/balance/neuromuscular.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "../core/option_checks.hpp"
 #include "mova/core/error.hpp"
 
-namespace mova::control {
+namespace mova::balance {
 namespace {
 
 using mova::detail::number;
@@ -113,7 +113,7 @@ double discrete_loop_radius(const biomech::DoublePendulum& plant,
                       " s. Fix: give the delay in whole milliseconds or pass a step that "
                       "divides it");
   }
-  const LinearSystem lin = plant.linearise();
+  const control::LinearSystem lin = plant.linearise();
   // Continuous part: plant (4) with the passive feedback closed and the activation (a, ȧ per
   // joint); its input is the delayed active command s(t) = −K_a x(t − τ).
   const bool act = controller.activation.enabled;
@@ -132,7 +132,7 @@ double discrete_loop_radius(const biomech::DoublePendulum& plant,
   } else {
     Bc.topRows(4) = lin.B;
   }
-  const DiscreteSystem step = zero_order_hold({Ac, Bc}, step_s);
+  const control::DiscreteSystem step = control::zero_order_hold({Ac, Bc}, step_s);
   // Augmented state [continuous; x(k−1); …; x(k−d)]; the command uses x(k−d) (x(k) if d = 0).
   const Eigen::Index n = nc + 4 * delay_steps;
   Eigen::MatrixXd big = Eigen::MatrixXd::Zero(n, n);
@@ -147,7 +147,7 @@ double discrete_loop_radius(const biomech::DoublePendulum& plant,
       big.block(nc + 4 * k, nc + 4 * (k - 1), 4, 4).setIdentity();
     }
   }
-  return spectral_radius(big);
+  return control::spectral_radius(big);
 }
 
 }  // namespace
@@ -170,4 +170,4 @@ LoopStability balance_loop_stability(const biomech::DoublePendulum& plant,
   return out;
 }
 
-}  // namespace mova::control
+}  // namespace mova::balance

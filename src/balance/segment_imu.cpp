@@ -1,11 +1,11 @@
-#include "mova/biomech/segment_imu.hpp"
+#include "mova/balance/segment_imu.hpp"
 
 #include <cmath>
 
 #include "mova/core/rotation.hpp"
 #include "mova/orientation/estimate.hpp"
 
-namespace mova::biomech {
+namespace mova::balance {
 namespace {
 
 // Unit vectors of a segment at angle φ in NWU: along the segment (sensor z) and forward of it
@@ -70,4 +70,4 @@ SegmentAngles estimate_segment_angles(const Recording& rec, std::size_t imu_inde
   return out;
 }
 
-}  // namespace mova::biomech
+}  // namespace mova::balance

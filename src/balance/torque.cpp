@@ -1,14 +1,14 @@
-#include "mova/sysid/balance_torque.hpp"
+#include "mova/balance/torque.hpp"
 
 #include <cmath>
 #include <string>
 
-#include "mova/biomech/segment_imu.hpp"
+#include "mova/balance/segment_imu.hpp"
 #include "mova/core/error.hpp"
 #include "mova/io/timing.hpp"
 #include "mova/orientation/estimate.hpp"
 
-namespace mova::sysid {
+namespace mova::balance {
 
 BalanceTorqueResult estimate_balance_torque(const Recording& rec,
                                             const BalanceTorqueOptions& options) {
@@ -47,11 +47,11 @@ BalanceTorqueResult estimate_balance_torque(const Recording& rec,
 
   BalanceTorqueResult out;
   out.sample_time_s = Ts;
-  const OrientationOptions ekf = biomech::segment_orientation_options(
-      rate, options.acc_noise_variance_m2_s4, options.gyr_noise_variance_rad2_s2,
-      options.body.gravity_m_s2);
-  const biomech::SegmentAngles legs = biomech::estimate_segment_angles(rec, 0, ekf);
-  const biomech::SegmentAngles trunk = biomech::estimate_segment_angles(rec, 1, ekf);
+  const OrientationOptions ekf =
+      segment_orientation_options(rate, options.acc_noise_variance_m2_s4,
+                                  options.gyr_noise_variance_rad2_s2, options.body.gravity_m_s2);
+  const SegmentAngles legs = estimate_segment_angles(rec, 0, ekf);
+  const SegmentAngles trunk = estimate_segment_angles(rec, 1, ekf);
   out.states.resize(rec.size(), 4);
   out.states << legs.phi_rad, trunk.phi_rad, legs.dphi_rad_s, trunk.dphi_rad_s;
 
@@ -59,28 +59,8 @@ BalanceTorqueResult estimate_balance_torque(const Recording& rec,
   out.model = control::zero_order_hold(plant.linearise(), Ts);
   Eigen::MatrixXd d(rec.size(), 2);
   d << d1->values, d2->values;
-  out.estimate = estimate_torque(out.model, out.states, d, options.solver);
+  out.estimate = sysid::estimate_torque(out.model, out.states, d, options.solver);
   return out;
 }
 
-Eigen::MatrixXd estimate_servo_states(const Recording& rec, double initial_angle_rad) {
-  const double rate_hz = rec.nominal_rate_hz;
-  const OrientationResult q =
-      estimate_orientation(rec, biomech::segment_orientation_options(rate_hz));
-  const Eigen::Index n = rec.size();
-  Eigen::MatrixXd states(n, 2);
-  double previous = 0.0, turns = 0.0;
-  for (Eigen::Index t = 0; t < n; ++t) {
-    const double w = q.q_ns(t, 0), x = q.q_ns(t, 1), y = q.q_ns(t, 2), z = q.q_ns(t, 3);
-    const double heading = std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
-    if (t > 0 && heading - previous > M_PI) turns -= 2 * M_PI;
-    if (t > 0 && heading - previous < -M_PI) turns += 2 * M_PI;
-    previous = heading;
-    states(t, 0) = heading + turns;
-    states(t, 1) = rec.imus[0].gyr(t, 2);
-  }
-  states.col(0).array() += initial_angle_rad - states(0, 0);
-  return states;
-}
-
-}  // namespace mova::sysid
+}  // namespace mova::balance

@@ -69,14 +69,14 @@ void BalanceOptions::validate() const {
 BalanceSimulation simulate_balance(const BalanceOptions& options) {
   options.validate();
   const biomech::DoublePendulum plant(options.body);
-  const control::NeuromuscularController& ctrl = options.controller;
+  const balance::NeuromuscularController& ctrl = options.controller;
 
   BalanceSimulation out;
   // The check's cost grows with the cube of the delay line's length: a step of ≤ 5 ms that
   // divides the delay (balance_loop_stability extrapolates its decay rate to step → 0).
   const double check_step =
       ctrl.delay_s > 0 ? ctrl.delay_s / std::ceil(ctrl.delay_s / 0.005 - 1e-9) : 0.005;
-  out.stability = control::balance_loop_stability(plant, ctrl, check_step);
+  out.stability = balance::balance_loop_stability(plant, ctrl, check_step);
   if (!out.stability.stable()) {
     throw ConfigError("unstable parameter set: the linear closed loop with its " +
                       number(ctrl.delay_s) + " s delay grows at " +
@@ -226,11 +226,11 @@ BalanceSimulation simulate_balance(const BalanceOptions& options) {
     out.disturbance_Nm.row(i) = d.transpose();
     out.internal_noise_rad.row(i) = v.transpose();
     const Eigen::Vector3d hip_acc =
-        biomech::joint_acceleration(z(0), z(2), dz(2), l1, Eigen::Vector3d::Zero());
-    const Eigen::Matrix<double, 3, 2> legs = biomech::segment_imu_signals(
+        balance::joint_acceleration(z(0), z(2), dz(2), l1, Eigen::Vector3d::Zero());
+    const Eigen::Matrix<double, 3, 2> legs = balance::segment_imu_signals(
         z(0), z(2), dz(2), options.imu_legs, Eigen::Vector3d::Zero(), g);
     const Eigen::Matrix<double, 3, 2> trunk =
-        biomech::segment_imu_signals(z(1), z(3), dz(3), options.imu_trunk, hip_acc, g);
+        balance::segment_imu_signals(z(1), z(3), dz(3), options.imu_trunk, hip_acc, g);
     for (int a = 0; a < 3; ++a) {
       out.imu_legs.acc(i, a) = legs(a, 0) + acc_std * normal(rng);
       out.imu_legs.gyr(i, a) = legs(a, 1) + gyr_std * normal(rng);

@@ -5,11 +5,11 @@
 
 #include <cmath>
 
-#include "mova/control/neuromuscular.hpp"
+#include "mova/balance/neuromuscular.hpp"
 #include "mova/core/error.hpp"
 #include "mova/sim/balance.hpp"
 
-namespace mova::control {
+namespace mova::balance {
 namespace {
 
 TEST(Neuromuscular, SigmoidNonlinearityAtHandWorkedPoints) {
@@ -59,10 +59,10 @@ TEST(Neuromuscular, DelayedLoopStabilityOfTheDefaultAndOfTheLqGain) {
   // delay, on the edge of instability with 0.1 s of it (it decays at 0.04 s⁻¹: a push rings
   // for a minute) — why the default is not the LQ gain.
   NeuromuscularController lq = default_balance_controller();
-  const LinearSystem lin = plant.linearise();
+  const control::LinearSystem lin = plant.linearise();
   const Eigen::MatrixXd A = lin.A - lin.B * lq.passive_gain;
-  const CareSolution care = solve_care(A, lin.B, Eigen::Vector4d(100, 100, 1e4, 10).asDiagonal(),
-                                       Eigen::Matrix2d::Identity());
+  const control::CareSolution care = control::solve_care(
+      A, lin.B, Eigen::Vector4d(100, 100, 1e4, 10).asDiagonal(), Eigen::Matrix2d::Identity());
   EXPECT_LT(care.residual, 1e-10);
   lq.active_gain = care.K;
   lq.delay_s = 0.0;
@@ -105,4 +105,4 @@ TEST(Neuromuscular, SensoryWeightingIsTheWeightedSum) {
 }
 
 }  // namespace
-}  // namespace mova::control
+}  // namespace mova::balance

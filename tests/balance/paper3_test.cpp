@@ -5,16 +5,23 @@
 
 #include <gtest/gtest.h>
 
+#include "mova/balance/servo_states.hpp"
+#include "mova/balance/torque.hpp"
 #include "mova/sim/balance.hpp"
 #include "mova/sim/servo.hpp"
-#include "mova/sysid/balance_torque.hpp"
+#include "mova/sysid/metrics.hpp"
 #include "mova/sysid/model.hpp"
 
-namespace mova::sysid {
+namespace mova::balance {
 namespace {
 
 using Eigen::Index;
 using Eigen::MatrixXd;
+using sysid::BasisKind;
+using sysid::IdentificationData;
+using sysid::IdentificationOptions;
+using sysid::IdentifiedModel;
+using sysid::ModelResponse;
 
 struct Split {
   IdentificationData train, valid;
@@ -27,12 +34,13 @@ double validation_fit(const Split& d, int na, int nb, int m, int lags, Index out
   o.basis = m > 0 ? BasisKind::kLaplace : BasisKind::kNone;
   o.basis_functions = m;
   o.latent_lags = lags;
-  const IdentifiedModel model = identify({d.train}, o);
+  const IdentifiedModel model = sysid::identify({d.train}, o);
   if (nonzero != nullptr) *nonzero = model.nonzero();
   const Index init = 6;
-  const ModelResponse r = simulate(model, d.valid.input, d.valid.output, init);
+  const ModelResponse r = sysid::simulate(model, d.valid.input, d.valid.output, init);
   const Index rows = d.valid.output.rows() - init;
-  return fit_metrics(d.valid.output.bottomRows(rows), r.output.bottomRows(rows)).fit_pct(output);
+  return sysid::fit_metrics(d.valid.output.bottomRows(rows), r.output.bottomRows(rows))
+      .fit_pct(output);
 }
 
 Split servo(bool nonlinear) {
@@ -45,7 +53,7 @@ Split servo(bool nonlinear) {
           {.input = x.bottomRows(x.rows() - h), .output = s.u_V.tail(x.rows() - h)}};
 }
 
-IdentificationData balance(bool nonlinear, std::uint64_t seed) {
+IdentificationData balance_run(bool nonlinear, std::uint64_t seed) {
   sim::BalanceOptions o;
   o.seed = seed;
   o.controller.nonlinear = nonlinear;
@@ -83,7 +91,7 @@ TEST(PaperIII, BalanceControllersFromTheImuEstimates) {
   // Separate estimation and validation runs (7.3.1). Ours differ from Tables 7.1-7.2: our
   // controller's 0.1 s delay and activation dynamics are not static in the current state, so
   // linear models reach 81/86 % at nb = 6 (the thesis: 94.5/96.2 %), and more with nb = 12.
-  const Split lin{balance(false, 1), balance(false, 2)};
+  const Split lin{balance_run(false, 1), balance_run(false, 2)};
   const double nb1 = validation_fit(lin, 0, 1, 0, 1, 0);
   const double nb6 = validation_fit(lin, 0, 6, 0, 1, 0);
   EXPECT_NEAR(nb1, 70.1, 3.0);
@@ -91,11 +99,11 @@ TEST(PaperIII, BalanceControllersFromTheImuEstimates) {
   // The latent part does not improve on the linear controller (Table 7.1's last row).
   EXPECT_NEAR(validation_fit(lin, 0, 6, 3, 1, 0), nb6, 1.0);
 
-  const Split nl{balance(true, 3), balance(true, 4)};
+  const Split nl{balance_run(true, 3), balance_run(true, 4)};
   // Table 7.2: the nonlinear controller gains from the latent part (our 84.8 -> 85.2 % at the
   // ankle with 162 parameters; the thesis 74.2 -> 76.8 %).
   EXPECT_GT(validation_fit(nl, 0, 6, 3, 1, 0), validation_fit(nl, 0, 6, 0, 1, 0) + 0.2);
 }
 
 }  // namespace
-}  // namespace mova::sysid
+}  // namespace mova::balance

@@ -5,10 +5,11 @@
 #include <cmath>
 #include <iostream>
 
+#include "mova/balance/torque.hpp"
 #include "mova/control/frf.hpp"
 #include "mova/core/error.hpp"
 #include "mova/sim/balance.hpp"
-#include "mova/sysid/balance_torque.hpp"
+#include "mova/sysid/metrics.hpp"
 
 namespace mova::sim {
 namespace {
@@ -97,7 +98,7 @@ double worst_frf_error(const BalanceOptions& o, const BalanceSimulation& s) {
 TEST(Balance, FrfOfAPdControllerMatchesItsAnalyticResponse) {
   // Issue target: within 5 % in magnitude over the excited band (27 lines, 0.05–5 Hz).
   BalanceOptions o;
-  o.controller = control::pd_controller(control::joint_pd_gain(1500, 400, 600, 150));
+  o.controller = balance::pd_controller(balance::joint_pd_gain(1500, 400, 600, 150));
   const double worst = worst_frf_error(o, simulate_balance(o));
   std::cout << "PD FRF: worst magnitude error " << worst << "\n";
   EXPECT_LT(worst, 1e-3);
@@ -121,7 +122,7 @@ TEST(Balance, FrfOfTheDelayedControllerAndTheInternalNoise) {
 TEST(Balance, TorqueFromTheImusAgainstTheTruth) {
   const BalanceOptions o;
   const Recording rec = balance_recording(default_run(), o);
-  const sysid::BalanceTorqueResult r = sysid::estimate_balance_torque(rec);
+  const balance::BalanceTorqueResult r = balance::estimate_balance_torque(rec);
   const Eigen::Index n = rec.size() - 1;
   const sysid::FitMetrics fit =
       sysid::fit_metrics(default_run().torque_Nm.topRows(n), r.estimate.torque.topRows(n));
@@ -132,9 +133,9 @@ TEST(Balance, TorqueFromTheImusAgainstTheTruth) {
   EXPECT_GT(fit.fit_pct(0), 85.0);
   EXPECT_GT(fit.fit_pct(1), 92.0);
   // The thesis' windows of 1000 / 50 agree with the whole-record solution.
-  sysid::BalanceTorqueOptions windowed;
+  balance::BalanceTorqueOptions windowed;
   windowed.solver.window_samples = 1000;
-  const sysid::BalanceTorqueResult w = sysid::estimate_balance_torque(rec, windowed);
+  const balance::BalanceTorqueResult w = balance::estimate_balance_torque(rec, windowed);
   EXPECT_EQ(w.estimate.windows, 8);  // 0, 950, …, 6650: the rest joins the last
   const sysid::FitMetrics fit_w =
       sysid::fit_metrics(default_run().torque_Nm.topRows(n), w.estimate.torque.topRows(n));

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "mova/io/reader.hpp"
-#include "mova/sysid/inverse_dynamics.hpp"
 #include "mova/sysid/lava.hpp"
+#include "mova/sysid/metrics.hpp"
 #include "mova/sysid/model.hpp"
 #include "test_support.hpp"
 

@@ -9,6 +9,7 @@
 #include "mova/biomech/pendulum.hpp"
 #include "mova/core/error.hpp"
 #include "mova/sysid/inverse_dynamics.hpp"
+#include "mova/sysid/metrics.hpp"
 
 namespace mova::sysid {
 namespace {

@@ -11,7 +11,7 @@
 #include <random>
 
 #include "mova/core/error.hpp"
-#include "mova/sysid/inverse_dynamics.hpp"
+#include "mova/sysid/metrics.hpp"
 #include "test_support.hpp"
 
 namespace mova::sysid {

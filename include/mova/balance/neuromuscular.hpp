@@ -12,7 +12,7 @@
 
 #include "mova/biomech/pendulum.hpp"
 
-namespace mova::control {
+namespace mova::balance {
 
 /// @brief Second-order muscle activation H_act(s) = ω0² / (s² + 2ζω0 s + ω0²), thesis (2.37).
 struct ActivationDynamics {
@@ -105,4 +105,4 @@ struct LoopStability {
                                                    const NeuromuscularController& controller,
                                                    double step_s = 0.005);
 
-}  // namespace mova::control
+}  // namespace mova::balance

@@ -12,7 +12,7 @@
 #include "mova/core/recording.hpp"
 #include "mova/orientation/options.hpp"
 
-namespace mova::biomech {
+namespace mova::balance {
 
 /// @brief Where the sensor sits on its segment.
 struct ImuMount {
@@ -61,4 +61,4 @@ struct SegmentAngles {
 [[nodiscard]] SegmentAngles estimate_segment_angles(const Recording& rec, std::size_t imu_index,
                                                     const OrientationOptions& options);
 
-}  // namespace mova::biomech
+}  // namespace mova::balance

@@ -9,12 +9,12 @@
 #include "mova/core/recording.hpp"
 #include "mova/sysid/inverse_dynamics.hpp"
 
-namespace mova::sysid {
+namespace mova::balance {
 
 /// @brief Options of estimate_balance_torque().
 struct BalanceTorqueOptions {
   biomech::DoublePendulumParameters body = biomech::winter_double_pendulum();  ///< plant model
-  TorqueEstimationOptions solver;  ///< λ and windows of (7.14)
+  sysid::TorqueEstimationOptions solver;  ///< λ and windows of (7.14)
   /// Per-sample accelerometer variance the EKF assumes [m²/s⁴], a tuning value: it must cover
   /// the sensors' 1e-2 (7.3) and the mounting point's own acceleration, which a tilt filter
   /// treats as noise. Measured on Paper III's run: with 1e-2 the leg angle is 1.7° off, with
@@ -26,25 +26,16 @@ struct BalanceTorqueOptions {
 /// @brief ŷ and T̂ of a balance recording.
 struct BalanceTorqueResult {
   Eigen::MatrixXd states;         ///< N × 4 ŷ = [φ̂1, φ̂2, φ̇̂1, φ̇̂2]
-  TorqueEstimate estimate;        ///< û and T̂ = û − d
+  sysid::TorqueEstimate estimate;  ///< û and T̂ = û − d
   control::DiscreteSystem model;  ///< F, G of (7.13): the linearised plant, ZOH at Ts
   double sample_time_s = 0;       ///< Ts [s]
 };
 
 /// @brief From a two-IMU recording (IMU 1 on the legs, IMU 2 on the trunk, axes as in
-/// biomech/segment_imu.hpp) with the known disturbance in columns d1_Nm, d2_Nm.
+/// balance/segment_imu.hpp) with the known disturbance in columns d1_Nm, d2_Nm.
 /// @throws InputError for a recording without two IMUs or without d1_Nm/d2_Nm (what to add),
 ///         irregular time stamps (the sample), non-finite samples
 [[nodiscard]] BalanceTorqueResult estimate_balance_torque(const Recording& rec,
                                                           const BalanceTorqueOptions& options = {});
 
-/// @brief Paper III's servo identification inputs (7.16) from the IMU on the disk: φ̂, the
-/// disk's heading from the orientation EKF (6D: the axis is vertical, so this is the gyroscope
-/// integrated with the tilt corrected), unwrapped and starting at `initial_angle_rad`, and φ̇̂,
-/// the gyroscope's z reading (the sensor's z along the motor axis, as sim/servo.hpp mounts it).
-/// @return N × 2 [φ̂, φ̇̂]
-/// @throws InputError as estimate_orientation does
-[[nodiscard]] Eigen::MatrixXd estimate_servo_states(const Recording& rec,
-                                                    double initial_angle_rad = 0.0);
-
-}  // namespace mova::sysid
+}  // namespace mova::balance

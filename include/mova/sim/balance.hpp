@@ -8,10 +8,10 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "mova/balance/neuromuscular.hpp"
+#include "mova/balance/segment_imu.hpp"
 #include "mova/biomech/pendulum.hpp"
-#include "mova/biomech/segment_imu.hpp"
 #include "mova/control/multisine.hpp"
-#include "mova/control/neuromuscular.hpp"
 #include "mova/control/noise.hpp"
 #include "mova/core/recording.hpp"
 
@@ -20,7 +20,7 @@ namespace mova::sim {
 /// @brief Parameters of the balance experiment; the defaults are Paper III's.
 struct BalanceOptions {
   biomech::DoublePendulumParameters body = biomech::winter_double_pendulum();
-  control::NeuromuscularController controller = control::default_balance_controller();
+  balance::NeuromuscularController controller = balance::default_balance_controller();
   /// Integrate the linearised plant (2.25), as Paper III's Simulink model did (7.3), or the
   /// nonlinear (2.19). Under Paper III's disturbance the segments sway 7.6° and 19° rms (see
   /// docs/balance.md), where the two differ by a few per cent.
@@ -36,8 +36,8 @@ struct BalanceOptions {
   control::LowpassNoiseOptions internal_noise{5e-3, 1.0, 1.0};
   double internal_noise_sample_time_s = 0.01;  ///< [s] v is drawn and held at this period
                                                 ///< (Paper III's Ts), whatever sample_time_s
-  biomech::ImuMount imu_legs{0.45, 0.06};    ///< on the thigh, 0.45 m above the ankle
-  biomech::ImuMount imu_trunk{0.30, 0.12};   ///< on the chest, 0.30 m above the hip
+  balance::ImuMount imu_legs{0.45, 0.06};    ///< on the thigh, 0.45 m above the ankle
+  balance::ImuMount imu_trunk{0.30, 0.12};   ///< on the chest, 0.30 m above the hip
   double acc_noise_variance_m2_s4 = 1e-2;    ///< per sample (7.3) ≥ 0
   double gyr_noise_variance_rad2_s2 = 1e-5;  ///< per sample (7.3) ≥ 0
   Eigen::Vector2d initial_phi_rad = Eigen::Vector2d::Zero();  ///< [rad] a lean at t = 0 (at
@@ -62,7 +62,7 @@ struct BalanceSimulation {
   ImuSamples imu_legs;                                          ///< acc, gyr of the IMU on link 1
   ImuSamples imu_trunk;                                         ///< acc, gyr of the IMU on link 2
   control::Multisine disturbance;                               ///< the designed d
-  control::LoopStability stability;  ///< of the linear loop with its delay
+  balance::LoopStability stability;  ///< of the linear loop with its delay
 };
 
 /// @brief Runs the experiment (fixed-step RK4 with a delay line interpolated linearly between
