@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// @brief Joint torques by regularised inverse dynamics, Paper III (7.13)–(7.15): the plant input
-/// û that best explains the IMU-derived states through the discrete model y(t+1) = F y(t) + G u(t),
-/// with a smoothness penalty, and T̂ = û − d.
+/// @brief The input of a discrete linear model from its states by regularised inversion, Paper III
+/// (7.13)–(7.15): the input û that best explains the states through y(t+1) = F y(t) + G u(t),
+/// with a smoothness penalty, and T̂ = û − d. Generic in the model; balance/torque.hpp applies it
+/// to the joint torques of standing balance.
 
 #include <Eigen/Core>
 
