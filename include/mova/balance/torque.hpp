@@ -25,10 +25,10 @@ struct BalanceTorqueOptions {
 
 /// @brief ŷ and T̂ of a balance recording.
 struct BalanceTorqueResult {
-  Eigen::MatrixXd states;         ///< N × 4 ŷ = [φ̂1, φ̂2, φ̇̂1, φ̇̂2]
+  Eigen::MatrixXd states;          ///< N × 4 ŷ = [φ̂1, φ̂2, φ̇̂1, φ̇̂2]
   sysid::TorqueEstimate estimate;  ///< û and T̂ = û − d
-  control::DiscreteSystem model;  ///< F, G of (7.13): the linearised plant, ZOH at Ts
-  double sample_time_s = 0;       ///< Ts [s]
+  control::DiscreteSystem model;   ///< F, G of (7.13): the linearised plant, ZOH at Ts
+  double sample_time_s = 0;        ///< Ts [s]
 };
 
 /// @brief From a two-IMU recording (IMU 1 on the legs, IMU 2 on the trunk, axes as in
