@@ -214,7 +214,7 @@ SimulatedRecording simulate(const Trajectory& trajectory, const SimulationOption
         disturbed = true;
       }
     }
-    // methods.md §0: f_s = R(q_ns)ᵀ (a_n + g_up).
+    // Thesis (3.6) with R^{SG} = R(q_ns)ᵀ: f_s = R(q_ns)ᵀ (a_n + g_up).
     const Vector3d f_s = r_sn * (s.a_n + out.g_up_n);
     const Vector3d m_s = r_sn * field_n;
     const Vector3d b_a = acc.bias, b_g = gyr.bias, b_m = mag.bias;

@@ -2,7 +2,7 @@
 /// @file
 /// @brief Overlapping Allan deviation of a rate signal (gyroscope, accelerometer) and the noise
 ///        figures read off it: white-noise density (ARW / VRW), bias instability, rate random
-///        walk (IEEE Std 952-1997, annex C; methods.md §1, beyond the thesis).
+///        walk (IEEE Std 952-1997, annex C; beyond the thesis).
 
 #include <Eigen/Core>
 #include <array>

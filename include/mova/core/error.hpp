@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// @brief The three error channels of mova (design.md, convention 7).
+/// @brief The three error channels of mova (docs/conventions.md, Three error channels).
 ///
 /// - Bad configuration or bad input: an exception derived from mova::Error whose message says
 ///   what is wrong, where (file, line, column, sample index) and how to fix it.

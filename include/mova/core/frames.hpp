@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// @brief Navigation frames (design.md, convention 5) and the reference vectors that live in
+/// @brief Navigation frames (docs/conventions.md) and the reference vectors that live in
 ///        them: the "up" specific force at rest and the geomagnetic field.
 
 #include <Eigen/Core>
@@ -50,7 +50,7 @@ enum class NavFrame {
 }
 
 /// @brief g_up: the specific force an accelerometer at rest measures, +|g| along up, in the
-///        navigation frame (methods.md §0); [0 0 |g|] in ENU/NWU, [0 0 −|g|] in NED.
+///        navigation frame (the thesis' g^G of (3.6)); [0 0 |g|] in ENU/NWU, [0 0 −|g|] in NED.
 /// @param frame navigation frame
 /// @param g_m_s2 magnitude of gravity [m/s²], > 0
 [[nodiscard]] inline Eigen::Vector3d g_up_n(NavFrame frame, double g_m_s2 = kStandardGravity) {

@@ -39,7 +39,7 @@ struct Warning {
 
 /// @brief Options of the plausibility checks.
 struct PlausibilityOptions {
-  /// Rest detection for the accelerometer-norm and Allan checks (methods.md §1).
+  /// Rest detection for the accelerometer-norm and Allan checks (docs/conventions.md).
   StationaryOptions stationary;
   /// [m/s²] |g| the accelerometer is compared with at rest, > 0. Local gravity lies within
   /// 9.78–9.83 m/s², well inside the tolerance below.

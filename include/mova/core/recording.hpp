@@ -2,7 +2,7 @@
 /// @file
 /// @brief In-memory inertial recordings: time stamps, accelerometer, gyroscope, magnetometer.
 ///
-/// Values are stored in SI units (design.md, convention 4) — acceleration in m/s², angular rate
+/// Values are stored in SI units (docs/conventions.md, Units) — acceleration in m/s², angular rate
 /// in rad/s, time in s — with two exceptions that cannot be converted without a calibration:
 /// raw sensor counts, and magnetometer readings in arbitrary units. The magnetic field is stored
 /// in µT, the unit every magnetometer reports and in which the geomagnetic field (25–65 µT)

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
 /// @brief Rotations: unit quaternions, rotation matrices, rotation vectors, Euler angles and the
-///        Jacobians an orientation filter needs (methods.md §0, thesis §3.1.1).
+///        Jacobians an orientation filter needs (thesis 3.1.1; docs/conventions.md).
 ///
-/// Conventions (design.md, convention 5):
+/// Conventions (docs/conventions.md, Quaternions and rotation matrices):
 /// - Quaternions are Hamilton, `q = [w x y z]` (scalar first) at every boundary. The type used
 ///   in the API is `Eigen::Quaternion<T>`, whose four-argument constructor is also `(w, x, y,
 ///   z)`; its internal storage (`coeffs()` = x y z w) must never be used to exchange data — use
@@ -89,7 +89,7 @@ template <typename T>
   return m;
 }
 
-/// @brief Quaternion exponential exp_q(v) = [cos|v|, sin|v| v/|v|] (methods.md §0).
+/// @brief Quaternion exponential exp_q(v) = [cos|v|, sin|v| v/|v|] (docs/conventions.md).
 ///
 /// No factor ½ is hidden: the rotation by θ about unit n is exp_q(θ/2 · n). Below |v| = 0.01
 /// (the increments of a filter, a correction) the Taylor series to fourth order is used: its
@@ -450,7 +450,7 @@ template <typename T>
   return Mat3<T>::Identity() - T(0.5) * k + detail::so3_inverse_jacobian_coefficient(phi) * k * k;
 }
 
-/// @brief Measurement Jacobian of the orientation-deviation EKF (methods.md §2):
+/// @brief Measurement Jacobian of the orientation-deviation EKF (docs/orientation.md):
 ///        d/dη R(exp_q(η/2) ⊙ q̃)ᵀ v at η = 0, which is R(q̃)ᵀ [v×].
 ///
 /// The deviation η is expressed in the navigation frame (q_ns = exp_q(η/2) ⊙ q̃_ns); v is a

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// @brief Detection of stationary segments (sensor at rest) from the moving variance of the
-///        accelerometer and gyroscope norms (methods.md §1).
+///        accelerometer and gyroscope norms (docs/conventions.md, Rest detection).
 ///
 /// A sample is at rest when, over a centred window, the standard deviation of |gyr| and the
 /// spread of the accelerometer vector (√ of the summed per-axis variances) stay below

@@ -18,7 +18,7 @@ enum class SavgolMode {
 
 /// @brief Options of the Savitzky–Golay filter.
 struct SavgolOptions {
-  int window_length = 101;  ///< [samples] odd, > polyorder; 101 = 1 s at 100 Hz (methods §10)
+  int window_length = 101;  ///< [samples] odd, > polyorder; 101 = 1 s at 100 Hz (thesis 8.4.4)
   int polyorder = 3;        ///< [-] order of the local polynomial, 0 ≤ polyorder < window_length
   int deriv = 0;            ///< [-] order of the derivative, 0 ≤ deriv ≤ polyorder
   double delta_s = 1.0;     ///< [s] sample period, > 0; scales derivatives by 1/delta^deriv

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// @brief Welch's averaged-periodogram estimates of power and cross spectral densities, band
-/// power (thesis (8.1)) and dominant frequency (thesis (8.2)); methods.md §10.
+/// power (thesis (8.1)) and dominant frequency (thesis (8.2)); docs/tremor.md gives the defaults.
 
 #include <Eigen/Core>
 

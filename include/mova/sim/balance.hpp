@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// @brief Closed-loop simulation of standing balance, Paper III 7.3 (methods.md §6–§7): the
+/// @brief Closed-loop simulation of standing balance, Paper III 7.3 (docs/balance.md): the
 /// inverted double pendulum, the neuromuscular controller with its delay and muscle activation,
 /// the two-channel multisine disturbance d added to the joint torques, the internal noise v on
 /// the controller's senses, and one IMU on each segment.
@@ -27,7 +27,7 @@ struct BalanceOptions {
   bool linear_plant = true;
   double duration_s = 80.0;     ///< [s] > 0 (7.3: 80 s, four periods of 0.05 Hz)
   double sample_time_s = 0.01;  ///< Ts [s] of the recording (7.3)
-  double step_s = 0.001;        ///< [s] RK4 step (methods.md §6: ≥ 1 kHz); must divide Ts
+  double step_s = 0.001;        ///< [s] RK4 step (docs/balance.md: ≥ 1 kHz); must divide Ts
   double max_delay_s = 0.5;     ///< [s] length of the delay line; the controller's τ must fit
   /// d: 27 frequencies log-spaced 0.05–5 Hz, 10 Nm each, period 20 s, 2 channels, d2 inverted
   /// after two periods (7.3). Its seed is replaced by `seed`.

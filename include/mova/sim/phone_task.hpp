@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// @brief Paper IV's task in the simulator (thesis chapter 8, methods.md §10–§11): a smartphone
+/// @brief Paper IV's task in the simulator (thesis chapter 8, docs/simulator.md): a smartphone
 ///        lifted from the table to the ear and back, several cycles per hand, with a known
 ///        hand tremor superimposed while the phone is held.
 ///

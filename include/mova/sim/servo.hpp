@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// @brief Closed-loop simulation of the position servo of Paper III, 7.4 (methods.md §9): a DC
+/// @brief Closed-loop simulation of the position servo of Paper III, 7.4 (docs/balance.md): a DC
 /// motor turning a disk, the computer-implemented lead filter (7.17)/(7.18) at Ts = 0.025 s, the
 /// optional dead zone and saturation (7.19) on its output, and a multisine voltage disturbance
 /// added to the motor input; an IMU on the disk.

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// @brief The simulator (methods.md §11): trajectory → true specific force, angular rate and
+/// @brief The simulator (docs/simulator.md): trajectory → true specific force, angular rate and
 ///        magnetic field in the sensor frame → sensor errors → a Recording with ground truth.
 ///
-/// Measurement models (methods.md §0, thesis (3.31)), per sample k:
+/// Measurement models (thesis (3.6)–(3.8), with the errors of (3.31)), per sample k:
 /// - f_s = R(q_ns)ᵀ (a_n + g_up),  y_a = D_a f_s + b_a(k) + e_a
 /// - ω_s from the trajectory,        y_ω = D_ω ω_s + b_ω(k) + e_ω
 /// - m_s = R(q_ns)ᵀ (m_n + d_n(t)),  y_m = D_m m_s + b_m(k) + e_m  (D_m soft iron, b_m hard iron)

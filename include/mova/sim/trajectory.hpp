@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// @brief Trajectories for the simulator (methods.md §11): the pose of a sensor over time, with
+/// @brief Trajectories for the simulator (docs/simulator.md): the pose of a sensor over time, with
 ///        the derivatives an IMU measures.
 ///
 /// A trajectory gives, at any time t in [0, duration], the orientation q_ns (sensor → navigation,

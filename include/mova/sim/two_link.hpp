@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// @brief Paper II's setup in the simulator (thesis chapter 6, methods.md §4 and §11): two rigid
+/// @brief Paper II's setup in the simulator (thesis chapter 6, docs/simulator.md): two rigid
 ///        links joined by a spherical joint, one IMU on each link.
 ///
-/// Sign convention (methods.md §4): r_i is the vector FROM the joint centre TO sensor i's
+/// Sign convention (docs/joint.md): r_i is the vector FROM the joint centre TO sensor i's
 /// origin, in sensor i's frame, so the joint centre in sensor-i coordinates is −r_i. Sensor i's
 /// position is p_i(t) = p_j(t) + R(q_i(t)) r_i and its true specific force obeys the rigid-body
 /// relation a_i = a0_i + ω_i × (ω_i × r_i) + ω̇_i × r_i (thesis (6.1)–(6.2)), a0_i = R(q_i)ᵀ
