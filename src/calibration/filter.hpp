@@ -1,5 +1,5 @@
 #pragma once
-// The EKF of Paper I's likelihood (thesis (5.1)–(5.8), methods.md §2–3), templated on the
+// The EKF of Paper I's likelihood (thesis (5.1)–(5.8); docs/calibration.md), templated on the
 // scalar so that Ceres Jets carry the exact derivative of every innovation and its covariance
 // with respect to θ = {D, b_a}. Private to the calibration area: the public headers stay free of
 // Ceres.

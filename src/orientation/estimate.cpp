@@ -48,7 +48,8 @@ std::string fixed(double value, int digits) {
 }
 
 // R_ns from the sensor-frame directions of up and (optionally) the magnetic field: the TRIAD
-// of methods.md §2. Without a field, the smallest rotation that levels the sensor.
+// method (vertical from acc, north from the horizontal part of mag). Without a field, the
+// smallest rotation that levels the sensor.
 Eigen::Quaterniond triad(const Eigen::Vector3d& acc_s, const Eigen::Vector3d* mag_s,
                          NavFrame frame) {
   const Eigen::Vector3d up_s = acc_s.normalized();
@@ -252,7 +253,7 @@ void initialise(const Recording& rec, const ImuSamples& imu, Prepared& p, Orient
   }
 }
 
-// RTS smoother over the error state (methods.md §2): x_k|N = x_k|k ⊕ C_k (x_k+1|N ⊖ x_k+1|k).
+// RTS smoother over the error state (docs/orientation.md): x_k|N = x_k|k ⊕ C_k (x_k+1|N ⊖ x_k+1|k).
 void smooth(const OrientationOptions& o, const Samples3& gyr, const Eigen::VectorXd& dt,
             const std::vector<Packed6>& P_f, OrientationResult& r) {
   const Eigen::Index n = r.q_ns.rows();

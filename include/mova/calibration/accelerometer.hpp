@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// @brief Accelerometer calibration through the orientation EKF (Paper I, thesis chapter 5,
-///        Algorithm 1; methods.md §3): θ = {D, b_a} of y = D R(q)ᵀ g_up + b_a + e, by maximum
+///        Algorithm 1; docs/calibration.md): θ = {D, b_a} of y = D R(q)ᵀ g_up + b_a + e, by maximum
 ///        likelihood, and its application y_cal = D⁻¹(y − b_a) (5.4).
 ///
 /// Steps:

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// @brief Paper I's likelihood of the accelerometer calibration θ = {D, b_a}, evaluated by the
-///        EKF (thesis (5.1)–(5.8), methods.md §3), with its exact derivatives, and the
+///        EKF (thesis (5.1)–(5.8); docs/calibration.md), with its exact derivatives, and the
 ///        Gauss–Newton solver that maximises it.
 ///
 /// The filter runs over segment 2 with the bias-corrected gyroscope as input (5.1) and the

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// @brief Joint-centre estimation from two IMUs on two links joined by a spherical joint
-///        (Paper II, thesis chapter 6, (6.1)–(6.23); methods.md §4).
+///        (Paper II, thesis chapter 6, (6.1)–(6.23); docs/joint.md).
 ///
 /// Sign convention: r_i is the vector from the joint centre to the origin of sensor i,
 /// expressed in sensor i's frame, so that the rigid-body kinematics read (6.1)–(6.2)

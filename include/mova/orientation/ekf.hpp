@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// @brief The orientation EKF with orientation-deviation states (thesis 3.2, methods.md §2),
+/// @brief The orientation EKF with orientation-deviation states (thesis 3.2, docs/orientation.md),
 ///        streaming, templated on the scalar so that Paper I can differentiate through it with
 ///        Ceres Jets.
 ///
@@ -111,7 +111,7 @@ class OrientationEkf {
   void rest_update(const Vec3T& gyr, const Vec3T& acc, double dt);
   void magnetometer_update(const Vec3T& mag, double dt);
   bool mag_disturbed(const Vec3T& mag_n, double dt);
-  /// Applies the correction dx = [η̂; δb̂] and relinearises (methods.md §2).
+  /// Applies the correction dx = [η̂; δb̂] and relinearises: q̃ ← exp_q(η̂/2) ⊙ q̃, η̂ ← 0.
   void correct(const Vec6T& dx);
   /// Standard EKF update with a 3-row measurement whose bias columns are zero.
   void update3(const Mat3T& H_eta, const Vec3T& innovation, const Mat3T& R, Mat3T& S_out);

@@ -86,7 +86,7 @@ template <typename T>
 void OrientationEkf<T>::propagate_covariance(const OrientationOptions& options, const Mat3T& R,
                                              const Vec3T& omega, double dt, Mat6T& P) {
   // Per-sample rate variance: white noise density²/T plus the scale-factor term (k|ω|)²,
-  // mapped through G = T R (methods.md §2); isotropic, so R Σ_ω Rᵀ = Σ_ω.
+  // mapped through G = T R (docs/orientation.md, step 1); isotropic, so R Σ_ω Rᵀ = Σ_ω.
   const double d = options.gyr_noise_density_rad_s_sqrt_hz;
   const double k = options.gyr_scale_uncertainty;
   const T Tdt(dt);
@@ -199,7 +199,7 @@ void OrientationEkf<T>::accelerometer_update(const Vec3T& acc, double dt) {
   // The gate of thesis 6.6.3, on the measurement used; written so that NaN fails it.
   if (!(abs(y.norm() - g) <= T(options_.acc_gate_rel) * g)) return;
 
-  // The thesis' update ŷ = R(q̃)ᵀ g_up, H = R(q̃)ᵀ [g_up×] (methods.md §2), in coordinates
+  // The thesis' update ŷ = R(q̃)ᵀ g_up, H = R(q̃)ᵀ [g_up×] (3.6), in coordinates
   // rotated by R(q̃): e = R(q̃) y − g_up, H = [g_up×]. With isotropic Σ_a the rotation changes
   // neither the update nor eᵀS⁻¹e and det S; and with up = ±z, [g_up×] has rows
   // (−u g η_y, u g η_x, 0), so only the horizontal components carry information (2×2 S).
@@ -333,7 +333,7 @@ void OrientationEkf<T>::magnetometer_update(const Vec3T& mag, double dt) {
     return;
   }
   if (use == MagnetometerUse::kVector) {
-    // ŷ = R(q̃)ᵀ m_n, H = R(q̃)ᵀ [m_n×] (methods.md §2).
+    // ŷ = R(q̃)ᵀ m_n, H = R(q̃)ᵀ [m_n×]: (3.8) linearised in η.
     const Vec3T m_ref = ekf_detail::cast3<T>(mag_ref_.field_n);
     const Vec3T innovation = mag - R.transpose() * m_ref;
     const double s = options_.mag_noise_density_uT_sqrt_hz;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// @brief Orientation of a whole recording: initialisation, the EKF over every sample and,
-///        optionally, the RTS smoother (methods.md §2).
+///        optionally, the RTS smoother (docs/orientation.md).
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -79,7 +79,8 @@ struct OrientationResult {
                                                      const OrientationOptions& options = {},
                                                      std::size_t imu_index = 0);
 
-/// @brief BROAD's orientation errors (methods.md §2) of one estimate against a reference.
+/// @brief BROAD's orientation errors (its broad_utils.py; docs/orientation.md) of one estimate
+///        against a reference.
 struct OrientationErrors {
   double total_rmse_deg = 0.0;        ///< RMSE of 2·acos(|w|) of q_est ⊙ q_ref*
   double heading_rmse_deg = 0.0;      ///< RMSE of 2·atan(|z/w|)

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// @brief Settings of the orientation EKF (methods.md §2) and of the batch estimator built on it.
+/// @brief Settings of the orientation EKF (docs/orientation.md) and of the batch estimator on it.
 ///
 /// One struct holds the filter's tuning (noise levels with their units) and the batch-only
 /// choices (initialisation, smoothing). The defaults are the project's best online 9D
