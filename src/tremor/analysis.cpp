@@ -91,7 +91,7 @@ Eigen::VectorXd moving_rms(const Eigen::VectorXd& x, Eigen::Index window) {
   return out;
 }
 
-// Orientation (methods.md §2) of every sample from the first rest that precedes the first
+// Orientation (the EKF) of every sample from the first rest that precedes the first
 // cycle: the navigation frame is set by that pose (thesis 8.4). Samples before that rest belong
 // to no cycle; they get the first estimate.
 Quaternions orientation_from_first_rest(const Recording& rec, const OrientationOptions& options,
@@ -297,7 +297,7 @@ std::vector<TimeRange> ranges_in(const Recording& part, const std::vector<TimeRa
 }
 
 // The postural tremor of the held phone over every part: orientation of each part by the
-// filter (methods.md §2), then postural_tremor().
+// EKF, then postural_tremor().
 PosturalResult postural_over_parts(const std::vector<Recording>& parts,
                                    const OrientationOptions& orientation, const TremorOptions& o,
                                    TremorAnalysis& out) {

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// @brief The whole tremor analysis of a smartphone recording of Paper IV's task (thesis
-///        chapter 8; methods.md §10): spectra of every axis, and, with a gyroscope, the
+///        chapter 8; docs/tremor.md): spectra of every axis, and, with a gyroscope, the
 ///        time-domain tremor signal of each movement cycle, its Markov-chain severity
 ///        parameters with bootstrap intervals, its frequency, and the amplitude over time, for
 ///        all cycles and for each hand.
@@ -35,7 +35,7 @@ struct TremorOptions {
   /// is given.
   std::vector<Hand> hands;
   CycleOptions cycles;  ///< segmentation settings
-  /// Orientation filter (methods.md §2). The navigation frame is set by the first rest: its
+  /// Orientation filter (docs/orientation.md). The navigation frame is set by the first rest: its
   /// vertical from gravity, its heading from the magnetometer when there is one (which the
   /// amplitudes do not depend on). A recording without magnetometer runs 6D.
   OrientationOptions orientation;
@@ -119,7 +119,7 @@ struct TremorAnalysis {
 /// Steps: split at time gaps (steps longer than 5 median periods) into contiguous parts that
 /// are analysed one by one (nothing spans a gap); resample when needed (and say so); spectra
 /// (8.1)–(8.3), Welch's segments pooled over the parts; then, when there is a gyroscope, cycles
-/// (at the rests or as given) and their hands, orientation (methods.md §2), per cycle the tremor
+/// (at the rests or as given) and their hands, orientation (the EKF), per cycle the tremor
 /// signal (8.4)–(8.13), and per hand and pooled the frequency (8.15)–(8.17), the chain
 /// (8.18)–(8.30) with bootstrap intervals over cycles, and the kinetic and postural amplitude.
 /// A cycle that cannot be analysed (shorter than the Savitzky–Golay window, …) is left out with

@@ -2,7 +2,7 @@
 /// @file
 /// @brief Movement cycles of Paper IV's task (thesis 8.2: pick the phone up from the table, move
 ///        it to the ear, put it back; three times with each hand), found at the stationary
-///        periods between them or given as time ranges, and their hands (methods.md §10 step 1).
+///        periods between them or given as time ranges, and their hands (docs/tremor.md, step 3).
 ///
 /// A cycle spans the movement between two rests plus the rest samples the stationary detector
 /// leaves at its ends, so that it starts and ends at rest: the double integration (8.5)–(8.6)
@@ -42,13 +42,13 @@ struct TimeRange {
 /// @throws ConfigError for a malformed list or a range whose end is not after its start
 [[nodiscard]] std::vector<TimeRange> parse_time_ranges(std::string_view text);
 
-/// @brief The rest detection of the segmentation: the defaults of methods.md §1 with
+/// @brief The rest detection of the segmentation: the defaults of StationaryOptions with
 ///        min_duration_s = 0.5 s (see CycleOptions::stationary).
 [[nodiscard]] StationaryOptions cycle_rest_detection();
 
 /// @brief Settings of the segmentation.
 struct CycleOptions {
-  /// Rest detection (methods.md §1) with a minimum detected duration of 0.5 s: the centred
+  /// Rest detection (docs/conventions.md) with a minimum detected duration of 0.5 s: the centred
   /// 0.5 s window shortens a rest by about 0.5 s, so that the phone put down for 1 s or more
   /// between two lifts separates them.
   StationaryOptions stationary = cycle_rest_detection();

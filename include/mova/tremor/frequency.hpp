@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// @brief Tremor frequency from the extreme points of the curvature of the 2-D tremor signal,
-///        thesis (8.15)–(8.17) (Paper IV, methods.md §10 step 6).
+///        thesis (8.15)–(8.17) (Paper IV; docs/tremor.md, step 6).
 ///
 /// The turning points of the tremor trajectory p_t2d(t) are the local maxima of its curvature
 /// κ(t) (8.15), found in sliding windows of 2l+1 samples (8.16). A tremor oscillation has two

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// @brief Tremor severity from a Markov chain of amplitude rings, thesis (8.18)–(8.30)
-///        (Paper IV, methods.md §10 steps 7–8), with a bootstrap over movement cycles.
+///        (Paper IV; docs/tremor.md, step 7), with a bootstrap over movement cycles.
 ///
 /// The tremor amplitude a(t) = |p_t2d(t)| [m] is quantised into rings of width r,
 /// S_i = {d_{i−1} ≤ a < d_i}, d_i = r·i, i = 1..M (8.19)–(8.20). Transitions between rings are

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// @brief Spectral tremor analysis, Paper IV (thesis 8.3, (8.1)–(8.3); methods.md §10): per
+/// @brief Spectral tremor analysis, Paper IV (thesis 8.3, (8.1)–(8.3); docs/tremor.md): per
 ///        axis of the accelerometer and the gyroscope, Welch's PSD of the detrended signal, the
 ///        tremor power in a band and the dominant frequency.
 
@@ -46,7 +46,7 @@ struct SpectralResult {
 };
 
 /// @brief Welch PSD, band power and dominant frequency of each accelerometer and gyroscope
-///        axis of a regularly sampled IMU; equals SciPy to rounding (see methods.md §10).
+///        axis of a regularly sampled IMU; equals SciPy to rounding (tests/python/test_tremor.py).
 /// @param imu accelerometer [m/s²] (required) and gyroscope [rad/s] (optional), N samples
 /// @param rate_hz [Hz] the (regular) sampling rate, finite and > 0
 /// @param options band and Welch settings (validated)

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// @brief The time-domain tremor signal of one movement cycle, Paper IV (thesis 8.4, (8.4)–(8.13);
-///        methods.md §10, time domain steps 3–5).
+///        docs/tremor.md, step 5).
 ///
 /// One closed cycle (phone lifted from the table, to the ear, back to the table) is turned into
 /// a planar tremor displacement: navigation-frame acceleration with its linear trend removed
@@ -102,7 +102,7 @@ struct TremorSignal {
 };
 
 /// @brief The time-domain tremor signal of one closed movement cycle, thesis (8.4)–(8.13) with
-///        the corrections of methods.md §10 step 5.
+///        the two corrections listed below.
 ///
 /// Steps: â = detrend_linear(R(q_ns) y_a − g_up) over the cycle (8.4); p̂ by (8.5)–(8.6);
 /// p_v = Savitzky–Golay (cubic, window of TremorSignalOptions::savgol_window(), mode interp as
@@ -111,7 +111,7 @@ struct TremorSignal {
 /// Ralign(q(k)) the shortest rotation taking n(k) to n(k−1) and n(0) = e_z, so that R2d(k) n(k)
 /// = e_z and the rotated projection has no vertical component.
 ///
-/// Deviations from the thesis (methods.md §10): (8.11)'s q̃ = [n(k−1)·n(k), n(k−1)×n(k)] rotates
+/// Deviations from the thesis (docs/tremor.md): (8.11)'s q̃ = [n(k−1)·n(k), n(k−1)×n(k)] rotates
 /// by twice the angle between the normals; the shortest arc normalize([1 + n(k−1)·n(k),
 /// n(k−1)×n(k)]) is used. (8.12)'s n(0) = [1/√2 1/√2 0] is a vertical plane's normal; n(0) = e_z
 /// (horizontal plane) is used. (8.13) prints the transpose of R(q) of (3.4); with (3.4),
