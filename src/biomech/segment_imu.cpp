@@ -29,7 +29,7 @@ Eigen::Matrix<double, 3, 2> segment_imu_signals(double phi, double dphi, double 
   const Eigen::Vector3d acc_n = joint_acc_n +
                                 mount.along_m * (ddphi * forward(phi) - dphi * dphi * along(phi)) +
                                 mount.normal_m * (-ddphi * along(phi) - dphi * dphi * forward(phi));
-  // Specific force y_a = R(q_ns)ᵀ (a_n + g_up) (methods.md §0), R = R_y(φ).
+  // Specific force y_a = R(q_ns)ᵀ (a_n + g_up) (thesis (3.6)), R = R_y(φ).
   const Eigen::Vector3d f_n = acc_n + Eigen::Vector3d(0.0, 0.0, gravity_m_s2);
   Eigen::Matrix<double, 3, 2> out;
   out.col(0) << f_n.dot(forward(phi)), f_n(1), f_n.dot(along(phi));

@@ -56,7 +56,7 @@ struct DoublePendulumParameters {
 [[nodiscard]] DoublePendulumParameters winter_double_pendulum(double body_mass_kg = 75.0,
                                                               double height_m = 1.80);
 
-/// @brief The single-segment set of Peterka-type fits (methods.md §6: J = 66 kg m² about the
+/// @brief The single-segment set of Peterka-type fits (docs/balance.md: J = 66 kg m² about the
 /// ankle, m = 75 kg, CoM height 0.83 m): body.inertia_kg_m2 = J − m c² about the CoM.
 [[nodiscard]] SinglePendulumParameters typical_single_pendulum();
 

@@ -17,7 +17,7 @@ namespace mova::control {
 /// @brief Second-order muscle activation H_act(s) = ω0² / (s² + 2ζω0 s + ω0²), thesis (2.37).
 struct ActivationDynamics {
   bool enabled = true;                    ///< false: H_act = 1
-  double natural_frequency_rad_s = 16.8;  ///< ω0 > 0 (methods.md §6 single-segment fit)
+  double natural_frequency_rad_s = 16.8;  ///< ω0 > 0 (docs/balance.md: single-segment fit)
   double damping = 0.99;                  ///< ζ > 0
 
   /// @brief H_act(iω).
@@ -73,7 +73,7 @@ struct NeuromuscularController {
                                                         double hip_damping_Nms_rad);
 
 /// @brief mova's default balance controller for winter_double_pendulum() (75 kg, 1.80 m).
-/// Passive: ankle 40.5 Nm/rad, 68.8 Nms/rad (the single-segment fit of methods.md §6), hip
+/// Passive: ankle 40.5 Nm/rad, 68.8 Nms/rad (the single-segment fit of docs/balance.md), hip
 /// 20 Nm/rad, 20 Nms/rad. Active: τ = 0.1 s, ω0 = 16.8 rad/s, ζ = 0.99 (ibid.) and
 /// K_a = [[831, 266, 348, 123], [129, 256, 92, 83]]. The LQ gain (2.39)–(2.41) of the linearised
 /// plant with the passive part (Q = diag(100, 100, 10⁴, 10), R = I) decays at 2 s⁻¹ without
@@ -81,7 +81,7 @@ struct NeuromuscularController {
 /// that minimise the larger rms segment angle under Paper III's disturbance (computed in the
 /// frequency domain at its 27 frequencies) while the delayed loop decays at ≥ 1 s⁻¹ (1.06). Its
 /// ankle stiffness 831 Nm/rad is 1.5 × the gravitational stiffness (m1 c1 + m2 l1) g = 560 Nm/rad
-/// that it must exceed to hold the body up; the single-segment fit of methods.md §6 has 943.9
+/// that it must exceed to hold the body up; the single-segment fit (docs/balance.md) has 943.9
 /// Nm/rad against m g h = 611 Nm/rad (1.5 ×).
 [[nodiscard]] NeuromuscularController default_balance_controller();
 

@@ -3,7 +3,7 @@
 /// @brief Recursive LAVA (latent variable) identification, Paper III (7.2)–(7.5) after Mattsson,
 /// Zachariah and Stoica (Automatica 2018): ŷ(t) = Θ φ(t) + Z γ(t), with Θ by recursive least
 /// squares and Z sparse by a data-adaptive (SPICE-like) regulariser, solved by warm-started
-/// cyclic coordinate descent after each sample. The recursion is methods.md §8's.
+/// cyclic coordinate descent after each sample. docs/identification.md lists the recursion.
 
 #include <Eigen/Core>
 #include <vector>

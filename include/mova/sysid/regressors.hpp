@@ -51,7 +51,7 @@ void latent_variables(const ArxOrders& orders, int lags, const Eigen::Ref<const 
 enum class BasisKind {
   kNone,     ///< no latent part: the ARX model
   kLaplace,  ///< ϕ_j(s) = sin(π j (s + L) / (2L)) / √L, j = 1 … M: the eigenfunctions of the
-             ///< Laplace operator on [−L, L] with Dirichlet boundaries (methods.md §8)
+             ///< Laplace operator on [−L, L] with Dirichlet boundaries (thesis 7.2.3)
   kFourier,  ///< 1/√(2L), cos(π m s / L)/√L, sin(π m s / L)/√L, m = 1, 2, …: M functions
 };
 
@@ -70,7 +70,7 @@ class LatentBasis {
   LatentBasis(BasisKind kind, int functions, Eigen::VectorXd centre, Eigen::VectorXd half_width);
 
   /// @brief Centre c_k = mean of column k of `samples` (rows are samples), half-width
-  /// L_k = scale · max|v_k − c_k| (methods.md §8: scale 1.2–1.5). A constant column gets
+  /// L_k = scale · max|v_k − c_k| (scale 1.2–1.5: docs/identification.md). A constant column gets
   /// L_k = 1 (its functions are then constant and LAVA leaves them out).
   [[nodiscard]] static LatentBasis fit(BasisKind kind, int functions,
                                        const Eigen::Ref<const Eigen::MatrixXd>& samples,
