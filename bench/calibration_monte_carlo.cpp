@@ -1,4 +1,4 @@
-// Paper I's synthetic studies (thesis 5.4.3 and 5.4.4, methods.md §3), printed beside the
+// Paper I's synthetic studies (thesis 5.4.3 and 5.4.4; docs/calibration.md), printed beside the
 // thesis' figures:
 //   Monte Carlo: random accelerometer errors (gain U(0.5, 1.5), misalignment U(±10°),
 //     non-orthogonality U(±30°), bias U(±1 m/s²)), gyroscope bias U(±1 rad/s), noise variances

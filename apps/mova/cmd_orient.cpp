@@ -1,4 +1,4 @@
-// mova orient REC -o Q.csv: orientation of every sample with the EKF of methods.md §2
+// mova orient REC -o Q.csv: orientation of every sample with the EKF of docs/orientation.md
 // (thesis 3.2), optionally RTS-smoothed; writes t_s,qw,qx,qy,qz.
 
 #include <algorithm>

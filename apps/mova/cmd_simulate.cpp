@@ -1,4 +1,4 @@
-// mova simulate SCENARIO -o REC.csv: a recording with known ground truth (methods.md §11).
+// mova simulate SCENARIO -o REC.csv: a recording with known ground truth (docs/simulator.md).
 
 #include <cmath>
 #include <iostream>

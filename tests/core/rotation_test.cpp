@@ -44,7 +44,7 @@ TEST(Rotation, ProductAndRotationMatrixMatchEigen) {
     EXPECT_LT((to_wxyz(quat_mul(p, q)) - to_wxyz(Qd(p * q))).norm(), 1e-15);
     EXPECT_LT((rotation_matrix(q) - q.toRotationMatrix()).norm(), 1e-14);
     const V3 v = random_vec(rng);
-    // R(q) v = q ⊙ [0 v] ⊙ q*  (methods.md §0)
+    // R(q) v = q ⊙ [0 v] ⊙ q*  (docs/conventions.md)
     const Qd qv = quat_mul(quat_mul(q, Qd(0, v(0), v(1), v(2))), conjugate(q));
     EXPECT_LT((rotate(q, v) - V3(qv.x(), qv.y(), qv.z())).norm(), 1e-14);
     // R(p ⊙ q) = R(p) R(q)
@@ -290,7 +290,7 @@ TEST(Rotation, So3JacobianCoefficientsAccurateAroundTheSeriesSwitch) {
 }
 
 TEST(Rotation, MeasurementJacobianSignMatchesDeviationDefinition) {
-  // methods.md §2: q = exp_q(η/2) ⊙ q̃, prediction R(q)ᵀ v; the analytic Jacobian R(q̃)ᵀ[v×]
+  // docs/orientation.md: q = exp_q(η/2) ⊙ q̃, prediction R(q)ᵀ v; the analytic Jacobian R(q̃)ᵀ[v×]
   // must equal the central difference in η (this fixes the sign).
   std::mt19937_64 rng(7);
   for (int i = 0; i < 20; ++i) {

@@ -1,4 +1,5 @@
-// OrientationEkf::update() must not allocate (design.md: streaming filters run on devices).
+// OrientationEkf::update() must not allocate, as docs/orientation.md promises: a streaming filter
+// runs once per sample on a device, where an allocation takes unbounded time.
 // Eigen allocates with malloc, so its run-time check (EIGEN_RUNTIME_NO_MALLOC) guards the
 // Eigen side; a replaced operator new counts everything else (std containers, strings). The
 // filter is instantiated here for long double so that this file's Eigen settings apply to it

@@ -1,4 +1,4 @@
-// Orientation EKF (methods.md §2): accuracy against the simulator's ground truth, statistical
+// Orientation EKF (docs/orientation.md): accuracy against the simulator's ground truth, statistical
 // consistency (NEES/NIS against χ² bounds), the smoother, frames, bad input, and real BROAD
 // trials against their optical reference.
 

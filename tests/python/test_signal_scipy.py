@@ -163,8 +163,9 @@ def test_savgol_columns_and_errors(rng):
 
 @pytest.mark.parametrize("fs", [100.0, 50.0, 128.0])
 def test_welch_thesis_convention_matches_scipy(rng, fs):
-    # methods.md §10: linear detrend of the whole signal, symmetric Hamming of 2 s, 50 %
-    # overlap, nfft = max(256, next pow2), no per-segment detrending, density.
+    # The thesis' convention (docs/tremor.md, step 2): linear detrend of the whole signal,
+    # symmetric Hamming of 2 s, 50 % overlap, nfft = max(256, next pow2), no per-segment
+    # detrending, density.
     x = tremor_like(rng, int(60 * fs), fs)
     nper = round(2 * fs)
     nfft = max(256, 1 << (nper - 1).bit_length())

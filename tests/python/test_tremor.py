@@ -1,5 +1,5 @@
-"""Tremor (Paper IV) from Python: the spectra against SciPy to 1e-10 (methods.md §10 gives the
-reference call), on a synthetic tremor and on a real CloudUPDRS phone recording; and the
+"""Tremor (Paper IV) from Python: the spectra against SciPy to 1e-10 (scipy_tremor_spectrum() is
+the reference call), on a synthetic tremor and on a real CloudUPDRS phone recording; and the
 analysis' handling of an accelerometer-only recording."""
 import os
 import pathlib
@@ -19,7 +19,7 @@ CLOUDUPDRS = DATA / "tremor" / "cloudupdrs"
 
 
 def scipy_tremor_spectrum(x, fs, band=(3.0, 12.0)):
-    """methods.md §10: MATLAB pwelch conventions written with SciPy."""
+    """The thesis' MATLAB pwelch conventions (docs/tremor.md, step 2) written with SciPy."""
     window = int(round(2 * fs))
     nfft = max(256, 1 << (window - 1).bit_length())
     x = scipy.signal.detrend(x, type="linear")

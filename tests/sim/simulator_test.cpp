@@ -74,7 +74,7 @@ TEST(Simulator, SpecificForceAtRestIsGUpInEachFrame) {
     o.frame = f;
     o.sensor.acc.noise_density = SensorModel::mems().acc.noise_density;
     const SimulatedRecording sim = simulate(static_pose(q, 60.0), o);
-    // methods.md §0: g_up = +|g| along up; up = +z in ENU/NWU, −z in NED.
+    // docs/conventions.md: g_up = +|g| along up; up = +z in ENU/NWU, −z in NED.
     const Vector3d g_up(0, 0, f == NavFrame::kNed ? -kStandardGravity : kStandardGravity);
     const Vector3d expected = rotation_matrix(q).transpose() * g_up;
     EXPECT_LT((sim.truth.acc.row(0).transpose() - expected).norm(), 1e-12);
@@ -276,7 +276,7 @@ TEST(Simulator, MagneticFieldStrengthDipAndDisturbance) {
   const Quaterniond q = row_quat(sim.truth, k);
   ASSERT_GT(angle_between(q, tilted_pose()), 0.5);  // mid-rotation indeed
   const Vector3d m = sim.truth.mag.row(k).transpose();
-  // methods.md §0: m_s = R(q_ns)ᵀ m_n; Eigen's conjugate rotation is the independent reference.
+  // (3.8): m_s = R(q_ns)ᵀ m_n; Eigen's conjugate rotation is the independent reference.
   EXPECT_LT((m - q.conjugate() * m_n).norm(), 1e-12);
   EXPECT_GT((m - q * m_n).norm(), 10.0);  // what R instead of Rᵀ would give: far off
   // The dip, measured in the sensor frame against the true up direction R(q)ᵀ e_up.

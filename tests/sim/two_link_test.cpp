@@ -119,7 +119,7 @@ TEST(TwoLinkSim, RigidBodyRelationAt100Hz) {
 }
 
 // The joint centre computed from either sensor's true pose is the same point:
-// p1 − R1 r1 = p2 − R2 r2 (methods.md §4: r_i points from the joint to sensor i). Exact to
+// p1 − R1 r1 = p2 − R2 r2 (docs/joint.md: r_i points from the joint to sensor i). Exact to
 // rounding (~1e-15 m); a sign error in r_i would give ~0.6 m.
 TEST(TwoLinkSim, BothSensorsAgreeOnTheJointCentre) {
   const TwoLinkRecording rec = simulate_two_link(short_link(TwoLinkMotion::kCircles), ideal(100));
@@ -133,7 +133,7 @@ TEST(TwoLinkSim, BothSensorsAgreeOnTheJointCentre) {
 }
 
 // During the initial rest both links stand still: the ideal gyroscopes read 0 and the
-// accelerometers |g| (methods.md §0); after the fade-in both gyroscopes move (> 1 rad/s, the
+// accelerometers |g| (3.6); after the fade-in both gyroscopes move (> 1 rad/s, the
 // thesis' selection threshold 6.5.3, is reached).
 TEST(TwoLinkSim, RestThenMotion) {
   TwoLinkOptions o = short_link(TwoLinkMotion::kRandom);

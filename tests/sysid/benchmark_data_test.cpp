@@ -80,7 +80,7 @@ TEST_F(SysidBenchmarkSilverbox, ArxMatchesTheReference) {
 }
 
 // README: LAVA with na = nb = 4, M = 6 on centred [y(t−1), u(t−1)] (nk = 1) 4.02 mV, and the
-// target "≤ 4.02 mV". The README does not state the domain scale: over methods.md's 1.2–1.5 we
+// target "≤ 4.02 mV". The README does not state the domain scale: over scales of 1.2–1.5 we
 // get 4.02–3.87 mV (1.3, the default: 3.961), so ±0.1 mV covers that choice; a latent part that
 // does nothing gives the linear model's 8.45 mV, a wrong delay (nk = 0) 1.2 mV.
 TEST_F(SysidBenchmarkSilverbox, LavaMatchesTheReference) {

@@ -1,4 +1,4 @@
-// Recursive LAVA (methods.md §8): against the reference test vector, against a direct
+// Recursive LAVA (docs/identification.md): against the reference test vector, against a direct
 // implementation that forms every quantity from its definition, and the bases' properties.
 
 #include "mova/sysid/lava.hpp"
@@ -25,8 +25,8 @@ using Eigen::Index;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-// methods.md §8 step by step, with T formed from its definition every sample: O(nφ nγ²) per
-// sample, the cost Lava avoids (see lava.hpp). Written separately from src/sysid/lava.cpp.
+// The recursion of docs/identification.md step by step, with T formed from its definition
+// every sample: O(nφ nγ²) per sample, the cost Lava avoids (see lava.hpp). Written separately from src/sysid/lava.cpp.
 class DirectLava {
  public:
   DirectLava(Index n_phi, Index n_gamma, Index ny, double p0 = 1e5)

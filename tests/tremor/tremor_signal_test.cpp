@@ -1,6 +1,6 @@
-// Time-domain tremor signal of one movement cycle (Paper IV, thesis (8.4)-(8.13), methods.md §10
-// steps 3-5): the norm invariant of the planar projection, recovery of a known tremor from
-// simulated cycles (ideal and MEMS sensors), the shortest-arc correction of (8.11), bad input.
+// Time-domain tremor signal of one movement cycle (Paper IV, thesis (8.4)-(8.13);
+// docs/tremor.md, step 5): the norm invariant of the planar projection, recovery of a known
+// tremor from simulated cycles (ideal and MEMS sensors), the shortest-arc correction of (8.11), bad input.
 
 #include "mova/tremor/tremor_signal.hpp"
 
@@ -151,7 +151,7 @@ AmplitudeComparison compare_amplitude(const tremor::TremorSignal& ts) {
 }
 
 TEST(TremorSignal, WindowRuleGives101SamplesAt100Hz) {
-  // Thesis 8.4.4 / methods.md §10 step 4: three periods of 3 Hz = 1 s = 100 samples, made odd.
+  // Thesis 8.4.4: three periods of 3 Hz = 1 s = 100 samples, made odd.
   const tremor::TremorSignalOptions o;
   EXPECT_EQ(o.savgol_window(100.0), 101);
   EXPECT_EQ(o.savgol_window(50.0), 51);
@@ -180,7 +180,7 @@ TEST(TremorSignal, PlaneNormalsDoNotFlipWhereTheMovementReverses) {
 }
 
 TEST(TremorSignal, PlanarNormEqualsProjectedNorm) {
-  // methods.md §10 step 5: R2d(k) n(k) = e_z, so the rotated projection has no vertical part and
+  // docs/tremor.md, step 5: R2d(k) n(k) = e_z, so the rotated projection has no vertical part and
   // |p_t2d(k)| equals the norm of the projection of p_t3d(k) onto the plane ⟂ n(k) (8.8).
   const sim::SimulatedRecording sim = simulate_task(sim::SensorModel::mems(), false);
   const Cycle c = cut_cycle(sim, sim.truth.q_ns);
@@ -262,7 +262,7 @@ TEST(TremorSignal, MemsCycleWithEstimatedOrientationRecoversTheAmplitude) {
 }
 
 TEST(TremorSignal, ShortestArcHalvesTheThesisAngle) {
-  // methods.md §10 step 5: the thesis' (8.11) q̃ = [n(k−1)·n(k), n(k−1)×n(k)] is
+  // docs/tremor.md, step 5: the thesis' (8.11) q̃ = [n(k−1)·n(k), n(k−1)×n(k)] is
   // [cos θ, sin θ · axis] for normals θ apart, i.e. a rotation by 2θ; the shortest arc
   // normalize([1 + n(k−1)·n(k), n(k−1)×n(k)]) rotates by θ and maps n(k−1) onto n(k). (With the
   // literal (8.11) in tremor_signal(), PlanarNormEqualsProjectedNorm fails: relative error 0.82.)
