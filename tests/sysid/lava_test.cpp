@@ -26,7 +26,8 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 // The recursion of docs/identification.md step by step, with T formed from its definition
-// every sample: O(nφ nγ²) per sample, the cost Lava avoids (see lava.hpp). Written separately from src/sysid/lava.cpp.
+// every sample: O(nφ nγ²) per sample, the cost Lava avoids (see lava.hpp). Written separately
+// from src/sysid/lava.cpp.
 class DirectLava {
  public:
   DirectLava(Index n_phi, Index n_gamma, Index ny, double p0 = 1e5)

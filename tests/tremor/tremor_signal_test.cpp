@@ -1,6 +1,7 @@
 // Time-domain tremor signal of one movement cycle (Paper IV, thesis (8.4)-(8.13);
 // docs/tremor.md, step 5): the norm invariant of the planar projection, recovery of a known
-// tremor from simulated cycles (ideal and MEMS sensors), the shortest-arc correction of (8.11), bad input.
+// tremor from simulated cycles (ideal and MEMS sensors), the shortest-arc correction of (8.11),
+// bad input.
 
 #include "mova/tremor/tremor_signal.hpp"
 
