@@ -182,7 +182,7 @@ CLI::Validator non_negative_number() {
   return number_check("NONNEGATIVE", "a finite number >= 0", [](double v) { return v >= 0.0; });
 }
 
-// ---- Plausibility warnings (issue 17) ----
+// ---- Plausibility warnings (docs/file-formats.md, Plausibility warnings) ----
 
 std::string flag_for_option(const std::string& member) {
   for (const auto& [name, flag] : kFlagOfMember) {

@@ -69,7 +69,7 @@ template <typename Derived>
 [[nodiscard]] std::string fixed(double value, int digits);
 
 
-// ---- Plausibility warnings (issue 17): shown in every command's summary and JSON. ----
+// ---- Plausibility warnings (docs/file-formats.md): in every command's summary and JSON. ----
 
 /// This CLI's flag for a library option member ("ReadOptions::gyr_unit" → "--gyr-unit"), or
 /// "" when the option has no flag.

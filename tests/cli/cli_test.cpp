@@ -506,7 +506,7 @@ TEST(Cli, TremorBadInputIsClear) {
   run = mova("tremor " + quoted(rec) + " --state-radius-mm 100", dir);
   EXPECT_EQ(run.exit_code, 2);
   // A cycle range too short for the method: the spectra and the postural amplitude, exit 0,
-  // and warnings that say the cycle was left out (issue 17).
+  // and warnings that say the cycle was left out: the spectra never need a cycle.
   run = mova("tremor " + quoted(rec) + " --cycles 10:10.6 --json " + quoted(json), dir);
   EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
   ASSERT_TRUE(fs::exists(json));

@@ -1,4 +1,4 @@
-// Gaps of one sensor, cropping and splitting from the command line: what issue 17 saw on a
+// Gaps of one sensor, cropping and splitting from the command line: the defect seen on a public
 // Sensor Logger export whose gyroscope and magnetometer stopped while the accelerometer ran on.
 
 #include <gtest/gtest.h>

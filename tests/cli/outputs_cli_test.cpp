@@ -1,5 +1,5 @@
 // The outputs of every command as one transaction, non-finite results, and the messages of
-// issue 17 (items 7 and 8): each test reproduces a defect that was seen.
+// bad input: each test reproduces a defect that was seen on real recordings.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>

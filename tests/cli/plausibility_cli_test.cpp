@@ -28,7 +28,7 @@ const nlohmann::json* warning_with_code(const nlohmann::json& j, const std::stri
 }
 
 // The simulated rotations (rad/s), and a copy whose header claims deg/s: the reader divides
-// every gyroscope value by 57.3, the mistake of issue 17.
+// every gyroscope value by 57.3, a mistake seen in real exports that no check caught.
 struct Recordings {
   fs::path right, mislabelled;
 };

@@ -1,5 +1,5 @@
 // io::FileTransaction: several outputs renamed into place only when all are written, and the
-// temporaries of killed runs removed (issue 17, item 7).
+// temporaries of killed runs removed (a killed run must not leave a half-written output).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>

@@ -1,7 +1,8 @@
 // A single CSV file whose sensors are logged at their own rates, each on lines of its own with
 // the other sensors' cells empty (what Android loggers that write one line per SensorEvent
 // produce; the layout is written by hand here). Each sensor must be a stream of its own: its
-// own rate and gap check, and no interpolation across its own gaps (issue 17).
+// own rate and gap check, and no interpolation across its own gaps (interpolating would invent
+// data where the sensor sent none).
 
 #include <gtest/gtest.h>
 

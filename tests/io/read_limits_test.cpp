@@ -1,6 +1,7 @@
-// Hard limits of the readers (issue 17, item 9): a small .gz that inflates to gigabytes stops at
-// ReadOptions::max_decompressed_bytes, a cell longer than ReadOptions::max_cell_bytes is refused
-// without being copied into the message, and a header of many columns is read in linear time.
+// Hard limits of the readers (no input may exhaust memory or time): a small .gz that inflates to
+// gigabytes stops at ReadOptions::max_decompressed_bytes, a cell longer than
+// ReadOptions::max_cell_bytes is refused without being copied into the message, and a header of
+// many columns is read in linear time.
 #include <gtest/gtest.h>
 #include <zlib.h>
 

@@ -243,8 +243,9 @@ TEST(RecordingOps, OneSaturationRuleForEveryArea) {
   EXPECT_FALSE(clipping_levels(held, kMinAccRange_m_s2).upper.array().isFinite().any());
 }
 
-// What issue 17 saw: with the gyroscope's 85 s hole interpolated, the orientation after it and
-// the bias were wrong (0.4 rad/s) without a warning. Now the filter restarts after the gap.
+// What was seen on a real export: with the gyroscope's 85 s hole interpolated, the orientation
+// after it and the bias were wrong (0.4 rad/s) without a warning. Now the filter restarts after the
+// gap.
 TEST(RecordingOps, OrientationRestartsAfterAGyroscopeGapInsteadOfBridgingIt) {
   sim::ScenarioOptions so;
   so.rate_hz = 100.0;

@@ -1,7 +1,7 @@
 #pragma once
 // Sensor Logger exports with holes, written from a recording: the layout of its Android and iOS
 // CSV exports (one file per sensor: `time` [ns since the epoch], `seconds_elapsed`, `z`, `y`,
-// `x`), as in the public exports issue 17 was found on.
+// `x`), as in the public exports where the gaps were first seen.
 
 #include <cmath>
 #include <cstdio>
@@ -42,7 +42,7 @@ inline void write_logger_file(const std::filesystem::path& path, const Eigen::Ve
 }
 
 /// A Sensor Logger export of a recording whose gyroscope and magnetometer have holes
-/// while the accelerometer runs on (what issue 17 saw in a real export: 85 s without gyroscope).
+/// while the accelerometer runs on (as seen in a real export: 85 s without gyroscope).
 inline void write_logger_export(const std::filesystem::path& dir, const Recording& rec,
                          const std::vector<Hole>& gyr_holes, const std::vector<Hole>& mag_holes) {
   std::filesystem::create_directories(dir);

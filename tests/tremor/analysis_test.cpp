@@ -1,7 +1,7 @@
 // The whole tremor analysis (Paper IV, thesis chapter 8) on simulated recordings of the task
-// (sim/phone_task.hpp): cycle segmentation and hands, recovery of the true severity, and the
-// bad inputs of the issue (no rest, open cycles, a cycle shorter than the Savitzky-Golay window,
-// a radius too small, no magnetometer, no gyroscope, irregular sampling).
+// (sim/phone_task.hpp): cycle segmentation and hands, recovery of the true severity, and the bad
+// inputs a real recording brings (no rest, open cycles, a cycle shorter than the Savitzky-Golay
+// window, a radius too small, no magnetometer, no gyroscope, irregular sampling).
 
 #include "mova/tremor/analysis.hpp"
 
@@ -33,7 +33,7 @@ sim::PhoneTaskRecording simulate(std::uint64_t seed, bool with_mag = true) {
   return sim::simulate_phone_task(task, so);
 }
 
-// The truth of the issue: the thesis' chain on the true tremor projected onto the plane
+// The truth to compare with: the thesis' chain on the true tremor projected onto the plane
 // perpendicular to the true voluntary velocity, over the held samples of one hand's cycles.
 tremor::MarkovResult true_chain(const sim::PhoneTaskTruth& truth, Hand hand) {
   return tremor::estimate_markov_chain(
@@ -127,8 +127,8 @@ TEST(TremorCycles, NoRestAndAnOpenEndAreReported) {
     *m = m->middleRows(b, n).eval();
   moving.extra.clear();
   EXPECT_THROW((void)tremor::find_movement_cycles(moving), InputError);
-  // The whole analysis goes on (issue 17): the spectra, a warning that says why there is no
-  // severity, and the postural tremor of the held phone instead.
+  // The whole analysis goes on (a held phone is a valid recording): the spectra, a warning that
+  // says why there is no severity, and the postural tremor of the held phone instead.
   const tremor::TremorAnalysis a = tremor::analyse_tremor(moving);
   EXPECT_FALSE(a.time_domain);
   EXPECT_EQ(a.spectral.axes.size(), 6u);

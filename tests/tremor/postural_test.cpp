@@ -1,6 +1,6 @@
-// The postural tremor of a phone held with no rest (issue 17): the band-passed displacement
-// chain on a hand-computed sinusoid, and the amplitude and frequency recovered from the
-// simulated held phone (sim/held_phone.hpp) against its ground truth, with gaps and without a
+// The postural tremor of a phone held with no rest (docs/tremor.md, step 9): the band-passed
+// displacement chain on a hand-computed sinusoid, and the amplitude and frequency recovered from
+// the simulated held phone (sim/held_phone.hpp) against its ground truth, with gaps and without a
 // gyroscope.
 
 #include "mova/tremor/postural.hpp"
@@ -77,9 +77,10 @@ TEST(TremorDisplacement, BadInputIsRefused) {
   EXPECT_THROW(o.validate(), ConfigError);
 }
 
-// The issue's case: a held phone with no rest gives the spectra, a warning that no cycle was
-// found, and the postural amplitude of the true tremor (simulator truth: peak amplitude of the
-// sinusoid, its frequency) within 10 % and 0.2 Hz, in every 10 s window and overall.
+// The case postural_tremor() exists for: a held phone with no rest gives the spectra, a warning
+// that no cycle was found, and the postural amplitude of the true tremor (simulator truth: peak
+// amplitude of the sinusoid, its frequency) within 10 % and 0.2 Hz, in every 10 s window and
+// overall.
 TEST(PosturalTremor, HeldPhoneRecoversTheTrueAmplitudeAndFrequency) {
   struct Case {
     double amplitude_mm, frequency_hz;

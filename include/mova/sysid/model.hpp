@@ -101,7 +101,7 @@ struct ModelResponse {
                                     Eigen::Index init);
 
 /// @brief The model as JSON: "config", "Theta", "Z", "nz", "nonzero", "basis", "training"
-/// (the names; tools read them).
+/// (docs/file-formats.md, Identified models; tools read these names, so they stay fixed).
 [[nodiscard]] nlohmann::json to_json(const IdentifiedModel& model);
 /// @brief The inverse of to_json(). @throws ConfigError naming a missing or malformed field
 [[nodiscard]] IdentifiedModel model_from_json(const nlohmann::json& json);
