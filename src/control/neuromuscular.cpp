@@ -160,8 +160,8 @@ LoopStability balance_loop_stability(const biomech::DoublePendulum& plant,
                       "). Fix: use 0.005 s");
   }
   // The sampled delay line's decay rate converges to the continuous loop's at first order in
-  // the step (measured: 1.008, 1.033, 1.048 1/s at 5, 2.5, 1 ms): Richardson's extrapolation
-  // from step and step/2 gives 1.058, the limit of the finer steps.
+  // the step (docs/balance.md, Stability, gives the rates): Richardson's extrapolation from
+  // step and step/2 removes the first-order term.
   const double coarse = discrete_loop_radius(plant, controller, step_s);
   const double fine = discrete_loop_radius(plant, controller, 0.5 * step_s);
   LoopStability out;

@@ -534,8 +534,8 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   const Layout layout =
       recognise_layout(table, file_names, lower_names, named_by_user, options, notes);
   for (std::size_t c = 0; c < n_columns; ++c) roles[c] = classify_column(lower_names[c]);
-  // A hash of the names seen: linear in the number of columns (a pairwise comparison took
-  // 24 s for a header of 200 000 columns).
+  // A hash of the names seen: linear in the number of columns, where a pairwise comparison
+  // is quadratic and a hostile header has hundreds of thousands (docs/file-formats.md, Limits).
   std::unordered_map<std::string_view, std::size_t> first_with_name;
   first_with_name.reserve(n_columns);
   for (std::size_t c = 0; c < n_columns; ++c) {

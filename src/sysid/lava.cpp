@@ -14,8 +14,8 @@ using Eigen::VectorXd;
 namespace {
 
 // The loops that take the time, plain loops that the compiler vectorises or GCC vector types,
-// cloned for AVX2 + FMA where the processor has them (chosen at load time): about twice the
-// speed of the x86-64 baseline's SSE2.
+// cloned for AVX2 + FMA where the processor has them (chosen at load time); bench/README.md
+// gives the gain over the x86-64 baseline's SSE2.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
 #define MOVA_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else

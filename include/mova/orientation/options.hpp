@@ -72,7 +72,8 @@ struct OrientationOptions {
   /// an instantaneous rate as the simulator's) instead of the current sample (the thesis'
   /// q̃ ⊙ exp_q(T/2 · ω_k), which lags an instantaneous rate by ω·T/2). Off by default: real
   /// gyroscopes low-pass internally, so their sample is closer to the mean over the step before
-  /// it (on BROAD the mid-point raises the 6D inclination error from 0.69° to 0.85°).
+  /// it (on BROAD, bench/broad_eval.py, the mid-point raises the 6D inclination error from
+  /// 0.69° to 0.85°).
   bool gyr_midpoint = false;
 
   // --- gyroscope bias -----------------------------------------------------------------------

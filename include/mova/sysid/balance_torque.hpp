@@ -17,8 +17,8 @@ struct BalanceTorqueOptions {
   TorqueEstimationOptions solver;  ///< λ and windows of (7.14)
   /// Per-sample accelerometer variance the EKF assumes [m²/s⁴], a tuning value: it must cover
   /// the sensors' 1e-2 (7.3) and the mounting point's own acceleration, which a tilt filter
-  /// treats as noise. Measured on Paper III's run: with 1e-2 the leg angle is 1.7° off, with
-  /// 4 it is 0.48° (0.47° at 25, 0.51° at 100).
+  /// treats as noise. On the simulated Paper III run (docs/balance.md, Torques from the IMUs)
+  /// the sensors' 1e-2 leaves the leg angle 1.7° off, 4 leaves 0.48°, and 25 or 100 do no better.
   double acc_noise_variance_m2_s4 = 4.0;
   double gyr_noise_variance_rad2_s2 = 1e-5;  ///< per-sample, for the EKF
 };
