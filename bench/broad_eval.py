@@ -68,8 +68,8 @@ DEFAULT_MOVA = REPO / "build" / "apps" / "mova" / "mova"
 # Thresholds on the 11-trial means, in degrees. The targets are the figures of VQF
 # (Laidig & Seel, Information Fusion 91, 2023) on these trials, as listed in the data README
 # and reference_results.csv; 4.0 is the project's acceptance limit for the online filter.
-# --check gates on the targets themselves (mova meets them: 2.66 online, 1.87 smoothed, 0.688
-# 6D in 2026-12), with 10 % room on the 6D inclination, which sits right at VQF's figure.
+# --check gates on the targets themselves (docs/orientation.md lists what mova reaches), with
+# 10 % room on the 6D inclination, which sits right at VQF's figure.
 ONLINE_REQUIRED_TOTAL = 4.0
 ONLINE_TARGET_TOTAL = 3.08   # VQF 9D
 SMOOTHED_TARGET_TOTAL = 2.74  # offline VQF 9D
