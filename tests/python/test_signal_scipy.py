@@ -29,7 +29,7 @@ def rng():
 
 
 def tremor_like(rng, n, fs):
-    """A 5.3 Hz tremor on a slow drift with white noise (the kind of signal of methods §10)."""
+    """A 5.3 Hz tremor on a slow drift with white noise (the kind of signal of thesis 8.3)."""
     t = np.arange(n) / fs
     return (0.8 * np.sin(2 * np.pi * 5.3 * t) + 0.3 * t + 0.05 * t**2
             + 0.2 * rng.standard_normal(n) + 1.5)
