@@ -91,8 +91,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
 // Gravity directions closer than this count as one (for "well-spread" orientations).
 constexpr double kDirectionSeparationRad = 30.0 * kPi / 180.0;
-// Orientations needed, as well-spread directions of gravity: the six of the thesis' first
-// data set (5.4.1), each axis up and down once.
+// Orientations needed, as well-spread directions of gravity: six about 90° apart, as in the
+// thesis' first data set (5.4.1).
 constexpr int kMinDirections = 6;
 
 // Plausible gyroscope in rad/s: MEMS rest noise is 0.001–0.05 rad/s per sample (the thesis'

@@ -199,7 +199,7 @@ void OrientationEkf<T>::accelerometer_update(const Vec3T& acc, double dt) {
   // The gate of thesis 6.6.3, on the measurement used; written so that NaN fails it.
   if (!(abs(y.norm() - g) <= T(options_.acc_gate_rel) * g)) return;
 
-  // The thesis' update ŷ = R(q̃)ᵀ g_up, H = R(q̃)ᵀ [g_up×] (3.6), in coordinates
+  // The thesis' update ŷ = R(q̃)ᵀ g_up, H = R(q̃)ᵀ [g_up×] ((3.6) in η), in coordinates
   // rotated by R(q̃): e = R(q̃) y − g_up, H = [g_up×]. With isotropic Σ_a the rotation changes
   // neither the update nor eᵀS⁻¹e and det S; and with up = ±z, [g_up×] has rows
   // (−u g η_y, u g η_x, 0), so only the horizontal components carry information (2×2 S).
