@@ -18,7 +18,7 @@ struct BalanceTorqueOptions {
   /// Per-sample accelerometer variance the EKF assumes [m²/s⁴], a tuning value: it must cover
   /// the sensors' 1e-2 (7.3) and the mounting point's own acceleration, which a tilt filter
   /// treats as noise. On the simulated Paper III run (docs/balance.md, Torques from the IMUs)
-  /// the sensors' 1e-2 leaves the leg angle 1.7° off, 4 leaves 0.48°, and 25 or 100 do no better.
+  /// the sensors' 1e-2 leaves the leg angle 1.7° off, 4 leaves 0.48°, 25 or 100 hardly differ.
   double acc_noise_variance_m2_s4 = 4.0;
   double gyr_noise_variance_rad2_s2 = 1e-5;  ///< per-sample, for the EKF
 };
