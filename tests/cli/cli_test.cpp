@@ -281,11 +281,10 @@ TEST(Cli, DemoRunsAndWritesItsSummary) {
   EXPECT_LT(total("online"), 0.2 * total("thesis"));
   EXPECT_LT(total("smoothed"), total("online"));
   EXPECT_NEAR(o["online"]["mag_rejected_s"].get<double>(), 20.0, 3.0);
-  // Stage 9: the linear controller identified by ARX (na 0, nb 2, every 10th sample) from the
-  // estimated states and torques; measured validation FIT 84.2 % (ankle) and 87.3 % (hip), the
-  // issue's bar is 80 % (Paper III's Table 7.1 has 94-96 %).
-  // Measured (seed 2026): ARX 81.5 / 85.5 %, LAVA 80.9 / 84.1 % (the linear
-  // controller: the latent part adds nothing, as in Paper III's Table 7.1).
+  // Stage 9: the linear controller identified by ARX and LAVA (na 0, nb 6) from the estimated
+  // states and torques of two 40 s runs; the bar is 80 % (Paper III's Table 7.1 has
+  // 94-96 %). Measured (seed 2026): validation FIT ARX 81.4 / 85.5 %, LAVA 80.9 / 84.0 % (the
+  // linear controller: the latent part adds nothing, as in Paper III's Table 7.1).
   for (const char* model : {"arx", "lava"}) {
     const auto& id = summary["identification"][model];
     ASSERT_EQ(id["fit_pct"].size(), 2u) << model;
