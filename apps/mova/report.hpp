@@ -68,7 +68,6 @@ template <typename Derived>
 /// Fixed-point formatting with `digits` after the point.
 [[nodiscard]] std::string fixed(double value, int digits);
 
-
 // ---- Plausibility warnings (docs/file-formats.md): in every command's summary and JSON. ----
 
 /// This CLI's flag for a library option member ("ReadOptions::gyr_unit" → "--gyr-unit"), or

@@ -21,8 +21,8 @@
 ///
 /// Which accelerometer samples enter the likelihood: the model assumes the sensor does not
 /// accelerate. With still poses between rotations by hand (facing ≥ 6 well-spread directions,
-/// the initial rest included) only the still samples are used, so the hand's accelerations (metres per
-/// second squared at 7 rad/s) cannot bias the result; otherwise every sample of segment 2 is
+/// the initial rest included) only the still samples are used, so the hand's accelerations (metres
+/// per second squared at 7 rad/s) cannot bias the result; otherwise every sample of segment 2 is
 /// used, as in the thesis (a slow rotation on a fixed axis, its Monte Carlo).
 
 #include <Eigen/Core>
