@@ -68,8 +68,7 @@ template <typename Derived>
 /// Fixed-point formatting with `digits` after the point.
 [[nodiscard]] std::string fixed(double value, int digits);
 
-
-// ---- Plausibility warnings (issue 17): shown in every command's summary and JSON. ----
+// ---- Plausibility warnings (docs/file-formats.md): in every command's summary and JSON. ----
 
 /// This CLI's flag for a library option member ("ReadOptions::gyr_unit" → "--gyr-unit"), or
 /// "" when the option has no flag.

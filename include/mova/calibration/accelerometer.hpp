@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// @brief Accelerometer calibration through the orientation EKF (Paper I, thesis chapter 5,
-///        Algorithm 1; methods.md §3): θ = {D, b_a} of y = D R(q)ᵀ g_up + b_a + e, by maximum
+///        Algorithm 1; docs/calibration.md): θ = {D, b_a} of y = D R(q)ᵀ g_up + b_a + e, by maximum
 ///        likelihood, and its application y_cal = D⁻¹(y − b_a) (5.4).
 ///
 /// Steps:
@@ -21,8 +21,8 @@
 ///
 /// Which accelerometer samples enter the likelihood: the model assumes the sensor does not
 /// accelerate. With still poses between rotations by hand (facing ≥ 6 well-spread directions,
-/// the initial rest included) only the still samples are used, so the hand's accelerations (metres per
-/// second squared at 7 rad/s) cannot bias the result; otherwise every sample of segment 2 is
+/// the initial rest included) only the still samples are used, so the hand's accelerations (metres
+/// per second squared at 7 rad/s) cannot bias the result; otherwise every sample of segment 2 is
 /// used, as in the thesis (a slow rotation on a fixed axis, its Monte Carlo).
 
 #include <Eigen/Core>

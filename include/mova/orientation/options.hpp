@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// @brief Settings of the orientation EKF (methods.md §2) and of the batch estimator built on it.
+/// @brief Settings of the orientation EKF (docs/orientation.md) and of the batch estimator on it.
 ///
 /// One struct holds the filter's tuning (noise levels with their units) and the batch-only
 /// choices (initialisation, smoothing). The defaults are the project's best online 9D
@@ -72,7 +72,8 @@ struct OrientationOptions {
   /// an instantaneous rate as the simulator's) instead of the current sample (the thesis'
   /// q̃ ⊙ exp_q(T/2 · ω_k), which lags an instantaneous rate by ω·T/2). Off by default: real
   /// gyroscopes low-pass internally, so their sample is closer to the mean over the step before
-  /// it (on BROAD the mid-point raises the 6D inclination error from 0.69° to 0.85°).
+  /// it (on BROAD, bench/broad_eval.py, the mid-point raises the 6D inclination error from
+  /// 0.69° to 0.85°).
   bool gyr_midpoint = false;
 
   // --- gyroscope bias -----------------------------------------------------------------------
