@@ -203,7 +203,7 @@ void bind_signal(pybind11::module_& m) {
       py::arg("x"), py::arg("fs"), py::arg("window") = "hamming_symmetric", py::arg("nperseg") = 0,
       py::arg("overlap") = 0.5, py::arg("nfft") = 0, py::arg("detrend") = "none",
       py::arg("signal_detrend") = "none", py::arg("scaling") = "density",
-      "Welch PSD (f [Hz], P); defaults are MATLAB pwelch's (methods.md §10).");
+      "Welch PSD (f [Hz], P); defaults are MATLAB pwelch's (docs/tremor.md).");
   m.def(
       "csd",
       [](const Eigen::VectorXd& x, const Eigen::VectorXd& y, double fs, const std::string& window,

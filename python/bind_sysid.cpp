@@ -78,7 +78,7 @@ sysid::ModelResponse respond(const sysid::IdentifiedModel& model, const py::obje
 void bind_sysid(pybind11::module_& m) {
   py::class_<sysid::Lava>(
       m, "Lava",
-      "Recursive LAVA (methods.md section 8): y(t) = Theta phi(t) + Z gamma(t), "
+      "Recursive LAVA (docs/identification.md): y(t) = Theta phi(t) + Z gamma(t), "
       "Theta by recursive least squares from P(0) = initial_covariance * I, Z "
       "sparse by cyclic coordinate descent after each sample.")
       .def(py::init([](Index n_phi, Index n_gamma, Index n_outputs, int sweeps,
