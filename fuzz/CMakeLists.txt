@@ -34,7 +34,7 @@ set(warnings -Wall -Wextra -Wpedantic -Wshadow -Werror)
 file(GLOB core_io_sources CONFIGURE_DEPENDS "${MOVA_ROOT}/src/core/*.cpp" "${MOVA_ROOT}/src/io/*.cpp")
 add_library(mova_fuzz_lib STATIC ${core_io_sources}
   "${MOVA_ROOT}/src/sysid/model.cpp" "${MOVA_ROOT}/src/sysid/regressors.cpp"
-  "${MOVA_ROOT}/src/sysid/lava.cpp" "${MOVA_ROOT}/apps/mova/calibration_file.cpp")
+  "${MOVA_ROOT}/src/sysid/lava.cpp" "${MOVA_ROOT}/src/calibration/calibration_file.cpp")
 target_include_directories(mova_fuzz_lib PUBLIC "${MOVA_ROOT}/include" "${MOVA_ROOT}/apps/mova")
 target_link_libraries(mova_fuzz_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_options(mova_fuzz_lib PUBLIC -fsanitize=fuzzer-no-link ${sanitizers})

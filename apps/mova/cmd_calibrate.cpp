@@ -8,10 +8,10 @@
 #include <fstream>
 #include <iostream>
 
-#include "calibration_file.hpp"
 #include "command.hpp"
 #include "input_options.hpp"
 #include "mova/calibration/accelerometer.hpp"
+#include "mova/calibration/calibration_file.hpp"
 #include "mova/core/error.hpp"
 #include "mova/io/reader.hpp"
 #include "output_files.hpp"
@@ -60,53 +60,14 @@ void take_gyroscope(Recording& rec, const Recording& gyro) {
   rec.provenance.notes.push_back("gyroscope taken from " + gyro.provenance.source);
 }
 
+// The library's calibration file plus what only the command knows: the recording, |g|, the
+// notes and the time taken; the message names the CLI's flags.
 nlohmann::json calibration_json(const AccCalibrationResult& r, const Recording& rec,
                                 double gravity, double elapsed_s) {
-  nlohmann::json out;
+  nlohmann::json out = to_json(r);
   out["file"] = rec.provenance.source;
-  out["method"] = "maximum likelihood through the EKF (Paper I, Algorithm 1)";
-  out["acc_unit"] = std::string(unit_suffix(r.calibration.unit));
   out["gravity_m_s2"] = gravity;
-  out["D"] = to_json(r.calibration.D);
-  out["b"] = to_json(r.calibration.b);
-  out["D_std"] = to_json(r.D_std());
-  out["b_std"] = to_json(r.b_std());
-  out["gyro_bias"] = to_json(r.gyr_bias);
-  out["Sigma_acc"] = to_json(Eigen::Matrix3d(r.acc_variance.asDiagonal()));
-  out["Sigma_gyr"] = to_json(Eigen::Matrix3d(r.gyr_variance.asDiagonal()));
-  out["covariance"] = to_json(r.covariance);
-  out["parameter_order"] = "vec(D) column-major (D00, D10, D20, D01, ...), then b";
-  out["iterations"] = r.iterations;
-  out["cost"] = r.cost;
-  out["initial_cost"] = r.initial_cost;
-  out["status"] = to_string(r.status);
   out["message"] = with_cli_flags(r.message);
-  out["converged"] = r.termination == Termination::kNewtonDecrement;
-  out["mean_normalized_innovation"] = r.mean_normalized_innovation;
-  out["gyro_bias_unit"] = "rad_s";
-  out["termination"] = to_string(r.termination);
-  out["condition"] = r.condition;
-  out["static_norm_rms_error"] = r.static_norm_rms_error_m_s2;
-  out["start"] = to_string(r.start);
-  out["initial_D"] = to_json(r.initial.D);
-  out["initial_b"] = to_json(r.initial.b);
-  out["samples"] = to_string(r.samples_used);
-  out["accelerometer_updates"] = r.updates;
-  out["directions"] = r.directions;
-  out["pose_directions"] = r.pose_directions;
-  out["initial_rest"] = to_json(r.initial_rest);
-  auto poses = nlohmann::json::array();
-  for (const StillPose& p : r.poses) {
-    nlohmann::json j = to_json(p.segment);
-    j["mean_acc"] = to_json(p.mean_acc);
-    j["calibrated_norm_m_s2"] = p.calibrated_norm_m_s2;
-    poses.push_back(j);
-  }
-  out["still_poses"] = poses;
-  auto history = nlohmann::json::array();
-  for (const GaussNewtonIteration& it : r.history)
-    history.push_back({{"cost", it.cost}, {"decrement", it.decrement}, {"step", it.step}});
-  out["history"] = history;
   out["notes"] = rec.provenance.notes;
   out["elapsed_s"] = elapsed_s;
   return out;
@@ -190,7 +151,7 @@ struct ApplyCalibrationCommand {
     outputs.add_input(input.path);
     outputs.add_output(output, "-o");
     outputs.check();
-    const CalibrationFile f = read_calibration(calibration_path);
+    const CalibrationFile f = read_calibration_file(calibration_path);
     if (f.status != "ok") {
       throw ConfigError("the calibration in " + calibration_path.string() + " is '" + f.status +
                         "', not usable. Fix: calibrate again (mova calibrate) and apply a result "

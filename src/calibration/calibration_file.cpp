@@ -1,6 +1,8 @@
-// The calibration file written by mova calibrate --json (see calibration_file.hpp).
+// Reading the calibration file (see mova/calibration/calibration_file.hpp). On its own, without
+// the calibration itself, so that fuzz/ can build the loader; the writer is
+// calibration_file_json.cpp.
 
-#include "calibration_file.hpp"
+#include "mova/calibration/calibration_file.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -10,19 +12,10 @@
 
 #include "mova/core/error.hpp"
 
-namespace mova::cli {
+namespace mova {
 
-CalibrationFile read_calibration(const std::filesystem::path& path) {
-  const Location where{path.string(), std::nullopt, std::nullopt, {}, std::nullopt};
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open the calibration file", where, "check the path");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(std::string("the calibration file is not valid JSON: ") + e.what(), where,
-                     "give the file written by mova calibrate --json");
-  }
+CalibrationFile calibration_from_json(const nlohmann::json& j, const std::string& source) {
+  const Location where{source, std::nullopt, std::nullopt, {}, std::nullopt};
   CalibrationFile f;
   try {
     for (int r = 0; r < 3; ++r) {
@@ -53,4 +46,18 @@ CalibrationFile read_calibration(const std::filesystem::path& path) {
   return f;
 }
 
-}  // namespace mova::cli
+CalibrationFile read_calibration_file(const std::filesystem::path& path) {
+  const Location where{path.string(), std::nullopt, std::nullopt, {}, std::nullopt};
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open the calibration file", where, "check the path");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(std::string("the calibration file is not valid JSON: ") + e.what(), where,
+                     "give the file written by mova calibrate --json");
+  }
+  return calibration_from_json(j, path.string());
+}
+
+}  // namespace mova
