@@ -1,15 +1,19 @@
 // Accelerometer calibration for Python (Paper I): mova.calibrate_accelerometer(recording, ...)
-// with the names of `mova calibrate --json`, and mova.apply_calibration(acc, D, b).
+// with the keys of the library's calibration file (`mova calibrate --json`), and
+// mova.apply_calibration(acc, D, b).
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
 
 #include "bindings.hpp"
 #include "mova/calibration/accelerometer.hpp"
+#include "mova/calibration/calibration_file.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova::python {
@@ -24,11 +28,40 @@ AccSampleSelection parse_samples(const std::string& s) {
   throw ConfigError("samples must be 'auto', 'all' or 'still', not '" + s + "'.");
 }
 
+// A JSON value as Python objects, numbers kept as they are (json.loads would turn NaN into None).
+py::object to_python(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [key, value] : j.items()) d[py::str(key)] = to_python(value);
+      return d;
+    }
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const auto& value : j) l.append(to_python(value));
+      return l;
+    }
+    case nlohmann::json::value_t::string:
+      return py::str(j.get<std::string>());
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.get<double>());
+    default:
+      return py::none();
+  }
+}
+
+// The calibration file's keys (the library's to_json, as `mova calibrate --json` writes them),
+// with matrices and vectors as NumPy arrays, the message in Python's names, and two keys of
+// Python's own kept from before: still_poses' "begin"/"end" and "cost_history".
 py::dict result_dict(const AccCalibrationResult& r) {
-  py::dict d;
-  d["status"] = to_string(r.status);
+  auto d = to_python(to_json(r)).cast<py::dict>();
   d["message"] = with_python_names(r.message);
-  d["acc_unit"] = std::string(unit_suffix(r.calibration.unit));
   d["D"] = Eigen::Matrix3d(r.calibration.D);
   d["b"] = Eigen::Vector3d(r.calibration.b);
   d["D_std"] = r.D_std();
@@ -37,31 +70,15 @@ py::dict result_dict(const AccCalibrationResult& r) {
   d["Sigma_acc"] = Eigen::Matrix3d(r.acc_variance.asDiagonal());
   d["Sigma_gyr"] = Eigen::Matrix3d(r.gyr_variance.asDiagonal());
   d["covariance"] = Eigen::MatrixXd(r.covariance);
-  d["iterations"] = r.iterations;
-  d["cost"] = r.cost;
-  d["initial_cost"] = r.initial_cost;
-  d["converged"] = r.termination == Termination::kNewtonDecrement;
-  d["mean_normalized_innovation"] = r.mean_normalized_innovation;
-  d["pose_directions"] = r.pose_directions;
-  d["termination"] = to_string(r.termination);
-  d["condition"] = r.condition;
-  d["static_norm_rms_error"] = r.static_norm_rms_error_m_s2;
-  d["start"] = to_string(r.start);
   d["initial_D"] = Eigen::Matrix3d(r.initial.D);
   d["initial_b"] = Eigen::Vector3d(r.initial.b);
-  d["samples"] = to_string(r.samples_used);
-  d["accelerometer_updates"] = r.updates;
-  d["directions"] = r.directions;
-  py::list poses;
-  for (const StillPose& p : r.poses) {
-    py::dict j;
-    j["begin"] = p.segment.begin;
-    j["end"] = p.segment.end;
-    j["mean_acc"] = p.mean_acc;
-    j["calibrated_norm_m_s2"] = p.calibrated_norm_m_s2;
-    poses.append(j);
+  auto poses = d["still_poses"].cast<py::list>();
+  for (std::size_t i = 0; i < r.poses.size(); ++i) {
+    auto pose = poses[i].cast<py::dict>();
+    pose["begin"] = r.poses[i].segment.begin;
+    pose["end"] = r.poses[i].segment.end;
+    pose["mean_acc"] = r.poses[i].mean_acc;
   }
-  d["still_poses"] = poses;
   py::list costs;
   for (const GaussNewtonIteration& it : r.history) costs.append(it.cost);
   d["cost_history"] = costs;
