@@ -136,9 +136,7 @@ Table read_table(const std::filesystem::path& path, double rate_hz, const RowRan
   Table t;
   t.file = path.string();
   t.rec = io::read_recording(path, options);
-  // The reader notes "no time column: t = k / rate" for a file without one.
-  t.has_time = std::none_of(t.rec.provenance.notes.begin(), t.rec.provenance.notes.end(),
-                            [](const std::string& n) { return n.rfind("no time column", 0) == 0; });
+  t.has_time = t.rec.provenance.time_from_file;
   const Index n = t.rec.size();
   t.from = range.from.value_or(0);
   t.to = range.to.value_or(n);

@@ -868,6 +868,7 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
     recording.t_s =
         Eigen::VectorXd::LinSpaced(n, 0.0, static_cast<double>(n - 1)) / options.rate_hz;
     recording.nominal_rate_hz = options.rate_hz;
+    recording.provenance.time_from_file = false;
     notes.push_back("no time column: t = k / " + fmt(options.rate_hz) + " Hz (stated rate)");
   } else {
     throw InputError("no time column", Location{source, table.header_line, {}, {}, {}},

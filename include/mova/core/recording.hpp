@@ -65,6 +65,10 @@ struct Provenance {
   std::string source;              ///< file or folder it was read from, or "simulator: ..."
   std::string format;              ///< "csv", "csv.gz", "phyphox", "sensor-logger", "simulated"
   std::vector<std::string> notes;  ///< conversions, assumptions, resampling, in plain words
+  /// false when a reader made the time stamps t = k / rate from a stated rate because the
+  /// file has no time column; true when they were read from the file (phone exports always
+  /// have them) or given with the data (the simulator)
+  bool time_from_file = true;
 };
 
 /// @brief The time stamps of one sensor stream as the device delivered them, before the
