@@ -135,6 +135,7 @@ constexpr std::pair<std::string_view, std::string_view> kFlagOfMember[] = {
     {"TremorOptions::hands", "--hand"},
     {"SpectralOptions::band_high_hz", "--band"},
     {"calibration::calibrate_accelerometer", "mova calibrate"},
+    {"calibration::to_json", "mova calibrate --json"},
     {"core::detect_stationary", "mova info"},
     {"sim::simulate_balance", "mova simulate balance"},
     {"io::resample", "mova resample"},

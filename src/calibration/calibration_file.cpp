@@ -36,13 +36,13 @@ CalibrationFile calibration_from_json(const nlohmann::json& j, const std::string
   } catch (const nlohmann::json::exception& e) {
     throw InputError(
         std::string("the calibration file lacks a field or has a wrong type: ") + e.what(), where,
-        "give the file written by mova calibrate --json (D 3x3, b, gyro_bias, "
+        "give the file written by calibration::to_json (D 3x3, b, gyro_bias, "
         "acc_unit, status)");
   }
   const double det = f.calibration.D.determinant();
   if (!f.calibration.D.allFinite() || !f.calibration.b.allFinite() || !(std::abs(det) > 0.0))
     throw InputError("the calibration's D is singular or not finite", where,
-                     "calibrate again with mova calibrate");
+                     "calibrate again with calibration::calibrate_accelerometer");
   return f;
 }
 
@@ -55,7 +55,7 @@ CalibrationFile read_calibration_file(const std::filesystem::path& path) {
     in >> j;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(std::string("the calibration file is not valid JSON: ") + e.what(), where,
-                     "give the file written by mova calibrate --json");
+                     "give the file written by calibration::to_json");
   }
   return calibration_from_json(j, path.string());
 }
