@@ -1,8 +1,8 @@
 // Fuzz target: the library's calibration-file loader (src/calibration/calibration_file.cpp), the
 // one `mova apply-calibration` uses, on a file holding the input.
 
-#include "mova/calibration/calibration_file.hpp"
 #include "fuzz_support.hpp"
+#include "mova/calibration/calibration_file.hpp"
 #include "mova/core/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -22,9 +22,9 @@ namespace mova {
 
 /// @brief What a calibration file holds for applying it: D, b, unit and the gyroscope bias.
 struct CalibrationFile {
-  AccCalibration calibration;                          ///< D, b_a and the accelerometer unit
+  AccCalibration calibration;                           ///< D, b_a and the accelerometer unit
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  ///< [rad/s] b_ω
-  std::string status;  ///< "ok" when the calibration can be used
+  std::string status;                                   ///< "ok" when the calibration can be used
 };
 
 /// @brief The calibration in `json` (as to_json() writes it); `source` names it in errors.
