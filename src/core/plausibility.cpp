@@ -383,10 +383,11 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
   // far too little passes the rest detector's rate test while the phone turns about the
   // vertical, which the accelerometer does not see.
   const auto still_field = [&](const StationarySegment& s) {
+    if (!north.row(s.begin).allFinite()) return true;  // the field is not known there
+    const Eigen::Vector3d first = north.row(s.begin).transpose();
     for (Eigen::Index k = s.begin; k < s.end; ++k) {
-      if (north.row(s.begin).allFinite() && north.row(k).allFinite() &&
-          angle_deg(north.row(s.begin).transpose(), north.row(k).transpose()) >
-              0.25 * o.min_interval_rotation_deg) {
+      if (north.row(k).allFinite() &&
+          angle_deg(first, north.row(k).transpose()) > 0.25 * o.min_interval_rotation_deg) {
         return false;
       }
     }

@@ -729,13 +729,16 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
           : "write a number in every time and sensor cell ('.' or ',' as the decimal point)";
   // A non-numeric cell; an empty one too unless `empty_allowed` (a multi-rate file's sensor
   // columns, whose rows without that sensor's sample are empty).
-  auto require_numeric = [&](std::size_t column, bool empty_allowed = false) {
-    const auto& bad = table.first_bad[column];
+  auto first_bad_cell = [&](std::size_t column, bool empty_allowed) {
+    std::optional<BadCell> bad = table.first_bad[column];
     const auto& empty = table.first_empty[column];
-    if (empty && !empty_allowed && (!bad || empty->row < bad->row)) {
-      throw InputError(bad_value(*empty), cell_location(column, empty->row), number_fix);
+    if (empty && !empty_allowed && (!bad || empty->row < bad->row)) bad = empty;
+    return bad;
+  };
+  auto require_numeric = [&](std::size_t column, bool empty_allowed = false) {
+    if (const auto bad = first_bad_cell(column, empty_allowed)) {
+      throw InputError(bad_value(*bad), cell_location(column, bad->row), number_fix);
     }
-    if (bad) throw InputError(bad_value(*bad), cell_location(column, bad->row), number_fix);
   };
 
   // ---- sensors with rows of their own (a multi-rate file) ----
@@ -998,11 +1001,8 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       notes.push_back("column '" + table.names[c] + "' dropped: it holds no numbers");
       continue;
     }
-    std::optional<BadCell> bad = table.first_bad[c];
     // A multi-rate file leaves cells empty on the lines of other sensors: NaN there.
-    const auto& empty = table.first_empty[c];
-    if (empty && !multi_rate && (!bad || empty->row < bad->row)) bad = empty;
-    if (bad) {
+    if (const auto bad = first_bad_cell(c, multi_rate)) {
       throw InputError(bad_value(*bad), cell_location(c, bad->row),
                        "write a number (or nan) in every cell of a numeric column");
     }
