@@ -7,18 +7,22 @@ file(GLOB_RECURSE MOVA_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DI
 if(NOT TARGET mova_cli)
   list(FILTER MOVA_TEST_SOURCES EXCLUDE REGEX "/cli/")
 endif()
-add_executable(mova_tests ${MOVA_TEST_SOURCES})
+# The paths the tests need are compiled into one generated file, so that the other test objects
+# do not depend on where the checkout is (ccache then shares them between checkouts).
+file(GENERATE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp" CONTENT
+"#include \"test_paths.hpp\"
+namespace mova::test {
+const char* const kDefaultDataDir = \"${PROJECT_SOURCE_DIR}/../shared/data\";
+const char* const kSourceDir = \"${PROJECT_SOURCE_DIR}\";
+const char* const kCliPath = \"$<$<TARGET_EXISTS:mova_cli>:$<TARGET_FILE:mova_cli>>\";
+}  // namespace mova::test
+")
+add_executable(mova_tests ${MOVA_TEST_SOURCES} "${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp")
 target_include_directories(mova_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(mova_tests PRIVATE mova::mova GTest::gtest_main ZLIB::ZLIB Ceres::ceres)
 if(TARGET mova_cli)
   add_dependencies(mova_tests mova_cli)  # tests/cli runs the built command
 endif()
-# The shared reference recordings live beside the repository (../shared/data); the environment
-# variable MOVA_DATA_DIR overrides this at run time.
-target_compile_definitions(mova_tests PRIVATE
-  MOVA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
-  MOVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  MOVA_CLI_PATH="$<$<TARGET_EXISTS:mova_cli>:$<TARGET_FILE:mova_cli>>")
 mova_set_warnings(mova_tests)
 gtest_discover_tests(mova_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

@@ -11,6 +11,7 @@
 
 #include "mova/core/error.hpp"
 #include "mova/core/recording.hpp"
+#include "test_paths.hpp"
 
 namespace mova::test {
 
@@ -37,7 +38,7 @@ inline BroadReference broad_reference(const Recording& rec) {
 /// repository. Empty when it does not exist.
 inline std::filesystem::path shared_data_dir() {
   const char* env = std::getenv("MOVA_DATA_DIR");
-  std::filesystem::path dir = env != nullptr ? env : MOVA_DEFAULT_DATA_DIR;
+  std::filesystem::path dir = env != nullptr ? env : kDefaultDataDir;
   return std::filesystem::is_directory(dir) ? dir : std::filesystem::path{};
 }
 

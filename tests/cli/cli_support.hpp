@@ -30,7 +30,7 @@ inline std::string slurp(const std::filesystem::path& path) {
 
 /// Runs `mova ARGS` with stdout and stderr captured in files of `dir`.
 inline CliRun mova(const std::string& args, const TempDir& dir) {
-  const std::string command = std::string("'") + MOVA_CLI_PATH + "' " + args + " >'" +
+  const std::string command = std::string("'") + kCliPath + "' " + args + " >'" +
                               (dir / "stdout").string() + "' 2>'" + (dir / "stderr").string() + "'";
   const int status = std::system(command.c_str());
   CliRun run;

@@ -223,7 +223,7 @@ TEST(Cli, ResampleMakesAnIrregularPhoneRecordingRegularAndSaysSo) {
   // The bundled phone recording has steps of 5.1-14.9 ms around a median of 10 ms
   // (data/README.md): resampled onto the median rate rounded to 1 Hz, 100 Hz.
   const test::TempDir dir;
-  const fs::path input = fs::path(MOVA_SOURCE_DIR) / "data" / "phone_rest_tremor_right_hand.csv";
+  const fs::path input = fs::path(test::kSourceDir) / "data" / "phone_rest_tremor_right_hand.csv";
   const CliRun allan =
       mova("stats " + quoted(input) + " --allan --json " + quoted(dir / "a.json"), dir);
   EXPECT_EQ(allan.exit_code, 2);

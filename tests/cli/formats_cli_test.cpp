@@ -9,7 +9,7 @@ namespace mova::test {
 namespace {
 
 std::filesystem::path fixtures() {
-  return std::filesystem::path(MOVA_SOURCE_DIR) / "tests" / "io" / "data";
+  return std::filesystem::path(kSourceDir) / "tests" / "io" / "data";
 }
 
 // A Sensor Logger folder with Accelerometer.csv (gravity removed) and no way to the specific
