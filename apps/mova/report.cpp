@@ -12,6 +12,7 @@
 
 #include "command.hpp"
 #include "mova/core/error.hpp"
+#include "mova/core/format.hpp"
 
 namespace mova::cli {
 
@@ -76,12 +77,7 @@ std::string fixed(double value, int digits) {
   return buffer;
 }
 
-std::string number(double value) {
-  if (std::isnan(value)) return "nan";  // printf writes "-nan" for some NaNs
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  return buffer;
-}
+std::string number(double value) { return format_number(value, 6); }
 
 std::string shortened(const std::string& text) {
   constexpr std::size_t kShown = 40;

@@ -8,7 +8,6 @@
 #include <array>
 #include <atomic>
 #include <cerrno>
-#include <charconv>
 #include <climits>
 #include <cmath>
 #include <csignal>
@@ -18,6 +17,7 @@
 #include <set>
 
 #include "mova/core/error.hpp"
+#include "mova/core/format.hpp"
 #include "text_table.hpp"
 
 namespace mova::io {
@@ -28,17 +28,6 @@ namespace {
   throw InputError(what + " (" + std::strerror(error) + ")",
                    Location{path.string(), {}, {}, {}, {}},
                    "check that the folder exists, is writable and has free space");
-}
-
-void append_number(std::string& out, double value) {
-  if (std::isnan(value)) {
-    out += "nan";
-    return;
-  }
-  std::array<char, 32> buffer{};
-  // Shortest representation that reads back to the same double.
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  out.append(buffer.data(), result.ptr);
 }
 
 }  // namespace
