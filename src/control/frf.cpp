@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "checks.hpp"
+#include "../core/option_checks.hpp"
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "checks.hpp"
+#include "../core/option_checks.hpp"
 
 namespace mova::control {
 namespace {

@@ -6,7 +6,7 @@
 #include <random>
 #include <string>
 
-#include "checks.hpp"
+#include "../core/option_checks.hpp"
 
 namespace mova::control {
 namespace {

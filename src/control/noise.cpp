@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "checks.hpp"
+#include "../core/option_checks.hpp"
 
 namespace mova::control {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "checks.hpp"
+#include "../core/option_checks.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova::sim {

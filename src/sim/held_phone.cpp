@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "../core/option_checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/sim/trajectory.hpp"
 
@@ -16,11 +17,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 void require_range(double value, double low, double high, const char* name, const char* unit) {
-  if (!(std::isfinite(value) && value >= low && value <= high)) {
-    throw ConfigError(std::string("HeldPhoneOptions::") + name + " = " + std::to_string(value) +
-                      " " + unit + " is outside [" + std::to_string(low) + ", " +
-                      std::to_string(high) + "]. Fix: give a value in that range");
-  }
+  detail::require_option(std::isfinite(value) && value >= low && value <= high,
+                         std::string("HeldPhoneOptions::") + name,
+                         "in [" + detail::number(low) + ", " + detail::number(high) + "] " + unit,
+                         value, "give a value in that range");
 }
 
 // One slow sinusoid of the sway: amplitude (a fraction of the largest), frequency, phase and a
@@ -63,11 +63,10 @@ void HeldPhoneOptions::validate() const {
   require_range(rotation_deg, 0.0, 5.0, "rotation_deg", "deg");
   require_range(sway_amplitude_m, 0.0, 0.2, "sway_amplitude_m", "m");
   require_range(sway_rotation_deg, 0.0, 45.0, "sway_rotation_deg", "deg");
-  if (!tremor_direction_n.allFinite() || tremor_direction_n.norm() < 1e-9) {
-    throw ConfigError(
-        "HeldPhoneOptions::tremor_direction_n must be a finite non-zero vector. Fix: give the "
-        "direction of the tremor displacement in the navigation frame");
-  }
+  detail::require_option(tremor_direction_n.allFinite() && tremor_direction_n.norm() >= 1e-9,
+                         "HeldPhoneOptions::tremor_direction_n", "a finite non-zero vector",
+                         tremor_direction_n.norm(),
+                         "give the direction of the tremor displacement in the navigation frame");
 }
 
 SimulatedRecording simulate_held_phone(const HeldPhoneOptions& options,

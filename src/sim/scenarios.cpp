@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "checks.hpp"
+#include "../core/option_checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
 #include "mova/sim/held_phone.hpp"
@@ -29,8 +29,8 @@ double pick_duration(const ScenarioOptions& o, std::string_view name, double def
   if (o.duration_s == 0.0) return default_s;
   if (o.duration_s < minimum_s) {
     throw ConfigError("scenario '" + std::string(name) +
-                      "': duration_s must be >= " + std::to_string(minimum_s) +
-                      " s (or 0 for the default " + std::to_string(default_s) +
+                      "': duration_s must be >= " + format_number(minimum_s) +
+                      " s (or 0 for the default " + format_number(default_s) +
                       " s). Fix: ask for a longer duration or for the default");
   }
   return o.duration_s;

@@ -19,7 +19,7 @@
 #include <sstream>
 #include <string>
 
-#include "checks.hpp"
+#include "../core/option_checks.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova::sim {

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "checks.hpp"
+#include "../core/option_checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
 

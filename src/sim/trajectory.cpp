@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "checks.hpp"
+#include "../core/option_checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/frames.hpp"
 #include "mova/core/rotation.hpp"
