@@ -1,4 +1,5 @@
 #include "mova/signal/butterworth.hpp"
+#include "mova/core/format.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -274,7 +275,7 @@ void validate_sos(const Sos& sos) {
   for (Eigen::Index s = 0; s < sos.rows(); ++s) {
     if (sos(s, 3) != 1.0) {
       throw ConfigError("section " + std::to_string(s) +
-                        " of the filter has a0 = " + std::to_string(sos(s, 3)) +
+                        " of the filter has a0 = " + format_number(sos(s, 3)) +
                         " (must be 1). Fix: divide the section's six coefficients by its a0");
     }
   }
@@ -308,12 +309,12 @@ Sos butterworth(int order, double cutoff_hz, double fs_hz, bool highpass) {
   }
   if (!(std::isfinite(fs_hz) && fs_hz > 0.0)) {
     throw ConfigError("Butterworth sampling rate must be finite and > 0 Hz, got " +
-                      std::to_string(fs_hz) + ". Fix: pass the sampling rate in Hz");
+                      format_number(fs_hz) + ". Fix: pass the sampling rate in Hz");
   }
   const double wn = 2.0 * cutoff_hz / fs_hz;  // cutoff as a fraction of Nyquist
   if (!(std::isfinite(cutoff_hz) && wn > 0.0 && wn < 1.0)) {
     throw ConfigError("Butterworth cutoff must satisfy 0 < cutoff < fs/2 = " +
-                      std::to_string(0.5 * fs_hz) + " Hz, got " + std::to_string(cutoff_hz) +
+                      format_number(0.5 * fs_hz) + " Hz, got " + format_number(cutoff_hz) +
                       " Hz. Fix: pass the cutoff in Hz, below the Nyquist frequency");
   }
   // Pre-warp in SciPy's normalisation (sampling rate 2, Nyquist 1) so that the digital filter
@@ -367,7 +368,7 @@ Eigen::MatrixXd sosfiltfilt(const Sos& sos, const Eigen::Ref<const Eigen::Matrix
                          "pass at least " + std::to_string(pad + 1) +
                              " samples: the odd extension reflects " + std::to_string(pad) +
                              " samples about each end sample; or use a lower filter order");
-  detail::require_finite(x, "the signal to filter");
+  require_finite(x, "the signal to filter", detail::kMissingSamplesFix);
   const Eigen::MatrixX2d zi = sosfilt_zi(sos);
   Eigen::MatrixXd y(n, x.cols());
   Eigen::VectorXd ext(n + 2 * pad);

@@ -23,7 +23,7 @@ Eigen::VectorXd gradient(const Eigen::Ref<const Eigen::VectorXd>& x, double dt_s
   detail::require_period(dt_s, "the sample period dt_s");
   const Eigen::Index n = x.size();
   check_edge_order(edge_order, n);
-  detail::require_finite(x, "the signal to differentiate");
+  require_finite(x, "the signal to differentiate", detail::kMissingSamplesFix);
   Eigen::VectorXd d(n);
   // thesis (6.8): symmetric difference quotient in the interior.
   if (n > 2) d.segment(1, n - 2) = (x.tail(n - 2) - x.head(n - 2)) / (2.0 * dt_s);
@@ -47,8 +47,8 @@ Eigen::VectorXd gradient(const Eigen::Ref<const Eigen::VectorXd>& x,
                      Location{}, "pass one time stamp per sample");
   }
   check_edge_order(edge_order, n);
-  detail::require_finite(x, "the signal to differentiate");
-  detail::require_finite(t_s, "the sample times");
+  require_finite(x, "the signal to differentiate", detail::kMissingSamplesFix);
+  require_finite(t_s, "the sample times", detail::kMissingSamplesFix);
   const Eigen::VectorXd h = t_s.tail(n - 1) - t_s.head(n - 1);
   require_increasing(t_s, "the sample times",
                      "sort the samples by time and drop duplicated time stamps");
@@ -78,7 +78,7 @@ Eigen::VectorXd gradient(const Eigen::Ref<const Eigen::VectorXd>& x,
 }
 
 Eigen::MatrixXd central_difference(const Eigen::Ref<const Eigen::MatrixXd>& x, double dt_s) {
-  detail::require_finite(x, "the signals to differentiate");
+  require_finite(x, "the signals to differentiate", detail::kMissingSamplesFix);
   Eigen::MatrixXd d(x.rows(), x.cols());
   for (Eigen::Index c = 0; c < x.cols(); ++c) d.col(c) = gradient(x.col(c), dt_s, 1);
   return d;

@@ -30,7 +30,7 @@ Eigen::VectorXd detrend(const Eigen::Ref<const Eigen::VectorXd>& x, DetrendType 
                         const std::vector<Eigen::Index>& breakpoints) {
   const Eigen::Index n = x.size();
   detail::require_length(n, 1, "the signal to detrend", "pass a non-empty signal");
-  detail::require_finite(x, "the signal to detrend");
+  require_finite(x, "the signal to detrend", detail::kMissingSamplesFix);
   if (!breakpoints.empty() && type != DetrendType::kLinear) {
     throw ConfigError(
         "detrend breakpoints apply to linear detrending only. Fix: use DetrendType::kLinear or "
@@ -66,7 +66,7 @@ Eigen::VectorXd detrend(const Eigen::Ref<const Eigen::VectorXd>& x, DetrendType 
 }
 
 Eigen::MatrixXd detrend_columns(const Eigen::Ref<const Eigen::MatrixXd>& x, DetrendType type) {
-  detail::require_finite(x, "the signals to detrend");
+  require_finite(x, "the signals to detrend", detail::kMissingSamplesFix);
   Eigen::MatrixXd y(x.rows(), x.cols());
   for (Eigen::Index c = 0; c < x.cols(); ++c) y.col(c) = detrend(x.col(c), type);
   return y;

@@ -65,20 +65,15 @@ Eigen::Index extended_index(Eigen::Index i, Eigen::Index n, SavgolMode mode) {
 }  // namespace
 
 void SavgolOptions::validate() const {
-  if (window_length < 1 || window_length % 2 == 0) {
-    throw ConfigError("Savitzky-Golay window_length must be a positive odd number, got " +
-                      std::to_string(window_length) + ". Fix: use an odd number of samples");
-  }
-  if (polyorder < 0 || polyorder >= window_length) {
-    throw ConfigError("Savitzky-Golay polyorder must satisfy 0 <= polyorder < window_length (" +
-                      std::to_string(window_length) + "), got " + std::to_string(polyorder) +
-                      ". Fix: lower polyorder or lengthen the window");
-  }
-  if (deriv < 0 || deriv > polyorder) {
-    throw ConfigError("Savitzky-Golay deriv must satisfy 0 <= deriv <= polyorder (" +
-                      std::to_string(polyorder) + "), got " + std::to_string(deriv) +
-                      ". Fix: raise polyorder (a higher derivative of the fit is zero)");
-  }
+  using mova::detail::require_option;
+  require_option(window_length >= 1 && window_length % 2 == 1, "Savitzky-Golay window_length",
+                 "a positive odd number", window_length, "use an odd number of samples");
+  require_option(polyorder >= 0 && polyorder < window_length, "Savitzky-Golay polyorder",
+                 "in [0, window_length = " + std::to_string(window_length) + ")", polyorder,
+                 "lower polyorder or lengthen the window");
+  require_option(deriv >= 0 && deriv <= polyorder, "Savitzky-Golay deriv",
+                 "in [0, polyorder = " + std::to_string(polyorder) + "]", deriv,
+                 "raise polyorder (a higher derivative of the fit is zero)");
   detail::require_period(delta_s, "the Savitzky-Golay sample period delta_s");
 }
 
@@ -108,7 +103,7 @@ Eigen::VectorXd SavitzkyGolay::apply(const Eigen::Ref<const Eigen::VectorXd>& x)
   } else {
     detail::require_length(n, 1, "the signal to smooth", "pass a non-empty signal");
   }
-  detail::require_finite(x, "the signal to smooth");
+  require_finite(x, "the signal to smooth", detail::kMissingSamplesFix);
   Eigen::VectorXd y(n);
   for (Eigen::Index k = h; k + h < n; ++k) y(k) = centre_.dot(x.segment(k - h, w));
   if (options_.mode == SavgolMode::kInterp) {
@@ -133,7 +128,7 @@ Eigen::VectorXd SavitzkyGolay::apply(const Eigen::Ref<const Eigen::VectorXd>& x)
 }
 
 Eigen::MatrixXd SavitzkyGolay::apply_columns(const Eigen::Ref<const Eigen::MatrixXd>& x) const {
-  detail::require_finite(x, "the signals to smooth");
+  require_finite(x, "the signals to smooth", detail::kMissingSamplesFix);
   Eigen::MatrixXd y(x.rows(), x.cols());
   for (Eigen::Index c = 0; c < x.cols(); ++c) y.col(c) = apply(x.col(c));
   return y;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "checks.hpp"
+#include "mova/core/format.hpp"
 #include "mova/signal/integrate.hpp"
 
 namespace mova::signal {
@@ -27,7 +28,7 @@ Plan make_plan(Eigen::Index n, double fs_hz, const WelchOptions& o) {
   o.validate();
   if (!(std::isfinite(fs_hz) && fs_hz > 0.0)) {
     throw ConfigError("the sampling rate fs_hz must be finite and > 0, got " +
-                      std::to_string(fs_hz) + ". Fix: pass the rate in Hz");
+                      format_number(fs_hz) + ". Fix: pass the rate in Hz");
   }
   Plan p;
   p.length = o.segment_samples > 0 ? o.segment_samples
@@ -50,7 +51,7 @@ Plan make_plan(Eigen::Index n, double fs_hz, const WelchOptions& o) {
   if (n < p.length) {
     throw InputError("the signal has " + std::to_string(n) +
                          " samples, shorter than one Welch segment of " + std::to_string(p.length) +
-                         " samples (" + std::to_string(static_cast<double>(p.length) / fs_hz) +
+                         " samples (" + format_number(static_cast<double>(p.length) / fs_hz, 6) +
                          " s)",
                      Location{},
                      "record for longer or choose a shorter segment_samples (the frequency "
@@ -110,7 +111,7 @@ Eigen::VectorXd frequencies(const Plan& p, double fs_hz) {
 
 Eigen::VectorXd prepare(const Eigen::Ref<const Eigen::VectorXd>& x, DetrendType signal_detrend,
                         const std::string& what) {
-  detail::require_finite(x, what);
+  require_finite(x, what, detail::kMissingSamplesFix);
   return signal_detrend == DetrendType::kNone ? Eigen::VectorXd(x) : detrend(x, signal_detrend);
 }
 
@@ -124,7 +125,7 @@ std::pair<Eigen::Index, Eigen::Index> band(const Eigen::Ref<const Eigen::VectorX
                      Location{}, "pass the f_hz and psd of the same spectrum");
   }
   if (!(f_lo_hz <= f_hi_hz)) {
-    throw ConfigError("the band [" + std::to_string(f_lo_hz) + ", " + std::to_string(f_hi_hz) +
+    throw ConfigError("the band [" + format_number(f_lo_hz) + ", " + format_number(f_hi_hz) +
                       "] Hz is empty. Fix: give f_lo_hz <= f_hi_hz");
   }
   Eigen::Index first = -1;
@@ -151,18 +152,13 @@ void describe_plan(const Plan& p, double fs_hz, Spectrum& out) {
 }  // namespace
 
 void WelchOptions::validate() const {
-  if (segment_samples < 0) {
-    throw ConfigError("Welch segment_samples must be >= 0 (0 = round(2 fs)), got " +
-                      std::to_string(segment_samples) + ". Fix: pass a positive length");
-  }
-  if (!(overlap_fraction >= 0.0 && overlap_fraction < 1.0)) {
-    throw ConfigError("Welch overlap_fraction must be in [0, 1), got " +
-                      std::to_string(overlap_fraction) + ". Fix: use e.g. 0.5 for 50 %");
-  }
-  if (nfft < 0) {
-    throw ConfigError("Welch nfft must be >= 0 (0 = default), got " + std::to_string(nfft) +
-                      ". Fix: pass 0 or a length >= the segment length");
-  }
+  using mova::detail::require_option;
+  require_option(segment_samples >= 0, "Welch segment_samples", ">= 0 (0 = round(2 fs))",
+                 static_cast<double>(segment_samples), "pass a positive length");
+  require_option(overlap_fraction >= 0.0 && overlap_fraction < 1.0, "Welch overlap_fraction",
+                 "in [0, 1)", overlap_fraction, "use e.g. 0.5 for 50 %");
+  require_option(nfft >= 0, "Welch nfft", ">= 0 (0 = default)", static_cast<double>(nfft),
+                 "pass 0 or a length >= the segment length");
 }
 
 Eigen::VectorXd make_window(WindowType type, Eigen::Index length) {
@@ -237,7 +233,7 @@ double band_power(const Eigen::Ref<const Eigen::VectorXd>& f_hz,
   const auto [first, count] = band(f_hz, psd, f_lo_hz, f_hi_hz);
   if (count < 2) {
     throw InputError("only " + std::to_string(count) + " spectral bin(s) lie in [" +
-                         std::to_string(f_lo_hz) + ", " + std::to_string(f_hi_hz) + "] Hz",
+                         format_number(f_lo_hz) + ", " + format_number(f_hi_hz) + "] Hz",
                      Location{}, "widen the band or raise nfft for a finer frequency grid");
   }
   return trapezoid(psd.segment(first, count), f_hz.segment(first, count));  // thesis (8.1)
@@ -248,11 +244,11 @@ double dominant_frequency(const Eigen::Ref<const Eigen::VectorXd>& f_hz,
                           double f_hi_hz) {
   const auto [first, count] = band(f_hz, psd, f_lo_hz, f_hi_hz);
   if (count < 1) {
-    throw InputError("no spectral bin lies in [" + std::to_string(f_lo_hz) + ", " +
-                         std::to_string(f_hi_hz) + "] Hz",
+    throw InputError("no spectral bin lies in [" + format_number(f_lo_hz) + ", " +
+                         format_number(f_hi_hz) + "] Hz",
                      Location{}, "widen the band or raise nfft for a finer frequency grid");
   }
-  detail::require_finite(psd.segment(first, count), "the PSD");
+  require_finite(psd.segment(first, count), "the PSD", detail::kMissingSamplesFix);
   Eigen::Index best = 0;
   psd.segment(first, count).maxCoeff(&best);  // thesis (8.2)
   return f_hz(first + best);

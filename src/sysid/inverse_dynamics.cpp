@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../core/option_checks.hpp"
+#include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova::sysid {
@@ -16,14 +17,7 @@ namespace {
 using mova::detail::number;
 
 void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& x, const char* name) {
-  for (Eigen::Index i = 0; i < x.rows(); ++i) {
-    if (!x.row(i).allFinite()) {
-      Location where;
-      where.sample = i;
-      throw InputError(std::string(name) + " is not finite at sample " + std::to_string(i), where,
-                       "fill or cut the gap before estimating torques");
-    }
-  }
+  mova::require_finite(x, name, "fill or cut the gap before estimating torques");
 }
 
 // (7.14) on one window of y: the normal equations
@@ -93,19 +87,17 @@ Eigen::MatrixXd solve_window(const control::DiscreteSystem& model,
 }  // namespace
 
 void TorqueEstimationOptions::validate() const {
-  if (!(std::isfinite(smoothing) && smoothing >= 0)) {
-    throw ConfigError("torque smoothing lambda must be >= 0 (got " + number(smoothing) +
-                      "). Fix: use 1e-4 (Paper III)");
-  }
-  if (window_samples != 0 && window_samples < 3) {
-    throw ConfigError("torque window_samples must be 0 (whole record) or >= 3 (got " +
-                      std::to_string(window_samples) + "). Fix: use 0 or 1000 (Paper III)");
-  }
+  detail::require_option(std::isfinite(smoothing) && smoothing >= 0, "torque smoothing lambda",
+                         ">= 0", smoothing, "use 1e-4 (Paper III)");
+  detail::require_option(window_samples == 0 || window_samples >= 3, "torque window_samples",
+                         "0 (whole record) or >= 3", static_cast<double>(window_samples),
+                         "use 0 or 1000 (Paper III)");
   // A window's last sample has no data term of its own (its ŷ(t+1) lies in the next window),
   // so consecutive windows must overlap by at least one sample.
-  if (window_samples != 0 && (overlap_samples < 1 || overlap_samples >= window_samples)) {
-    throw ConfigError("torque overlap_samples must lie in [1, window_samples) (got " +
-                      std::to_string(overlap_samples) + "). Fix: use 50 (Paper III)");
+  if (window_samples != 0) {
+    detail::require_option(overlap_samples >= 1 && overlap_samples < window_samples,
+                           "torque overlap_samples", "in [1, window_samples)",
+                           static_cast<double>(overlap_samples), "use 50 (Paper III)");
   }
 }
 

@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "../core/option_checks.hpp"
+#include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova::sysid {
@@ -27,15 +28,6 @@ Index latent_dimension(const IdentificationOptions& o, Index nx, Index ny) {
   return sysid::latent_dimension(o.orders, o.latent_lags, nx, ny);
 }
 
-// Row r of a record, as the file's line number when the record came from a file.
-Location where(const std::string& source, Index first_row, Index row) {
-  Location at;
-  at.file = source;
-  if (first_row > 0) at.line = first_row + row;
-  at.sample = row;
-  return at;
-}
-
 Location record(const std::string& source) {
   Location at;
   at.file = source;
@@ -50,17 +42,14 @@ std::string column_label(const char* role, Index c, const std::vector<std::strin
   return label;
 }
 
+// The first non-finite sample of a record's inputs or outputs, named by its column and line.
 void require_finite(const Eigen::Ref<const MatrixXd>& m, const char* role,
                     const std::vector<std::string>& names, const std::string& source,
                     Index first_row) {
-  for (Index c = 0; c < m.cols(); ++c)
-    for (Index r = 0; r < m.rows(); ++r)
-      if (!std::isfinite(m(r, c)))
-        throw InputError(
-            column_label(role, c, names) + " is not finite (" + detail::number(m(r, c)) + ")",
-            where(source, first_row, r),
-            "remove or fill the sample (a gap or a sensor dropout), or use a part "
-            "of the record without it");
+  mova::require_finite(m, role,
+                       "remove or fill the sample (a gap or a sensor dropout), or use a part of "
+                       "the record without it",
+                       names, record(source), first_row);
 }
 
 }  // namespace

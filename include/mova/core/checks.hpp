@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "mova/core/error.hpp"
@@ -24,6 +25,15 @@ void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& x, std::string_view
                     std::string_view fix,
                     std::optional<std::string_view> axis_prefix = std::nullopt,
                     Eigen::Index first_sample = 0);
+
+/// @brief As above, for a table whose columns have names: the message is "<what> <c> '<name>'
+///        has a non-finite value (nan)" (c 1-based; the name left out past the end of
+///        `column_names`), and the location is `where` (a file) with the sample, and the line
+///        `first_line` + sample when `first_line` > 0.
+/// @param first_line 1-based file line of row 0 of `x`, or 0 when `x` did not come from a file
+void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& x, std::string_view what,
+                    std::string_view fix, std::span<const std::string> column_names, Location where,
+                    std::int64_t first_line = 0);
 
 /// @brief Throws mova::InputError at the first time stamp of `t` that is not finite or not
 ///        greater than the one before it. The message is "non-finite time stamp (nan) in
