@@ -13,12 +13,14 @@
 #include <limits>
 #include <random>
 
+#include "../core/option_checks.hpp"
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
-#include "mova/core/stationary.hpp"
-#include "mova/orientation/estimate.hpp"
+#include "mova/core/format.hpp"
 #include "mova/core/rotation.hpp"
+#include "mova/core/stationary.hpp"
 #include "mova/io/timing.hpp"
+#include "mova/orientation/estimate.hpp"
 
 namespace mova::joint {
 
@@ -33,7 +35,11 @@ Eigen::Matrix3d kinematic_matrix(const Eigen::Vector3d& w, const Eigen::Vector3d
 Samples3 angular_acceleration(const Eigen::VectorXd& t_s, const Samples3& gyr) {
   const Eigen::Index n = t_s.size();
   if (n < 2 || gyr.rows() != n)
-    throw ConfigError("angular_acceleration needs at least 2 samples and one rate per time stamp.");
+    throw InputError(
+        "angular_acceleration needs at least 2 samples and one rate per time stamp "
+        "(got " +
+            std::to_string(n) + " time stamps, " + std::to_string(gyr.rows()) + " rates)",
+        Location{}, "pass the time stamps and the rates of the same samples");
   Samples3 out(n, 3);
   for (Eigen::Index k = 0; k < n; ++k) {
     const Eigen::Index a = std::max<Eigen::Index>(k - 1, 0), b = std::min<Eigen::Index>(k + 1, n - 1);
@@ -46,14 +52,20 @@ void JointData::validate() const {
   const Eigen::Index n = acc1.rows();
   for (const Samples3* s : {&gyr1, &gyr_dot1, &acc2, &gyr2, &gyr_dot2}) {
     if (s->rows() != n)
-      throw ConfigError("JointData: every array needs one row per sample (acc1 has " +
-                        std::to_string(n) + "). Fix: select the same samples from both sensors.");
+      throw InputError("JointData: every array needs one row per sample (acc1 has " +
+                           std::to_string(n) + ", another " + std::to_string(s->rows()) + ")",
+                       Location{}, "select the same samples from both sensors");
   }
   if ((q1.rows() != 0 && q1.rows() != n) || q1.rows() != q2.rows())
-    throw ConfigError("JointData: q1 and q2 need one row per sample, or none.");
-  for (const Samples3* s : {&acc1, &gyr1, &gyr_dot1, &acc2, &gyr2, &gyr_dot2}) {
-    if (!s->allFinite())
-      throw ConfigError("JointData: a non-finite value. Fix: remove NaN samples first.");
+    throw InputError("JointData: q1 and q2 need one row per sample, or none (acc1 has " +
+                         std::to_string(n) + " rows, q1 " + std::to_string(q1.rows()) + ", q2 " +
+                         std::to_string(q2.rows()) + ")",
+                     Location{}, "estimate both orientations over the selected samples");
+  const std::pair<const Samples3*, const char*> arrays[] = {
+      {&acc1, "JointData::acc1"}, {&gyr1, "JointData::gyr1"}, {&gyr_dot1, "JointData::gyr_dot1"},
+      {&acc2, "JointData::acc2"}, {&gyr2, "JointData::gyr2"}, {&gyr_dot2, "JointData::gyr_dot2"}};
+  for (const auto& [samples, name] : arrays) {
+    require_finite(*samples, name, "remove NaN samples first", "");
   }
 }
 
@@ -72,14 +84,24 @@ std::string to_string(JointMethod m) {
 }
 
 void JointOptions::validate() const {
-  if (starts < 1) throw ConfigError("starts must be at least 1. Fix: e.g. 5.");
-  if (!(start_std_m > 0.0)) throw ConfigError("start_std_m must be positive [m]. Fix: e.g. 1.");
-  if (initial_guess.size() != 0 && initial_guess.size() != 6)
-    throw ConfigError("initial_guess must hold 6 values [r1; r2] in metres, or none.");
-  if (max_iterations < 1 || subgradient_iterations < 1)
-    throw ConfigError("the iteration counts must be at least 1.");
-  if (!(step_tol_m > 0.0) || !(irls_delta > 0.0) || !(max_condition > 1.0) || !(max_std_m > 0.0))
-    throw ConfigError("step_tol_m, irls_delta and max_std_m must be positive, max_condition above 1.");
+  detail::require_option(starts >= 1, "JointOptions::starts", ">= 1", starts, "use e.g. 5");
+  detail::require_option(start_std_m > 0.0, "JointOptions::start_std_m", "> 0", start_std_m,
+                         "use e.g. 1 m");
+  detail::require_option(initial_guess.size() == 0 || initial_guess.size() == 6,
+                         "JointOptions::initial_guess", "6 values [r1; r2] in metres, or none",
+                         static_cast<double>(initial_guess.size()), "give 6 values or none");
+  detail::require_option(max_iterations >= 1, "JointOptions::max_iterations", ">= 1",
+                         max_iterations, "use e.g. 100");
+  detail::require_option(subgradient_iterations >= 1, "JointOptions::subgradient_iterations",
+                         ">= 1", subgradient_iterations, "use e.g. 5000");
+  detail::require_option(step_tol_m > 0.0, "JointOptions::step_tol_m", "> 0", step_tol_m,
+                         "use e.g. 1e-10 m");
+  detail::require_option(irls_delta > 0.0, "JointOptions::irls_delta", "> 0", irls_delta,
+                         "use e.g. 1e-6");
+  detail::require_option(max_condition > 1.0, "JointOptions::max_condition", "> 1", max_condition,
+                         "use e.g. 1e6");
+  detail::require_option(max_std_m > 0.0, "JointOptions::max_std_m", "> 0", max_std_m,
+                         "use e.g. 0.005 m");
 }
 
 namespace {
@@ -273,16 +295,17 @@ JointResult estimate_joint_centre(const JointData& data, const JointOptions& opt
   options.validate();
   data.validate();
   if (data.size() < 2)
-    throw ConfigError("joint-centre estimation needs at least 2 samples. Fix: use more of the "
-                      "recording, or a lower rate threshold.");
+    throw InputError("joint-centre estimation needs at least 2 samples (got " +
+                         std::to_string(data.size()) + ")",
+                     Location{}, "use more of the recording, or a lower rate threshold");
   JointResult out;
   out.method = options.method;
   out.samples_used = data.size();
 
   if (options.method == JointMethod::kLeastSquares) {
     if (data.q1.rows() != data.size())
-      throw ConfigError("LS needs the orientations of both sensors (q1, q2). Fix: estimate them "
-                        "with the orientation EKF, or use SS, SA or IRLS.");
+      throw InputError("LS needs the orientations of both sensors (q1, q2)", Location{},
+                       "estimate them with the orientation EKF, or use SS, SA or IRLS");
     const Eigen::Index n = data.size();
     Eigen::MatrixXd A(3 * n, 6);
     Eigen::VectorXd b(3 * n);
@@ -334,8 +357,10 @@ JointResult estimate_joint_centre(const JointData& data, const JointOptions& opt
 CostSurface cost_surface(const JointData& data, const JointVector& centre, double half_width_m,
                          int steps) {
   data.validate();
-  if (!(half_width_m > 0.0) || steps < 3 || steps % 2 == 0)
-    throw ConfigError("cost_surface: half_width_m must be positive and steps odd and ≥ 3.");
+  detail::require_option(half_width_m > 0.0, "cost_surface: half_width_m", "> 0", half_width_m,
+                         "use e.g. 0.05 m");
+  detail::require_option(steps >= 3 && steps % 2 == 1, "cost_surface: steps", "odd and >= 3", steps,
+                         "use e.g. 41");
   CostSurface out;
   out.x1_m = Eigen::VectorXd::LinSpaced(steps, centre(0) - half_width_m, centre(0) + half_width_m);
   out.x2_m = Eigen::VectorXd::LinSpaced(steps, centre(3) - half_width_m, centre(3) + half_width_m);
@@ -386,10 +411,10 @@ Recording merge_sensors(const Recording& first, const Recording& second) {
   const Eigen::VectorXd& t2 = second.t_s;
   const double lo = std::max(t1(0), t2(0)), hi = std::min(t1(t1.size() - 1), t2(t2.size() - 1));
   if (!(hi - lo >= 1.0)) {
-    throw InputError("the two sensors' recordings overlap by " + std::to_string(std::max(0.0, hi - lo)) +
-                         " s",
-                     Location{second.provenance.source, std::nullopt, std::nullopt, {}, std::nullopt},
-                     "give recordings of the same session with time stamps on the same clock");
+    throw InputError(
+        "the two sensors' recordings overlap by " + format_number(std::max(0.0, hi - lo), 6) + " s",
+        Location{second.provenance.source, std::nullopt, std::nullopt, {}, std::nullopt},
+        "give recordings of the same session with time stamps on the same clock");
   }
   std::vector<Eigen::Index> keep;
   for (Eigen::Index k = 0; k < t1.size(); ++k)
@@ -439,8 +464,8 @@ Recording merge_sensors(const Recording& first, const Recording& second) {
 }
 
 void JointDataOptions::validate() const {
-  if (!(threshold_rad_s >= 0.0) || !std::isfinite(threshold_rad_s))
-    throw ConfigError("threshold_rad_s must be finite and ≥ 0 [rad/s]. Fix: e.g. 1.2.");
+  detail::require_non_negative(threshold_rad_s, "JointDataOptions::threshold_rad_s",
+                               "use e.g. 1.2 rad/s");
 }
 
 JointData joint_data(const Recording& rec, const JointDataOptions& options,
@@ -497,7 +522,7 @@ JointData joint_data(const Recording& rec, const JointDataOptions& options,
   if (static_cast<Eigen::Index>(keep.size()) < kMinSamples) {
     throw InputError(
         "only " + std::to_string(keep.size()) + " samples turn faster than " +
-            std::to_string(options.threshold_rad_s) + " rad/s (at least " +
+            format_number(options.threshold_rad_s) + " rad/s (at least " +
             std::to_string(kMinSamples) + " are needed)",
         where, "move the links more, or lower the threshold (JointDataOptions::threshold_rad_s)");
   }

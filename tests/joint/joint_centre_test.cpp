@@ -95,24 +95,50 @@ TEST(JointCentre, RotationInOnePlaneIsReportedIllConditioned) {
   EXPECT_FALSE(estimate_joint_centre(d, o).well_conditioned);
 }
 
-TEST(JointCentre, BadInputIsAConfigError) {
+// Bad data (the measurements) is an InputError, bad settings (the options) a ConfigError
+// (include/mova/core/error.hpp).
+TEST(JointCentre, BadDataIsAnInputErrorAndBadOptionsAConfigError) {
   JointData d = simulate(20, 5);
   JointOptions o;
   o.method = JointMethod::kLeastSquares;
   JointData no_q = d;
   no_q.q1.resize(0, 4);
   no_q.q2.resize(0, 4);
-  EXPECT_THROW((void)estimate_joint_centre(no_q, o), ConfigError);
+  EXPECT_THROW((void)estimate_joint_centre(no_q, o), InputError);
   JointData short_gyr = d;
   short_gyr.gyr2.conservativeResize(10, 3);
-  EXPECT_THROW((void)estimate_joint_centre(short_gyr, {}), ConfigError);
+  EXPECT_THROW((void)estimate_joint_centre(short_gyr, {}), InputError);
   d.acc1(3, 1) = std::nan("");
-  EXPECT_THROW((void)estimate_joint_centre(d, {}), ConfigError);
+  try {
+    (void)estimate_joint_centre(d, {});
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().sample, 3);  // the sample and column of the NaN
+    EXPECT_EQ(e.where().column, 2);
+    EXPECT_NE(std::string(e.what()).find("JointData::acc1"), std::string::npos) << e.what();
+  }
   JointOptions bad;
   bad.starts = 0;
   EXPECT_THROW(bad.validate(), ConfigError);
+  try {
+    bad.validate();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("JointOptions::starts must be >= 1 (got 0). Fix:"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
+// Degenerate data: one sample has no angular acceleration and no joint centre.
+TEST(JointCentre, DegenerateDataIsAnInputError) {
+  const JointData one = simulate(1, 7);
+  EXPECT_THROW((void)estimate_joint_centre(one, {}), InputError);
+  const Eigen::VectorXd t = Eigen::VectorXd::Zero(1);
+  EXPECT_THROW((void)angular_acceleration(t, Samples3::Zero(1, 3)), InputError);
+  EXPECT_THROW(
+      (void)angular_acceleration(Eigen::VectorXd::LinSpaced(5, 0.0, 0.04), Samples3::Zero(4, 3)),
+      InputError);
+}
 
 // --- on the two-link simulator (MEMS sensors: noise, biases, 1 % gyroscope gain errors) ------
 

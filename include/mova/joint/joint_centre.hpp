@@ -38,6 +38,7 @@ using JointVector = Eigen::Matrix<double, 6, 1>;
 ///        t(k−1)); one-sided at the two ends.
 /// @param t_s N ≥ 2 time stamps [s], strictly increasing
 /// @param gyr N×3 angular rate [rad/s]
+/// @throws mova::InputError for fewer than 2 samples or one rate per time stamp missing
 [[nodiscard]] Samples3 angular_acceleration(const Eigen::VectorXd& t_s, const Samples3& gyr);
 
 /// @brief The measurements the estimators use, one row per selected sample.
@@ -48,7 +49,7 @@ struct JointData {
   /// otherwise.
   Quaternions q1, q2;
   [[nodiscard]] Eigen::Index size() const { return acc1.rows(); }
-  /// @brief Throws ConfigError when the arrays disagree in size or hold a non-finite value.
+  /// @brief Throws InputError when the arrays disagree in size or hold a non-finite value.
   void validate() const;
 };
 
@@ -116,8 +117,8 @@ struct JointResult {
 };
 
 /// @brief Estimates r_1, r_2.
-/// @throws mova::ConfigError for bad options or data (LS without orientations, fewer than 2
-///         samples)
+/// @throws mova::ConfigError for bad options; mova::InputError for bad data (LS without
+///         orientations, fewer than 2 samples, arrays of different lengths, a non-finite value)
 [[nodiscard]] JointResult estimate_joint_centre(const JointData& data,
                                                 const JointOptions& options = {});
 
