@@ -23,18 +23,13 @@ std::complex<double> ActivationDynamics::response(double omega) const {
 }
 
 void SigmoidNonlinearity::validate() const {
-  if (!(std::isfinite(gain) && gain > 1.0)) {
-    throw ConfigError("sigmoid gain K must be > 1 (got " + number(gain) +
-                      "): (7.12) takes ln(K - 1). Fix: use K = 1.2 (Paper III)");
-  }
-  if (!(std::isfinite(flatness) && flatness >= 0.0)) {
-    throw ConfigError("sigmoid flatness b must be >= 0 (got " + number(flatness) +
-                      "). Fix: use b = 5 (Paper III)");
-  }
-  if (!(std::isfinite(threshold_rad) && threshold_rad > 0.0)) {
-    throw ConfigError("sigmoid threshold phi0 must be > 0 rad (got " + number(threshold_rad) +
-                      "). Fix: use 10 deg = 0.1745 rad (Paper III)");
-  }
+  detail::require_option(std::isfinite(gain) && gain > 1.0, "sigmoid gain K",
+                         "> 1, as (7.12) takes ln(K - 1)", gain, "use K = 1.2 (Paper III)");
+  detail::require_option(std::isfinite(flatness) && flatness >= 0.0, "sigmoid flatness b", ">= 0",
+                         flatness, "use b = 5 (Paper III)");
+  detail::require_option(std::isfinite(threshold_rad) && threshold_rad > 0.0,
+                         "sigmoid threshold phi0", "> 0 rad", threshold_rad,
+                         "use 10 deg = 0.1745 rad (Paper III)");
 }
 
 double SigmoidNonlinearity::operator()(double phi) const {
@@ -48,19 +43,17 @@ double sensory_weighting(const Eigen::Vector3d& weights, const Eigen::Vector3d& 
 }
 
 void NeuromuscularController::validate() const {
-  if (!passive_gain.allFinite() || !active_gain.allFinite()) {
-    throw ConfigError("controller gains must be finite. Fix: check the gain matrices");
-  }
-  if (!(std::isfinite(delay_s) && delay_s >= 0.0)) {
-    throw ConfigError("controller delay must be >= 0 s (got " + number(delay_s) +
-                      "). Fix: use e.g. 0.1 s");
-  }
-  if (activation.enabled && !(std::isfinite(activation.natural_frequency_rad_s) &&
-                              activation.natural_frequency_rad_s > 0.0 &&
-                              std::isfinite(activation.damping) && activation.damping > 0.0)) {
-    throw ConfigError("activation needs omega0 > 0 and zeta > 0 (got " +
-                      number(activation.natural_frequency_rad_s) + " rad/s, " +
-                      number(activation.damping) + "). Fix: use 16.8 rad/s, 0.99");
+  detail::require(passive_gain.allFinite() && active_gain.allFinite(),
+                  "controller gains must be finite. Fix: check the gain matrices");
+  detail::require_option(std::isfinite(delay_s) && delay_s >= 0.0, "controller delay", ">= 0 s",
+                         delay_s, "use e.g. 0.1 s");
+  if (activation.enabled) {
+    detail::require_option(std::isfinite(activation.natural_frequency_rad_s) &&
+                               activation.natural_frequency_rad_s > 0.0,
+                           "activation omega0", "> 0 rad/s", activation.natural_frequency_rad_s,
+                           "use 16.8 rad/s");
+    detail::require_option(std::isfinite(activation.damping) && activation.damping > 0.0,
+                           "activation zeta", "> 0", activation.damping, "use 0.99");
   }
   if (nonlinear) nonlinearity.validate();
 }

@@ -5,6 +5,7 @@
 
 #include "mova/balance/segment_imu.hpp"
 #include "mova/core/error.hpp"
+#include "mova/core/format.hpp"
 #include "mova/io/timing.hpp"
 #include "mova/orientation/estimate.hpp"
 
@@ -37,8 +38,8 @@ BalanceTorqueResult estimate_balance_torque(const Recording& rec,
   if (!timing.regular || !timing.gaps.empty()) {
     Location where;
     where.file = file;
-    throw InputError("the time stamps are not regular (steps " + std::to_string(timing.min_dt_s) +
-                         " to " + std::to_string(timing.max_dt_s) +
+    throw InputError("the time stamps are not regular (steps " + format_number(timing.min_dt_s, 9) +
+                         " to " + format_number(timing.max_dt_s, 9) +
                          " s): the discrete model (7.13) needs one sample period",
                      where, "resample first (io::resample)");
   }

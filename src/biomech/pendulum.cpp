@@ -14,28 +14,22 @@ namespace {
 using mova::detail::number;
 
 void validate_segment(const Segment& s, const std::string& name) {
-  const auto fail = [&](const std::string& what) {
-    throw ConfigError(name + ": " + what +
-                      ". Fix: give the segment's mass, length, CoM distance and inertia in SI "
-                      "units (biomech::winter_double_pendulum() gives a typical adult)");
-  };
-  if (!(std::isfinite(s.mass_kg) && s.mass_kg > 0))
-    fail("mass_kg must be > 0 (got " + number(s.mass_kg) + ")");
-  if (!(std::isfinite(s.length_m) && s.length_m > 0))
-    fail("length_m must be > 0 (got " + number(s.length_m) + ")");
-  if (!(std::isfinite(s.com_m) && s.com_m > 0 && s.com_m <= s.length_m)) {
-    fail("com_m must lie in (0, length_m] (got " + number(s.com_m) + " for a " +
-         number(s.length_m) + " m segment)");
-  }
-  if (!(std::isfinite(s.inertia_kg_m2) && s.inertia_kg_m2 >= 0)) {
-    fail("inertia_kg_m2 must be >= 0 (got " + number(s.inertia_kg_m2) + ")");
-  }
+  const std::string fix =
+      "give the segment's mass, length, CoM distance and inertia in SI units "
+      "(biomech::winter_double_pendulum() gives a typical adult)";
+  detail::require_option(std::isfinite(s.mass_kg) && s.mass_kg > 0, name + ": mass_kg", "> 0",
+                         s.mass_kg, fix);
+  detail::require_option(std::isfinite(s.length_m) && s.length_m > 0, name + ": length_m", "> 0",
+                         s.length_m, fix);
+  detail::require(std::isfinite(s.com_m) && s.com_m > 0 && s.com_m <= s.length_m,
+                  name + ": com_m must lie in (0, length_m] (got " + number(s.com_m) + " for a " +
+                      number(s.length_m) + " m segment). Fix: " + fix);
+  detail::require_option(std::isfinite(s.inertia_kg_m2) && s.inertia_kg_m2 >= 0,
+                         name + ": inertia_kg_m2", ">= 0", s.inertia_kg_m2, fix);
 }
 
 void validate_gravity(double g) {
-  if (!(std::isfinite(g) && g > 0)) {
-    throw ConfigError("gravity_m_s2 must be > 0 (got " + number(g) + "). Fix: use 9.81");
-  }
+  detail::require_option(std::isfinite(g) && g > 0, "gravity_m_s2", "> 0", g, "use 9.81");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "../core/option_checks.hpp"
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
@@ -65,18 +66,20 @@ std::string to_string(CalibrationStart s) {
 }
 
 void AccCalibrationOptions::validate() const {
-  if (!(gravity_m_s2 > 0.0) || !std::isfinite(gravity_m_s2))
-    throw ConfigError(
-        "gravity (AccCalibrationOptions::gravity_m_s2) must be positive and finite [m/s²]. Fix: "
-        "e.g. 9.81.");
-  if (initial_rest && !(initial_rest->end_s > initial_rest->begin_s))
-    throw ConfigError(
-        "the initial rest (AccCalibrationOptions::initial_rest) must end after it begins. Fix: "
-        "an end after the start.");
-  if (!(gyr_scale_uncertainty >= 0.0) || !std::isfinite(gyr_scale_uncertainty))
-    throw ConfigError("gyr_scale_uncertainty must be finite and ≥ 0. Fix: e.g. 0.01.");
-  if (!(max_condition > 1.0))
-    throw ConfigError("max_condition must be greater than 1. Fix: e.g. 1e10.");
+  using mova::detail::require_option;
+  mova::detail::require_positive(gravity_m_s2, "gravity (AccCalibrationOptions::gravity_m_s2)",
+                                 "use the local |g| in m/s², e.g. 9.81");
+  if (initial_rest) {
+    mova::detail::require(
+        initial_rest->end_s > initial_rest->begin_s,
+        "the initial rest (AccCalibrationOptions::initial_rest) must end after it begins (got " +
+            mova::detail::number(initial_rest->begin_s) + " .. " +
+            mova::detail::number(initial_rest->end_s) + " s). Fix: an end after the start");
+  }
+  mova::detail::require_non_negative(
+      gyr_scale_uncertainty, "AccCalibrationOptions::gyr_scale_uncertainty", "use e.g. 0.01");
+  require_option(max_condition > 1.0, "AccCalibrationOptions::max_condition", "> 1", max_condition,
+                 "use e.g. 1e10");
   stationary.validate();
   solver.validate();
 }

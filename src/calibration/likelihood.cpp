@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 
+#include "../core/option_checks.hpp"
 #include "filter.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
@@ -285,14 +286,15 @@ LikelihoodEvaluation evaluate_likelihood(const CalibrationData& data,
 }
 
 void GaussNewtonOptions::validate() const {
-  if (max_iterations < 1)
-    throw ConfigError("max_iterations must be at least 1. Fix: give a positive count.");
-  if (!(newton_decrement_tol > 0.0) || !std::isfinite(newton_decrement_tol))
-    throw ConfigError("newton_decrement_tol must be positive. Fix: e.g. 1e-6.");
-  if (!(min_step > 0.0 && min_step < 1.0))
-    throw ConfigError("min_step must be in (0, 1). Fix: e.g. 1e-6.");
-  if (!(armijo_c1 > 0.0 && armijo_c1 < 1.0))
-    throw ConfigError("armijo_c1 must be in (0, 1). Fix: e.g. 1e-4.");
+  using mova::detail::require_option;
+  require_option(max_iterations >= 1, "GaussNewtonOptions::max_iterations", ">= 1", max_iterations,
+                 "give a positive count, e.g. 50");
+  mova::detail::require_positive(newton_decrement_tol, "GaussNewtonOptions::newton_decrement_tol",
+                                 "use e.g. 1e-6");
+  require_option(min_step > 0.0 && min_step < 1.0, "GaussNewtonOptions::min_step", "in (0, 1)",
+                 min_step, "use e.g. 1e-6");
+  require_option(armijo_c1 > 0.0 && armijo_c1 < 1.0, "GaussNewtonOptions::armijo_c1", "in (0, 1)",
+                 armijo_c1, "use e.g. 1e-4");
 }
 
 std::string to_string(Termination t) {
@@ -320,9 +322,8 @@ GaussNewtonResult maximum_likelihood(const CalibrationData& data,
         "non-finite value). Fix: start from a non-singular D (e.g. the identity).");
   }
   if (ev.updates == 0) {
-    throw ConfigError(
-        "no accelerometer sample enters the likelihood. Fix: mark the samples to use in "
-        "CalibrationData::acc_used.");
+    throw InputError("no accelerometer sample enters the likelihood", Location{},
+                     "mark the samples to use in CalibrationData::acc_used");
   }
   while (true) {
     const CalibrationParameters p = -solve_fisher(ev.fisher, ev.gradient);

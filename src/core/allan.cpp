@@ -8,6 +8,7 @@
 
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
+#include "option_checks.hpp"
 
 namespace mova {
 namespace {
@@ -54,24 +55,21 @@ std::optional<double> fixed_slope_fit(const Eigen::VectorXd& tau, const Eigen::V
 }  // namespace
 
 void AllanOptions::validate() const {
-  if (points_per_decade < 1 || points_per_decade > 100) {
-    throw ConfigError("AllanOptions::points_per_decade must be in 1..100");
-  }
-  if (!(max_cluster_fraction > 0.0 && max_cluster_fraction <= 0.5)) {
-    throw ConfigError("AllanOptions::max_cluster_fraction must be in (0, 0.5]");
-  }
-  if (!(slope_tolerance > 0.0 && slope_tolerance < 0.5)) {
-    throw ConfigError("AllanOptions::slope_tolerance must be in (0, 0.5)");
-  }
+  detail::require_option(points_per_decade >= 1 && points_per_decade <= 100,
+                         "AllanOptions::points_per_decade", "in 1..100", points_per_decade,
+                         "use e.g. 10");
+  detail::require_option(max_cluster_fraction > 0.0 && max_cluster_fraction <= 0.5,
+                         "AllanOptions::max_cluster_fraction", "in (0, 0.5]", max_cluster_fraction,
+                         "use e.g. 1/3");
+  detail::require_option(slope_tolerance > 0.0 && slope_tolerance < 0.5,
+                         "AllanOptions::slope_tolerance", "in (0, 0.5)", slope_tolerance,
+                         "use e.g. 0.2");
 }
 
 std::string AllanDeviation::brief_report(const std::string& unit) const {
   const std::string u = unit.empty() ? "u" : unit;
   auto fmt = [](const std::optional<double>& v) {
-    char b[32];
-    if (!v) return std::string("n/a");
-    std::snprintf(b, sizeof b, "%.4g", *v);
-    return std::string(b);
+    return v ? format_number(*v, 4) : std::string("n/a");
   };
   char buf[320];
   std::snprintf(buf, sizeof buf,

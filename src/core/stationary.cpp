@@ -7,6 +7,7 @@
 
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
+#include "option_checks.hpp"
 
 namespace mova {
 namespace {
@@ -81,20 +82,19 @@ MovingMeanStd moving_mean_std(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen:
 }  // namespace
 
 void StationaryOptions::validate() const {
-  auto positive = [](double v, const char* name) {
-    if (!(v > 0.0)) throw ConfigError(std::string("StationaryOptions::") + name + " must be > 0");
-  };
-  positive(window_s, "window_s");
-  positive(gyr_norm_std_max_rad_s, "gyr_norm_std_max_rad_s");
-  positive(gyr_norm_mean_max_rad_s, "gyr_norm_mean_max_rad_s");
-  positive(acc_std_max_m_s2, "acc_std_max_m_s2");
-  positive(min_duration_s, "min_duration_s");
-  if (!(max_gap_s >= 0.0) || !std::isfinite(max_gap_s)) {
-    throw ConfigError("StationaryOptions::max_gap_s must be finite and >= 0");
-  }
-  if (!std::isfinite(window_s) || !std::isfinite(min_duration_s)) {
-    throw ConfigError("StationaryOptions::window_s and min_duration_s must be finite");
-  }
+  const std::string_view fix = "use the default (StationaryOptions{})";
+  detail::require_positive(window_s, "StationaryOptions::window_s", fix);
+  // The thresholds may be +inf: that test is then off (the accelerometer calibration's first
+  // pass on raw counts does so).
+  detail::require_option(gyr_norm_std_max_rad_s > 0.0, "StationaryOptions::gyr_norm_std_max_rad_s",
+                         "> 0", gyr_norm_std_max_rad_s, fix);
+  detail::require_option(gyr_norm_mean_max_rad_s > 0.0,
+                         "StationaryOptions::gyr_norm_mean_max_rad_s", "> 0",
+                         gyr_norm_mean_max_rad_s, fix);
+  detail::require_option(acc_std_max_m_s2 > 0.0, "StationaryOptions::acc_std_max_m_s2", "> 0",
+                         acc_std_max_m_s2, fix);
+  detail::require_positive(min_duration_s, "StationaryOptions::min_duration_s", fix);
+  detail::require_non_negative(max_gap_s, "StationaryOptions::max_gap_s", fix);
 }
 
 Eigen::VectorXd moving_std(const Eigen::Ref<const Eigen::VectorXd>& x,

@@ -7,12 +7,13 @@
 #include <numbers>
 #include <numeric>
 #include <optional>
-#include <sstream>
 #include <string_view>
 #include <unordered_map>
 
+#include "../core/option_checks.hpp"
 #include "column_names.hpp"
 #include "mova/core/error.hpp"
+#include "mova/core/format.hpp"
 #include "mova/core/frames.hpp"
 #include "mova/io/reader.hpp"
 #include "mova/io/timing.hpp"
@@ -80,18 +81,11 @@ std::string unit_option(ColumnKind kind) {
   return "ReadOptions::" + std::string(sensor_word(kind)) + "_unit";
 }
 
-std::string number_text(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", value);
-  return buffer;
-}
+// A value computed from the samples (a median norm, a step), to nine significant digits.
+std::string number_text(double value) { return format_number(value, 9); }
 
-std::string fmt(double value) {
-  std::ostringstream out;
-  out.precision(15);
-  out << value;
-  return out.str();
-}
+// A value the user gave or the file holds, to fifteen: a stated rate reads as typed.
+std::string fmt(double value) { return format_number(value, 15); }
 
 // The unit of a sensor whose column names have none (AccX, MagX), from the median norm of its
 // samples: at rest or in ordinary movement an accelerometer reads about 1 g and a magnetometer
@@ -351,38 +345,33 @@ double median_norm(const detail::Table& table, const std::array<std::size_t, 3>&
 }  // namespace
 
 void ReadOptions::validate() const {
+  using mova::detail::require;
+  using mova::detail::require_option;
   auto check_unit = [](const std::string& unit, ColumnKind kind) {
-    if (!unit.empty() && lookup_unit(kind, unit) == nullptr) {
-      throw ConfigError("the " + std::string(sensor_word(kind)) + " unit '" + unit + "' (" +
-                        unit_option(kind) + ") is not known; use one of: " + known_units(kind));
-    }
+    require(unit.empty() || lookup_unit(kind, unit) != nullptr,
+            "the " + std::string(sensor_word(kind)) + " unit '" + unit + "' (" + unit_option(kind) +
+                ") is not known; use one of: " + known_units(kind));
   };
   check_unit(acc_unit, ColumnKind::kAcc);
   check_unit(gyr_unit, ColumnKind::kGyr);
   check_unit(mag_unit, ColumnKind::kMag);
-  if (!(rate_hz >= 0.0) || !std::isfinite(rate_hz)) {
-    throw ConfigError(
-        "the sampling rate (ReadOptions::rate_hz) must be finite and >= 0 Hz (0 = no "
-        "stated rate), got " +
-        fmt(rate_hz));
-  }
-  if (!(max_gap_periods > 1.0) || !std::isfinite(max_gap_periods)) {
-    throw ConfigError("ReadOptions::max_gap_periods must be finite and > 1, got " +
-                      fmt(max_gap_periods));
-  }
-  if (std::isnan(from_s) || std::isnan(to_s) || !(from_s <= to_s)) {
-    throw ConfigError("the time range ReadOptions::from_s .. ReadOptions::to_s must be two numbers with from_s "
-                      "<= to_s, got " + fmt(from_s) + " .. " + fmt(to_s));
-  }
-  if (decimal_comma && delimiter == ',') {
-    throw ConfigError("ReadOptions::decimal_comma needs a delimiter other than ','");
-  }
-  if (max_decompressed_bytes == 0) {
-    throw ConfigError("ReadOptions::max_decompressed_bytes must be > 0 (default 2 GiB)");
-  }
-  if (max_cell_bytes == 0) {
-    throw ConfigError("ReadOptions::max_cell_bytes must be > 0 (default 1 MiB)");
-  }
+  require_option(std::isfinite(rate_hz) && rate_hz >= 0.0,
+                 "the sampling rate (ReadOptions::rate_hz)",
+                 "finite and >= 0 Hz (0 = no stated rate)", rate_hz,
+                 "give the rate in Hz, or 0 to use the time column");
+  require_option(std::isfinite(max_gap_periods) && max_gap_periods > 1.0,
+                 "ReadOptions::max_gap_periods", "finite and > 1", max_gap_periods,
+                 "use e.g. 5 median sample periods");
+  require(!std::isnan(from_s) && !std::isnan(to_s) && from_s <= to_s,
+          "the time range ReadOptions::from_s .. ReadOptions::to_s must be two numbers with "
+          "from_s <= to_s (got " +
+              fmt(from_s) + " .. " + fmt(to_s) + "). Fix: give the start before the end");
+  require(!(decimal_comma && delimiter == ','),
+          "ReadOptions::decimal_comma needs a delimiter other than ','. Fix: use ';' or a tab");
+  require_option(max_decompressed_bytes > 0, "ReadOptions::max_decompressed_bytes", "> 0",
+                 static_cast<double>(max_decompressed_bytes), "use the default 2 GiB");
+  require_option(max_cell_bytes > 0, "ReadOptions::max_cell_bytes", "> 0",
+                 static_cast<double>(max_cell_bytes), "use the default 1 MiB");
 }
 
 namespace {

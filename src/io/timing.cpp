@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <sstream>
 
+#include "../core/option_checks.hpp"
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
+#include "mova/core/format.hpp"
 #include "text_table.hpp"
 
 namespace mova::io {
@@ -41,11 +43,8 @@ void require_time_stamps(const Recording& recording) {
                      Location{recording.provenance.source, {}, {}, "t_s", {}});
 }
 
-std::string number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.9g", value);
-  return buffer;
-}
+// Nine significant digits: a rate or a span read from time stamps, without their rounding noise.
+std::string number(double value) { return format_number(value, 9); }
 
 // Length of the longest run of identical consecutive samples in `column` whose value is not
 // one of `excluded` (0 when no value repeats).
@@ -148,18 +147,14 @@ std::optional<Missing> first_missing(const Recording& recording) {
 }  // namespace
 
 void TimingOptions::validate() const {
-  if (!(regular_tolerance > 0.0 && regular_tolerance < 1.0)) {
-    throw ConfigError("TimingOptions::regular_tolerance must be in (0, 1), got " +
-                      std::to_string(regular_tolerance));
-  }
-  if (!(gap_periods > 1.0) || !std::isfinite(gap_periods)) {
-    throw ConfigError("TimingOptions::gap_periods must be finite and > 1, got " +
-                      std::to_string(gap_periods));
-  }
-  if (saturation_min_run < 2) {
-    throw ConfigError("TimingOptions::saturation_min_run must be >= 2, got " +
-                      std::to_string(saturation_min_run));
-  }
+  using mova::detail::require_option;
+  require_option(regular_tolerance > 0.0 && regular_tolerance < 1.0,
+                 "TimingOptions::regular_tolerance", "in (0, 1)", regular_tolerance,
+                 "use e.g. 0.05 (a step within 5 % of the median period is regular)");
+  require_option(std::isfinite(gap_periods) && gap_periods > 1.0, "TimingOptions::gap_periods",
+                 "finite and > 1", gap_periods, "use e.g. 5 median periods");
+  require_option(saturation_min_run >= 2, "TimingOptions::saturation_min_run", ">= 2",
+                 static_cast<double>(saturation_min_run), "use e.g. 3 samples");
 }
 
 StreamTiming analyse_stream(const Eigen::VectorXd& t_s, std::string sensor, std::string source,
@@ -734,13 +729,10 @@ void require_contiguous(const Recording& recording, std::string_view method) {
 }
 
 void SplitOptions::validate() const {
-  if (!(every_s >= 0.0) || !std::isfinite(every_s)) {
-    throw ConfigError("SplitOptions::every_s must be finite and >= 0 (0 = no cut by duration), got " +
-                      number(every_s));
-  }
-  if (min_samples < 2) {
-    throw ConfigError("SplitOptions::min_samples must be >= 2, got " + std::to_string(min_samples));
-  }
+  mova::detail::require_non_negative(every_s, "SplitOptions::every_s",
+                                     "give the piece length in s (0 = no cut by duration)");
+  mova::detail::require_option(min_samples >= 2, "SplitOptions::min_samples", ">= 2",
+                               static_cast<double>(min_samples), "use 2 samples or more");
 }
 
 std::vector<Recording> split(const Recording& recording, const SplitOptions& options) {

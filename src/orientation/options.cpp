@@ -3,21 +3,18 @@
 #include "mova/orientation/options.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "../core/option_checks.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova {
 namespace {
 
 void require(bool ok, const char* name, const char* constraint, double value) {
-  if (ok) return;
-  std::ostringstream s;
-  s.precision(17);
-  s << "OrientationOptions::" << name << " must be " << constraint << " (got " << value << ")";
-  throw ConfigError(s.str());
+  mova::detail::require_option(ok, std::string("OrientationOptions::") + name, constraint, value,
+                               "use the default (OrientationOptions{}) or the thesis preset");
 }
 
 void positive(double v, const char* name) { require(std::isfinite(v) && v > 0.0, name, "finite and > 0", v); }

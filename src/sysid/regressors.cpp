@@ -117,7 +117,7 @@ LatentBasis::LatentBasis(BasisKind kind, int functions, Eigen::VectorXd centre,
   detail::require(size <= static_cast<double>(kMaxBasisSize),
                   "the latent basis would have M^D = " + std::to_string(functions_) + "^" +
                       std::to_string(centre_.size()) + " = " + detail::number(size) +
-                      " functions, and its Gram matrix " + detail::number(size * size * 8e-9) +
+                      " functions, and its Gram matrix " + format_number(size * size * 8e-9, 6) +
                       " GB (at most " + std::to_string(kMaxBasisSize) +
                       " functions, 0.8 GB). Fix: reduce M (IdentificationOptions::basis_functions) "
                       "or the latent "

@@ -325,36 +325,31 @@ void TremorOptions::set_state_radius(double state_radius_m) {
 
 void TremorOptions::validate() const {
   spectral.validate();
-  if (!(std::isfinite(resample_rate_hz) && resample_rate_hz >= 0.0)) {
-    throw ConfigError(
-        "the resampling rate (TremorOptions::resample_rate_hz) must be finite and >= 0 Hz (0: "
-        "only when needed)");
-  }
+  mova::detail::require_non_negative(resample_rate_hz,
+                                     "the resampling rate (TremorOptions::resample_rate_hz)",
+                                     "give a rate in Hz, or 0 to resample only when needed");
   for (const TimeRange& r : cycle_ranges) {
-    if (!(std::isfinite(r.start_s) && std::isfinite(r.end_s) && r.end_s > r.start_s)) {
-      throw ConfigError("a cycle range (TremorOptions::cycle_ranges) must end after it starts, "
-                        "got " + std::to_string(r.start_s) + " to " + std::to_string(r.end_s) +
-                        " s. Fix: give each range as start, end in seconds with end > start");
-    }
+    mova::detail::require(
+        std::isfinite(r.start_s) && std::isfinite(r.end_s) && r.end_s > r.start_s,
+        "a cycle range (TremorOptions::cycle_ranges) must end after it starts, got " +
+            mova::detail::number(r.start_s) + " to " + mova::detail::number(r.end_s) +
+            " s. Fix: give each range as start, end in seconds with end > start");
   }
   cycles.validate();
   orientation.validate();
-  if (orientation.frame == NavFrame::kNed) {
-    throw ConfigError(
-        "the tremor signal (8.4) removes gravity along +z: use an up = +z navigation frame "
-        "(ENU or NWU), not NED");
-  }
+  mova::detail::require(
+      orientation.frame != NavFrame::kNed,
+      "the tremor signal (8.4) removes gravity along +z: use an up = +z navigation "
+      "frame (ENU or NWU), not NED. Fix: set TremorOptions::orientation.frame");
   signal.validate();
   frequency.validate();
   markov.validate();
   bootstrap.validate();
   postural.validate();
-  if (!(std::isfinite(amplitude_window_s) && amplitude_window_s > 0.0)) {
-    throw ConfigError("amplitude_window_s must be finite and > 0");
-  }
-  if (!(std::isfinite(postural_speed_m_s) && postural_speed_m_s > 0.0)) {
-    throw ConfigError("postural_speed_m_s must be finite and > 0");
-  }
+  mova::detail::require_positive(amplitude_window_s, "TremorOptions::amplitude_window_s",
+                                 "use e.g. 1 s");
+  mova::detail::require_positive(postural_speed_m_s, "TremorOptions::postural_speed_m_s",
+                                 "use e.g. 0.05 m/s");
 }
 
 TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& options) {

@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "../core/option_checks.hpp"
 #include "mova/core/error.hpp"
 
 namespace mova::tremor {
@@ -177,20 +178,14 @@ StationaryOptions cycle_rest_detection() {
 
 void CycleOptions::validate() const {
   stationary.validate();
-  const auto bad = [](const std::string& what) { throw ConfigError("CycleOptions: " + what); };
-  if (!(std::isfinite(min_cycle_s) && min_cycle_s >= 0.0)) bad("min_cycle_s must be >= 0");
-  if (!(std::isfinite(max_cycle_s) && max_cycle_s > min_cycle_s)) {
-    bad("max_cycle_s must be finite and > min_cycle_s");
-  }
-  if (!(std::isfinite(max_pose_change_deg) && max_pose_change_deg > 0.0)) {
-    bad("max_pose_change_deg must be finite and > 0");
-  }
-  if (!(std::isfinite(held_threshold_sigma) && held_threshold_sigma > 0.0)) {
-    bad("held_threshold_sigma must be finite and > 0");
-  }
-  if (!(std::isfinite(rest_margin_s) && rest_margin_s >= 0.0)) {
-    bad("rest_margin_s must be finite and >= 0");
-  }
+  const std::string_view fix = "use the default (CycleOptions{})";
+  mova::detail::require_non_negative(min_cycle_s, "CycleOptions::min_cycle_s", fix);
+  mova::detail::require_option(std::isfinite(max_cycle_s) && max_cycle_s > min_cycle_s,
+                               "CycleOptions::max_cycle_s", "finite and > min_cycle_s", max_cycle_s,
+                               fix);
+  mova::detail::require_positive(max_pose_change_deg, "CycleOptions::max_pose_change_deg", fix);
+  mova::detail::require_positive(held_threshold_sigma, "CycleOptions::held_threshold_sigma", fix);
+  mova::detail::require_non_negative(rest_margin_s, "CycleOptions::rest_margin_s", fix);
 }
 
 CycleSegmentation find_movement_cycles(const Recording& rec, const CycleOptions& options) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "../core/option_checks.hpp"
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/signal/derivative.hpp"
@@ -38,25 +39,18 @@ double median_of(Eigen::VectorXd v) {
 }  // namespace
 
 void FrequencyOptions::validate() const {
-  if (half_window_samples < 0) {
-    throw ConfigError(
-        "FrequencyOptions::half_window_samples must be >= 1, or 0 for the "
-        "thesis' rule l < fs/24, got " +
-        std::to_string(half_window_samples));
-  }
-  if (!(std::isfinite(histogram_bin_hz) && histogram_bin_hz > 0.0)) {
-    throw ConfigError("FrequencyOptions::histogram_bin_hz must be finite and > 0, got " +
-                      std::to_string(histogram_bin_hz));
-  }
-  if (!(std::isfinite(histogram_max_hz) && histogram_max_hz > histogram_bin_hz)) {
-    throw ConfigError(
-        "FrequencyOptions::histogram_max_hz must be finite and > histogram_bin_hz, "
-        "got " +
-        std::to_string(histogram_max_hz));
-  }
-  if (histogram_max_hz / histogram_bin_hz > 1e6) {
-    throw ConfigError("FrequencyOptions: more than 1e6 histogram bins; widen histogram_bin_hz");
-  }
+  mova::detail::require_option(half_window_samples >= 0, "FrequencyOptions::half_window_samples",
+                               ">= 1, or 0 for the thesis' rule l < fs/24", half_window_samples,
+                               "use 0 (the thesis' rule)");
+  mova::detail::require_positive(histogram_bin_hz, "FrequencyOptions::histogram_bin_hz",
+                                 "use e.g. 0.25 Hz");
+  mova::detail::require_option(
+      std::isfinite(histogram_max_hz) && histogram_max_hz > histogram_bin_hz,
+      "FrequencyOptions::histogram_max_hz", "finite and > histogram_bin_hz", histogram_max_hz,
+      "use e.g. 20 Hz");
+  mova::detail::require(
+      histogram_max_hz / histogram_bin_hz <= 1e6,
+      "FrequencyOptions: more than 1e6 histogram bins. Fix: widen histogram_bin_hz");
 }
 
 Eigen::VectorXd curvature(const Eigen::Ref<const Eigen::MatrixXd>& position_m,

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "../core/option_checks.hpp"
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 
@@ -29,18 +30,11 @@ constexpr double kCumulativeSlack = 1e-12;
 
 using CyclePointers = std::vector<const Eigen::VectorXd*>;
 
-std::string millimetres(double metres) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.4g mm", metres * 1e3);
-  return buffer;
-}
+std::string millimetres(double metres) { return format_number(metres * 1e3, 4) + " mm"; }
 
 void require_radius(double state_radius_m, const char* name) {
-  if (!(std::isfinite(state_radius_m) && state_radius_m > 0.0)) {
-    throw ConfigError(std::string(name) + " must be finite and > 0, got " +
-                      std::to_string(state_radius_m) +
-                      ". Fix: pass the ring width in metres, e.g. 0.5e-3 for 0.5 mm");
-  }
+  mova::detail::require_positive(state_radius_m, name,
+                                 "pass the ring width in metres, e.g. 0.5e-3 for 0.5 mm");
 }
 
 /// Checks every cycle; returns the largest amplitude.
@@ -321,25 +315,21 @@ void append_distances(std::string& out, const MarkovResult& r) {
 
 void MarkovOptions::validate() const {
   require_radius(state_radius_m, "MarkovOptions::state_radius_m");
-  if (enlarge_until_irreducible &&
-      !(std::isfinite(max_state_radius_m) && max_state_radius_m >= state_radius_m)) {
-    throw ConfigError(
-        "MarkovOptions::max_state_radius_m must be finite and >= state_radius_m "
-        "when enlarge_until_irreducible is set, got " +
-        std::to_string(max_state_radius_m) +
-        " m. Fix: raise it or disable the "
-        "enlargement");
+  if (enlarge_until_irreducible) {
+    mova::detail::require_option(
+        std::isfinite(max_state_radius_m) && max_state_radius_m >= state_radius_m,
+        "MarkovOptions::max_state_radius_m",
+        "finite and >= state_radius_m when enlarge_until_irreducible is set", max_state_radius_m,
+        "raise it or disable the enlargement");
   }
 }
 
 void BootstrapOptions::validate() const {
-  if (resamples < 10) {
-    throw ConfigError("BootstrapOptions::resamples must be >= 10, got " +
-                      std::to_string(resamples) + ". Fix: use 1000 or more for 95 % intervals");
-  }
-  if (!(level > 0.0 && level < 1.0)) {
-    throw ConfigError("BootstrapOptions::level must be in (0, 1), got " + std::to_string(level));
-  }
+  mova::detail::require_option(resamples >= 10, "BootstrapOptions::resamples", ">= 10",
+                               static_cast<double>(resamples),
+                               "use 1000 or more for 95 % intervals");
+  mova::detail::require_option(level > 0.0 && level < 1.0, "BootstrapOptions::level", "in (0, 1)",
+                               level, "use e.g. 0.95");
 }
 
 Eigen::Index amplitude_state(double amplitude_m, double state_radius_m, Eigen::Index states) {

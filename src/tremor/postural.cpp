@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "../core/option_checks.hpp"
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/signal/butterworth.hpp"
@@ -28,17 +29,13 @@ std::string seconds(double s) {
 }
 
 void require_order(int order, const char* name) {
-  if (order < 1 || order > 10) {
-    throw ConfigError(std::string("PosturalOptions::") + name + " = " + std::to_string(order) +
-                      " must be in [1, 10]");
-  }
+  mova::detail::require_option(order >= 1 && order <= 10, std::string("PosturalOptions::") + name,
+                               "in [1, 10]", order, "use the default (PosturalOptions{})");
 }
 
 void require_positive(double value, const char* name) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    throw ConfigError(std::string("PosturalOptions::") + name + " = " + std::to_string(value) +
-                      " must be finite and > 0");
-  }
+  mova::detail::require_positive(value, std::string("PosturalOptions::") + name,
+                                 "use the default (PosturalOptions{})");
 }
 
 // One integration step of the chain: cumulative trapezoid from 0, linear detrend, drift
@@ -132,21 +129,19 @@ WindowSpectrum analyse_window(const Eigen::MatrixXd& d, const Eigen::VectorXd& t
 
 void PosturalOptions::validate() const {
   require_positive(band_low_hz, "band_low_hz");
-  if (!(std::isfinite(band_high_hz) && band_high_hz > band_low_hz)) {
-    throw ConfigError("PosturalOptions::band_high_hz must be finite and > band_low_hz");
-  }
+  mova::detail::require_option(std::isfinite(band_high_hz) && band_high_hz > band_low_hz,
+                               "PosturalOptions::band_high_hz", "finite and > band_low_hz",
+                               band_high_hz, "use e.g. 12 Hz");
   require_order(band_order, "band_order");
   require_positive(drift_cutoff_hz, "drift_cutoff_hz");
-  if (drift_cutoff_hz >= band_low_hz) {
-    throw ConfigError(
-        "PosturalOptions::drift_cutoff_hz must be below band_low_hz: the drift high-pass must "
-        "not cut into the tremor band");
-  }
+  mova::detail::require_option(
+      drift_cutoff_hz < band_low_hz, "PosturalOptions::drift_cutoff_hz",
+      "below band_low_hz: the drift high-pass must not cut into the tremor "
+      "band",
+      drift_cutoff_hz, "use e.g. 1 Hz");
   require_order(drift_order, "drift_order");
   require_positive(window_s, "window_s");
-  if (!(std::isfinite(edge_s) && edge_s >= 0.0)) {
-    throw ConfigError("PosturalOptions::edge_s must be finite and >= 0");
-  }
+  mova::detail::require_non_negative(edge_s, "PosturalOptions::edge_s", "use e.g. 1 s");
   require_positive(min_window_s, "min_window_s");
   require_positive(axis_window_s, "axis_window_s");
   require_positive(gravity_m_s2, "gravity_m_s2");

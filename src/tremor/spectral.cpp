@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "../core/option_checks.hpp"
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 
@@ -23,16 +24,15 @@ signal::WelchOptions thesis_welch_options() {
 }
 
 void SpectralOptions::validate() const {
-  if (!std::isfinite(band_low_hz) || !std::isfinite(band_high_hz) || band_low_hz < 0.0 ||
-      band_high_hz <= band_low_hz) {
-    throw ConfigError("the tremor band must satisfy 0 <= low < high, got " +
-                      std::to_string(band_low_hz) + ":" + std::to_string(band_high_hz) +
-                      " Hz. Fix: give it as LOW:HIGH in Hz, e.g. 3:12 (the thesis' band)");
-  }
-  if (welch.scaling != signal::SpectralScaling::kDensity) {
-    throw ConfigError(
-        "the tremor power (8.1) integrates a density: the Welch scaling must be 'density'");
-  }
+  mova::detail::require(std::isfinite(band_low_hz) && std::isfinite(band_high_hz) &&
+                            band_low_hz >= 0.0 && band_high_hz > band_low_hz,
+                        "the tremor band must satisfy 0 <= low < high (got " +
+                            mova::detail::number(band_low_hz) + ":" +
+                            mova::detail::number(band_high_hz) +
+                            " Hz). Fix: give it as LOW:HIGH in Hz, e.g. 3:12 (the thesis' band)");
+  mova::detail::require(welch.scaling == signal::SpectralScaling::kDensity,
+                        "the tremor power (8.1) integrates a density: the Welch scaling must be "
+                        "'density'. Fix: use thesis_welch_options()");
   welch.validate();
 }
 
@@ -40,12 +40,12 @@ SpectralResult tremor_spectra(const ImuSamples& imu, double rate_hz,
                               const SpectralOptions& options) {
   options.validate();
   if (!std::isfinite(rate_hz) || rate_hz <= 0.0) {
-    throw ConfigError("the sampling rate must be finite and > 0, got " + std::to_string(rate_hz) +
+    throw ConfigError("the sampling rate must be finite and > 0, got " + format_number(rate_hz) +
                       " Hz");
   }
   if (options.band_high_hz > 0.5 * rate_hz) {
-    throw ConfigError("the tremor band ends at " + std::to_string(options.band_high_hz) +
-                      " Hz, above the Nyquist frequency " + std::to_string(0.5 * rate_hz) +
+    throw ConfigError("the tremor band ends at " + format_number(options.band_high_hz) +
+                      " Hz, above the Nyquist frequency " + format_number(0.5 * rate_hz) +
                       " Hz of this recording. Fix: lower the band's upper edge "
                       "(SpectralOptions::band_high_hz)");
   }

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 
+#include "../core/option_checks.hpp"
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
@@ -19,17 +19,9 @@ namespace {
 
 constexpr int kSavgolPolyorder = 3;  // cubic, thesis 8.4.4
 
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(9);
-  s << x;
-  return s.str();
-}
-
 void require_option(bool ok, const std::string& what, double value, const std::string& fix) {
-  if (!ok) {
-    throw ConfigError("TremorSignalOptions: " + what + ", got " + number(value) + ". Fix: " + fix);
-  }
+  mova::detail::require(
+      ok, "TremorSignalOptions: " + what + mova::detail::got(value) + ". Fix: " + fix);
 }
 
 void require_rows(Eigen::Index rows, Eigen::Index n, const std::string& what) {
