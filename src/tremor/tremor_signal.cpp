@@ -19,6 +19,9 @@ namespace {
 
 constexpr int kSavgolPolyorder = 3;  // cubic, thesis 8.4.4
 
+// Time steps and rates read from the time stamps, to nine significant digits.
+std::string number(double x) { return format_number(x, 9); }
+
 void require_option(bool ok, const std::string& what, double value, const std::string& fix) {
   mova::detail::require(
       ok, "TremorSignalOptions: " + what + mova::detail::got(value) + ". Fix: " + fix);
