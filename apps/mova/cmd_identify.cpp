@@ -296,8 +296,60 @@ struct IdentifyCommand {
   std::optional<std::filesystem::path> json_path;
   std::optional<std::filesystem::path> sim_path;
 
+  // The columns the model uses, by name.
+  struct ColumnNames {
+    std::vector<std::string> inputs;
+    std::vector<std::string> outputs;
+  };
+
+  // The training and validation tables, read and cut to their rows and columns.
+  struct Inputs {
+    std::vector<Table> tables;
+    std::vector<sysid::IdentificationData> data;
+    std::optional<Table> val;
+  };
+
+  struct Training {
+    sysid::IdentifiedModel model;
+    double elapsed_s = 0;
+  };
+
+  // The free run and the one-step prediction on the validation table.
+  struct Validation {
+    std::optional<sysid::ModelResponse> sim;
+    std::optional<sysid::ModelResponse> pred;
+  };
+
   void run() const {
     // Everything that can be checked without the data, before reading any of it.
+    sysid::IdentificationOptions o = identification_options();
+    o.validate();
+    const ColumnNames names = check_settings(o);
+    OutputFiles destinations;
+    for (const std::filesystem::path& path : train) destinations.add_input(path);
+    if (validate) destinations.add_input(*validate);
+    destinations.add_output(json_path, "--json");
+    destinations.add_output(sim_path, "-o");
+    destinations.check();
+
+    const Inputs read = read_inputs(names);
+    warn_rates(read.tables, read.val);
+    const Training training = train_model(read.data, o);
+    const sysid::IdentifiedModel& model = training.model;
+
+    nlohmann::json out = sysid::to_json(model);
+    nlohmann::json files = nlohmann::json::array();
+    for (const Table& t : read.tables) {
+      files.push_back({{"file", t.file}, {"rows", {t.from, t.to}}});
+    }
+    out["training"]["files"] = files;
+
+    print_model(model, o, read.tables.size(), training.elapsed_s);
+    const Validation validation = validate_model(model, read.val, names, out);
+    write_outputs(destinations, out, read.val, validation, names);
+  }
+
+  sysid::IdentificationOptions identification_options() const {
     sysid::IdentificationOptions o;
     o.orders.na = na;
     o.orders.nb = nb;
@@ -307,7 +359,11 @@ struct IdentifyCommand {
     o.latent_lags = latent_lags;
     o.domain_scale = domain_scale;
     o.lava.sweeps = sweeps;
-    o.validate();
+    return o;
+  }
+
+  // The column names and the settings that depend on each other.
+  ColumnNames check_settings(const sysid::IdentificationOptions& o) const {
     const std::vector<std::string> input_names = column_names(inputs);
     const std::vector<std::string> output_names = column_names(outputs);
     if (output_names.empty()) {
@@ -326,17 +382,18 @@ struct IdentifyCommand {
                         " samples of history the orders need. Fix: use --init " +
                         std::to_string(std::max<Index>(o.orders.max_lag(), 50)));
     }
-    OutputFiles destinations;
-    for (const std::filesystem::path& path : train) destinations.add_input(path);
-    if (validate) destinations.add_input(*validate);
-    destinations.add_output(json_path, "--json");
-    destinations.add_output(sim_path, "-o");
-    destinations.check();
+    return {input_names, output_names};
+  }
+
+  Inputs read_inputs(const ColumnNames& names) const {
+    const std::vector<std::string>& input_names = names.inputs;
+    const std::vector<std::string>& output_names = names.outputs;
     const RowRange train_range = parse_rows(train_rows, "--train-rows");
     const RowRange validate_range = parse_rows(validate_rows, "--validate-rows");
 
-    std::vector<Table> tables;
-    std::vector<sysid::IdentificationData> data;
+    Inputs result;
+    std::vector<Table>& tables = result.tables;
+    std::vector<sysid::IdentificationData>& data = result.data;
     for (const std::filesystem::path& path : train) {
       Table t = read_table(path, rate_hz, train_range, "--train-rows");
       t.input = columns(t, input_names, "input", kNameFix);
@@ -344,7 +401,7 @@ struct IdentifyCommand {
       data.push_back({t.input, t.output, t.file, t.line(0), input_names, output_names});
       tables.push_back(std::move(t));
     }
-    std::optional<Table> val;
+    std::optional<Table>& val = result.val;
     if (validate) {
       val = read_table(*validate, rate_hz, validate_range, "--validate-rows");
       val->input = columns(*val, input_names, "input", kNameFix);
@@ -357,31 +414,32 @@ struct IdentifyCommand {
                          "use a longer validation record or a smaller --init");
       }
     }
-    warn_rates(tables, val);
+    return result;
+  }
 
+  // The identification, with its progress on a terminal and its warnings.
+  static Training train_model(const std::vector<sysid::IdentificationData>& data,
+                              sysid::IdentificationOptions o) {
     if (isatty(STDERR_FILENO)) {
       o.progress = [](Index done, Index total) {
         std::cerr << "\rtraining: " << done << "/" << total << " samples" << std::flush;
       };
     }
     const auto start = std::chrono::steady_clock::now();
-    sysid::IdentifiedModel model = sysid::identify(data, o);
-    const double elapsed_s =
+    Training result{sysid::identify(data, o), 0.0};
+    result.elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.progress) std::cerr << "\n";
-    for (const std::string& warning : model.warnings)
+    for (const std::string& warning : result.model.warnings)
       std::cerr << "mova: warning: " << warning << "\n";
+    return result;
+  }
 
-    nlohmann::json out = sysid::to_json(model);
-    nlohmann::json files = nlohmann::json::array();
-    for (const Table& t : tables) {
-      files.push_back({{"file", t.file}, {"rows", {t.from, t.to}}});
-    }
-    out["training"]["files"] = files;
-
+  void print_model(const sysid::IdentifiedModel& model, const sysid::IdentificationOptions& o,
+                   std::size_t files, double elapsed_s) const {
     const Index n_phi = model.theta.cols();
     std::cout << "identified " << (o.basis == sysid::BasisKind::kNone ? "an ARX" : "a LAVA")
-              << " model from " << tables.size() << (tables.size() == 1 ? " file" : " files")
+              << " model from " << files << (files == 1 ? " file" : " files")
               << ": " << model.training_samples << " training samples in " << fixed(elapsed_s, 2)
               << " s\n"
               << "  orders na " << na << ", nb " << nb << ", nk " << nk;
@@ -398,9 +456,16 @@ struct IdentifyCommand {
                 ? std::string("> 1e16 (numerically singular)")
                 : (std::ostringstream() << std::setprecision(3) << model.phi_gram_condition).str())
         << "\n";
+  }
 
-    std::optional<sysid::ModelResponse> sim;
-    std::optional<sysid::ModelResponse> pred;
+  // The free run (7.6)–(7.9) and the one-step prediction on the validation table, printed and
+  // added to `out` as "validation".
+  Validation validate_model(const sysid::IdentifiedModel& model, const std::optional<Table>& val,
+                            const ColumnNames& names, nlohmann::json& out) const {
+    const std::vector<std::string>& output_names = names.outputs;
+    Validation result;
+    std::optional<sysid::ModelResponse>& sim = result.sim;
+    std::optional<sysid::ModelResponse>& pred = result.pred;
     if (!val) {
       std::cout << "  no validation (--validate not given): the model is not checked on "
                    "other data\n";
@@ -438,7 +503,16 @@ struct IdentifyCommand {
       out["validation"] = v;
       warn_clamped(*sim, simulated);
     }
+    return result;
+  }
 
+  // The model file, and the simulated validation rows unless the free run diverged.
+  void write_outputs(OutputFiles& destinations, const nlohmann::json& out,
+                     const std::optional<Table>& val, const Validation& validation,
+                     const ColumnNames& names) const {
+    const std::vector<std::string>& output_names = names.outputs;
+    const std::optional<sysid::ModelResponse>& sim = validation.sim;
+    const std::optional<sysid::ModelResponse>& pred = validation.pred;
     const std::string cause =
         "the training data do not determine the model (too little excitation for these orders "
         "and basis: --na, --nb, --M)";

@@ -366,11 +366,15 @@ CalibrationData calibration_data(const Recording& rec, const AccCalibrationResul
   return data;
 }
 
-AccCalibrationResult calibrate_accelerometer(const Recording& rec,
-                                             const AccCalibrationOptions& options,
-                                             std::size_t imu_index) {
-  options.validate();
-  const ImuSamples& imu = rec.imu(imu_index);
+namespace {
+
+// The recording's checks before any statistic: both sensors, the gyroscope in rad/s, finite
+// samples and no gap the gyroscope would have to be integrated across.
+struct CheckedInput {
+  io::TimingReport timing;  ///< its saturation runs are checked once the samples used are known
+};
+
+CheckedInput check_input(const Recording& rec, const ImuSamples& imu) {
   if (!imu.has_acc() || !imu.has_gyr()) {
     throw InputError(std::string("the recording has no ") + (imu.has_acc() ? "gyroscope" : "accelerometer"),
                      where_in(rec),
@@ -384,7 +388,8 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   require_finite(imu.acc, "the accelerometer", "remove or repair the sample", "acc_");
   require_finite(imu.gyr, "the gyroscope", "remove or repair the sample", "gyr_");
   check_gyroscope_range(rec, imu.gyr);
-  const io::TimingReport timing = io::analyse_timing(rec);
+  CheckedInput out{io::analyse_timing(rec)};
+  const io::TimingReport& timing = out.timing;
   if (!timing.gaps.empty()) {
     const io::TimeGap& gap = timing.gaps.front();
     std::ostringstream msg;
@@ -394,54 +399,77 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
                      "calibrate with a recording without interruptions (or the part before or "
                      "after the gap)");
   }
-  const double g = options.gravity_m_s2;
-  const Eigen::Index n = rec.size();
+  return out;
+}
 
-  AccCalibrationResult result;
-  // --- 1. the initial rest (segment 1) -------------------------------------------------------
+// Phase 1: the initial rest (segment 1) and the sensor statistics measured in it.
+struct InitialRest {
+  StationarySegment segment;
+  std::vector<StationarySegment> first_pass;  ///< still segments found with the bias unknown
+  Eigen::Vector3d gyr_bias, gyr_variance, acc_variance;
+};
+
+InitialRest find_initial_rest(const Recording& rec, const ImuSamples& imu,
+                              const AccCalibrationOptions& options) {
+  const Eigen::Index n = rec.size();
+  InitialRest result;
   // Bias unknown yet: without the mean-rate limit unless the scale of a counts accelerometer
   // is unknown too (then the gyroscope must tell rest from a steady turn on its own).
   StationaryOptions first_pass = options.stationary;
   const bool counts = imu.acc_unit == AccUnit::kCounts;
   if (!counts) first_pass.gyr_norm_mean_max_rad_s = std::numeric_limits<double>::infinity();
-  std::vector<StationarySegment> segments =
-      detect(rec, counts ? Samples3(0, 3) : imu.acc, imu.gyr, first_pass);
+  result.first_pass = detect(rec, counts ? Samples3(0, 3) : imu.acc, imu.gyr, first_pass);
+  const std::vector<StationarySegment>& segments = result.first_pass;
   if (options.initial_rest) {
-    result.initial_rest = segment_of(rec, *options.initial_rest);
+    result.segment = segment_of(rec, *options.initial_rest);
   } else if (!segments.empty()) {
-    result.initial_rest = segments.front();
+    result.segment = segments.front();
   } else {
     throw InputError(
         "no stationary segment: the sensor never lay still for 1 s", where_in(rec),
         "record the sensor at rest on a table for a few seconds first, then turn it "
         "into different orientations (or give the rest: AccCalibrationOptions::initial_rest)");
   }
-  if (result.initial_rest.end >= n - 10) {
+  if (result.segment.end >= n - 10) {
     throw InputError("nothing follows the initial rest: the sensor was never turned",
-                     where_in(rec, {}, result.initial_rest.end),
+                     where_in(rec, {}, result.segment.end),
                      "after the rest, turn the sensor into different orientations (six poses, or a "
                      "full turn about each axis)");
   }
-  const AxisStatistics gyr_rest =
-      gyroscope_bias(imu.gyr, result.initial_rest.begin, result.initial_rest.end);
-  const AxisStatistics acc_rest =
-      axis_statistics(imu.acc, result.initial_rest.begin, result.initial_rest.end);
+  const AxisStatistics gyr_rest = gyroscope_bias(imu.gyr, result.segment.begin, result.segment.end);
+  const AxisStatistics acc_rest = axis_statistics(imu.acc, result.segment.begin, result.segment.end);
   check_gyroscope_unit(rec, gyr_rest, options.initial_rest.has_value());
   result.gyr_bias = gyr_rest.mean;
   result.gyr_variance = gyr_rest.variance;
   result.acc_variance = acc_rest.variance.cwiseMax(
       quantisation_variance(imu.acc).cwiseMax(1e-12 * acc_rest.mean.squaredNorm()));
-  const Samples3 gyr = imu.gyr.rowwise() - result.gyr_bias.transpose();
+  return result;
+}
 
-  // --- 2. starting point and still poses --------------------------------------------------------
-  auto poses_after_rest = [&](const std::vector<StationarySegment>& segs) {
-    std::vector<StationarySegment> out{result.initial_rest};
-    for (const auto& s : segs)
-      if (s.begin >= result.initial_rest.end) out.push_back(s);
-    return out;
-  };
+// The initial rest first, then the segments that begin after it.
+std::vector<StationarySegment> poses_after_rest(const StationarySegment& rest,
+                                                const std::vector<StationarySegment>& segments) {
+  std::vector<StationarySegment> out{rest};
+  for (const auto& s : segments)
+    if (s.begin >= rest.end) out.push_back(s);
+  return out;
+}
+
+// Phase 2: the starting point (ellipsoid fit of the pose means, else D = I, b = 0) and the still
+// poses, found again with the starting calibration.
+struct StartAndPoses {
   Start start;
-  if (options.initialise_from_poses) start = initial_guess(pose_means(imu.acc, poses_after_rest(segments)), g);
+  std::vector<StationarySegment> poses;  ///< the initial rest first
+};
+
+StartAndPoses start_and_poses(const Recording& rec, const ImuSamples& imu,
+                              const AccCalibrationOptions& options, const InitialRest& rest,
+                              const Samples3& gyr) {
+  const double g = options.gravity_m_s2;
+  const bool counts = imu.acc_unit == AccUnit::kCounts;
+  StartAndPoses out;
+  Start& start = out.start;
+  if (options.initialise_from_poses) start = initial_guess(pose_means(imu.acc, poses_after_rest(rest.segment, rest.first_pass)), g);
   if (!options.initialise_from_poses && counts) {
     throw ConfigError(
         "the start from D = I, b = 0 (Algorithm 1) needs an accelerometer in m/s²; this one "
@@ -459,13 +487,168 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   start.calibration.unit = imu.acc_unit;
   // The still poses again, now with the accelerometer in m/s² and the gyroscope without bias,
   // so that the mean-rate limit applies; the fit is repeated on them.
-  segments = detect(rec, start.calibration.apply(imu.acc), gyr, options.stationary);
-  std::vector<StationarySegment> poses = poses_after_rest(segments);
+  const std::vector<StationarySegment> segments =
+      detect(rec, start.calibration.apply(imu.acc), gyr, options.stationary);
+  out.poses = poses_after_rest(rest.segment, segments);
   if (options.initialise_from_poses) {
-    Start refit = initial_guess(pose_means(imu.acc, poses), g);
+    Start refit = initial_guess(pose_means(imu.acc, out.poses), g);
     if (refit.kind != CalibrationStart::kIdentity || !counts) start = refit;
     start.calibration.unit = imu.acc_unit;
   }
+  return out;
+}
+
+// A clipped reading is not the model's: not in a sample the likelihood uses (accelerometer),
+// nowhere the filter integrates (gyroscope).
+void check_saturation(const Recording& rec, const io::TimingReport& timing,
+                      const CalibrationData& data, std::size_t imu_index) {
+  for (const io::SaturationRun& run : timing.saturation) {
+    if (run.imu != imu_index || run.first_sample + run.length <= data.begin) continue;
+    const bool gyr_run = run.channel.rfind("gyr", 0) == 0;
+    bool used = gyr_run;
+    for (Eigen::Index k = run.first_sample; !used && k < run.first_sample + run.length; ++k)
+      used = data.use_acc(k);
+    if (!used) continue;
+    std::ostringstream msg;
+    msg << "the " << (gyr_run ? "gyroscope" : "accelerometer") << " saturates (" << run.length
+        << " samples at " << run.value << ")";
+    throw InputError(msg.str(), where_in(rec, run.channel, run.first_sample),
+                     "turn the sensor more slowly, or use a larger measurement range");
+  }
+}
+
+// Without enough poses but with every sample trusted to be gravity alone (a turn on a fixed
+// axis), those samples lie on the same ellipsoid: fit it to their means over ~0.05 s, so that
+// a large gain or misalignment does not lead Gauss–Newton from D = I into a wrong minimum.
+// Only when gravity swept enough directions: otherwise the points do not define an ellipsoid.
+std::optional<Start> start_from_all_samples(const Recording& rec, const ImuSamples& imu,
+                                            const CalibrationData& data, double g) {
+  const Eigen::Index n = rec.size();
+  const Eigen::Index block =
+      std::max<Eigen::Index>(1, std::llround(0.05 * static_cast<double>(n) / rec.duration_s()));
+  std::vector<Eigen::Vector3d> means;
+  for (Eigen::Index k = data.begin; k + block <= n; k += block)
+    means.emplace_back(imu.acc.middleRows(k, block).colwise().mean().transpose());
+  std::optional<Start> fit = fit_quadric(means, CalibrationStart::kEllipsoid, g);
+  if (fit) fit->calibration.unit = imu.acc_unit;
+  return fit;
+}
+
+// Why the likelihood does not determine the calibration, with the fix.
+std::string ill_conditioned_message(const AccCalibrationResult& result, double condition,
+                                    double max_condition) {
+  std::ostringstream msg;
+  msg << "the calibration is not determined by this recording: ";
+  if (result.directions < kMinDirections && result.pose_directions >= kMinDirections) {
+    msg << "the accelerometer's still poses face " << result.pose_directions
+        << " directions, but the gyroscope's turns explain only " << result.directions
+        << " (condition number " << condition
+        << "). Fix: check the gyroscope (is it recording, in rad/s, the same sensor's?).";
+  } else if (result.directions < kMinDirections) {
+    msg << "gravity was seen in " << result.directions << " well-spread direction(s) (at least "
+        << kMinDirections << " are needed) and the condition number of the problem is "
+        << condition << " (limit " << max_condition
+        << "). Fix: record again and turn the sensor so that each axis points up and down at "
+           "least once (six still poses, or a full turn about each axis).";
+  } else {
+    msg << "gravity was seen in " << result.directions
+        << " directions, but they do not excite every axis (condition number " << condition
+        << ", limit " << max_condition
+        << "). Fix: record again and turn the sensor about each of its three axes, so that "
+           "each axis points up and down at least once.";
+  }
+  return msg.str();
+}
+
+// Phase 4: the calibrated norms at the still poses.
+struct PoseNorms {
+  std::vector<Eigen::Vector3d> means;     ///< [unit] mean raw accelerometer per pose
+  std::vector<double> calibrated_norms;  ///< [m/s²] |D⁻¹(mean − b_a)|
+  double rms_error_m_s2 = 0.0;           ///< rms of |D⁻¹(mean − b_a)| − g
+  double raw_rms_error_m_s2 = 0.0;       ///< rms of |mean| − g (NaN for counts)
+};
+
+PoseNorms pose_norms(const Samples3& acc, const std::vector<StationarySegment>& poses,
+                     const AccCalibration& calibration, double g, bool counts) {
+  PoseNorms out;
+  out.means = pose_means(acc, poses);
+  double sum2 = 0.0, raw2 = 0.0;
+  for (std::size_t p = 0; p < poses.size(); ++p) {
+    const double norm = (calibration.D.inverse() * (out.means[p] - calibration.b)).norm();
+    out.calibrated_norms.push_back(norm);
+    sum2 += std::pow(norm - g, 2);
+    raw2 += std::pow(out.means[p].norm() - g, 2);
+  }
+  const double np = static_cast<double>(poses.size());
+  out.rms_error_m_s2 = std::sqrt(sum2 / np);
+  out.raw_rms_error_m_s2 = counts ? kNaN : std::sqrt(raw2 / np);
+  return out;
+}
+
+// Phase 5: whether the maximum is trustworthy: determined, converged, consistent with the data.
+struct Verdict {
+  CalibrationStatus status = CalibrationStatus::kOk;
+  std::string message;  ///< why, when status ≠ kOk (with a fix)
+};
+
+Verdict judge(const AccCalibrationResult& result, const GaussNewtonResult& gn,
+              const AccCalibrationOptions& options, bool counts) {
+  if (!(result.condition <= options.max_condition)) {
+    return {CalibrationStatus::kIllConditioned,
+            ill_conditioned_message(result, result.condition, options.max_condition)};
+  }
+  if (!gn.converged()) {
+    std::ostringstream msg;
+    msg << "the solver did not converge (" << to_string(gn.termination) << " after "
+        << gn.iterations << " iterations; the last predicted decrease was "
+        << (gn.history.empty() ? kNaN : gn.history.back().decrement)
+        << ", the mean normalised innovation " << result.mean_normalized_innovation
+        << " where 1 is expected). Fix: check that the gyroscope is in rad/s and that the sensor "
+           "lay still in the poses; more iterations (GaussNewtonOptions::max_iterations) help only "
+           "when the cost was still falling steadily.";
+    return {CalibrationStatus::kNotConverged, msg.str()};
+  }
+  if (result.mean_normalized_innovation > kMaxMeanNormalizedInnovation ||
+      (!counts && result.static_norm_rms_error_m_s2 >
+                      std::max(2.0 * result.raw_static_norm_rms_error_m_s2,
+                               result.raw_static_norm_rms_error_m_s2 + 0.005))) {
+    std::ostringstream msg;
+    msg << "the calibration does not fit the recording: the mean normalised innovation is "
+        << result.mean_normalized_innovation << " (1 expected, at most "
+        << kMaxMeanNormalizedInnovation << ") and the norm error at the still poses "
+        << result.static_norm_rms_error_m_s2 << " m/s²";
+    if (!counts) msg << " (raw " << result.raw_static_norm_rms_error_m_s2 << ")";
+    msg << ". Fix: check that the gyroscope is in rad/s and belongs to this accelerometer, and "
+           "that the sensor lay still in the poses.";
+    return {CalibrationStatus::kInconsistent, msg.str()};
+  }
+  return {};
+}
+
+}  // namespace
+
+AccCalibrationResult calibrate_accelerometer(const Recording& rec,
+                                             const AccCalibrationOptions& options,
+                                             std::size_t imu_index) {
+  options.validate();
+  const ImuSamples& imu = rec.imu(imu_index);
+  const CheckedInput input = check_input(rec, imu);
+  const double g = options.gravity_m_s2;
+  const bool counts = imu.acc_unit == AccUnit::kCounts;
+
+  AccCalibrationResult result;
+  // --- 1. the initial rest (segment 1) -------------------------------------------------------
+  const InitialRest rest = find_initial_rest(rec, imu, options);
+  result.initial_rest = rest.segment;
+  result.gyr_bias = rest.gyr_bias;
+  result.gyr_variance = rest.gyr_variance;
+  result.acc_variance = rest.acc_variance;
+  const Samples3 gyr = imu.gyr.rowwise() - result.gyr_bias.transpose();
+
+  // --- 2. starting point and still poses --------------------------------------------------------
+  StartAndPoses phase2 = start_and_poses(rec, imu, options, rest, gyr);
+  Start& start = phase2.start;
+  const std::vector<StationarySegment>& poses = phase2.poses;
   result.start = start.kind;
   result.initial = start.calibration;
 
@@ -485,37 +668,13 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   }
   const CalibrationData data = calibration_data(rec, result, options, imu_index);
   result.updates = data.update_count();
-  // A clipped reading is not the model's: not in a sample the likelihood uses (accelerometer),
-  // nowhere the filter integrates (gyroscope).
-  for (const io::SaturationRun& run : timing.saturation) {
-    if (run.imu != imu_index || run.first_sample + run.length <= data.begin) continue;
-    const bool gyr_run = run.channel.rfind("gyr", 0) == 0;
-    bool used = gyr_run;
-    for (Eigen::Index k = run.first_sample; !used && k < run.first_sample + run.length; ++k)
-      used = data.use_acc(k);
-    if (!used) continue;
-    std::ostringstream msg;
-    msg << "the " << (gyr_run ? "gyroscope" : "accelerometer") << " saturates (" << run.length
-        << " samples at " << run.value << ")";
-    throw InputError(msg.str(), where_in(rec, run.channel, run.first_sample),
-                     "turn the sensor more slowly, or use a larger measurement range");
-  }
+  check_saturation(rec, input.timing, data, imu_index);
   result.directions = gravity_directions(data, start.calibration);
 
-  // Without enough poses but with every sample trusted to be gravity alone (a turn on a fixed
-  // axis), those samples lie on the same ellipsoid: fit it to their means over ~0.05 s, so that
-  // a large gain or misalignment does not lead Gauss–Newton from D = I into a wrong minimum.
-  // Only when gravity swept enough directions: otherwise the points do not define an ellipsoid.
   if (options.initialise_from_poses && result.samples_used == AccSampleSelection::kAll &&
       start.kind != CalibrationStart::kEllipsoid && result.directions >= kMinDirections) {
-    const Eigen::Index block =
-        std::max<Eigen::Index>(1, std::llround(0.05 * static_cast<double>(n) / rec.duration_s()));
-    std::vector<Eigen::Vector3d> means;
-    for (Eigen::Index k = data.begin; k + block <= n; k += block)
-      means.emplace_back(imu.acc.middleRows(k, block).colwise().mean().transpose());
-    if (auto fit = fit_quadric(means, CalibrationStart::kEllipsoid, g)) {
+    if (auto fit = start_from_all_samples(rec, imu, data, g)) {
       start = *fit;
-      start.calibration.unit = imu.acc_unit;
       result.start = start.kind;
       result.initial = start.calibration;
     }
@@ -527,33 +686,10 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
       evaluate_likelihood(data, theta0, options.solver.derivatives);
   result.initial_cost = at_start.cost;
   result.condition = scaled_condition(at_start.fisher);
-  auto ill_conditioned = [&](double condition) {
-    std::ostringstream msg;
-    msg << "the calibration is not determined by this recording: ";
-    if (result.directions < kMinDirections && result.pose_directions >= kMinDirections) {
-      msg << "the accelerometer's still poses face " << result.pose_directions
-          << " directions, but the gyroscope's turns explain only " << result.directions
-          << " (condition number " << condition
-          << "). Fix: check the gyroscope (is it recording, in rad/s, the same sensor's?).";
-    } else if (result.directions < kMinDirections) {
-      msg << "gravity was seen in " << result.directions << " well-spread direction(s) (at least "
-          << kMinDirections << " are needed) and the condition number of the problem is "
-          << condition << " (limit " << options.max_condition
-          << "). Fix: record again and turn the sensor so that each axis points up and down at "
-             "least once (six still poses, or a full turn about each axis).";
-    } else {
-      msg << "gravity was seen in " << result.directions
-          << " directions, but they do not excite every axis (condition number " << condition
-          << ", limit " << options.max_condition
-          << "). Fix: record again and turn the sensor about each of its three axes, so that "
-             "each axis points up and down at least once.";
-    }
-    result.status = CalibrationStatus::kIllConditioned;
-    result.message = msg.str();
-  };
   if (!std::isfinite(at_start.cost) || result.updates < 12 ||
       !(result.condition <= options.max_condition)) {
-    ill_conditioned(result.condition);
+    result.status = CalibrationStatus::kIllConditioned;
+    result.message = ill_conditioned_message(result, result.condition, options.max_condition);
     result.calibration = start.calibration;
     return result;
   }
@@ -571,50 +707,18 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   result.condition = scaled_condition(gn.fisher);
 
   // --- 4. the calibrated norms at the still poses ------------------------------------------------
-  const std::vector<Eigen::Vector3d> means = pose_means(imu.acc, poses);
-  double sum2 = 0.0, raw2 = 0.0;
+  const PoseNorms norms = pose_norms(imu.acc, poses, result.calibration, g, counts);
   for (std::size_t p = 0; p < poses.size(); ++p) {
-    StillPose& pose = result.poses[p];
-    pose.mean_acc = means[p];
-    pose.calibrated_norm_m_s2 =
-        (result.calibration.D.inverse() * (means[p] - result.calibration.b)).norm();
-    sum2 += std::pow(pose.calibrated_norm_m_s2 - g, 2);
-    raw2 += std::pow(means[p].norm() - g, 2);
+    result.poses[p].mean_acc = norms.means[p];
+    result.poses[p].calibrated_norm_m_s2 = norms.calibrated_norms[p];
   }
-  const double np = static_cast<double>(poses.size());
-  result.static_norm_rms_error_m_s2 = std::sqrt(sum2 / np);
-  result.raw_static_norm_rms_error_m_s2 = counts ? kNaN : std::sqrt(raw2 / np);
+  result.static_norm_rms_error_m_s2 = norms.rms_error_m_s2;
+  result.raw_static_norm_rms_error_m_s2 = norms.raw_rms_error_m_s2;
 
-  if (!(result.condition <= options.max_condition)) {
-    ill_conditioned(result.condition);
-  } else if (!gn.converged()) {
-    std::ostringstream msg;
-    msg << "the solver did not converge (" << to_string(gn.termination) << " after "
-        << gn.iterations << " iterations; the last predicted decrease was "
-        << (gn.history.empty() ? kNaN : gn.history.back().decrement)
-        << ", the mean normalised innovation " << result.mean_normalized_innovation
-        << " where 1 is expected). Fix: check that the gyroscope is in rad/s and that the sensor "
-           "lay still in the poses; more iterations (GaussNewtonOptions::max_iterations) help only "
-           "when the cost was still falling steadily.";
-    result.status = CalibrationStatus::kNotConverged;
-    result.message = msg.str();
-  } else if (result.mean_normalized_innovation > kMaxMeanNormalizedInnovation ||
-             (!counts && result.static_norm_rms_error_m_s2 >
-                             std::max(2.0 * result.raw_static_norm_rms_error_m_s2,
-                                      result.raw_static_norm_rms_error_m_s2 + 0.005))) {
-    std::ostringstream msg;
-    msg << "the calibration does not fit the recording: the mean normalised innovation is "
-        << result.mean_normalized_innovation << " (1 expected, at most "
-        << kMaxMeanNormalizedInnovation << ") and the norm error at the still poses "
-        << result.static_norm_rms_error_m_s2 << " m/s²";
-    if (!counts) msg << " (raw " << result.raw_static_norm_rms_error_m_s2 << ")";
-    msg << ". Fix: check that the gyroscope is in rad/s and belongs to this accelerometer, and "
-           "that the sensor lay still in the poses.";
-    result.status = CalibrationStatus::kInconsistent;
-    result.message = msg.str();
-  } else {
-    result.status = CalibrationStatus::kOk;
-  }
+  // --- 5. the verdict -----------------------------------------------------------------------------
+  const Verdict verdict = judge(result, gn, options, counts);
+  result.status = verdict.status;
+  result.message = verdict.message;
   return result;
 }
 

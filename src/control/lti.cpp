@@ -201,8 +201,16 @@ double spectral_radius(const Eigen::MatrixXd& F) {
   return eigenvalues(F).cwiseAbs().maxCoeff();
 }
 
-CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                        const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
+namespace {
+
+// The weights, symmetrised after the checks that they were symmetric to rounding.
+struct CareWeights {
+  Eigen::MatrixXd Qs;  ///< (Q + Qᵀ)/2, positive semi-definite
+  Eigen::MatrixXd Rs;  ///< (R + Rᵀ)/2, positive definite
+};
+
+CareWeights check_care_problem(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                               const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
   require_square(A, "the CARE state matrix A");
   const Eigen::Index n = A.rows();
   require(B.rows() == n && B.cols() >= 1,
@@ -225,8 +233,9 @@ CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   require((R - R.transpose()).norm() <= kSymmetryTolerance * R.norm(),
           "the CARE input weight R must be symmetric, ||R - R^T||_F / ||R||_F" +
               got((R - R.transpose()).norm() / R.norm()) + ". Fix: pass (R + R^T)/2");
-  const Eigen::MatrixXd Qs = 0.5 * (Q + Q.transpose());
-  const Eigen::MatrixXd Rs = 0.5 * (R + R.transpose());
+  CareWeights out{0.5 * (Q + Q.transpose()), 0.5 * (R + R.transpose())};
+  const Eigen::MatrixXd& Qs = out.Qs;
+  const Eigen::MatrixXd& Rs = out.Rs;
 
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> r_eig(Rs, Eigen::EigenvaluesOnly);
   const double r_min = r_eig.eigenvalues()(0);
@@ -240,15 +249,12 @@ CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   require(q_min >= -1e-12 * q_eig.eigenvalues().cwiseAbs().maxCoeff(),
           "the CARE state weight Q must be positive semi-definite, its smallest eigenvalue is " +
               number(q_min) + ". Fix: pass Q = C^T C or a non-negative diagonal");
+  return out;
+}
 
-  check_stabilisable_and_detectable(A, B, Qs);
-
-  // Hamiltonian of (2.41): its stable invariant subspace span[I; P] gives the solution.
-  const Eigen::LLT<Eigen::MatrixXd> r_llt(Rs);
-  const Eigen::MatrixXd S = B * r_llt.solve(B.transpose());
-  Eigen::MatrixXd H(2 * n, 2 * n);
-  H << A, -S, -Qs, -A.transpose();
-
+// The first n Schur vectors of the Hamiltonian H (2n × 2n), reordered so that they span its
+// stable invariant subspace.
+Eigen::MatrixXcd stable_schur_vectors(const Eigen::MatrixXd& H, Eigen::Index n) {
   const Eigen::ComplexSchur<Eigen::MatrixXd> schur(H);
   require(schur.info() == Eigen::Success,
           "the complex Schur iteration of the " + std::to_string(2 * n) + "x" +
@@ -291,7 +297,11 @@ CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   for (Eigen::Index k = 0; k < 2 * n; ++k) {
     MOVA_ENSURE((T(k, k).real() < 0.0) == (k < n), "the reordered Schur form is not ordered");
   }
+  return U;
+}
 
+// The stable subspace span[U11; U21] as the graph [I; P]: P = U21 U11⁻¹, symmetrised.
+Eigen::MatrixXd riccati_solution(const Eigen::MatrixXcd& U, Eigen::Index n) {
   const Eigen::MatrixXcd U11 = U.topLeftCorner(n, n);
   const Eigen::MatrixXcd U21 = U.bottomLeftCorner(n, n);
   const Eigen::FullPivLU<Eigen::MatrixXcd> lu(U11.transpose());
@@ -303,26 +313,57 @@ CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
               "stabilisable and scale A, B, Q and R to similar magnitudes");
   // P = U21 U11⁻¹ ⇔ U11ᵀ Pᵀ = U21ᵀ.
   const Eigen::MatrixXd P_raw = lu.solve(U21.transpose()).transpose().real();
+  return 0.5 * (P_raw + P_raw.transpose());
+}
 
-  auto residual_of = [&](const Eigen::MatrixXd& P) -> Eigen::MatrixXd {
-    return A.transpose() * P + P * A - P * S * P + Qs;
+struct RefinedSolution {
+  Eigen::MatrixXd P;
+  Eigen::MatrixXd residual;  ///< Aᵀ P + P A − P S P + Q
+};
+
+// One Newton (Kleinman) step: the Schur vectors carry rounding errors of order eps·‖H‖ that
+// a large P amplifies in the residual; the correction Δ of (A − S P)ᵀ Δ + Δ (A − S P) =
+// −residual removes them (quadratic convergence), and is kept only if it helps.
+RefinedSolution newton_refined(const Eigen::MatrixXd& A, const Eigen::MatrixXd& S,
+                               const Eigen::MatrixXd& Qs, Eigen::MatrixXd P) {
+  auto residual_of = [&](const Eigen::MatrixXd& X) -> Eigen::MatrixXd {
+    return A.transpose() * X + X * A - X * S * X + Qs;
   };
-  CareSolution out;
-  out.P = 0.5 * (P_raw + P_raw.transpose());
-  Eigen::MatrixXd residual = residual_of(out.P);
-  // One Newton (Kleinman) step: the Schur vectors carry rounding errors of order eps·‖H‖ that
-  // a large P amplifies in the residual; the correction Δ of (A − S P)ᵀ Δ + Δ (A − S P) =
-  // −residual removes them (quadratic convergence), and is kept only if it helps.
+  RefinedSolution out{std::move(P), {}};
+  out.residual = residual_of(out.P);
   if (spectral_abscissa(A - S * out.P) < 0.0) {
-    const Eigen::MatrixXd refined = out.P + solve_lyapunov((A - S * out.P).transpose(), residual);
+    const Eigen::MatrixXd refined = out.P + solve_lyapunov((A - S * out.P).transpose(), out.residual);
     const Eigen::MatrixXd refined_residual = residual_of(refined);
-    if (refined.allFinite() && refined_residual.norm() < residual.norm()) {
+    if (refined.allFinite() && refined_residual.norm() < out.residual.norm()) {
       out.P = refined;
-      residual = refined_residual;
+      out.residual = refined_residual;
     }
   }
+  return out;
+}
+
+}  // namespace
+
+CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                        const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
+  const CareWeights weights = check_care_problem(A, B, Q, R);
+  const Eigen::MatrixXd& Qs = weights.Qs;
+  const Eigen::Index n = A.rows();
+
+  check_stabilisable_and_detectable(A, B, Qs);
+
+  // Hamiltonian of (2.41): its stable invariant subspace span[I; P] gives the solution.
+  const Eigen::LLT<Eigen::MatrixXd> r_llt(weights.Rs);
+  const Eigen::MatrixXd S = B * r_llt.solve(B.transpose());
+  Eigen::MatrixXd H(2 * n, 2 * n);
+  H << A, -S, -Qs, -A.transpose();
+
+  const RefinedSolution solution =
+      newton_refined(A, S, Qs, riccati_solution(stable_schur_vectors(H, n), n));
+  CareSolution out;
+  out.P = solution.P;
   out.K = r_llt.solve(B.transpose() * out.P);  // (2.40)
-  out.residual = residual.norm() / std::max(1.0, Qs.norm());
+  out.residual = solution.residual.norm() / std::max(1.0, Qs.norm());
   require(out.residual <= kResidualLimit,
           "the CARE solution has the relative residual " + number(out.residual) +
               " > 1e-8 (an ill-conditioned problem). Fix: scale Q and R (and the state and "

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <type_traits>
@@ -83,17 +84,23 @@ void IdentificationOptions::validate() const {
 
 Index IdentifiedModel::nonzero() const { return (z.array() != 0.0).count(); }
 
-IdentifiedModel identify(const std::vector<IdentificationData>& training,
-                         const IdentificationOptions& options) {
-  options.validate();
+namespace {
+
+// The training records' shape: every record the same columns, enough samples, finite values.
+struct Shape {
+  Index nx = 0;  ///< input columns
+  Index ny = 0;  ///< output columns
+};
+
+Shape check_training_shape(const std::vector<IdentificationData>& training,
+                           const IdentificationOptions& options) {
   if (training.empty()) throw ConfigError("no training data. Fix: give at least one record");
   const Index nx = training.front().input.cols();
   const Index ny = training.front().output.cols();
   if (ny < 1) throw ConfigError("the model needs at least one output column. Fix: name it");
   if (nx < 1 && options.orders.nb > 0)
     throw ConfigError("nb > 0 needs at least one input column. Fix: name the inputs or use nb 0");
-  const ArxOrders& orders = options.orders;
-  const int lag = orders.max_lag();
+  const int lag = options.orders.max_lag();
   for (const IdentificationData& d : training) {
     if (d.input.cols() != nx || d.output.cols() != ny)
       throw InputError("the record has " + std::to_string(d.input.cols()) + " inputs and " +
@@ -112,9 +119,14 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
     require_finite(d.input, "input", d.input_names, d.source, d.first_row);
     require_finite(d.output, "output", d.output_names, d.source, d.first_row);
   }
+  return {nx, ny};
+}
 
-  // A column that never changes carries no information: an input makes Θ undetermined, an
-  // output leaves nothing to identify.
+// A column that never changes carries no information: an input makes Θ undetermined, an
+// output leaves nothing to identify.
+void check_excitation(const std::vector<IdentificationData>& training, const ArxOrders& orders,
+                      const Shape& shape) {
+  const Index nx = shape.nx, ny = shape.ny;
   const IdentificationData& first = training.front();
   for (Index c = 0; c < nx + ny; ++c) {
     const bool is_input = c < nx;
@@ -135,7 +147,113 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
                      is_input ? "excite the system (vary that signal) or leave the column out"
                               : "check the output column, or train on a record in which it varies");
   }
+}
 
+// The latent variables' box, fitted to their values over the training data (none for ARX).
+LatentBasis fit_latent_basis(const std::vector<IdentificationData>& training,
+                             const IdentificationOptions& options, Index dim, Index total) {
+  if (dim == 0) return {};
+  const int lag = options.orders.max_lag();
+  MatrixXd variables(total, dim);
+  VectorXd v(dim);
+  Index row = 0;
+  for (const IdentificationData& d : training)
+    for (Index t = lag; t < d.output.rows(); ++t, ++row) {
+      latent_variables(options.orders, options.latent_lags, d.input, d.output, t, v);
+      variables.row(row) = v.transpose();
+    }
+  return LatentBasis::fit(options.basis, options.basis_functions, variables, options.domain_scale);
+}
+
+// LAVA's P(0) = p0·I is a ridge of I/p0 on the regressors, which biases Θ when they are
+// small (signals of 1e-3 units: by tens of per cent). Each regressor is therefore divided
+// by its rms over the training data, and Θ scaled back afterwards: the factors 1/rms.
+VectorXd regressor_units(const std::vector<IdentificationData>& training, const ArxOrders& orders,
+                         Index n_phi, Index total) {
+  const int lag = orders.max_lag();
+  VectorXd phi(n_phi);
+  VectorXd rms = VectorXd::Zero(n_phi);
+  for (const IdentificationData& d : training)
+    for (Index t = lag; t < d.output.rows(); ++t) {
+      arx_regressor(orders, d.input, d.output, t, phi);
+      rms.array() += phi.array().square();
+    }
+  rms = (rms / static_cast<double>(total)).cwiseSqrt();
+  return (rms.array() > 0).select(rms.cwiseInverse(), 1.0);
+}
+
+// Every training sample through LAVA's recursion; returns the samples whose latent variables
+// the basis clamped.
+Index train_lava(Lava& lava, const std::vector<IdentificationData>& training,
+                 const IdentificationOptions& options, const LatentBasis& basis,
+                 const VectorXd& unit, Index total) {
+  const ArxOrders& orders = options.orders;
+  const int lag = orders.max_lag();
+  const Index n_gamma = basis.size();
+  VectorXd phi(unit.size()), v(latent_dimension(options, training.front().input.cols(),
+                                                training.front().output.cols()));
+  VectorXd gamma(n_gamma), y(training.front().output.cols());
+  Index clamped = 0;
+  Index done = 0;
+  for (const IdentificationData& d : training) {
+    for (Index t = lag; t < d.output.rows(); ++t, ++done) {
+      arx_regressor(orders, d.input, d.output, t, phi);
+      phi.array() *= unit.array();
+      if (n_gamma > 0) {
+        latent_variables(orders, options.latent_lags, d.input, d.output, t, v);
+        if (basis.evaluate(v, gamma)) ++clamped;
+      }
+      y = d.output.row(t).transpose();
+      lava.update(phi, gamma, y);
+      if (options.progress && done % 2000 == 0) options.progress(done, total);
+    }
+  }
+  if (options.progress) options.progress(total, total);
+  return clamped;
+}
+
+// How far the ARX regressors repeat one another, with the warning when they nearly do.
+struct Collinearity {
+  double condition = 0;  ///< of the scaled Gram matrix of the regressors
+  std::optional<std::string> warning;
+};
+
+Collinearity regressor_collinearity(const MatrixXd& phi_gram) {
+  Collinearity out;
+  // Scaled to a unit diagonal first, so that units (rad against 1) do not count, only
+  // regressors that repeat one another.
+  const VectorXd scale = phi_gram.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(
+      scale.asDiagonal() * phi_gram * scale.asDiagonal(), Eigen::EigenvaluesOnly);
+  const double lmax = eig.eigenvalues().maxCoeff();
+  const double lmin = eig.eigenvalues().minCoeff();
+  out.condition = lmin > 0 ? lmax / lmin : std::numeric_limits<double>::infinity();
+  if (!(out.condition <= kMaxPhiGramCondition))
+    out.warning =
+        "the ARX regressors are nearly collinear (" +
+        (std::isinf(out.condition)
+             ? std::string("their scaled Gram matrix is numerically singular")
+             : "condition number " + detail::number(out.condition) +
+                   " of their scaled Gram matrix") +
+        "): the prediction is determined, through the small ridge "
+        "of P(0), but the individual linear parameters are not. Lags of a smooth signal, or "
+        "an angle that is the integral of a rate in the inputs, do this; lower nb to interpret "
+        "Theta";
+  return out;
+}
+
+}  // namespace
+
+IdentifiedModel identify(const std::vector<IdentificationData>& training,
+                         const IdentificationOptions& options) {
+  options.validate();
+  const Shape shape = check_training_shape(training, options);
+  const Index nx = shape.nx, ny = shape.ny;
+  const ArxOrders& orders = options.orders;
+  const int lag = orders.max_lag();
+  check_excitation(training, orders, shape);
+
+  const IdentificationData& first = training.front();
   IdentifiedModel model;
   model.options = options;
   model.options.progress = nullptr;
@@ -153,76 +271,21 @@ IdentifiedModel identify(const std::vector<IdentificationData>& training,
 
   Index total = 0;
   for (const IdentificationData& d : training) total += d.output.rows() - lag;
-  if (dim > 0) {
-    MatrixXd variables(total, dim);
-    VectorXd v(dim);
-    Index row = 0;
-    for (const IdentificationData& d : training)
-      for (Index t = lag; t < d.output.rows(); ++t, ++row) {
-        latent_variables(orders, options.latent_lags, d.input, d.output, t, v);
-        variables.row(row) = v.transpose();
-      }
-    model.basis =
-        LatentBasis::fit(options.basis, options.basis_functions, variables, options.domain_scale);
-  }
+  model.basis = fit_latent_basis(training, options, dim, total);
   if (total <= n_phi)
     throw InputError("the training data have " + std::to_string(total) +
                          " usable samples, not more than the " + std::to_string(n_phi) +
                          " linear parameters",
                      record(first.source), "use longer records or lower na, nb");
 
-  // LAVA's P(0) = p0·I is a ridge of I/p0 on the regressors, which biases Θ when they are
-  // small (signals of 1e-3 units: by tens of per cent). Each regressor is therefore divided
-  // by its rms over the training data, and Θ scaled back afterwards.
-  VectorXd phi(n_phi);
-  VectorXd rms = VectorXd::Zero(n_phi);
-  for (const IdentificationData& d : training)
-    for (Index t = lag; t < d.output.rows(); ++t) {
-      arx_regressor(orders, d.input, d.output, t, phi);
-      rms.array() += phi.array().square();
-    }
-  rms = (rms / static_cast<double>(total)).cwiseSqrt();
-  const VectorXd unit = (rms.array() > 0).select(rms.cwiseInverse(), 1.0);
-
-  const Index n_gamma = model.basis.size();
-  Lava lava(n_phi, n_gamma, ny, options.lava);
-  VectorXd v(dim), gamma(n_gamma), y(ny);
-  Index done = 0;
-  for (const IdentificationData& d : training) {
-    for (Index t = lag; t < d.output.rows(); ++t, ++done) {
-      arx_regressor(orders, d.input, d.output, t, phi);
-      phi.array() *= unit.array();
-      if (n_gamma > 0) {
-        latent_variables(orders, options.latent_lags, d.input, d.output, t, v);
-        if (model.basis.evaluate(v, gamma)) ++model.training_clamped;
-      }
-      y = d.output.row(t).transpose();
-      lava.update(phi, gamma, y);
-      if (options.progress && done % 2000 == 0) options.progress(done, total);
-    }
-  }
-  if (options.progress) options.progress(total, total);
+  const VectorXd unit = regressor_units(training, orders, n_phi, total);
+  Lava lava(n_phi, model.basis.size(), ny, options.lava);
+  model.training_clamped = train_lava(lava, training, options, model.basis, unit, total);
   model.training_samples = lava.samples();
 
-  // Scaled to a unit diagonal first, so that units (rad against 1) do not count, only
-  // regressors that repeat one another.
-  const VectorXd scale = lava.phi_gram().diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(
-      scale.asDiagonal() * lava.phi_gram() * scale.asDiagonal(), Eigen::EigenvaluesOnly);
-  const double lmax = eig.eigenvalues().maxCoeff();
-  const double lmin = eig.eigenvalues().minCoeff();
-  model.phi_gram_condition = lmin > 0 ? lmax / lmin : std::numeric_limits<double>::infinity();
-  if (!(model.phi_gram_condition <= kMaxPhiGramCondition))
-    model.warnings.push_back(
-        "the ARX regressors are nearly collinear (" +
-        (std::isinf(model.phi_gram_condition)
-             ? std::string("their scaled Gram matrix is numerically singular")
-             : "condition number " + detail::number(model.phi_gram_condition) +
-                   " of their scaled Gram matrix") +
-        "): the prediction is determined, through the small ridge "
-        "of P(0), but the individual linear parameters are not. Lags of a smooth signal, or "
-        "an angle that is the integral of a rate in the inputs, do this; lower nb to interpret "
-        "Theta");
+  const Collinearity collinearity = regressor_collinearity(lava.phi_gram());
+  model.phi_gram_condition = collinearity.condition;
+  if (collinearity.warning) model.warnings.push_back(*collinearity.warning);
   model.theta = lava.theta() * unit.asDiagonal();
   model.z = lava.z();
   return model;
