@@ -56,11 +56,17 @@ std::string vec3(const Eigen::Vector3d& v, int digits) {
   return "[" + fixed(v(0), digits) + ", " + fixed(v(1), digits) + ", " + fixed(v(2), digits) + "]";
 }
 
+// What every stage may use.
+struct DemoContext {
+  std::uint64_t seed = 0;  // of the simulations
+  fs::path output_dir;     // for the files a stage writes
+  fs::path data_dir;       // the bundled sample recordings
+};
+
 // Stage 1: noise and bias of a resting IMU, against the simulator's truth.
-nlohmann::json sensor_noise_stage(std::uint64_t seed) {
-  heading("1. Sensor noise and gyroscope bias: simulated IMU at rest, 10 min at 100 Hz");
+nlohmann::json sensor_noise_stage(const DemoContext& context) {
   sim::ScenarioOptions options;
-  options.seed = seed;
+  options.seed = context.seed;
   options.duration_s = 600.0;
   const sim::SimulatedRecording sim = sim::simulate_scenario("static", options);
   const Recording& rec = sim.recording;
@@ -90,13 +96,12 @@ nlohmann::json sensor_noise_stage(std::uint64_t seed) {
 }
 
 // Stage 2: a simulated Paper I recording through the CSV writer and reader, then rest detection.
-nlohmann::json recording_stage(std::uint64_t seed, const fs::path& output_dir) {
-  heading("2. Recording round trip and stationary segments: Paper I rotations, simulated");
+nlohmann::json recording_stage(const DemoContext& context) {
   sim::ScenarioOptions options;
-  options.seed = seed;
+  options.seed = context.seed;
   sim::SimulatedRecording sim = sim::simulate_scenario("rotations", options);
   for (auto& column : sim::truth_columns(sim)) sim.recording.extra.push_back(std::move(column));
-  const fs::path path = output_dir / "simulated_rotations.csv";
+  const fs::path path = context.output_dir / "simulated_rotations.csv";
   io::write_recording_csv(path, sim.recording);
   const Recording rec = io::read_recording(path);
   std::cout << "  wrote and read back " << path.string() << ": " << rec.size() << " samples, "
@@ -130,25 +135,8 @@ nlohmann::json recording_stage(std::uint64_t seed, const fs::path& output_dir) {
 
 // Stage 4: orientation of simulated hand motion with a magnetic disturbance, against the truth:
 // gyroscope integration, the thesis' plain EKF, the default online filter and the smoother.
-nlohmann::json orientation_stage(std::uint64_t seed) {
-  heading(
-      "4. Orientation (EKF, thesis 3.2): 90 s of simulated hand motion at 100 Hz, a steel "
-      "cabinet near the sensor from 40 to 60 s");
-  sim::ScenarioOptions scenario;
-  scenario.seed = seed;
-  sim::SimulationOptions options = sim::base_simulation_options(scenario);
-  // A calibrated IMU (Paper I's job): hard iron alone would turn the heading by tens of degrees.
-  options.sensor.acc.bias.setZero();
-  options.sensor.acc.gain.setIdentity();
-  options.sensor.mag.bias.setZero();
-  options.sensor.mag.gain.setIdentity();
-  options.disturbances.push_back({{40.0, 60.0}, Eigen::Vector3d(15.0, 10.0, -20.0)});
-  sim::RandomMotionOptions motion;
-  motion.duration_s = 90.0;
-  const Eigen::Quaterniond pose =
-      quat_from_angle_axis<double>(Eigen::Vector3d(0.3, -0.5, 1.0), 0.7);
-  const sim::SimulatedRecording sim =
-      sim::simulate(sim::random_motion(pose, motion, seed), options);
+nlohmann::json orientation_stage(const DemoContext& context) {
+  const sim::SimulatedRecording sim = sim::disturbed_hand_motion(context.seed);
 
   struct Variant {
     const char* key;
@@ -187,9 +175,8 @@ nlohmann::json orientation_stage(std::uint64_t seed) {
 }
 
 // Stage 3: the bundled phone recording — irregular time stamps, resampling, tremor spectrum.
-nlohmann::json phone_stage(const fs::path& data_dir) {
-  heading("3. Bundled phone recording: rest tremor, right hand (MDS-UPDRS 3.17 score 2)");
-  const fs::path path = data_dir / kPhoneRecording;
+nlohmann::json phone_stage(const DemoContext& context) {
+  const fs::path path = context.data_dir / kPhoneRecording;
   const Recording raw = io::read_recording(path);
   const io::TimingReport timing = io::analyse_timing(raw);
   std::cout << "  " << path.filename().string() << ": " << raw.size() << " samples, "
@@ -219,28 +206,15 @@ nlohmann::json phone_stage(const fs::path& data_dir) {
 // Stage 5: Paper IV's comparison of therapy settings on a simulated patient: the same task (3
 // lifts to the ear per hand) with DBS off and on, analysed and compared per hand against the
 // true severity of the simulated tremor.
-nlohmann::json tremor_stage(std::uint64_t seed, const fs::path& output_dir) {
-  heading(
-      "5. Tremor (Paper IV): a simulated patient lifts the phone to the ear 3 times per "
-      "hand, DBS off and DBS on");
-  struct Session {
-    const char* label;
-    sim::TremorProfile right, left;
-  };
-  const Session sessions[] = {{"DBS off", {1.5, 4.0, 5.5, 0.5, 1.5}, {2.5, 6.0, 5.0, 0.4, 2.0}},
-                              {"DBS on", {0.8, 2.0, 5.8, 0.5, 0.8}, {1.0, 2.5, 5.5, 0.5, 1.0}}};
+nlohmann::json tremor_stage(const DemoContext& context) {
+  const fs::path& output_dir = context.output_dir;
+  const std::vector<sim::TherapySession> sessions = sim::therapy_sessions(context.seed);
   tremor::TremorOptions options;
   options.hands = {tremor::Hand::kRight, tremor::Hand::kLeft};
   std::cout << "  severity per hand, recovered (true), mm; 95 % bootstrap interval of d_mean\n";
   nlohmann::json out = nlohmann::json::array();
-  for (std::size_t i = 0; i < 2; ++i) {
-    sim::PhoneTaskOptions task;
-    task.seed = seed + i;
-    task.right = sessions[i].right;
-    task.left = sessions[i].left;
-    sim::SimulationOptions so;
-    so.seed = seed + 10 + i;
-    const sim::PhoneTaskRecording s = sim::simulate_phone_task(task, so);
+  for (std::size_t i = 0; i < sessions.size(); ++i) {
+    const sim::PhoneTaskRecording& s = sessions[i].recording;
     const fs::path csv = output_dir / (i == 0 ? "tremor_dbs_off.csv" : "tremor_dbs_on.csv");
     io::write_recording_csv(csv, s.sim.recording);
     const tremor::TremorAnalysis a = tremor::analyse_tremor(s.sim.recording, options);
@@ -275,19 +249,10 @@ nlohmann::json tremor_stage(std::uint64_t seed, const fs::path& output_dir) {
 // Stage 6: Paper I on a simulated phone with a poorly calibrated accelerometer: the
 // calibration routine (rest, then twelve poses), then the same phone in hand motion, its
 // inclination with the raw and the calibrated accelerometer.
-nlohmann::json calibration_stage(std::uint64_t seed) {
-  heading(
-      "6. Accelerometer calibration through the EKF (Paper I): a phone whose accelerometer is off "
-      "by 3 % gain, 1° axes and 0.3-0.4 m/s² bias");
-  sim::SimulationOptions options;
-  options.seed = seed;
-  options.with_mag = false;
-  options.sensor.acc.gain << 1.03, 0.012, -0.008, -0.015, 0.97, 0.018, 0.01, -0.02, 1.02;
-  options.sensor.acc.bias << 0.25, -0.30, 0.40;
-  const std::vector<Eigen::Quaterniond> cal_poses = sim::calibration_poses();
-  std::vector<Eigen::Quaterniond> poses{cal_poses.front()};  // a long first rest
-  poses.insert(poses.end(), cal_poses.begin(), cal_poses.end());
-  const sim::SimulatedRecording routine = sim::simulate(sim::pose_sequence(poses), options);
+nlohmann::json calibration_stage(const DemoContext& context) {
+  const sim::MiscalibratedPhone phone = sim::miscalibrated_phone(context.seed);
+  const sim::SimulationOptions& options = phone.options;
+  const sim::SimulatedRecording& routine = phone.routine;
   const AccCalibrationResult r = calibrate_accelerometer(routine.recording);
   if (!r.ok()) throw CommandFailure("demo calibration failed: " + r.message);
   const Eigen::Matrix3d& D = options.sensor.acc.gain;
@@ -301,12 +266,7 @@ nlohmann::json calibration_stage(std::uint64_t seed) {
             << " m/s² raw -> " << fixed(r.static_norm_rms_error_m_s2, 4) << " calibrated\n";
 
   // The same phone, later, in the hand: orientation with the raw and the calibrated accelerometer.
-  sim::RandomMotionOptions motion;
-  motion.duration_s = 60.0;
-  options.seed = seed + 1;
-  const sim::SimulatedRecording use = sim::simulate(
-      sim::random_motion(quat_from_euler<double>(Eigen::Vector3d(0.2, -0.3, 0.5)), motion, seed),
-      options);
+  const sim::SimulatedRecording& use = phone.use;
   OrientationOptions o;
   o.magnetometer = MagnetometerUse::kNone;
   const OrientationErrors raw =
@@ -329,14 +289,11 @@ nlohmann::json calibration_stage(std::uint64_t seed) {
 }
 
 // Stage 7: Paper II on the two-link simulator: the joint centre from two IMUs, by each method.
-nlohmann::json joint_stage(std::uint64_t seed) {
-  heading(
-      "7. Joint centre from two IMUs (Paper II): two links on a spherical joint, 60 s of "
-      "random motion at 100 Hz");
+nlohmann::json joint_stage(const DemoContext& context) {
   sim::TwoLinkOptions link;
-  link.seed = seed;
+  link.seed = context.seed;
   sim::SimulationOptions options;
-  options.seed = seed;
+  options.seed = context.seed;
   const sim::TwoLinkRecording two = sim::simulate_two_link(link, options);
   std::cout << "  true r1 " << vec3(1e3 * two.r1_m, 1) << " mm, r2 " << vec3(1e3 * two.r2_m, 1)
             << " mm (joint centre -> sensor, sensor frame)\n";
@@ -362,12 +319,9 @@ nlohmann::json joint_stage(std::uint64_t seed) {
 
 // Stage 8: Paper III's balance experiment: the closed loop, the controller's FRF (2.44) from
 // the true signals, and the torques estimated from the two IMUs (7.14) against the truth.
-nlohmann::json balance_stage(std::uint64_t seed, const fs::path& output_dir) {
-  heading(
-      "8. Standing balance in closed loop (Paper III): double pendulum, delayed "
-      "neuromuscular controller, 27-sine torque disturbance, IMUs on legs and trunk, 80 s");
+nlohmann::json balance_stage(const DemoContext& context) {
   sim::BalanceOptions o;
-  o.seed = seed;
+  o.seed = context.seed;
   const sim::BalanceSimulation s = sim::simulate_balance(o);
   const auto rms = [](const Eigen::VectorXd& x) {
     return std::sqrt(x.squaredNorm() / static_cast<double>(x.size()));
@@ -397,7 +351,7 @@ nlohmann::json balance_stage(std::uint64_t seed, const fs::path& output_dir) {
                "largest difference "
             << fixed(100 * worst, 1) << " % over " << frf.f_hz.size() << " frequencies\n";
   const Recording rec = sim::balance_recording(s, o);
-  const fs::path path = output_dir / "balance.csv";
+  const fs::path path = context.output_dir / "balance.csv";
   io::write_recording_csv(path, rec);
   const balance::BalanceTorqueResult r = balance::estimate_balance_torque(rec);
   const Eigen::Index n = rec.size() - 1;
@@ -419,17 +373,12 @@ nlohmann::json balance_stage(std::uint64_t seed, const fs::path& output_dir) {
 // shorter balance runs with different phases, the states and torques estimated from the IMUs
 // as in stage 8, and a model T̂(t) = Θ [ŷ(t) … ŷ(t−5), 1] (+ Z γ(ŷ(t)) for LAVA) fitted on the
 // first run and simulated on the second.
-nlohmann::json identification_stage(std::uint64_t seed) {
-  heading(
-      "9. Identification of the controller (Paper III 7.3): ARX and LAVA (na 0, nb 6) from the "
-      "IMU-derived states to the estimated torques, two 40 s runs (estimation, validation)");
+nlohmann::json identification_stage(const DemoContext& context) {
   std::vector<sysid::IdentificationData> data;
   std::vector<Eigen::MatrixXd> true_torque;
-  for (std::uint64_t run = 0; run < 2; ++run) {
-    sim::BalanceOptions o;
-    o.seed = seed + 100 + run;
-    o.duration_s = 40.0;
-    const sim::BalanceSimulation s = sim::simulate_balance(o);
+  for (const sim::BalanceRun& run : sim::balance_identification_runs(context.seed)) {
+    const sim::BalanceSimulation& s = run.simulation;
+    const sim::BalanceOptions& o = run.options;
     const balance::BalanceTorqueResult r =
         balance::estimate_balance_torque(sim::balance_recording(s, o));
     // The last torque has no successor in (7.14) (it repeats the one before): left out.
@@ -479,6 +428,49 @@ nlohmann::json identification_stage(std::uint64_t seed) {
   return out;
 }
 
+// One stage of the demo: the key of its results in demo.json, its heading and the experiment.
+struct Stage {
+  const char* key;
+  const char* title;
+  nlohmann::json (*run)(const DemoContext&);
+};
+
+// In the order they are shown (the numbers are those of the stages' headings).
+const Stage kStages[] = {
+    {"sensor_noise",
+     "1. Sensor noise and gyroscope bias: simulated IMU at rest, 10 min at 100 Hz",
+     sensor_noise_stage},
+    {"recording",
+     "2. Recording round trip and stationary segments: Paper I rotations, simulated",
+     recording_stage},
+    {"phone", "3. Bundled phone recording: rest tremor, right hand (MDS-UPDRS 3.17 score 2)",
+     phone_stage},
+    {"orientation",
+     "4. Orientation (EKF, thesis 3.2): 90 s of simulated hand motion at 100 Hz, a steel "
+     "cabinet near the sensor from 40 to 60 s",
+     orientation_stage},
+    {"tremor",
+     "5. Tremor (Paper IV): a simulated patient lifts the phone to the ear 3 times per "
+     "hand, DBS off and DBS on",
+     tremor_stage},
+    {"calibration",
+     "6. Accelerometer calibration through the EKF (Paper I): a phone whose accelerometer is off "
+     "by 3 % gain, 1° axes and 0.3-0.4 m/s² bias",
+     calibration_stage},
+    {"joint",
+     "7. Joint centre from two IMUs (Paper II): two links on a spherical joint, 60 s of "
+     "random motion at 100 Hz",
+     joint_stage},
+    {"balance",
+     "8. Standing balance in closed loop (Paper III): double pendulum, delayed "
+     "neuromuscular controller, 27-sine torque disturbance, IMUs on legs and trunk, 80 s",
+     balance_stage},
+    {"identification",
+     "9. Identification of the controller (Paper III 7.3): ARX and LAVA (na 0, nb 6) from the "
+     "IMU-derived states to the estimated torques, two 40 s runs (estimation, validation)",
+     identification_stage},
+};
+
 struct DemoCommand {
   fs::path output_dir = "mova-demo";
   std::optional<fs::path> data_dir;
@@ -492,16 +484,12 @@ struct DemoCommand {
                         "': " + error.message() + ". Fix: choose another with --output-dir");
     }
     std::cout << "mova demo: simulated recordings (known truth) and a bundled phone recording\n";
+    const DemoContext context{seed, output_dir, find_sample_data(data_dir)};
     nlohmann::json out;
-    out["sensor_noise"] = sensor_noise_stage(seed);
-    out["recording"] = recording_stage(seed, output_dir);
-    out["phone"] = phone_stage(find_sample_data(data_dir));
-    out["orientation"] = orientation_stage(seed);
-    out["tremor"] = tremor_stage(seed, output_dir);
-    out["calibration"] = calibration_stage(seed);
-    out["joint"] = joint_stage(seed);
-    out["balance"] = balance_stage(seed, output_dir);
-    out["identification"] = identification_stage(seed);
+    for (const Stage& stage : kStages) {
+      heading(stage.title);
+      out[stage.key] = stage.run(context);
+    }
     const fs::path summary = output_dir / "demo.json";
     io::write_json(summary, out);
     std::cout << "\nresults: " << summary.string() << "\n";

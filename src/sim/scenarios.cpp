@@ -232,4 +232,74 @@ void register_scenario(std::string name, std::string description, ScenarioFuncti
   registry().emplace(std::move(name), Entry{std::move(description), std::move(fn)});
 }
 
+SimulatedRecording disturbed_hand_motion(std::uint64_t seed) {
+  ScenarioOptions scenario;
+  scenario.seed = seed;
+  SimulationOptions options = base_simulation_options(scenario);
+  // A calibrated IMU (Paper I's job): hard iron alone would turn the heading by tens of degrees.
+  options.sensor.acc.bias.setZero();
+  options.sensor.acc.gain.setIdentity();
+  options.sensor.mag.bias.setZero();
+  options.sensor.mag.gain.setIdentity();
+  options.disturbances.push_back({{40.0, 60.0}, Eigen::Vector3d(15.0, 10.0, -20.0)});
+  RandomMotionOptions motion;
+  motion.duration_s = 90.0;
+  const Eigen::Quaterniond pose =
+      quat_from_angle_axis<double>(Eigen::Vector3d(0.3, -0.5, 1.0), 0.7);
+  return simulate(random_motion(pose, motion, seed), options);
+}
+
+MiscalibratedPhone miscalibrated_phone(std::uint64_t seed) {
+  MiscalibratedPhone out;
+  SimulationOptions& options = out.options;
+  options.seed = seed;
+  options.with_mag = false;
+  options.sensor.acc.gain << 1.03, 0.012, -0.008, -0.015, 0.97, 0.018, 0.01, -0.02, 1.02;
+  options.sensor.acc.bias << 0.25, -0.30, 0.40;
+  const std::vector<Eigen::Quaterniond> cal_poses = calibration_poses();
+  std::vector<Eigen::Quaterniond> poses{cal_poses.front()};  // a long first rest
+  poses.insert(poses.end(), cal_poses.begin(), cal_poses.end());
+  out.routine = simulate(pose_sequence(poses), options);
+
+  // The same phone, later, in the hand.
+  RandomMotionOptions motion;
+  motion.duration_s = 60.0;
+  SimulationOptions use = options;
+  use.seed = seed + 1;
+  out.use = simulate(
+      random_motion(quat_from_euler<double>(Eigen::Vector3d(0.2, -0.3, 0.5)), motion, seed), use);
+  return out;
+}
+
+std::vector<TherapySession> therapy_sessions(std::uint64_t seed) {
+  struct Setting {
+    const char* label;
+    TremorProfile right, left;
+  };
+  const Setting settings[] = {{"DBS off", {1.5, 4.0, 5.5, 0.5, 1.5}, {2.5, 6.0, 5.0, 0.4, 2.0}},
+                              {"DBS on", {0.8, 2.0, 5.8, 0.5, 0.8}, {1.0, 2.5, 5.5, 0.5, 1.0}}};
+  std::vector<TherapySession> out;
+  for (std::uint64_t i = 0; i < 2; ++i) {
+    PhoneTaskOptions task;
+    task.seed = seed + i;
+    task.right = settings[i].right;
+    task.left = settings[i].left;
+    SimulationOptions so;
+    so.seed = seed + 10 + i;
+    out.push_back({settings[i].label, simulate_phone_task(task, so)});
+  }
+  return out;
+}
+
+std::vector<BalanceRun> balance_identification_runs(std::uint64_t seed) {
+  std::vector<BalanceRun> out;
+  for (std::uint64_t run = 0; run < 2; ++run) {
+    BalanceOptions o;
+    o.seed = seed + 100 + run;
+    o.duration_s = 40.0;
+    out.push_back({o, simulate_balance(o)});
+  }
+  return out;
+}
+
 }  // namespace mova::sim
