@@ -498,6 +498,27 @@ StartAndPoses start_and_poses(const Recording& rec, const ImuSamples& imu,
   return out;
 }
 
+// Which samples the likelihood uses: the still poses when they face enough directions of
+// gravity, else every sample after the initial rest (unless the options choose).
+struct SampleChoice {
+  int pose_directions = 0;  ///< well-spread directions of gravity among the still poses
+  AccSampleSelection samples_used = AccSampleSelection::kStill;
+};
+
+SampleChoice choose_samples(const Samples3& acc, const std::vector<StationarySegment>& poses,
+                            const AccCalibration& start, const AccCalibrationOptions& options) {
+  SampleChoice out;
+  std::vector<Eigen::Vector3d> pose_gravity;
+  for (const auto& m : pose_means(acc, poses))
+    pose_gravity.push_back(start.D.inverse() * (m - start.b));
+  out.pose_directions = count_directions(pose_gravity);
+  const bool still_available = out.pose_directions >= kMinDirections;
+  out.samples_used = options.samples == AccSampleSelection::kAuto
+                         ? (still_available ? AccSampleSelection::kStill : AccSampleSelection::kAll)
+                         : options.samples;
+  return out;
+}
+
 // A clipped reading is not the model's: not in a sample the likelihood uses (accelerometer),
 // nowhere the filter integrates (gyroscope).
 void check_saturation(const Recording& rec, const io::TimingReport& timing,
@@ -652,15 +673,9 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   result.start = start.kind;
   result.initial = start.calibration;
 
-  std::vector<Eigen::Vector3d> pose_gravity;
-  for (const auto& m : pose_means(imu.acc, poses))
-    pose_gravity.push_back(start.calibration.D.inverse() * (m - start.calibration.b));
-  result.pose_directions = count_directions(pose_gravity);
-  const bool still_available = result.pose_directions >= kMinDirections;
-  result.samples_used = options.samples == AccSampleSelection::kAuto
-                            ? (still_available ? AccSampleSelection::kStill : AccSampleSelection::kAll)
-                            : options.samples;
-
+  const SampleChoice choice = choose_samples(imu.acc, poses, start.calibration, options);
+  result.pose_directions = choice.pose_directions;
+  result.samples_used = choice.samples_used;
   for (const auto& pose : poses) {
     StillPose still;
     still.segment = pose;
