@@ -521,5 +521,55 @@ TEST(Scenarios, DefaultSensorIsTheDocumentedMems) {
   EXPECT_DOUBLE_EQ(cols[0].values(0), sim.truth.q_ns(0, 0));
 }
 
+// The demo's experiments (mova demo, stages 4, 5, 6 and 9) hold the settings their documentation
+// in scenarios.hpp gives; the expected numbers are those settings.
+TEST(Scenarios, DemoExperimentsHoldTheirDocumentedSettings) {
+  const SimulatedRecording hand = disturbed_hand_motion(7);
+  EXPECT_NEAR(hand.recording.duration_s(), 90.0, 0.02);
+  // The cabinet is near the sensor from 40 to 60 s: 20 s of disturbed samples at 100 Hz.
+  EXPECT_NEAR(hand.truth.mag_disturbed.sum() / 100.0, 20.0, 0.05);
+  for (Eigen::Index k = 0; k < hand.recording.size(); ++k) {
+    const double t = hand.recording.t_s(k);
+    if (t < 39.9 || t > 60.1) {
+      EXPECT_EQ(hand.truth.mag_disturbed(k), 0.0) << "t = " << t;
+    } else if (t > 40.1 && t < 59.9) {
+      EXPECT_EQ(hand.truth.mag_disturbed(k), 1.0) << "t = " << t;
+    }
+  }
+
+  const MiscalibratedPhone phone = miscalibrated_phone(7);
+  EXPECT_FALSE(phone.options.with_mag);
+  EXPECT_NEAR(phone.options.sensor.acc.gain(0, 0), 1.03, 1e-12);   // 3 % gain
+  EXPECT_NEAR(phone.options.sensor.acc.bias(2), 0.40, 1e-12);      // 0.4 m/s² bias
+  EXPECT_NEAR(phone.use.recording.duration_s(), 60.0, 0.02);
+  EXPECT_FALSE(phone.routine.recording.imu().has_mag());
+
+  const std::vector<TherapySession> sessions = therapy_sessions(7);
+  ASSERT_EQ(sessions.size(), 2u);
+  EXPECT_EQ(sessions[0].label, "DBS off");
+  EXPECT_EQ(sessions[1].label, "DBS on");
+  // DBS on: a smaller tremor in both hands (the profiles' amplitudes: right 4.0 -> 2.0 mm,
+  // left 6.0 -> 2.5 mm), so the true held displacement is smaller.
+  for (const Hand hand_side : {Hand::kRight, Hand::kLeft}) {
+    double off = 0, on = 0;
+    for (const Eigen::VectorXd& a : sessions[0].recording.task.held_amplitudes(hand_side))
+      off = std::max(off, a.maxCoeff());
+    for (const Eigen::VectorXd& a : sessions[1].recording.task.held_amplitudes(hand_side))
+      on = std::max(on, a.maxCoeff());
+    EXPECT_LT(on, 0.8 * off);
+  }
+
+  const std::vector<BalanceRun> runs = balance_identification_runs(7);
+  ASSERT_EQ(runs.size(), 2u);
+  for (const BalanceRun& run : runs) {
+    EXPECT_NEAR(run.simulation.t_s(run.simulation.t_s.size() - 1), 40.0, 1e-9);
+  }
+  // Different seeds: different disturbance phases.
+  EXPECT_GT((runs[0].simulation.disturbance.phase_rad - runs[1].simulation.disturbance.phase_rad)
+                .cwiseAbs()
+                .maxCoeff(),
+            0.1);
+}
+
 }  // namespace
 }  // namespace mova::sim
