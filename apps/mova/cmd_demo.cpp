@@ -437,11 +437,9 @@ struct Stage {
 
 // In the order they are shown (the numbers are those of the stages' headings).
 const Stage kStages[] = {
-    {"sensor_noise",
-     "1. Sensor noise and gyroscope bias: simulated IMU at rest, 10 min at 100 Hz",
+    {"sensor_noise", "1. Sensor noise and gyroscope bias: simulated IMU at rest, 10 min at 100 Hz",
      sensor_noise_stage},
-    {"recording",
-     "2. Recording round trip and stationary segments: Paper I rotations, simulated",
+    {"recording", "2. Recording round trip and stationary segments: Paper I rotations, simulated",
      recording_stage},
     {"phone", "3. Bundled phone recording: rest tremor, right hand (MDS-UPDRS 3.17 score 2)",
      phone_stage},

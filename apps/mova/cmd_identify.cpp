@@ -439,9 +439,8 @@ struct IdentifyCommand {
                    std::size_t files, double elapsed_s) const {
     const Index n_phi = model.theta.cols();
     std::cout << "identified " << (o.basis == sysid::BasisKind::kNone ? "an ARX" : "a LAVA")
-              << " model from " << files << (files == 1 ? " file" : " files")
-              << ": " << model.training_samples << " training samples in " << fixed(elapsed_s, 2)
-              << " s\n"
+              << " model from " << files << (files == 1 ? " file" : " files") << ": "
+              << model.training_samples << " training samples in " << fixed(elapsed_s, 2) << " s\n"
               << "  orders na " << na << ", nb " << nb << ", nk " << nk;
     if (o.basis != sysid::BasisKind::kNone) {
       std::cout << "; " << sysid::basis_name(o.basis) << " basis, M " << functions

@@ -404,7 +404,7 @@ CheckedInput check_input(const Recording& rec, const ImuSamples& imu) {
 
 // Phase 1: the initial rest (segment 1) and the sensor statistics measured in it.
 struct InitialRest {
-  StationarySegment segment;
+  StationarySegment initial_rest;
   std::vector<StationarySegment> first_pass;  ///< still segments found with the bias unknown
   Eigen::Vector3d gyr_bias, gyr_variance, acc_variance;
 };
@@ -421,23 +421,24 @@ InitialRest find_initial_rest(const Recording& rec, const ImuSamples& imu,
   result.first_pass = detect(rec, counts ? Samples3(0, 3) : imu.acc, imu.gyr, first_pass);
   const std::vector<StationarySegment>& segments = result.first_pass;
   if (options.initial_rest) {
-    result.segment = segment_of(rec, *options.initial_rest);
+    result.initial_rest = segment_of(rec, *options.initial_rest);
   } else if (!segments.empty()) {
-    result.segment = segments.front();
+    result.initial_rest = segments.front();
   } else {
     throw InputError(
         "no stationary segment: the sensor never lay still for 1 s", where_in(rec),
         "record the sensor at rest on a table for a few seconds first, then turn it "
         "into different orientations (or give the rest: AccCalibrationOptions::initial_rest)");
   }
-  if (result.segment.end >= n - 10) {
+  if (result.initial_rest.end >= n - 10) {
     throw InputError("nothing follows the initial rest: the sensor was never turned",
-                     where_in(rec, {}, result.segment.end),
+                     where_in(rec, {}, result.initial_rest.end),
                      "after the rest, turn the sensor into different orientations (six poses, or a "
                      "full turn about each axis)");
   }
-  const AxisStatistics gyr_rest = gyroscope_bias(imu.gyr, result.segment.begin, result.segment.end);
-  const AxisStatistics acc_rest = axis_statistics(imu.acc, result.segment.begin, result.segment.end);
+  const AxisStatistics gyr_rest = gyroscope_bias(imu.gyr, result.initial_rest.begin, result.initial_rest.end);
+  const AxisStatistics acc_rest =
+      axis_statistics(imu.acc, result.initial_rest.begin, result.initial_rest.end);
   check_gyroscope_unit(rec, gyr_rest, options.initial_rest.has_value());
   result.gyr_bias = gyr_rest.mean;
   result.gyr_variance = gyr_rest.variance;
@@ -469,7 +470,8 @@ StartAndPoses start_and_poses(const Recording& rec, const ImuSamples& imu,
   const bool counts = imu.acc_unit == AccUnit::kCounts;
   StartAndPoses out;
   Start& start = out.start;
-  if (options.initialise_from_poses) start = initial_guess(pose_means(imu.acc, poses_after_rest(rest.segment, rest.first_pass)), g);
+  if (options.initialise_from_poses)
+    start = initial_guess(pose_means(imu.acc, poses_after_rest(rest.initial_rest, rest.first_pass)), g);
   if (!options.initialise_from_poses && counts) {
     throw ConfigError(
         "the start from D = I, b = 0 (Algorithm 1) needs an accelerometer in m/s²; this one "
@@ -489,7 +491,7 @@ StartAndPoses start_and_poses(const Recording& rec, const ImuSamples& imu,
   // so that the mean-rate limit applies; the fit is repeated on them.
   const std::vector<StationarySegment> segments =
       detect(rec, start.calibration.apply(imu.acc), gyr, options.stationary);
-  out.poses = poses_after_rest(rest.segment, segments);
+  out.poses = poses_after_rest(rest.initial_rest, segments);
   if (options.initialise_from_poses) {
     Start refit = initial_guess(pose_means(imu.acc, out.poses), g);
     if (refit.kind != CalibrationStart::kIdentity || !counts) start = refit;
@@ -567,8 +569,8 @@ std::string ill_conditioned_message(const AccCalibrationResult& result, double c
         << "). Fix: check the gyroscope (is it recording, in rad/s, the same sensor's?).";
   } else if (result.directions < kMinDirections) {
     msg << "gravity was seen in " << result.directions << " well-spread direction(s) (at least "
-        << kMinDirections << " are needed) and the condition number of the problem is "
-        << condition << " (limit " << max_condition
+        << kMinDirections << " are needed) and the condition number of the problem is " << condition
+        << " (limit " << max_condition
         << "). Fix: record again and turn the sensor so that each axis points up and down at "
            "least once (six still poses, or a full turn about each axis).";
   } else {
@@ -583,7 +585,7 @@ std::string ill_conditioned_message(const AccCalibrationResult& result, double c
 
 // Phase 4: the calibrated norms at the still poses.
 struct PoseNorms {
-  std::vector<Eigen::Vector3d> means;     ///< [unit] mean raw accelerometer per pose
+  std::vector<Eigen::Vector3d> means;    ///< [unit] mean raw accelerometer per pose
   std::vector<double> calibrated_norms;  ///< [m/s²] |D⁻¹(mean − b_a)|
   double rms_error_m_s2 = 0.0;           ///< rms of |D⁻¹(mean − b_a)| − g
   double raw_rms_error_m_s2 = 0.0;       ///< rms of |mean| − g (NaN for counts)
@@ -660,7 +662,7 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   AccCalibrationResult result;
   // --- 1. the initial rest (segment 1) -------------------------------------------------------
   const InitialRest rest = find_initial_rest(rec, imu, options);
-  result.initial_rest = rest.segment;
+  result.initial_rest = rest.initial_rest;
   result.gyr_bias = rest.gyr_bias;
   result.gyr_variance = rest.gyr_variance;
   result.acc_variance = rest.acc_variance;
@@ -730,7 +732,7 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   result.static_norm_rms_error_m_s2 = norms.rms_error_m_s2;
   result.raw_static_norm_rms_error_m_s2 = norms.raw_rms_error_m_s2;
 
-  // --- 5. the verdict -----------------------------------------------------------------------------
+  // --- 5. the verdict ------------------------------------------------------------------------
   const Verdict verdict = judge(result, gn, options, counts);
   result.status = verdict.status;
   result.message = verdict.message;

@@ -332,7 +332,8 @@ RefinedSolution newton_refined(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
   RefinedSolution out{std::move(P), {}};
   out.residual = residual_of(out.P);
   if (spectral_abscissa(A - S * out.P) < 0.0) {
-    const Eigen::MatrixXd refined = out.P + solve_lyapunov((A - S * out.P).transpose(), out.residual);
+    const Eigen::MatrixXd refined =
+        out.P + solve_lyapunov((A - S * out.P).transpose(), out.residual);
     const Eigen::MatrixXd refined_residual = residual_of(refined);
     if (refined.allFinite() && refined_residual.norm() < out.residual.norm()) {
       out.P = refined;

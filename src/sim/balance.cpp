@@ -69,30 +69,35 @@ void BalanceOptions::validate() const {
 namespace {
 
 // The linear closed loop with its delay must decay, or the simulation would only show it grow.
-balance::LoopStability check_stability(const biomech::DoublePendulum& plant,
-                                       const balance::NeuromuscularController& ctrl) {
+struct StabilityCheck {
+  balance::LoopStability stability;
+};
+
+StabilityCheck check_stability(const biomech::DoublePendulum& plant,
+                               const balance::NeuromuscularController& ctrl) {
+  StabilityCheck out;
   // The check's cost grows with the cube of the delay line's length: a step of ≤ 5 ms that
   // divides the delay (balance_loop_stability extrapolates its decay rate to step → 0).
   const double check_step =
       ctrl.delay_s > 0 ? ctrl.delay_s / std::ceil(ctrl.delay_s / 0.005 - 1e-9) : 0.005;
-  const balance::LoopStability stability = balance::balance_loop_stability(plant, ctrl, check_step);
-  if (!stability.stable()) {
+  out.stability = balance::balance_loop_stability(plant, ctrl, check_step);
+  if (!out.stability.stable()) {
     throw ConfigError("unstable parameter set: the linear closed loop with its " +
                       number(ctrl.delay_s) + " s delay grows at " +
-                      number(-stability.decay_rate_1_s) + " 1/s (spectral radius " +
-                      number(stability.spectral_radius) +
+                      number(-out.stability.decay_rate_1_s) + " 1/s (spectral radius " +
+                      number(out.stability.spectral_radius) +
                       "). Fix: lower the delay, or change the active gains (the default "
                       "controller decays at 1.06 1/s)");
   }
-  return stability;
+  return out;
 }
 
 // The integration grid: steps of h, every per_sample-th of them a recorded sample.
 struct TimeGrid {
-  double h = 0;                  ///< [s] integration step
-  Eigen::Index per_sample = 0;   ///< steps per recorded sample
-  Eigen::Index samples = 0;      ///< recorded samples, t = 0 included
-  Eigen::Index steps = 0;        ///< integration steps
+  double h = 0;                 ///< [s] integration step
+  Eigen::Index per_sample = 0;  ///< steps per recorded sample
+  Eigen::Index samples = 0;     ///< recorded samples, t = 0 included
+  Eigen::Index steps = 0;       ///< integration steps
 };
 
 TimeGrid time_grid(const BalanceOptions& options) {
@@ -121,8 +126,7 @@ std::vector<Eigen::Vector2d> disturbance_at_half_steps(const control::Multisine&
         const double w = 2.0 * M_PI * ms.f_hz(k);
         turn[static_cast<std::size_t>(k)] = std::polar(1.0, 0.5 * w * h);
         for (int c = 0; c < 2; ++c) {
-          phasor[static_cast<std::size_t>(2 * k + c)] =
-              std::polar(1.0, w * t + ms.phase_rad(k, c));
+          phasor[static_cast<std::size_t>(2 * k + c)] = std::polar(1.0, w * t + ms.phase_rad(k, c));
         }
       }
     }
@@ -181,7 +185,8 @@ class ClosedLoop {
   }
 
   [[nodiscard]] Eigen::Vector2d torque(const Vec8& z, const Eigen::Vector2d& command) const {
-    const Eigen::Vector2d reflex = ctrl_.activation.enabled ? Eigen::Vector2d(z.segment<2>(4)) : command;
+    const Eigen::Vector2d reflex =
+        ctrl_.activation.enabled ? Eigen::Vector2d(z.segment<2>(4)) : command;
     return -ctrl_.passive_gain * z.head<4>() + reflex;
   }
 
@@ -313,9 +318,9 @@ class SampleRecorder {
 };
 
 // A fallen body (or a diverged integration) ends the simulation with the reason.
-void check_standing(const Vec8& z, double t, const BalanceOptions& options) {
+void check_standing(const Vec8& z, double t_next, const BalanceOptions& options) {
   if (!z.allFinite() || z.head<2>().cwiseAbs().maxCoeff() > options.fall_angle_rad) {
-    throw ConfigError("the simulated body fell at t = " + number(t) + " s (phi = [" +
+    throw ConfigError("the simulated body fell at t = " + number(t_next) + " s (phi = [" +
                       number(z(0)) + ", " + number(z(1)) +
                       "] rad, beyond fall_angle_rad = " + number(options.fall_angle_rad) +
                       "): this controller cannot hold this disturbance. Fix: lower the "
@@ -330,7 +335,7 @@ BalanceSimulation simulate_balance(const BalanceOptions& options) {
   const biomech::DoublePendulum plant(options.body);
 
   BalanceSimulation out;
-  out.stability = check_stability(plant, options.controller);
+  out.stability = check_stability(plant, options.controller).stability;
   const TimeGrid grid = time_grid(options);
   const double h = grid.h;
 
@@ -369,7 +374,6 @@ BalanceSimulation simulate_balance(const BalanceOptions& options) {
   }
   return out;
 }
-
 
 Recording balance_recording(const BalanceSimulation& sim, const BalanceOptions& options) {
   Recording rec;

@@ -3,8 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <type_traits>
 
@@ -190,8 +190,8 @@ Index train_lava(Lava& lava, const std::vector<IdentificationData>& training,
   const ArxOrders& orders = options.orders;
   const int lag = orders.max_lag();
   const Index n_gamma = basis.size();
-  VectorXd phi(unit.size()), v(latent_dimension(options, training.front().input.cols(),
-                                                training.front().output.cols()));
+  VectorXd phi(unit.size()),
+      v(latent_dimension(options, training.front().input.cols(), training.front().output.cols()));
   VectorXd gamma(n_gamma), y(training.front().output.cols());
   Index clamped = 0;
   Index done = 0;
@@ -231,10 +231,9 @@ Collinearity regressor_collinearity(const MatrixXd& phi_gram) {
   if (!(out.condition <= kMaxPhiGramCondition))
     out.warning =
         "the ARX regressors are nearly collinear (" +
-        (std::isinf(out.condition)
-             ? std::string("their scaled Gram matrix is numerically singular")
-             : "condition number " + detail::number(out.condition) +
-                   " of their scaled Gram matrix") +
+        (std::isinf(out.condition) ? std::string("their scaled Gram matrix is numerically singular")
+                                   : "condition number " + detail::number(out.condition) +
+                                         " of their scaled Gram matrix") +
         "): the prediction is determined, through the small ridge "
         "of P(0), but the individual linear parameters are not. Lags of a smooth signal, or "
         "an angle that is the integral of a rate in the inputs, do this; lower nb to interpret "

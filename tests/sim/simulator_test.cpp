@@ -539,8 +539,8 @@ TEST(Scenarios, DemoExperimentsHoldTheirDocumentedSettings) {
 
   const MiscalibratedPhone phone = miscalibrated_phone(7);
   EXPECT_FALSE(phone.options.with_mag);
-  EXPECT_NEAR(phone.options.sensor.acc.gain(0, 0), 1.03, 1e-12);   // 3 % gain
-  EXPECT_NEAR(phone.options.sensor.acc.bias(2), 0.40, 1e-12);      // 0.4 m/s² bias
+  EXPECT_NEAR(phone.options.sensor.acc.gain(0, 0), 1.03, 1e-12);  // 3 % gain
+  EXPECT_NEAR(phone.options.sensor.acc.bias(2), 0.40, 1e-12);     // 0.4 m/s² bias
   EXPECT_NEAR(phone.use.recording.duration_s(), 60.0, 0.02);
   EXPECT_FALSE(phone.routine.recording.imu().has_mag());
 
