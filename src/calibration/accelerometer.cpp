@@ -583,6 +583,21 @@ std::string ill_conditioned_message(const AccCalibrationResult& result, double c
   return msg.str();
 }
 
+// The maximum of the likelihood into the result: D, b_a, their covariance and the solver's
+// summary.
+void store_solution(const GaussNewtonResult& gn, AccUnit unit, AccCalibrationResult& result) {
+  result.calibration.D = calibration_gain(gn.theta);
+  result.calibration.b = calibration_bias(gn.theta);
+  result.calibration.unit = unit;
+  result.cost = gn.cost;
+  result.iterations = gn.iterations;
+  result.termination = gn.termination;
+  result.history = gn.history;
+  result.covariance = pseudo_inverse(gn.fisher);
+  result.mean_normalized_innovation = gn.mean_normalized_innovation;
+  result.condition = scaled_condition(gn.fisher);
+}
+
 // Phase 4: the calibrated norms at the still poses.
 struct PoseNorms {
   std::vector<Eigen::Vector3d> means;    ///< [unit] mean raw accelerometer per pose
@@ -712,16 +727,7 @@ AccCalibrationResult calibrate_accelerometer(const Recording& rec,
   }
 
   const GaussNewtonResult gn = maximum_likelihood(data, theta0, options.solver);
-  result.calibration.D = calibration_gain(gn.theta);
-  result.calibration.b = calibration_bias(gn.theta);
-  result.calibration.unit = imu.acc_unit;
-  result.cost = gn.cost;
-  result.iterations = gn.iterations;
-  result.termination = gn.termination;
-  result.history = gn.history;
-  result.covariance = pseudo_inverse(gn.fisher);
-  result.mean_normalized_innovation = gn.mean_normalized_innovation;
-  result.condition = scaled_condition(gn.fisher);
+  store_solution(gn, imu.acc_unit, result);
 
   // --- 4. the calibrated norms at the still poses ------------------------------------------------
   const PoseNorms norms = pose_norms(imu.acc, poses, result.calibration, g, counts);
