@@ -21,13 +21,6 @@ namespace {
 
 namespace py = pybind11;
 
-AccSampleSelection parse_samples(const std::string& s) {
-  if (s == "auto") return AccSampleSelection::kAuto;
-  if (s == "all") return AccSampleSelection::kAll;
-  if (s == "still") return AccSampleSelection::kStill;
-  throw ConfigError("samples must be 'auto', 'all' or 'still', not '" + s + "'.");
-}
-
 // A JSON value as Python objects, numbers kept as they are (json.loads would turn NaN into None).
 py::object to_python(const nlohmann::json& j) {
   switch (j.type()) {
@@ -97,7 +90,7 @@ void bind_calibration(py::module_& m) {
         AccCalibrationOptions o;
         o.gravity_m_s2 = gravity_m_s2;
         if (stationary) o.initial_rest = TimeSpan{stationary->first, stationary->second};
-        o.samples = parse_samples(samples);
+        o.samples = parse_enum<AccSampleSelection>(samples);
         o.solver.derivatives = fd ? DerivativeMethod::kFiniteDifference : DerivativeMethod::kExact;
         o.initialise_from_poses = !from_identity;
         o.gyr_midpoint = gyr_midpoint;

@@ -19,11 +19,7 @@ void bind_joint(pybind11::module_& m) {
       [](const py::object& recording, const std::string& method, double threshold_rad_s,
          int starts, std::uint64_t seed) {
         joint::JointOptions o;
-        if (method == "ls") o.method = joint::JointMethod::kLeastSquares;
-        else if (method == "ss") o.method = joint::JointMethod::kSumOfSquares;
-        else if (method == "sa") o.method = joint::JointMethod::kSumOfAbsolute;
-        else if (method == "irls") o.method = joint::JointMethod::kIrls;
-        else throw ConfigError("method must be 'ls', 'ss', 'sa' or 'irls', not '" + method + "'.");
+        o.method = parse_enum<joint::JointMethod>(method);
         o.starts = starts;
         o.seed = seed;
         joint::JointDataOptions d;

@@ -16,13 +16,13 @@ namespace {
 
 namespace py = pybind11;
 
+// The table's names; Python's own wording of the error, kept from before.
 MagnetometerUse parse_magnetometer(const std::string& name) {
-  for (const MagnetometerUse use : {MagnetometerUse::kNone, MagnetometerUse::kInitialHeading,
-                                    MagnetometerUse::kHeading, MagnetometerUse::kVector}) {
-    if (name == to_string(use)) return use;
-  }
-  throw ConfigError("magnetometer must be one of none, initial-heading, heading, vector (got '" +
-                    name + "')");
+  if (const std::optional<MagnetometerUse> use = find_enum<MagnetometerUse>(name)) return *use;
+  std::string choices;
+  for (const std::string& printed : enum_printed_names<MagnetometerUse>())
+    choices += (choices.empty() ? "" : ", ") + printed;
+  throw ConfigError("magnetometer must be one of " + choices + " (got '" + name + "')");
 }
 
 // Each flag of OrientationResult::flags as a boolean array.
@@ -51,7 +51,7 @@ void bind_orientation(py::module_& m) {
          const std::optional<std::string>& magnetometer, bool smooth, bool thesis,
          std::size_t imu, const std::map<std::string, std::string>& params) {
         OrientationOptions o = thesis ? OrientationOptions::thesis() : OrientationOptions{};
-        o.frame = parse_nav_frame(frame);
+        o.frame = parse_enum<NavFrame>(frame);
         if (magnetometer) o.magnetometer = parse_magnetometer(*magnetometer);
         o.smooth = smooth;
         for (const auto& [name, value] : params) o.set(name, value);

@@ -22,22 +22,6 @@ py::dict to_dict(const Warning& w) {
   return d;
 }
 
-const char* verdict_name(GyrUnitVerdict v) {
-  switch (v) {
-    case GyrUnitVerdict::kConsistent:
-      return "consistent";
-    case GyrUnitVerdict::kRadPerSecondAsDeg:
-      return "rad_s_read_as_deg_s";
-    case GyrUnitVerdict::kDegPerSecondAsRad:
-      return "deg_s_read_as_rad_s";
-    case GyrUnitVerdict::kOtherScale:
-      return "other_scale";
-    case GyrUnitVerdict::kUndecided:
-      break;
-  }
-  return "undecided";
-}
-
 }  // namespace
 
 void bind_plausibility(py::module_& m) {
@@ -56,7 +40,7 @@ void bind_plausibility(py::module_& m) {
       [](const py::object& recording, std::size_t imu) {
         const GyrUnitCheck c = check_gyroscope_unit(from_object(recording), {}, imu);
         py::dict d;
-        d["verdict"] = verdict_name(c.verdict);
+        d["verdict"] = to_string(c.verdict);
         d["scale"] = c.scale;
         d["intervals"] = c.intervals;
         d["field_intervals"] = c.field_intervals;

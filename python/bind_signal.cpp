@@ -21,51 +21,17 @@ namespace {
 namespace py = pybind11;
 using mova::signal::DetrendType;
 
-DetrendType parse_detrend(const std::string& name) {
-  if (name == "none" || name == "false") return DetrendType::kNone;
-  if (name == "constant") return DetrendType::kConstant;
-  if (name == "linear") return DetrendType::kLinear;
-  throw ConfigError("unknown detrend type '" + name + "'. Fix: use 'none', 'constant' or 'linear'");
-}
-
-signal::SavgolMode parse_savgol_mode(const std::string& name) {
-  if (name == "interp") return signal::SavgolMode::kInterp;
-  if (name == "mirror") return signal::SavgolMode::kMirror;
-  if (name == "nearest") return signal::SavgolMode::kNearest;
-  if (name == "constant") return signal::SavgolMode::kConstant;
-  if (name == "wrap") return signal::SavgolMode::kWrap;
-  throw ConfigError("unknown Savitzky-Golay mode '" + name +
-                    "'. Fix: use 'interp', 'mirror', 'nearest', 'constant' or 'wrap'");
-}
-
-signal::WindowType parse_window(const std::string& name) {
-  if (name == "hamming_symmetric") return signal::WindowType::kHammingSymmetric;
-  if (name == "hamming" || name == "hamming_periodic") return signal::WindowType::kHammingPeriodic;
-  if (name == "hann_symmetric") return signal::WindowType::kHannSymmetric;
-  if (name == "hann" || name == "hann_periodic") return signal::WindowType::kHannPeriodic;
-  if (name == "boxcar" || name == "rectangular") return signal::WindowType::kRectangular;
-  throw ConfigError("unknown window '" + name +
-                    "'. Fix: use 'hamming_symmetric', 'hamming' (periodic), 'hann_symmetric', "
-                    "'hann' (periodic) or 'boxcar'");
-}
-
 signal::WelchOptions welch_options(const std::string& window, Eigen::Index nperseg, double overlap,
                                    Eigen::Index nfft, const std::string& detrend,
                                    const std::string& signal_detrend, const std::string& scaling) {
   signal::WelchOptions o;
-  o.window = parse_window(window);
+  o.window = parse_enum<signal::WindowType>(window);
   o.segment_samples = nperseg;
   o.overlap_fraction = overlap;
   o.nfft = nfft;
-  o.segment_detrend = parse_detrend(detrend);
-  o.signal_detrend = parse_detrend(signal_detrend);
-  if (scaling == "density") {
-    o.scaling = signal::SpectralScaling::kDensity;
-  } else if (scaling == "spectrum") {
-    o.scaling = signal::SpectralScaling::kSpectrum;
-  } else {
-    throw ConfigError("unknown scaling '" + scaling + "'. Fix: use 'density' or 'spectrum'");
-  }
+  o.segment_detrend = parse_enum<DetrendType>(detrend);
+  o.signal_detrend = parse_enum<DetrendType>(signal_detrend);
+  o.scaling = parse_enum<signal::SpectralScaling>(scaling);
   return o;
 }
 
@@ -93,7 +59,7 @@ void bind_signal(pybind11::module_& m) {
   m.def(
       "detrend",
       [](const py::array& x, const std::string& type, const std::vector<Eigen::Index>& bp) {
-        const DetrendType t = parse_detrend(type);
+        const DetrendType t = parse_enum<DetrendType>(type);
         return columnwise(as_matrix(x), is_1d(x),
                           [&](const Eigen::VectorXd& c) { return signal::detrend(c, t, bp); });
       },
@@ -158,7 +124,7 @@ void bind_signal(pybind11::module_& m) {
         o.polyorder = polyorder;
         o.deriv = deriv;
         o.delta_s = delta;
-        o.mode = parse_savgol_mode(mode);
+        o.mode = parse_enum<signal::SavgolMode>(mode);
         const signal::SavitzkyGolay filter(o);
         return columnwise(as_matrix(x), is_1d(x),
                           [&](const Eigen::VectorXd& c) { return filter.apply(c); });
@@ -221,7 +187,7 @@ void bind_signal(pybind11::module_& m) {
   m.def(
       "make_window",
       [](const std::string& window, Eigen::Index n) {
-        return signal::make_window(parse_window(window), n);
+        return signal::make_window(parse_enum<signal::WindowType>(window), n);
       },
       py::arg("window"), py::arg("n"), "The segment window of the given name and length.");
   m.def("band_power", &signal::band_power, py::arg("f"), py::arg("psd"), py::arg("f_lo"),

@@ -3,6 +3,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -77,9 +78,10 @@ sim::TremorProfile profile_from(const pybind11::object& obj, sim::TremorProfile 
   return p;
 }
 
-sim::Hand hand_from(const std::string& s) {
-  if (s == "right") return sim::Hand::kRight;
-  if (s == "left") return sim::Hand::kLeft;
+Hand hand_from(const std::string& s) {
+  // Core's table spells the hands; the simulator needs a real one, not "unknown".
+  const std::optional<Hand> hand = find_enum<Hand>(s);
+  if (hand && *hand != Hand::kUnknown) return *hand;
   throw ConfigError("simulate_phone_task: hand_order entry '" + s +
                     "' is not a hand. Fix: use \"right\" or \"left\"");
 }
@@ -107,7 +109,7 @@ void bind_sim(pybind11::module_& m) {
         o.seed = seed;
         o.rate_hz = rate_hz;
         o.duration_s = duration_s;
-        o.frame = parse_nav_frame(frame);
+        o.frame = parse_enum<NavFrame>(frame);
         o.ideal_sensor = ideal_sensor;
         return recording_dict(sim::simulate_scenario(scenario, o));
       },
@@ -139,7 +141,7 @@ void bind_sim(pybind11::module_& m) {
         task.rest_s = rest_s;
         sim::SimulationOptions so;
         so.rate_hz = rate_hz;
-        so.frame = parse_nav_frame(frame);
+        so.frame = parse_enum<NavFrame>(frame);
         so.sensor = ideal_sensor ? sim::SensorModel::ideal() : sim::SensorModel::mems();
         if (calibrated_acc) {  // as after Paper I's calibration: noise only
           so.sensor.acc.bias.setZero();
@@ -155,7 +157,7 @@ void bind_sim(pybind11::module_& m) {
         for (std::size_t i = 0; i < t.cycles.size(); ++i) {
           cycles(static_cast<Eigen::Index>(i), 0) = t.cycles[i].start_s;
           cycles(static_cast<Eigen::Index>(i), 1) = t.cycles[i].end_s;
-          hands.emplace_back(t.hands[i] == sim::Hand::kRight ? "right" : "left");
+          hands.push_back(to_string(t.hands[i]));
         }
         d["cycles"] = cycles;
         d["hands"] = hands;

@@ -126,13 +126,14 @@ void bind_sysid(pybind11::module_& m) {
                                  "or 'fourier'; M^D functions.")
       .def(py::init([](const std::string& kind, int functions, const VectorXd& centre,
                        const VectorXd& half_width) {
-             return sysid::LatentBasis(sysid::basis_from_name(kind), functions, centre, half_width);
+             return sysid::LatentBasis(parse_enum<sysid::BasisKind>(kind), functions, centre,
+                                       half_width);
            }),
            py::arg("kind"), py::arg("functions"), py::arg("centre"), py::arg("half_width"))
       .def_static(
           "fit",
           [](const std::string& kind, int functions, const py::object& samples, double scale) {
-            return sysid::LatentBasis::fit(sysid::basis_from_name(kind), functions,
+            return sysid::LatentBasis::fit(parse_enum<sysid::BasisKind>(kind), functions,
                                            columns_of(samples, "samples"), scale);
           },
           py::arg("kind"), py::arg("functions"), py::arg("samples"), py::arg("scale") = 1.3,
@@ -171,9 +172,8 @@ void bind_sysid(pybind11::module_& m) {
           py::arg("v"), py::arg("return_clamped") = false,
           "gamma(v) for one point (D entries) or for each row of an N x D array; with "
           "return_clamped also whether a variable was outside the box (clamped to its edge).")
-      .def_property_readonly(
-          "kind",
-          [](const sysid::LatentBasis& b) { return std::string(sysid::basis_name(b.kind())); })
+      .def_property_readonly("kind",
+                             [](const sysid::LatentBasis& b) { return to_string(b.kind()); })
       .def_property_readonly("functions", &sysid::LatentBasis::functions)
       .def_property_readonly("dimension", &sysid::LatentBasis::dimension)
       .def_property_readonly("size", &sysid::LatentBasis::size)
@@ -219,7 +219,7 @@ void bind_sysid(pybind11::module_& m) {
         o.orders.nb = nb;
         o.orders.nk = nk;
         o.orders.intercept = intercept;
-        o.basis = sysid::basis_from_name(basis);
+        o.basis = parse_enum<sysid::BasisKind>(basis);
         o.basis_functions = M;
         o.latent_lags = latent_lags;
         o.domain_scale = domain_scale;

@@ -47,7 +47,7 @@ py::dict severity_dict(const tremor::TremorSummary& s) {
   };
   const auto distance = [resolved](double metres) { return resolved ? mm(metres) : py::none(); };
   py::dict d;
-  d["hand"] = std::string(tremor::hand_name(s.hand));
+  d["hand"] = to_string(s.hand);
   d["cycles"] = s.cycles;
   d["state_radius_mm"] = 1e3 * b.estimate.state_radius_m;
   d["d_mean_mm"] = distance(b.estimate.d_mean_m);
@@ -147,12 +147,12 @@ void bind_tremor(py::module_& m) {
         o.spectral.band_high_hz = band.second;
         o.resample_rate_hz = rate_hz;
         o.bootstrap.resamples = bootstrap;
-        o.signal.voluntary_filter = tremor::parse_voluntary_filter(voluntary);
+        o.signal.voluntary_filter = parse_enum<tremor::VoluntaryFilter>(voluntary);
         const tremor::TremorAnalysis a = tremor::analyse_tremor(from_object(recording), o);
         py::dict d;
         d["spectral"] = spectra_dict(a.spectral);
         d["rate_hz"] = a.rate_hz;
-        d["voluntary_filter"] = tremor::voluntary_filter_name(a.voluntary_filter);
+        d["voluntary_filter"] = to_string(a.voluntary_filter);
         d["resampled_hz"] = a.resampled_hz ? py::object(py::float_(*a.resampled_hz)) : py::none();
         py::list cycle_list;
         for (const tremor::MovementCycle& c : a.cycles) {
@@ -161,15 +161,14 @@ void bind_tremor(py::module_& m) {
           cd["end_s"] = c.end_s;
           cd["held_start_s"] = c.held_start_s;
           cd["held_end_s"] = c.held_end_s;
-          cd["hand"] = std::string(tremor::hand_name(c.hand));
+          cd["hand"] = to_string(c.hand);
           cycle_list.append(cd);
         }
         d["cycles"] = cycle_list;
         d["time_domain"] = a.time_domain;
         d["all"] = a.all ? py::object(severity_dict(*a.all)) : py::none();
         py::dict hand_dict;
-        for (const auto& s : a.hands)
-          hand_dict[py::str(tremor::hand_name(s.hand))] = severity_dict(s);
+        for (const auto& s : a.hands) hand_dict[py::str(to_string(s.hand))] = severity_dict(s);
         d["hands"] = hand_dict;
         py::list signals;
         for (const tremor::CycleSignal& s : a.signals) {

@@ -12,6 +12,8 @@ packages=(
   # (libclang_rt.fuzzer, the one -fsanitize=fuzzer links; libfuzzer-14-dev's libFuzzer.a is a
   # standalone copy that clang does not use) and ASan/UBSan; clang only recommends them.
   clang libclang-rt-14-dev
+  # scripts/check_format.sh: clang-format at the version the tree is formatted with
+  clang-format-14
 )
 
 missing=()

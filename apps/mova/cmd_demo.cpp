@@ -246,8 +246,7 @@ nlohmann::json tremor_stage(std::uint64_t seed, const fs::path& output_dir) {
     const tremor::TremorAnalysis a = tremor::analyse_tremor(s.sim.recording, options);
     nlohmann::json session = {{"label", sessions[i].label}, {"file", csv.string()}};
     for (const tremor::TremorSummary& h : a.hands) {
-      const std::vector<Eigen::VectorXd> truth = s.task.held_amplitudes(
-          h.hand == tremor::Hand::kRight ? sim::Hand::kRight : sim::Hand::kLeft);
+      const std::vector<Eigen::VectorXd> truth = s.task.held_amplitudes(h.hand);
       // The truth at the estimate's ring width, so that both are on the same grid.
       const tremor::MarkovResult& e = h.markov.estimate;
       const tremor::MarkovResult t = tremor::markov_chain_at_radius(truth, e.state_radius_m);

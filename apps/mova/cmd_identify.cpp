@@ -302,7 +302,7 @@ struct IdentifyCommand {
     o.orders.na = na;
     o.orders.nb = nb;
     o.orders.nk = nk;
-    o.basis = sysid::basis_from_name(basis);
+    o.basis = parse_enum<sysid::BasisKind>(basis);
     o.basis_functions = functions;
     o.latent_lags = latent_lags;
     o.domain_scale = domain_scale;

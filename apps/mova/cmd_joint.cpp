@@ -17,13 +17,6 @@ constexpr const char* kSignConvention =
     "r_i points from the joint centre to sensor i's origin, in sensor i's frame "
     "(a_i = a0_i + w x (w x r_i) + wdot x r_i); the joint centre in sensor i's frame is -r_i";
 
-joint::JointMethod parse_method(const std::string& m) {
-  if (m == "ls") return joint::JointMethod::kLeastSquares;
-  if (m == "ss") return joint::JointMethod::kSumOfSquares;
-  if (m == "sa") return joint::JointMethod::kSumOfAbsolute;
-  return joint::JointMethod::kIrls;
-}
-
 std::string mm(const Eigen::Vector3d& v) {
   return "[" + fixed(1e3 * v(0), 1) + ", " + fixed(1e3 * v(1), 1) + ", " + fixed(1e3 * v(2), 1) +
          "] mm";
@@ -40,7 +33,7 @@ struct JointCommand {
 
   void run() const {
     joint::JointOptions o;
-    o.method = parse_method(method);
+    o.method = parse_enum<joint::JointMethod>(method);
     o.starts = starts;
     o.seed = seed;
     o.validate();
@@ -147,7 +140,7 @@ void add_joint_command(CLI::App& app) {
   sub->add_option("--method", command->method,
                   "ls (needs magnetometers), ss (Gauss-Newton), sa (sub-gradient, the thesis), "
                   "irls (SA by reweighted Gauss-Newton; default)")
-      ->check(CLI::IsMember({"ls", "ss", "sa", "irls"}));
+      ->check(CLI::IsMember(enum_printed_names<joint::JointMethod>()));
   sub->add_option("--threshold", command->threshold,
                   "[rad/s] keep samples where a gyroscope turns faster (default 1.2)")
       ->check(non_negative_number());

@@ -31,7 +31,7 @@ struct OrientCommand {
 
   [[nodiscard]] OrientationOptions options() const {
     OrientationOptions o = thesis ? OrientationOptions::thesis() : OrientationOptions{};
-    o.frame = parse_nav_frame(frame);
+    o.frame = parse_enum<NavFrame>(frame);
     if (no_mag && mag_init_only) {
       throw ConfigError("--no-mag and --mag-init-only exclude each other. Fix: give one of them");
     }
@@ -153,7 +153,7 @@ void add_orient_command(CLI::App& app) {
   sub->add_flag("--mag-init-only", command->mag_init_only,
                 "magnetometer for the initial heading only (Paper II), then 6D");
   sub->add_option("--frame", command->frame, "navigation frame: enu (default), nwu or ned")
-      ->check(CLI::IsMember({"enu", "nwu", "ned"}));
+      ->check(CLI::IsMember(enum_printed_names<NavFrame>()));
   sub->add_flag("--smooth", command->smooth,
                 "offline: RTS smoother after the filter (uses the samples after each one)");
   sub->add_flag("--first-pose", command->first_pose,

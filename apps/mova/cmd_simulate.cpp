@@ -188,7 +188,7 @@ struct SimulateCommand {
     options.seed = seed;
     options.rate_hz = rate_hz;
     options.duration_s = duration_s;
-    options.frame = parse_nav_frame(frame);
+    options.frame = parse_enum<NavFrame>(frame);
     options.ideal_sensor = ideal;
     sim::SimulatedRecording sim = sim::simulate_scenario(scenario, options);
     Recording& rec = sim.recording;

@@ -56,7 +56,7 @@ struct AnalysisFlags {
                     "voluntary-movement filter: butterworth (default: zero-phase 2 Hz low-pass, "
                     "follows quick lifts to the ear) or savgol (the thesis' 1 s cubic "
                     "Savitzky-Golay)")
-        ->check(CLI::IsMember({"savgol", "butterworth"}));
+        ->check(CLI::IsMember(enum_printed_names<tremor::VoluntaryFilter>()));
     sub->add_option("--bootstrap", bootstrap,
                     "bootstrap resamples over cycles for the 95 % intervals (>= 10)")
         ->check(CLI::Range(10, 1000000));
@@ -85,7 +85,7 @@ struct AnalysisFlags {
     if (!hand.empty()) o.hands = tremor::parse_hands(hand);
     o.set_state_radius(1e-3 * state_radius_mm);
     o.bootstrap.resamples = bootstrap;
-    o.signal.voluntary_filter = tremor::parse_voluntary_filter(voluntary);
+    o.signal.voluntary_filter = parse_enum<tremor::VoluntaryFilter>(voluntary);
     o.validate();
     return o;
   }

@@ -24,46 +24,6 @@ Samples3 AccCalibration::apply(const Samples3& raw) const {
   return (raw.rowwise() - b.transpose()) * D_inv_t;
 }
 
-std::string to_string(AccSampleSelection s) {
-  switch (s) {
-    case AccSampleSelection::kAuto:
-      return "auto";
-    case AccSampleSelection::kAll:
-      return "all";
-    case AccSampleSelection::kStill:
-      return "still";
-  }
-  return "unknown";
-}
-
-std::string to_string(CalibrationStatus s) {
-  switch (s) {
-    case CalibrationStatus::kOk:
-      return "ok";
-    case CalibrationStatus::kNotConverged:
-      return "not-converged";
-    case CalibrationStatus::kIllConditioned:
-      return "ill-conditioned";
-    case CalibrationStatus::kInconsistent:
-      return "inconsistent";
-  }
-  return "unknown";
-}
-
-std::string to_string(CalibrationStart s) {
-  switch (s) {
-    case CalibrationStart::kIdentity:
-      return "identity";
-    case CalibrationStart::kSphere:
-      return "sphere";
-    case CalibrationStart::kAxisAlignedEllipsoid:
-      return "axis-aligned-ellipsoid";
-    case CalibrationStart::kEllipsoid:
-      return "ellipsoid";
-  }
-  return "unknown";
-}
-
 void AccCalibrationOptions::validate() const {
   if (!(gravity_m_s2 > 0.0) || !std::isfinite(gravity_m_s2))
     throw ConfigError(

@@ -295,18 +295,6 @@ void GaussNewtonOptions::validate() const {
     throw ConfigError("armijo_c1 must be in (0, 1). Fix: e.g. 1e-4.");
 }
 
-std::string to_string(Termination t) {
-  switch (t) {
-    case Termination::kNewtonDecrement:
-      return "newton-decrement";
-    case Termination::kLineSearchFailed:
-      return "line-search-failed";
-    case Termination::kMaxIterations:
-      return "max-iterations";
-  }
-  return "unknown";
-}
-
 GaussNewtonResult maximum_likelihood(const CalibrationData& data,
                                      const CalibrationParameters& theta0,
                                      const GaussNewtonOptions& options) {

@@ -6,10 +6,6 @@
 
 namespace mova {
 
-std::string_view unit_suffix(AccUnit unit) { return unit == AccUnit::kCounts ? "counts" : "m_s2"; }
-std::string_view unit_suffix(GyrUnit unit) { return unit == GyrUnit::kCounts ? "counts" : "rad_s"; }
-std::string_view unit_suffix(MagUnit unit) { return unit == MagUnit::kArbitrary ? "au" : "uT"; }
-
 const ImuSamples& Recording::imu(std::size_t i) const {
   if (i >= imus.size()) {
     throw Error("the recording '" + provenance.source + "' has " + std::to_string(imus.size()) +

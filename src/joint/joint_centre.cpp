@@ -57,20 +57,6 @@ void JointData::validate() const {
   }
 }
 
-std::string to_string(JointMethod m) {
-  switch (m) {
-    case JointMethod::kLeastSquares:
-      return "ls";
-    case JointMethod::kSumOfSquares:
-      return "ss";
-    case JointMethod::kSumOfAbsolute:
-      return "sa";
-    case JointMethod::kIrls:
-      return "irls";
-  }
-  return "unknown";
-}
-
 void JointOptions::validate() const {
   if (starts < 1) throw ConfigError("starts must be at least 1. Fix: e.g. 5.");
   if (!(start_std_m > 0.0)) throw ConfigError("start_std_m must be positive [m]. Fix: e.g. 1.");

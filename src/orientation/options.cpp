@@ -102,16 +102,6 @@ void OrientationOptions::set(std::string_view name, std::string_view value) {
                     "'. Fix: use one of " + settable_names());
 }
 
-std::string to_string(MagnetometerUse use) {
-  switch (use) {
-    case MagnetometerUse::kNone: return "none";
-    case MagnetometerUse::kInitialHeading: return "initial-heading";
-    case MagnetometerUse::kHeading: return "heading";
-    case MagnetometerUse::kVector: return "vector";
-  }
-  return "?";
-}
-
 OrientationOptions OrientationOptions::thesis() {
   OrientationOptions o;
   o.magnetometer = MagnetometerUse::kVector;

@@ -21,6 +21,7 @@
 
 #include "checks.hpp"
 #include "mova/core/error.hpp"
+#include "mova/core/gravity.hpp"
 
 namespace mova::sim {
 namespace {
@@ -36,7 +37,9 @@ using Eigen::Vector2d;
 constexpr double kPole = 0.9715;
 constexpr double kGainNow = 0.5064;
 constexpr double kGainPrevious = 0.4632;
-constexpr double kGravity = 9.81;  // [m/s²] the accelerometer reads +g along up at rest
+// [m/s²] the accelerometer reads +g along up at rest; Paper III's models use 9.81
+// (core/gravity.hpp)
+constexpr double kGravity = kPendulumGravity;
 constexpr double kDividesTolerance = 1e-9;
 // The IMU noise is a stream of its own (the phases of d use std::mt19937_64(seed) directly),
 // so changing the noise variances never changes d.

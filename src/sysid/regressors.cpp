@@ -63,24 +63,6 @@ void latent_variables(const ArxOrders& orders, int lags, const Eigen::Ref<const 
     v.segment(k, nx) = x.row(t - orders.nk - lag).transpose();
 }
 
-std::string_view basis_name(BasisKind kind) {
-  switch (kind) {
-    case BasisKind::kNone:
-      return "none";
-    case BasisKind::kLaplace:
-      return "laplace";
-    case BasisKind::kFourier:
-      return "fourier";
-  }
-  return "none";
-}
-
-BasisKind basis_from_name(std::string_view name) {
-  for (BasisKind kind : {BasisKind::kNone, BasisKind::kLaplace, BasisKind::kFourier})
-    if (name == basis_name(kind)) return kind;
-  throw ConfigError("unknown basis '" + std::string(name) + "'. Fix: use laplace, fourier or none");
-}
-
 namespace {
 // T is nγ² doubles: 10⁴ functions take 800 MB.
 constexpr Index kMaxBasisSize = 10000;

@@ -114,18 +114,6 @@ std::string example_per_cycle(std::size_t n) {
 
 }  // namespace
 
-std::string_view hand_name(Hand hand) {
-  switch (hand) {
-    case Hand::kRight:
-      return "right";
-    case Hand::kLeft:
-      return "left";
-    case Hand::kUnknown:
-      break;
-  }
-  return "unknown";
-}
-
 std::vector<Hand> parse_hands(std::string_view text) {
   std::vector<Hand> out;
   std::size_t pos = 0;
@@ -135,10 +123,10 @@ std::vector<Hand> parse_hands(std::string_view text) {
     word.erase(0, word.find_first_not_of(" \t"));
     word.erase(word.find_last_not_of(" \t") + 1);
     for (char& ch : word) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    if (word == "right" || word == "r") {
-      out.push_back(Hand::kRight);
-    } else if (word == "left" || word == "l") {
-      out.push_back(Hand::kLeft);
+    // Core's table spells the hands (right/r, left/l); "unknown" is not a hand to assign.
+    const std::optional<Hand> hand = find_enum<Hand>(word);
+    if (hand && *hand != Hand::kUnknown) {
+      out.push_back(*hand);
     } else {
       throw ConfigError("unknown hand '" + word + "' in '" + std::string(text) +
                         "' (TremorOptions::hands). Fix: give right or left, or a comma-separated "

@@ -63,17 +63,6 @@ double regular_period(const Eigen::VectorXd& t_s, double max_rel) {
 
 }  // namespace
 
-const char* voluntary_filter_name(VoluntaryFilter filter) {
-  return filter == VoluntaryFilter::kButterworth ? "butterworth" : "savgol";
-}
-
-VoluntaryFilter parse_voluntary_filter(const std::string& name) {
-  if (name == "savgol") return VoluntaryFilter::kSavitzkyGolay;
-  if (name == "butterworth") return VoluntaryFilter::kButterworth;
-  throw ConfigError("unknown voluntary-movement filter '" + name +
-                    "'. Fix: use savgol (the thesis' Savitzky-Golay) or butterworth");
-}
-
 void TremorSignalOptions::validate() const {
   require_option(std::isfinite(voluntary_cutoff_hz) && voluntary_cutoff_hz > 0.0 &&
                      voluntary_cutoff_hz < lowest_tremor_frequency_hz,

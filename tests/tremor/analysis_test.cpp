@@ -36,8 +36,7 @@ sim::PhoneTaskRecording simulate(std::uint64_t seed, bool with_mag = true) {
 // The truth to compare with: the thesis' chain on the true tremor projected onto the plane
 // perpendicular to the true voluntary velocity, over the held samples of one hand's cycles.
 tremor::MarkovResult true_chain(const sim::PhoneTaskTruth& truth, Hand hand) {
-  return tremor::estimate_markov_chain(
-      truth.held_amplitudes(hand == Hand::kRight ? sim::Hand::kRight : sim::Hand::kLeft));
+  return tremor::estimate_markov_chain(truth.held_amplitudes(hand));
 }
 
 bool has_warning(const std::vector<std::string>& warnings, const std::string& text) {

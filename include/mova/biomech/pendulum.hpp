@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "mova/control/lti.hpp"
+#include "mova/core/gravity.hpp"
 
 namespace mova::biomech {
 
@@ -25,7 +26,7 @@ struct Segment {
 /// @brief Parameters of the inverted single pendulum (2.3)–(2.7).
 struct SinglePendulumParameters {
   Segment body;                ///< everything above the ankle, lumped
-  double gravity_m_s2 = 9.81;  ///< g > 0
+  double gravity_m_s2 = kPendulumGravity;  ///< [m/s²] g > 0 (9.81: core/gravity.hpp)
 
   /// @brief Throws ConfigError naming the violated constraint.
   void validate() const;
@@ -36,7 +37,7 @@ struct SinglePendulumParameters {
 struct DoublePendulumParameters {
   Segment legs;                ///< link 1: both legs, ankle to hip (feet fixed to the floor)
   Segment trunk;               ///< link 2: head, arms and trunk (HAT) above the hip
-  double gravity_m_s2 = 9.81;  ///< g > 0
+  double gravity_m_s2 = kPendulumGravity;  ///< [m/s²] g > 0 (9.81: core/gravity.hpp)
 
   /// @brief Throws ConfigError naming the violated constraint.
   void validate() const;

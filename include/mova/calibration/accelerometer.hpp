@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "mova/calibration/likelihood.hpp"
+#include "mova/core/enum_names.hpp"
 #include "mova/core/frames.hpp"
 #include "mova/core/recording.hpp"
 #include "mova/core/stationary.hpp"
@@ -53,8 +54,19 @@ enum class AccSampleSelection {
   kAll,    ///< every sample (the thesis)
   kStill,  ///< the still poses only
 };
-/// @brief "auto", "all" or "still".
-[[nodiscard]] std::string to_string(AccSampleSelection s);
+
+/// @brief Names of AccSampleSelection: "auto", "all", "still" (core/enum_names.hpp).
+inline constexpr EnumNames<AccSampleSelection, 3> kAccSampleSelectionNames{
+    "sample selection",
+    {{{AccSampleSelection::kAuto, "auto"},
+      {AccSampleSelection::kAll, "all"},
+      {AccSampleSelection::kStill, "still"}}}};
+[[nodiscard]] constexpr const auto& enum_names(AccSampleSelection) {
+  return kAccSampleSelectionNames;
+}
+[[nodiscard]] inline std::string to_string(AccSampleSelection value) {
+  return std::string(enum_name(value));
+}
 
 /// @brief An interval of time [s].
 struct TimeSpan {
@@ -102,8 +114,19 @@ enum class CalibrationStart {
   kAxisAlignedEllipsoid,///< three gains, no cross terms
   kEllipsoid,           ///< general ellipsoid
 };
-/// @brief "identity", "sphere", "axis-aligned-ellipsoid" or "ellipsoid".
-[[nodiscard]] std::string to_string(CalibrationStart s);
+
+/// @brief Names of CalibrationStart: "identity", "sphere", "axis-aligned-ellipsoid", "ellipsoid"
+/// (core/enum_names.hpp).
+inline constexpr EnumNames<CalibrationStart, 4> kCalibrationStartNames{
+    "calibration start",
+    {{{CalibrationStart::kIdentity, "identity"},
+      {CalibrationStart::kSphere, "sphere"},
+      {CalibrationStart::kAxisAlignedEllipsoid, "axis-aligned-ellipsoid"},
+      {CalibrationStart::kEllipsoid, "ellipsoid"}}}};
+[[nodiscard]] constexpr const auto& enum_names(CalibrationStart) { return kCalibrationStartNames; }
+[[nodiscard]] inline std::string to_string(CalibrationStart value) {
+  return std::string(enum_name(value));
+}
 
 /// @brief The outcome of calibrate_accelerometer().
 enum class CalibrationStatus {
@@ -115,8 +138,21 @@ enum class CalibrationStatus {
   /// its "still" poses), or the calibrated norms are clearly worse than the raw ones
   kInconsistent,
 };
-/// @brief "ok", "not-converged", "ill-conditioned" or "inconsistent".
-[[nodiscard]] std::string to_string(CalibrationStatus s);
+
+/// @brief Names of CalibrationStatus: "ok", "not-converged", "ill-conditioned", "inconsistent"
+/// (core/enum_names.hpp).
+inline constexpr EnumNames<CalibrationStatus, 4> kCalibrationStatusNames{
+    "calibration status",
+    {{{CalibrationStatus::kOk, "ok"},
+      {CalibrationStatus::kNotConverged, "not-converged"},
+      {CalibrationStatus::kIllConditioned, "ill-conditioned"},
+      {CalibrationStatus::kInconsistent, "inconsistent"}}}};
+[[nodiscard]] constexpr const auto& enum_names(CalibrationStatus) {
+  return kCalibrationStatusNames;
+}
+[[nodiscard]] inline std::string to_string(CalibrationStatus value) {
+  return std::string(enum_name(value));
+}
 
 /// @brief One still pose: its samples and mean raw accelerometer.
 struct StillPose {

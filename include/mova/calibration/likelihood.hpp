@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "mova/core/enum_names.hpp"
+#include "mova/core/gravity.hpp"
 #include "mova/core/recording.hpp"
 
 namespace mova {
@@ -60,7 +62,7 @@ struct CalibrationData {
   Eigen::Vector3d gyr_variance = Eigen::Vector3d::Ones();  ///< diag Σ_ω [rad²/s²], per sample
   Eigen::Vector3d rest_mean_acc = Eigen::Vector3d::Zero();  ///< ȳ₀, mean raw acc at rest
   Eigen::Index rest_count = 1;                              ///< N₀, samples in that mean
-  double gravity_m_s2 = 9.80665;                            ///< |g|
+  double gravity_m_s2 = kStandardGravity;                   ///< |g|
 
   [[nodiscard]] bool use_acc(Eigen::Index k) const {
     return acc_used[static_cast<std::size_t>(k)] != 0;
@@ -100,6 +102,16 @@ enum class DerivativeMethod {
   kExact,             ///< Ceres Jets through the filter
   kFiniteDifference,  ///< central differences, 24 extra filter runs (the thesis' approach)
 };
+
+/// @brief Names of DerivativeMethod: "exact", "finite-difference" (core/enum_names.hpp).
+inline constexpr EnumNames<DerivativeMethod, 2> kDerivativeMethodNames{
+    "derivative method",
+    {{{DerivativeMethod::kExact, "exact"},
+      {DerivativeMethod::kFiniteDifference, "finite-difference"}}}};
+[[nodiscard]] constexpr const auto& enum_names(DerivativeMethod) { return kDerivativeMethodNames; }
+[[nodiscard]] inline std::string to_string(DerivativeMethod value) {
+  return std::string(enum_name(value));
+}
 
 /// @brief V(θ), its gradient and the Gauss–Newton (Fisher) matrix.
 struct LikelihoodEvaluation {
@@ -142,8 +154,18 @@ enum class Termination {
   kLineSearchFailed,  ///< ε₂: no step below the tolerance decreases V
   kMaxIterations,     ///< iteration cap reached
 };
-/// @brief "newton-decrement", "line-search-failed" or "max-iterations".
-[[nodiscard]] std::string to_string(Termination t);
+
+/// @brief Names of Termination: "newton-decrement", "line-search-failed", "max-iterations"
+/// (core/enum_names.hpp).
+inline constexpr EnumNames<Termination, 3> kTerminationNames{
+    "termination",
+    {{{Termination::kNewtonDecrement, "newton-decrement"},
+      {Termination::kLineSearchFailed, "line-search-failed"},
+      {Termination::kMaxIterations, "max-iterations"}}}};
+[[nodiscard]] constexpr const auto& enum_names(Termination) { return kTerminationNames; }
+[[nodiscard]] inline std::string to_string(Termination value) {
+  return std::string(enum_name(value));
+}
 
 /// @brief One Gauss–Newton iteration.
 struct GaussNewtonIteration {

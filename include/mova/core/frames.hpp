@@ -5,12 +5,13 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <string>
 #include <string_view>
 
-namespace mova {
+#include "mova/core/enum_names.hpp"
+#include "mova/core/gravity.hpp"
 
-/// @brief Standard gravity [m/s²] (CGPM 1901), the default |g| everywhere in mova.
-inline constexpr double kStandardGravity = 9.80665;
+namespace mova {
 
 /// @brief The navigation (earth-fixed) frame in which q_ns expresses orientation.
 enum class NavFrame {
@@ -19,23 +20,18 @@ enum class NavFrame {
   kNed,  ///< x north, y east, z down
 };
 
-/// @brief Lower-case name of the frame: "enu", "nwu" or "ned".
-[[nodiscard]] constexpr std::string_view to_string(NavFrame frame) {
-  switch (frame) {
-    case NavFrame::kEnu:
-      return "enu";
-    case NavFrame::kNwu:
-      return "nwu";
-    case NavFrame::kNed:
-      return "ned";
-  }
-  return "?";
-}
+/// @brief Lower-case names: "enu", "nwu", "ned".
+inline constexpr EnumNames<NavFrame, 3> kNavFrameNames{
+    "navigation frame",
+    {{{NavFrame::kEnu, "enu"}, {NavFrame::kNwu, "nwu"}, {NavFrame::kNed, "ned"}}}};
+[[nodiscard]] constexpr const auto& enum_names(NavFrame) { return kNavFrameNames; }
+[[nodiscard]] inline std::string to_string(NavFrame frame) { return std::string(enum_name(frame)); }
 
-/// @brief The frame named "enu", "nwu" or "ned" (as to_string() writes it).
-/// @param name frame name, lower case
+/// @brief The frame named "enu", "nwu" or "ned" (as to_string() writes it): parse_enum<NavFrame>.
 /// @throws mova::ConfigError for any other name, listing the valid ones
-[[nodiscard]] NavFrame parse_nav_frame(std::string_view name);
+[[nodiscard]] inline NavFrame parse_nav_frame(std::string_view name) {
+  return parse_enum<NavFrame>(name);
+}
 
 /// @brief Unit vector pointing up (away from the earth's centre), in the navigation frame.
 /// @param frame navigation frame

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "mova/core/enum_names.hpp"
+#include "mova/core/gravity.hpp"
 #include "mova/core/recording.hpp"
 #include "mova/core/stationary.hpp"
 
@@ -43,7 +45,7 @@ struct PlausibilityOptions {
   StationaryOptions stationary;
   /// [m/s²] |g| the accelerometer is compared with at rest, > 0. Local gravity lies within
   /// 9.78–9.83 m/s², well inside the tolerance below.
-  double gravity_m_s2 = 9.80665;
+  double gravity_m_s2 = kStandardGravity;
   /// [1] the mean accelerometer norm at rest may differ from |g| by this fraction, in (0, 1).
   /// An uncalibrated MEMS accelerometer is within 1–3 % (bias ~10 mg, scale ≤ 1 %).
   double acc_norm_tolerance = 0.05;
@@ -105,6 +107,20 @@ enum class GyrUnitVerdict {
   kDegPerSecondAsRad,  ///< stored values ≈ 180/π too large: the file held deg/s, read as rad/s
   kOtherScale,         ///< stored values off by another factor (a wrong gain, counts)
 };
+
+/// @brief Names of GyrUnitVerdict: "undecided", "consistent", "rad_s_read_as_deg_s",
+/// "deg_s_read_as_rad_s", "other_scale" (core/enum_names.hpp).
+inline constexpr EnumNames<GyrUnitVerdict, 5> kGyrUnitVerdictNames{
+    "gyroscope-unit verdict",
+    {{{GyrUnitVerdict::kUndecided, "undecided"},
+      {GyrUnitVerdict::kConsistent, "consistent"},
+      {GyrUnitVerdict::kRadPerSecondAsDeg, "rad_s_read_as_deg_s"},
+      {GyrUnitVerdict::kDegPerSecondAsRad, "deg_s_read_as_rad_s"},
+      {GyrUnitVerdict::kOtherScale, "other_scale"}}}};
+[[nodiscard]] constexpr const auto& enum_names(GyrUnitVerdict) { return kGyrUnitVerdictNames; }
+[[nodiscard]] inline std::string to_string(GyrUnitVerdict value) {
+  return std::string(enum_name(value));
+}
 
 /// @brief Result of check_gyroscope_unit().
 struct GyrUnitCheck {

@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "mova/core/enum_names.hpp"
+
 namespace mova {
 
 /// @brief N×3 matrix, one sample (x, y, z) per row.
@@ -25,20 +27,39 @@ enum class AccUnit {
   kMetersPerSecond2,  ///< specific force in m/s² (g-units are converted on reading)
   kCounts,            ///< raw ADC counts: needs a calibration (Paper I) before use
 };
+
+/// @brief Names of AccUnit: "m_s2", "counts" (core/enum_names.hpp).
+inline constexpr EnumNames<AccUnit, 2> kAccUnitNames{
+    "accelerometer unit", {{{AccUnit::kMetersPerSecond2, "m_s2"}, {AccUnit::kCounts, "counts"}}}};
+[[nodiscard]] constexpr const auto& enum_names(AccUnit) { return kAccUnitNames; }
+[[nodiscard]] inline std::string to_string(AccUnit value) { return std::string(enum_name(value)); }
 /// @brief Unit of stored gyroscope values.
 enum class GyrUnit {
   kRadPerSecond,  ///< rad/s (deg/s are converted on reading)
   kCounts,        ///< raw ADC counts
 };
+
+/// @brief Names of GyrUnit: "rad_s", "counts" (core/enum_names.hpp).
+inline constexpr EnumNames<GyrUnit, 2> kGyrUnitNames{
+    "gyroscope unit", {{{GyrUnit::kRadPerSecond, "rad_s"}, {GyrUnit::kCounts, "counts"}}}};
+[[nodiscard]] constexpr const auto& enum_names(GyrUnit) { return kGyrUnitNames; }
+[[nodiscard]] inline std::string to_string(GyrUnit value) { return std::string(enum_name(value)); }
 /// @brief Unit of stored magnetometer values.
 enum class MagUnit {
   kMicroTesla,  ///< µT (nT and gauss are converted on reading)
   kArbitrary,   ///< arbitrary units: only direction and relative norm are meaningful
 };
 
-[[nodiscard]] std::string_view unit_suffix(AccUnit unit);  ///< "m_s2" or "counts"
-[[nodiscard]] std::string_view unit_suffix(GyrUnit unit);  ///< "rad_s" or "counts"
-[[nodiscard]] std::string_view unit_suffix(MagUnit unit);  ///< "uT" or "au"
+/// @brief Names of MagUnit: "uT", "au" (core/enum_names.hpp).
+inline constexpr EnumNames<MagUnit, 2> kMagUnitNames{
+    "magnetometer unit", {{{MagUnit::kMicroTesla, "uT"}, {MagUnit::kArbitrary, "au"}}}};
+[[nodiscard]] constexpr const auto& enum_names(MagUnit) { return kMagUnitNames; }
+[[nodiscard]] inline std::string to_string(MagUnit value) { return std::string(enum_name(value)); }
+
+/// @brief The unit's name as file columns and JSON spell it: enum_name(unit).
+[[nodiscard]] inline std::string_view unit_suffix(AccUnit unit) { return enum_name(unit); }
+[[nodiscard]] inline std::string_view unit_suffix(GyrUnit unit) { return enum_name(unit); }
+[[nodiscard]] inline std::string_view unit_suffix(MagUnit unit) { return enum_name(unit); }
 
 /// @brief The samples of one IMU. A matrix with zero rows means the sensor is absent.
 struct ImuSamples {

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "mova/core/gravity.hpp"
 #include "mova/core/recording.hpp"
 
 namespace mova::io {
@@ -98,7 +99,7 @@ struct ClippingLevels {
 
 /// @brief The smallest ranges of MEMS parts (about ±2 g, ±125 °/s): the floors of
 ///        clipping_levels for the accelerometer [m/s²] and the gyroscope [rad/s].
-inline constexpr double kMinAccRange_m_s2 = 1.9 * 9.80665;
+inline constexpr double kMinAccRange_m_s2 = 1.9 * kStandardGravity;
 inline constexpr double kMinGyrRange_rad_s = 2.0;
 
 /// @brief Time-stamp statistics and warnings about a recording.

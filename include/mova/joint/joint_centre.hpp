@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "mova/core/enum_names.hpp"
 #include "mova/core/recording.hpp"
 
 namespace mova::joint {
@@ -59,8 +60,17 @@ enum class JointMethod {
   kSumOfAbsolute,   ///< SA, the thesis' sub-gradient descent on (6.20)
   kIrls,            ///< SA by iteratively reweighted Gauss–Newton
 };
-/// @brief "ls", "ss", "sa" or "irls".
-[[nodiscard]] std::string to_string(JointMethod m);
+
+/// @brief Names of JointMethod: "ls", "ss", "sa", "irls" (core/enum_names.hpp).
+inline constexpr EnumNames<JointMethod, 4> kJointMethodNames{"joint-centre method",
+                                                             {{{JointMethod::kLeastSquares, "ls"},
+                                                               {JointMethod::kSumOfSquares, "ss"},
+                                                               {JointMethod::kSumOfAbsolute, "sa"},
+                                                               {JointMethod::kIrls, "irls"}}}};
+[[nodiscard]] constexpr const auto& enum_names(JointMethod) { return kJointMethodNames; }
+[[nodiscard]] inline std::string to_string(JointMethod value) {
+  return std::string(enum_name(value));
+}
 
 /// @brief Settings of estimate_joint_centre().
 struct JointOptions {

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "mova/core/enum_names.hpp"
 #include "mova/core/frames.hpp"
 #include "mova/core/stationary.hpp"
 
@@ -22,6 +23,19 @@ enum class MagnetometerUse {
   kVector,          ///< the thesis' full 3D update y = R(q)ᵀ m_n
 };
 
+/// @brief Names of MagnetometerUse: "none", "initial-heading", "heading", "vector"
+/// (core/enum_names.hpp).
+inline constexpr EnumNames<MagnetometerUse, 4> kMagnetometerUseNames{
+    "magnetometer use",
+    {{{MagnetometerUse::kNone, "none"},
+      {MagnetometerUse::kInitialHeading, "initial-heading"},
+      {MagnetometerUse::kHeading, "heading"},
+      {MagnetometerUse::kVector, "vector"}}}};
+[[nodiscard]] constexpr const auto& enum_names(MagnetometerUse) { return kMagnetometerUseNames; }
+[[nodiscard]] inline std::string to_string(MagnetometerUse value) {
+  return std::string(enum_name(value));
+}
+
 /// @brief How the initial orientation is found (batch estimator).
 enum class InitialPose {
   kStationary,  ///< TRIAD on the mean acc (and mag) of the initial rest: vertical, north
@@ -31,8 +45,14 @@ enum class InitialPose {
   kIdentity,
 };
 
-/// @brief Name of a MagnetometerUse ("none", "initial-heading", "heading", "vector").
-[[nodiscard]] std::string to_string(MagnetometerUse use);
+/// @brief Names of InitialPose: "stationary", "identity" (core/enum_names.hpp).
+inline constexpr EnumNames<InitialPose, 2> kInitialPoseNames{
+    "initial pose",
+    {{{InitialPose::kStationary, "stationary"}, {InitialPose::kIdentity, "identity"}}}};
+[[nodiscard]] constexpr const auto& enum_names(InitialPose) { return kInitialPoseNames; }
+[[nodiscard]] inline std::string to_string(InitialPose value) {
+  return std::string(enum_name(value));
+}
 
 /// @brief Options of OrientationEkf and estimate_orientation().
 ///

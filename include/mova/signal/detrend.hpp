@@ -3,7 +3,10 @@
 /// @brief Removal of a constant or a (piecewise) linear trend, as scipy.signal.detrend.
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
+
+#include "mova/core/enum_names.hpp"
 
 namespace mova::signal {
 
@@ -13,6 +16,18 @@ enum class DetrendType {
   kConstant,  ///< subtract the mean
   kLinear,    ///< subtract the least-squares straight line (per piece between breakpoints)
 };
+
+/// @brief Names of DetrendType: "none", "constant", "linear"; also accepted: "false"
+/// (core/enum_names.hpp).
+inline constexpr EnumNames<DetrendType, 4> kDetrendTypeNames{"detrend type",
+                                                             {{{DetrendType::kNone, "none"},
+                                                               {DetrendType::kConstant, "constant"},
+                                                               {DetrendType::kLinear, "linear"},
+                                                               {DetrendType::kNone, "false"}}}};
+[[nodiscard]] constexpr const auto& enum_names(DetrendType) { return kDetrendTypeNames; }
+[[nodiscard]] inline std::string to_string(DetrendType value) {
+  return std::string(enum_name(value));
+}
 
 /// @brief Remove a trend from a signal; equals `scipy.signal.detrend(x, type=..., bp=...)`.
 ///

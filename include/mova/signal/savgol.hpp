@@ -4,6 +4,9 @@
 /// scipy.signal.savgol_filter; the tremor pipeline's voluntary-movement estimate (thesis 8.4.4).
 
 #include <Eigen/Core>
+#include <string>
+
+#include "mova/core/enum_names.hpp"
 
 namespace mova::signal {
 
@@ -15,6 +18,19 @@ enum class SavgolMode {
   kConstant,  ///< extend with zeros
   kWrap,      ///< extend periodically
 };
+
+/// @brief Names of SavgolMode: "interp", "mirror", "nearest", "constant", "wrap"
+/// (core/enum_names.hpp).
+inline constexpr EnumNames<SavgolMode, 5> kSavgolModeNames{"Savitzky-Golay mode",
+                                                           {{{SavgolMode::kInterp, "interp"},
+                                                             {SavgolMode::kMirror, "mirror"},
+                                                             {SavgolMode::kNearest, "nearest"},
+                                                             {SavgolMode::kConstant, "constant"},
+                                                             {SavgolMode::kWrap, "wrap"}}}};
+[[nodiscard]] constexpr const auto& enum_names(SavgolMode) { return kSavgolModeNames; }
+[[nodiscard]] inline std::string to_string(SavgolMode value) {
+  return std::string(enum_name(value));
+}
 
 /// @brief Options of the Savitzky–Golay filter.
 struct SavgolOptions {

@@ -4,7 +4,9 @@
 /// power (thesis (8.1)) and dominant frequency (thesis (8.2)); docs/tremor.md gives the defaults.
 
 #include <Eigen/Core>
+#include <string>
 
+#include "mova/core/enum_names.hpp"
 #include "mova/signal/detrend.hpp"
 
 namespace mova::signal {
@@ -18,11 +20,37 @@ enum class WindowType {
   kRectangular,       ///< all ones (boxcar)
 };
 
+/// @brief Names of WindowType: "hamming_symmetric", "hamming", "hann_symmetric", "hann", "boxcar";
+/// also accepted: "hamming_periodic", "hann_periodic", "rectangular" (core/enum_names.hpp).
+inline constexpr EnumNames<WindowType, 8> kWindowTypeNames{
+    "window",
+    {{{WindowType::kHammingSymmetric, "hamming_symmetric"},
+      {WindowType::kHammingPeriodic, "hamming"},
+      {WindowType::kHannSymmetric, "hann_symmetric"},
+      {WindowType::kHannPeriodic, "hann"},
+      {WindowType::kRectangular, "boxcar"},
+      {WindowType::kHammingPeriodic, "hamming_periodic"},
+      {WindowType::kHannPeriodic, "hann_periodic"},
+      {WindowType::kRectangular, "rectangular"}}}};
+[[nodiscard]] constexpr const auto& enum_names(WindowType) { return kWindowTypeNames; }
+[[nodiscard]] inline std::string to_string(WindowType value) {
+  return std::string(enum_name(value));
+}
+
 /// @brief Normalisation of the spectral estimate.
 enum class SpectralScaling {
   kDensity,   ///< power spectral density [unit²/Hz]
   kSpectrum,  ///< power spectrum [unit²] (peak height of a sinusoid of amplitude A: A²/2)
 };
+
+/// @brief Names of SpectralScaling: "density", "spectrum" (core/enum_names.hpp).
+inline constexpr EnumNames<SpectralScaling, 2> kSpectralScalingNames{
+    "scaling",
+    {{{SpectralScaling::kDensity, "density"}, {SpectralScaling::kSpectrum, "spectrum"}}}};
+[[nodiscard]] constexpr const auto& enum_names(SpectralScaling) { return kSpectralScalingNames; }
+[[nodiscard]] inline std::string to_string(SpectralScaling value) {
+  return std::string(enum_name(value));
+}
 
 /// @brief Options of Welch's method. The defaults are MATLAB `pwelch`'s, used by the thesis.
 struct WelchOptions {

@@ -35,14 +35,15 @@
 #include <cstdint>
 #include <vector>
 
+#include "mova/core/hand.hpp"
 #include "mova/core/recording.hpp"
 #include "mova/sim/simulator.hpp"
 #include "mova/sim/trajectory.hpp"
 
 namespace mova::sim {
 
-/// @brief The hand that holds the phone.
-enum class Hand { kRight, kLeft };
+/// @brief The hand that holds the phone (core's Hand, shared with tremor; kRight or kLeft).
+using mova::Hand;
 
 /// @brief One hand's tremor. Defaults: 1–4 mm, 5.5 ± 0.5 Hz, 1° rotation.
 struct TremorProfile {

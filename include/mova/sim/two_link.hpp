@@ -45,8 +45,10 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "mova/core/enum_names.hpp"
 #include "mova/core/recording.hpp"
 #include "mova/sim/simulator.hpp"
 
@@ -58,6 +60,17 @@ enum class TwoLinkMotion {
   kSwingPlane,  ///< both links swing about the common sensor y axis (planar, ill-conditioned)
   kCircles,     ///< link 2 on a cone about link 1's x axis, link 1 swings slightly
 };
+
+/// @brief Names of TwoLinkMotion: "random", "swing-plane", "circles" (core/enum_names.hpp).
+inline constexpr EnumNames<TwoLinkMotion, 3> kTwoLinkMotionNames{
+    "two-link motion",
+    {{{TwoLinkMotion::kRandom, "random"},
+      {TwoLinkMotion::kSwingPlane, "swing-plane"},
+      {TwoLinkMotion::kCircles, "circles"}}}};
+[[nodiscard]] constexpr const auto& enum_names(TwoLinkMotion) { return kTwoLinkMotionNames; }
+[[nodiscard]] inline std::string to_string(TwoLinkMotion value) {
+  return std::string(enum_name(value));
+}
 
 /// @brief Geometry and motion of the two links.
 struct TwoLinkOptions {

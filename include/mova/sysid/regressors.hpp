@@ -8,7 +8,10 @@
 /// the IMU-derived states ŷ) and its *outputs* y are what it predicts (the controller output û).
 
 #include <Eigen/Core>
+#include <string>
 #include <string_view>
+
+#include "mova/core/enum_names.hpp"
 
 namespace mova::sysid {
 
@@ -55,10 +58,22 @@ enum class BasisKind {
   kFourier,  ///< 1/√(2L), cos(π m s / L)/√L, sin(π m s / L)/√L, m = 1, 2, …: M functions
 };
 
-/// @brief "none", "laplace", "fourier".
-[[nodiscard]] std::string_view basis_name(BasisKind kind);
-/// @brief The inverse of basis_name(); throws ConfigError listing the names.
-[[nodiscard]] BasisKind basis_from_name(std::string_view name);
+/// @brief Names of BasisKind: "laplace", "fourier", "none" (core/enum_names.hpp).
+inline constexpr EnumNames<BasisKind, 3> kBasisKindNames{"basis",
+                                                         {{{BasisKind::kLaplace, "laplace"},
+                                                           {BasisKind::kFourier, "fourier"},
+                                                           {BasisKind::kNone, "none"}}}};
+[[nodiscard]] constexpr const auto& enum_names(BasisKind) { return kBasisKindNames; }
+[[nodiscard]] inline std::string to_string(BasisKind value) {
+  return std::string(enum_name(value));
+}
+
+/// @brief to_string(kind) as a view (kept for existing callers).
+[[nodiscard]] inline std::string_view basis_name(BasisKind kind) { return enum_name(kind); }
+/// @brief The inverse of basis_name(): parse_enum<BasisKind>; throws ConfigError listing the names.
+[[nodiscard]] inline BasisKind basis_from_name(std::string_view name) {
+  return parse_enum<BasisKind>(name);
+}
 
 /// @brief A tensor-product basis γ(v) = Π_k ϕ_{j_k}((v_k − c_k)) on the box c ± L, j_1 varying
 /// fastest; M^D functions.

@@ -16,16 +16,17 @@
 #include <string_view>
 #include <vector>
 
+#include "mova/core/hand.hpp"
 #include "mova/core/recording.hpp"
 #include "mova/core/stationary.hpp"
 
 namespace mova::tremor {
 
-/// @brief The hand that performed a cycle.
-enum class Hand { kUnknown, kRight, kLeft };
+/// @brief The hand that performed a cycle (core's Hand, shared with sim).
+using mova::Hand;
 
-/// @brief "right", "left" or "unknown".
-[[nodiscard]] std::string_view hand_name(Hand hand);
+/// @brief "right", "left" or "unknown": to_string(hand) as a view (kept for existing callers).
+[[nodiscard]] inline std::string_view hand_name(Hand hand) { return enum_name(hand); }
 
 /// @brief A hand order from text: "right", "left", or a comma-separated list of them (one per
 ///        block of cycles or one per cycle).

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "mova/core/enum_names.hpp"
 #include "mova/core/frames.hpp"
 #include "mova/core/recording.hpp"
 
@@ -30,10 +31,24 @@ enum class VoluntaryFilter {
   kButterworth,
 };
 
-/// @brief "savgol" or "butterworth".
-[[nodiscard]] const char* voluntary_filter_name(VoluntaryFilter filter);
-/// @brief The filter named "savgol" or "butterworth"; ConfigError otherwise.
-[[nodiscard]] VoluntaryFilter parse_voluntary_filter(const std::string& name);
+/// @brief Names of VoluntaryFilter: "savgol", "butterworth" (core/enum_names.hpp).
+inline constexpr EnumNames<VoluntaryFilter, 2> kVoluntaryFilterNames{
+    "voluntary-movement filter",
+    {{{VoluntaryFilter::kSavitzkyGolay, "savgol"},
+      {VoluntaryFilter::kButterworth, "butterworth"}}}};
+[[nodiscard]] constexpr const auto& enum_names(VoluntaryFilter) { return kVoluntaryFilterNames; }
+[[nodiscard]] inline std::string to_string(VoluntaryFilter value) {
+  return std::string(enum_name(value));
+}
+
+/// @brief to_string(filter) (kept for existing callers).
+[[nodiscard]] inline std::string voluntary_filter_name(VoluntaryFilter filter) {
+  return to_string(filter);
+}
+/// @brief The filter named "savgol" or "butterworth" (parse_enum); ConfigError otherwise.
+[[nodiscard]] inline VoluntaryFilter parse_voluntary_filter(std::string_view name) {
+  return parse_enum<VoluntaryFilter>(name);
+}
 
 /// @brief Settings of tremor_signal().
 struct TremorSignalOptions {
