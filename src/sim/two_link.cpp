@@ -154,18 +154,6 @@ std::shared_ptr<const Model> build_model(const TwoLinkOptions& link, NavFrame fr
   return m;
 }
 
-const char* motion_name(TwoLinkMotion m) {
-  switch (m) {
-    case TwoLinkMotion::kRandom:
-      return "random";
-    case TwoLinkMotion::kSwingPlane:
-      return "swing-plane";
-    case TwoLinkMotion::kCircles:
-      return "circles";
-  }
-  return "?";
-}
-
 /// ω̇ by central differences of the gyroscope samples (one-sided at the ends), thesis (6.8).
 Samples3 angular_acceleration(const Samples3& gyr, double dt) {
   const Eigen::Index n = gyr.rows();
@@ -218,7 +206,7 @@ void TwoLinkOptions::validate() const {
 std::vector<Trajectory> two_link_trajectories(const TwoLinkOptions& link, NavFrame frame) {
   std::shared_ptr<const Model> m = build_model(link, frame);
   const std::string what =
-      std::string("two links on a spherical joint (") + motion_name(link.motion) + ")";
+      std::string("two links on a spherical joint (") + to_string(link.motion) + ")";
   const Vector3d r1 = link.r1_m, r2 = link.r2_m;
   return {
       from_pose_functions(
@@ -269,7 +257,7 @@ TwoLinkRecording simulate_two_link(const TwoLinkOptions& link, const SimulationO
   out.recording = std::move(s1.recording);
   out.recording.imus.push_back(std::move(s2.recording.imus[0]));
   out.recording.provenance.source = std::string("simulator: two links on a spherical joint (") +
-                                    motion_name(link.motion) +
+                                    to_string(link.motion) +
                                     "), imus[0] = sensor 1, imus[1] = "
                                     "sensor 2";
   out.recording.provenance.format = "simulated";
