@@ -69,20 +69,6 @@ void JointData::validate() const {
   }
 }
 
-std::string to_string(JointMethod m) {
-  switch (m) {
-    case JointMethod::kLeastSquares:
-      return "ls";
-    case JointMethod::kSumOfSquares:
-      return "ss";
-    case JointMethod::kSumOfAbsolute:
-      return "sa";
-    case JointMethod::kIrls:
-      return "irls";
-  }
-  return "unknown";
-}
-
 void JointOptions::validate() const {
   detail::require_option(starts >= 1, "JointOptions::starts", ">= 1", starts, "use e.g. 5");
   detail::require_option(start_std_m > 0.0, "JointOptions::start_std_m", "> 0", start_std_m,
