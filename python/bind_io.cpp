@@ -56,6 +56,7 @@ py::object to_namespace(const Recording& recording) {
                           py::arg("source") = recording.provenance.source,
                           py::arg("format") = recording.provenance.format,
                           py::arg("notes") = with_python_names(recording.provenance.notes),
+                          py::arg("time_from_file") = recording.provenance.time_from_file,
                           py::arg("streams") = streams_list(recording));
 }
 
@@ -251,7 +252,8 @@ void bind_io(pybind11::module_& m) {
       "accept_linear_acceleration.\n"
       "Returns a namespace: t_s (N,) [s]; acc, gyr, mag (N, 3) of the first IMU in m/s², rad/s,\n"
       "µT (or None); imus (list, one per sensor, with *_unit); extra (dict name -> (N,));\n"
-      "nominal_rate_hz, resampled, source, format, notes. Raises mova.Error on bad input.");
+      "nominal_rate_hz, resampled, source, format, notes; time_from_file (False when the file\n"
+      "has no time column and t_s was made from rate_hz). Raises mova.Error on bad input.");
   m.def(
       "write_recording_csv",
       [](const std::filesystem::path& path, const py::object& recording) {

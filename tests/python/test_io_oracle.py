@@ -55,6 +55,7 @@ def test_round_trip_is_exact(tmp_path):
     t, acc, gyr, extra = irregular_recording(rng, 100)
     write_csv(tmp_path / "in.csv", t, acc, gyr, extra)
     rec = mova.read_recording(tmp_path / "in.csv")
+    assert rec.time_from_file is True  # the file has a t_s column
     mova.write_recording_csv(tmp_path / "out.csv", rec)
     back = mova.read_recording(tmp_path / "out.csv")
     assert np.array_equal(back.t_s, t)
@@ -69,6 +70,7 @@ def test_options_and_units(tmp_path):
                               acc_unit="g", rate_hz=50.0)
     np.testing.assert_array_equal(rec.t_s, [0.0, 0.02])
     assert rec.acc[1, 1] == 0.5 * 9.80665  # standard gravity
+    assert rec.time_from_file is False  # t = k / rate_hz: the file has no time column
     with pytest.raises(mova.Error, match="unknown option 'speed'"):
         mova.read_recording(tmp_path / "g.csv", speed=3)
 
