@@ -7,15 +7,12 @@
 #include "mova/core/error.hpp"
 #include "mova/io/reader.hpp"
 #include "mova/joint/joint_centre.hpp"
+#include "mova/joint/joint_centre_json.hpp"
 #include "output_files.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
 namespace {
-
-constexpr const char* kSignConvention =
-    "r_i points from the joint centre to sensor i's origin, in sensor i's frame "
-    "(a_i = a0_i + w x (w x r_i) + wdot x r_i); the joint centre in sensor i's frame is -r_i";
 
 joint::JointMethod parse_method(const std::string& m) {
   if (m == "ls") return joint::JointMethod::kLeastSquares;
@@ -75,8 +72,7 @@ struct JointCommand {
           " Fix: move both links about all their axes (swings in two planes, and circles).");
     }
     // Starts that ended at a clearly higher cost found other minima (thesis 6.5.5).
-    int other_minima = 0;
-    for (double c : r.start_costs) other_minima += c > 1.01 * r.cost + 1e-12 ? 1 : 0;
+    const int other_minima = joint::other_minima(r);
     std::cout << "joint centre (" << joint::to_string(r.method) << ", " << r.samples_used
               << " samples over " << fixed(threshold, 2) << " rad/s):\n"
               << "  r1 " << mm(r.r1) << "  (joint in sensor 1: " << mm(r.joint_in_sensor1())
@@ -90,34 +86,14 @@ struct JointCommand {
     if (other_minima > 0)
       std::cout << "  note: " << other_minima << " of " << r.start_costs.size()
                 << " starts ended in another minimum with a higher cost; the lowest is kept\n";
-    std::cout << "  " << kSignConvention << "\n";
+    std::cout << "  " << joint::kSignConvention << "\n";
     print_notes(rec);
     const std::vector<Warning> warnings = plausibility_warnings(rec);
     print_warnings(warnings);
     if (json_path) {
-      nlohmann::json out;
+      nlohmann::json out = joint::to_json(r);
       out["file"] = rec.provenance.source;
-      out["method"] = joint::to_string(r.method);
-      out["r1"] = to_json(r.r1);
-      out["r2"] = to_json(r.r2);
-      out["joint_in_sensor1"] = to_json(r.joint_in_sensor1());
-      out["joint_in_sensor2"] = to_json(r.joint_in_sensor2());
-      out["unit"] = "m";
-      out["sign_convention"] = kSignConvention;
-      out["cost"] = r.cost;
-      out["samples_used"] = r.samples_used;
       out["threshold_rad_s"] = threshold;
-      out["excitation"] = r.excitation;
-      out["excitation_sensor1"] = r.excitation1;
-      out["excitation_sensor2"] = r.excitation2;
-      out["condition"] = r.condition;
-      out["r1_std"] = to_json(Eigen::Vector3d(r.r_std_m.head<3>()));
-      out["r2_std"] = to_json(Eigen::Vector3d(r.r_std_m.tail<3>()));
-      out["worst_std"] = r.worst_std_m;
-      out["converged"] = r.converged;
-      out["iterations"] = r.iterations;
-      out["start_costs"] = r.start_costs;
-      out["other_minima"] = other_minima;
       out["notes"] = rec.provenance.notes;
       add_warnings_json(out, warnings);
       // A result that did not converge is written for inspection, whatever its numbers.

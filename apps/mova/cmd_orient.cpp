@@ -10,6 +10,7 @@
 #include "mova/core/error.hpp"
 #include "mova/io/timing.hpp"
 #include "mova/orientation/estimate.hpp"
+#include "mova/orientation/estimate_json.hpp"
 #include "output_files.hpp"
 #include "report.hpp"
 
@@ -85,40 +86,11 @@ struct OrientCommand {
         "time stamps), or a tuning value (--param) is extreme";
     outputs.stage_table(output, {"t_s", "qw", "qx", "qy", "qz"}, table, cause);
     if (json_path) {
-      nlohmann::json out;
+      nlohmann::json out = summary_to_json(r);
       out["file"] = rec.provenance.source;
       out["output"] = output.string();
-      out["samples"] = r.q_ns.rows();
-      out["frame"] = first_pose ? std::string("first-pose") : std::string(to_string(r.options.frame));
-      out["magnetometer"] = to_string(r.options.magnetometer);
-      out["smoothed"] = r.smoothed;
+      if (first_pose) out["frame"] = "first-pose";
       out["thesis_filter"] = thesis;
-      nlohmann::json init;
-      init["q_ns"] = to_json(r.init.q_ns);
-      init["gyr_bias_rad_s"] = to_json(r.init.gyr_bias);
-      init["rest"] = r.init.rest ? to_json(*r.init.rest) : nlohmann::json(nullptr);
-      if (r.init.mag_ref.valid()) {
-        init["mag_norm"] = r.init.mag_ref.norm_uT;
-        init["mag_dip_deg"] = r.init.mag_ref.dip_rad * 180.0 / 3.14159265358979323846;
-      }
-      out["init"] = init;
-      const auto share = [&r](OrientationFlag f) {
-        return static_cast<double>(r.count(f)) / static_cast<double>(r.flags.size());
-      };
-      out["share_acc_used"] = share(kAccUsed);
-      out["share_mag_used"] = share(kMagUsed);
-      out["share_mag_disturbed"] = share(kMagDisturbed);
-      out["share_at_rest"] = share(kAtRest);
-      out["final_gyr_bias_rad_s"] = to_json(r.gyr_bias.bottomRows<1>().transpose());
-      auto segments = nlohmann::json::array();
-      for (const io::SampleSpan& span : r.segments) {
-        segments.push_back({{"first_row", span.begin},
-                            {"rows", span.size()},
-                            {"t_begin_s", r.t_s(span.begin)},
-                            {"t_end_s", r.t_s(span.end - 1)}});
-      }
-      out["segments"] = segments;
-      out["warnings"] = r.warnings;
       add_warnings_json(out, warnings, "orientation");
       out["notes"] = rec.provenance.notes;
       out["elapsed_s"] = elapsed_s;

@@ -17,6 +17,7 @@
 #include "input_options.hpp"
 #include "mova/core/error.hpp"
 #include "mova/tremor/analysis.hpp"
+#include "mova/tremor/analysis_json.hpp"
 #include "output_files.hpp"
 #include "report.hpp"
 
@@ -91,144 +92,14 @@ struct AnalysisFlags {
   }
 };
 
-nlohmann::json mm(double metres) {
-  return std::isfinite(metres) ? nlohmann::json(1e3 * metres) : nlohmann::json(nullptr);
-}
-
-nlohmann::json mm_interval(const tremor::MarkovBootstrapResult& b, const tremor::Interval& i) {
-  if (!b.available) return nullptr;
-  return nlohmann::json::array({1e3 * i.low, 1e3 * i.high});
-}
-
-std::string who(const TremorSummary& s) {
-  return s.hand == Hand::kUnknown ? "all" : std::string(tremor::hand_name(s.hand));
-}
-
-// The severity fields of one summary; every one null when there is none (no gyroscope).
-nlohmann::json severity_json(const TremorSummary* s) {
-  nlohmann::json j;
-  if (s == nullptr) {
-    for (const char* key :
-         {"state_radius_mm", "d_mean_mm", "d_std_mm", "d_95_mm", "d_mean_mm_ci", "d_std_mm_ci",
-          "d_95_mm_ci", "invariant_distribution", "frequency_hz", "amplitude"}) {
-      j[key] = nullptr;
-    }
-    return j;
-  }
-  const tremor::MarkovResult& m = s->markov.estimate;
-  // One ring: every amplitude is below r, and d_mean = d_95 = r would measure the ring, not the
-  // tremor (the warning says so).
-  const bool resolved = m.states > 1;
-  j["cycles_analysed"] = s->cycles.size();
-  j["state_radius_mm"] = 1e3 * m.state_radius_m;
-  j["state_radius_enlarged"] = m.radius_enlarged;
-  j["d_mean_mm"] = resolved ? mm(m.d_mean_m) : nullptr;
-  j["d_std_mm"] = resolved ? mm(m.d_std_m) : nullptr;
-  j["d_95_mm"] = resolved ? mm(m.d_95_m) : nullptr;
-  j["d_mean_mm_ci"] = resolved ? mm_interval(s->markov, s->markov.d_mean_m) : nullptr;
-  j["d_std_mm_ci"] = resolved ? mm_interval(s->markov, s->markov.d_std_m) : nullptr;
-  j["d_95_mm_ci"] = resolved ? mm_interval(s->markov, s->markov.d_95_m) : nullptr;
-  j["ci_level"] = 0.95;
-  j["bootstrap_resamples"] = s->markov.resamples_used;
-  j["invariant_distribution"] = to_json(m.invariant_distribution.transpose());
-  j["states"] = m.states;
-  const tremor::FrequencyResult& f = s->frequency;
-  j["frequency_hz"] = {
-      {"mean", std::isfinite(f.mean_hz) ? nlohmann::json(f.mean_hz) : nlohmann::json(nullptr)},
-      {"median",
-       std::isfinite(f.median_hz) ? nlohmann::json(f.median_hz) : nlohmann::json(nullptr)},
-      {"estimates", f.frequencies_hz.size()},
-      {"histogram",
-       {{"edges_hz", to_json(f.histogram_edges_hz)}, {"counts", to_json(f.histogram_counts)}}}};
-  j["amplitude"] = {{"kinetic_rms_mm", mm(s->kinetic_rms_m)},
-                    {"postural_rms_mm", mm(s->postural_rms_m)},
-                    {"kinetic_samples", s->kinetic_samples},
-                    {"postural_samples", s->postural_samples}};
-  return j;
-}
-
-nlohmann::json finite_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-nlohmann::json warnings_json(const std::vector<tremor::TremorWarning>& warnings) {
-  auto out = nlohmann::json::array();
-  for (const tremor::TremorWarning& w : warnings) {
-    out.push_back({{"code", w.code}, {"message", with_cli_flags(w.message)}});
-  }
-  return out;
-}
-
-// The held phone's postural tremor: per window and over the recording (not the thesis' d_mean).
-nlohmann::json postural_json(const tremor::PosturalResult& p) {
-  auto windows = nlohmann::json::array();
-  for (const tremor::PosturalWindow& w : p.windows) {
-    windows.push_back({{"t_start_s", w.t_start_s},
-                       {"t_end_s", w.t_end_s},
-                       {"amplitude_mm", mm(w.amplitude_m)},
-                       {"rms_3d_mm", mm(w.rms_3d_m)},
-                       {"frequency_hz", finite_or_null(w.frequency_hz)}});
-  }
-  return {{"definition",
-           "peak amplitude of the dominant sinusoid: sqrt(2) x RMS of the band-passed tremor "
-           "displacement along its principal axis (gravity removed by the orientation filter, "
-           "integrated twice); not the thesis' d_mean"},
-          {"band_hz", {p.band_low_hz, p.band_high_hz}},
-          {"window_s", p.window_s},
-          {"amplitude_mm", mm(p.amplitude_m)},
-          {"rms_3d_mm", mm(p.rms_3d_m)},
-          {"frequency_hz", finite_or_null(p.frequency_hz)},
-          {"windows", windows}};
-}
-
+// The library's keys (tremor::to_json) and the recording's; the warnings name the CLI's flags.
 nlohmann::json analysis_json(const Recording& rec, const TremorAnalysis& a) {
-  nlohmann::json out;
+  nlohmann::json out = tremor::to_json(a);
   out["file"] = rec.provenance.source;
   out["samples"] = rec.size();
-  out["rate_hz"] = a.rate_hz;
-  out["resampled_hz"] = a.resampled_hz ? nlohmann::json(*a.resampled_hz) : nlohmann::json(nullptr);
-  out["band_hz"] = {a.spectral.band_low_hz, a.spectral.band_high_hz};
-  out["voluntary_filter"] = tremor::voluntary_filter_name(a.voluntary_filter);
-  nlohmann::json spectral;
-  for (const tremor::AxisSpectrum& axis : a.spectral.axes) {
-    spectral[axis.name] = {{"power", axis.power},
-                           {"unit", "(" + axis.unit + ")^2"},
-                           {"dominant_frequency_hz", axis.dominant_frequency_hz},
-                           {"psd",
-                            {{"f_hz", to_json(axis.spectrum.f_hz)},
-                             {"density", to_json(axis.spectrum.psd)},
-                             {"unit", "(" + axis.unit + ")^2/Hz"},
-                             {"segments", axis.spectrum.segments},
-                             {"nfft", axis.spectrum.nfft}}}};
+  for (nlohmann::json& w : out["warnings"]) {
+    w["message"] = with_cli_flags(w["message"].get<std::string>());
   }
-  // Tools look for every axis: one without its sensor is null.
-  for (const char* axis : {"acc_x", "acc_y", "acc_z", "gyr_x", "gyr_y", "gyr_z"}) {
-    if (!spectral.contains(axis)) spectral[axis] = nullptr;
-  }
-  out["spectral"] = spectral;
-  out["time_domain"] = a.time_domain;
-  auto cycles = nlohmann::json::array();
-  for (std::size_t i = 0; i < a.cycles.size(); ++i) {
-    const tremor::MovementCycle& c = a.cycles[i];
-    bool analysed = false;
-    for (const auto& s : a.signals) analysed = analysed || s.cycle == i;
-    cycles.push_back({{"start_s", c.start_s},
-                      {"end_s", c.end_s},
-                      {"held_start_s", c.held_start_s},
-                      {"held_end_s", c.held_end_s},
-                      {"hand", tremor::hand_name(c.hand)},
-                      {"analysed", analysed},
-                      {"pose_change_deg", c.pose_change_deg}});
-  }
-  out["cycles"] = cycles;
-  nlohmann::json severity = severity_json(a.all ? &*a.all : nullptr);
-  out.update(severity);
-  nlohmann::json hands = nlohmann::json::object();
-  for (const TremorSummary& s : a.hands) hands[who(s)] = severity_json(&s);
-  out["hands"] = hands;
-  out["postural"] = a.postural ? postural_json(*a.postural) : nlohmann::json(nullptr);
-  out["parts"] = a.parts;
-  out["warnings"] = warnings_json(a.warnings);
   out["notes"] = rec.provenance.notes;
   return out;
 }
@@ -460,7 +331,7 @@ struct CompareCommand {
                       cell(m.estimate.d_std_m, m.d_std_m).c_str(),
                       cell(m.estimate.d_95_m, m.d_95_m).c_str());
         std::cout << line;
-        nlohmann::json row = severity_json(&s);
+        nlohmann::json row = tremor::to_json(s);
         row["label"] = names[i];
         row["error"] = nullptr;
         rows.push_back(row);

@@ -15,36 +15,6 @@
 
 namespace mova::cli {
 
-nlohmann::json to_json(const AxisStatistics& stats) {
-  return {{"samples", stats.count},
-          {"first_sample", stats.begin},
-          {"end_sample", stats.end},
-          {"mean", to_json(stats.mean)},
-          {"variance", to_json(stats.variance)},
-          {"std", to_json(stats.std)},
-          {"covariance", to_json(stats.covariance)}};
-}
-
-nlohmann::json to_json(const StationarySegment& segment) {
-  return {{"begin_sample", segment.begin},
-          {"end_sample", segment.end},
-          {"begin_s", segment.begin_s},
-          {"end_s", segment.end_s}};
-}
-
-nlohmann::json to_json(const AllanDeviation& adev) {
-  auto optional = [](const std::optional<double>& v) -> nlohmann::json {
-    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-  };
-  return {{"tau_s", to_json(adev.tau_s)},
-          {"adev", to_json(adev.adev)},
-          {"adev_sigma", to_json(adev.adev_sigma)},
-          {"noise_density", optional(adev.noise_density)},
-          {"bias_instability", optional(adev.bias_instability)},
-          {"tau_at_minimum_s", adev.tau_at_minimum_s},
-          {"rate_random_walk", optional(adev.rate_random_walk)}};
-}
-
 std::string unit_label(AccUnit unit) { return unit == AccUnit::kCounts ? "counts" : "m/s^2"; }
 std::string unit_label(GyrUnit unit) { return unit == GyrUnit::kCounts ? "counts" : "rad/s"; }
 std::string unit_label(MagUnit unit) {

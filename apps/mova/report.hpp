@@ -14,6 +14,7 @@
 #include "mova/core/recording.hpp"
 #include "mova/core/stationary.hpp"
 #include "mova/core/statistics.hpp"
+#include "mova/core/statistics_json.hpp"
 
 namespace mova::cli {
 
@@ -33,9 +34,8 @@ template <typename Derived>
   }
   return out;
 }
-[[nodiscard]] nlohmann::json to_json(const AxisStatistics& stats);
-[[nodiscard]] nlohmann::json to_json(const StationarySegment& segment);
-[[nodiscard]] nlohmann::json to_json(const AllanDeviation& adev);
+// The library's results as JSON (found by argument-dependent lookup from here).
+using mova::to_json;
 
 /// "acc (m/s²)", "gyr (rad/s)", … for a human summary.
 [[nodiscard]] std::string unit_label(AccUnit unit);
