@@ -28,34 +28,6 @@ AccSampleSelection parse_samples(const std::string& s) {
   throw ConfigError("samples must be 'auto', 'all' or 'still', not '" + s + "'.");
 }
 
-// A JSON value as Python objects, numbers kept as they are (json.loads would turn NaN into None).
-py::object to_python(const nlohmann::json& j) {
-  switch (j.type()) {
-    case nlohmann::json::value_t::object: {
-      py::dict d;
-      for (const auto& [key, value] : j.items()) d[py::str(key)] = to_python(value);
-      return d;
-    }
-    case nlohmann::json::value_t::array: {
-      py::list l;
-      for (const auto& value : j) l.append(to_python(value));
-      return l;
-    }
-    case nlohmann::json::value_t::string:
-      return py::str(j.get<std::string>());
-    case nlohmann::json::value_t::boolean:
-      return py::bool_(j.get<bool>());
-    case nlohmann::json::value_t::number_integer:
-      return py::int_(j.get<std::int64_t>());
-    case nlohmann::json::value_t::number_unsigned:
-      return py::int_(j.get<std::uint64_t>());
-    case nlohmann::json::value_t::number_float:
-      return py::float_(j.get<double>());
-    default:
-      return py::none();
-  }
-}
-
 // The calibration file's keys (the library's to_json, as `mova calibrate --json` writes them),
 // with matrices and vectors as NumPy arrays, the message in Python's names, and two keys of
 // Python's own kept from before: still_poses' "begin"/"end" and "cost_history".

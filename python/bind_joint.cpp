@@ -4,11 +4,13 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "bindings.hpp"
 #include "mova/core/error.hpp"
 #include "mova/joint/joint_centre.hpp"
+#include "mova/joint/joint_centre_json.hpp"
 
 namespace mova::python {
 
@@ -35,24 +37,24 @@ void bind_joint(pybind11::module_& m) {
           py::gil_scoped_release release;
           r = joint::estimate_joint_centre(joint::joint_data(rec, d), o);
         }
+        // The scalars as `mova joint --json` has them (joint::to_json); vectors as NumPy arrays.
+        const nlohmann::json j = joint::to_json(r);
         py::dict out;
-        out["method"] = joint::to_string(r.method);
+        out["method"] = to_python(j["method"]);
         out["r1"] = r.r1;
         out["r2"] = r.r2;
         out["joint_in_sensor1"] = r.joint_in_sensor1();
         out["joint_in_sensor2"] = r.joint_in_sensor2();
-        out["cost"] = r.cost;
-        out["samples_used"] = r.samples_used;
-        out["excitation"] = r.excitation;
-        out["excitation_sensor1"] = r.excitation1;
-        out["excitation_sensor2"] = r.excitation2;
-        out["condition"] = r.condition;
+        for (const char* key : {"cost", "samples_used", "excitation", "excitation_sensor1",
+                                "excitation_sensor2", "condition"}) {
+          out[key] = to_python(j[key]);
+        }
         out["r_std"] = r.r_std_m;
-        out["worst_std"] = r.worst_std_m;
+        out["worst_std"] = to_python(j["worst_std"]);
         out["well_conditioned"] = r.well_conditioned;
-        out["converged"] = r.converged;
-        out["iterations"] = r.iterations;
-        out["start_costs"] = r.start_costs;
+        for (const char* key : {"converged", "iterations", "start_costs"}) {
+          out[key] = to_python(j[key]);
+        }
         return out;
       },
       py::arg("recording"), py::arg("method") = "irls", py::arg("threshold_rad_s") = 1.2,

@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
@@ -12,16 +13,13 @@
 
 #include "bindings.hpp"
 #include "mova/tremor/analysis.hpp"
+#include "mova/tremor/analysis_json.hpp"
 
 namespace mova::python {
 namespace {
 
 namespace py = pybind11;
 using tremor::Hand;
-
-py::object mm(double metres) {
-  return std::isfinite(metres) ? py::object(py::float_(1e3 * metres)) : py::object(py::none());
-}
 
 py::dict spectra_dict(const tremor::SpectralResult& s) {
   py::dict d;
@@ -37,33 +35,29 @@ py::dict spectra_dict(const tremor::SpectralResult& s) {
   return d;
 }
 
+// An interval of the library's JSON ([low, high] or null) as a tuple or None.
+py::object interval(const nlohmann::json& j) {
+  if (j.is_null()) return py::none();
+  return py::make_tuple(j[0].get<double>(), j[1].get<double>());
+}
+
+// The severity of one summary. The distances, their intervals and when they are null (one ring,
+// no bootstrap) come from the library's JSON (tremor::to_json), as `mova tremor --json` has them.
 py::dict severity_dict(const tremor::TremorSummary& s) {
-  const tremor::MarkovBootstrapResult& b = s.markov;
-  // One ring: every amplitude is below r, and d_mean = d_95 = r would measure the ring.
-  const bool resolved = b.estimate.states > 1;
-  const auto ci = [&b, resolved](const tremor::Interval& i) -> py::object {
-    if (!b.available || !resolved) return py::none();
-    return py::make_tuple(1e3 * i.low, 1e3 * i.high);
-  };
-  const auto distance = [resolved](double metres) { return resolved ? mm(metres) : py::none(); };
+  const nlohmann::json j = tremor::to_json(s);
   py::dict d;
   d["hand"] = std::string(tremor::hand_name(s.hand));
   d["cycles"] = s.cycles;
-  d["state_radius_mm"] = 1e3 * b.estimate.state_radius_m;
-  d["d_mean_mm"] = distance(b.estimate.d_mean_m);
-  d["d_std_mm"] = distance(b.estimate.d_std_m);
-  d["d_95_mm"] = distance(b.estimate.d_95_m);
-  d["d_mean_mm_ci"] = ci(b.d_mean_m);
-  d["d_std_mm_ci"] = ci(b.d_std_m);
-  d["d_95_mm_ci"] = ci(b.d_95_m);
-  d["invariant_distribution"] = Eigen::VectorXd(b.estimate.invariant_distribution.transpose());
-  d["transition_matrix"] = b.estimate.transition_matrix;
-  d["frequency_hz"] = std::isfinite(s.frequency.mean_hz)
-                          ? py::object(py::float_(s.frequency.mean_hz))
-                          : py::object(py::none());
+  d["state_radius_mm"] = to_python(j["state_radius_mm"]);
+  for (const char* key : {"d_mean_mm", "d_std_mm", "d_95_mm"}) d[key] = to_python(j[key]);
+  for (const char* key : {"d_mean_mm_ci", "d_std_mm_ci", "d_95_mm_ci"}) d[key] = interval(j[key]);
+  d["invariant_distribution"] =
+      Eigen::VectorXd(s.markov.estimate.invariant_distribution.transpose());
+  d["transition_matrix"] = s.markov.estimate.transition_matrix;
+  d["frequency_hz"] = to_python(j["frequency_hz"]["mean"]);
   d["frequency_estimates_hz"] = s.frequency.frequencies_hz;
-  d["kinetic_rms_mm"] = mm(s.kinetic_rms_m);
-  d["postural_rms_mm"] = mm(s.postural_rms_m);
+  d["kinetic_rms_mm"] = to_python(j["amplitude"]["kinetic_rms_mm"]);
+  d["postural_rms_mm"] = to_python(j["amplitude"]["postural_rms_mm"]);
   return d;
 }
 
@@ -72,10 +66,9 @@ py::object finite_or_none(double v) {
 }
 
 py::dict postural_dict(const tremor::PosturalResult& p) {
+  const nlohmann::json j = tremor::to_json(p);
   py::dict d;
-  d["amplitude_mm"] = finite_or_none(1e3 * p.amplitude_m);
-  d["rms_3d_mm"] = finite_or_none(1e3 * p.rms_3d_m);
-  d["frequency_hz"] = finite_or_none(p.frequency_hz);
+  for (const char* key : {"amplitude_mm", "rms_3d_mm", "frequency_hz"}) d[key] = to_python(j[key]);
   d["band_hz"] = py::make_tuple(p.band_low_hz, p.band_high_hz);
   d["window_s"] = p.window_s;
   py::list windows;
@@ -149,19 +142,17 @@ void bind_tremor(py::module_& m) {
         o.bootstrap.resamples = bootstrap;
         o.signal.voluntary_filter = tremor::parse_voluntary_filter(voluntary);
         const tremor::TremorAnalysis a = tremor::analyse_tremor(from_object(recording), o);
+        const nlohmann::json j = tremor::to_json(a);  // the keys of `mova tremor --json`
         py::dict d;
         d["spectral"] = spectra_dict(a.spectral);
         d["rate_hz"] = a.rate_hz;
         d["voluntary_filter"] = tremor::voluntary_filter_name(a.voluntary_filter);
         d["resampled_hz"] = a.resampled_hz ? py::object(py::float_(*a.resampled_hz)) : py::none();
         py::list cycle_list;
-        for (const tremor::MovementCycle& c : a.cycles) {
+        for (const nlohmann::json& c : j["cycles"]) {
           py::dict cd;
-          cd["start_s"] = c.start_s;
-          cd["end_s"] = c.end_s;
-          cd["held_start_s"] = c.held_start_s;
-          cd["held_end_s"] = c.held_end_s;
-          cd["hand"] = std::string(tremor::hand_name(c.hand));
+          for (const char* key : {"start_s", "end_s", "held_start_s", "held_end_s", "hand"})
+            cd[key] = to_python(c[key]);
           cycle_list.append(cd);
         }
         d["cycles"] = cycle_list;
@@ -186,10 +177,10 @@ void bind_tremor(py::module_& m) {
         }
         d["signals"] = signals;
         py::list warnings;
-        for (const tremor::TremorWarning& w : a.warnings) {
+        for (const nlohmann::json& w : j["warnings"]) {
           py::dict wd;
-          wd["code"] = w.code;
-          wd["message"] = with_python_names(w.message);
+          wd["code"] = to_python(w["code"]);
+          wd["message"] = with_python_names(w["message"].get<std::string>());
           warnings.append(wd);
         }
         d["warnings"] = warnings;

@@ -3,6 +3,8 @@
 
 #include <pybind11/pybind11.h>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <string>
 #include <vector>
 
@@ -33,4 +35,7 @@ pybind11::object to_namespace(const Recording& recording);
 std::string with_python_names(std::string message);
 /// with_python_names of each message.
 std::vector<std::string> with_python_names(const std::vector<std::string>& messages);
+/// A library JSON value (a result's to_json) as Python objects: dict, list, str, bool, int,
+/// float, None for null; numbers kept as they are. json_to_python.cpp.
+pybind11::object to_python(const nlohmann::json& j);
 }  // namespace mova::python

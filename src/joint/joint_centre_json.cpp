@@ -50,7 +50,7 @@ Eigen::Vector3d vector3(const nlohmann::json& j, const char* key, const Location
   if (!value.is_array() || value.size() != 3) {
     throw InputError(
         std::string("\"") + key + "\" is not a vector of 3 numbers (got " + value.dump() + ")",
-        where, "give the file written by mova joint --json (joint::to_json)");
+        where, "give the result as joint::to_json writes it");
   }
   Eigen::Vector3d v;
   for (int i = 0; i < 3; ++i) v(i) = value.at(i).get<double>();
@@ -89,7 +89,7 @@ JointResult joint_result_from_json(const nlohmann::json& j, const std::string& s
   } catch (const nlohmann::json::exception& e) {
     throw InputError(
         std::string("the joint-centre result lacks a field or has a wrong type: ") + e.what(),
-        where, "give the file written by mova joint --json (joint::to_json)");
+        where, "give the result as joint::to_json writes it");
   }
   if (!r.r1.allFinite() || !r.r2.allFinite()) {
     throw InputError("the joint-centre result's r1 or r2 is not finite", where,
