@@ -6,6 +6,7 @@
 #include "input_options.hpp"
 #include "mova/core/stationary.hpp"
 #include "mova/io/timing.hpp"
+#include "mova/io/timing_json.hpp"
 #include "output_files.hpp"
 #include "report.hpp"
 
@@ -72,45 +73,7 @@ struct InfoCommand {
     }
 
     std::cout << indent(timing.brief_report());
-    auto gaps_json = [](const std::vector<io::TimeGap>& gaps) {
-      auto list = nlohmann::json::array();
-      for (const auto& gap : gaps) {
-        list.push_back({{"sample", gap.sample},
-                        {"t_s", gap.end_s},
-                        {"t_begin_s", gap.begin_s},
-                        {"duration_s", gap.duration_s}});
-      }
-      return list;
-    };
-    auto streams = nlohmann::json::array();
-    for (const io::StreamTiming& stream : timing.streams) {
-      streams.push_back({{"sensor", stream.sensor},
-                         {"source", stream.source},
-                         {"samples", stream.samples},
-                         {"first_s", stream.first_s},
-                         {"last_s", stream.last_s},
-                         {"median_rate_hz", stream.median_rate_hz},
-                         {"min_dt_s", stream.min_dt_s},
-                         {"max_dt_s", stream.max_dt_s},
-                         {"regular", stream.regular},
-                         {"gap_count", stream.gaps.size()},
-                         {"longest_gap_s", stream.longest_gap_s()},
-                         {"total_gap_s", stream.total_gap_s()},
-                         {"gaps", gaps_json(stream.gaps)}});
-    }
-    auto saturation = nlohmann::json::array();
-    for (const auto& run : timing.saturation) {
-      saturation.push_back({{"imu", run.imu + 1},
-                            {"channel", run.channel},
-                            {"first_sample", run.first_sample},
-                            {"samples", run.length},
-                            {"value", run.value}});
-    }
-    out["timing"] = {{"median_dt_s", timing.median_dt_s}, {"min_dt_s", timing.min_dt_s},
-                     {"max_dt_s", timing.max_dt_s},       {"median_rate_hz", timing.median_rate_hz},
-                     {"regular", timing.regular},         {"gaps", gaps_json(timing.gaps)},
-                     {"streams", streams},
-                     {"saturation", saturation}};
+    out["timing"] = io::to_json(timing);
 
     auto segments_json = nlohmann::json::array();
     for (std::size_t i = 0; i < rec.imus.size(); ++i) {
