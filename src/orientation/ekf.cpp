@@ -1,9 +1,12 @@
-// The double instantiation of the orientation EKF; Jets are instantiated where they are used.
+// The orientation EKF's instantiations: double (the library's filter) and the Ceres Jets of
+// ekf_jet.hpp (Paper I's likelihood differentiated through the filter).
 
-#include "mova/orientation/ekf.hpp"
+#include "ekf_impl.hpp"
+#include "ekf_jet.hpp"
 
 namespace mova {
 
 template class OrientationEkf<double>;
+template class OrientationEkf<ceres::Jet<double, 2>>;
 
 }  // namespace mova

@@ -370,7 +370,7 @@ OrientationResult estimate_contiguous(const Recording& rec, const OrientationOpt
     } else {
       ekf.update(gyr, acc, dt(k));
     }
-    const EkfUpdateInfo<double>& info = ekf.last();
+    const EkfUpdateInfo& info = ekf.last();
     std::uint8_t f = 0;
     if (info.acc_used) f |= kAccUsed;
     if (info.mag_used) f |= kMagUsed;

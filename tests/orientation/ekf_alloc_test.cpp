@@ -2,8 +2,9 @@
 // runs once per sample on a device, where an allocation takes unbounded time.
 // Eigen allocates with malloc, so its run-time check (EIGEN_RUNTIME_NO_MALLOC) guards the
 // Eigen side; a replaced operator new counts everything else (std containers, strings). The
-// filter is instantiated here for long double so that this file's Eigen settings apply to it
-// (the double instantiation is compiled once, in the library, without them).
+// filter is instantiated here, from its internal definitions, for long double so that this
+// file's Eigen settings apply to it (the double instantiation is compiled once, in the library,
+// without them).
 
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <gtest/gtest.h>
@@ -12,7 +13,7 @@
 #include <cstdlib>
 #include <new>
 
-#include "mova/orientation/ekf.hpp"
+#include "../../src/orientation/ekf_impl.hpp"
 #include "mova/sim/scenarios.hpp"
 
 // The replacements pair malloc with free, which GCC cannot see through the inlined new/delete.

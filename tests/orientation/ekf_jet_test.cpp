@@ -7,6 +7,8 @@
 
 #include <cmath>
 
+#include "../../src/orientation/ekf_jet.hpp"
+#include "../../src/orientation/ekf_likelihood.hpp"
 #include "mova/orientation/ekf.hpp"
 #include "mova/sim/scenarios.hpp"
 
@@ -35,8 +37,8 @@ T neg2_log_likelihood(const sim::SimulatedRecording& sim, const T& scale, const 
     acc(0) = acc(0) * (T(1) + scale) + offset;
     ekf.update(imu.gyr.row(k).transpose().cast<T>(), acc, dt);
     if (!ekf.last().acc_used) continue;
-    const auto& e = ekf.last().acc_innovation;
-    const auto& S = ekf.last().acc_innovation_cov;
+    const auto& e = last_innovations(ekf).acc;
+    const auto& S = last_innovations(ekf).acc_cov;
     sum += e.dot(S.inverse() * e) + log(S.determinant());
   }
   return sum;

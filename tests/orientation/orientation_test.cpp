@@ -11,6 +11,7 @@
 #include <numbers>
 #include <string>
 
+#include "../../src/orientation/ekf_likelihood.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
 #include "mova/io/reader.hpp"
@@ -327,9 +328,9 @@ TEST(OrientationEkf, ThesisFilterIsConsistentOnWhiteNoise) {
     ekf.update(sim.recording.imu().gyr.row(k).transpose(),
                sim.recording.imu().acc.row(k).transpose(), dt);
     if (k < skip || !ekf.last().acc_used) continue;
-    const auto& info = ekf.last();
+    const auto& innovations = last_innovations(ekf);
     // Whitened innovation (S^{-1/2} e via Cholesky), for NIS and its lag-1 correlation.
-    const Vector3d w = info.acc_innovation_cov.llt().matrixL().solve(info.acc_innovation);
+    const Vector3d w = innovations.acc_cov.llt().matrixL().solve(innovations.acc);
     nis += w.squaredNorm();
     lag1 += w.dot(previous);
     var += w.squaredNorm();
@@ -403,6 +404,124 @@ TEST(OrientationEkf, BatchEqualsTheStreamingFilter) {
   }
   EXPECT_TRUE(equal_up_to_sign<double>(
       ekf.q_ns(), from_wxyz<double>(r.q_ns.bottomRows<1>().transpose()), 1e-12));
+}
+
+// --- checkpoints: state() / set_state() ------------------------------------------------------
+
+// 90 s of hand motion with a 30 µT disturbance over 40–60 s, the magnetometer's vector used:
+// at the half (45 s) the low-pass, the rest detector and the disturbance timers are all in use.
+struct Checkpointed {
+  sim::SimulatedRecording sim;
+  OrientationOptions options;
+};
+
+Checkpointed disturbed_motion() {
+  sim::SimulationOptions o = calibrated_mems(scenario(100.0, 5));
+  o.disturbances.push_back({{40.0, 60.0}, Vector3d(15.0, 10.0, -20.0)});
+  OrientationOptions f = for_simulator();
+  f.magnetometer = MagnetometerUse::kVector;
+  return {sim::simulate(sim::random_motion(tilted_pose(), hand_motion(90.0), 11), o), f};
+}
+
+void feed(OrientationEkf<double>& ekf, const Recording& rec, Eigen::Index k) {
+  const ImuSamples& imu = rec.imu();
+  const double dt = k == 0 ? 0.0 : rec.t_s(k) - rec.t_s(k - 1);
+  ekf.update(imu.gyr.row(k).transpose(), imu.acc.row(k).transpose(), imu.mag.row(k).transpose(),
+             dt);
+}
+
+void start(OrientationEkf<double>& ekf, const Checkpointed& c) {
+  const Vector3d& m = c.sim.m_n;  // ENU: up = +z
+  const MagneticReference ref{m, m.norm(), std::asin(-m.z() / m.norm())};
+  ekf.initialize(from_wxyz<double>(c.sim.truth.q_ns.row(0).transpose()), Vector3d::Zero(),
+                 Eigen::Matrix<double, 6, 6>::Identity() * 1e-4, ref);
+}
+
+TEST(OrientationEkfState, CheckpointAndRestoreContinuesBitForBit) {
+  const Checkpointed c = disturbed_motion();
+  const Recording& rec = c.sim.recording;
+  const Eigen::Index n = rec.size(), half = n / 2;
+  OrientationEkf<double> straight(c.options), first(c.options);
+  start(straight, c);
+  start(first, c);
+  for (Eigen::Index k = 0; k < half; ++k) {
+    feed(straight, rec, k);
+    feed(first, rec, k);
+  }
+  const OrientationEkf<double>::State checkpoint = first.state();  // a copy, kept
+  ASSERT_GT(checkpoint.mag_candidate_s + checkpoint.rest_time_s + checkpoint.lp_dt_s, 0.0);
+  // A fresh filter from the checkpoint, and, for contrast, one started from the checkpoint's
+  // estimate alone (orientation, bias, covariance, reference): the latter loses the low-pass,
+  // the rest detector and the disturbance timers, and so drifts away from the straight run.
+  OrientationEkf<double> restored(c.options), estimate_only(c.options);
+  restored.set_state(checkpoint);
+  estimate_only.initialize(checkpoint.q_ns, checkpoint.gyr_bias, checkpoint.covariance,
+                           checkpoint.mag_reference);
+  std::size_t mismatches = 0;
+  double estimate_only_gap = 0.0;
+  for (Eigen::Index k = half; k < n; ++k) {
+    feed(straight, rec, k);
+    feed(restored, rec, k);
+    feed(estimate_only, rec, k);
+    const bool same = straight.q_ns().coeffs() == restored.q_ns().coeffs() &&
+                      straight.gyr_bias() == restored.gyr_bias() &&
+                      straight.covariance() == restored.covariance() &&
+                      straight.last().acc_used == restored.last().acc_used &&
+                      straight.last().mag_used == restored.last().mag_used &&
+                      straight.last().mag_disturbed == restored.last().mag_disturbed &&
+                      straight.last().at_rest == restored.last().at_rest;
+    mismatches += same ? 0 : 1;
+    estimate_only_gap = std::max(estimate_only_gap,
+                                 (straight.q_ns().coeffs() - estimate_only.q_ns().coeffs()).norm());
+  }
+  EXPECT_EQ(mismatches, 0u) << "of " << n - half << " samples after the checkpoint";
+  EXPECT_GT(estimate_only_gap, 1e-6);  // the rest of the state matters: the test can fail
+}
+
+TEST(OrientationEkfState, AStateNoFilterCanBeInIsRejectedNamingTheMember) {
+  const Checkpointed c = disturbed_motion();
+  OrientationEkf<double> ekf(c.options);
+  start(ekf, c);
+  for (Eigen::Index k = 0; k < 500; ++k) feed(ekf, c.sim.recording, k);
+  const OrientationEkf<double>::State good = ekf.state();
+  const auto expect_rejected = [&](OrientationEkf<double>& filter,
+                                   const OrientationEkf<double>::State& bad,
+                                   const std::string& member) {
+    try {
+      filter.set_state(bad);
+      ADD_FAILURE() << "no InputError for " << member;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("State::" + member), std::string::npos) << e.what();
+      EXPECT_FALSE(e.fix().empty());
+    }
+  };
+  OrientationEkf<double>::State bad = good;
+  bad.q_ns.coeffs() *= 2.0;
+  expect_rejected(ekf, bad, "q_ns");
+  bad = good;
+  bad.covariance(1, 1) = std::nan("");
+  expect_rejected(ekf, bad, "covariance");
+  bad = good;
+  bad.covariance(0, 1) += 1e-3;  // not symmetric
+  expect_rejected(ekf, bad, "covariance");
+  bad = good;
+  bad.rest_time_s = -1.0;
+  expect_rejected(ekf, bad, "rest_time_s");
+  bad = good;
+  bad.acc_lp(2) = std::numeric_limits<double>::infinity();
+  expect_rejected(ekf, bad, "acc_lp");
+  // The filter was left as it was.
+  EXPECT_EQ(ekf.state().q_ns.coeffs(), good.q_ns.coeffs());
+  EXPECT_EQ(ekf.state().covariance, good.covariance);
+  // A filter without bias states cannot take a covariance with bias blocks.
+  OrientationOptions no_bias = c.options;
+  no_bias.estimate_bias = false;
+  OrientationEkf<double> six(no_bias);
+  expect_rejected(six, good, "covariance");
+  OrientationEkf<double>::State level = good;
+  level.covariance.bottomRows<3>().setZero();
+  level.covariance.rightCols<3>().setZero();
+  EXPECT_NO_THROW(six.set_state(level));
 }
 
 // --- bad input ------------------------------------------------------------------------------
