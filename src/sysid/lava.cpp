@@ -1,6 +1,7 @@
 #include "mova/sysid/lava.hpp"
 
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "../core/option_checks.hpp"
@@ -101,6 +102,44 @@ constexpr Index kVzRefreshSamples = 32 * kPendingSamples;
 
 }  // namespace
 
+// How the descent's Gram is kept (docs/identification.md, Cost). The latent residual Gram
+// T = Ψγγ − ΨφγᵀH − HᵀΨφγ + HᵀΨφφH, whose definition costs O(nφ nγ²) per sample, is never
+// formed: with H the recursive least-squares fit of γ on φ from H(0) = 0, P(0) = p0·I, it
+// equals V − HᵀH/p0 with V = Ψγγ − ΨφγᵀPΨφγ, the fit's regularised cost (its residual Gram
+// plus HᵀH/p0), which has an exact rank-one recursion. The descent reads T's diagonal, T z and
+// the columns of the functions Z uses. V's diagonal and V z are kept current every sample; V's
+// lower triangle, and the columns kept whole for Z, take the samples kPendingSamples at a time
+// (a column earlier when the descent reads it), so that the O(nγ²) part runs at the processor's
+// speed rather than the memory's. Per sample: nγ²/2 multiply-adds for the triangle, about
+// nγ·|kept| to keep the columns, and sweeps · nγ · |changed| for the descent. Memory: nγ²
+// doubles for the triangle, kPendingSamples·nγ for the waiting samples and nγ per kept column.
+
+// Per-sample work vectors, sized once so that update() does not allocate.
+struct Lava::Scratch {
+  VectorXd p_phi, k, theta_row, psi_phi_theta, lin_residual, hz, hu;  // nφ
+  VectorXd residual, zeta, rho, weight_sq, t_diagonal, h_norm;        // nγ
+  VectorXd y_error;                                                   // ny
+
+  void resize(Index n_phi, Index n_gamma, Index n_outputs) {
+    y_error.resize(n_outputs);
+    for (VectorXd* v : {&p_phi, &k, &theta_row, &psi_phi_theta, &lin_residual, &hz, &hu})
+      v->resize(n_phi);
+    for (VectorXd* v : {&residual, &zeta, &rho, &weight_sq, &t_diagonal, &h_norm})
+      v->resize(n_gamma);
+  }
+};
+
+Lava::ScratchBuffers::ScratchBuffers() : buffers_(std::make_unique<Scratch>()) {}
+Lava::ScratchBuffers::ScratchBuffers(const ScratchBuffers& other)
+    : buffers_(std::make_unique<Scratch>(*other.buffers_)) {}
+Lava::ScratchBuffers& Lava::ScratchBuffers::operator=(const ScratchBuffers& other) {
+  if (this != &other) buffers_ = std::make_unique<Scratch>(*other.buffers_);
+  return *this;
+}
+Lava::ScratchBuffers::ScratchBuffers(ScratchBuffers&& other) noexcept = default;
+Lava::ScratchBuffers& Lava::ScratchBuffers::operator=(ScratchBuffers&& other) noexcept = default;
+Lava::ScratchBuffers::~ScratchBuffers() = default;
+
 void LavaOptions::validate() const {
   detail::require(sweeps >= 1, "LAVA needs at least one coordinate-descent sweep per sample" +
                                    detail::got(sweeps) + ". Fix: use sweeps >= 1 (default 3)");
@@ -132,16 +171,13 @@ Lava::Lava(Index n_phi, Index n_gamma, Index n_outputs, const LavaOptions& optio
   last_used_.assign(static_cast<std::size_t>(n_gamma), -1);
   applied_.assign(static_cast<std::size_t>(n_gamma), 0);
   vz_ = MatrixXd::Zero(n_gamma, n_outputs);
-  y_error_.resize(n_outputs);
-  for (VectorXd* v : {&p_phi_, &k_, &theta_row_, &psi_phi_theta_, &lin_residual_, &hz_, &hu_})
-    v->resize(n_phi);
-  for (VectorXd* v : {&residual_, &zeta_, &rho_, &weight_sq_, &t_diagonal_, &h_norm_})
-    v->resize(n_gamma);
+  scratch_.get().resize(n_phi, n_gamma, n_outputs);
 }
 
 void Lava::update(const Eigen::Ref<const VectorXd>& phi, const Eigen::Ref<const VectorXd>& gamma,
                   const Eigen::Ref<const VectorXd>& y) {
   const Index n_gamma = v_lower_.rows();
+  Scratch& scratch = scratch_.get();
   // 1. Second moments (only what step 4 reads: Ψγγ enters through V and its diagonal).
   psi_phi_phi_.noalias() += phi * phi.transpose();
   psi_phi_gamma_.noalias() += phi * gamma.transpose();
@@ -151,36 +187,33 @@ void Lava::update(const Eigen::Ref<const VectorXd>& phi, const Eigen::Ref<const 
   psi_gamma_gamma_diag_.array() += gamma.array().square();
 
   // 2. Recursive least squares of y and of γ on φ: k = P_new φ = P φ / (1 + φᵀPφ).
-  p_phi_.noalias() = p_ * phi;
-  const double denominator = 1.0 + phi.dot(p_phi_);
-  k_ = p_phi_ / denominator;
-  p_.noalias() -= k_ * p_phi_.transpose();
-  residual_ = gamma;
-  residual_.noalias() -= h_.transpose() * phi;  // a-priori error of the γ fit
-  h_.noalias() += k_ * residual_.transpose();
-  y_error_ = y;
-  y_error_.noalias() -= theta_bar_ * phi;
-  theta_bar_.noalias() += y_error_ * k_.transpose();
+  scratch.p_phi.noalias() = p_ * phi;
+  const double denominator = 1.0 + phi.dot(scratch.p_phi);
+  scratch.k = scratch.p_phi / denominator;
+  p_.noalias() -= scratch.k * scratch.p_phi.transpose();
+  scratch.residual = gamma;
+  scratch.residual.noalias() -= h_.transpose() * phi;  // a-priori error of the γ fit
+  h_.noalias() += scratch.k * scratch.residual.transpose();
+  scratch.y_error = y;
+  scratch.y_error.noalias() -= theta_bar_ * phi;
+  theta_bar_.noalias() += scratch.y_error * scratch.k.transpose();
 
-  // 3. T = Ψγγ − ΨφγᵀH − HᵀΨφγ + HᵀΨφφH. With H = P Ψφγ (recursive least squares from
-  // H(0) = 0, P(0) = p0·I) this is V − HᵀH/p0, V = Ψγγ − ΨφγᵀPΨφγ the fit's regularised cost,
-  // which grows by ẽẽᵀ, ẽ = e/√(1 + φᵀPφ) with e the a-priori error. T itself is never formed:
-  // the descent reads its diagonal, T z and the columns of the functions Z uses, each V's
-  // minus a term of rank nφ. V's diagonal and V z are kept current every sample; its lower
-  // triangle and the kept columns take the samples kPendingSamples at a time (they wait in
-  // pending_), a column earlier when the descent reads it.
+  // 3. T = V − HᵀH/p0 (the comment above Lava::Scratch), V growing by ẽẽᵀ, ẽ = e/√(1 + φᵀPφ)
+  // with e the a-priori error: V's diagonal and V z now, its lower triangle and the kept
+  // columns once kPendingSamples samples wait in pending_ (a column earlier when read).
   ++n_;
   if (n_gamma == 0) return;
   const double p0 = options_.initial_covariance;
-  residual_ /= std::sqrt(denominator);  // ẽ
-  v_diagonal_.array() += residual_.array().square();
-  pending_.col(pending_count_++) = residual_;
+  scratch.residual /= std::sqrt(denominator);  // ẽ
+  v_diagonal_.array() += scratch.residual.array().square();
+  pending_.col(pending_count_++) = scratch.residual;
   // V z follows V: O(nγ) instead of a column of V per non-zero entry of z.
-  for (Index i = 0; i < z_.rows(); ++i) vz_.col(i) += z_.row(i).dot(residual_) * residual_;
+  for (Index i = 0; i < z_.rows(); ++i)
+    vz_.col(i) += z_.row(i).dot(scratch.residual) * scratch.residual;
   if (pending_count_ == pending_.cols()) flush_pending();
-  h_norm_ = h_.colwise().norm().transpose();
-  t_diagonal_ = v_diagonal_ - h_norm_.cwiseAbs2() / p0;
-  weight_sq_ = psi_gamma_gamma_diag_ / static_cast<double>(n_);
+  scratch.h_norm = h_.colwise().norm().transpose();
+  scratch.t_diagonal = v_diagonal_ - scratch.h_norm.cwiseAbs2() / p0;
+  scratch.weight_sq = psi_gamma_gamma_diag_ / static_cast<double>(n_);
 
   // 4. Z, output by output; then the columns no output has used for a while are let go.
   for (Index i = 0; i < z_.rows(); ++i) update_z(i);
@@ -244,42 +277,43 @@ void Lava::activate(Index j) {
 
 void Lava::update_z(Index i) {
   const Index n_gamma = v_lower_.rows();
+  Scratch& scratch = scratch_.get();
   const double p0 = options_.initial_covariance;
-  theta_row_ = theta_bar_.row(i).transpose();
-  psi_phi_theta_.noalias() = psi_phi_phi_ * theta_row_;
-  const double kappa =
-      psi_yy_(i) + theta_row_.dot(psi_phi_theta_) - 2 * theta_row_.dot(psi_phi_y_.col(i));
+  scratch.theta_row = theta_bar_.row(i).transpose();
+  scratch.psi_phi_theta.noalias() = psi_phi_phi_ * scratch.theta_row;
+  const double kappa = psi_yy_(i) + scratch.theta_row.dot(scratch.psi_phi_theta) -
+                       2 * scratch.theta_row.dot(psi_phi_y_.col(i));
   // ρ = Ψγy − Ψφγᵀθ̄ᵀ − Hᵀ(Ψφy − Ψφφθ̄ᵀ)
-  rho_ = psi_gamma_y_.col(i);
-  rho_.noalias() -= psi_phi_gamma_.transpose() * theta_row_;
-  lin_residual_ = psi_phi_y_.col(i) - psi_phi_theta_;
-  rho_.noalias() -= h_.transpose() * lin_residual_;
+  scratch.rho = psi_gamma_y_.col(i);
+  scratch.rho.noalias() -= psi_phi_gamma_.transpose() * scratch.theta_row;
+  scratch.lin_residual = psi_phi_y_.col(i) - scratch.psi_phi_theta;
+  scratch.rho.noalias() -= h_.transpose() * scratch.lin_residual;
 
   // T z = V z − Hᵀ(H z)/p0; ζ = ρ − T z and η = κ − 2ρᵀz + zᵀTz. The descent changes ζ by
-  // T[:,j]δ = V[:,j]δ − Hᵀ(H[:,j]δ)/p0: zeta_ takes the first term, and the second is summed in
-  // hu_ = Σ H[:,j]δ/p0 and applied to ζ_j when it is read.
-  hz_.noalias() = h_ * z_.row(i).transpose();
-  rho_.noalias() += h_.transpose() * hz_ / p0;  // ρ + HᵀHz/p0, so that ζ = rho_ − V z
-  zeta_ = rho_ - vz_.col(i);
-  double eta = kappa - 2 * z_.row(i).dot(rho_) + z_.row(i).dot(vz_.col(i)) +
-               hz_.squaredNorm() / p0;
-  hu_.setZero();
+  // T[:,j]δ = V[:,j]δ − Hᵀ(H[:,j]δ)/p0: ζ (scratch.zeta) takes the first term, and the second
+  // is summed in scratch.hu = Σ H[:,j]δ/p0 and applied to ζ_j when it is read.
+  scratch.hz.noalias() = h_ * z_.row(i).transpose();
+  scratch.rho.noalias() += h_.transpose() * scratch.hz / p0;  // ρ + HᵀHz/p0, so that ζ = ρ − V z
+  scratch.zeta = scratch.rho - vz_.col(i);
+  double eta = kappa - 2 * z_.row(i).dot(scratch.rho) + z_.row(i).dot(vz_.col(i)) +
+               scratch.hz.squaredNorm() / p0;
+  scratch.hu.setZero();
   double hu_norm = 0.0;  // ‖hu‖ from above; 0 while hu = 0
 
   const Index n_phi = h_.rows();
-  double* const zeta = zeta_.data();
-  double* const hu = hu_.data();
+  double* const zeta = scratch.zeta.data();
+  double* const hu = scratch.hu.data();
   for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
     for (Index j = 0; j < n_gamma; ++j) {
-      const double beta = t_diagonal_(j);
-      const double w2 = weight_sq_(j);
+      const double beta = scratch.t_diagonal(j);
+      const double w2 = scratch.weight_sq(j);
       const double zj = z_(i, j);
       double zeta_j = zeta[j];
       if (zj == 0.0) {
         // It stays zero unless β > w² and ζ_j² > η w² (α = η, g = ζ_j); the correction
         // Hᵀhu is at most ‖H[:,j]‖ ‖hu‖, so most functions are settled without it.
         if (!(beta > w2)) continue;
-        const double bound = std::abs(zeta_j) + h_norm_(j) * hu_norm;
+        const double bound = std::abs(zeta_j) + scratch.h_norm(j) * hu_norm;
         if (bound * bound <= eta * w2) continue;
       }
       const double* const hj = h_.data() + j * n_phi;
@@ -301,11 +335,11 @@ void Lava::update_z(Index i) {
       bring_up_to_date(j, zeta, delta);
       for (Index r = 0; r < n_phi; ++r) hu[r] += hj[r] * (delta / p0);
       // (1 + 1e-12): room for the rounding of hu's own sum, so the bound stays a bound.
-      hu_norm += std::abs(delta / p0) * h_norm_(j) * (1 + 1e-12);
+      hu_norm += std::abs(delta / p0) * scratch.h_norm(j) * (1 + 1e-12);
       z_(i, j) = z_new;
     }
   }
-  vz_.col(i) = rho_ - zeta_;  // V z for the new z
+  vz_.col(i) = scratch.rho - scratch.zeta;  // V z for the new z
 }
 
 MatrixXd Lava::theta() const {

@@ -6,6 +6,7 @@
 /// cyclic coordinate descent after each sample. docs/identification.md lists the recursion.
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 namespace mova::sysid {
@@ -19,19 +20,12 @@ struct LavaOptions {
   void validate() const;
 };
 
-/// @brief The estimator's state: the data's second moments, the least-squares part and Z.
+/// @brief The recursive estimator: the data's second moments, the least-squares part (Θ̄, H, P)
+///        and the sparse latent part Z, updated sample by sample without allocating.
 ///
-/// T = Ψγγ − ΨφγᵀH − HᵀΨφγ + HᵀΨφφH, whose definition costs O(nφ nγ²) per sample, is never
-/// formed: with H the recursive least-squares fit of γ on φ from H(0) = 0, P(0) = p0·I, it
-/// equals V − HᵀH/p0 with V = Ψγγ − ΨφγᵀPΨφγ, the fit's regularised cost (its residual Gram
-/// plus HᵀH/p0), which has an exact rank-one recursion (docs/identification.md). The descent
-/// reads T's diagonal, T z and the columns of the functions Z uses. V's diagonal and V z are
-/// kept current every sample; V's lower triangle, and the columns kept whole for Z, take the
-/// samples 32 at a time (a column earlier when the descent reads it), so that the O(nγ²) part
-/// runs at the processor's speed rather than the memory's. Per sample: nγ²/2 multiply-adds for
-/// the triangle, about nγ·|kept| to keep the columns, and sweeps · nγ · |changed| for the
-/// descent. Memory: nγ² doubles for the triangle, 32·nγ for the waiting samples and nγ per
-/// kept column (625 functions: 3.1 MB + 160 kB + 5 kB a column).
+/// The latent residual Gram T that the descent reads is never formed; per sample the work grows
+/// as nγ²/2 multiply-adds plus nγ per function Z uses, and the memory as nγ² doubles.
+/// docs/identification.md (Cost) and src/sysid/lava.cpp give the recursion that makes this so.
 class Lava {
  public:
   /// @param n_phi nφ ≥ 1, @param n_gamma nγ ≥ 0 (0: plain recursive least squares),
@@ -89,9 +83,23 @@ class Lava {
   std::vector<Eigen::Index> active_;        // the functions whose column is kept
   std::vector<Eigen::Index> last_used_;     // nγ: last sample Z used function j; −1 if not kept
   Eigen::MatrixXd vz_;                      // nγ × ny: column i is V zᵢ (zᵢ row i of Z)
-  // Per-sample scratch, kept to avoid allocations.
-  Eigen::VectorXd p_phi_, k_, residual_, zeta_, rho_, weight_sq_, t_diagonal_, h_norm_;
-  Eigen::VectorXd theta_row_, psi_phi_theta_, lin_residual_, hz_, hu_, y_error_;
+
+  // The per-sample work vectors (lava.cpp), allocated once; a copy of Lava gets its own.
+  struct Scratch;
+  class ScratchBuffers {
+   public:
+    ScratchBuffers();
+    ScratchBuffers(const ScratchBuffers& other);
+    ScratchBuffers& operator=(const ScratchBuffers& other);
+    ScratchBuffers(ScratchBuffers&& other) noexcept;
+    ScratchBuffers& operator=(ScratchBuffers&& other) noexcept;
+    ~ScratchBuffers();
+    [[nodiscard]] Scratch& get() const { return *buffers_; }
+
+   private:
+    std::unique_ptr<Scratch> buffers_;
+  };
+  ScratchBuffers scratch_;
 };
 
 }  // namespace mova::sysid
