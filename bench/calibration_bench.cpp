@@ -49,17 +49,18 @@ std::map<int, double> g_value_s, g_fd_solve_s;
 
 // The likelihood's data and starting point as the calibration builds them.
 struct Problem {
-  mova::CalibrationData data;
-  mova::CalibrationParameters theta;
+  mova::calibration::CalibrationData data;
+  mova::calibration::CalibrationParameters theta;
 };
 const Problem& problem(int which) {
   static std::map<int, Problem> cache;
   if (auto it = cache.find(which); it != cache.end()) return it->second;
-  mova::AccCalibrationOptions o;
+  mova::calibration::AccCalibrationOptions o;
   o.gravity_m_s2 = gravity(which);
-  const mova::AccCalibrationResult r = mova::calibrate_accelerometer(*data(which), o);
-  Problem pr{mova::calibration_data(*data(which), r, o),
-             mova::pack_calibration(r.initial.D, r.initial.b)};
+  const mova::calibration::AccCalibrationResult r =
+      mova::calibration::calibrate_accelerometer(*data(which), o);
+  Problem pr{mova::calibration::calibration_data(*data(which), r, o),
+             mova::calibration::pack_calibration(r.initial.D, r.initial.b)};
   return cache.emplace(which, std::move(pr)).first->second;
 }
 
@@ -70,7 +71,7 @@ void BM_LikelihoodValue(benchmark::State& state) {
   double seconds = 0.0;
   for (auto _ : state) {
     const double t0 = cpu_s();
-    benchmark::DoNotOptimize(mova::negative_log_likelihood(p.data, p.theta));
+    benchmark::DoNotOptimize(mova::calibration::negative_log_likelihood(p.data, p.theta));
     seconds += cpu_s() - t0;
   }
   g_value_s[which] = seconds / double(state.iterations());
@@ -80,13 +81,14 @@ void BM_LikelihoodValue(benchmark::State& state) {
 void BM_LikelihoodDerivatives(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
   if (!data(which)) return state.SkipWithError("../shared/data/calib/imu_tk_xsens is absent");
-  const auto method = state.range(1) == 0 ? mova::DerivativeMethod::kExact
-                                          : mova::DerivativeMethod::kFiniteDifference;
+  const auto method = state.range(1) == 0 ? mova::calibration::DerivativeMethod::kExact
+                                          : mova::calibration::DerivativeMethod::kFiniteDifference;
   const Problem& p = problem(which);
   double seconds = 0.0;
   for (auto _ : state) {
     const double t0 = cpu_s();
-    const mova::LikelihoodEvaluation e = mova::evaluate_likelihood(p.data, p.theta, method);
+    const mova::calibration::LikelihoodEvaluation e =
+        mova::calibration::evaluate_likelihood(p.data, p.theta, method);
     benchmark::DoNotOptimize(e.fisher.data());
     seconds += cpu_s() - t0;
   }
@@ -101,15 +103,16 @@ void BM_Calibrate(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
   if (!data(which)) return state.SkipWithError("../shared/data/calib/imu_tk_xsens is absent");
   const bool exact = state.range(1) == 0;
-  mova::AccCalibrationOptions o;
+  mova::calibration::AccCalibrationOptions o;
   o.gravity_m_s2 = gravity(which);
-  o.solver.derivatives =
-      exact ? mova::DerivativeMethod::kExact : mova::DerivativeMethod::kFiniteDifference;
+  o.solver.derivatives = exact ? mova::calibration::DerivativeMethod::kExact
+                               : mova::calibration::DerivativeMethod::kFiniteDifference;
   double seconds = 0.0;
   int iterations = 0;
   for (auto _ : state) {
     const double t0 = cpu_s();
-    const mova::AccCalibrationResult r = mova::calibrate_accelerometer(*data(which), o);
+    const mova::calibration::AccCalibrationResult r =
+        mova::calibration::calibrate_accelerometer(*data(which), o);
     seconds += cpu_s() - t0;
     iterations = r.iterations;
   }

@@ -107,9 +107,10 @@ Eigen::Vector2d roll_pitch_error(const mova::Quaternions& q, const mova::sim::Gr
 // far above what the still-segment detector accepts as rest. The simulator samples the rate
 // at an instant, so the mid-point rule integrates it without the lag of T/2 · ω.
 bool g_from_identity = false;
-mova::AccCalibrationOptions options() {
-  mova::AccCalibrationOptions o;
-  o.initial_rest = mova::TimeSpan{0.0, mova::sim::AxisRotationsOptions{}.initial_rest_s - 0.1};
+mova::calibration::AccCalibrationOptions options() {
+  mova::calibration::AccCalibrationOptions o;
+  o.initial_rest =
+      mova::calibration::TimeSpan{0.0, mova::sim::AxisRotationsOptions{}.initial_rest_s - 0.1};
   o.gyr_midpoint = true;
   o.initialise_from_poses = !g_from_identity;
   return o;
@@ -127,19 +128,23 @@ RunResult monte_carlo_run(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   const Draw d = draw(rng);
   const auto sim = simulate(d, seed);
-  mova::AccCalibrationOptions o = options();
+  mova::calibration::AccCalibrationOptions o = options();
   o.solver.max_iterations = 10;
-  const mova::AccCalibrationResult r = mova::calibrate_accelerometer(sim.recording, o);
+  const mova::calibration::AccCalibrationResult r =
+      mova::calibration::calibrate_accelerometer(sim.recording, o);
   RunResult out;
   out.ok = r.ok();
   out.iterations = r.iterations;
-  const mova::CalibrationData data = mova::calibration_data(sim.recording, r, o);
-  const mova::CalibrationParameters theta0 =
-      mova::pack_calibration(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
-  const mova::CalibrationParameters theta =
-      mova::pack_calibration(r.calibration.D, r.calibration.b);
-  out.before = roll_pitch_error(mova::filter_orientations(data, theta0), sim.truth, data.begin);
-  out.after = roll_pitch_error(mova::filter_orientations(data, theta), sim.truth, data.begin);
+  const mova::calibration::CalibrationData data =
+      mova::calibration::calibration_data(sim.recording, r, o);
+  const mova::calibration::CalibrationParameters theta0 =
+      mova::calibration::pack_calibration(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  const mova::calibration::CalibrationParameters theta =
+      mova::calibration::pack_calibration(r.calibration.D, r.calibration.b);
+  out.before =
+      roll_pitch_error(mova::calibration::filter_orientations(data, theta0), sim.truth, data.begin);
+  out.after =
+      roll_pitch_error(mova::calibration::filter_orientations(data, theta), sim.truth, data.begin);
   const auto& raw = sim.recording.imu().acc;
   const mova::Samples3 cal = r.calibration.apply(raw);
   const Eigen::Index n = raw.rows() - data.begin;
@@ -261,24 +266,31 @@ int main(int argc, char** argv) {
   // ---- CRLB (5.4.4) ----
   std::mt19937_64 rng(seed ^ 0x5eedULL);
   const Draw fixed = draw(rng);
-  const mova::CalibrationParameters truth = mova::pack_calibration(fixed.D, fixed.b);
-  std::vector<mova::CalibrationParameters> estimates(static_cast<std::size_t>(crlb_runs));
-  std::vector<mova::CalibrationMatrix> fishers(static_cast<std::size_t>(crlb_runs));
+  const mova::calibration::CalibrationParameters truth =
+      mova::calibration::pack_calibration(fixed.D, fixed.b);
+  std::vector<mova::calibration::CalibrationParameters> estimates(
+      static_cast<std::size_t>(crlb_runs));
+  std::vector<mova::calibration::CalibrationMatrix> fishers(static_cast<std::size_t>(crlb_runs));
   parallel_for(crlb_runs, threads, [&](int i) {
     const auto sim = simulate(fixed, seed * 7919ULL + static_cast<std::uint64_t>(i));
-    const mova::AccCalibrationResult r = mova::calibrate_accelerometer(sim.recording, options());
-    estimates[static_cast<std::size_t>(i)] = mova::pack_calibration(r.calibration.D, r.calibration.b);
-    const mova::CalibrationData data = mova::calibration_data(sim.recording, r, options());
+    const mova::calibration::AccCalibrationResult r =
+        mova::calibration::calibrate_accelerometer(sim.recording, options());
+    estimates[static_cast<std::size_t>(i)] =
+        mova::calibration::pack_calibration(r.calibration.D, r.calibration.b);
+    const mova::calibration::CalibrationData data =
+        mova::calibration::calibration_data(sim.recording, r, options());
     fishers[static_cast<std::size_t>(i)] =
-        mova::evaluate_likelihood(data, truth, mova::DerivativeMethod::kExact).fisher;
+        mova::calibration::evaluate_likelihood(data, truth,
+                                               mova::calibration::DerivativeMethod::kExact)
+            .fisher;
   });
-  mova::CalibrationMatrix mean_fisher = mova::CalibrationMatrix::Zero();
-  mova::CalibrationParameters mse = mova::CalibrationParameters::Zero();
+  mova::calibration::CalibrationMatrix mean_fisher = mova::calibration::CalibrationMatrix::Zero();
+  mova::calibration::CalibrationParameters mse = mova::calibration::CalibrationParameters::Zero();
   for (int i = 0; i < crlb_runs; ++i) {
     mean_fisher += fishers[static_cast<std::size_t>(i)] / crlb_runs;
     mse += (estimates[static_cast<std::size_t>(i)] - truth).cwiseAbs2() / crlb_runs;
   }
-  const mova::CalibrationParameters crlb = mean_fisher.inverse().diagonal();
+  const mova::calibration::CalibrationParameters crlb = mean_fisher.inverse().diagonal();
   std::printf("\nCramér-Rao bound, %d runs with one parameter set (thesis 5.4.4, Fig. 5.4)\n",
               crlb_runs);
   std::printf("%-6s %10s %12s %12s %8s\n", "param", "true", "sqrt(CRLB)", "RMSE", "ratio");

@@ -49,12 +49,14 @@ void BM_StreamingFilter(benchmark::State& state) {
   const bool nine_d = state.range(0) == 1;
   const mova::sim::SimulatedRecording& sim = recording();
   const mova::ImuSamples& imu = sim.recording.imu();
-  mova::OrientationOptions options;
-  options.magnetometer = nine_d ? mova::MagnetometerUse::kHeading : mova::MagnetometerUse::kNone;
-  mova::MagneticReference ref{sim.m_n, sim.m_n.norm(), 65.0 * 3.14159265358979 / 180.0};
+  mova::orientation::OrientationOptions options;
+  options.magnetometer = nine_d ? mova::orientation::MagnetometerUse::kHeading
+                                : mova::orientation::MagnetometerUse::kNone;
+  mova::orientation::MagneticReference ref{sim.m_n, sim.m_n.norm(),
+                                           65.0 * 3.14159265358979 / 180.0};
   double seconds = 0.0;
   for (auto _ : state) {
-    mova::OrientationEkf<double> ekf(options);
+    mova::orientation::OrientationEkf<double> ekf(options);
     ekf.initialize(Eigen::Quaterniond(mova::from_wxyz<double>(sim.truth.q_ns.row(0).transpose())),
                    Eigen::Vector3d::Zero(), Eigen::Matrix<double, 6, 6>::Identity() * 1e-4, ref);
     const double t0 = cpu_s();
@@ -80,13 +82,14 @@ BENCHMARK(BM_StreamingFilter)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The batch estimator (initialisation, flags, per-sample output), online (arg 0) or smoothed (1).
 void BM_EstimateOrientation(benchmark::State& state) {
-  mova::OrientationOptions options;
+  mova::orientation::OrientationOptions options;
   options.smooth = state.range(0) == 1;
   const mova::Recording& rec = recording().recording;
   double seconds = 0.0;
   for (auto _ : state) {
     const double t0 = cpu_s();
-    const mova::OrientationResult r = mova::estimate_orientation(rec, options);
+    const mova::orientation::OrientationResult r =
+        mova::orientation::estimate_orientation(rec, options);
     seconds += cpu_s() - t0;
     benchmark::DoNotOptimize(r.q_ns.data());
   }

@@ -34,7 +34,7 @@ void BM_BaselineOrientation(benchmark::State& state) {
   double seconds = 0.0;
   for (auto _ : state) {
     const double t0 = cpu_s();
-    const mova::OrientationResult r = mova::estimate_orientation(rec);
+    const mova::orientation::OrientationResult r = mova::orientation::estimate_orientation(rec);
     benchmark::DoNotOptimize(r.q_ns.data());
     seconds += cpu_s() - t0;
   }

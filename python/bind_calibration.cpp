@@ -21,10 +21,10 @@ namespace {
 
 namespace py = pybind11;
 
-AccSampleSelection parse_samples(const std::string& s) {
-  if (s == "auto") return AccSampleSelection::kAuto;
-  if (s == "all") return AccSampleSelection::kAll;
-  if (s == "still") return AccSampleSelection::kStill;
+calibration::AccSampleSelection parse_samples(const std::string& s) {
+  if (s == "auto") return calibration::AccSampleSelection::kAuto;
+  if (s == "all") return calibration::AccSampleSelection::kAll;
+  if (s == "still") return calibration::AccSampleSelection::kStill;
   throw ConfigError("samples must be 'auto', 'all' or 'still', not '" + s + "'.");
 }
 
@@ -59,7 +59,7 @@ py::object to_python(const nlohmann::json& j) {
 // The calibration file's keys (the library's to_json, as `mova calibrate --json` writes them),
 // with matrices and vectors as NumPy arrays, the message in Python's names, and two keys of
 // Python's own kept from before: still_poses' "begin"/"end" and "cost_history".
-py::dict result_dict(const AccCalibrationResult& r) {
+py::dict result_dict(const calibration::AccCalibrationResult& r) {
   auto d = to_python(to_json(r)).cast<py::dict>();
   d["message"] = with_python_names(r.message);
   d["D"] = Eigen::Matrix3d(r.calibration.D);
@@ -80,7 +80,7 @@ py::dict result_dict(const AccCalibrationResult& r) {
     pose["mean_acc"] = r.poses[i].mean_acc;
   }
   py::list costs;
-  for (const GaussNewtonIteration& it : r.history) costs.append(it.cost);
+  for (const calibration::GaussNewtonIteration& it : r.history) costs.append(it.cost);
   d["cost_history"] = costs;
   return d;
 }
@@ -91,30 +91,31 @@ void bind_calibration(py::module_& m) {
   m.def(
       "calibrate_accelerometer",
       [](const py::object& recording, double gravity_m_s2,
-         std::optional<std::pair<double, double>> stationary, const std::string& samples,
-         bool fd, bool from_identity, bool gyr_midpoint, double gyr_scale_uncertainty,
-         int max_iterations) {
-        AccCalibrationOptions o;
+         std::optional<std::pair<double, double>> stationary, const std::string& samples, bool fd,
+         bool from_identity, bool gyr_midpoint, double gyr_scale_uncertainty, int max_iterations) {
+        calibration::AccCalibrationOptions o;
         o.gravity_m_s2 = gravity_m_s2;
-        if (stationary) o.initial_rest = TimeSpan{stationary->first, stationary->second};
+        if (stationary)
+          o.initial_rest = calibration::TimeSpan{stationary->first, stationary->second};
         o.samples = parse_samples(samples);
-        o.solver.derivatives = fd ? DerivativeMethod::kFiniteDifference : DerivativeMethod::kExact;
+        o.solver.derivatives = fd ? calibration::DerivativeMethod::kFiniteDifference
+                                  : calibration::DerivativeMethod::kExact;
         o.initialise_from_poses = !from_identity;
         o.gyr_midpoint = gyr_midpoint;
         o.gyr_scale_uncertainty = gyr_scale_uncertainty;
         o.solver.max_iterations = max_iterations;
         const Recording rec = from_object(recording);
-        AccCalibrationResult r;
+        calibration::AccCalibrationResult r;
         {
           py::gil_scoped_release release;
-          r = calibrate_accelerometer(rec, o);
+          r = calibration::calibrate_accelerometer(rec, o);
         }
         return result_dict(r);
       },
       py::arg("recording"), py::arg("gravity_m_s2") = kStandardGravity,
       py::arg("stationary") = py::none(), py::arg("samples") = "auto", py::arg("fd") = false,
       py::arg("from_identity") = false, py::arg("gyr_midpoint") = false,
-      py::arg("gyr_scale_uncertainty") = AccCalibrationOptions{}.gyr_scale_uncertainty,
+      py::arg("gyr_scale_uncertainty") = calibration::AccCalibrationOptions{}.gyr_scale_uncertainty,
       py::arg("max_iterations") = 50,
       "Accelerometer calibration through the EKF (Paper I): a dict with D, b, gyro_bias,\n"
       "Sigma_acc, Sigma_gyr, covariance, iterations, cost, converged, static_norm_rms_error\n"
@@ -125,7 +126,7 @@ void bind_calibration(py::module_& m) {
   m.def(
       "apply_calibration",
       [](const Samples3& acc, const Eigen::Matrix3d& D, const Eigen::Vector3d& b) {
-        AccCalibration c;
+        calibration::AccCalibration c;
         c.D = D;
         c.b = b;
         if (!(std::abs(D.determinant()) > 0.0) || !D.allFinite())

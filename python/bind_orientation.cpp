@@ -16,9 +16,10 @@ namespace {
 
 namespace py = pybind11;
 
-MagnetometerUse parse_magnetometer(const std::string& name) {
-  for (const MagnetometerUse use : {MagnetometerUse::kNone, MagnetometerUse::kInitialHeading,
-                                    MagnetometerUse::kHeading, MagnetometerUse::kVector}) {
+orientation::MagnetometerUse parse_magnetometer(const std::string& name) {
+  for (const orientation::MagnetometerUse use :
+       {orientation::MagnetometerUse::kNone, orientation::MagnetometerUse::kInitialHeading,
+        orientation::MagnetometerUse::kHeading, orientation::MagnetometerUse::kVector}) {
     if (name == to_string(use)) return use;
   }
   throw ConfigError("magnetometer must be one of none, initial-heading, heading, vector (got '" +
@@ -26,10 +27,11 @@ MagnetometerUse parse_magnetometer(const std::string& name) {
 }
 
 // Each flag of OrientationResult::flags as a boolean array.
-py::dict flags_dict(const OrientationResult& r) {
-  const std::pair<const char*, OrientationFlag> names[] = {
-      {"acc_used", kAccUsed},       {"mag_used", kMagUsed},           {"mag_disturbed", kMagDisturbed},
-      {"at_rest", kAtRest},         {"acc_saturated", kAccSaturated}, {"gyr_saturated", kGyrSaturated}};
+py::dict flags_dict(const orientation::OrientationResult& r) {
+  const std::pair<const char*, orientation::OrientationFlag> names[] = {
+      {"acc_used", orientation::kAccUsed},           {"mag_used", orientation::kMagUsed},
+      {"mag_disturbed", orientation::kMagDisturbed}, {"at_rest", orientation::kAtRest},
+      {"acc_saturated", orientation::kAccSaturated}, {"gyr_saturated", orientation::kGyrSaturated}};
   py::dict d;
   for (const auto& [name, flag] : names) {
     Eigen::Array<bool, Eigen::Dynamic, 1> a(static_cast<Eigen::Index>(r.flags.size()));
@@ -48,15 +50,16 @@ void bind_orientation(py::module_& m) {
   m.def(
       "estimate_orientation",
       [](const py::object& recording, const std::string& frame,
-         const std::optional<std::string>& magnetometer, bool smooth, bool thesis,
-         std::size_t imu, const std::map<std::string, std::string>& params) {
-        OrientationOptions o = thesis ? OrientationOptions::thesis() : OrientationOptions{};
+         const std::optional<std::string>& magnetometer, bool smooth, bool thesis, std::size_t imu,
+         const std::map<std::string, std::string>& params) {
+        orientation::OrientationOptions o =
+            thesis ? orientation::OrientationOptions::thesis() : orientation::OrientationOptions{};
         o.frame = parse_nav_frame(frame);
         if (magnetometer) o.magnetometer = parse_magnetometer(*magnetometer);
         o.smooth = smooth;
         for (const auto& [name, value] : params) o.set(name, value);
         const Recording rec = from_object(recording);
-        const OrientationResult r = estimate_orientation(rec, o, imu);
+        const orientation::OrientationResult r = orientation::estimate_orientation(rec, o, imu);
         py::dict d;
         d["t_s"] = r.t_s;
         d["q_ns"] = r.q_ns;
@@ -80,7 +83,8 @@ void bind_orientation(py::module_& m) {
       "Orientation of every sample (EKF with orientation-deviation states, thesis 3.2).\n\n"
       "recording: what read_recording returns (or any object with t_s, acc, gyr, mag).\n"
       "frame: 'enu', 'nwu', 'ned'. magnetometer: 'heading' (the default's), 'vector' (the\n"
-      "thesis'), 'initial-heading' (Paper II), 'none' (6D); None keeps the preset's. smooth: RTS smoother (offline).\n"
+      "thesis'), 'initial-heading' (Paper II), 'none' (6D); None keeps the preset's. smooth: RTS "
+      "smoother (offline).\n"
       "thesis: the plain filter of thesis 3.2. params: {name: value} tuning options, as the\n"
       "CLI's --param. Returns a dict: t_s, q_ns (N×4 [w x y z], sensor → navigation frame),\n"
       "gyr_bias (N×3 rad/s), orientation_std_rad (N×3), flags (dict of boolean arrays),\n"
@@ -88,7 +92,8 @@ void bind_orientation(py::module_& m) {
   m.def(
       "orientation_errors",
       [](const Quaternions& q_est, const Quaternions& q_ref, const std::vector<bool>& mask) {
-        const OrientationErrors e = orientation_errors(q_est, q_ref, mask);
+        const orientation::OrientationErrors e =
+            orientation::orientation_errors(q_est, q_ref, mask);
         py::dict d;
         d["total_rmse_deg"] = e.total_rmse_deg;
         d["heading_rmse_deg"] = e.heading_rmse_deg;

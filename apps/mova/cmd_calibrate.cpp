@@ -21,13 +21,13 @@ namespace mova::cli {
 namespace {
 
 // "T0:T1" in seconds.
-TimeSpan parse_span(const std::string& text) {
+calibration::TimeSpan parse_span(const std::string& text) {
   const auto colon = text.find(':');
   try {
     if (colon == std::string::npos) throw std::invalid_argument("no colon");
     std::size_t used0 = 0, used1 = 0;
     const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
-    TimeSpan span{std::stod(a, &used0), std::stod(b, &used1)};
+    calibration::TimeSpan span{std::stod(a, &used0), std::stod(b, &used1)};
     if (used0 != a.size() || used1 != b.size()) throw std::invalid_argument("trailing text");
     return span;
   } catch (const std::exception&) {
@@ -62,7 +62,7 @@ void take_gyroscope(Recording& rec, const Recording& gyro) {
 
 // The library's calibration file plus what only the command knows: the recording, |g|, the
 // notes and the time taken; the message names the CLI's flags.
-nlohmann::json calibration_json(const AccCalibrationResult& r, const Recording& rec,
+nlohmann::json calibration_json(const calibration::AccCalibrationResult& r, const Recording& rec,
                                 double gravity, double elapsed_s) {
   nlohmann::json out = to_json(r);
   out["file"] = rec.provenance.source;
@@ -85,14 +85,15 @@ struct CalibrateCommand {
   int max_iterations = 50;
 
   void run() const {
-    AccCalibrationOptions o;
+    calibration::AccCalibrationOptions o;
     o.gravity_m_s2 = gravity;
     if (!stationary.empty()) o.initial_rest = parse_span(stationary);
-    o.samples = samples == "all"     ? AccSampleSelection::kAll
-                : samples == "still" ? AccSampleSelection::kStill
-                                     : AccSampleSelection::kAuto;
+    o.samples = samples == "all"     ? calibration::AccSampleSelection::kAll
+                : samples == "still" ? calibration::AccSampleSelection::kStill
+                                     : calibration::AccSampleSelection::kAuto;
     o.initialise_from_poses = !from_identity;
-    o.solver.derivatives = fd ? DerivativeMethod::kFiniteDifference : DerivativeMethod::kExact;
+    o.solver.derivatives = fd ? calibration::DerivativeMethod::kFiniteDifference
+                              : calibration::DerivativeMethod::kExact;
     o.solver.max_iterations = max_iterations;
     if (isatty(STDERR_FILENO)) {
       o.solver.progress = [](int it, double cost, double decrement) {
@@ -112,11 +113,12 @@ struct CalibrateCommand {
       take_gyroscope(rec, io::read_recording(*gyro_path, ro));
     }
     const auto start = std::chrono::steady_clock::now();
-    const AccCalibrationResult r = calibrate_accelerometer(rec, o);
+    const calibration::AccCalibrationResult r = calibration::calibrate_accelerometer(rec, o);
     const double elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.solver.progress) std::cerr << "\n";
-    if (r.status == CalibrationStatus::kIllConditioned) throw CommandFailure(r.message);
+    if (r.status == calibration::CalibrationStatus::kIllConditioned)
+      throw CommandFailure(r.message);
     std::cout << with_cli_flags(r.brief_report()) << "\n";
     std::cout << "in " << fixed(elapsed_s, 2) << " s ("
               << (fd ? "finite-difference" : "exact") << " derivatives)\n";
@@ -124,7 +126,8 @@ struct CalibrateCommand {
     // Raw counts cannot be checked: the checks look at the recording as calibrated.
     std::vector<Warning> warnings;
     if (r.ok()) {
-      warnings = plausibility_warnings(apply_calibration(rec, r.calibration, std::nullopt));
+      warnings =
+          plausibility_warnings(calibration::apply_calibration(rec, r.calibration, std::nullopt));
     }
     print_warnings(warnings);
     nlohmann::json out = calibration_json(r, rec, gravity, elapsed_s);
@@ -151,14 +154,14 @@ struct ApplyCalibrationCommand {
     outputs.add_input(input.path);
     outputs.add_output(output, "-o");
     outputs.check();
-    const CalibrationFile f = read_calibration_file(calibration_path);
+    const calibration::CalibrationFile f = calibration::read_calibration_file(calibration_path);
     if (f.status != "ok") {
       throw ConfigError("the calibration in " + calibration_path.string() + " is '" + f.status +
                         "', not usable. Fix: calibrate again (mova calibrate) and apply a result "
                         "whose status is ok");
     }
     const Recording rec = input.read();
-    const Recording out = apply_calibration(
+    const Recording out = calibration::apply_calibration(
         rec, f.calibration, keep_gyro_bias ? std::nullopt : std::optional(f.gyro_bias));
     outputs.stage_recording(output, out,
                             "the calibration's D is nearly singular or its values are far too "

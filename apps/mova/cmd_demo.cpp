@@ -153,31 +153,33 @@ nlohmann::json orientation_stage(std::uint64_t seed) {
   struct Variant {
     const char* key;
     const char* label;
-    OrientationOptions options;
+    orientation::OrientationOptions options;
   };
-  OrientationOptions gyro_only = OrientationOptions::thesis();
-  gyro_only.magnetometer = MagnetometerUse::kInitialHeading;
+  orientation::OrientationOptions gyro_only = orientation::OrientationOptions::thesis();
+  gyro_only.magnetometer = orientation::MagnetometerUse::kInitialHeading;
   gyro_only.acc_gate_rel = 1e-9;  // no accelerometer update passes: strapdown integration
-  OrientationOptions smoothed;
+  orientation::OrientationOptions smoothed;
   smoothed.smooth = true;
   const Variant variants[] = {
       {"gyroscope_only", "gyroscope integration (bias from the initial rest)", gyro_only},
       {"thesis", "thesis 3.2: raw accelerometer, 5 % gate, magnetometer vector",
-       OrientationOptions::thesis()},
+       orientation::OrientationOptions::thesis()},
       {"online", "default online: low-passed acc, bias states, heading, rejection", {}},
       {"smoothed", "default + RTS smoother (offline)", smoothed}};
   std::cout << "  RMSE against the simulator's truth, degrees: total / heading / inclination\n";
   nlohmann::json out;
   for (const Variant& v : variants) {
-    const OrientationResult r = estimate_orientation(sim.recording, v.options);
-    const OrientationErrors e = orientation_errors(r.q_ns, sim.truth.q_ns);
+    const orientation::OrientationResult r =
+        orientation::estimate_orientation(sim.recording, v.options);
+    const orientation::OrientationErrors e =
+        orientation::orientation_errors(r.q_ns, sim.truth.q_ns);
     std::cout << "  " << fixed(e.total_rmse_deg, 2) << " / " << fixed(e.heading_rmse_deg, 2)
               << " / " << fixed(e.inclination_rmse_deg, 2) << "  " << v.label << "\n";
     out[v.key] = {{"total_rmse_deg", e.total_rmse_deg},
                   {"heading_rmse_deg", e.heading_rmse_deg},
                   {"inclination_rmse_deg", e.inclination_rmse_deg}};
     if (std::string(v.key) == "online") {
-      const double flagged = static_cast<double>(r.count(kMagDisturbed)) / 100.0;
+      const double flagged = static_cast<double>(r.count(orientation::kMagDisturbed)) / 100.0;
       std::cout << "        magnetometer rejected for " << fixed(flagged, 1)
                 << " s (the disturbance lasts 20 s)\n";
       out["online"]["mag_rejected_s"] = flagged;
@@ -288,7 +290,8 @@ nlohmann::json calibration_stage(std::uint64_t seed) {
   std::vector<Eigen::Quaterniond> poses{cal_poses.front()};  // a long first rest
   poses.insert(poses.end(), cal_poses.begin(), cal_poses.end());
   const sim::SimulatedRecording routine = sim::simulate(sim::pose_sequence(poses), options);
-  const AccCalibrationResult r = calibrate_accelerometer(routine.recording);
+  const calibration::AccCalibrationResult r =
+      calibration::calibrate_accelerometer(routine.recording);
   if (!r.ok()) throw CommandFailure("demo calibration failed: " + r.message);
   const Eigen::Matrix3d& D = options.sensor.acc.gain;
   std::cout << "  " << r.iterations << " Gauss-Newton iterations from the ellipsoid fit of "
@@ -307,13 +310,14 @@ nlohmann::json calibration_stage(std::uint64_t seed) {
   const sim::SimulatedRecording use = sim::simulate(
       sim::random_motion(quat_from_euler<double>(Eigen::Vector3d(0.2, -0.3, 0.5)), motion, seed),
       options);
-  OrientationOptions o;
-  o.magnetometer = MagnetometerUse::kNone;
-  const OrientationErrors raw =
-      orientation_errors(estimate_orientation(use.recording, o).q_ns, use.truth.q_ns);
-  const Recording calibrated = apply_calibration(use.recording, r.calibration, std::nullopt);
-  const OrientationErrors cal =
-      orientation_errors(estimate_orientation(calibrated, o).q_ns, use.truth.q_ns);
+  orientation::OrientationOptions o;
+  o.magnetometer = orientation::MagnetometerUse::kNone;
+  const orientation::OrientationErrors raw = orientation::orientation_errors(
+      orientation::estimate_orientation(use.recording, o).q_ns, use.truth.q_ns);
+  const Recording calibrated =
+      calibration::apply_calibration(use.recording, r.calibration, std::nullopt);
+  const orientation::OrientationErrors cal = orientation::orientation_errors(
+      orientation::estimate_orientation(calibrated, o).q_ns, use.truth.q_ns);
   std::cout << "  60 s of hand motion, 6D filter: inclination RMSE "
             << fixed(raw.inclination_rmse_deg, 2) << "° raw -> "
             << fixed(cal.inclination_rmse_deg, 2) << "° calibrated\n";

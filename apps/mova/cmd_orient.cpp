@@ -29,16 +29,17 @@ struct OrientCommand {
   std::vector<std::string> params;  // NAME=VALUE
   std::optional<std::filesystem::path> json_path;
 
-  [[nodiscard]] OrientationOptions options() const {
-    OrientationOptions o = thesis ? OrientationOptions::thesis() : OrientationOptions{};
+  [[nodiscard]] orientation::OrientationOptions options() const {
+    orientation::OrientationOptions o =
+        thesis ? orientation::OrientationOptions::thesis() : orientation::OrientationOptions{};
     o.frame = parse_nav_frame(frame);
     if (no_mag && mag_init_only) {
       throw ConfigError("--no-mag and --mag-init-only exclude each other. Fix: give one of them");
     }
-    if (no_mag) o.magnetometer = MagnetometerUse::kNone;
-    if (mag_init_only) o.magnetometer = MagnetometerUse::kInitialHeading;
+    if (no_mag) o.magnetometer = orientation::MagnetometerUse::kNone;
+    if (mag_init_only) o.magnetometer = orientation::MagnetometerUse::kInitialHeading;
     o.smooth = smooth;
-    if (first_pose) o.initial_pose = InitialPose::kIdentity;
+    if (first_pose) o.initial_pose = orientation::InitialPose::kIdentity;
     for (const std::string& p : params) {
       const auto eq = p.find('=');
       if (eq == std::string::npos) {
@@ -51,7 +52,7 @@ struct OrientCommand {
   }
 
   void run() const {
-    const OrientationOptions o = options();
+    const orientation::OrientationOptions o = options();
     OutputFiles outputs;
     outputs.add_input(input.path);
     outputs.add_output(output, "-o");
@@ -64,7 +65,7 @@ struct OrientCommand {
                         (rec.imus.size() > 1 ? " or --imu 2" : ""));
     }
     const auto start = std::chrono::steady_clock::now();
-    const OrientationResult r = estimate_orientation(rec, o, imu - 1);
+    const orientation::OrientationResult r = orientation::estimate_orientation(rec, o, imu - 1);
     const double elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -102,13 +103,13 @@ struct OrientCommand {
         init["mag_dip_deg"] = r.init.mag_ref.dip_rad * 180.0 / 3.14159265358979323846;
       }
       out["init"] = init;
-      const auto share = [&r](OrientationFlag f) {
+      const auto share = [&r](orientation::OrientationFlag f) {
         return static_cast<double>(r.count(f)) / static_cast<double>(r.flags.size());
       };
-      out["share_acc_used"] = share(kAccUsed);
-      out["share_mag_used"] = share(kMagUsed);
-      out["share_mag_disturbed"] = share(kMagDisturbed);
-      out["share_at_rest"] = share(kAtRest);
+      out["share_acc_used"] = share(orientation::kAccUsed);
+      out["share_mag_used"] = share(orientation::kMagUsed);
+      out["share_mag_disturbed"] = share(orientation::kMagDisturbed);
+      out["share_at_rest"] = share(orientation::kAtRest);
       out["final_gyr_bias_rad_s"] = to_json(r.gyr_bias.bottomRows<1>().transpose());
       auto segments = nlohmann::json::array();
       for (const io::SampleSpan& span : r.segments) {
@@ -164,7 +165,7 @@ void add_orient_command(CLI::App& app) {
                 "full magnetometer vector), for comparison");
   sub->add_option("--param", command->params,
                   "set a tuning option NAME=VALUE (repeatable; units in the name), one of: " +
-                      OrientationOptions::settable_names());
+                      orientation::OrientationOptions::settable_names());
   sub->add_option("--imu", command->imu, "which IMU of a two-IMU recording (1 or 2)");
   sub->add_option("--json", command->json_path, "write a summary as JSON to this file");
   sub->callback([command] { command->run(); });

@@ -37,12 +37,13 @@ Eigen::Matrix<double, 3, 2> segment_imu_signals(double phi, double dphi, double 
   return out;
 }
 
-OrientationOptions segment_orientation_options(double rate_hz, double acc_variance,
-                                               double gyr_variance, double gravity_m_s2) {
-  OrientationOptions o;
+orientation::OrientationOptions segment_orientation_options(double rate_hz, double acc_variance,
+                                                            double gyr_variance,
+                                                            double gravity_m_s2) {
+  orientation::OrientationOptions o;
   o.frame = NavFrame::kNwu;
   o.gravity_m_s2 = gravity_m_s2;
-  o.magnetometer = MagnetometerUse::kNone;
+  o.magnetometer = orientation::MagnetometerUse::kNone;
   o.rest_detection = false;
   o.estimate_bias = false;
   o.smooth = true;
@@ -53,8 +54,9 @@ OrientationOptions segment_orientation_options(double rate_hz, double acc_varian
 }
 
 SegmentAngles estimate_segment_angles(const Recording& rec, std::size_t imu_index,
-                                      const OrientationOptions& options) {
-  const OrientationResult orientation = estimate_orientation(rec, options, imu_index);
+                                      const orientation::OrientationOptions& options) {
+  const orientation::OrientationResult orientation =
+      orientation::estimate_orientation(rec, options, imu_index);
   const Eigen::Index n = rec.size();
   SegmentAngles out{Eigen::VectorXd(n), rec.imu(imu_index).gyr.col(1)};
   for (Eigen::Index k = 0; k < n; ++k) {

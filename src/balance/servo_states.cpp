@@ -9,7 +9,8 @@ namespace mova::balance {
 
 Eigen::MatrixXd estimate_servo_states(const Recording& rec, double initial_angle_rad) {
   const double rate_hz = rec.nominal_rate_hz;
-  const OrientationResult q = estimate_orientation(rec, segment_orientation_options(rate_hz));
+  const orientation::OrientationResult q =
+      orientation::estimate_orientation(rec, segment_orientation_options(rate_hz));
   const Eigen::Index n = rec.size();
   Eigen::MatrixXd states(n, 2);
   double previous = 0.0, turns = 0.0;

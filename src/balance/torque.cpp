@@ -47,7 +47,7 @@ BalanceTorqueResult estimate_balance_torque(const Recording& rec,
 
   BalanceTorqueResult out;
   out.sample_time_s = Ts;
-  const OrientationOptions ekf =
+  const orientation::OrientationOptions ekf =
       segment_orientation_options(rate, options.acc_noise_variance_m2_s4,
                                   options.gyr_noise_variance_rad2_s2, options.body.gravity_m_s2);
   const SegmentAngles legs = estimate_segment_angles(rec, 0, ekf);

@@ -17,7 +17,7 @@
 #include "mova/core/statistics.hpp"
 #include "mova/io/timing.hpp"
 
-namespace mova {
+namespace mova::calibration {
 
 Samples3 AccCalibration::apply(const Samples3& raw) const {
   const Eigen::Matrix3d D_inv_t = D.inverse().transpose();
@@ -674,4 +674,4 @@ Recording apply_calibration(const Recording& rec, const AccCalibration& calibrat
   return out;
 }
 
-}  // namespace mova
+}  // namespace mova::calibration

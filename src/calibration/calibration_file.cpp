@@ -12,7 +12,7 @@
 
 #include "mova/core/error.hpp"
 
-namespace mova {
+namespace mova::calibration {
 
 CalibrationFile calibration_from_json(const nlohmann::json& j, const std::string& source) {
   const Location where{source, std::nullopt, std::nullopt, {}, std::nullopt};
@@ -60,4 +60,4 @@ CalibrationFile read_calibration_file(const std::filesystem::path& path) {
   return calibration_from_json(j, path.string());
 }
 
-}  // namespace mova
+}  // namespace mova::calibration

@@ -5,7 +5,7 @@
 
 #include "mova/calibration/calibration_file.hpp"
 
-namespace mova {
+namespace mova::calibration {
 namespace {
 
 // A vector (one column) as a flat array; a matrix as an array of rows.
@@ -78,4 +78,4 @@ nlohmann::json to_json(const AccCalibrationResult& r) {
   return out;
 }
 
-}  // namespace mova
+}  // namespace mova::calibration

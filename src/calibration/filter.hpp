@@ -14,7 +14,7 @@
 #include "mova/calibration/likelihood.hpp"
 #include "mova/core/rotation.hpp"
 
-namespace mova::calibration_detail {
+namespace mova::calibration::filter_detail {
 
 template <typename T>
 struct Innovation {
@@ -128,4 +128,4 @@ class CalibrationFilter {
   Mat3T P_;
 };
 
-}  // namespace mova::calibration_detail
+}  // namespace mova::calibration::filter_detail

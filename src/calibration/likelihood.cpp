@@ -15,10 +15,10 @@
 #include "mova/core/error.hpp"
 #include "mova/core/rotation.hpp"
 
-namespace mova {
+namespace mova::calibration {
 
-using calibration_detail::CalibrationFilter;
-using calibration_detail::Innovation;
+using filter_detail::CalibrationFilter;
+using filter_detail::Innovation;
 
 CalibrationParameters pack_calibration(const Eigen::Matrix3d& D, const Eigen::Vector3d& b) {
   CalibrationParameters theta;
@@ -381,4 +381,4 @@ GaussNewtonResult maximum_likelihood(const CalibrationData& data,
   return result;
 }
 
-}  // namespace mova
+}  // namespace mova::calibration

@@ -486,7 +486,7 @@ JointData joint_data(const Recording& rec, const JointDataOptions& options,
                        "two headings are unrelated",
                        where, "give mag1_… and mag2_… columns, or use SS, SA or IRLS (no "
                               "orientation needed)");
-    for (std::size_t i = 0; i < 2; ++i) q[i] = estimate_orientation(rec, {}, i).q_ns;
+    for (std::size_t i = 0; i < 2; ++i) q[i] = orientation::estimate_orientation(rec, {}, i).q_ns;
   }
   std::vector<Eigen::Index> keep;
   for (Eigen::Index k = 0; k < rec.size(); ++k) {

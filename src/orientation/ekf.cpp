@@ -4,9 +4,9 @@
 #include "ekf_impl.hpp"
 #include "ekf_jet.hpp"
 
-namespace mova {
+namespace mova::orientation {
 
 template class OrientationEkf<double>;
 template class OrientationEkf<ceres::Jet<double, 2>>;
 
-}  // namespace mova
+}  // namespace mova::orientation

@@ -16,7 +16,7 @@
 #include "mova/core/error.hpp"
 #include "mova/orientation/ekf.hpp"
 
-namespace mova {
+namespace mova::orientation {
 
 namespace ekf_detail {
 
@@ -472,4 +472,4 @@ void OrientationEkf<T>::set_state(const State& state) {
   innovations_ = Innovations{};
 }
 
-}  // namespace mova
+}  // namespace mova::orientation

@@ -8,8 +8,8 @@
 
 #include "mova/orientation/ekf.hpp"
 
-namespace mova {
+namespace mova::orientation {
 
 extern template class OrientationEkf<ceres::Jet<double, 2>>;
 
-}  // namespace mova
+}  // namespace mova::orientation

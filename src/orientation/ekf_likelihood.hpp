@@ -5,7 +5,7 @@
 
 #include "mova/orientation/ekf.hpp"
 
-namespace mova {
+namespace mova::orientation {
 
 namespace ekf_detail {
 
@@ -29,4 +29,4 @@ const auto& last_innovations(const OrientationEkf<T>& ekf) {
   return ekf_detail::LikelihoodAccess::innovations(ekf);
 }
 
-}  // namespace mova
+}  // namespace mova::orientation

@@ -14,7 +14,7 @@
 #include "mova/core/rotation.hpp"
 #include "mova/io/timing.hpp"
 
-namespace mova {
+namespace mova::orientation {
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
@@ -518,4 +518,4 @@ OrientationErrors orientation_errors(const Quaternions& q_est, const Quaternions
   return {rmse(total), rmse(heading), rmse(inclination), count};
 }
 
-}  // namespace mova
+}  // namespace mova::orientation

@@ -9,7 +9,7 @@
 
 #include "mova/core/error.hpp"
 
-namespace mova {
+namespace mova::orientation {
 namespace {
 
 void require(bool ok, const char* name, const char* constraint, double value) {
@@ -153,4 +153,4 @@ void OrientationOptions::validate() const {
   non_negative(mag_new_reference_min_rate_rad_s, "mag_new_reference_min_rate_rad_s");
 }
 
-}  // namespace mova
+}  // namespace mova::orientation

@@ -94,7 +94,8 @@ Eigen::VectorXd moving_rms(const Eigen::VectorXd& x, Eigen::Index window) {
 // Orientation (the EKF) of every sample from the first rest that precedes the first
 // cycle: the navigation frame is set by that pose (thesis 8.4). Samples before that rest belong
 // to no cycle; they get the first estimate.
-Quaternions orientation_from_first_rest(const Recording& rec, const OrientationOptions& options,
+Quaternions orientation_from_first_rest(const Recording& rec,
+                                        const orientation::OrientationOptions& options,
                                         const MovementCycle& first_cycle, TremorAnalysis& out) {
   const StationaryResult rests = detect_stationary(rec, options.stationary);
   const StationarySegment* rest = nullptr;
@@ -119,7 +120,7 @@ Quaternions orientation_from_first_rest(const Recording& rec, const OrientationO
     if (m->rows() > 0) *m = m->bottomRows(n).eval();
   }
   cropped.extra.clear();
-  const OrientationResult q = estimate_orientation(cropped, options);
+  const orientation::OrientationResult q = orientation::estimate_orientation(cropped, options);
   for (const std::string& w : q.warnings) warn(out, "orientation", w);
   Quaternions all(rec.size(), 4);
   all.topRows(b).rowwise() = q.q_ns.row(0);
@@ -299,11 +300,11 @@ std::vector<TimeRange> ranges_in(const Recording& part, const std::vector<TimeRa
 // The postural tremor of the held phone over every part: orientation of each part by the
 // EKF, then postural_tremor().
 PosturalResult postural_over_parts(const std::vector<Recording>& parts,
-                                   const OrientationOptions& orientation, const TremorOptions& o,
-                                   TremorAnalysis& out) {
+                                   const orientation::OrientationOptions& orientation,
+                                   const TremorOptions& o, TremorAnalysis& out) {
   std::vector<PosturalPart> inputs;
   for (const Recording& part : parts) {
-    const OrientationResult q = estimate_orientation(part, orientation);
+    const orientation::OrientationResult q = orientation::estimate_orientation(part, orientation);
     const std::string where = parts.size() > 1 ? part_name(part) + ": " : std::string();
     for (const std::string& w : q.warnings) warn(out, "orientation", where + w);
     inputs.push_back(PosturalPart{part.t_s, part.imu().acc, q.q_ns});
@@ -410,9 +411,9 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
     return out;
   }
 
-  OrientationOptions orientation = options.orientation;
-  if (!checked.imu().has_mag() && orientation.magnetometer != MagnetometerUse::kNone) {
-    orientation.magnetometer = MagnetometerUse::kNone;
+  orientation::OrientationOptions orientation = options.orientation;
+  if (!checked.imu().has_mag() && orientation.magnetometer != orientation::MagnetometerUse::kNone) {
+    orientation.magnetometer = orientation::MagnetometerUse::kNone;
     warn(out, "no_magnetometer",
          "no magnetometer: the orientation is estimated from the gyroscope and accelerometer "
          "(6D), so its heading drifts with the gyroscope bias. The tremor amplitudes do not "

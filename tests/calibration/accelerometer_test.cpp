@@ -15,7 +15,7 @@
 #include "mova/sim/trajectory.hpp"
 #include "test_support.hpp"
 
-namespace mova {
+namespace mova::calibration {
 namespace {
 
 // The twelve calibration poses (5 s each, 2 s turns between, a long first rest) of a sensor
@@ -268,4 +268,4 @@ TEST(AccelerometerCalibration, OptionsAreValidated) {
 }
 
 }  // namespace
-}  // namespace mova
+}  // namespace mova::calibration

@@ -10,7 +10,7 @@
 #include "mova/calibration/calibration_file.hpp"
 #include "mova/core/error.hpp"
 
-namespace mova {
+namespace mova::calibration {
 namespace {
 
 // A result with distinct, hand-chosen numbers in every field that the file carries back.
@@ -86,4 +86,4 @@ TEST(CalibrationFile, UnreadableFileIsAnInputError) {
 }
 
 }  // namespace
-}  // namespace mova
+}  // namespace mova::calibration

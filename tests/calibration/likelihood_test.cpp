@@ -15,7 +15,7 @@
 #include "mova/sim/simulator.hpp"
 #include "mova/sim/trajectory.hpp"
 
-namespace mova {
+namespace mova::calibration {
 namespace {
 
 // The thesis' Monte Carlo setting (5.4.3) with one fixed, strongly miscalibrated sensor: 10 s
@@ -118,4 +118,4 @@ TEST(CalibrationLikelihood, SolverOptionsAreValidated) {
 }
 
 }  // namespace
-}  // namespace mova
+}  // namespace mova::calibration

@@ -344,7 +344,7 @@ TEST(Cli, OrientFollowsTheSimulatedRotationsInEveryFrame) {
   EXPECT_EQ((t - sim.t_s).cwiseAbs().maxCoeff(), 0.0);
   // MEMS accelerometer bias (10 mg) tilts the vertical by up to 0.8°; the gyroscope alone
   // (bias ~1°/s over 31 s) would be off by tens of degrees.
-  EXPECT_LT(orientation_errors(q, truth).inclination_rmse_deg, 1.2);
+  EXPECT_LT(orientation::orientation_errors(q, truth).inclination_rmse_deg, 1.2);
   const nlohmann::json summary = read_json(dir / "orient.json");
   EXPECT_EQ(summary["samples"], sim.size());
   EXPECT_EQ(summary["magnetometer"], "none");
@@ -421,7 +421,7 @@ TEST(Cli, OrientReadsBroadAsItIs) {
   const test::BroadReference ref = test::broad_reference(rec);
   // BROAD's optical reference; VQF 9D reaches 0.99° on this trial (reference_results.csv), the
   // default measured 0.69° (2026-12); the bound is 1.2× that.
-  EXPECT_LT(orientation_errors(q, ref.q_ref, ref.moving).total_rmse_deg, 0.83);
+  EXPECT_LT(orientation::orientation_errors(q, ref.q_ref, ref.moving).total_rmse_deg, 0.83);
 }
 
 bool has_warning_code(const nlohmann::json& j, const std::string& code) {

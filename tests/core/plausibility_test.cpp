@@ -255,7 +255,7 @@ TEST(Plausibility, TheOrientationFiltersFinalBiasOfAThreeTenthsRadPerSecondBiasI
   Recording rec = sim::simulate_scenario("random-motion").recording;
   const Eigen::Vector3d added(0.3, 0.0, 0.0);
   rec.imu().gyr.rowwise() += added.transpose();
-  const OrientationResult r = estimate_orientation(rec);
+  const orientation::OrientationResult r = orientation::estimate_orientation(rec);
   const Eigen::Vector3d final_bias = r.gyr_bias.bottomRows<1>().transpose();
   const auto w = check_gyroscope_bias(final_bias, "the filter's final gyroscope bias estimate");
   ASSERT_TRUE(w.has_value()) << final_bias.transpose();
@@ -285,24 +285,24 @@ TEST(Plausibility, AllanOnMovingDataAndOnTooShortARecord) {
 
 TEST(Plausibility, OrientationBlamesTheGyroscopeUnitWhenTheGateRejectsTheAccelerometer) {
   Recording rec = rotations();
-  const auto gate_warning = [](const OrientationResult& r) -> std::string {
+  const auto gate_warning = [](const orientation::OrientationResult& r) -> std::string {
     for (const std::string& w : r.warnings) {
       if (w.find("passed the gate") != std::string::npos) return w;
     }
     return "";
   };
-  EXPECT_EQ(gate_warning(estimate_orientation(rec)), "");
+  EXPECT_EQ(gate_warning(orientation::estimate_orientation(rec)), "");
   // A gate of 0.2 % rejects nearly every sample of the simulated accelerometer (its bias and
   // scale errors move |y| by ~1 %): the warning fires whatever the gyroscope, and must name
   // the accelerometer when the gyroscope is right and the gyroscope when it is not.
-  OrientationOptions strict;
+  orientation::OrientationOptions strict;
   strict.acc_gate_rel = 0.002;
-  const std::string right = gate_warning(estimate_orientation(rec, strict));
+  const std::string right = gate_warning(orientation::estimate_orientation(rec, strict));
   ASSERT_FALSE(right.empty());
   EXPECT_NE(right.find("ReadOptions::acc_unit"), std::string::npos) << right;
   EXPECT_EQ(right.find("gyr_unit"), std::string::npos) << right;
   rec.imu().gyr *= 1.0 / kDegPerRad;
-  const std::string wrong = gate_warning(estimate_orientation(rec, strict));
+  const std::string wrong = gate_warning(orientation::estimate_orientation(rec, strict));
   ASSERT_FALSE(wrong.empty());
   EXPECT_NE(wrong.find("ReadOptions::gyr_unit = rad_s"), std::string::npos) << wrong;
   EXPECT_EQ(wrong.find("acc_unit"), std::string::npos) << wrong;
@@ -368,11 +368,11 @@ TEST(PlausibilityRealData, ImuTkCalibrationRecordingRaisesNoFalseAlarm) {
   const Recording gyro = io::read_recording(data_dir / "xsens_gyro_radps_imutk_calibrated.csv");
   rec.imu().gyr = gyro.imu().gyr;
   rec.imu().gyr_unit = gyro.imu().gyr_unit;
-  AccCalibrationOptions o;
+  calibration::AccCalibrationOptions o;
   o.gravity_m_s2 = 9.81744;
-  const AccCalibrationResult r = calibrate_accelerometer(rec, o);
+  const calibration::AccCalibrationResult r = calibration::calibrate_accelerometer(rec, o);
   ASSERT_TRUE(r.ok()) << r.message;
-  const Recording calibrated = apply_calibration(rec, r.calibration, std::nullopt);
+  const Recording calibrated = calibration::apply_calibration(rec, r.calibration, std::nullopt);
   const std::vector<Warning> w = check_plausibility(calibrated);
   EXPECT_TRUE(w.empty()) << codes(w);
   const GyrUnitCheck c = check_gyroscope_unit(calibrated);

@@ -276,9 +276,9 @@ TEST(RecordingOps, OrientationRestartsAfterAGyroscopeGapInsteadOfBridgingIt) {
   ReadOptions read;
   read.allow_gaps = true;
   const Recording rec = drop_incomplete_samples(read_recording(dir / "export", read));
-  OrientationOptions o;
-  o.magnetometer = MagnetometerUse::kNone;
-  const OrientationResult r = estimate_orientation(rec, o);
+  orientation::OrientationOptions o;
+  o.magnetometer = orientation::MagnetometerUse::kNone;
+  const orientation::OrientationResult r = orientation::estimate_orientation(rec, o);
   ASSERT_EQ(r.segments.size(), 2U);
   EXPECT_EQ(r.q_ns.rows(), rec.size());
   EXPECT_NEAR(r.t_s(r.segments[1].begin), 60.0, 0.011);

@@ -36,7 +36,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
-namespace mova {
+namespace mova::orientation {
 namespace {
 
 using Real = long double;
@@ -70,4 +70,4 @@ TEST(OrientationEkf, StreamingUpdateDoesNotAllocate) {
 }
 
 }  // namespace
-}  // namespace mova
+}  // namespace mova::orientation

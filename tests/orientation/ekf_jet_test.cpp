@@ -12,7 +12,7 @@
 #include "mova/orientation/ekf.hpp"
 #include "mova/sim/scenarios.hpp"
 
-namespace mova {
+namespace mova::orientation {
 namespace {
 
 using Jet = ceres::Jet<double, 2>;
@@ -60,4 +60,4 @@ TEST(OrientationEkfJet, LikelihoodGradientMatchesFiniteDifferences) {
 }
 
 }  // namespace
-}  // namespace mova
+}  // namespace mova::orientation

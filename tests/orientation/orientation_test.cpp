@@ -22,7 +22,7 @@
 #include "mova/sim/trajectory.hpp"
 #include "test_support.hpp"
 
-namespace mova {
+namespace mova::orientation {
 namespace {
 
 using Eigen::Quaterniond;
@@ -689,4 +689,4 @@ INSTANTIATE_TEST_SUITE_P(
                       BroadCase{"32_disturbed_attached_magnet_1cm.csv.gz", 7.67, 2.15, 0.56, 0.67}));
 
 }  // namespace
-}  // namespace mova
+}  // namespace mova::orientation

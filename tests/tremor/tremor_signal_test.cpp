@@ -247,10 +247,11 @@ TEST(TremorSignal, MemsCycleWithEstimatedOrientationRecoversTheAmplitude) {
   // MEMS noise and biases, orientation from the EKF with the first pose as navigation frame
   // (InitialPose::kIdentity, Paper IV). The phone starts flat, so that frame's up is +z.
   const sim::SimulatedRecording sim = simulate_task(sim::SensorModel::mems(), true);
-  OrientationOptions oo;
+  orientation::OrientationOptions oo;
   oo.gyr_midpoint = true;  // the simulator's instantaneous rate (see the orientation tests)
-  oo.initial_pose = InitialPose::kIdentity;
-  const OrientationResult orient = estimate_orientation(sim.recording, oo);
+  oo.initial_pose = orientation::InitialPose::kIdentity;
+  const orientation::OrientationResult orient =
+      orientation::estimate_orientation(sim.recording, oo);
   const Cycle c = cut_cycle(sim, orient.q_ns);
   const tremor::TremorSignal ts = tremor::tremor_signal(c.t_s, c.acc_s, c.q_ns);
   const AmplitudeComparison a = compare_amplitude(ts);

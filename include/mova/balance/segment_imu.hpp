@@ -51,14 +51,13 @@ struct SegmentAngles {
 /// filter's densities at the given rate; for the accelerometer it is a tuning value, since the
 /// update uses the low-passed specific force (acc_lowpass_tau_s) and must also absorb the
 /// segment's own acceleration.
-[[nodiscard]] OrientationOptions segment_orientation_options(double rate_hz,
-                                                             double acc_variance_m2_s4 = 1e-2,
-                                                             double gyr_variance_rad2_s2 = 1e-5,
-                                                             double gravity_m_s2 = 9.81);
+[[nodiscard]] orientation::OrientationOptions segment_orientation_options(
+    double rate_hz, double acc_variance_m2_s4 = 1e-2, double gyr_variance_rad2_s2 = 1e-5,
+    double gravity_m_s2 = 9.81);
 
 /// @brief φ̂, φ̇̂ of IMU `imu_index` of `rec` (see SegmentAngles).
 /// @throws InputError as estimate_orientation does
 [[nodiscard]] SegmentAngles estimate_segment_angles(const Recording& rec, std::size_t imu_index,
-                                                    const OrientationOptions& options);
+                                                    const orientation::OrientationOptions& options);
 
 }  // namespace mova::balance

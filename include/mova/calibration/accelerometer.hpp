@@ -35,7 +35,7 @@
 #include "mova/core/recording.hpp"
 #include "mova/core/stationary.hpp"
 
-namespace mova {
+namespace mova::calibration {
 
 /// @brief A calibration of an accelerometer: y = D a + b_a, a = D⁻¹(y − b_a) (5.4).
 struct AccCalibration {
@@ -194,4 +194,4 @@ struct AccCalibrationResult {
                                           const std::optional<Eigen::Vector3d>& gyr_bias,
                                           std::size_t imu_index = 0);
 
-}  // namespace mova
+}  // namespace mova::calibration

@@ -11,7 +11,7 @@
 
 #include "mova/calibration/accelerometer.hpp"
 
-namespace mova {
+namespace mova::calibration {
 
 /// @brief The result as the calibration file's JSON: "method", "acc_unit", "D", "b", "D_std",
 ///        "b_std", "gyro_bias", "Sigma_acc", "Sigma_gyr", "covariance", "status", "message",
@@ -38,4 +38,4 @@ struct CalibrationFile {
 ///         calibration_from_json()
 [[nodiscard]] CalibrationFile read_calibration_file(const std::filesystem::path& path);
 
-}  // namespace mova
+}  // namespace mova::calibration

@@ -22,7 +22,7 @@
 
 #include "mova/core/recording.hpp"
 
-namespace mova {
+namespace mova::calibration {
 
 /// @brief θ = [vec(D) (column-major, D(0,0), D(1,0), … as thesis Fig. 5.4 numbers them); b_a].
 using CalibrationParameters = Eigen::Matrix<double, 12, 1>;
@@ -172,4 +172,4 @@ struct GaussNewtonResult {
                                                    const CalibrationParameters& theta0,
                                                    const GaussNewtonOptions& options = {});
 
-}  // namespace mova
+}  // namespace mova::calibration

@@ -17,7 +17,7 @@
 #include "mova/core/rotation.hpp"
 #include "mova/orientation/options.hpp"
 
-namespace mova {
+namespace mova::orientation {
 
 /// @brief Reference of the magnetometer updates, from the initial rest: the field in the
 ///        navigation frame (north and down in the northern hemisphere), its norm and dip.
@@ -188,4 +188,4 @@ class OrientationEkf {
 // Defined in src/orientation/ekf.cpp.
 extern template class OrientationEkf<double>;
 
-}  // namespace mova
+}  // namespace mova::orientation

@@ -16,7 +16,7 @@
 #include "mova/orientation/ekf.hpp"
 #include "mova/orientation/options.hpp"
 
-namespace mova {
+namespace mova::orientation {
 
 /// @brief Per-sample flags of OrientationResult::flags (bitwise or).
 enum OrientationFlag : std::uint8_t {
@@ -98,4 +98,4 @@ struct OrientationErrors {
                                                    const Quaternions& q_ref,
                                                    const std::vector<bool>& mask = {});
 
-}  // namespace mova
+}  // namespace mova::orientation

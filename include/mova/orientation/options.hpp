@@ -12,7 +12,7 @@
 #include "mova/core/frames.hpp"
 #include "mova/core/stationary.hpp"
 
-namespace mova {
+namespace mova::orientation {
 
 /// @brief How the magnetometer is used.
 enum class MagnetometerUse {
@@ -159,4 +159,4 @@ struct OrientationOptions {
   [[nodiscard]] static std::string settable_names();
 };
 
-}  // namespace mova
+}  // namespace mova::orientation

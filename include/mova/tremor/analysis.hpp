@@ -38,7 +38,7 @@ struct TremorOptions {
   /// Orientation filter (docs/orientation.md). The navigation frame is set by the first rest: its
   /// vertical from gravity, its heading from the magnetometer when there is one (which the
   /// amplitudes do not depend on). A recording without magnetometer runs 6D.
-  OrientationOptions orientation;
+  orientation::OrientationOptions orientation;
   TremorSignalOptions signal;  ///< (8.4)–(8.13)
   FrequencyOptions frequency;  ///< (8.15)–(8.17)
   MarkovOptions markov;        ///< (8.18)–(8.30)
