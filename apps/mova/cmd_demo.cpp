@@ -141,31 +141,33 @@ nlohmann::json orientation_stage(const DemoContext& context) {
   struct Variant {
     const char* key;
     const char* label;
-    OrientationOptions options;
+    orientation::OrientationOptions options;
   };
-  OrientationOptions gyro_only = OrientationOptions::thesis();
-  gyro_only.magnetometer = MagnetometerUse::kInitialHeading;
+  orientation::OrientationOptions gyro_only = orientation::OrientationOptions::thesis();
+  gyro_only.magnetometer = orientation::MagnetometerUse::kInitialHeading;
   gyro_only.acc_gate_rel = 1e-9;  // no accelerometer update passes: strapdown integration
-  OrientationOptions smoothed;
+  orientation::OrientationOptions smoothed;
   smoothed.smooth = true;
   const Variant variants[] = {
       {"gyroscope_only", "gyroscope integration (bias from the initial rest)", gyro_only},
       {"thesis", "thesis 3.2: raw accelerometer, 5 % gate, magnetometer vector",
-       OrientationOptions::thesis()},
+       orientation::OrientationOptions::thesis()},
       {"online", "default online: low-passed acc, bias states, heading, rejection", {}},
       {"smoothed", "default + RTS smoother (offline)", smoothed}};
   std::cout << "  RMSE against the simulator's truth, degrees: total / heading / inclination\n";
   nlohmann::json out;
   for (const Variant& v : variants) {
-    const OrientationResult r = estimate_orientation(sim.recording, v.options);
-    const OrientationErrors e = orientation_errors(r.q_ns, sim.truth.q_ns);
+    const orientation::OrientationResult r =
+        orientation::estimate_orientation(sim.recording, v.options);
+    const orientation::OrientationErrors e =
+        orientation::orientation_errors(r.q_ns, sim.truth.q_ns);
     std::cout << "  " << fixed(e.total_rmse_deg, 2) << " / " << fixed(e.heading_rmse_deg, 2)
               << " / " << fixed(e.inclination_rmse_deg, 2) << "  " << v.label << "\n";
     out[v.key] = {{"total_rmse_deg", e.total_rmse_deg},
                   {"heading_rmse_deg", e.heading_rmse_deg},
                   {"inclination_rmse_deg", e.inclination_rmse_deg}};
     if (std::string(v.key) == "online") {
-      const double flagged = static_cast<double>(r.count(kMagDisturbed)) / 100.0;
+      const double flagged = static_cast<double>(r.count(orientation::kMagDisturbed)) / 100.0;
       std::cout << "        magnetometer rejected for " << fixed(flagged, 1)
                 << " s (the disturbance lasts 20 s)\n";
       out["online"]["mag_rejected_s"] = flagged;

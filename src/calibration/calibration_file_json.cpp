@@ -57,4 +57,4 @@ nlohmann::json to_json(const AccCalibrationResult& r) {
   return out;
 }
 
-}  // namespace mova
+}  // namespace mova::calibration

@@ -59,6 +59,6 @@ struct SegmentAngles {
 /// @brief φ̂, φ̇̂ of IMU `imu_index` of `rec` (see SegmentAngles).
 /// @throws InputError as estimate_orientation does
 [[nodiscard]] SegmentAngles estimate_segment_angles(const Recording& rec, std::size_t imu_index,
-                                                    const OrientationOptions& options);
+                                                    const orientation::OrientationOptions& options);
 
 }  // namespace mova::balance
