@@ -62,9 +62,11 @@ void bind_calibration(py::module_& m) {
          bool from_identity, bool gyr_midpoint, double gyr_scale_uncertainty, int max_iterations) {
         calibration::AccCalibrationOptions o;
         o.gravity_m_s2 = gravity_m_s2;
-        if (stationary) o.initial_rest = TimeSpan{stationary->first, stationary->second};
-        o.samples = parse_enum<AccSampleSelection>(samples);
-        o.solver.derivatives = fd ? DerivativeMethod::kFiniteDifference : DerivativeMethod::kExact;
+        if (stationary)
+          o.initial_rest = calibration::TimeSpan{stationary->first, stationary->second};
+        o.samples = parse_enum<calibration::AccSampleSelection>(samples);
+        o.solver.derivatives = fd ? calibration::DerivativeMethod::kFiniteDifference
+                                  : calibration::DerivativeMethod::kExact;
         o.initialise_from_poses = !from_identity;
         o.gyr_midpoint = gyr_midpoint;
         o.gyr_scale_uncertainty = gyr_scale_uncertainty;

@@ -17,10 +17,12 @@ namespace {
 namespace py = pybind11;
 
 // The table's names; Python's own wording of the error, kept from before.
-MagnetometerUse parse_magnetometer(const std::string& name) {
-  if (const std::optional<MagnetometerUse> use = find_enum<MagnetometerUse>(name)) return *use;
+orientation::MagnetometerUse parse_magnetometer(const std::string& name) {
+  if (const std::optional<orientation::MagnetometerUse> use =
+          find_enum<orientation::MagnetometerUse>(name))
+    return *use;
   std::string choices;
-  for (const std::string& printed : enum_printed_names<MagnetometerUse>())
+  for (const std::string& printed : enum_printed_names<orientation::MagnetometerUse>())
     choices += (choices.empty() ? "" : ", ") + printed;
   throw ConfigError("magnetometer must be one of " + choices + " (got '" + name + "')");
 }
@@ -49,9 +51,10 @@ void bind_orientation(py::module_& m) {
   m.def(
       "estimate_orientation",
       [](const py::object& recording, const std::string& frame,
-         const std::optional<std::string>& magnetometer, bool smooth, bool thesis,
-         std::size_t imu, const std::map<std::string, std::string>& params) {
-        OrientationOptions o = thesis ? OrientationOptions::thesis() : OrientationOptions{};
+         const std::optional<std::string>& magnetometer, bool smooth, bool thesis, std::size_t imu,
+         const std::map<std::string, std::string>& params) {
+        orientation::OrientationOptions o =
+            thesis ? orientation::OrientationOptions::thesis() : orientation::OrientationOptions{};
         o.frame = parse_enum<NavFrame>(frame);
         if (magnetometer) o.magnetometer = parse_magnetometer(*magnetometer);
         o.smooth = smooth;

@@ -88,7 +88,7 @@ struct CalibrateCommand {
     calibration::AccCalibrationOptions o;
     o.gravity_m_s2 = gravity;
     if (!stationary.empty()) o.initial_rest = parse_span(stationary);
-    o.samples = parse_enum<AccSampleSelection>(samples);
+    o.samples = parse_enum<calibration::AccSampleSelection>(samples);
     o.initialise_from_poses = !from_identity;
     o.solver.derivatives = fd ? calibration::DerivativeMethod::kFiniteDifference
                               : calibration::DerivativeMethod::kExact;
@@ -190,7 +190,7 @@ void add_calibrate_command(CLI::App& app) {
   sub->add_option("--samples", command->samples,
                   "accelerometer samples in the likelihood: auto (still poses when there are "
                   "six or more, else all), all (the thesis), still")
-      ->check(CLI::IsMember(enum_printed_names<AccSampleSelection>()));
+      ->check(CLI::IsMember(enum_printed_names<calibration::AccSampleSelection>()));
   sub->add_flag("--fd", command->fd,
                 "finite-difference derivatives (the thesis) instead of exact ones (Jets)");
   sub->add_flag("--from-identity", command->from_identity,

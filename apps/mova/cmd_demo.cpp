@@ -254,7 +254,8 @@ nlohmann::json calibration_stage(const DemoContext& context) {
   const sim::MiscalibratedPhone phone = sim::miscalibrated_phone(context.seed);
   const sim::SimulationOptions& options = phone.options;
   const sim::SimulatedRecording& routine = phone.routine;
-  const AccCalibrationResult r = calibrate_accelerometer(routine.recording);
+  const calibration::AccCalibrationResult r =
+      calibration::calibrate_accelerometer(routine.recording);
   if (!r.ok()) throw CommandFailure("demo calibration failed: " + r.message);
   const Eigen::Matrix3d& D = options.sensor.acc.gain;
   std::cout << "  " << r.iterations << " Gauss-Newton iterations from the ellipsoid fit of "
@@ -268,13 +269,14 @@ nlohmann::json calibration_stage(const DemoContext& context) {
 
   // The same phone, later, in the hand: orientation with the raw and the calibrated accelerometer.
   const sim::SimulatedRecording& use = phone.use;
-  OrientationOptions o;
-  o.magnetometer = MagnetometerUse::kNone;
-  const OrientationErrors raw =
-      orientation_errors(estimate_orientation(use.recording, o).q_ns, use.truth.q_ns);
-  const Recording calibrated = apply_calibration(use.recording, r.calibration, std::nullopt);
-  const OrientationErrors cal =
-      orientation_errors(estimate_orientation(calibrated, o).q_ns, use.truth.q_ns);
+  orientation::OrientationOptions o;
+  o.magnetometer = orientation::MagnetometerUse::kNone;
+  const orientation::OrientationErrors raw = orientation::orientation_errors(
+      orientation::estimate_orientation(use.recording, o).q_ns, use.truth.q_ns);
+  const Recording calibrated =
+      calibration::apply_calibration(use.recording, r.calibration, std::nullopt);
+  const orientation::OrientationErrors cal = orientation::orientation_errors(
+      orientation::estimate_orientation(calibrated, o).q_ns, use.truth.q_ns);
   std::cout << "  60 s of hand motion, 6D filter: inclination RMSE "
             << fixed(raw.inclination_rmse_deg, 2) << "° raw -> "
             << fixed(cal.inclination_rmse_deg, 2) << "° calibrated\n";

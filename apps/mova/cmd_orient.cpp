@@ -30,8 +30,9 @@ struct OrientCommand {
   std::vector<std::string> params;  // NAME=VALUE
   std::optional<std::filesystem::path> json_path;
 
-  [[nodiscard]] OrientationOptions options() const {
-    OrientationOptions o = thesis ? OrientationOptions::thesis() : OrientationOptions{};
+  [[nodiscard]] orientation::OrientationOptions options() const {
+    orientation::OrientationOptions o =
+        thesis ? orientation::OrientationOptions::thesis() : orientation::OrientationOptions{};
     o.frame = parse_enum<NavFrame>(frame);
     if (no_mag && mag_init_only) {
       throw ConfigError("--no-mag and --mag-init-only exclude each other. Fix: give one of them");
@@ -86,7 +87,7 @@ struct OrientCommand {
         "time stamps), or a tuning value (--param) is extreme";
     outputs.stage_table(output, {"t_s", "qw", "qx", "qy", "qz"}, table, cause);
     if (json_path) {
-      nlohmann::json out = summary_to_json(r);
+      nlohmann::json out = orientation::summary_to_json(r);
       out["file"] = rec.provenance.source;
       out["output"] = output.string();
       if (first_pose) out["frame"] = "first-pose";

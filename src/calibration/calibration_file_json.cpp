@@ -7,7 +7,7 @@
 #include "mova/calibration/calibration_file.hpp"
 #include "mova/core/statistics_json.hpp"
 
-namespace mova {
+namespace mova::calibration {
 using detail::json_array;
 
 nlohmann::json to_json(const AccCalibrationResult& r) {

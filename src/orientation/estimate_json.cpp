@@ -10,7 +10,7 @@
 #include "../core/json_arrays.hpp"
 #include "mova/core/statistics_json.hpp"
 
-namespace mova {
+namespace mova::orientation {
 
 using detail::json_array;
 
@@ -49,4 +49,4 @@ nlohmann::json summary_to_json(const OrientationResult& r) {
   return out;
 }
 
-}  // namespace mova
+}  // namespace mova::orientation

@@ -90,32 +90,38 @@ TEST(EnumNames, EveryPublicEnumRoundTrips) {
   expect_round_trip<sysid::BasisKind>({{sysid::BasisKind::kLaplace, "laplace"},
                                        {sysid::BasisKind::kFourier, "fourier"},
                                        {sysid::BasisKind::kNone, "none"}});
-  expect_round_trip<DerivativeMethod>({{DerivativeMethod::kExact, "exact"},
-                                       {DerivativeMethod::kFiniteDifference, "finite-difference"}});
-  expect_round_trip<Termination>({{Termination::kNewtonDecrement, "newton-decrement"},
-                                  {Termination::kLineSearchFailed, "line-search-failed"},
-                                  {Termination::kMaxIterations, "max-iterations"}});
-  expect_round_trip<AccSampleSelection>({{AccSampleSelection::kAuto, "auto"},
-                                         {AccSampleSelection::kAll, "all"},
-                                         {AccSampleSelection::kStill, "still"}});
-  expect_round_trip<CalibrationStart>(
-      {{CalibrationStart::kIdentity, "identity"},
-       {CalibrationStart::kSphere, "sphere"},
-       {CalibrationStart::kAxisAlignedEllipsoid, "axis-aligned-ellipsoid"},
-       {CalibrationStart::kEllipsoid, "ellipsoid"}});
-  expect_round_trip<CalibrationStatus>({{CalibrationStatus::kOk, "ok"},
-                                        {CalibrationStatus::kNotConverged, "not-converged"},
-                                        {CalibrationStatus::kIllConditioned, "ill-conditioned"},
-                                        {CalibrationStatus::kInconsistent, "inconsistent"}});
+  expect_round_trip<calibration::DerivativeMethod>(
+      {{calibration::DerivativeMethod::kExact, "exact"},
+       {calibration::DerivativeMethod::kFiniteDifference, "finite-difference"}});
+  expect_round_trip<calibration::Termination>(
+      {{calibration::Termination::kNewtonDecrement, "newton-decrement"},
+       {calibration::Termination::kLineSearchFailed, "line-search-failed"},
+       {calibration::Termination::kMaxIterations, "max-iterations"}});
+  expect_round_trip<calibration::AccSampleSelection>(
+      {{calibration::AccSampleSelection::kAuto, "auto"},
+       {calibration::AccSampleSelection::kAll, "all"},
+       {calibration::AccSampleSelection::kStill, "still"}});
+  expect_round_trip<calibration::CalibrationStart>(
+      {{calibration::CalibrationStart::kIdentity, "identity"},
+       {calibration::CalibrationStart::kSphere, "sphere"},
+       {calibration::CalibrationStart::kAxisAlignedEllipsoid, "axis-aligned-ellipsoid"},
+       {calibration::CalibrationStart::kEllipsoid, "ellipsoid"}});
+  expect_round_trip<calibration::CalibrationStatus>(
+      {{calibration::CalibrationStatus::kOk, "ok"},
+       {calibration::CalibrationStatus::kNotConverged, "not-converged"},
+       {calibration::CalibrationStatus::kIllConditioned, "ill-conditioned"},
+       {calibration::CalibrationStatus::kInconsistent, "inconsistent"}});
   expect_round_trip<tremor::VoluntaryFilter>(
       {{tremor::VoluntaryFilter::kSavitzkyGolay, "savgol"},
        {tremor::VoluntaryFilter::kButterworth, "butterworth"}});
-  expect_round_trip<MagnetometerUse>({{MagnetometerUse::kNone, "none"},
-                                      {MagnetometerUse::kInitialHeading, "initial-heading"},
-                                      {MagnetometerUse::kHeading, "heading"},
-                                      {MagnetometerUse::kVector, "vector"}});
-  expect_round_trip<InitialPose>(
-      {{InitialPose::kStationary, "stationary"}, {InitialPose::kIdentity, "identity"}});
+  expect_round_trip<orientation::MagnetometerUse>(
+      {{orientation::MagnetometerUse::kNone, "none"},
+       {orientation::MagnetometerUse::kInitialHeading, "initial-heading"},
+       {orientation::MagnetometerUse::kHeading, "heading"},
+       {orientation::MagnetometerUse::kVector, "vector"}});
+  expect_round_trip<orientation::InitialPose>(
+      {{orientation::InitialPose::kStationary, "stationary"},
+       {orientation::InitialPose::kIdentity, "identity"}});
 }
 
 // The spellings Python and the hand orders accepted before the tables: aliases parse, never print.
@@ -169,8 +175,9 @@ TEST(EnumNames, OneHandForSimAndTremor) {
 
 // The tables are usable at compile time.
 static_assert(enum_name(NavFrame::kNed) == "ned");
-static_assert(find_enum<MagnetometerUse>("initial-heading") == MagnetometerUse::kInitialHeading);
-static_assert(!find_enum<MagnetometerUse>("compass").has_value());
+static_assert(find_enum<orientation::MagnetometerUse>("initial-heading") ==
+              orientation::MagnetometerUse::kInitialHeading);
+static_assert(!find_enum<orientation::MagnetometerUse>("compass").has_value());
 
 }  // namespace
 }  // namespace mova

@@ -9,7 +9,7 @@
 
 #include "mova/sim/scenarios.hpp"
 
-namespace mova {
+namespace mova::orientation {
 namespace {
 
 TEST(OrientationJson, SummaryKeysAndValuesOfTheEstimate) {
@@ -47,4 +47,4 @@ TEST(OrientationJson, SummaryKeysAndValuesOfTheEstimate) {
 }
 
 }  // namespace
-}  // namespace mova
+}  // namespace mova::orientation

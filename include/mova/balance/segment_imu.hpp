@@ -52,7 +52,7 @@ struct SegmentAngles {
 /// filter's densities at the given rate; for the accelerometer it is a tuning value, since the
 /// update uses the low-passed specific force (acc_lowpass_tau_s) and must also absorb the
 /// segment's own acceleration.
-[[nodiscard]] OrientationOptions segment_orientation_options(
+[[nodiscard]] orientation::OrientationOptions segment_orientation_options(
     double rate_hz, double acc_variance_m2_s4 = 1e-2, double gyr_variance_rad2_s2 = 1e-5,
     double gravity_m_s2 = kPendulumGravity);
 

@@ -8,7 +8,7 @@
 
 #include "mova/orientation/estimate.hpp"
 
-namespace mova {
+namespace mova::orientation {
 
 /// @brief "samples", "frame", "magnetometer", "smoothed", "init" {q_ns, gyr_bias_rad_s, rest,
 ///        and with a magnetometer reference mag_norm [µT], mag_dip_deg}, "share_acc_used",
@@ -18,4 +18,4 @@ namespace mova {
 ///        them to its own). The recording's name, notes and timing are the front-end's to add.
 [[nodiscard]] nlohmann::json summary_to_json(const OrientationResult& result);
 
-}  // namespace mova
+}  // namespace mova::orientation
