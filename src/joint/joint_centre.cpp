@@ -65,7 +65,7 @@ void JointData::validate() const {
       {&acc1, "JointData::acc1"}, {&gyr1, "JointData::gyr1"}, {&gyr_dot1, "JointData::gyr_dot1"},
       {&acc2, "JointData::acc2"}, {&gyr2, "JointData::gyr2"}, {&gyr_dot2, "JointData::gyr_dot2"}};
   for (const auto& [samples, name] : arrays) {
-    require_finite(*samples, name, "remove NaN samples first", "");
+    require_finite(*samples, name, "remove NaN samples first");
   }
 }
 
