@@ -105,7 +105,7 @@ std::vector<Eigen::Index> local_maxima(const Eigen::Ref<const Eigen::VectorXd>& 
 
 int default_half_window(double rate_hz) {
   if (!(std::isfinite(rate_hz) && rate_hz > 24.0)) {
-    throw InputError("a sample rate of " + std::to_string(rate_hz) +
+    throw InputError("a sample rate of " + format_number(rate_hz, 9) +
                          " Hz leaves no half window l >= 1 with l < fs/24 (8.16)",
                      Location{},
                      "record at more than 24 Hz (the tremor band reaches 12 Hz), or set "

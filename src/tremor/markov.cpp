@@ -79,9 +79,9 @@ double validate_amplitudes(const std::vector<Eigen::VectorXd>& cycles) {
 Eigen::Index state_count(double max_amplitude_m, double state_radius_m) {
   const double rings = std::ceil(max_amplitude_m / state_radius_m);
   if (!(rings <= static_cast<double>(kMaxStates))) {
-    throw InputError("the largest amplitude " + std::to_string(max_amplitude_m) +
+    throw InputError("the largest amplitude " + format_number(max_amplitude_m, 6) +
                          " m needs more than " + std::to_string(kMaxStates) + " rings of width " +
-                         std::to_string(state_radius_m) + " m",
+                         format_number(state_radius_m) + " m",
                      Location{},
                      "check that the amplitudes are in metres and free of drift, or pass a "
                      "larger MarkovOptions::state_radius_m");

@@ -151,8 +151,8 @@ Eigen::MatrixXd tremor_displacement(const Eigen::Ref<const Eigen::MatrixXd>& acc
                                     const PosturalOptions& options) {
   options.validate();
   if (!(std::isfinite(rate_hz) && rate_hz > 2.0 * options.band_high_hz)) {
-    throw ConfigError("the postural tremor band ends at " + std::to_string(options.band_high_hz) +
-                      " Hz, not below the Nyquist frequency of " + std::to_string(0.5 * rate_hz) +
+    throw ConfigError("the postural tremor band ends at " + format_number(options.band_high_hz) +
+                      " Hz, not below the Nyquist frequency of " + format_number(0.5 * rate_hz) +
                       " Hz. Fix: lower the band's upper edge or record faster");
   }
   require_finite(acc_n, "the navigation-frame acceleration",
