@@ -116,8 +116,8 @@ struct CalibrateCommand {
     if (o.solver.progress) std::cerr << "\n";
     if (r.status == CalibrationStatus::kIllConditioned) throw CommandFailure(r.message);
     std::cout << with_cli_flags(r.brief_report()) << "\n";
-    std::cout << "in " << fixed(elapsed_s, 2) << " s ("
-              << to_string(o.solver.derivatives) << " derivatives)\n";
+    std::cout << "in " << fixed(elapsed_s, 2) << " s (" << to_string(o.solver.derivatives)
+              << " derivatives)\n";
     print_notes(rec);
     // Raw counts cannot be checked: the checks look at the recording as calibrated.
     std::vector<Warning> warnings;

@@ -25,7 +25,7 @@ struct Segment {
 
 /// @brief Parameters of the inverted single pendulum (2.3)–(2.7).
 struct SinglePendulumParameters {
-  Segment body;                ///< everything above the ankle, lumped
+  Segment body;                            ///< everything above the ankle, lumped
   double gravity_m_s2 = kPendulumGravity;  ///< [m/s²] g > 0 (9.81: core/gravity.hpp)
 
   /// @brief Throws ConfigError naming the violated constraint.
@@ -35,8 +35,8 @@ struct SinglePendulumParameters {
 /// @brief Parameters of the inverted double pendulum (2.8)–(2.16): legs (ankle → hip) and
 /// head-arms-trunk (hip → shoulder).
 struct DoublePendulumParameters {
-  Segment legs;                ///< link 1: both legs, ankle to hip (feet fixed to the floor)
-  Segment trunk;               ///< link 2: head, arms and trunk (HAT) above the hip
+  Segment legs;   ///< link 1: both legs, ankle to hip (feet fixed to the floor)
+  Segment trunk;  ///< link 2: head, arms and trunk (HAT) above the hip
   double gravity_m_s2 = kPendulumGravity;  ///< [m/s²] g > 0 (9.81: core/gravity.hpp)
 
   /// @brief Throws ConfigError naming the violated constraint.
