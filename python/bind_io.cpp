@@ -38,9 +38,9 @@ py::object to_namespace(const Recording& recording) {
         py::arg("acc") = imu.has_acc() ? py::cast(Eigen::MatrixXd(imu.acc)) : py::none(),
         py::arg("gyr") = imu.has_gyr() ? py::cast(Eigen::MatrixXd(imu.gyr)) : py::none(),
         py::arg("mag") = imu.has_mag() ? py::cast(Eigen::MatrixXd(imu.mag)) : py::none(),
-        py::arg("acc_unit") = std::string(unit_suffix(imu.acc_unit)),
-        py::arg("gyr_unit") = std::string(unit_suffix(imu.gyr_unit)),
-        py::arg("mag_unit") = std::string(unit_suffix(imu.mag_unit))));
+        py::arg("acc_unit") = std::string(enum_name(imu.acc_unit)),
+        py::arg("gyr_unit") = std::string(enum_name(imu.gyr_unit)),
+        py::arg("mag_unit") = std::string(enum_name(imu.mag_unit))));
   }
   py::dict extra;
   for (const ExtraColumn& column : recording.extra) extra[py::str(column.name)] = column.values;
@@ -156,11 +156,11 @@ Recording from_object(const py::object& object) {
                         std::string(physical) + "' or '" + std::string(raw) +
                         "' (convert the values first, e.g. g × 9.80665 → m_s2)");
     };
-    if (unit("acc_unit", unit_suffix(AccUnit::kMetersPerSecond2), unit_suffix(AccUnit::kCounts)))
+    if (unit("acc_unit", enum_name(AccUnit::kMetersPerSecond2), enum_name(AccUnit::kCounts)))
       imu.acc_unit = AccUnit::kCounts;
-    if (unit("gyr_unit", unit_suffix(GyrUnit::kRadPerSecond), unit_suffix(GyrUnit::kCounts)))
+    if (unit("gyr_unit", enum_name(GyrUnit::kRadPerSecond), enum_name(GyrUnit::kCounts)))
       imu.gyr_unit = GyrUnit::kCounts;
-    if (unit("mag_unit", unit_suffix(MagUnit::kMicroTesla), unit_suffix(MagUnit::kArbitrary)))
+    if (unit("mag_unit", enum_name(MagUnit::kMicroTesla), enum_name(MagUnit::kArbitrary)))
       imu.mag_unit = MagUnit::kArbitrary;
     if (imu.has_acc() || imu.has_gyr() || imu.has_mag()) recording.imus.push_back(std::move(imu));
   }

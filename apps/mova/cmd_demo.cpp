@@ -226,7 +226,7 @@ nlohmann::json tremor_stage(const DemoContext& context) {
       // The truth at the estimate's ring width, so that both are on the same grid.
       const tremor::MarkovResult& e = h.markov.estimate;
       const tremor::MarkovResult t = tremor::markov_chain_at_radius(truth, e.state_radius_m);
-      const std::string hand(tremor::hand_name(h.hand));
+      const std::string hand(enum_name(h.hand));
       std::cout << "    " << sessions[i].label << ", " << hand << " hand: d_mean "
                 << fixed(1e3 * e.d_mean_m, 2) << " (" << fixed(1e3 * t.d_mean_m, 2) << ") ["
                 << fixed(1e3 * h.markov.d_mean_m.low, 2) << ", "

@@ -443,7 +443,7 @@ struct IdentifyCommand {
               << model.training_samples << " training samples in " << fixed(elapsed_s, 2) << " s\n"
               << "  orders na " << na << ", nb " << nb << ", nk " << nk;
     if (o.basis != sysid::BasisKind::kNone) {
-      std::cout << "; " << sysid::basis_name(o.basis) << " basis, M " << functions
+      std::cout << "; " << enum_name(o.basis) << " basis, M " << functions
                 << ", latent lags " << latent_lags << " (" << model.basis.dimension()
                 << " latent variables)";
     }

@@ -48,15 +48,15 @@ struct InfoCommand {
       nlohmann::json sensor;
       std::cout << "  IMU " << i + 1 << ":";
       if (imu.has_acc()) {
-        sensor["acc_unit"] = unit_suffix(imu.acc_unit);
+        sensor["acc_unit"] = enum_name(imu.acc_unit);
         std::cout << " accelerometer [" << unit_label(imu.acc_unit) << "]";
       }
       if (imu.has_gyr()) {
-        sensor["gyr_unit"] = unit_suffix(imu.gyr_unit);
+        sensor["gyr_unit"] = enum_name(imu.gyr_unit);
         std::cout << " gyroscope [" << unit_label(imu.gyr_unit) << "]";
       }
       if (imu.has_mag()) {
-        sensor["mag_unit"] = unit_suffix(imu.mag_unit);
+        sensor["mag_unit"] = enum_name(imu.mag_unit);
         std::cout << " magnetometer [" << unit_label(imu.mag_unit) << "]";
       }
       std::cout << "\n";

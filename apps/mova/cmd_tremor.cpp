@@ -297,12 +297,12 @@ struct CompareCommand {
     }
     std::cout << "Tremor severity (thesis Table 8.3), 95 % bootstrap intervals over cycles; rings "
               << fixed(1e3 * options.markov.state_radius_m, 2) << " mm, voluntary filter "
-              << tremor::voluntary_filter_name(options.signal.voluntary_filter) << "\n";
+              << to_string(options.signal.voluntary_filter) << "\n";
     out["state_radius_mm"] = 1e3 * options.markov.state_radius_m;
-    out["voluntary_filter"] = tremor::voluntary_filter_name(options.signal.voluntary_filter);
+    out["voluntary_filter"] = to_string(options.signal.voluntary_filter);
     nlohmann::json hands = nlohmann::json::object();
     for (Hand h : groups) {
-      const std::string group = h == Hand::kUnknown ? "all" : std::string(tremor::hand_name(h));
+      const std::string group = h == Hand::kUnknown ? "all" : std::string(enum_name(h));
       std::cout << "\n" << (h == Hand::kUnknown ? "All cycles" : group + " hand") << "\n";
       std::cout << "  setting         d_mean [mm]          d_std [mm]           d_95 [mm]\n";
       nlohmann::json rows = nlohmann::json::array();

@@ -741,9 +741,9 @@ Recording apply_calibration(const Recording& rec, const AccCalibration& calibrat
     throw InputError("the recording has no accelerometer", where_in(rec),
                      "apply the calibration to a recording of the same sensor");
   if (imu.acc_unit != calibration.unit) {
-    throw InputError(std::string("the accelerometer is in ") + std::string(unit_suffix(imu.acc_unit)) +
+    throw InputError(std::string("the accelerometer is in ") + std::string(enum_name(imu.acc_unit)) +
                          " but the calibration was made for " +
-                         std::string(unit_suffix(calibration.unit)),
+                         std::string(enum_name(calibration.unit)),
                      where_in(rec, "acc"),
                      "apply the calibration to the raw recording of the same sensor, in the same "
                      "unit");

@@ -13,7 +13,7 @@ using detail::json_array;
 nlohmann::json to_json(const AccCalibrationResult& r) {
   nlohmann::json out;
   out["method"] = "maximum likelihood through the EKF (Paper I, Algorithm 1)";
-  out["acc_unit"] = std::string(unit_suffix(r.calibration.unit));
+  out["acc_unit"] = std::string(enum_name(r.calibration.unit));
   out["D"] = json_array(r.calibration.D);
   out["b"] = json_array(r.calibration.b);
   out["D_std"] = json_array(r.D_std());

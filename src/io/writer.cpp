@@ -255,9 +255,9 @@ std::string recording_csv_text(const Recording& recording) {
     const ImuSamples& imu = recording.imus[i];
     const std::string number = numbered ? std::to_string(i + 1) : "";
     const std::array<std::tuple<const Samples3*, std::string_view, std::string_view>, 3> sensors{
-        {{&imu.acc, "acc", unit_suffix(imu.acc_unit)},
-         {&imu.gyr, "gyr", unit_suffix(imu.gyr_unit)},
-         {&imu.mag, "mag", unit_suffix(imu.mag_unit)}}};
+        {{&imu.acc, "acc", enum_name(imu.acc_unit)},
+         {&imu.gyr, "gyr", enum_name(imu.gyr_unit)},
+         {&imu.mag, "mag", enum_name(imu.mag_unit)}}};
     for (const auto& [samples, prefix, suffix] : sensors) {
       if (samples->rows() == 0) continue;
       if (samples->rows() != n) {

@@ -438,7 +438,7 @@ nlohmann::json to_json(const IdentifiedModel& m) {
                            {"nb", o.orders.nb},
                            {"nk", o.orders.nk},
                            {"intercept", o.orders.intercept},
-                           {"basis", std::string(basis_name(o.basis))},
+                           {"basis", std::string(enum_name(o.basis))},
                            {"M", o.basis_functions},
                            {"latent_lags", o.latent_lags},
                            {"domain_scale", o.domain_scale},
@@ -462,7 +462,7 @@ nlohmann::json to_json(const IdentifiedModel& m) {
           {"nz", m.nz()},
           {"nonzero", m.nonzero()},
           {"basis",
-           {{"kind", std::string(basis_name(m.basis.kind()))},
+           {{"kind", std::string(enum_name(m.basis.kind()))},
             {"functions", m.basis.functions()},
             {"size", m.basis.size()},
             {"centre", centre},
@@ -485,7 +485,7 @@ IdentifiedModel model_from_json(const nlohmann::json& j) {
   o.orders.nb = field<int>(config, "nb", "config");
   o.orders.nk = field<int>(config, "nk", "config");
   o.orders.intercept = field<bool>(config, "intercept", "config");
-  o.basis = basis_from_name(field<std::string>(config, "basis", "config"));
+  o.basis = parse_enum<sysid::BasisKind>(field<std::string>(config, "basis", "config"));
   o.basis_functions = field<int>(config, "M", "config");
   o.latent_lags = field<int>(config, "latent_lags", "config");
   o.domain_scale = field<double>(config, "domain_scale", "config");

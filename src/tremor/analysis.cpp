@@ -507,7 +507,7 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
   }
   const auto report = [&out](const TremorSummary& s) {
     const std::string who =
-        s.hand == Hand::kUnknown ? "all cycles" : std::string(hand_name(s.hand)) + " hand";
+        s.hand == Hand::kUnknown ? "all cycles" : std::string(enum_name(s.hand)) + " hand";
     for (const auto& w : s.markov.estimate.warnings) warn(out, "severity", who + ": " + w);
     for (const auto& w : s.markov.warnings) warn(out, "severity", who + ": " + w);
     for (const auto& w : s.frequency.warnings) warn(out, "severity", who + ": " + w);
@@ -534,7 +534,7 @@ std::string TremorAnalysis::brief_report() const {
                 static_cast<double>(signals.size()));
     const auto line = [&r](const TremorSummary& s) {
       const std::string who =
-          s.hand == Hand::kUnknown ? "all cycles" : std::string(hand_name(s.hand)) + " hand";
+          s.hand == Hand::kUnknown ? "all cycles" : std::string(enum_name(s.hand)) + " hand";
       const MarkovResult& m = s.markov.estimate;
       char buf[320];
       std::snprintf(buf, sizeof buf,

@@ -24,7 +24,7 @@ nlohmann::json mm_interval(const MarkovBootstrapResult& b, const Interval& i) {
 
 // The group a summary belongs to: its hand, or "all" for the pooled cycles.
 std::string group_name(const TremorSummary& s) {
-  return s.hand == Hand::kUnknown ? "all" : std::string(hand_name(s.hand));
+  return s.hand == Hand::kUnknown ? "all" : std::string(enum_name(s.hand));
 }
 
 }  // namespace
@@ -98,7 +98,7 @@ nlohmann::json to_json(const TremorAnalysis& a) {
   out["rate_hz"] = a.rate_hz;
   out["resampled_hz"] = a.resampled_hz ? nlohmann::json(*a.resampled_hz) : nlohmann::json(nullptr);
   out["band_hz"] = {a.spectral.band_low_hz, a.spectral.band_high_hz};
-  out["voluntary_filter"] = voluntary_filter_name(a.voluntary_filter);
+  out["voluntary_filter"] = to_string(a.voluntary_filter);
   nlohmann::json spectral;
   for (const AxisSpectrum& axis : a.spectral.axes) {
     spectral[axis.name] = {{"power", axis.power},
@@ -126,7 +126,7 @@ nlohmann::json to_json(const TremorAnalysis& a) {
                       {"end_s", c.end_s},
                       {"held_start_s", c.held_start_s},
                       {"held_end_s", c.held_end_s},
-                      {"hand", hand_name(c.hand)},
+                      {"hand", enum_name(c.hand)},
                       {"analysed", analysed},
                       {"pose_change_deg", c.pose_change_deg}});
   }

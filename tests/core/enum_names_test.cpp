@@ -142,7 +142,7 @@ TEST(EnumNames, UnknownNameListsTheAcceptedOnes) {
     (void)parse_enum<NavFrame>("up");
     ADD_FAILURE() << "no ConfigError";
   } catch (const ConfigError& e) {
-    // The exact text parse_nav_frame gave before the tables (and the CLI tests still expect).
+    // The exact text the frame parser gave before the tables (and the CLI tests still expect).
     EXPECT_STREQ(e.what(), "unknown navigation frame 'up'. Fix: use enu, nwu or ned");
   }
   test::expect_config_error([] { (void)parse_enum<sysid::BasisKind>("splines"); },
@@ -167,7 +167,7 @@ TEST(EnumNames, ValueOutsideTheEnumPrintsUnknown) {
 TEST(EnumNames, OneHandForSimAndTremor) {
   static_assert(std::is_same_v<sim::Hand, tremor::Hand>);
   static_assert(std::is_same_v<sim::Hand, Hand>);
-  EXPECT_EQ(tremor::hand_name(Hand::kLeft), "left");
+  EXPECT_EQ(enum_name(Hand::kLeft), "left");
   EXPECT_EQ(tremor::parse_hands("R, left")[0], sim::Hand::kRight);
   test::expect_config_error([] { (void)tremor::parse_hands("right,unknown"); },
                             {"unknown hand 'unknown'", "right,left"});

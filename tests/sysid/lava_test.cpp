@@ -270,7 +270,7 @@ MatrixXd basis_inner_products(BasisKind kind, int m, double l) {
 TEST(LatentBasis, LaplaceAndFourierFunctionsAreOrthonormalOnTheirBox) {
   for (BasisKind kind : {BasisKind::kLaplace, BasisKind::kFourier}) {
     const MatrixXd g = basis_inner_products(kind, 7, 2.5);
-    EXPECT_LT((g - MatrixXd::Identity(7, 7)).cwiseAbs().maxCoeff(), 1e-6) << basis_name(kind);
+    EXPECT_LT((g - MatrixXd::Identity(7, 7)).cwiseAbs().maxCoeff(), 1e-6) << enum_name(kind);
   }
   // The Laplace functions vanish at the box' edges (Dirichlet boundary).
   const LatentBasis basis(BasisKind::kLaplace, 5, VectorXd::Constant(1, 1.0), VectorXd::Ones(1));
@@ -315,7 +315,7 @@ TEST(LatentBasis, RefusesBadDomainsAndBasesTooLargeToStore) {
   test::expect_config_error(
       [] { LatentBasis(BasisKind::kLaplace, 5, VectorXd::Zero(8), VectorXd::Ones(8)); },
       {"390625", "IdentificationOptions::basis_functions"});
-  test::expect_config_error([] { (void)basis_from_name("wavelet"); }, {"wavelet", "laplace"});
+  test::expect_config_error([] { (void)parse_enum<sysid::BasisKind>("wavelet"); }, {"wavelet", "laplace"});
   test::expect_config_error([] { Lava(3, 4, 1, LavaOptions{0, 1e5}); }, {"sweep"});
 }
 

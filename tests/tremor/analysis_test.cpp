@@ -213,7 +213,7 @@ TEST(TremorAnalysis, RecoversTheTrueSeverityOfEachHand) {
   for (const tremor::TremorSummary& h : a.hands) {
     const tremor::MarkovResult truth = true_chain(s.task, h.hand);
     const tremor::MarkovResult& est = h.markov.estimate;
-    SCOPED_TRACE(std::string(tremor::hand_name(h.hand)));
+    SCOPED_TRACE(std::string(enum_name(h.hand)));
     // Targets of the issue: d_mean within 10 %, d_std within 25 %, d_95 within one radius.
     EXPECT_NEAR(est.d_mean_m, truth.d_mean_m, 0.10 * truth.d_mean_m);
     EXPECT_NEAR(est.d_std_m, truth.d_std_m, 0.25 * truth.d_std_m);

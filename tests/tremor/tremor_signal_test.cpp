@@ -216,13 +216,13 @@ TEST(TremorSignal, IdealCycleRecoversTheTremorAmplitude) {
   const Cycle c = cut_cycle(sim, sim.truth.q_ns);
   for (const auto filter :
        {tremor::VoluntaryFilter::kSavitzkyGolay, tremor::VoluntaryFilter::kButterworth}) {
-    SCOPED_TRACE(tremor::voluntary_filter_name(filter));
+    SCOPED_TRACE(to_string(filter));
     tremor::TremorSignalOptions o;
     o.voluntary_filter = filter;
     const tremor::TremorSignal ts = tremor::tremor_signal(c.t_s, c.acc_s, c.q_ns, o);
     EXPECT_EQ(ts.savgol_window, 101);
     const AmplitudeComparison a = compare_amplitude(ts);
-    std::cout << "[ ideal, " << tremor::voluntary_filter_name(filter)
+    std::cout << "[ ideal, " << to_string(filter)
               << " ] RMS amplitude recovered " << a.rms_recovered * 1e3 << " mm, true "
               << a.rms_truth * 1e3 << " mm, per-sample RMS error " << a.rms_error * 1e3 << " mm, "
               << ts.held_normals << " held normals\n";

@@ -27,12 +27,6 @@ inline constexpr EnumNames<NavFrame, 3> kNavFrameNames{
 [[nodiscard]] constexpr const auto& enum_names(NavFrame) { return kNavFrameNames; }
 [[nodiscard]] inline std::string to_string(NavFrame frame) { return std::string(enum_name(frame)); }
 
-/// @brief The frame named "enu", "nwu" or "ned" (as to_string() writes it): parse_enum<NavFrame>.
-/// @throws mova::ConfigError for any other name, listing the valid ones
-[[nodiscard]] inline NavFrame parse_nav_frame(std::string_view name) {
-  return parse_enum<NavFrame>(name);
-}
-
 /// @brief Unit vector pointing up (away from the earth's centre), in the navigation frame.
 /// @param frame navigation frame
 [[nodiscard]] inline Eigen::Vector3d up_n(NavFrame frame) {

@@ -56,11 +56,6 @@ inline constexpr EnumNames<MagUnit, 2> kMagUnitNames{
 [[nodiscard]] constexpr const auto& enum_names(MagUnit) { return kMagUnitNames; }
 [[nodiscard]] inline std::string to_string(MagUnit value) { return std::string(enum_name(value)); }
 
-/// @brief The unit's name as file columns and JSON spell it: enum_name(unit).
-[[nodiscard]] inline std::string_view unit_suffix(AccUnit unit) { return enum_name(unit); }
-[[nodiscard]] inline std::string_view unit_suffix(GyrUnit unit) { return enum_name(unit); }
-[[nodiscard]] inline std::string_view unit_suffix(MagUnit unit) { return enum_name(unit); }
-
 /// @brief The samples of one IMU. A matrix with zero rows means the sensor is absent.
 struct ImuSamples {
   Samples3 acc;  ///< accelerometer, specific force in the sensor frame (+|g| up at rest)

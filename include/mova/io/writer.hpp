@@ -79,7 +79,7 @@ void write_csv_table(const std::filesystem::path& path, const std::vector<std::s
 
 /// @brief Write a recording as CSV that read_csv reads back exactly: `t_s`, then per IMU
 ///        `acc_{x,y,z}_<unit>`, `gyr_…`, `mag_…` (numbered `acc1_…`, `acc2_…` for two IMUs, unit
-///        suffix from unit_suffix()), then the extra columns.
+///        suffix from enum_name(unit)), then the extra columns.
 /// @param path destination `.csv`
 /// @param recording every channel with one row per time stamp
 void write_recording_csv(const std::filesystem::path& path, const Recording& recording);

@@ -68,13 +68,6 @@ inline constexpr EnumNames<BasisKind, 3> kBasisKindNames{"basis",
   return std::string(enum_name(value));
 }
 
-/// @brief to_string(kind) as a view (kept for existing callers).
-[[nodiscard]] inline std::string_view basis_name(BasisKind kind) { return enum_name(kind); }
-/// @brief The inverse of basis_name(): parse_enum<BasisKind>; throws ConfigError listing the names.
-[[nodiscard]] inline BasisKind basis_from_name(std::string_view name) {
-  return parse_enum<BasisKind>(name);
-}
-
 /// @brief A tensor-product basis γ(v) = Π_k ϕ_{j_k}((v_k − c_k)) on the box c ± L, j_1 varying
 /// fastest; M^D functions.
 class LatentBasis {

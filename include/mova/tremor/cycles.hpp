@@ -25,9 +25,6 @@ namespace mova::tremor {
 /// @brief The hand that performed a cycle (core's Hand, shared with sim).
 using mova::Hand;
 
-/// @brief "right", "left" or "unknown": to_string(hand) as a view (kept for existing callers).
-[[nodiscard]] inline std::string_view hand_name(Hand hand) { return enum_name(hand); }
-
 /// @brief A hand order from text: "right", "left", or a comma-separated list of them (one per
 ///        block of cycles or one per cycle).
 /// @throws ConfigError for anything else, naming the bad word

@@ -41,14 +41,6 @@ inline constexpr EnumNames<VoluntaryFilter, 2> kVoluntaryFilterNames{
   return std::string(enum_name(value));
 }
 
-/// @brief to_string(filter) (kept for existing callers).
-[[nodiscard]] inline std::string voluntary_filter_name(VoluntaryFilter filter) {
-  return to_string(filter);
-}
-/// @brief The filter named "savgol" or "butterworth" (parse_enum); ConfigError otherwise.
-[[nodiscard]] inline VoluntaryFilter parse_voluntary_filter(std::string_view name) {
-  return parse_enum<VoluntaryFilter>(name);
-}
 
 /// @brief Settings of tremor_signal().
 struct TremorSignalOptions {
