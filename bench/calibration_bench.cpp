@@ -28,7 +28,8 @@ const mova::Recording* imu_tk() {
         std::filesystem::path(env ? env : MOVA_DEFAULT_DATA_DIR) / "calib" / "imu_tk_xsens";
     if (!std::filesystem::exists(dir / "xsens_acc_gyro.csv")) return std::nullopt;
     mova::Recording r = mova::io::read_recording(dir / "xsens_acc_gyro.csv");
-    const mova::Recording g = mova::io::read_recording(dir / "xsens_gyro_radps_imutk_calibrated.csv");
+    const mova::Recording g =
+        mova::io::read_recording(dir / "xsens_gyro_radps_imutk_calibrated.csv");
     r.imu().gyr = g.imu().gyr;
     r.imu().gyr_unit = g.imu().gyr_unit;
     return r;
@@ -94,7 +95,8 @@ void BM_LikelihoodDerivatives(benchmark::State& state) {
   }
   if (g_value_s.count(which) && g_value_s[which] > 0)
     state.counters["x_value"] = seconds / double(state.iterations()) / g_value_s[which];
-  state.SetLabel(std::string(name(which)) + (state.range(1) == 0 ? " exact" : " finite-difference"));
+  state.SetLabel(std::string(name(which)) +
+                 (state.range(1) == 0 ? " exact" : " finite-difference"));
 }
 
 // The whole calibration; the finite-difference run is registered first, so that the exact one
@@ -125,9 +127,16 @@ void BM_Calibrate(benchmark::State& state) {
 
 BENCHMARK(BM_LikelihoodValue)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LikelihoodDerivatives)
-    ->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Calibrate)->Args({0, 1})->Args({0, 0})->Args({1, 1})->Args({1, 0})
+BENCHMARK(BM_Calibrate)
+    ->Args({0, 1})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({1, 0})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

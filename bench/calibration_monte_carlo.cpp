@@ -96,8 +96,8 @@ Eigen::Vector2d roll_pitch_error(const mova::Quaternions& q, const mova::sim::Gr
     const Eigen::Vector3d est = up(q.row(k).transpose()), tru = up(truth.q_ns.row(k).transpose());
     const Eigen::Vector3d axis = est.cross(tru);
     const double angle = std::atan2(axis.norm(), est.dot(tru));
-    const Eigen::Vector3d rotvec = axis.norm() > 0 ? Eigen::Vector3d(axis * (angle / axis.norm()))
-                                                   : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d rotvec =
+        axis.norm() > 0 ? Eigen::Vector3d(axis * (angle / axis.norm())) : Eigen::Vector3d::Zero();
     sum += rotvec.head<2>().cwiseAbs();
   }
   return sum / static_cast<double>(q.rows() - begin) / kDeg;
@@ -208,17 +208,24 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--runs") runs = std::stoi(next());
-    else if (a == "--crlb-runs") crlb_runs = std::stoi(next());
-    else if (a == "--seed") seed = std::stoull(next());
-    else if (a == "--threads") threads = std::stoi(next());
-    else if (a == "--check") check = true;
-    else if (a == "--from-identity") g_from_identity = true;
+    if (a == "--runs")
+      runs = std::stoi(next());
+    else if (a == "--crlb-runs")
+      crlb_runs = std::stoi(next());
+    else if (a == "--seed")
+      seed = std::stoull(next());
+    else if (a == "--threads")
+      threads = std::stoi(next());
+    else if (a == "--check")
+      check = true;
+    else if (a == "--from-identity")
+      g_from_identity = true;
     else {
-      std::fprintf(stderr,
-                   "usage: %s [--runs N] [--crlb-runs N] [--seed S] [--threads T] [--from-identity] "
-                   "[--check]\n",
-                   argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--runs N] [--crlb-runs N] [--seed S] [--threads T] [--from-identity] "
+          "[--check]\n",
+          argv[0]);
       return 2;
     }
   }
@@ -232,7 +239,8 @@ int main(int argc, char** argv) {
   // ---- Monte Carlo (5.4.3) ----
   std::vector<RunResult> mc(static_cast<std::size_t>(runs));
   parallel_for(runs, threads, [&](int i) {
-    mc[static_cast<std::size_t>(i)] = monte_carlo_run(seed * 1000003ULL + static_cast<std::uint64_t>(i));
+    mc[static_cast<std::size_t>(i)] =
+        monte_carlo_run(seed * 1000003ULL + static_cast<std::uint64_t>(i));
   });
   std::vector<double> rb, ra, pb, pa, it, ab, aa, nb, na;
   int failed = 0;
@@ -252,8 +260,8 @@ int main(int argc, char** argv) {
     std::printf("%-30s %7.3f (σ %6.3f) -> %7.3f (σ %6.3f)   thesis: %s\n", name, b.mean, b.std,
                 a.mean, a.std, thesis);
   };
-  std::printf("Monte Carlo, %d runs (thesis 5.4.3), start: %s; before -> after calibration\n",
-              runs, g_from_identity ? "D = I, b = 0 (Algorithm 1)" : "ellipsoid fit of the samples");
+  std::printf("Monte Carlo, %d runs (thesis 5.4.3), start: %s; before -> after calibration\n", runs,
+              g_from_identity ? "D = I, b = 0 (Algorithm 1)" : "ellipsoid fit of the samples");
   p("roll error [deg]", mean_std(rb), mean_std(ra), "8.3 (σ 7.1) -> 0.32 (σ 0.40)");
   p("pitch error [deg]", mean_std(pb), mean_std(pa), "8.3 (σ 6.9) -> 0.33 (σ 0.43)");
   p("angle to true vector [deg]", mean_std(ab), mean_std(aa), "-> ~2 on average");

@@ -42,7 +42,8 @@ JointData simulate(int n, std::mt19937_64& rng, double sta_std) {
   auto vec = [&](double s) { return Eigen::Vector3d(s * n01(rng), s * n01(rng), s * n01(rng)); };
   const Eigen::Vector3d g(0.0, 0.0, 9.82);
   JointData d;
-  for (Samples3* s : {&d.acc1, &d.gyr1, &d.gyr_dot1, &d.acc2, &d.gyr2, &d.gyr_dot2}) s->resize(n, 3);
+  for (Samples3* s : {&d.acc1, &d.gyr1, &d.gyr_dot1, &d.acc2, &d.gyr2, &d.gyr_dot2})
+    s->resize(n, 3);
   d.q1.resize(n, 4);
   d.q2.resize(n, 4);
   Eigen::Matrix3d H[2];
@@ -84,12 +85,19 @@ int main(int argc, char** argv) {
     } else if ((a == "--runs" || a == "--samples" || a == "--seed" || a == "--sta-runs") &&
                i + 1 < argc) {
       const std::string v = argv[++i];
-      if (a == "--runs") runs = std::stoi(v);
-      else if (a == "--sta-runs") sta_runs = std::stoi(v);
-      else if (a == "--samples") samples = std::stoi(v);
-      else seed = std::stoull(v);
+      if (a == "--runs")
+        runs = std::stoi(v);
+      else if (a == "--sta-runs")
+        sta_runs = std::stoi(v);
+      else if (a == "--samples")
+        samples = std::stoi(v);
+      else
+        seed = std::stoull(v);
     } else {
-      std::fprintf(stderr, "usage: %s [--runs M] [--samples N] [--seed S] [--sta] [--sta-runs K] [--check]\n", argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--runs M] [--samples N] [--seed S] [--sta] [--sta-runs K] [--check]\n",
+          argv[0]);
       return 2;
     }
   }
@@ -150,9 +158,10 @@ int main(int argc, char** argv) {
   // of hand-held motion; here the two-link simulator's random motion (100 Hz, MEMS sensors)
   // with H_i ~ N(0, (18/π mm/rad)²) drawn per run.
   if (sta_runs < 2) sta_runs = std::max(2, runs / 5);
-  std::printf("\nTable 6.4 style: simulated two-link motion (60 s, 100 Hz, MEMS) with soft-tissue "
-              "artefacts, %d runs; Eavg (Std) [mm]\n",
-              sta_runs);
+  std::printf(
+      "\nTable 6.4 style: simulated two-link motion (60 s, 100 Hz, MEMS) with soft-tissue "
+      "artefacts, %d runs; Eavg (Std) [mm]\n",
+      sta_runs);
   std::vector<std::vector<double>> err(4);
   const JointMethod methods[] = {JointMethod::kLeastSquares, JointMethod::kSumOfSquares,
                                  JointMethod::kSumOfAbsolute, JointMethod::kIrls};
@@ -180,19 +189,20 @@ int main(int argc, char** argv) {
     for (double v : err[static_cast<std::size_t>(m)]) mu += v / sta_runs;
     for (double v : err[static_cast<std::size_t>(m)]) sd += (v - mu) * (v - mu) / sta_runs;
     mean[m] = mu;
-    std::printf("%-5s mean of r1, r2 errors %.2f (%.2f)\n", mova::joint::to_string(methods[m]).c_str(),
-                mu, std::sqrt(sd));
+    std::printf("%-5s mean of r1, r2 errors %.2f (%.2f)\n",
+                mova::joint::to_string(methods[m]).c_str(), mu, std::sqrt(sd));
   }
-  std::printf("thesis Table 6.4 (its real recording + STA): LS 31.6/22.7, SS 17.6/11.2, SA 15.2/10.4\n");
+  std::printf(
+      "thesis Table 6.4 (its real recording + STA): LS 31.6/22.7, SS 17.6/11.2, SA 15.2/10.4\n");
   const bool robust_wins = mean[2] <= mean[1] && mean[3] <= mean[1];
   std::printf("SA and IRLS %s SS\n", robust_wins ? "at most" : "NOT at most");
-
 
   // Thesis 6.5.5: the cost surfaces over the x-coordinates of r1 and r2 (±40 mm around the truth)
   // for the simulated circles (link 2 on a cone, link 1 swinging a little, as S6) and for the
   // random motion: local minima and how flat the valley is along r1 (Figs. 6.4–6.5).
   std::printf("\nCost surfaces (thesis 6.5.5), x of r1 and r2 within ±40 mm of the truth:\n");
-  for (const auto motion : {mova::sim::TwoLinkMotion::kRandom, mova::sim::TwoLinkMotion::kCircles}) {
+  for (const auto motion :
+       {mova::sim::TwoLinkMotion::kRandom, mova::sim::TwoLinkMotion::kCircles}) {
     mova::sim::TwoLinkOptions link;
     link.motion = motion;
     link.seed = seed;
@@ -204,11 +214,12 @@ int main(int argc, char** argv) {
     const JointData d = mova::joint::joint_data(two.recording);
     const mova::joint::CostSurface cs = mova::joint::cost_surface(d, truth, 0.04, 41);
     const mova::joint::JointResult r = mova::joint::estimate_joint_centre(d, {});
-    std::printf("%-8s minima SS %d, SA %d; curvature along x1 / along x2: SS %.3f, SA %.3f; "
-                "excitation sensor 1 %.2f, sensor 2 %.2f; %s\n",
-                motion == mova::sim::TwoLinkMotion::kRandom ? "random" : "circles", cs.ss_minima,
-                cs.sa_minima, cs.ss_curvature_ratio, cs.sa_curvature_ratio, r.excitation1,
-                r.excitation2, r.well_conditioned ? "determined" : "refused as not determined");
+    std::printf(
+        "%-8s minima SS %d, SA %d; curvature along x1 / along x2: SS %.3f, SA %.3f; "
+        "excitation sensor 1 %.2f, sensor 2 %.2f; %s\n",
+        motion == mova::sim::TwoLinkMotion::kRandom ? "random" : "circles", cs.ss_minima,
+        cs.sa_minima, cs.ss_curvature_ratio, cs.sa_curvature_ratio, r.excitation1, r.excitation2,
+        r.well_conditioned ? "determined" : "refused as not determined");
   }
 
   if (check) std::printf("%s\n", pass ? "all targets met" : "TARGET MISSED");

@@ -24,7 +24,8 @@ py::list streams_list(const Recording& recording) {
   py::list streams;
   for (const SensorStream& stream : recording.streams) {
     streams.append(simple_namespace(py::arg("sensor") = stream.sensor,
-                                    py::arg("source") = stream.source, py::arg("t_s") = stream.t_s));
+                                    py::arg("source") = stream.source,
+                                    py::arg("t_s") = stream.t_s));
   }
   return streams;
 }
@@ -73,7 +74,6 @@ Samples3 to_samples(const py::handle& value, Eigen::Index n, const char* what) {
   return matrix;
 }
 
-
 io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
   io::ReadOptions options;
   for (const auto& [key, value] : kwargs) {
@@ -112,11 +112,10 @@ io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
         throw ConfigError("delimiter must be one character, got '" + text + "'");
       options.delimiter = text[0];
     } else {
-      throw ConfigError(
-          "read_recording: unknown option '" + name +
-          "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
-          "allow_gaps, from_s, to_s, max_gap_periods, delimiter, decimal_comma, "
-          "max_decompressed_bytes, max_cell_bytes, accept_linear_acceleration");
+      throw ConfigError("read_recording: unknown option '" + name +
+                        "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
+                        "allow_gaps, from_s, to_s, max_gap_periods, delimiter, decimal_comma, "
+                        "max_decompressed_bytes, max_cell_bytes, accept_linear_acceleration");
     }
   }
   return options;

@@ -18,8 +18,8 @@ void bind_joint(pybind11::module_& m) {
   namespace py = pybind11;
   m.def(
       "estimate_joint_centre",
-      [](const py::object& recording, const std::string& method, double threshold_rad_s,
-         int starts, std::uint64_t seed) {
+      [](const py::object& recording, const std::string& method, double threshold_rad_s, int starts,
+         std::uint64_t seed) {
         joint::JointOptions o;
         o.method = parse_enum<joint::JointMethod>(method);
         o.starts = starts;

@@ -69,9 +69,9 @@ void bind_orientation(py::module_& m) {
         d["flags"] = flags_dict(r);
         d["init_q_ns"] = r.init.q_ns;
         d["init_gyr_bias"] = r.init.gyr_bias;
-        d["init_rest_s"] = r.init.rest ? py::object(py::make_tuple(r.init.rest->begin_s,
-                                                                   r.init.rest->end_s))
-                                       : py::object(py::none());
+        d["init_rest_s"] =
+            r.init.rest ? py::object(py::make_tuple(r.init.rest->begin_s, r.init.rest->end_s))
+                        : py::object(py::none());
         d["magnetometer"] = to_string(r.options.magnetometer);
         d["smoothed"] = r.smoothed;
         d["warnings"] = with_python_names(r.warnings);

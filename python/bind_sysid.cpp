@@ -99,12 +99,12 @@ void bind_sysid(pybind11::module_& m) {
             const VectorXd out = vector_of(y, "y");
             if (p.size() != lava.n_phi() || g.size() != lava.n_gamma() ||
                 out.size() != lava.z().rows())
-              throw ConfigError(
-                  "Lava.update needs phi of " + std::to_string(lava.n_phi()) +
-                  ", gamma of " + std::to_string(lava.n_gamma()) + " and y of " +
-                  std::to_string(lava.z().rows()) + " entries (got " + std::to_string(p.size()) +
-                  ", " + std::to_string(g.size()) + ", " + std::to_string(out.size()) +
-                  "). Fix: give the sizes the estimator was made with");
+              throw ConfigError("Lava.update needs phi of " + std::to_string(lava.n_phi()) +
+                                ", gamma of " + std::to_string(lava.n_gamma()) + " and y of " +
+                                std::to_string(lava.z().rows()) + " entries (got " +
+                                std::to_string(p.size()) + ", " + std::to_string(g.size()) + ", " +
+                                std::to_string(out.size()) +
+                                "). Fix: give the sizes the estimator was made with");
             lava.update(p, g, out);
           },
           py::arg("phi"), py::arg("gamma"), py::arg("y"),
@@ -116,9 +116,8 @@ void bind_sysid(pybind11::module_& m) {
       .def_property_readonly(
           "phi_gram", [](const sysid::Lava& l) { return MatrixXd(l.phi_gram()); },
           "sum of phi phi^T")
-      .def_property_readonly(
-          "latent_gram", &sysid::Lava::latent_gram,
-          "the latent residual Gram T (ngamma x ngamma)");
+      .def_property_readonly("latent_gram", &sysid::Lava::latent_gram,
+                             "the latent residual Gram T (ngamma x ngamma)");
 
   py::class_<sysid::LatentBasis>(m, "LatentBasis",
                                  "Tensor-product basis gamma(v) on the box centre +- half_width "

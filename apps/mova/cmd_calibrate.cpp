@@ -40,12 +40,14 @@ calibration::TimeSpan parse_span(const std::string& text) {
 void take_gyroscope(Recording& rec, const Recording& gyro) {
   const Location where{gyro.provenance.source, std::nullopt, std::nullopt, "gyr", std::nullopt};
   if (!gyro.imu().has_gyr())
-    throw InputError("the file given with --gyro has no gyroscope columns", where,
-                     "give a CSV with gyr_x_rad_s, gyr_y_rad_s, gyr_z_rad_s (see docs/file-formats.md)");
+    throw InputError(
+        "the file given with --gyro has no gyroscope columns", where,
+        "give a CSV with gyr_x_rad_s, gyr_y_rad_s, gyr_z_rad_s (see docs/file-formats.md)");
   if (gyro.size() != rec.size()) {
     throw InputError("the file given with --gyro has " + std::to_string(gyro.size()) +
                          " samples, the recording " + std::to_string(rec.size()),
-                     where, "give the gyroscope recorded with this accelerometer, sample by sample");
+                     where,
+                     "give the gyroscope recorded with this accelerometer, sample by sample");
   }
   for (Eigen::Index k = 0; k < rec.size(); ++k) {
     if (std::abs(gyro.t_s(k) - rec.t_s(k)) > 1e-6) {
@@ -166,8 +168,8 @@ struct ApplyCalibrationCommand {
                             "large for this recording");
     outputs.commit();
     std::cout << "wrote " << output.string() << " (" << out.size()
-              << " samples, accelerometer in m/s²" << (keep_gyro_bias ? "" : ", gyroscope bias removed")
-              << ")\n";
+              << " samples, accelerometer in m/s²"
+              << (keep_gyro_bias ? "" : ", gyroscope bias removed") << ")\n";
     print_notes(out);
   }
 };

@@ -443,9 +443,8 @@ struct IdentifyCommand {
               << model.training_samples << " training samples in " << fixed(elapsed_s, 2) << " s\n"
               << "  orders na " << na << ", nb " << nb << ", nk " << nk;
     if (o.basis != sysid::BasisKind::kNone) {
-      std::cout << "; " << enum_name(o.basis) << " basis, M " << functions
-                << ", latent lags " << latent_lags << " (" << model.basis.dimension()
-                << " latent variables)";
+      std::cout << "; " << enum_name(o.basis) << " basis, M " << functions << ", latent lags "
+                << latent_lags << " (" << model.basis.dimension() << " latent variables)";
     }
     std::cout
         << "\n  n_phi " << n_phi << ", n_gamma " << model.basis.size() << ", nz " << model.nz()

@@ -14,7 +14,6 @@
 namespace mova::cli {
 namespace {
 
-
 std::string mm(const Eigen::Vector3d& v) {
   return "[" + fixed(1e3 * v(0), 1) + ", " + fixed(1e3 * v(1), 1) + ", " + fixed(1e3 * v(2), 1) +
          "] mm";
@@ -43,11 +42,10 @@ struct JointCommand {
     if (second_path) outputs.add_input(*second_path);
     outputs.add_output(json_path, "--json");
     outputs.check();
-    const Recording rec = second_path
-                              ? joint::merge_sensors(input.read(),
-                                                     io::read_recording(*second_path,
-                                                                        input.read_options()))
-                              : input.read();
+    const Recording rec =
+        second_path ? joint::merge_sensors(input.read(),
+                                           io::read_recording(*second_path, input.read_options()))
+                    : input.read();
     const joint::JointData data = joint::joint_data(rec, d_opt);
     const joint::JointResult r = joint::estimate_joint_centre(data, o);
     if (!r.well_conditioned) {

@@ -44,7 +44,8 @@ struct OrientCommand {
     for (const std::string& p : params) {
       const auto eq = p.find('=');
       if (eq == std::string::npos) {
-        throw ConfigError("--param '" + p + "' is not NAME=VALUE. Fix: e.g. --param acc_lowpass_tau_s=2");
+        throw ConfigError("--param '" + p +
+                          "' is not NAME=VALUE. Fix: e.g. --param acc_lowpass_tau_s=2");
       }
       o.set(p.substr(0, eq), p.substr(eq + 1));
     }
@@ -59,7 +60,8 @@ struct OrientCommand {
     outputs.add_output(output, "-o");
     outputs.add_output(json_path, "--json");
     outputs.check();
-    const Recording rec = input.read(no_mag ? InputOptions::Mag::kLeaveOut : InputOptions::Mag::kUse);
+    const Recording rec =
+        input.read(no_mag ? InputOptions::Mag::kLeaveOut : InputOptions::Mag::kUse);
     if (imu < 1 || imu > rec.imus.size()) {
       throw ConfigError("--imu " + std::to_string(imu) + " but the recording has " +
                         std::to_string(rec.imus.size()) + " IMU(s). Fix: use --imu 1" +
@@ -129,9 +131,10 @@ void add_orient_command(CLI::App& app) {
       ->check(CLI::IsMember(enum_printed_names<NavFrame>()));
   sub->add_flag("--smooth", command->smooth,
                 "offline: RTS smoother after the filter (uses the samples after each one)");
-  sub->add_flag("--first-pose", command->first_pose,
-                "express q relative to the first sample: the navigation frame is the sensor's first "
-                "pose, R(1) = I (Paper IV)");
+  sub->add_flag(
+      "--first-pose", command->first_pose,
+      "express q relative to the first sample: the navigation frame is the sensor's first "
+      "pose, R(1) = I (Paper IV)");
   sub->add_flag("--thesis", command->thesis,
                 "the plain filter of thesis 3.2 (raw accelerometer with the 5 % gate, 3 states, "
                 "full magnetometer vector), for comparison");

@@ -27,7 +27,8 @@ std::string stem_of(const fs::path& input) {
   fs::path name = input.filename().empty() ? input.parent_path().filename() : input.filename();
   std::string stem = name.string();
   for (const std::string suffix : {".gz", ".csv", ".txt"}) {
-    if (stem.size() > suffix.size() && stem.ends_with(suffix)) stem.resize(stem.size() - suffix.size());
+    if (stem.size() > suffix.size() && stem.ends_with(suffix))
+      stem.resize(stem.size() - suffix.size());
   }
   return stem.empty() ? std::string("recording") : stem;
 }
@@ -118,8 +119,9 @@ struct SplitCommand {
 void add_split_command(CLI::App& app) {
   auto command = std::make_shared<SplitCommand>();
   CLI::App* sub = app.add_subcommand(
-      "split", "One CSV file per contiguous piece of a recording: cut at the gaps of any sensor "
-               "and/or every S seconds");
+      "split",
+      "One CSV file per contiguous piece of a recording: cut at the gaps of any sensor "
+      "and/or every S seconds");
   command->input.add_to(sub, /*with_allow_gaps_flag=*/false, /*with_resample_flag=*/false);
   sub->add_option("-o,--output", command->output_dir,
                   "folder for the pieces, REC's name + _part001.csv, _part002.csv, ...")

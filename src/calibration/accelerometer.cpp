@@ -65,9 +65,9 @@ constexpr int kMinDirections = 6;
 // Plausible gyroscope in rad/s: MEMS rest noise is 0.001–0.05 rad/s per sample (the thesis'
 // Monte Carlo goes to 0.1), biases below a few rad/s, and no consumer gyroscope measures more
 // than 2000 °/s = 34.9 rad/s.
-constexpr double kMaxRestGyrStd = 0.2;     // [rad/s]
-constexpr double kMaxRestGyrMean = 5.0;    // [rad/s]
-constexpr double kMaxGyrRate = 35.0;       // [rad/s]
+constexpr double kMaxRestGyrStd = 0.2;   // [rad/s]
+constexpr double kMaxRestGyrMean = 5.0;  // [rad/s]
+constexpr double kMaxGyrRate = 35.0;     // [rad/s]
 
 // A calibration that makes the norms at the still poses clearly worse than the raw ones (twice
 // as large and 0.005 m/s² more) does not fit either. The mean normalised innovation of a model
@@ -134,8 +134,7 @@ std::optional<Start> fit_quadric(const std::vector<Eigen::Vector3d>& points, Cal
   const double k = centre.dot(A * centre) - d;
   const Eigen::Matrix3d Q = A / (k * s * s);  // in the original units
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Q);
-  if (eig.info() != Eigen::Success || !(eig.eigenvalues().minCoeff() > 0.0) ||
-      !centre.allFinite())
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues().minCoeff() > 0.0) || !centre.allFinite())
     return std::nullopt;
   Start start;
   start.kind = kind;
@@ -177,7 +176,7 @@ int count_directions(const std::vector<Eigen::Vector3d>& vectors) {
 int gravity_directions(const CalibrationData& data, const AccCalibration& start) {
   const Eigen::Vector3d up0 =
       start.D.inverse() * (data.rest_mean_acc - start.b);  // sensor frame, end of the rest
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  // sensor now → sensor at the rest
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();   // sensor now → sensor at the rest
   std::vector<Eigen::Vector3d> seen;
   for (Eigen::Index k = data.begin, i = 0; k < data.end; ++k) {
     q = quat_mul(q, data.gyr_increment[static_cast<std::size_t>(k)]);
@@ -200,7 +199,8 @@ CalibrationMatrix pseudo_inverse(const CalibrationMatrix& F) {
   const Eigen::SelfAdjointEigenSolver<CalibrationMatrix> eig(F);
   const auto& lambda = eig.eigenvalues();
   Eigen::Matrix<double, 12, 1> inv;
-  for (int i = 0; i < 12; ++i) inv(i) = lambda(i) > 1e-14 * lambda.maxCoeff() ? 1.0 / lambda(i) : 0.0;
+  for (int i = 0; i < 12; ++i)
+    inv(i) = lambda(i) > 1e-14 * lambda.maxCoeff() ? 1.0 / lambda(i) : 0.0;
   return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
 }
 
@@ -318,8 +318,8 @@ CalibrationData calibration_data(const Recording& rec, const AccCalibrationResul
                 used.begin() + result.poses[p].segment.end, 1);
   }
   const Samples3 gyr = imu.gyr.rowwise() - result.gyr_bias.transpose();
-  CalibrationData data = make_calibration_data(rec.t_s, imu.acc, gyr, rest.end, n,
-                                               std::move(used), options.gyr_midpoint);
+  CalibrationData data = make_calibration_data(rec.t_s, imu.acc, gyr, rest.end, n, std::move(used),
+                                               options.gyr_midpoint);
   data.acc_variance = result.acc_variance;
   data.gyr_variance = result.gyr_variance;
   data.rest_mean_acc = imu.acc.middleRows(rest.begin, rest.count()).colwise().mean().transpose();
@@ -339,9 +339,9 @@ struct CheckedInput {
 
 CheckedInput check_input(const Recording& rec, const ImuSamples& imu) {
   if (!imu.has_acc() || !imu.has_gyr()) {
-    throw InputError(std::string("the recording has no ") + (imu.has_acc() ? "gyroscope" : "accelerometer"),
-                     where_in(rec),
-                     "the calibration needs an accelerometer and a gyroscope sampled together");
+    throw InputError(
+        std::string("the recording has no ") + (imu.has_acc() ? "gyroscope" : "accelerometer"),
+        where_in(rec), "the calibration needs an accelerometer and a gyroscope sampled together");
   }
   if (imu.gyr_unit == GyrUnit::kCounts) {
     throw InputError("the gyroscope is in raw counts", where_in(rec, "gyr"),
@@ -399,7 +399,8 @@ InitialRest find_initial_rest(const Recording& rec, const ImuSamples& imu,
                      "after the rest, turn the sensor into different orientations (six poses, or a "
                      "full turn about each axis)");
   }
-  const AxisStatistics gyr_rest = gyroscope_bias(imu.gyr, result.initial_rest.begin, result.initial_rest.end);
+  const AxisStatistics gyr_rest =
+      gyroscope_bias(imu.gyr, result.initial_rest.begin, result.initial_rest.end);
   const AxisStatistics acc_rest =
       axis_statistics(imu.acc, result.initial_rest.begin, result.initial_rest.end);
   check_gyroscope_unit(rec, gyr_rest, options.initial_rest.has_value());
@@ -434,7 +435,8 @@ StartAndPoses start_and_poses(const Recording& rec, const ImuSamples& imu,
   StartAndPoses out;
   Start& start = out.start;
   if (options.initialise_from_poses)
-    start = initial_guess(pose_means(imu.acc, poses_after_rest(rest.initial_rest, rest.first_pass)), g);
+    start =
+        initial_guess(pose_means(imu.acc, poses_after_rest(rest.initial_rest, rest.first_pass)), g);
   if (!options.initialise_from_poses && counts) {
     throw ConfigError(
         "the start from D = I, b = 0 (Algorithm 1) needs an accelerometer in m/s²; this one "
@@ -723,30 +725,28 @@ std::string AccCalibrationResult::brief_report() const {
       << updates << " accelerometer updates, " << directions << " directions, " << poses.size()
       << " still poses)\n";
   out << "cost " << initial_cost << " -> " << cost << " in " << iterations << " iterations ("
-      << to_string(termination) << "), condition " << condition
-      << ", mean normalised innovation " << mean_normalized_innovation << "\n";
-  out << "calibrated norm at the still poses: rms error " << static_norm_rms_error_m_s2
-      << " m/s²";
+      << to_string(termination) << "), condition " << condition << ", mean normalised innovation "
+      << mean_normalized_innovation << "\n";
+  out << "calibrated norm at the still poses: rms error " << static_norm_rms_error_m_s2 << " m/s²";
   if (std::isfinite(raw_static_norm_rms_error_m_s2))
     out << " (raw " << raw_static_norm_rms_error_m_s2 << ")";
   return out.str();
 }
 
 Recording apply_calibration(const Recording& rec, const AccCalibration& calibration,
-                            const std::optional<Eigen::Vector3d>& gyr_bias,
-                            std::size_t imu_index) {
+                            const std::optional<Eigen::Vector3d>& gyr_bias, std::size_t imu_index) {
   Recording out = rec;
   ImuSamples& imu = out.imu(imu_index);
   if (!imu.has_acc())
     throw InputError("the recording has no accelerometer", where_in(rec),
                      "apply the calibration to a recording of the same sensor");
   if (imu.acc_unit != calibration.unit) {
-    throw InputError(std::string("the accelerometer is in ") + std::string(enum_name(imu.acc_unit)) +
-                         " but the calibration was made for " +
-                         std::string(enum_name(calibration.unit)),
-                     where_in(rec, "acc"),
-                     "apply the calibration to the raw recording of the same sensor, in the same "
-                     "unit");
+    throw InputError(
+        std::string("the accelerometer is in ") + std::string(enum_name(imu.acc_unit)) +
+            " but the calibration was made for " + std::string(enum_name(calibration.unit)),
+        where_in(rec, "acc"),
+        "apply the calibration to the raw recording of the same sensor, in the same "
+        "unit");
   }
   require_finite(imu.acc, "the accelerometer", "remove or repair the sample", "acc_");
   imu.acc = calibration.apply(imu.acc);

@@ -76,7 +76,8 @@ class CalibrationFilter {
   // measurement update that follows.
   void time_update(Eigen::Index k) {
     const double dt = data_.dt(k);
-    if (dt > 0.0) q_ = quat_mul(q_, data_.gyr_increment[static_cast<std::size_t>(k)].template cast<T>());
+    if (dt > 0.0)
+      q_ = quat_mul(q_, data_.gyr_increment[static_cast<std::size_t>(k)].template cast<T>());
     R_ = rotation_matrix(q_);
     if (dt <= 0.0) return;
     const Eigen::Vector3d std_dt = data_.gyr_variance.cwiseSqrt() * dt;

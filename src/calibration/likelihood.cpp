@@ -44,8 +44,7 @@ CalibrationData make_calibration_data(const Eigen::VectorXd& t_s, const Samples3
                                       const Samples3& gyr, Eigen::Index begin, Eigen::Index end,
                                       std::vector<unsigned char> acc_used, bool midpoint) {
   const Eigen::Index n = t_s.size();
-  MOVA_ENSURE(acc.rows() == n && gyr.rows() == n &&
-                  static_cast<Eigen::Index>(acc_used.size()) == n,
+  MOVA_ENSURE(acc.rows() == n && gyr.rows() == n && static_cast<Eigen::Index>(acc_used.size()) == n,
               "calibration data: arrays of different lengths");
   MOVA_ENSURE(begin >= 1 && begin <= end && end <= n, "calibration data: bad segment 2");
   CalibrationData d;
@@ -54,9 +53,9 @@ CalibrationData make_calibration_data(const Eigen::VectorXd& t_s, const Samples3
   d.gyr_increment.assign(static_cast<std::size_t>(n), Eigen::Quaterniond::Identity());
   for (Eigen::Index k = begin; k < end; ++k) {
     const double dt = k == begin ? 0.0 : t_s(k) - t_s(k - 1);
-    const Eigen::Vector3d w =
-        midpoint && k > begin ? Eigen::Vector3d(0.5 * (gyr.row(k) + gyr.row(k - 1)).transpose())
-                              : Eigen::Vector3d(gyr.row(k).transpose());
+    const Eigen::Vector3d w = midpoint && k > begin
+                                  ? Eigen::Vector3d(0.5 * (gyr.row(k) + gyr.row(k - 1)).transpose())
+                                  : Eigen::Vector3d(gyr.row(k).transpose());
     d.dt_s(k) = dt;
     d.gyr_increment[static_cast<std::size_t>(k)] = exp_q<double>(w * (0.5 * dt));
   }
@@ -245,7 +244,8 @@ CalibrationParameters solve_fisher(const CalibrationMatrix& F, const Calibration
 }  // namespace
 
 Quaternions filter_orientations(const CalibrationData& data, const CalibrationParameters& theta) {
-  Quaternions q = Quaternions::Constant(data.acc.rows(), 4, std::numeric_limits<double>::quiet_NaN());
+  Quaternions q =
+      Quaternions::Constant(data.acc.rows(), 4, std::numeric_limits<double>::quiet_NaN());
   if (!usable(theta)) return q;
   CalibrationFilter<double> filter(data, theta);
   Innovation<double> inn;

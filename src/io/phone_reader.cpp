@@ -107,15 +107,14 @@ SensorFile read_sensor_file(const std::filesystem::path& path, Sensor sensor, Fi
                                                loaded.gzip ? "csv.gz" : "csv", file_options);
   if (recording.imus.empty() || channel(recording, sensor).rows() == 0) {
     const std::string word(detail::sensor_word(sensor));
-    throw InputError("no " + word + " x, y, z columns found",
-                     Location{path.string(), header_line, {}, {}, {}},
-                     (phyphox ? std::string("export the raw sensor data from phyphox as CSV "
-                                            "(columns like \"Time (s)\", \"Acceleration x "
-                                            "(m/s^2)\")")
-                              : std::string("export from Sensor Logger as CSV (columns time, "
-                                            "seconds_elapsed, z, y, x)")) +
-                         ", or rename the file's columns to " + word +
-                         "_x_<unit>, … (ReadOptions::rename)");
+    throw InputError(
+        "no " + word + " x, y, z columns found", Location{path.string(), header_line, {}, {}, {}},
+        (phyphox ? std::string("export the raw sensor data from phyphox as CSV "
+                               "(columns like \"Time (s)\", \"Acceleration x "
+                               "(m/s^2)\")")
+                 : std::string("export from Sensor Logger as CSV (columns time, "
+                               "seconds_elapsed, z, y, x)")) +
+            ", or rename the file's columns to " + word + "_x_<unit>, … (ReadOptions::rename)");
   }
   return SensorFile{sensor, path, std::move(recording)};
 }

@@ -589,8 +589,7 @@ double check_time_stamps(const Eigen::VectorXd& t, const std::string& source,
     if (static_cast<std::size_t>(gap.sample) < lines.size()) {
       where.line = lines[static_cast<std::size_t>(gap.sample)];
     }
-    throw InputError(what, where,
-                     std::string(kGapFix));
+    throw InputError(what, where, std::string(kGapFix));
   }
   return steps.median_dt;
 }

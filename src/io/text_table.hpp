@@ -85,8 +85,8 @@ struct Table {
   std::vector<std::int64_t> bad_count;  ///< number of non-numeric cells per column, empty ones too
   /// Per column, which rows are empty; sized (to the rows) only for a column with an empty cell.
   std::vector<std::vector<bool>> empty;
-  std::vector<std::int64_t> line_of_row;          ///< 1-based file line of each data row
-  std::int64_t header_line = 1;                   ///< 1-based line of the header
+  std::vector<std::int64_t> line_of_row;  ///< 1-based file line of each data row
+  std::int64_t header_line = 1;           ///< 1-based line of the header
   [[nodiscard]] std::size_t rows() const { return line_of_row.size(); }
 };
 

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <optional>
-#include <utility>
 #include <filesystem>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include "../core/option_checks.hpp"
 #include "mova/core/checks.hpp"
@@ -115,8 +115,8 @@ std::vector<NamedSamples> sensor_matrices(const Recording& recording) {
   for (std::size_t i = 0; i < recording.imus.size(); ++i) {
     const ImuSamples& imu = recording.imus[i];
     const std::string n = numbered ? std::to_string(i + 1) : "";
-    for (const auto& [word, m] : {std::pair{"acc", &imu.acc}, std::pair{"gyr", &imu.gyr},
-                                  std::pair{"mag", &imu.mag}}) {
+    for (const auto& [word, m] :
+         {std::pair{"acc", &imu.acc}, std::pair{"gyr", &imu.gyr}, std::pair{"mag", &imu.mag}}) {
       if (m->rows() > 0) out.push_back({std::string(word) + n, m});
     }
   }
@@ -296,8 +296,8 @@ ClippingLevels clipping_levels(const Samples3& samples, double min_range, std::s
     const double lo = column.minCoeff();
     // A constant channel (a sensor at rest, an unused axis) says nothing about clipping.
     if (hi == lo) continue;
-    const Eigen::Index required =
-        std::max<Eigen::Index>(static_cast<Eigen::Index>(min_run), longest_hold(column, hi, lo) + 1);
+    const Eigen::Index required = std::max<Eigen::Index>(static_cast<Eigen::Index>(min_run),
+                                                         longest_hold(column, hi, lo) + 1);
     if (hi != 0.0 && std::abs(hi) >= min_range && longest_run_of(column, hi) >= required) {
       levels.upper(axis) = hi;
     }
@@ -339,10 +339,12 @@ Recording resample(const Recording& recording, double rate_hz) {
                      "split the recording at its gaps (io::split) and resample each part");
   }
   if (const auto missing = first_missing(recording)) {
-    throw InputError("cannot resample: " + missing->what + ": the interpolated samples would be "
-                         "invented",
-                     Location{recording.provenance.source, {}, {}, missing->column, missing->sample},
-                     "split the recording at its gaps (io::split) and resample each part");
+    throw InputError(
+        "cannot resample: " + missing->what +
+            ": the interpolated samples would be "
+            "invented",
+        Location{recording.provenance.source, {}, {}, missing->column, missing->sample},
+        "split the recording at its gaps (io::split) and resample each part");
   }
   const Eigen::Index n_in = recording.size();
   const double t0 = recording.t_s(0);
@@ -557,8 +559,8 @@ Recording slice_samples(const Recording& recording, Eigen::Index begin, Eigen::I
   for (std::size_t i = 0; i < recording.imus.size(); ++i) {
     const ImuSamples& from = recording.imus[i];
     ImuSamples& imu = out.imus[i];
-    imu = ImuSamples{Samples3(), Samples3(), Samples3(), from.acc_unit, from.gyr_unit,
-                     from.mag_unit};
+    imu =
+        ImuSamples{Samples3(), Samples3(), Samples3(), from.acc_unit, from.gyr_unit, from.mag_unit};
     if (from.has_acc()) imu.acc = from.acc.middleRows(begin, n);
     if (from.has_gyr()) imu.gyr = from.gyr.middleRows(begin, n);
     if (from.has_mag()) imu.mag = from.mag.middleRows(begin, n);
@@ -575,9 +577,10 @@ Recording slice_samples(const Recording& recording, Eigen::Index begin, Eigen::I
       const double* t = stream.t_s.data();
       const double* t_end = t + stream.t_s.size();
       const auto b = std::max<std::ptrdiff_t>(std::upper_bound(t, t_end, lo) - t - 1, 0);
-      const auto e = std::min<std::ptrdiff_t>(std::lower_bound(t, t_end, hi) - t + 1,
-                                              stream.t_s.size());
-      out.streams.push_back(SensorStream{stream.sensor, stream.source, stream.t_s.segment(b, e - b)});
+      const auto e =
+          std::min<std::ptrdiff_t>(std::lower_bound(t, t_end, hi) - t + 1, stream.t_s.size());
+      out.streams.push_back(
+          SensorStream{stream.sensor, stream.source, stream.t_s.segment(b, e - b)});
     }
   }
   out.nominal_rate_hz = recording.nominal_rate_hz;
@@ -588,8 +591,9 @@ Recording slice_samples(const Recording& recording, Eigen::Index begin, Eigen::I
 
 Recording crop(const Recording& recording, double from_s, double to_s) {
   if (std::isnan(from_s) || std::isnan(to_s) || !(from_s <= to_s)) {
-    throw ConfigError("the time range from_s .. to_s must be two numbers with from_s <= to_s, got " +
-                      number(from_s) + " .. " + number(to_s));
+    throw ConfigError(
+        "the time range from_s .. to_s must be two numbers with from_s <= to_s, got " +
+        number(from_s) + " .. " + number(to_s));
   }
   // An end of the range inside a gap of one sensor's stream moves to the gap's edge, as a
   // recording is trimmed at its start and end to the span every sensor covers.
@@ -597,8 +601,8 @@ Recording crop(const Recording& recording, double from_s, double to_s) {
   for (const SensorStream& stream : recording.streams) {
     if (stream.t_s.size() < 2) continue;
     for (const TimeGap& gap : detail::time_steps(stream.t_s, kGapPeriods).gaps) {
-      const std::string where = stream.sensor + " (" + stream.source + ") has a gap " +
-                                span_text(gap);
+      const std::string where =
+          stream.sensor + " (" + stream.source + ") has a gap " + span_text(gap);
       if (gap.begin_s < from_s && from_s < gap.end_s) {
         from_s = gap.end_s;
         moved.push_back("the range starts inside a gap: " + where + "; it starts at " +
@@ -606,8 +610,8 @@ Recording crop(const Recording& recording, double from_s, double to_s) {
       }
       if (gap.begin_s < to_s && to_s < gap.end_s) {
         to_s = gap.begin_s;
-        moved.push_back("the range ends inside a gap: " + where + "; it ends at " +
-                        number(to_s) + " s");
+        moved.push_back("the range ends inside a gap: " + where + "; it ends at " + number(to_s) +
+                        " s");
       }
     }
   }
@@ -679,7 +683,8 @@ Recording drop_incomplete_samples(const Recording& recording) {
   }
   const auto n = static_cast<Eigen::Index>(kept.size());
   out.t_s.resize(n);
-  for (Eigen::Index j = 0; j < n; ++j) out.t_s(j) = recording.t_s(kept[static_cast<std::size_t>(j)]);
+  for (Eigen::Index j = 0; j < n; ++j)
+    out.t_s(j) = recording.t_s(kept[static_cast<std::size_t>(j)]);
   auto take = [&](const auto& from, auto& to) {
     if (from.rows() == 0) return;
     to.resize(n, from.cols());
@@ -781,10 +786,10 @@ std::vector<Recording> split(const Recording& recording, const SplitOptions& opt
     pieces.push_back(std::move(piece));
   }
   if (pieces.empty()) {
-    throw InputError("no piece of the split has " + std::to_string(options.min_samples) +
-                         " samples or more",
-                     Location{recording.provenance.source, {}, {}, {}, {}},
-                     "cut into longer pieces (SplitOptions::every_s)");
+    throw InputError(
+        "no piece of the split has " + std::to_string(options.min_samples) + " samples or more",
+        Location{recording.provenance.source, {}, {}, {}, {}},
+        "cut into longer pieces (SplitOptions::every_s)");
   }
   if (skipped > 0) {
     pieces.front().provenance.notes.push_back(

@@ -42,7 +42,8 @@ Samples3 angular_acceleration(const Eigen::VectorXd& t_s, const Samples3& gyr) {
         Location{}, "pass the time stamps and the rates of the same samples");
   Samples3 out(n, 3);
   for (Eigen::Index k = 0; k < n; ++k) {
-    const Eigen::Index a = std::max<Eigen::Index>(k - 1, 0), b = std::min<Eigen::Index>(k + 1, n - 1);
+    const Eigen::Index a = std::max<Eigen::Index>(k - 1, 0),
+                       b = std::min<Eigen::Index>(k + 1, n - 1);
     out.row(k) = (gyr.row(b) - gyr.row(a)) / (t_s(b) - t_s(a));
   }
   return out;
@@ -193,8 +194,8 @@ Run gauss_newton(const JointData& d, JointVector r, const JointOptions& o, doubl
 Run irls(const JointData& d, const JointVector& r0, const JointOptions& o) {
   const Run first =
       gauss_newton(d, r0, o, std::max(o.irls_delta, 1e-2 * median_abs(joint_residuals(d, r0))));
-  Run second = gauss_newton(
-      d, first.r, o, std::max(o.irls_delta, 1e-2 * median_abs(joint_residuals(d, first.r))));
+  Run second = gauss_newton(d, first.r, o,
+                            std::max(o.irls_delta, 1e-2 * median_abs(joint_residuals(d, first.r))));
   second.iterations += first.iterations;
   return second;
 }
@@ -323,8 +324,8 @@ JointResult estimate_joint_centre(const JointData& data, const JointOptions& opt
       for (int i = 0; i < 6; ++i) r0(i) = normal(rng);
     }
     const Run run = options.method == JointMethod::kSumOfAbsolute ? subgradient(data, r0, options)
-                    : options.method == JointMethod::kIrls     ? irls(data, r0, options)
-                                                               : gauss_newton(data, r0, options, 0.0);
+                    : options.method == JointMethod::kIrls        ? irls(data, r0, options)
+                                                           : gauss_newton(data, r0, options, 0.0);
     out.start_costs.push_back(run.cost);
     if (run.cost < best.cost) best = run;
   }
@@ -493,10 +494,12 @@ JointData joint_data(const Recording& rec, const JointDataOptions& options,
   if (options.orientations) {
     const bool mag = rec.imus[0].has_mag() && rec.imus[1].has_mag();
     if (!mag)
-      throw InputError("LS needs both orientations in one frame, and without magnetometers the "
-                       "two headings are unrelated",
-                       where, "give mag1_… and mag2_… columns, or use SS, SA or IRLS (no "
-                              "orientation needed)");
+      throw InputError(
+          "LS needs both orientations in one frame, and without magnetometers the "
+          "two headings are unrelated",
+          where,
+          "give mag1_… and mag2_… columns, or use SS, SA or IRLS (no "
+          "orientation needed)");
     for (std::size_t i = 0; i < 2; ++i) q[i] = orientation::estimate_orientation(rec, {}, i).q_ns;
   }
   std::vector<Eigen::Index> keep;
@@ -514,7 +517,8 @@ JointData joint_data(const Recording& rec, const JointDataOptions& options,
   }
   JointData d;
   const auto n = static_cast<Eigen::Index>(keep.size());
-  for (Samples3* s : {&d.acc1, &d.gyr1, &d.gyr_dot1, &d.acc2, &d.gyr2, &d.gyr_dot2}) s->resize(n, 3);
+  for (Samples3* s : {&d.acc1, &d.gyr1, &d.gyr_dot1, &d.acc2, &d.gyr2, &d.gyr_dot2})
+    s->resize(n, 3);
   if (options.orientations) {
     d.q1.resize(n, 4);
     d.q2.resize(n, 4);

@@ -92,8 +92,7 @@ struct Prepared {
 void check_input(const Recording& rec, const ImuSamples& imu, MagnetometerUse magnetometer) {
   const Eigen::Index n = rec.size();
   if (n < 2) {
-    throw InputError("orientation needs at least 2 samples, the recording has " +
-                         std::to_string(n),
+    throw InputError("orientation needs at least 2 samples, the recording has " + std::to_string(n),
                      in_file(rec), "record for longer");
   }
   if (!imu.has_gyr() || !imu.has_acc()) {
@@ -128,8 +127,9 @@ Prepared prepare(const Recording& rec, const ImuSamples& imu, const OrientationO
   if (in.magnetometer != MagnetometerUse::kNone) {
     std::string why;
     if (!usable_magnetometer(imu.mag, why)) {
-      p.warnings.push_back(why + ": running 6D (gyroscope + accelerometer); the heading is "
-                                 "relative to the start and drifts");
+      p.warnings.push_back(why +
+                           ": running 6D (gyroscope + accelerometer); the heading is "
+                           "relative to the start and drifts");
       p.options.magnetometer = MagnetometerUse::kNone;
     }
   }
@@ -146,8 +146,8 @@ Prepared prepare(const Recording& rec, const ImuSamples& imu, const OrientationO
                          " samples; they are left out of the accelerometer update");
   }
   if (n_gyr > 0) {
-    const auto first = std::find(p.gyr_clipped.begin(), p.gyr_clipped.end(), true) -
-                       p.gyr_clipped.begin();
+    const auto first =
+        std::find(p.gyr_clipped.begin(), p.gyr_clipped.end(), true) - p.gyr_clipped.begin();
     p.warnings.push_back("the gyroscope clips at " + fixed(gyr_level.largest_magnitude(), 3) +
                          " rad/s on " + std::to_string(n_gyr) + " samples (first: sample " +
                          std::to_string(first) + ", t = " + fixed(rec.t_s(first), 3) +
@@ -238,7 +238,8 @@ void initialise(const Recording& rec, const ImuSamples& imu, Prepared& p, Orient
     P0.bottomRightCorner<3, 3>().diagonal().setConstant(o.bias_initial_std_rad_s *
                                                         o.bias_initial_std_rad_s);
   }
-  P0.topLeftCorner<3, 3>() = tilt_std * tilt_std * horizontal + heading_std * heading_std * vertical;
+  P0.topLeftCorner<3, 3>() =
+      tilt_std * tilt_std * horizontal + heading_std * heading_std * vertical;
 
   if (triad_mag) {
     MagneticReference& ref = init.mag_ref;
@@ -266,9 +267,9 @@ void smooth(const OrientationOptions& o, const Samples3& gyr, const Eigen::Vecto
     Eigen::Quaterniond q_pred = from_wxyz<double>(r.q_ns.row(k).transpose());
     const Eigen::Quaterniond q_k = q_pred;
     Mat6 P_pred = P_k;
-    const Eigen::Vector3d rate = o.gyr_midpoint
-                                     ? Eigen::Vector3d(0.5 * (gyr.row(k) + gyr.row(k + 1)).transpose())
-                                     : Eigen::Vector3d(gyr.row(k + 1).transpose());
+    const Eigen::Vector3d rate =
+        o.gyr_midpoint ? Eigen::Vector3d(0.5 * (gyr.row(k) + gyr.row(k + 1)).transpose())
+                       : Eigen::Vector3d(gyr.row(k + 1).transpose());
     OrientationEkf<double>::predict(o, rate, dt(k + 1), q_pred, b_k, P_pred);
     Mat6 F = Mat6::Identity();
     F.topRightCorner<3, 3>() = -dt(k + 1) * rotation_matrix(q_pred);
@@ -300,24 +301,29 @@ void smooth(const OrientationOptions& o, const Samples3& gyr, const Eigen::Vecto
 }  // namespace
 
 std::size_t OrientationResult::count(OrientationFlag flag) const {
-  return static_cast<std::size_t>(
-      std::count_if(flags.begin(), flags.end(), [flag](std::uint8_t f) { return (f & flag) != 0; }));
+  return static_cast<std::size_t>(std::count_if(
+      flags.begin(), flags.end(), [flag](std::uint8_t f) { return (f & flag) != 0; }));
 }
 
 std::string OrientationResult::brief_report() const {
   std::ostringstream s;
   const std::size_t n = flags.size();
-  auto percent = [n](std::size_t c) { return fixed(100.0 * static_cast<double>(c) / static_cast<double>(std::max<std::size_t>(n, 1)), 1) + " %"; };
+  auto percent = [n](std::size_t c) {
+    return fixed(100.0 * static_cast<double>(c) / static_cast<double>(std::max<std::size_t>(n, 1)),
+                 1) +
+           " %";
+  };
   s << "orientation: " << n << " samples, frame " << to_string(options.frame) << ", magnetometer "
     << to_string(options.magnetometer) << (smoothed ? ", RTS-smoothed" : ", online") << "\n";
   if (init.rest) {
-    s << "initialised on the rest " << fixed(init.rest->begin_s, 2) << "-" << fixed(init.rest->end_s, 2)
-      << " s\n";
+    s << "initialised on the rest " << fixed(init.rest->begin_s, 2) << "-"
+      << fixed(init.rest->end_s, 2) << " s\n";
   } else {
     s << "initialised on the first samples (no initial rest)\n";
   }
   s << "accelerometer updates " << percent(count(kAccUsed)) << ", rest " << percent(count(kAtRest));
-  if (options.magnetometer == MagnetometerUse::kHeading || options.magnetometer == MagnetometerUse::kVector) {
+  if (options.magnetometer == MagnetometerUse::kHeading ||
+      options.magnetometer == MagnetometerUse::kVector) {
     s << ", magnetometer updates " << percent(count(kMagUsed)) << " (disturbed "
       << percent(count(kMagDisturbed)) << ")";
   }
@@ -364,7 +370,8 @@ OrientationResult estimate_contiguous(const Recording& rec, const OrientationOpt
     const auto ku = static_cast<std::size_t>(k);
     if (k > 0) dt(k) = rec.t_s(k) - rec.t_s(k - 1);
     const Eigen::Vector3d gyr = imu.gyr.row(k).transpose();
-    const Eigen::Vector3d acc = p.acc_clipped[ku] ? nan3 : Eigen::Vector3d(imu.acc.row(k).transpose());
+    const Eigen::Vector3d acc =
+        p.acc_clipped[ku] ? nan3 : Eigen::Vector3d(imu.acc.row(k).transpose());
     if (with_mag) {
       ekf.update(gyr, acc, imu.mag.row(k).transpose(), dt(k));
     } else {
@@ -381,7 +388,8 @@ OrientationResult estimate_contiguous(const Recording& rec, const OrientationOpt
     r.flags[ku] = f;
     r.q_ns.row(k) = to_wxyz(ekf.q_ns()).transpose();
     r.gyr_bias.row(k) = ekf.gyr_bias().transpose();
-    r.orientation_std_rad.row(k) = ekf.covariance().diagonal().head<3>().cwiseMax(0.0).cwiseSqrt().transpose();
+    r.orientation_std_rad.row(k) =
+        ekf.covariance().diagonal().head<3>().cwiseMax(0.0).cwiseSqrt().transpose();
     if (o.smooth) P_f[ku] = pack(ekf.covariance());
   }
   if (o.smooth) smooth(o, imu.gyr, dt, P_f, r);
@@ -390,7 +398,8 @@ OrientationResult estimate_contiguous(const Recording& rec, const OrientationOpt
     // R(1) = I (Paper IV): express every orientation relative to the first one.
     const Eigen::Quaterniond q0_inv = conjugate(from_wxyz<double>(r.q_ns.row(0).transpose()));
     for (Eigen::Index k = 0; k < n; ++k) {
-      r.q_ns.row(k) = to_wxyz(quat_mul(q0_inv, from_wxyz<double>(r.q_ns.row(k).transpose()))).transpose();
+      r.q_ns.row(k) =
+          to_wxyz(quat_mul(q0_inv, from_wxyz<double>(r.q_ns.row(k).transpose()))).transpose();
     }
   }
   const double acc_share = static_cast<double>(r.count(kAccUsed)) / static_cast<double>(n);
@@ -488,10 +497,11 @@ OrientationErrors orientation_errors(const Quaternions& q_est, const Quaternions
                                      const std::vector<bool>& mask) {
   if (q_est.rows() != q_ref.rows() ||
       (!mask.empty() && mask.size() != static_cast<std::size_t>(q_est.rows()))) {
-    throw InputError("the estimate has " + std::to_string(q_est.rows()) +
-                         " rows, the reference " + std::to_string(q_ref.rows()) +
-                         (mask.empty() ? std::string() : " and the mask " + std::to_string(mask.size())),
-                     Location{}, "compare orientations of the same samples");
+    throw InputError(
+        "the estimate has " + std::to_string(q_est.rows()) + " rows, the reference " +
+            std::to_string(q_ref.rows()) +
+            (mask.empty() ? std::string() : " and the mask " + std::to_string(mask.size())),
+        Location{}, "compare orientations of the same samples");
   }
   double total = 0.0, heading = 0.0, inclination = 0.0;
   std::size_t count = 0;

@@ -17,7 +17,9 @@ void require(bool ok, const char* name, const char* constraint, double value) {
                                "use the default (OrientationOptions{}) or the thesis preset");
 }
 
-void positive(double v, const char* name) { require(std::isfinite(v) && v > 0.0, name, "finite and > 0", v); }
+void positive(double v, const char* name) {
+  require(std::isfinite(v) && v > 0.0, name, "finite and > 0", v);
+}
 void non_negative(double v, const char* name) {
   require(std::isfinite(v) && v >= 0.0, name, "finite and >= 0", v);
 }
@@ -34,7 +36,8 @@ constexpr Member kMembers[] = {
     {"init_rest_max_start_s", &OrientationOptions::init_rest_max_start_s, nullptr},
     {"init_fallback_window_s", &OrientationOptions::init_fallback_window_s, nullptr},
     {"restart_after_gap_s", &OrientationOptions::restart_after_gap_s, nullptr},
-    {"gyr_noise_density_rad_s_sqrt_hz", &OrientationOptions::gyr_noise_density_rad_s_sqrt_hz, nullptr},
+    {"gyr_noise_density_rad_s_sqrt_hz", &OrientationOptions::gyr_noise_density_rad_s_sqrt_hz,
+     nullptr},
     {"gyr_scale_uncertainty", &OrientationOptions::gyr_scale_uncertainty, nullptr},
     {"gyr_midpoint", nullptr, &OrientationOptions::gyr_midpoint},
     {"estimate_bias", nullptr, &OrientationOptions::estimate_bias},
@@ -42,7 +45,8 @@ constexpr Member kMembers[] = {
     {"bias_random_walk_rad_s_sqrt_s", &OrientationOptions::bias_random_walk_rad_s_sqrt_s, nullptr},
     {"acc_gate_rel", &OrientationOptions::acc_gate_rel, nullptr},
     {"acc_lowpass_tau_s", &OrientationOptions::acc_lowpass_tau_s, nullptr},
-    {"acc_noise_density_m_s2_sqrt_hz", &OrientationOptions::acc_noise_density_m_s2_sqrt_hz, nullptr},
+    {"acc_noise_density_m_s2_sqrt_hz", &OrientationOptions::acc_noise_density_m_s2_sqrt_hz,
+     nullptr},
     {"rest_detection", nullptr, &OrientationOptions::rest_detection},
     {"rest_gyr_deviation_max_rad_s", &OrientationOptions::rest_gyr_deviation_max_rad_s, nullptr},
     {"rest_gyr_max_rad_s", &OrientationOptions::rest_gyr_max_rad_s, nullptr},
@@ -50,14 +54,16 @@ constexpr Member kMembers[] = {
     {"rest_min_duration_s", &OrientationOptions::rest_min_duration_s, nullptr},
     {"rest_filter_tau_s", &OrientationOptions::rest_filter_tau_s, nullptr},
     {"rest_gyr_noise_floor_rad_s", &OrientationOptions::rest_gyr_noise_floor_rad_s, nullptr},
-    {"mag_heading_noise_density_rad_sqrt_hz", &OrientationOptions::mag_heading_noise_density_rad_sqrt_hz, nullptr},
+    {"mag_heading_noise_density_rad_sqrt_hz",
+     &OrientationOptions::mag_heading_noise_density_rad_sqrt_hz, nullptr},
     {"mag_noise_density_uT_sqrt_hz", &OrientationOptions::mag_noise_density_uT_sqrt_hz, nullptr},
     {"mag_rejection", nullptr, &OrientationOptions::mag_rejection},
     {"mag_norm_tolerance_rel", &OrientationOptions::mag_norm_tolerance_rel, nullptr},
     {"mag_dip_tolerance_deg", &OrientationOptions::mag_dip_tolerance_deg, nullptr},
     {"mag_min_undisturbed_s", &OrientationOptions::mag_min_undisturbed_s, nullptr},
     {"mag_new_reference_s", &OrientationOptions::mag_new_reference_s, nullptr},
-    {"mag_new_reference_min_rate_rad_s", &OrientationOptions::mag_new_reference_min_rate_rad_s, nullptr},
+    {"mag_new_reference_min_rate_rad_s", &OrientationOptions::mag_new_reference_min_rate_rad_s,
+     nullptr},
 };
 
 }  // namespace
@@ -78,7 +84,8 @@ void OrientationOptions::set(std::string_view name, std::string_view value) {
       } else if (text == "false" || text == "0") {
         this->*m.flag = false;
       } else {
-        throw ConfigError("option " + std::string(name) + " takes true or false, not '" + text + "'");
+        throw ConfigError("option " + std::string(name) + " takes true or false, not '" + text +
+                          "'");
       }
       return;
     }
@@ -95,8 +102,8 @@ void OrientationOptions::set(std::string_view name, std::string_view value) {
     this->*m.number = v;
     return;
   }
-  throw ConfigError("unknown orientation option '" + std::string(name) +
-                    "'. Fix: use one of " + settable_names());
+  throw ConfigError("unknown orientation option '" + std::string(name) + "'. Fix: use one of " +
+                    settable_names());
 }
 
 OrientationOptions OrientationOptions::thesis() {

@@ -110,8 +110,7 @@ SimulatedRecording run_held_phone(const ScenarioOptions& o) {
 // Paper II: two IMUs on two links with the default TwoLinkOptions (random motion, the thesis'
 // r1, r2, no soft-tissue artefact). truth is sensor 1's; extra_truth has sensor 2's orientation
 // and the true r1, r2 (two_link_columns()).
-SimulatedRecording run_two_link(const ScenarioOptions& o, TwoLinkMotion motion,
-                                const char* name) {
+SimulatedRecording run_two_link(const ScenarioOptions& o, TwoLinkMotion motion, const char* name) {
   TwoLinkOptions link;
   link.motion = motion;
   link.seed = o.seed ^ 0x9e3779b97f4a7c15ULL;  // a stream of its own, as random-motion's
@@ -157,7 +156,9 @@ std::map<std::string, Entry, std::less<>>& registry() {
       {"two-link",
        {"Paper II: two IMUs on two links joined by a spherical joint, 5 s rest then random "
         "rotation of both (default 60 s; truth columns true2_q*, true_r1_*_m, true_r2_*_m)",
-        [](const ScenarioOptions& o) { return run_two_link(o, TwoLinkMotion::kRandom, "two-link"); }}},
+        [](const ScenarioOptions& o) {
+          return run_two_link(o, TwoLinkMotion::kRandom, "two-link");
+        }}},
       {"two-link-swing",
        {"Paper II: as two-link, but both links swing about their y axes only (one plane: the "
         "joint centre is not determined along y)",

@@ -268,8 +268,8 @@ void Lava::activate(Index j) {
   for (Index i = 0; i < j; ++i) column(i) = v_lower_(j, i);
   column.tail(n_gamma - j) = v_lower_.col(j).tail(n_gamma - j);
   if (pending_count_ > 0)
-    column.noalias() += pending_.leftCols(pending_count_) *
-                        pending_.row(j).head(pending_count_).transpose();
+    column.noalias() +=
+        pending_.leftCols(pending_count_) * pending_.row(j).head(pending_count_).transpose();
   last_used_[static_cast<std::size_t>(j)] = n_;
   applied_[static_cast<std::size_t>(j)] = pending_count_;
   active_.push_back(j);

@@ -20,8 +20,8 @@ namespace {
 
 // The twelve calibration poses (5 s each, 2 s turns between, a long first rest) of a sensor
 // with the given accelerometer errors, in its own unit.
-sim::SimulatedRecording poses(const Eigen::Matrix3d& D, const Eigen::Vector3d& b,
-                              double noise_std, std::uint64_t seed = 1) {
+sim::SimulatedRecording poses(const Eigen::Matrix3d& D, const Eigen::Vector3d& b, double noise_std,
+                              std::uint64_t seed = 1) {
   sim::SimulationOptions so;
   so.with_mag = false;
   so.seed = seed;
@@ -86,9 +86,9 @@ TEST(AccelerometerCalibration, ApplyingTheCalibrationGivesGravityAtRest) {
   // is 0.0072 m/s² per axis.
   const Eigen::VectorXd error = cal.imu().acc.rowwise().norm() - sim.truth.acc.rowwise().norm();
   EXPECT_LT(std::sqrt(error.array().square().mean()), 0.009);
-  EXPECT_LT((cal.imu().gyr - sim.recording.imu().gyr).rowwise().norm().maxCoeff() -
-                r.gyr_bias.norm(),
-            1e-12);
+  EXPECT_LT(
+      (cal.imu().gyr - sim.recording.imu().gyr).rowwise().norm().maxCoeff() - r.gyr_bias.norm(),
+      1e-12);
   // The unit must match the calibration's.
   Recording si = sim.recording;
   si.imu().acc_unit = AccUnit::kMetersPerSecond2;
@@ -132,9 +132,8 @@ TEST(AccelerometerCalibration, NoInitialRestIsAnInputError) {
   so.with_mag = false;
   const Eigen::Vector3d axis = Eigen::Vector3d(1.0, 2.0, 3.0).normalized();
   const auto sim = sim::simulate(
-      sim::from_pose_functions(
-          [axis](double t) { return quat_from_rotvec<double>(axis * t); },
-          [](double) { return Eigen::Vector3d::Zero(); }, 20.0, "steady turn"),
+      sim::from_pose_functions([axis](double t) { return quat_from_rotvec<double>(axis * t); },
+                               [](double) { return Eigen::Vector3d::Zero(); }, 20.0, "steady turn"),
       so);
   try {
     (void)calibrate_accelerometer(sim.recording);
@@ -150,12 +149,11 @@ TEST(AccelerometerCalibration, RotationAboutTheVerticalOnlyIsIllConditioned) {
   // Rest, then turns about the vertical: gravity is seen in one direction only.
   sim::SimulationOptions so;
   so.with_mag = false;
-  const auto sim = sim::simulate(
-      sim::piecewise_rotations(Eigen::Quaterniond::Identity(),
-                               {{10.0, Eigen::Vector3d::Zero()},
-                                {8.0, Eigen::Vector3d(0.0, 0.0, 6.3)},
-                                {3.0, Eigen::Vector3d::Zero()}}),
-      so);
+  const auto sim = sim::simulate(sim::piecewise_rotations(Eigen::Quaterniond::Identity(),
+                                                          {{10.0, Eigen::Vector3d::Zero()},
+                                                           {8.0, Eigen::Vector3d(0.0, 0.0, 6.3)},
+                                                           {3.0, Eigen::Vector3d::Zero()}}),
+                                 so);
   const AccCalibrationResult r = calibrate_accelerometer(sim.recording);
   EXPECT_EQ(r.status, CalibrationStatus::kIllConditioned);
   EXPECT_FALSE(r.ok());
@@ -248,12 +246,11 @@ TEST(AccelerometerCalibration, CountsWithTooFewPosesCannotStart) {
   so.with_mag = false;
   so.sensor.acc.gain = 400.0 * Eigen::Matrix3d::Identity();
   so.sensor.acc.bias.setConstant(32768.0);
-  auto sim = sim::simulate(
-      sim::piecewise_rotations(Eigen::Quaterniond::Identity(),
-                               {{10.0, Eigen::Vector3d::Zero()},
-                                {4.0, Eigen::Vector3d(1.5, 0.0, 0.0)},
-                                {3.0, Eigen::Vector3d::Zero()}}),
-      so);
+  auto sim = sim::simulate(sim::piecewise_rotations(Eigen::Quaterniond::Identity(),
+                                                    {{10.0, Eigen::Vector3d::Zero()},
+                                                     {4.0, Eigen::Vector3d(1.5, 0.0, 0.0)},
+                                                     {3.0, Eigen::Vector3d::Zero()}}),
+                           so);
   sim.recording.imu().acc_unit = AccUnit::kCounts;
   EXPECT_THROW((void)calibrate_accelerometer(sim.recording), InputError);
 }

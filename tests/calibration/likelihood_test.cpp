@@ -30,8 +30,8 @@ sim::SimulatedRecording miscalibrated_rotations(std::uint64_t seed) {
   so.sensor.acc.noise_density.setConstant(std::sqrt(0.01 / so.rate_hz));
   so.sensor.gyr.bias << 0.3, -0.2, 0.5;
   so.sensor.gyr.noise_density.setConstant(std::sqrt(0.003 / so.rate_hz));
-  return sim::simulate(sim::axis_rotations(quat_from_euler<double>(Eigen::Vector3d(0.3, -0.2, 1.0))),
-                       so);
+  return sim::simulate(
+      sim::axis_rotations(quat_from_euler<double>(Eigen::Vector3d(0.3, -0.2, 1.0))), so);
 }
 
 AccCalibrationOptions thesis_options() {
@@ -56,7 +56,8 @@ TEST(CalibrationLikelihood, JetGradientIsTheDerivativeOfTheValue) {
     CalibrationParameters plus = theta, minus = theta;
     plus(i) += h;
     minus(i) -= h;
-    const double fd = (negative_log_likelihood(data, plus) - negative_log_likelihood(data, minus)) / (2 * h);
+    const double fd =
+        (negative_log_likelihood(data, plus) - negative_log_likelihood(data, minus)) / (2 * h);
     EXPECT_NEAR(e.gradient(i), fd, 1e-5 * std::abs(fd) + 1e-3) << "parameter " << i;
   }
   ASSERT_GT(e.gradient.cwiseAbs().maxCoeff(), 100.0);  // the test point is far from the optimum
@@ -66,8 +67,8 @@ TEST(CalibrationLikelihood, FiniteDifferencesAgreeWithTheJets) {
   const auto sim = miscalibrated_rotations(4);
   const AccCalibrationResult r = calibrate_accelerometer(sim.recording, thesis_options());
   const CalibrationData data = calibration_data(sim.recording, r, thesis_options());
-  const CalibrationParameters theta = pack_calibration(r.calibration.D, r.calibration.b) +
-                                      CalibrationParameters::Constant(0.01);
+  const CalibrationParameters theta =
+      pack_calibration(r.calibration.D, r.calibration.b) + CalibrationParameters::Constant(0.01);
   const LikelihoodEvaluation exact = evaluate_likelihood(data, theta, DerivativeMethod::kExact);
   const LikelihoodEvaluation fd =
       evaluate_likelihood(data, theta, DerivativeMethod::kFiniteDifference);

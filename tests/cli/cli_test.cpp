@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_support.hpp"
+#include "io/io_test_support.hpp"
 #include "mova/core/rotation.hpp"
 #include "mova/io/reader.hpp"
 #include "mova/orientation/estimate.hpp"
-#include "cli/cli_support.hpp"
-#include "io/io_test_support.hpp"
 #include "test_support.hpp"
 
 namespace mova {
@@ -618,8 +618,7 @@ TEST(Cli, TremorCompareKeepsAFailedSessionAsARowWithItsReason) {
   EXPECT_FALSE(c["sessions"][0]["error"].is_null());
   EXPECT_FALSE(c["sessions"][1]["error"].is_null());
   // None can even be read: bad input, exit 2.
-  run = mova("tremor compare " + quoted(dir / "missing.csv") + " " + quoted(dir / "nope.csv"),
-             dir);
+  run = mova("tremor compare " + quoted(dir / "missing.csv") + " " + quoted(dir / "nope.csv"), dir);
   EXPECT_EQ(run.exit_code, 2) << run.err;
   EXPECT_NE(run.err.find("no session could be read"), std::string::npos) << run.err;
 }

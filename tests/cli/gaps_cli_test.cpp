@@ -31,9 +31,8 @@ sim::SimulatedRecording write_gapped_export(const std::filesystem::path& dir) {
 TEST(CliGaps, InfoNamesTheSensorAndTheSpanOfEachGapInOneLinePerSensor) {
   TempDir dir;
   write_gapped_export(dir / "export");
-  const CliRun run = mova("info " + quoted(dir / "export") + " --json " +
-                              quoted(dir / "info.json"),
-                          dir);
+  const CliRun run =
+      mova("info " + quoted(dir / "export") + " --json " + quoted(dir / "info.json"), dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("gyr (Gyroscope.csv): 5902 samples, 100 Hz, regular, 1 gap(s), longest "
                          "30 s, 30 s in all: 30.000–60.000 s"),
@@ -175,9 +174,9 @@ TEST(CliGaps, AMagnetometerGapDoesNotStopACommandThatDoesNotUseIt) {
   so.rate_hz = 100.0;
   const sim::SimulatedRecording sim = sim::simulate_scenario("poses", so);
   write_logger_export(dir / "export", sim.recording, {}, {{40.0, 43.0}});
-  const CliRun run = mova("calibrate " + quoted(dir / "export") + " --allow-gaps --json " +
-                              quoted(dir / "cal.json"),
-                          dir);
+  const CliRun run = mova(
+      "calibrate " + quoted(dir / "export") + " --allow-gaps --json " + quoted(dir / "cal.json"),
+      dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(read_json(dir / "cal.json")["status"], "ok");
 }
@@ -186,9 +185,9 @@ TEST(CliGaps, CropAroundTheGapsOrSplitAtThem) {
   TempDir dir;
   write_gapped_export(dir / "export");
   // A stretch without gaps needs no --allow-gaps.
-  CliRun run = mova("stats " + quoted(dir / "export") + " --from 15 --to 29 --json " +
-                        quoted(dir / "s.json"),
-                    dir);
+  CliRun run = mova(
+      "stats " + quoted(dir / "export") + " --from 15 --to 29 --json " + quoted(dir / "s.json"),
+      dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NEAR(read_json(dir / "s.json")["from_s"].get<double>(), 15.0, 1e-9);
   EXPECT_NEAR(read_json(dir / "s.json")["to_s"].get<double>(), 29.0, 1e-9);

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "mova/io/reader.hpp"
 #include "cli/cli_support.hpp"
+#include "mova/io/reader.hpp"
 #include "test_support.hpp"
 
 namespace mova {

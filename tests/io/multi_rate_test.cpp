@@ -115,8 +115,9 @@ TEST(MultiRateFile, AGapOfOneSensorIsItsOwnAndIsNotInterpolatedAcross) {
 // an unnamed first column, and the cells of the sensor without a sample empty.
 TEST(MultiRateFile, APandasOuterMergeWithItsIndexColumnIsRead) {
   const test::TempDir dir;
-  std::string text = ",timestamp_ms,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,"
-                     "gyr_z_rad_s\n";
+  std::string text =
+      ",timestamp_ms,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,"
+      "gyr_z_rad_s\n";
   for (int k = 0; k < 100; ++k) {
     text += std::to_string(2 * k) + "," + std::to_string(10 * k) + ",0,0,9.81,,,\n";
     text += std::to_string(2 * k + 1) + "," + std::to_string(10 * k + 5) + ",,,,0.1,0,0\n";

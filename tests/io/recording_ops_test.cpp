@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "io_test_support.hpp"
-#include "sensor_logger_fixture.hpp"
 #include "mova/io/reader.hpp"
 #include "mova/io/timing.hpp"
 #include "mova/orientation/estimate.hpp"
 #include "mova/sim/scenarios.hpp"
+#include "sensor_logger_fixture.hpp"
 #include "test_support.hpp"
 
 namespace mova::io {
@@ -25,7 +25,6 @@ namespace {
 using test::Hole;
 using test::in_hole;
 using test::write_logger_export;
-
 
 // Straight lines in t for every channel: interpolation between two samples is exact, so any
 // value that is not the line's was interpolated across a gap.
@@ -129,8 +128,9 @@ TEST(RecordingOps, WithGapsAllowedNoSensorIsInterpolatedAcrossItsOwnGap) {
   }
   bool noted = false;
   for (const std::string& note : complete.provenance.notes) {
-    noted = noted || note.find("424 samples left out where gyr has a gap of its own: "
-                               "5.020–13.480 s") != std::string::npos;
+    noted = noted || note.find(
+                         "424 samples left out where gyr has a gap of its own: "
+                         "5.020–13.480 s") != std::string::npos;
   }
   EXPECT_TRUE(noted);
   // Resampling would invent the missing gyroscope samples: refused, naming it.
@@ -303,8 +303,8 @@ TEST(RecordingOps, OrientationRestartsAfterAGyroscopeGapInsteadOfBridgingIt) {
     const Eigen::Vector3d up_est = est.conjugate() * Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d up_true = tru.conjugate() * Eigen::Vector3d::UnitZ();
     if (r.t_s(k) < settled_s) continue;
-    worst_deg = std::max(worst_deg, std::acos(std::clamp(up_est.dot(up_true), -1.0, 1.0)) *
-                                        180.0 / M_PI);
+    worst_deg =
+        std::max(worst_deg, std::acos(std::clamp(up_est.dot(up_true), -1.0, 1.0)) * 180.0 / M_PI);
   }
   EXPECT_LT(worst_deg, 2.0);
   // The final bias estimate stays near the simulated sensor's bias.

@@ -28,7 +28,7 @@ inline bool in_hole(double t, const std::vector<Hole>& holes) {
 
 /// One Sensor Logger file, leaving out the samples inside `holes`.
 inline void write_logger_file(const std::filesystem::path& path, const Eigen::VectorXd& t,
-                       const Samples3& xyz, const std::vector<Hole>& holes) {
+                              const Samples3& xyz, const std::vector<Hole>& holes) {
   std::ofstream out(path);
   out << "time,seconds_elapsed,z,y,x\n";
   char line[200];
@@ -44,7 +44,8 @@ inline void write_logger_file(const std::filesystem::path& path, const Eigen::Ve
 /// A Sensor Logger export of a recording whose gyroscope and magnetometer have holes
 /// while the accelerometer runs on (as seen in a real export: 85 s without gyroscope).
 inline void write_logger_export(const std::filesystem::path& dir, const Recording& rec,
-                         const std::vector<Hole>& gyr_holes, const std::vector<Hole>& mag_holes) {
+                                const std::vector<Hole>& gyr_holes,
+                                const std::vector<Hole>& mag_holes) {
   std::filesystem::create_directories(dir);
   const ImuSamples& imu = rec.imu();
   write_logger_file(dir / "TotalAcceleration.csv", rec.t_s, imu.acc, {});

@@ -12,8 +12,6 @@
 #include "mova/sim/simulator.hpp"
 #include "mova/sim/two_link.hpp"
 
-
-
 namespace mova::joint {
 namespace {
 
@@ -27,7 +25,8 @@ JointData simulate(int n, std::uint64_t seed, bool planar = false) {
     return Eigen::Vector3d(planar ? 0.0 : s * n01(rng), planar ? 0.0 : s * n01(rng), s * n01(rng));
   };
   JointData d;
-  for (Samples3* s : {&d.acc1, &d.gyr1, &d.gyr_dot1, &d.acc2, &d.gyr2, &d.gyr_dot2}) s->resize(n, 3);
+  for (Samples3* s : {&d.acc1, &d.gyr1, &d.gyr_dot1, &d.acc2, &d.gyr2, &d.gyr_dot2})
+    s->resize(n, 3);
   d.q1.resize(n, 4);
   d.q2.resize(n, 4);
   const Eigen::Vector3d g(0.0, 0.0, 9.82);
@@ -165,10 +164,12 @@ sim::TwoLinkRecording two_link(double rate_hz, double max_frequency_hz, sim::Two
 }  // namespace sim_cases
 
 TEST(JointCentreSimulated, RecoversTheJointAt100And40Hz) {
-  for (const auto& [rate, fmax] : {std::pair{100.0, 1.5}, std::pair{40.0, 1.5}, std::pair{100.0, 2.5}, std::pair{40.0, 2.0}}) {
+  for (const auto& [rate, fmax] :
+       {std::pair{100.0, 1.5}, std::pair{40.0, 1.5}, std::pair{100.0, 2.5}, std::pair{40.0, 2.0}}) {
     const auto two = sim_cases::two_link(rate, fmax, sim::TwoLinkMotion::kRandom);
     double max_rate = 0.0;
-    for (const auto& imu : two.recording.imus) max_rate = std::max(max_rate, imu.gyr.rowwise().norm().maxCoeff());
+    for (const auto& imu : two.recording.imus)
+      max_rate = std::max(max_rate, imu.gyr.rowwise().norm().maxCoeff());
     const JointData d = joint_data(two.recording);
     for (const JointMethod m : {JointMethod::kSumOfSquares, JointMethod::kIrls}) {
       JointOptions o;
@@ -194,7 +195,6 @@ TEST(JointCentreSimulated, OnePlaneSwingIsRefusedAsUndetermined) {
   EXPECT_FALSE(r.well_conditioned);
   EXPECT_GT(r.worst_std_m, 0.005);
 }
-
 
 TEST(JointCentreSimulated, CostSurfaceShowsTheFlatValleyOfOneSensorTurning) {
   // Thesis 6.5.5, Fig. 6.5: when mostly sensor 2 turns, the cost is nearly flat along r_1.

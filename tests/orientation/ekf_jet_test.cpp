@@ -51,8 +51,10 @@ TEST(OrientationEkfJet, LikelihoodGradientMatchesFiniteDifferences) {
   const double s0 = 0.01, b0 = 0.05;
   const Jet value = neg2_log_likelihood(sim, Jet(s0, 0), Jet(b0, 1));
   const double h = 1e-6;
-  const double ds = (neg2_log_likelihood(sim, s0 + h, b0) - neg2_log_likelihood(sim, s0 - h, b0)) / (2 * h);
-  const double db = (neg2_log_likelihood(sim, s0, b0 + h) - neg2_log_likelihood(sim, s0, b0 - h)) / (2 * h);
+  const double ds =
+      (neg2_log_likelihood(sim, s0 + h, b0) - neg2_log_likelihood(sim, s0 - h, b0)) / (2 * h);
+  const double db =
+      (neg2_log_likelihood(sim, s0, b0 + h) - neg2_log_likelihood(sim, s0, b0 - h)) / (2 * h);
   EXPECT_NEAR(value.a, neg2_log_likelihood(sim, s0, b0), 1e-9 * std::abs(value.a));
   ASSERT_GT(std::abs(ds), 1.0);  // the likelihood does depend on the parameters
   EXPECT_NEAR(value.v(0), ds, 1e-5 * std::abs(ds));

@@ -135,9 +135,7 @@ sim::SimulationOptions calibrated_mems(const sim::ScenarioOptions& so) {
   return o;
 }
 
-Quaterniond tilted_pose() {
-  return quat_from_angle_axis<double>(Vector3d(0.3, -0.5, 1.0), 0.7);
-}
+Quaterniond tilted_pose() { return quat_from_angle_axis<double>(Vector3d(0.3, -0.5, 1.0), 0.7); }
 
 TEST(OrientationEkf, MemsRotationsWithinAFewTenthsOfADegree) {
   const sim::ScenarioOptions so = scenario(100.0, 3);
@@ -179,7 +177,8 @@ TEST(OrientationEkf, MagneticDisturbanceIsRejectedAndTheHeadingHolds) {
     flagged += truly && seen ? 1 : 0;
     false_alarms += !truly && seen ? 1 : 0;
   }
-  EXPECT_GT(static_cast<double>(flagged), 0.95 * static_cast<double>(disturbed)) << a.brief_report();
+  EXPECT_GT(static_cast<double>(flagged), 0.95 * static_cast<double>(disturbed))
+      << a.brief_report();
   // After the disturbance, updates resume once the field agrees again for mag_min_undisturbed_s.
   EXPECT_LT(static_cast<double>(false_alarms), 0.05 * static_cast<double>(sim.truth.q_ns.rows()));
   // Over the disturbance and the 30 s after it, rejection keeps the heading; without it the
@@ -212,7 +211,8 @@ TEST(OrientationEkf, ANewHomogeneousFieldBecomesTheReference) {
     const OrientationResult r = estimate_orientation(sim.recording, f);
     const std::size_t late = static_cast<std::size_t>(9000);  // 90 s
     std::size_t rejected_late = 0;
-    for (std::size_t k = late; k < r.flags.size(); ++k) rejected_late += (r.flags[k] & kMagDisturbed) ? 1 : 0;
+    for (std::size_t k = late; k < r.flags.size(); ++k)
+      rejected_late += (r.flags[k] & kMagDisturbed) ? 1 : 0;
     EXPECT_EQ(rejected_late, 0u) << to_string(use);
     std::vector<bool> window(r.flags.size(), false);
     for (std::size_t k = late; k < r.flags.size(); ++k) window[k] = true;
@@ -228,8 +228,8 @@ TEST(OrientationEkf, SmootherIsBetterThanTheFilter) {
   // residual dominates; it is coloured and neither pass removes it.)
   sim::RandomMotionOptions m = hand_motion(60.0);
   m.position_amplitude_m = 0.0;
-  const sim::SimulatedRecording sim = sim::simulate(sim::random_motion(tilted_pose(), m, 21),
-                                                    calibrated_mems(scenario(100.0, 7)));
+  const sim::SimulatedRecording sim =
+      sim::simulate(sim::random_motion(tilted_pose(), m, 21), calibrated_mems(scenario(100.0, 7)));
   OrientationOptions o = for_simulator();
   const OrientationResult online = estimate_orientation(sim.recording, o);
   o.smooth = true;
@@ -309,7 +309,7 @@ TEST(OrientationEkf, ThesisFilterIsConsistentOnWhiteNoise) {
   f.magnetometer = MagnetometerUse::kNone;
   f.acc_noise_density_m_s2_sqrt_hz = acc_density;
   f.gyr_noise_density_rad_s_sqrt_hz = gyr_density;
-  f.acc_gate_rel = 1.0;  // the gate would cut the tails of the noise and bias the NIS
+  f.acc_gate_rel = 1.0;   // the gate would cut the tails of the noise and bias the NIS
   f.gyr_midpoint = true;  // the simulator's rate is instantaneous
   OrientationEkf<double> ekf(f);
   const Eigen::Index n = sim.recording.size();
@@ -335,8 +335,9 @@ TEST(OrientationEkf, ThesisFilterIsConsistentOnWhiteNoise) {
     lag1 += w.dot(previous);
     var += w.squaredNorm();
     previous = w;
-    const Vector3d eta = 2.0 * log_q<double>(quat_mul(
-        from_wxyz<double>(sim.truth.q_ns.row(k).transpose()), conjugate(ekf.q_ns())));
+    const Vector3d eta =
+        2.0 * log_q<double>(quat_mul(from_wxyz<double>(sim.truth.q_ns.row(k).transpose()),
+                                     conjugate(ekf.q_ns())));
     const Eigen::Vector2d tilt = eta.head<2>();  // ENU: x, y horizontal
     nees += tilt.dot(ekf.covariance().topLeftCorner<2, 2>().ldlt().solve(tilt));
     ++updates;
@@ -391,7 +392,8 @@ TEST(OrientationEkf, BatchEqualsTheStreamingFilter) {
   const Samples3 g = sim.recording.imu().gyr.middleRows(seg.begin, seg.count());
   for (int a = 0; a < 3; ++a) {
     const double mean = g.col(a).mean();
-    const double v = (g.col(a).array() - mean).square().sum() / static_cast<double>(seg.count() - 1);
+    const double v =
+        (g.col(a).array() - mean).square().sum() / static_cast<double>(seg.count() - 1);
     P0(3 + a, 3 + a) = v / static_cast<double>(seg.count()) + 1e-6;
   }
   ekf.initialize(from_wxyz<double>(r.init.q_ns), r.init.gyr_bias, P0, r.init.mag_ref);
@@ -544,7 +546,7 @@ TEST(OrientationBadInput, ZeroAndClippedAccelerometerSamplesAreLeftOut) {
   sim::SimulatedRecording sim =
       sim::simulate(sim::random_motion(tilted_pose(), m, 3), calibrated_mems(scenario()));
   Samples3& acc = sim.recording.imu().acc;
-  acc.middleRows(1000, 5).setZero();          // a dropout that reads zeros
+  acc.middleRows(1000, 5).setZero();            // a dropout that reads zeros
   const double range = 2.0 * kStandardGravity;  // a ±2 g accelerometer
   ASSERT_GT(acc.cwiseAbs().maxCoeff(), range);
   acc = acc.cwiseMax(-range).cwiseMin(range);
@@ -564,7 +566,8 @@ TEST(OrientationBadInput, CoarselyQuantisedSamplesAreNotClipping) {
   const OrientationResult r = estimate_orientation(sim.recording, for_simulator());
   EXPECT_EQ(r.count(kAccSaturated), 0u) << r.brief_report();
   EXPECT_EQ(r.count(kGyrSaturated), 0u) << r.brief_report();
-  EXPECT_GT(r.count(kAccUsed), static_cast<std::size_t>(0.99 * static_cast<double>(r.flags.size())));
+  EXPECT_GT(r.count(kAccUsed),
+            static_cast<std::size_t>(0.99 * static_cast<double>(r.flags.size())));
 }
 
 TEST(OrientationBadInput, MagnetometerZeroAtTheStartRunsSixDAndNaNIsIgnoredWithoutIt) {
@@ -676,8 +679,10 @@ TEST_P(BroadTrial, OnlineNineDWithinItsBound) {
   EXPECT_LT(e.total_rmse_deg, c.bound_total_deg) << "VQF 9D: " << c.vqf_total_deg;
   OrientationOptions six;
   six.magnetometer = MagnetometerUse::kNone;
-  const OrientationErrors e6 = orientation_errors(estimate_orientation(rec, six).q_ns, ref.q_ref, ref.moving);
-  EXPECT_LT(e6.inclination_rmse_deg, c.bound_inclination_6d_deg) << "VQF 6D: " << c.vqf_inclination_6d_deg;
+  const OrientationErrors e6 =
+      orientation_errors(estimate_orientation(rec, six).q_ns, ref.q_ref, ref.moving);
+  EXPECT_LT(e6.inclination_rmse_deg, c.bound_inclination_6d_deg)
+      << "VQF 6D: " << c.vqf_inclination_6d_deg;
 }
 
 // Bounds: 1.2× what the default measured (2026-12: 1.17/0.39, 3.09/0.57, 1.78/0.56), so a
@@ -686,7 +691,8 @@ INSTANTIATE_TEST_SUITE_P(
     Broad, BroadTrial,
     ::testing::Values(BroadCase{"02_undisturbed_slow_rotation_B.csv.gz", 1.38, 1.40, 0.43, 0.47},
                       BroadCase{"15_undisturbed_fast_translation_A.csv.gz", 2.31, 3.70, 0.47, 0.68},
-                      BroadCase{"32_disturbed_attached_magnet_1cm.csv.gz", 7.67, 2.15, 0.56, 0.67}));
+                      BroadCase{"32_disturbed_attached_magnet_1cm.csv.gz", 7.67, 2.15, 0.56,
+                                0.67}));
 
 }  // namespace
 }  // namespace mova::orientation

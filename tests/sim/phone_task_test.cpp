@@ -58,7 +58,6 @@ bool fully_faded_in(const PhoneTaskTruth& task, double t) {
   return false;
 }
 
-
 TEST(PhoneTask, CyclesHandsDurationsAndRests) {
   const PhoneTaskRecording& r = default_ideal();
   const PhoneTaskTruth& task = r.task;

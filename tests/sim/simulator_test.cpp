@@ -59,7 +59,6 @@ double max_integration_error(const SimulatedRecording& sim, bool nav_frame = fal
 // rate) give the same numbers.
 Quaterniond tilted_pose() { return quat_from_euler<double>(Vector3d(0.3, -0.5, 1.1)); }
 
-
 SimulationOptions ideal_options(double rate_hz = 100.0) {
   SimulationOptions o;
   o.sensor = SensorModel::ideal();
@@ -388,13 +387,14 @@ TEST(Simulator, NonFiniteOrHugeOptionsAreConfigErrors) {
   };
   // Sample count: duration × rate beyond the documented cap (1e9), finite or not, is refused
   // before any conversion to an integer (it was UB, bad_alloc or an internal error).
-  test::expect_config_error([&] { static_cast<void>(simulate(static_pose(q, 1e300), ideal_options())); },
-                      {"samples", "kMaxSimulationSamples"});
+  test::expect_config_error(
+      [&] { static_cast<void>(simulate(static_pose(q, 1e300), ideal_options())); },
+      {"samples", "kMaxSimulationSamples"});
   test::expect_config_error(
       [&] { static_cast<void>(simulate(static_pose(q, 1e7), ideal_options())); },  // 1e9 + 1
       {"kMaxSimulationSamples"});
   test::expect_config_error(sim_with([](SimulationOptions& o) { o.rate_hz = 1e300; }),
-                      {"kMaxSimulationSamples"});
+                            {"kMaxSimulationSamples"});
   test::expect_config_error(sim_with([](SimulationOptions& o) { o.rate_hz = kInf; }), {"rate_hz"});
   test::expect_config_error(sim_with([](SimulationOptions& o) { o.rate_hz = kNan; }), {"rate_hz"});
   test::expect_config_error(
@@ -406,29 +406,31 @@ TEST(Simulator, NonFiniteOrHugeOptionsAreConfigErrors) {
       {"duration_s"});
   test::expect_config_error([&] { static_cast<void>(static_pose(q, kInf)); }, {"duration_s"});
   test::expect_config_error(sim_with([](SimulationOptions& o) { o.gravity_m_s2 = kInf; }),
-                      {"gravity_m_s2"});
+                            {"gravity_m_s2"});
   test::expect_config_error(sim_with([](SimulationOptions& o) { o.field_strength_uT = kNan; }),
-                      {"field_strength_uT"});
+                            {"field_strength_uT"});
   test::expect_config_error(sim_with([](SimulationOptions& o) { o.dip_deg = kNan; }), {"dip_deg"});
   test::expect_config_error(sim_with([](SimulationOptions& o) {
-                        o.dropouts = {{0.5, kInf}};
-                      }),
-                      {"dropouts[0]"});
+                              o.dropouts = {{0.5, kInf}};
+                            }),
+                            {"dropouts[0]"});
   test::expect_config_error(sim_with([](SimulationOptions& o) {
-                        o.disturbances = {{{0.0, 1.0}, Vector3d(kNan, 0, 0)}};
-                      }),
-                      {"disturbances[0].field_n_uT"});
+                              o.disturbances = {{{0.0, 1.0}, Vector3d(kNan, 0, 0)}};
+                            }),
+                            {"disturbances[0].field_n_uT"});
   test::expect_config_error(sim_with([](SimulationOptions& o) { o.sensor.acc.range = kNan; }),
-                      {"sensor.acc", "range"});
-  test::expect_config_error(sim_with([](SimulationOptions& o) { o.sensor.gyr.noise_density(1) = kInf; }),
-                      {"sensor.gyr", "noise_density"});
+                            {"sensor.acc", "range"});
+  test::expect_config_error(
+      sim_with([](SimulationOptions& o) { o.sensor.gyr.noise_density(1) = kInf; }),
+      {"sensor.gyr", "noise_density"});
   // Scenarios.
-  test::expect_config_error([] { static_cast<void>(simulate_scenario("static", {.duration_s = 1e300})); },
-                      {"kMaxSimulationSamples"});
-  test::expect_config_error([] { static_cast<void>(simulate_scenario("static", {.duration_s = kInf})); },
-                      {"duration_s"});
-  test::expect_config_error([] { static_cast<void>(simulate_scenario("static", {.rate_hz = kNan})); },
-                      {"rate_hz"});
+  test::expect_config_error(
+      [] { static_cast<void>(simulate_scenario("static", {.duration_s = 1e300})); },
+      {"kMaxSimulationSamples"});
+  test::expect_config_error(
+      [] { static_cast<void>(simulate_scenario("static", {.duration_s = kInf})); }, {"duration_s"});
+  test::expect_config_error(
+      [] { static_cast<void>(simulate_scenario("static", {.rate_hz = kNan})); }, {"rate_hz"});
   // Trajectory options.
   auto random_with = [&](auto change) {
     return [&q, change] {
@@ -438,18 +440,21 @@ TEST(Simulator, NonFiniteOrHugeOptionsAreConfigErrors) {
     };
   };
   test::expect_config_error(random_with([](RandomMotionOptions& r) { r.duration_s = kInf; }),
-                      {"duration_s"});
-  test::expect_config_error(random_with([](RandomMotionOptions& r) { r.angle_amplitude_rad = kInf; }),
-                      {"angle_amplitude_rad"});
-  test::expect_config_error(random_with([](RandomMotionOptions& r) { r.position_amplitude_m = kNan; }),
-                      {"position_amplitude_m"});
+                            {"duration_s"});
+  test::expect_config_error(
+      random_with([](RandomMotionOptions& r) { r.angle_amplitude_rad = kInf; }),
+      {"angle_amplitude_rad"});
+  test::expect_config_error(
+      random_with([](RandomMotionOptions& r) { r.position_amplitude_m = kNan; }),
+      {"position_amplitude_m"});
   test::expect_config_error(random_with([](RandomMotionOptions& r) { r.min_frequency_hz = kNan; }),
-                      {"min_frequency_hz"});
+                            {"min_frequency_hz"});
   test::expect_config_error(random_with([](RandomMotionOptions& r) { r.max_frequency_hz = kInf; }),
-                      {"max_frequency_hz"});
-  test::expect_config_error(random_with([](RandomMotionOptions& r) { r.ramp_s = kInf; }), {"ramp_s"});
+                            {"max_frequency_hz"});
+  test::expect_config_error(random_with([](RandomMotionOptions& r) { r.ramp_s = kInf; }),
+                            {"ramp_s"});
   test::expect_config_error(random_with([](RandomMotionOptions& r) { r.components = 1000000; }),
-                      {"components"});
+                            {"components"});
   test::expect_config_error(
       [&] {
         static_cast<void>(piecewise_rotations(q, {{1.0, Vector3d(kNan, 0, 0)}}));
@@ -462,11 +467,13 @@ TEST(Simulator, NonFiniteOrHugeOptionsAreConfigErrors) {
       },
       {"segment 1", "duration_s"});
   test::expect_config_error([&] { static_cast<void>(axis_rotations(q, {.rotation_s = kInf})); },
-                      {"rotation_s"});
-  test::expect_config_error([&] { static_cast<void>(pose_sequence({q}, {.hold_s = kNan})); }, {"hold_s"});
+                            {"rotation_s"});
+  test::expect_config_error([&] { static_cast<void>(pose_sequence({q}, {.hold_s = kNan})); },
+                            {"hold_s"});
   // Quaternions: zero or non-finite ones are rejected, others normalised.
   const Quaterniond zero(0, 0, 0, 0), nan(kNan, 0, 0, 0);
-  test::expect_config_error([&] { static_cast<void>(static_pose(zero, 1.0)); }, {"static_pose: q_ns"});
+  test::expect_config_error([&] { static_cast<void>(static_pose(zero, 1.0)); },
+                            {"static_pose: q_ns"});
   test::expect_config_error([&] { static_cast<void>(static_pose(nan, 1.0)); }, {"q_ns"});
   test::expect_config_error([&] { static_cast<void>(axis_rotations(zero)); }, {"q0_ns"});
   test::expect_config_error([&] { static_cast<void>(random_motion(nan, {}, 1)); }, {"q0_ns"});
@@ -479,7 +486,7 @@ TEST(Simulator, NonFiniteOrHugeOptionsAreConfigErrors) {
       [](double t) { return t < 0.5 ? Quaterniond::Identity() : Quaterniond(kNan, 0, 0, 0); },
       [](double) { return Vector3d::Zero(); }, 1.0, "bad");
   test::expect_config_error([&] { static_cast<void>(simulate(bad, ideal_options())); },
-                      {"sample", "not finite"});
+                            {"sample", "not finite"});
 }
 
 TEST(Scenarios, RegistryListsBuiltInsAndRejectsUnknownNames) {

@@ -315,7 +315,8 @@ TEST(LatentBasis, RefusesBadDomainsAndBasesTooLargeToStore) {
   test::expect_config_error(
       [] { LatentBasis(BasisKind::kLaplace, 5, VectorXd::Zero(8), VectorXd::Ones(8)); },
       {"390625", "IdentificationOptions::basis_functions"});
-  test::expect_config_error([] { (void)parse_enum<sysid::BasisKind>("wavelet"); }, {"wavelet", "laplace"});
+  test::expect_config_error([] { (void)parse_enum<sysid::BasisKind>("wavelet"); },
+                            {"wavelet", "laplace"});
   test::expect_config_error([] { Lava(3, 4, 1, LavaOptions{0, 1e5}); }, {"sweep"});
 }
 

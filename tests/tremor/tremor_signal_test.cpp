@@ -222,10 +222,10 @@ TEST(TremorSignal, IdealCycleRecoversTheTremorAmplitude) {
     const tremor::TremorSignal ts = tremor::tremor_signal(c.t_s, c.acc_s, c.q_ns, o);
     EXPECT_EQ(ts.savgol_window, 101);
     const AmplitudeComparison a = compare_amplitude(ts);
-    std::cout << "[ ideal, " << to_string(filter)
-              << " ] RMS amplitude recovered " << a.rms_recovered * 1e3 << " mm, true "
-              << a.rms_truth * 1e3 << " mm, per-sample RMS error " << a.rms_error * 1e3 << " mm, "
-              << ts.held_normals << " held normals\n";
+    std::cout << "[ ideal, " << to_string(filter) << " ] RMS amplitude recovered "
+              << a.rms_recovered * 1e3 << " mm, true " << a.rms_truth * 1e3
+              << " mm, per-sample RMS error " << a.rms_error * 1e3 << " mm, " << ts.held_normals
+              << " held normals\n";
     // Measured, SG: 1.456 mm against 1.412 mm (+3.1 %, mostly the SG's 0.2 mm lag behind the
     // curved path, in quadrature), per-sample error 0.055 mm (3.9 %). Butterworth: 1.403 mm
     // (−0.6 %), per-sample error 0.009 mm (0.6 %): its flat pass band follows the path.

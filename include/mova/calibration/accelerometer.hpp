@@ -109,10 +109,10 @@ struct AccCalibrationOptions {
 
 /// @brief How the starting point was found.
 enum class CalibrationStart {
-  kIdentity,            ///< D = I, b = 0 (Algorithm 1)
-  kSphere,              ///< sphere fit: D₀ = s I
-  kAxisAlignedEllipsoid,///< three gains, no cross terms
-  kEllipsoid,           ///< general ellipsoid
+  kIdentity,              ///< D = I, b = 0 (Algorithm 1)
+  kSphere,                ///< sphere fit: D₀ = s I
+  kAxisAlignedEllipsoid,  ///< three gains, no cross terms
+  kEllipsoid,             ///< general ellipsoid
 };
 
 /// @brief Names of CalibrationStart: "identity", "sphere", "axis-aligned-ellipsoid", "ellipsoid"
@@ -130,9 +130,9 @@ inline constexpr EnumNames<CalibrationStart, 4> kCalibrationStartNames{
 
 /// @brief The outcome of calibrate_accelerometer().
 enum class CalibrationStatus {
-  kOk,               ///< converged
-  kNotConverged,     ///< the solver stopped without meeting ε₁ (see termination)
-  kIllConditioned,   ///< too few orientations: the parameters are not determined
+  kOk,              ///< converged
+  kNotConverged,    ///< the solver stopped without meeting ε₁ (see termination)
+  kIllConditioned,  ///< too few orientations: the parameters are not determined
   /// The solver converged but the model does not fit: the innovations are far larger than
   /// their covariance says (a gyroscope in the wrong unit or scale, a sensor that moved in
   /// its "still" poses), or the calibrated norms are clearly worse than the raw ones
@@ -156,7 +156,7 @@ inline constexpr EnumNames<CalibrationStatus, 4> kCalibrationStatusNames{
 
 /// @brief One still pose: its samples and mean raw accelerometer.
 struct StillPose {
-  StationarySegment segment;                         ///< samples at rest
+  StationarySegment segment;                           ///< samples at rest
   Eigen::Vector3d mean_acc = Eigen::Vector3d::Zero();  ///< [unit] mean raw accelerometer
   double calibrated_norm_m_s2 = 0.0;  ///< |D⁻¹(mean − b_a)| with the result [m/s²]
 };
@@ -164,32 +164,32 @@ struct StillPose {
 /// @brief Result of calibrate_accelerometer().
 struct AccCalibrationResult {
   CalibrationStatus status = CalibrationStatus::kIllConditioned;  ///< see CalibrationStatus
-  std::string message;           ///< why, when status ≠ kOk (with a fix)
-  AccCalibration calibration;    ///< D, b_a (meaningful unless kIllConditioned)
+  std::string message;         ///< why, when status ≠ kOk (with a fix)
+  AccCalibration calibration;  ///< D, b_a (meaningful unless kIllConditioned)
   CalibrationMatrix covariance = CalibrationMatrix::Zero();  ///< F⁻¹ over θ = [vec(D); b_a]
-  double condition = 0.0;        ///< condition number of the Jacobi-scaled Fisher matrix
+  double condition = 0.0;  ///< condition number of the Jacobi-scaled Fisher matrix
   /// Σ εᵀS⁻¹ε / (3 · updates) at θ̂, ≈ 1 when the model fits (kInconsistent above 10)
   double mean_normalized_innovation = 0.0;
-  int iterations = 0;            ///< Gauss–Newton steps
+  int iterations = 0;                                     ///< Gauss–Newton steps
   Termination termination = Termination::kMaxIterations;  ///< why the solver stopped
-  double cost = 0.0;             ///< V(θ̂), (5.8)
-  double initial_cost = 0.0;     ///< V(θ₀)
-  std::vector<GaussNewtonIteration> history;  ///< per iteration
+  double cost = 0.0;                                      ///< V(θ̂), (5.8)
+  double initial_cost = 0.0;                              ///< V(θ₀)
+  std::vector<GaussNewtonIteration> history;              ///< per iteration
 
-  StationarySegment initial_rest;                  ///< segment 1
-  Eigen::Vector3d gyr_bias = Eigen::Vector3d::Zero();      ///< [rad/s] b_ω, (3.30)
-  Eigen::Vector3d acc_variance = Eigen::Vector3d::Zero();  ///< [unit²] diag Σ_a
-  Eigen::Vector3d gyr_variance = Eigen::Vector3d::Zero();  ///< [rad²/s²] diag Σ_ω
-  CalibrationStart start = CalibrationStart::kIdentity;    ///< how θ₀ was found
-  AccCalibration initial;                                  ///< θ₀
+  StationarySegment initial_rest;                              ///< segment 1
+  Eigen::Vector3d gyr_bias = Eigen::Vector3d::Zero();          ///< [rad/s] b_ω, (3.30)
+  Eigen::Vector3d acc_variance = Eigen::Vector3d::Zero();      ///< [unit²] diag Σ_a
+  Eigen::Vector3d gyr_variance = Eigen::Vector3d::Zero();      ///< [rad²/s²] diag Σ_ω
+  CalibrationStart start = CalibrationStart::kIdentity;        ///< how θ₀ was found
+  AccCalibration initial;                                      ///< θ₀
   AccSampleSelection samples_used = AccSampleSelection::kAll;  ///< kAll or kStill
-  Eigen::Index updates = 0;                 ///< accelerometer samples in the likelihood
+  Eigen::Index updates = 0;  ///< accelerometer samples in the likelihood
   /// Well-spread gravity directions (30° apart) at those samples, as the gyroscope turns the
   /// initial rest's gravity
   int directions = 0;
   /// The same for the still poses' mean accelerometer (with the starting point)
   int pose_directions = 0;
-  std::vector<StillPose> poses;             ///< still poses, the initial rest first
+  std::vector<StillPose> poses;  ///< still poses, the initial rest first
   /// [m/s²] rms over the still poses of |D⁻¹(ȳ_pose − b_a)| − |g|
   double static_norm_rms_error_m_s2 = 0.0;
   /// [m/s²] the same before calibration (raw norms; only for m/s² input, else NaN)
@@ -210,9 +210,8 @@ struct AccCalibrationResult {
 /// @param imu_index which IMU
 /// @throws mova::InputError for a missing sensor, a gyroscope in counts or in an implausible
 ///         unit, non-finite samples, no initial rest; mova::ConfigError for bad options
-[[nodiscard]] AccCalibrationResult calibrate_accelerometer(const Recording& rec,
-                                                           const AccCalibrationOptions& options = {},
-                                                           std::size_t imu_index = 0);
+[[nodiscard]] AccCalibrationResult calibrate_accelerometer(
+    const Recording& rec, const AccCalibrationOptions& options = {}, std::size_t imu_index = 0);
 
 /// @brief The likelihood's data as calibrate_accelerometer() built it for `result` (its rest,
 ///        gyroscope bias, noise and accelerometer samples), to evaluate the likelihood at other

@@ -44,8 +44,8 @@ using CalibrationMatrix = Eigen::Matrix<double, 12, 12>;
 /// Samples are indexed as in the recording; the filter starts at `begin` (the first sample
 /// after the initial rest) and ends before `end`.
 struct CalibrationData {
-  Samples3 acc;                  ///< N×3 raw accelerometer [the sensor's unit]
-  Eigen::VectorXd dt_s;          ///< N, [s] t_k − t_{k−1} (0 at `begin`)
+  Samples3 acc;          ///< N×3 raw accelerometer [the sensor's unit]
+  Eigen::VectorXd dt_s;  ///< N, [s] t_k − t_{k−1} (0 at `begin`)
   /// N increments exp_q(dt_k/2 · ω_k) of the bias-corrected gyroscope, (5.1)
   std::vector<Eigen::Quaterniond> gyr_increment;
   std::vector<unsigned char> acc_used;  ///< N, 1 where the accelerometer update is made
@@ -56,10 +56,10 @@ struct CalibrationData {
   /// tilt variance grows by (k · turn)², the error a gain or axis error of that size leaves
   /// after the turn. 0 is the thesis' model (white rate noise only).
   double gyr_scale_uncertainty = 0.0;
-  Eigen::Index begin = 0;           ///< first sample of segment 2
-  Eigen::Index end = 0;             ///< one past the last sample of segment 2
-  Eigen::Vector3d acc_variance = Eigen::Vector3d::Ones();  ///< diag Σ_a [unit²], from the rest
-  Eigen::Vector3d gyr_variance = Eigen::Vector3d::Ones();  ///< diag Σ_ω [rad²/s²], per sample
+  Eigen::Index begin = 0;  ///< first sample of segment 2
+  Eigen::Index end = 0;    ///< one past the last sample of segment 2
+  Eigen::Vector3d acc_variance = Eigen::Vector3d::Ones();   ///< diag Σ_a [unit²], from the rest
+  Eigen::Vector3d gyr_variance = Eigen::Vector3d::Ones();   ///< diag Σ_ω [rad²/s²], per sample
   Eigen::Vector3d rest_mean_acc = Eigen::Vector3d::Zero();  ///< ȳ₀, mean raw acc at rest
   Eigen::Index rest_count = 1;                              ///< N₀, samples in that mean
   double gravity_m_s2 = kStandardGravity;                   ///< |g|
@@ -85,9 +85,9 @@ struct CalibrationData {
 /// @param end one past the last sample of segment 2
 /// @param acc_used N flags: accelerometer update at this sample (ignored outside segment 2)
 /// @param midpoint integrate the mean rate of the two samples that bound each step
-[[nodiscard]] CalibrationData make_calibration_data(const Eigen::VectorXd& t_s,
-                                                    const Samples3& acc, const Samples3& gyr,
-                                                    Eigen::Index begin, Eigen::Index end,
+[[nodiscard]] CalibrationData make_calibration_data(const Eigen::VectorXd& t_s, const Samples3& acc,
+                                                    const Samples3& gyr, Eigen::Index begin,
+                                                    Eigen::Index end,
                                                     std::vector<unsigned char> acc_used,
                                                     bool midpoint);
 
@@ -115,10 +115,10 @@ inline constexpr EnumNames<DerivativeMethod, 2> kDerivativeMethodNames{
 
 /// @brief V(θ), its gradient and the Gauss–Newton (Fisher) matrix.
 struct LikelihoodEvaluation {
-  double cost = 0.0;                                          ///< V(θ), (5.8)
+  double cost = 0.0;                                               ///< V(θ), (5.8)
   CalibrationParameters gradient = CalibrationParameters::Zero();  ///< ∂V/∂θ
   CalibrationMatrix fisher = CalibrationMatrix::Zero();            ///< F(θ), see the file comment
-  Eigen::Index updates = 0;  ///< accelerometer updates that entered V
+  Eigen::Index updates = 0;          ///< accelerometer updates that entered V
   double squared_innovations = 0.0;  ///< Σ ε_tᵀ S_t⁻¹ ε_t (≈ 3 · updates when the model fits)
 };
 
@@ -181,9 +181,9 @@ struct GaussNewtonResult {
   CalibrationMatrix fisher = CalibrationMatrix::Zero();         ///< F(θ̂)
   /// Σ εᵀS⁻¹ε / (3 · updates) at θ̂: the mean normalised innovation, ≈ 1 when the model fits
   double mean_normalized_innovation = 0.0;
-  int iterations = 0;                                           ///< steps taken
-  Termination termination = Termination::kMaxIterations;        ///< why it stopped
-  std::vector<GaussNewtonIteration> history;                    ///< one entry per iteration
+  int iterations = 0;                                     ///< steps taken
+  Termination termination = Termination::kMaxIterations;  ///< why it stopped
+  std::vector<GaussNewtonIteration> history;              ///< one entry per iteration
   [[nodiscard]] bool converged() const { return termination == Termination::kNewtonDecrement; }
 };
 

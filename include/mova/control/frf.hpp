@@ -17,8 +17,12 @@ struct FrfOptions {
   /// period of the multisine given to estimate_frf, no overlap, no detrend) has no leakage at
   /// the harmonics of a periodic excitation. nfft 0 means nfft = the segment length here (not
   /// Welch's power of two), so that every harmonic of the period is a bin.
-  signal::WelchOptions welch{signal::WindowType::kRectangular, 0, 0.0, 0,
-                             signal::DetrendType::kNone, signal::DetrendType::kNone,
+  signal::WelchOptions welch{signal::WindowType::kRectangular,
+                             0,
+                             0.0,
+                             0,
+                             signal::DetrendType::kNone,
+                             signal::DetrendType::kNone,
                              signal::SpectralScaling::kDensity};
   double skip_s = 0.0;  ///< [s] ≥ 0 leading samples left out (the start-up transient)
   /// [s] times at which the excitation changes (7.3: 40 s, where d2 changes sign). Each Welch
@@ -32,11 +36,11 @@ struct FrfOptions {
 
 /// @brief An FRF at a set of frequencies.
 struct FrequencyResponse {
-  Eigen::VectorXd f_hz;                ///< K frequencies [Hz] (the Welch bins nearest the request)
-  std::vector<Eigen::MatrixXcd> H;     ///< K matrices n_out × n_in, with T = −H φ at each f
-  Eigen::VectorXd condition;           ///< K condition numbers σ_max/σ_min of S_dφ (large: d does
-                                       ///< not excite φ there; ∞ with H all NaN when σ_min = 0)
-  Eigen::Index segments = 0;           ///< Welch segments averaged
+  Eigen::VectorXd f_hz;             ///< K frequencies [Hz] (the Welch bins nearest the request)
+  std::vector<Eigen::MatrixXcd> H;  ///< K matrices n_out × n_in, with T = −H φ at each f
+  Eigen::VectorXd condition;        ///< K condition numbers σ_max/σ_min of S_dφ (large: d does
+                                    ///< not excite φ there; ∞ with H all NaN when σ_min = 0)
+  Eigen::Index segments = 0;        ///< Welch segments averaged
 };
 
 /// @brief Joint input–output estimate (2.44) of the controller T = −H φ operating in closed loop,

@@ -15,8 +15,8 @@ struct LinearSystem {
 
 /// @brief Discrete-time model x(t+1) = F x(t) + G u(t), thesis (7.13).
 struct DiscreteSystem {
-  Eigen::MatrixXd F;          ///< n×n
-  Eigen::MatrixXd G;          ///< n×m
+  Eigen::MatrixXd F;         ///< n×n
+  Eigen::MatrixXd G;         ///< n×m
   double sample_time_s = 0;  ///< [s] the step the model was discretised with
 };
 
@@ -37,9 +37,9 @@ struct DiscreteSystem {
 /// @brief Solution of the CARE Aᵀ P + P A − P B R⁻¹ Bᵀ P + Q = 0, thesis (2.41), and the LQ
 /// gain of (2.39)–(2.40).
 struct CareSolution {
-  Eigen::MatrixXd P;         ///< n×n symmetric positive semi-definite stabilising solution
-  Eigen::MatrixXd K;         ///< m×n gain R⁻¹ Bᵀ P; the LQ control law is u = −K x
-  double residual = 0;       ///< ‖Aᵀ P + P A − P B R⁻¹ Bᵀ P + Q‖_F / max(1, ‖Q‖_F)
+  Eigen::MatrixXd P;    ///< n×n symmetric positive semi-definite stabilising solution
+  Eigen::MatrixXd K;    ///< m×n gain R⁻¹ Bᵀ P; the LQ control law is u = −K x
+  double residual = 0;  ///< ‖Aᵀ P + P A − P B R⁻¹ Bᵀ P + Q‖_F / max(1, ‖Q‖_F)
   double closed_loop_abscissa = 0;  ///< spectral_abscissa(A − B K) [1/s], < 0
 };
 

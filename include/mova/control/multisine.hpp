@@ -9,18 +9,18 @@ namespace mova::control {
 
 /// @brief Design of a periodic multisine with log-spaced frequencies and random phases.
 struct MultisineOptions {
-  double f_min_hz = 0.05;       ///< [Hz] lowest excited frequency, > 0 (7.3: 0.05)
-  double f_max_hz = 5.0;        ///< [Hz] highest excited frequency, > f_min (7.3: 5)
-  int frequencies = 27;         ///< number of excited frequencies ≥ 1 (7.3: 27; 7.4: 9)
-  double amplitude = 10.0;      ///< amplitude of each component [signal unit] > 0 (7.3: 10 Nm)
-  double period_s = 0.0;        ///< [s] period; 0 → 1/f_min_hz (7.3: 20 s). Every frequency
-                                ///< lies on the grid k/period so the signal is periodic
-  int channels = 1;             ///< number of output channels ≥ 1 (7.3: 2)
-  int invert_after_periods = 0; ///< channels 2… change sign from this many periods on (7.3: 2
-                                ///< periods = 40 s, the multiple-experiment design); 0 = never
-  std::uint64_t seed = 1;       ///< seed of the phases: std::mt19937_64(seed) draws them
-                                ///< uniform in [0, 2π), channel by channel (so the phases of
-                                ///< channel 1 do not depend on `channels`)
+  double f_min_hz = 0.05;        ///< [Hz] lowest excited frequency, > 0 (7.3: 0.05)
+  double f_max_hz = 5.0;         ///< [Hz] highest excited frequency, > f_min (7.3: 5)
+  int frequencies = 27;          ///< number of excited frequencies ≥ 1 (7.3: 27; 7.4: 9)
+  double amplitude = 10.0;       ///< amplitude of each component [signal unit] > 0 (7.3: 10 Nm)
+  double period_s = 0.0;         ///< [s] period; 0 → 1/f_min_hz (7.3: 20 s). Every frequency
+                                 ///< lies on the grid k/period so the signal is periodic
+  int channels = 1;              ///< number of output channels ≥ 1 (7.3: 2)
+  int invert_after_periods = 0;  ///< channels 2… change sign from this many periods on (7.3: 2
+                                 ///< periods = 40 s, the multiple-experiment design); 0 = never
+  std::uint64_t seed = 1;        ///< seed of the phases: std::mt19937_64(seed) draws them
+                                 ///< uniform in [0, 2π), channel by channel (so the phases of
+                                 ///< channel 1 do not depend on `channels`)
 
   /// @brief Throws ConfigError naming the violated constraint (also: more frequencies than the
   /// grid k/period holds between f_min and f_max).

@@ -129,8 +129,8 @@ struct GyrUnitCheck {
   /// matches the gravity turn the accelerometer shows (1 when consistent; ≈ 57.3 for rad/s read
   /// as deg/s); NaN when there were too few intervals to fit it.
   double scale = 0.0;
-  int intervals = 0;                   ///< intervals between quiet instants used
-  int field_intervals = 0;             ///< of those, the ones the magnetometer constrained too
+  int intervals = 0;        ///< intervals between quiet instants used
+  int field_intervals = 0;  ///< of those, the ones the magnetometer constrained too
   /// [deg] sum over the intervals of the larger of the gravity and field turns
   double total_rotation_deg = 0.0;
   double residual_deg = 0.0;           ///< [deg] mean misfit at `scale`

@@ -93,8 +93,8 @@ struct Provenance {
 /// Inside a gap of its own stream a merged sensor holds NaN: no sensor is interpolated across
 /// one of its own gaps.
 struct SensorStream {
-  std::string sensor;  ///< what the stream delivered: "acc", "gyr" or "mag"
-  std::string source;  ///< the file it was read from (its name within an export folder)
+  std::string sensor;   ///< what the stream delivered: "acc", "gyr" or "mag"
+  std::string source;   ///< the file it was read from (its name within an export folder)
   Eigen::VectorXd t_s;  ///< [s] its own time stamps, on the recording's clock
 };
 
@@ -108,8 +108,8 @@ struct Recording {
   /// per sensor, or each sensor of a multi-rate file). Empty when every sensor was sampled at
   /// t_s (one CSV file whose lines all hold every sensor).
   std::vector<SensorStream> streams;
-  double nominal_rate_hz = 0.0;    ///< stated rate, or the median rate of the time stamps
-  bool resampled = false;          ///< true when the samples were interpolated onto a grid
+  double nominal_rate_hz = 0.0;  ///< stated rate, or the median rate of the time stamps
+  bool resampled = false;        ///< true when the samples were interpolated onto a grid
   Provenance provenance;
 
   /// @brief Number of samples.

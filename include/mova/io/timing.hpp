@@ -53,7 +53,7 @@ struct StreamTiming {
   double min_dt_s = 0.0;        ///< [s]
   double max_dt_s = 0.0;        ///< [s]
   double median_rate_hz = 0.0;  ///< [Hz] 1 / median_dt_s
-  bool regular = false;  ///< every step within regular_tolerance of the median, gaps aside
+  bool regular = false;         ///< every step within regular_tolerance of the median, gaps aside
   std::vector<TimeGap> gaps;    ///< steps longer than gap_periods median periods
 
   [[nodiscard]] double longest_gap_s() const;  ///< [s] 0 without gaps
@@ -188,8 +188,8 @@ void require_contiguous(const Recording& recording, std::string_view method);
 
 /// @brief How split() cuts a recording.
 struct SplitOptions {
-  bool at_gaps = true;      ///< cut at every gap (samples with a sensor in a gap are left out)
-  double every_s = 0.0;     ///< [s] also cut into pieces of this duration, >= 0 (0 = no)
+  bool at_gaps = true;           ///< cut at every gap (samples with a sensor in a gap are left out)
+  double every_s = 0.0;          ///< [s] also cut into pieces of this duration, >= 0 (0 = no)
   Eigen::Index min_samples = 2;  ///< pieces with fewer samples are left out, >= 2
 
   /// @brief Throws mova::ConfigError naming the violated constraint.

@@ -56,10 +56,10 @@ struct JointData {
 
 /// @brief The estimators.
 enum class JointMethod {
-  kLeastSquares,    ///< LS, (6.14)
-  kSumOfSquares,    ///< SS, Gauss–Newton on (6.15)
-  kSumOfAbsolute,   ///< SA, the thesis' sub-gradient descent on (6.20)
-  kIrls,            ///< SA by iteratively reweighted Gauss–Newton
+  kLeastSquares,   ///< LS, (6.14)
+  kSumOfSquares,   ///< SS, Gauss–Newton on (6.15)
+  kSumOfAbsolute,  ///< SA, the thesis' sub-gradient descent on (6.20)
+  kIrls,           ///< SA by iteratively reweighted Gauss–Newton
 };
 
 /// @brief Names of JointMethod: "ls", "ss", "sa", "irls" (core/enum_names.hpp).
@@ -76,15 +76,15 @@ inline constexpr EnumNames<JointMethod, 4> kJointMethodNames{"joint-centre metho
 /// @brief Settings of estimate_joint_centre().
 struct JointOptions {
   JointMethod method = JointMethod::kSumOfSquares;  ///< estimator
-  int starts = 5;              ///< random starts of the iterative methods, the best kept, ≥ 1
-  double start_std_m = 1.0;    ///< [m] std of each start's components (thesis: N(0, I)), > 0
-  std::uint64_t seed = 1;      ///< seed of the starts
+  int starts = 5;            ///< random starts of the iterative methods, the best kept, ≥ 1
+  double start_std_m = 1.0;  ///< [m] std of each start's components (thesis: N(0, I)), > 0
+  std::uint64_t seed = 1;    ///< seed of the starts
   /// Start of the first run; the others are random. Empty (size 0) = random too.
   Eigen::VectorXd initial_guess;
-  int max_iterations = 100;    ///< Gauss–Newton / IRLS iterations, ≥ 1
+  int max_iterations = 100;           ///< Gauss–Newton / IRLS iterations, ≥ 1
   int subgradient_iterations = 5000;  ///< sub-gradient steps (SA), ≥ 1
-  double step_tol_m = 1e-10;   ///< [m] stop when a step is shorter, > 0
-  double irls_delta = 1e-6;    ///< [m/s²] smallest smoothing δ of IRLS, > 0
+  double step_tol_m = 1e-10;          ///< [m] stop when a step is shorter, > 0
+  double irls_delta = 1e-6;           ///< [m/s²] smallest smoothing δ of IRLS, > 0
   /// Refused as not excited above this condition number of the problem, > 1
   double max_condition = 1e6;
   /// [m] refused as not determined when r's standard deviation along its worst direction (from
@@ -99,7 +99,7 @@ struct JointResult {
   JointMethod method = JointMethod::kSumOfSquares;
   Eigen::Vector3d r1 = Eigen::Vector3d::Zero();  ///< [m] joint centre → sensor 1, sensor-1 frame
   Eigen::Vector3d r2 = Eigen::Vector3d::Zero();  ///< [m] joint centre → sensor 2, sensor-2 frame
-  double cost = 0.0;       ///< the method's cost at the result (LS: Σ‖K̃r − ã‖², SS: Σe², SA: Σ|e|)
+  double cost = 0.0;  ///< the method's cost at the result (LS: Σ‖K̃r − ã‖², SS: Σe², SA: Σ|e|)
   int iterations = 0;      ///< of the best start
   bool converged = false;  ///< the best start met the step tolerance
   Eigen::Index samples_used = 0;
@@ -165,8 +165,8 @@ struct JointDataOptions {
 /// @brief The SS and SA costs on a grid of the x-coordinates of r_1 and r_2 around a point, the
 ///        other coordinates held (thesis 6.5.5, Figs. 6.4–6.5).
 struct CostSurface {
-  Eigen::VectorXd x1_m, x2_m;  ///< [m] grid of r_1's and r_2's x-coordinate
-  Eigen::MatrixXd ss, sa;      ///< costs, ss(i, j) at (x1_m(i), x2_m(j))
+  Eigen::VectorXd x1_m, x2_m;        ///< [m] grid of r_1's and r_2's x-coordinate
+  Eigen::MatrixXd ss, sa;            ///< costs, ss(i, j) at (x1_m(i), x2_m(j))
   int ss_minima = 0, sa_minima = 0;  ///< grid points below all their 8 neighbours
   /// Curvature of each cost along x1 over its curvature along x2 at the centre: far from 1 when
   /// one sensor was hardly turned (a valley flat along that sensor's coordinate, Fig. 6.5)

@@ -20,27 +20,27 @@ namespace mova::orientation {
 
 /// @brief Per-sample flags of OrientationResult::flags (bitwise or).
 enum OrientationFlag : std::uint8_t {
-  kAccUsed = 1,           ///< accelerometer update applied
-  kMagUsed = 2,           ///< magnetometer update applied
-  kMagDisturbed = 4,      ///< magnetometer sample rejected as disturbed
-  kAtRest = 8,            ///< rest detected, bias updated
-  kAccSaturated = 16,     ///< accelerometer sample at the sensor's range, not used
-  kGyrSaturated = 32,     ///< gyroscope sample at the sensor's range (orientation unreliable)
+  kAccUsed = 1,        ///< accelerometer update applied
+  kMagUsed = 2,        ///< magnetometer update applied
+  kMagDisturbed = 4,   ///< magnetometer sample rejected as disturbed
+  kAtRest = 8,         ///< rest detected, bias updated
+  kAccSaturated = 16,  ///< accelerometer sample at the sensor's range, not used
+  kGyrSaturated = 32,  ///< gyroscope sample at the sensor's range (orientation unreliable)
 };
 
 /// @brief How the filter was started.
 struct OrientationInit {
   Eigen::Vector4d q_ns = Eigen::Vector4d(1, 0, 0, 0);  ///< [w x y z] at sample 0
   Eigen::Vector3d gyr_bias = Eigen::Vector3d::Zero();  ///< [rad/s] initial bias
-  std::optional<StationarySegment> rest;  ///< the initial rest used, if any
-  MagneticReference mag_ref;              ///< magnetometer reference (invalid without one)
+  std::optional<StationarySegment> rest;               ///< the initial rest used, if any
+  MagneticReference mag_ref;  ///< magnetometer reference (invalid without one)
 };
 
 /// @brief Result of estimate_orientation().
 struct OrientationResult {
-  Eigen::VectorXd t_s;     ///< [s] N time stamps (the recording's)
-  Quaternions q_ns;        ///< N×4 [w x y z], rotates sensor coordinates into the nav frame
-  Samples3 gyr_bias;       ///< [rad/s] N×3 bias estimate
+  Eigen::VectorXd t_s;           ///< [s] N time stamps (the recording's)
+  Quaternions q_ns;              ///< N×4 [w x y z], rotates sensor coordinates into the nav frame
+  Samples3 gyr_bias;             ///< [rad/s] N×3 bias estimate
   Samples3 orientation_std_rad;  ///< [rad] N×3 std of η (nav-frame axes), from P
   std::vector<std::uint8_t> flags;  ///< N OrientationFlag bit sets (from the forward pass)
   OrientationInit init;             ///< initial state

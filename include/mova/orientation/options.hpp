@@ -61,7 +61,7 @@ inline constexpr EnumNames<InitialPose, 2> kInitialPoseNames{
 /// sample (gyr_scale_uncertainty, rest_gyr_noise_floor_rad_s) say so.
 struct OrientationOptions {
   // --- frame and initialisation ---------------------------------------------------------
-  NavFrame frame = NavFrame::kEnu;  ///< navigation frame of q_ns
+  NavFrame frame = NavFrame::kEnu;                           ///< navigation frame of q_ns
   MagnetometerUse magnetometer = MagnetometerUse::kHeading;  ///< see MagnetometerUse
   InitialPose initial_pose = InitialPose::kStationary;       ///< batch initialisation
   /// [m/s²] |g|, the norm the accelerometer reads at rest, > 0.

@@ -35,11 +35,11 @@ struct BalanceOptions {
   /// v: white, 5·10⁻³ rad² per sample, through 1/(s + 1) (7.3); added to both sensed angles.
   control::LowpassNoiseOptions internal_noise{5e-3, 1.0, 1.0};
   double internal_noise_sample_time_s = 0.01;  ///< [s] v is drawn and held at this period
-                                                ///< (Paper III's Ts), whatever sample_time_s
-  balance::ImuMount imu_legs{0.45, 0.06};    ///< on the thigh, 0.45 m above the ankle
-  balance::ImuMount imu_trunk{0.30, 0.12};   ///< on the chest, 0.30 m above the hip
-  double acc_noise_variance_m2_s4 = 1e-2;    ///< per sample (7.3) ≥ 0
-  double gyr_noise_variance_rad2_s2 = 1e-5;  ///< per sample (7.3) ≥ 0
+                                               ///< (Paper III's Ts), whatever sample_time_s
+  balance::ImuMount imu_legs{0.45, 0.06};      ///< on the thigh, 0.45 m above the ankle
+  balance::ImuMount imu_trunk{0.30, 0.12};     ///< on the chest, 0.30 m above the hip
+  double acc_noise_variance_m2_s4 = 1e-2;      ///< per sample (7.3) ≥ 0
+  double gyr_noise_variance_rad2_s2 = 1e-5;    ///< per sample (7.3) ≥ 0
   Eigen::Vector2d initial_phi_rad = Eigen::Vector2d::Zero();  ///< [rad] a lean at t = 0 (at
                                                               ///< rest; upright before t = 0)
   double fall_angle_rad =

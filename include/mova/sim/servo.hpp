@@ -16,22 +16,22 @@ namespace mova::sim {
 /// @brief Parameters of the servo experiment; defaults reproduce Paper III 7.4.
 struct ServoOptions {
   /// DC motor with disk, φ(s)/V(s) = K / (s (τ s + 1)) (armature inductance neglected).
-  double motor_gain_rad_s_V = 8.0;     ///< K [rad/(V s)] > 0: steady speed per volt
-  double motor_time_constant_s = 0.15; ///< τ [s] > 0: mechanical time constant of motor + disk
-  double voltage_limit_V = 2.5;        ///< the motor's input range ±2.5 V (7.4); > 0
-  bool nonlinear = false;              ///< apply the dead zone + saturation h of (7.19)
-  double dead_zone_V = 0.02;           ///< u_min (7.19) ≥ 0
-  double saturation_V = 0.8;           ///< u_max (7.19) > u_min
-  double sample_time_s = 0.025;        ///< controller and recording period Ts [s] (7.18)
-  double step_s = 0.001;               ///< [s] RK4 step of the motor; must divide Ts
-  Eigen::Index samples = 6802;         ///< N (7.4.1)
-  double reference_rad = 0.0;          ///< constant reference r (7.4.1: 0)
+  double motor_gain_rad_s_V = 8.0;      ///< K [rad/(V s)] > 0: steady speed per volt
+  double motor_time_constant_s = 0.15;  ///< τ [s] > 0: mechanical time constant of motor + disk
+  double voltage_limit_V = 2.5;         ///< the motor's input range ±2.5 V (7.4); > 0
+  bool nonlinear = false;               ///< apply the dead zone + saturation h of (7.19)
+  double dead_zone_V = 0.02;            ///< u_min (7.19) ≥ 0
+  double saturation_V = 0.8;            ///< u_max (7.19) > u_min
+  double sample_time_s = 0.025;         ///< controller and recording period Ts [s] (7.18)
+  double step_s = 0.001;                ///< [s] RK4 step of the motor; must divide Ts
+  Eigen::Index samples = 6802;          ///< N (7.4.1)
+  double reference_rad = 0.0;           ///< constant reference r (7.4.1: 0)
   /// Disturbance: 9 frequencies log-spaced 0.2–8 Hz, 0.3 V each, random phases (7.4).
   control::MultisineOptions disturbance{0.2, 8.0, 9, 0.3, 5.0, 1, 0, 1};
-  double imu_radius_m = 0.05;          ///< IMU distance from the axis [m] ≥ 0
+  double imu_radius_m = 0.05;                ///< IMU distance from the axis [m] ≥ 0
   double acc_noise_variance_m2_s4 = 1e-2;    ///< per-sample variance (Paper III's) ≥ 0
   double gyr_noise_variance_rad2_s2 = 1e-5;  ///< per-sample variance ≥ 0
-  std::uint64_t seed = 1;              ///< phases of d and the IMU noise
+  std::uint64_t seed = 1;                    ///< phases of d and the IMU noise
 
   /// @brief Throws ConfigError naming the violated constraint (including a step that does not
   /// divide the sample time).
@@ -40,16 +40,16 @@ struct ServoOptions {
 
 /// @brief The simulated experiment, one row per controller sample.
 struct ServoSimulation {
-  Eigen::VectorXd t_s;          ///< N time stamps [s], k·Ts
-  Eigen::VectorXd phi_rad;      ///< disk angle at the sample instants
-  Eigen::VectorXd dphi_rad_s;   ///< disk angular rate
-  Eigen::VectorXd u_V;          ///< controller output u(t) (after h when nonlinear)
-  Eigen::VectorXd d_V;          ///< disturbance d(t), held over each sample
-  Eigen::VectorXd r_rad;        ///< reference
-  ImuSamples imu;               ///< IMU on the disk (sensor z along the vertical motor axis)
-  control::Multisine disturbance;  ///< the designed multisine
-  double loop_spectral_radius = 0; ///< of the linear discrete closed loop (< 1: stable)
-  ServoOptions options;            ///< the options of the run (servo_recording's notes)
+  Eigen::VectorXd t_s;              ///< N time stamps [s], k·Ts
+  Eigen::VectorXd phi_rad;          ///< disk angle at the sample instants
+  Eigen::VectorXd dphi_rad_s;       ///< disk angular rate
+  Eigen::VectorXd u_V;              ///< controller output u(t) (after h when nonlinear)
+  Eigen::VectorXd d_V;              ///< disturbance d(t), held over each sample
+  Eigen::VectorXd r_rad;            ///< reference
+  ImuSamples imu;                   ///< IMU on the disk (sensor z along the vertical motor axis)
+  control::Multisine disturbance;   ///< the designed multisine
+  double loop_spectral_radius = 0;  ///< of the linear discrete closed loop (< 1: stable)
+  ServoOptions options;             ///< the options of the run (servo_recording's notes)
 };
 
 /// @brief Runs the servo: at each t_k = k Ts the controller reads φ(t_k), e = r − φ,

@@ -48,7 +48,7 @@ class Lava {
   [[nodiscard]] const Eigen::MatrixXd& phi_gram() const { return psi_phi_phi_; }
   /// @brief The latent residual Gram T = V − HᵀH/p0 (nγ × nγ), from the recursion's V.
   [[nodiscard]] Eigen::MatrixXd latent_gram() const;
-  [[nodiscard]] Eigen::Index n_phi() const { return p_.rows(); }    ///< nφ
+  [[nodiscard]] Eigen::Index n_phi() const { return p_.rows(); }          ///< nφ
   [[nodiscard]] Eigen::Index n_gamma() const { return v_lower_.rows(); }  ///< nγ
   /// @brief Functions whose column of V is kept whole now (those Z uses or used lately).
   [[nodiscard]] Eigen::Index kept_columns() const {
@@ -73,10 +73,10 @@ class Lava {
   Eigen::MatrixXd h_;                     // nφ × nγ
   Eigen::MatrixXd theta_bar_;             // ny × nφ
   Eigen::MatrixXd z_;                     // ny × nγ
-  Eigen::MatrixXd v_lower_;     // nγ × nγ: V's lower triangle, without the pending samples
-  Eigen::MatrixXd pending_;     // nγ × 32: ẽ of the samples not yet in v_lower_
+  Eigen::MatrixXd v_lower_;  // nγ × nγ: V's lower triangle, without the pending samples
+  Eigen::MatrixXd pending_;  // nγ × 32: ẽ of the samples not yet in v_lower_
   Eigen::Index pending_count_ = 0;
-  Eigen::VectorXd v_diagonal_;  // nγ: V's diagonal, current
+  Eigen::VectorXd v_diagonal_;              // nγ: V's diagonal, current
   std::vector<Eigen::VectorXd> v_columns_;  // nγ: V[:, j] for j in active_, but for the
                                             // pending samples from applied_[j] on
   std::vector<Eigen::Index> applied_;       // nγ: how many pending samples column j has had

@@ -74,7 +74,8 @@ class LatentBasis {
  public:
   LatentBasis() = default;
   /// @param centre c (D), @param half_width L (D, each > 0), @param functions M ≥ 1 per variable
-  /// @throws ConfigError for bad sizes, L ≤ 0 or M^D above 10000 (the latent Gram alone would take 0.8 GB)
+  /// @throws ConfigError for bad sizes, L ≤ 0 or M^D above 10000 (the latent Gram alone would take
+  /// 0.8 GB)
   LatentBasis(BasisKind kind, int functions, Eigen::VectorXd centre, Eigen::VectorXd half_width);
 
   /// @brief Centre c_k = mean of column k of `samples` (rows are samples), half-width

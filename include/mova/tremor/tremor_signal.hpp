@@ -41,7 +41,6 @@ inline constexpr EnumNames<VoluntaryFilter, 2> kVoluntaryFilterNames{
   return std::string(enum_name(value));
 }
 
-
 /// @brief Settings of tremor_signal().
 struct TremorSignalOptions {
   /// Voluntary-movement filter. Default the Butterworth low-pass: on the simulated task it
