@@ -21,8 +21,6 @@ namespace {
 
 namespace py = pybind11;
 
-}
-
 // The calibration file's keys (the library's to_json, as `mova calibrate --json` writes them),
 // with matrices and vectors as NumPy arrays, the message in Python's names, and two keys of
 // Python's own kept from before: still_poses' "begin"/"end" and "cost_history".
