@@ -4,9 +4,12 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <nlohmann/json.hpp>
+
 #include "bindings.hpp"
 #include "mova/balance/neuromuscular.hpp"
 #include "mova/balance/torque.hpp"
+#include "mova/balance/torque_json.hpp"
 #include "mova/biomech/pendulum.hpp"
 #include "mova/sim/balance.hpp"
 #include "mova/sim/servo.hpp"
@@ -128,7 +131,8 @@ void bind_balance(pybind11::module_& m) {
         out["input"] = r.estimate.input;
         out["F"] = r.model.F;
         out["G"] = r.model.G;
-        out["sample_time_s"] = r.sample_time_s;
+        // F, G stay NumPy; the scalar shared with mova torque --json comes from its writer.
+        out["sample_time_s"] = to_python(balance::to_json(r).at("sample_time_s"));
         return out;
       },
       py::arg("recording"), py::arg("smoothing") = 1e-4, py::arg("window") = 0,

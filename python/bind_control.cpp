@@ -9,8 +9,11 @@
 #include <random>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "bindings.hpp"
 #include "mova/control/frf.hpp"
+#include "mova/control/frf_json.hpp"
 #include "mova/control/lti.hpp"
 #include "mova/control/multisine.hpp"
 #include "mova/control/noise.hpp"
@@ -158,7 +161,8 @@ void bind_control(pybind11::module_& m) {
         out["f_hz"] = r.f_hz;
         out["H"] = H;
         out["condition"] = r.condition;
-        out["segments"] = r.segments;
+        // The arrays stay NumPy; the scalar shared with mova frf --json comes from its writer.
+        out["segments"] = to_python(control::to_json(r).at("segments"));
         return out;
       },
       py::arg("d"), py::arg("T"), py::arg("phi"), py::arg("fs_hz"), py::arg("f_hz"),

@@ -8,6 +8,7 @@
 #include "command.hpp"
 #include "input_options.hpp"
 #include "mova/control/frf.hpp"
+#include "mova/control/frf_json.hpp"
 #include "mova/core/error.hpp"
 #include "mova/io/timing.hpp"
 #include "mova/signal/welch.hpp"
@@ -142,14 +143,9 @@ struct FrfCommand {
         "the disturbance does not excite every channel in the periods used (--skip, "
         "--settle-after, --period), or the columns hold values that are too large";
     outputs.stage_table(*output, names, table, cause, finite);
-    const double max_condition = frf.condition.maxCoeff();
-    nlohmann::json out = {
-        {"input", input.path.string()},
-        {"output", output->string()},
-        {"frequencies", frf.f_hz.size()},
-        {"segments", frf.segments},
-        {"max_condition",
-         std::isfinite(max_condition) ? nlohmann::json(max_condition) : nlohmann::json(nullptr)}};
+    nlohmann::json out = control::to_json(frf);
+    out["input"] = input.path.string();
+    out["output"] = output->string();
     const std::vector<Warning> warnings = plausibility_warnings(rec);
     add_warnings_json(out, warnings);
     outputs.stage_json(json_path, out, cause);

@@ -21,6 +21,7 @@
 #include "mova/core/error.hpp"
 #include "mova/io/reader.hpp"
 #include "mova/sysid/metrics.hpp"
+#include "mova/sysid/metrics_json.hpp"
 #include "mova/sysid/model.hpp"
 #include "output_files.hpp"
 #include "report.hpp"
@@ -472,26 +473,15 @@ struct IdentifyCommand {
       pred = sysid::predict(model, val->input, val->output, init);
       const Index simulated = val->rows() - init;
       const sysid::FitMetrics one_step = response_metrics(val->output, *pred);
-      nlohmann::json v = {{"file", val->file},
-                          {"rows", {val->from, val->to}},
-                          {"samples", val->rows()},
-                          {"init", init},
-                          {"clamped", sim->clamped},
-                          {"one_step_rmse", numbers(one_step.rmse)},
-                          {"one_step_fit", numbers(one_step.fit_pct)},
-                          {"one_step_clamped", pred->clamped}};
+      nlohmann::json v = sysid::validation_to_json(*sim, *pred, val->output);
+      v["file"] = val->file;
+      v["rows"] = {val->from, val->to};
       std::cout << "  validation on " << val->file << ": " << val->rows() << " samples, the first "
                 << init << " initialise the simulation\n";
       if (sim->diverged_at >= 0) {
-        v["rmse"] = nullptr;
-        v["fit"] = nullptr;
-        v["diverged_at"] = sim->diverged_at;
         print_metrics(output_names, nullptr, &one_step);
       } else {
         const sysid::FitMetrics free_run = response_metrics(val->output, *sim);
-        v["rmse"] = numbers(free_run.rmse);
-        v["fit"] = numbers(free_run.fit_pct);
-        v["diverged_at"] = nullptr;
         print_metrics(output_names, &free_run, &one_step);
       }
       if (model.basis.size() > 0) {

@@ -10,6 +10,7 @@
 #include "mova/sim/balance.hpp"
 #include "mova/sim/scenarios.hpp"
 #include "mova/sim/servo.hpp"
+#include "mova/sim/simulator_json.hpp"
 #include "output_files.hpp"
 #include "report.hpp"
 
@@ -206,25 +207,14 @@ struct SimulateCommand {
            << "  gyroscope bias at t=0: [" << fixed(sim.sensor.gyr.bias(0), 4) << ", "
            << fixed(sim.sensor.gyr.bias(1), 4) << ", " << fixed(sim.sensor.gyr.bias(2), 4)
            << "] rad/s\n";
-    nlohmann::json out = {
-        {"scenario", scenario},
-        {"seed", seed},
-        {"rate_hz", rate_hz},
-        {"samples", rec.size()},
-        {"duration_s", rec.duration_s()},
-        {"frame", frame},
-        {"output", output->string()},
-        {"g_up_n", to_json(sim.g_up_n)},
-        {"m_n_uT", to_json(sim.m_n)},
-        {"noise_std",
-         {{"acc", to_json(sim.acc_noise_std)},
-          {"gyr", to_json(sim.gyr_noise_std)},
-          {"mag", to_json(sim.mag_noise_std)}}},
-        {"sensor",
-         {{"acc", {{"gain", to_json(sim.sensor.acc.gain)}, {"bias", to_json(sim.sensor.acc.bias)}}},
-          {"gyr", {{"gain", to_json(sim.sensor.gyr.gain)}, {"bias", to_json(sim.sensor.gyr.bias)}}},
-          {"mag",
-           {{"gain", to_json(sim.sensor.mag.gain)}, {"bias", to_json(sim.sensor.mag.bias)}}}}}};
+    nlohmann::json out = sim::to_json(sim);
+    out["scenario"] = scenario;
+    out["seed"] = seed;
+    out["rate_hz"] = rate_hz;
+    out["samples"] = rec.size();
+    out["duration_s"] = rec.duration_s();
+    out["frame"] = frame;
+    out["output"] = output->string();
     outputs.stage_json(json_path, out, kSimulationCause);
     outputs.commit();
     std::cout << report.str();

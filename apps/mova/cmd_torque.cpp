@@ -10,8 +10,10 @@
 #include "command.hpp"
 #include "input_options.hpp"
 #include "mova/balance/torque.hpp"
+#include "mova/balance/torque_json.hpp"
 #include "mova/core/error.hpp"
 #include "mova/sysid/metrics.hpp"
+#include "mova/sysid/metrics_json.hpp"
 #include "output_files.hpp"
 #include "report.hpp"
 
@@ -66,17 +68,13 @@ struct TorqueCommand {
                    : std::to_string(r.estimate.windows) + " windows of " + std::to_string(window) +
                          " (overlap " + std::to_string(overlap) + ")")
            << "\n  model residual rms " << number(r.estimate.model_residual_rms) << "\n";
-    nlohmann::json out = {{"input", input.path.string()},
-                          {"output", output->string()},
-                          {"samples", rec.size()},
-                          {"sample_time_s", r.sample_time_s},
-                          {"lambda", lambda},
-                          {"window_samples", window},
-                          {"overlap_samples", overlap},
-                          {"windows", r.estimate.windows},
-                          {"model_residual_rms", r.estimate.model_residual_rms},
-                          {"F", to_json(r.model.F)},
-                          {"G", to_json(r.model.G)}};
+    nlohmann::json out = balance::to_json(r);
+    out["input"] = input.path.string();
+    out["output"] = output->string();
+    out["samples"] = rec.size();
+    out["lambda"] = lambda;
+    out["window_samples"] = window;
+    out["overlap_samples"] = overlap;
     // Against the truth when the recording has it (mova simulate balance writes it). The last
     // sample has no successor in (7.14) and is left out.
     const ExtraColumn* t1 = rec.find_extra("T1_Nm");
@@ -89,8 +87,9 @@ struct TorqueCommand {
       report << "  against the true torques: RMSE ankle " << fixed(fit.rmse(0), 2) << " Nm, hip "
              << fixed(fit.rmse(1), 2) << " Nm; FIT " << fixed(fit.fit_pct(0), 1) << " %, "
              << fixed(fit.fit_pct(1), 1) << " %\n";
-      out["torque_rmse_Nm"] = {fit.rmse(0), fit.rmse(1)};
-      out["torque_fit_pct"] = {fit.fit_pct(0), fit.fit_pct(1)};
+      const nlohmann::json fit_json = sysid::to_json(fit);
+      out["torque_rmse_Nm"] = fit_json["rmse"];
+      out["torque_fit_pct"] = fit_json["fit"];
       const char* truth_names[] = {"phi1_rad", "phi2_rad", "dphi1_rad_s", "dphi2_rad_s"};
       // A truth column that is missing has no error: null in the JSON, "-" on the terminal.
       nlohmann::json state_rmse = nlohmann::json::array();
