@@ -201,15 +201,6 @@ sysid::FitMetrics response_metrics(const MatrixXd& measured, const sysid::ModelR
   return sysid::fit_metrics(truth, estimate);
 }
 
-// A metric that is undefined (the FIT of a constant output) is null.
-nlohmann::json numbers(const Eigen::VectorXd& v) {
-  nlohmann::json out = nlohmann::json::array();
-  for (Index i = 0; i < v.size(); ++i) {
-    out.push_back(std::isfinite(v(i)) ? nlohmann::json(v(i)) : nlohmann::json(nullptr));
-  }
-  return out;
-}
-
 // A column named twice, or both an input and an output (which would let the model read the
 // value it is to predict), is a usage error.
 void require_distinct_columns(const std::vector<std::string>& inputs,
@@ -637,15 +628,13 @@ struct SimulateModelCommand {
     }
     const sysid::ModelResponse sim = sysid::simulate(model, t.input, t.output, init);
     const Index simulated = t.rows() - init;
-    nlohmann::json out = {
-        {"model", model_path.string()}, {"file", t.file}, {"rows", {t.from, t.to}},
-        {"samples", t.rows()},          {"init", init},   {"clamped", sim.clamped}};
+    nlohmann::json out = sysid::to_json(sim, t.output);
+    out["model"] = model_path.string();
+    out["file"] = t.file;
+    out["rows"] = {t.from, t.to};
     std::cout << "simulated " << model_path.string() << " on " << t.file << ": " << t.rows()
               << " samples, the first " << init << " initialise the simulation\n";
     if (sim.diverged_at >= 0) {
-      out["rmse"] = nullptr;
-      out["fit"] = nullptr;
-      out["diverged_at"] = sim.diverged_at;
       destinations.stage_json(json_path, out, "the model is unstable on these data");
       destinations.commit();
       throw CommandFailure(divergence_message(
@@ -654,9 +643,6 @@ struct SimulateModelCommand {
               (json_path ? ", " + json_path->string() + " has null metrics" : std::string())));
     }
     const sysid::FitMetrics fit = response_metrics(t.output, sim);
-    out["rmse"] = numbers(fit.rmse);
-    out["fit"] = numbers(fit.fit_pct);
-    out["diverged_at"] = nullptr;
     print_metrics(model.output_names, &fit, nullptr);
     if (model.basis.size() > 0) {
       std::cout << "  " << sim.clamped << " of " << simulated
