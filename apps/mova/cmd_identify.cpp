@@ -21,6 +21,7 @@
 #include "mova/core/error.hpp"
 #include "mova/io/reader.hpp"
 #include "mova/sysid/metrics.hpp"
+#include "mova/sysid/metrics_json.hpp"
 #include "mova/sysid/model.hpp"
 #include "output_files.hpp"
 #include "report.hpp"
@@ -198,15 +199,6 @@ sysid::FitMetrics response_metrics(const MatrixXd& measured, const sysid::ModelR
   const MatrixXd truth = measured.bottomRows(n);
   const MatrixXd estimate = r.output.bottomRows(n);
   return sysid::fit_metrics(truth, estimate);
-}
-
-// A metric that is undefined (the FIT of a constant output) is null.
-nlohmann::json numbers(const Eigen::VectorXd& v) {
-  nlohmann::json out = nlohmann::json::array();
-  for (Index i = 0; i < v.size(); ++i) {
-    out.push_back(std::isfinite(v(i)) ? nlohmann::json(v(i)) : nlohmann::json(nullptr));
-  }
-  return out;
 }
 
 // A column named twice, or both an input and an output (which would let the model read the
@@ -472,26 +464,15 @@ struct IdentifyCommand {
       pred = sysid::predict(model, val->input, val->output, init);
       const Index simulated = val->rows() - init;
       const sysid::FitMetrics one_step = response_metrics(val->output, *pred);
-      nlohmann::json v = {{"file", val->file},
-                          {"rows", {val->from, val->to}},
-                          {"samples", val->rows()},
-                          {"init", init},
-                          {"clamped", sim->clamped},
-                          {"one_step_rmse", numbers(one_step.rmse)},
-                          {"one_step_fit", numbers(one_step.fit_pct)},
-                          {"one_step_clamped", pred->clamped}};
+      nlohmann::json v = sysid::validation_to_json(*sim, *pred, val->output);
+      v["file"] = val->file;
+      v["rows"] = {val->from, val->to};
       std::cout << "  validation on " << val->file << ": " << val->rows() << " samples, the first "
                 << init << " initialise the simulation\n";
       if (sim->diverged_at >= 0) {
-        v["rmse"] = nullptr;
-        v["fit"] = nullptr;
-        v["diverged_at"] = sim->diverged_at;
         print_metrics(output_names, nullptr, &one_step);
       } else {
         const sysid::FitMetrics free_run = response_metrics(val->output, *sim);
-        v["rmse"] = numbers(free_run.rmse);
-        v["fit"] = numbers(free_run.fit_pct);
-        v["diverged_at"] = nullptr;
         print_metrics(output_names, &free_run, &one_step);
       }
       if (model.basis.size() > 0) {
@@ -647,15 +628,13 @@ struct SimulateModelCommand {
     }
     const sysid::ModelResponse sim = sysid::simulate(model, t.input, t.output, init);
     const Index simulated = t.rows() - init;
-    nlohmann::json out = {
-        {"model", model_path.string()}, {"file", t.file}, {"rows", {t.from, t.to}},
-        {"samples", t.rows()},          {"init", init},   {"clamped", sim.clamped}};
+    nlohmann::json out = sysid::to_json(sim, t.output);
+    out["model"] = model_path.string();
+    out["file"] = t.file;
+    out["rows"] = {t.from, t.to};
     std::cout << "simulated " << model_path.string() << " on " << t.file << ": " << t.rows()
               << " samples, the first " << init << " initialise the simulation\n";
     if (sim.diverged_at >= 0) {
-      out["rmse"] = nullptr;
-      out["fit"] = nullptr;
-      out["diverged_at"] = sim.diverged_at;
       destinations.stage_json(json_path, out, "the model is unstable on these data");
       destinations.commit();
       throw CommandFailure(divergence_message(
@@ -664,9 +643,6 @@ struct SimulateModelCommand {
               (json_path ? ", " + json_path->string() + " has null metrics" : std::string())));
     }
     const sysid::FitMetrics fit = response_metrics(t.output, sim);
-    out["rmse"] = numbers(fit.rmse);
-    out["fit"] = numbers(fit.fit_pct);
-    out["diverged_at"] = nullptr;
     print_metrics(model.output_names, &fit, nullptr);
     if (model.basis.size() > 0) {
       std::cout << "  " << sim.clamped << " of " << simulated
