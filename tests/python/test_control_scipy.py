@@ -10,15 +10,7 @@ import scipy.linalg
 import scipy.signal
 
 import mova
-
-
-def assert_close(actual, expected, rtol):
-    actual = np.asarray(actual)
-    expected = np.asarray(expected)
-    assert actual.shape == expected.shape
-    scale = np.max(np.abs(expected))
-    err = np.max(np.abs(actual - expected))
-    assert err <= rtol * scale, f"max error {err:.3e} > {rtol:.0e} * {scale:.3e}"
+from oracle_support import assert_close
 
 
 @pytest.fixture(scope="module")

@@ -10,17 +10,8 @@ import scipy.integrate
 import scipy.signal
 
 import mova
+from oracle_support import RTOL, assert_close
 
-RTOL = 1e-10
-
-
-def assert_close(actual, expected, rtol=RTOL):
-    actual = np.asarray(actual)
-    expected = np.asarray(expected)
-    assert actual.shape == expected.shape
-    scale = np.max(np.abs(expected))
-    err = np.max(np.abs(actual - expected))
-    assert err <= rtol * scale, f"max error {err:.3e} > {rtol:.0e} * {scale:.3e}"
 
 
 @pytest.fixture(scope="module")

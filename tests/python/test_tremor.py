@@ -11,8 +11,8 @@ import scipy.integrate
 import scipy.signal
 
 import mova
+from oracle_support import RTOL, assert_close
 
-RTOL = 1e-10
 DATA = pathlib.Path(os.environ.get(
     "MOVA_DATA_DIR", pathlib.Path(__file__).resolve().parents[2] / ".." / "shared" / "data"))
 CLOUDUPDRS = DATA / "tremor" / "cloudupdrs"
@@ -30,14 +30,6 @@ def scipy_tremor_spectrum(x, fs, band=(3.0, 12.0)):
     power = np.trapz(p[mask], f[mask])
     dominant = f[mask][np.argmax(p[mask])]
     return f, p, power, dominant
-
-
-def assert_close(actual, expected, rtol=RTOL):
-    actual = np.asarray(actual)
-    expected = np.asarray(expected)
-    assert actual.shape == expected.shape
-    scale = np.max(np.abs(expected))
-    assert np.max(np.abs(actual - expected)) <= rtol * scale
 
 
 def check_against_scipy(result, signals, fs, band=(3.0, 12.0)):
