@@ -117,18 +117,10 @@ SimulatedRecording run_two_link(const ScenarioOptions& o, TwoLinkMotion motion, 
   link.duration_s = pick_duration(o, name, 60.0, link.initial_rest_s + 2.0);
   const SimulationOptions sim = base_simulation_options(o);
   TwoLinkRecording two = simulate_two_link(link, sim);
-  SimulatedRecording out;
+  SimulatedRecording out = describe_simulation(sim);
   out.extra_truth = two_link_columns(two);
   out.recording = std::move(two.recording);
   out.truth = std::move(two.truth1);
-  out.sensor = sim.sensor;
-  out.frame = sim.frame;
-  out.g_up_n = g_up_n(sim.frame, sim.gravity_m_s2);
-  out.m_n = magnetic_field_n(sim.frame, sim.field_strength_uT, sim.dip_deg);
-  out.acc_noise_std = sim.sensor.acc.noise_std(sim.rate_hz);
-  out.gyr_noise_std = sim.sensor.gyr.noise_std(sim.rate_hz);
-  out.mag_noise_std = sim.sensor.mag.noise_std(sim.rate_hz);
-  out.seed = sim.seed;
   return out;
 }
 

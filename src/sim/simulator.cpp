@@ -140,6 +140,19 @@ void SimulationOptions::validate() const {
   sensor.validate();
 }
 
+SimulatedRecording describe_simulation(const SimulationOptions& options) {
+  SimulatedRecording out;
+  out.sensor = options.sensor;
+  out.frame = options.frame;
+  out.seed = options.seed;
+  out.g_up_n = g_up_n(options.frame, options.gravity_m_s2);
+  out.m_n = magnetic_field_n(options.frame, options.field_strength_uT, options.dip_deg);
+  out.acc_noise_std = options.sensor.acc.noise_std(options.rate_hz);
+  out.gyr_noise_std = options.sensor.gyr.noise_std(options.rate_hz);
+  out.mag_noise_std = options.sensor.mag.noise_std(options.rate_hz);
+  return out;
+}
+
 SimulatedRecording simulate(const Trajectory& trajectory, const SimulationOptions& options) {
   options.validate();
   require(static_cast<bool>(trajectory.state),
@@ -157,16 +170,7 @@ SimulatedRecording simulate(const Trajectory& trajectory, const SimulationOption
               "trajectory or lower rate_hz");
   const auto n_total = static_cast<Eigen::Index>(n_double);
 
-  SimulatedRecording out;
-  out.sensor = options.sensor;
-  out.frame = options.frame;
-  out.seed = options.seed;
-  out.g_up_n = g_up_n(options.frame, options.gravity_m_s2);
-  out.m_n = magnetic_field_n(options.frame, options.field_strength_uT, options.dip_deg);
-  out.acc_noise_std = options.sensor.acc.noise_std(options.rate_hz);
-  out.gyr_noise_std = options.sensor.gyr.noise_std(options.rate_hz);
-  out.mag_noise_std = options.sensor.mag.noise_std(options.rate_hz);
-
+  SimulatedRecording out = describe_simulation(options);
   Recording& rec = out.recording;
   GroundTruth& gt = out.truth;
   rec.t_s.resize(n_total);

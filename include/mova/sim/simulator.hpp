@@ -148,6 +148,11 @@ struct SimulatedRecording {
 [[nodiscard]] SimulatedRecording simulate(const Trajectory& trajectory,
                                           const SimulationOptions& options);
 
+/// @brief What `options` says of a simulation before any sample is drawn: the sensor model,
+///        frame, seed, g_up_n, m_n and the per-sample noise stds at options.rate_hz; recording
+///        and truth are empty. For simulators that sample their own trajectories (two_link).
+[[nodiscard]] SimulatedRecording describe_simulation(const SimulationOptions& options);
+
 /// @brief The ground truth as named columns for a CSV file: true_qw true_qx true_qy true_qz,
 ///        true_gyr_x.., true_acc_x.., true_mag_x.., true_pos_x.., true_vel_x..,
 ///        true_acc_bias_x.., true_gyr_bias_x.., true_mag_bias_x.., true_mag_disturbed, then the
