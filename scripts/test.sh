@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Build everything and pass every test:
 #   0. the include graph between the library's areas (scripts/check_includes.py) and the format of
-#      the changed C++ files (scripts/check_format.sh), before building;
+#      every C++ file (scripts/check_format.sh --all: a fresh clone has no changed files to
+#      check), before building;
 #   1. Release build with warnings as errors: unit tests, SciPy oracle tests, benchmarks built
 #      (and smoke-run once), the CLI, the BROAD orientation gate (bench/broad_eval.py --check),
 #      the calibration Monte Carlo gate (mova_calibration_mc --check) and the tremor gates;
@@ -17,8 +18,8 @@ cd "$repo_root"
 
 echo "== Include graph: every area includes only lower layers, no cycle (docs/architecture.md)"
 "$python_exe" scripts/check_includes.py
-echo "== Format: the C++ files changed against origin/main (or HEAD~1) follow .clang-format"
-scripts/check_format.sh
+echo "== Format: every C++ file follows .clang-format"
+scripts/check_format.sh --all
 
 echo "== Release build: tests, Python module, benchmarks, CLI"
 configure_and_build "$release_dir" "${release_options[@]}"
