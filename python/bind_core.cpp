@@ -7,6 +7,7 @@
 #include "mova/core/allan.hpp"
 #include "mova/core/stationary.hpp"
 #include "mova/core/statistics.hpp"
+#include "options_binding.hpp"
 
 namespace py = pybind11;
 
@@ -35,14 +36,18 @@ void bind_core(py::module_& m) {
         "Gyroscope bias (3.30): sample mean of gyr [rad/s] over the stationary rows "
         "[begin, end).");
 
-  py::class_<StationaryOptions>(m, "StationaryOptions", "Options of detect_stationary (SI units)")
-      .def(py::init<>())
-      .def_readwrite("window_s", &StationaryOptions::window_s)
-      .def_readwrite("gyr_norm_std_max_rad_s", &StationaryOptions::gyr_norm_std_max_rad_s)
-      .def_readwrite("gyr_norm_mean_max_rad_s", &StationaryOptions::gyr_norm_mean_max_rad_s)
-      .def_readwrite("acc_std_max_m_s2", &StationaryOptions::acc_std_max_m_s2)
-      .def_readwrite("min_duration_s", &StationaryOptions::min_duration_s)
-      .def_readwrite("max_gap_s", &StationaryOptions::max_gap_s)
+  OptionsClass<StationaryOptions>(m, "StationaryOptions", "Options of detect_stationary (SI units)")
+      .field("window_s", &StationaryOptions::window_s, "[s] centred moving window, > 0")
+      .field("gyr_norm_std_max_rad_s", &StationaryOptions::gyr_norm_std_max_rad_s,
+             "[rad/s] max moving std of |gyr|")
+      .field("gyr_norm_mean_max_rad_s", &StationaryOptions::gyr_norm_mean_max_rad_s,
+             "[rad/s] max moving mean of |gyr| (inf disables)")
+      .field("acc_std_max_m_s2", &StationaryOptions::acc_std_max_m_s2,
+             "[m/s²] max moving spread of the accelerometer vector")
+      .field("min_duration_s", &StationaryOptions::min_duration_s, "[s] shortest segment kept")
+      .field("max_gap_s", &StationaryOptions::max_gap_s,
+             "[s] longest disturbance that does not split a rest")
+      .finish()
       .def("validate", &StationaryOptions::validate);
   py::class_<StationarySegment>(m, "StationarySegment", "Stationary samples [begin, end)")
       .def_readonly("begin", &StationarySegment::begin)
@@ -77,11 +82,14 @@ void bind_core(py::module_& m) {
   m.def("moving_std", &moving_std, py::arg("x"), py::arg("window_samples"),
         "Centred moving (unbiased) standard deviation of x (N,), odd window >= 3.");
 
-  py::class_<AllanOptions>(m, "AllanOptions")
-      .def(py::init<>())
-      .def_readwrite("points_per_decade", &AllanOptions::points_per_decade)
-      .def_readwrite("max_cluster_fraction", &AllanOptions::max_cluster_fraction)
-      .def_readwrite("slope_tolerance", &AllanOptions::slope_tolerance)
+  OptionsClass<AllanOptions>(m, "AllanOptions", "Options of allan_deviation")
+      .field("points_per_decade", &AllanOptions::points_per_decade,
+             "τ grid density, 1..100 (log-spaced cluster sizes)")
+      .field("max_cluster_fraction", &AllanOptions::max_cluster_fraction,
+             "largest cluster size as a fraction of N, in (0, 0.5]")
+      .field("slope_tolerance", &AllanOptions::slope_tolerance,
+             "points within this of slope ∓½ feed the noise-density (rate-random-walk) fit")
+      .finish()
       .def("validate", &AllanOptions::validate);
   py::class_<AllanDeviation>(m, "AllanDeviation", "Overlapping Allan deviation of one axis")
       .def_readonly("tau_s", &AllanDeviation::tau_s)

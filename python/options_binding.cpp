@@ -1,0 +1,42 @@
+// set_options: keyword arguments onto a bound options object, with the errors named in Python's
+// words (options_binding.hpp).
+
+#include "options_binding.hpp"
+
+#include <string>
+
+#include "mova/core/error.hpp"
+
+namespace mova::python {
+
+namespace py = pybind11;
+
+void set_options(py::object& options, const py::dict& kwargs) {
+  const py::tuple fields = options.attr("_fields");
+  const auto type = py::type::handle_of(options).attr("__name__").cast<std::string>();
+  for (const auto& [key, value] : kwargs) {
+    const auto name = py::str(key).cast<std::string>();
+    if (!fields.contains(py::str(name))) {
+      std::string valid;
+      for (const py::handle field : fields) {
+        valid += (valid.empty() ? "" : ", ") + field.cast<std::string>();
+      }
+      throw ConfigError("unknown option '" + name + "' of " + type + "; valid: " + valid);
+    }
+    py::object current = options.attr(name.c_str());
+    if (py::isinstance<py::dict>(value) && py::hasattr(current, "_fields")) {
+      set_options(current, py::reinterpret_borrow<py::dict>(value));  // nested, in place
+      continue;
+    }
+    try {
+      options.attr(name.c_str()) = value;
+    } catch (py::error_already_set& e) {
+      if (!e.matches(PyExc_TypeError)) throw;
+      throw ConfigError(type + "." + name + " must be a " +
+                        py::type::handle_of(current).attr("__name__").cast<std::string>() +
+                        ", got " + py::repr(value).cast<std::string>());
+    }
+  }
+}
+
+}  // namespace mova::python
