@@ -8,6 +8,9 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev zlib1g-dev libceres-dev
   googletest libgtest-dev libbenchmark-dev
   python3 python3-dev python3-numpy python3-scipy python3-pytest pybind11-dev python3-pybind11
+  # the Python package (pyproject.toml, scripts/install-python.sh) and its checks in
+  # scripts/test.sh: mypy over examples/python, pandas for to_pandas()
+  python3-setuptools python3-wheel python3-pip python3-venv python3-mypy python3-pandas
   # scripts/fuzz.sh: clang 14 and its runtime libraries, which hold libFuzzer
   # (libclang_rt.fuzzer, the one -fsanitize=fuzzer links; libfuzzer-14-dev's libFuzzer.a is a
   # standalone copy that clang does not use) and ASan/UBSan; clang only recommends them.
