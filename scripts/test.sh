@@ -3,9 +3,12 @@
 #   0. the include graph between the library's areas (scripts/check_includes.py) and the format of
 #      every C++ file (scripts/check_format.sh --all: a fresh clone has no changed files to
 #      check), before building;
-#   1. Release build with warnings as errors: unit tests, SciPy oracle tests, benchmarks built
-#      (and smoke-run once), the CLI, the BROAD orientation gate (bench/broad_eval.py --check),
-#      the calibration Monte Carlo gate (mova_calibration_mc --check) and the tremor gates;
+#   1. Release build with warnings as errors: unit tests, benchmarks built (and smoke-run once),
+#      the CLI; then the Python package: a wheel made from that build, installed into a fresh
+#      venv (build/venv), and the Python tests (SciPy oracle tests, package, examples) run from
+#      outside the source tree against that install, mypy over examples/python and stubtest;
+#      then the BROAD orientation gate (bench/broad_eval.py --check), the calibration Monte
+#      Carlo gate (mova_calibration_mc --check) and the tremor gates;
 #   2. the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer;
 #   3. the libFuzzer targets of fuzz/ (readers and loaders), 30 s each under ASan + UBSan;
 #   4. install, then build and run examples/consumer against the installed package.
@@ -23,15 +26,46 @@ scripts/check_format.sh --all
 
 echo "== Release build: tests, Python module, benchmarks, CLI"
 configure_and_build "$release_dir" "${release_options[@]}"
-# The C++ tests and the Python oracle tests (one CTest test: pytest, which fails when it collects
-# no test) must both be there.
-require_tests build/release '\.' '^python_oracle_tests$'
-ctest --test-dir build/release --output-on-failure -j "$jobs" --no-tests=error
+# The C++ tests here; the Python tests (CTest's python_oracle_tests, for developers) run once, in
+# the next stage, against the installed package.
+require_tests build/release '\.'
+ctest --test-dir build/release --output-on-failure -j "$jobs" --no-tests=error \
+  -E '^python_oracle_tests$'
 # LAVA's benchmarks run 10^5 samples per iteration (about a minute together): not here.
 build/release/bench/mova_bench --benchmark_min_time=0.01 --benchmark_filter=-Lava >/dev/null
-echo "== Python: the README's line works with the module just built"
-PYTHONPATH=build/release/python "$python_exe" -c \
-  "import mova; print(mova.simulate('rotations').keys())"
+
+echo "== Python package: wheel from build/release, fresh venv, tests from outside the source tree"
+stage_start=$SECONDS
+rm -rf build/dist build/venv
+# MOVA_BUILD_DIR: the build just made, so nothing is compiled again. --no-deps: pip wheel would
+# also want a wheel of NumPy, which offline it cannot get; --no-index: never the network.
+MOVA_BUILD_DIR="$release_dir" "$python_exe" -m pip wheel --no-build-isolation --no-deps \
+  --no-index -w build/dist "$repo_root" >/dev/null
+echo "wheel $(cd build/dist && ls mova-*.whl) built in $((SECONDS - stage_start)) s"
+"$python_exe" -m venv --system-site-packages build/venv
+venv_python=$repo_root/build/venv/bin/python
+build/venv/bin/pip install --no-index build/dist/mova-*.whl >/dev/null
+# From an empty folder and without PYTHONPATH, `import mova` can only find the installed package
+# (tests/python/test_package.py checks that, and that every file made it into the wheel).
+outside=$(mktemp -d)
+(cd "$outside" && MOVA_TEST_INSTALLED=1 "$venv_python" -m pytest -q -p no:cacheprovider \
+  "$repo_root/tests/python")
+rm -rf "$outside"
+build/venv/bin/mova --help >/dev/null
+if [[ -d examples/python ]]; then
+  if ! "$venv_python" -c "import mypy" 2>/dev/null; then
+    echo "error: mypy is needed to check examples/python (scripts/install-deps.sh installs" \
+      "python3-mypy)" >&2
+    exit 1
+  fi
+  "$venv_python" -m mypy --config-file pyproject.toml --cache-dir build/mypy-cache examples/python
+fi
+if [[ -f python/stubtest-allowlist.txt ]]; then
+  "$venv_python" -m mypy.stubtest mova --allowlist python/stubtest-allowlist.txt
+fi
+echo "Python package stage: $((SECONDS - stage_start)) s"
+echo "== Python: the README's line works with the installed package"
+"$venv_python" -c "import mova; print(mova.simulate('rotations').keys())"
 echo "== BROAD orientation benchmark: mova orient on its 11 trials against VQF's figures"
 "$python_exe" bench/broad_eval.py --mova build/release/apps/mova/mova \
   --variants online,smoothed,6d --check | tail -6
@@ -41,8 +75,8 @@ build/release/bench/mova_calibration_mc --runs 200 --crlb-runs 100 --check |
 echo "== Joint centre: Paper II's Table 6.1 against the thesis"
 build/release/bench/mova_joint_mc --runs 100 --sta-runs 4 --check | grep -E "^(ls|ss|sa|irls|all targets|TARGET)"
 echo "== Tremor: severity recovered on the simulated task; CloudUPDRS spectra vs UPDRS scores"
-PYTHONPATH=build/release/python "$python_exe" bench/tremor_sim_eval.py --seeds 5 --check | tail -2
-PYTHONPATH=build/release/python "$python_exe" bench/cloudupdrs_eval.py | grep -E "^tremor items|within one task"
+"$venv_python" bench/tremor_sim_eval.py --seeds 5 --check | tail -2
+"$venv_python" bench/cloudupdrs_eval.py | grep -E "^tremor items|within one task"
 
 echo "== ASan + UBSan build: unit tests"
 # -O1 -g1 (ASan's advice): the same checks, line numbers in reports, and templates that

@@ -6,12 +6,13 @@ that tree's apps/mova/mova and the source tree's data/ folder.
 """
 import re
 from pathlib import Path
+from typing import Optional
 
 _PACKAGE = Path(__file__).resolve().parent
 _SAMPLE_RECORDING = "phone_rest_tremor_right_hand.csv"
 
 
-def _build_tree():
+def _build_tree() -> Optional[Path]:
     """The CMake build directory this package was copied into, or None when installed."""
     build_dir = _PACKAGE.parent.parent  # build/<dir>/python/mova -> build/<dir>
     return build_dir if (build_dir / "CMakeCache.txt").is_file() else None
