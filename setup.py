@@ -100,6 +100,9 @@ class CMakeBuild(build_ext):
                 "PYTHONPATH=build/release/python, or install with scripts/install-python.sh")
         package_dir = Path(self.get_ext_fullpath(ext.name)).resolve().parent
         ext_suffix = sysconfig.get_config_var("EXT_SUFFIX")
+        if shutil.which("cmake") is None:
+            raise SystemExit("error: cmake is not on PATH; scripts/install-deps.sh installs it and "
+                             "the other build dependencies (Debian packages)")
         build_dir = choose_build_dir()
         env = dict(os.environ)
         # As scripts/common.sh: relative paths in ccache's keys, so other checkouts' objects hit.
@@ -148,7 +151,7 @@ setup(
     cmdclass={"build": CleanBuild, "build_ext": CMakeBuild},
     # setuptools' own build and metadata directories, under build/ (ignored by git), not in
     # the source folders.
-    options={"build": {"build_base": "build/setuptools"},
-             "egg_info": {"egg_base": "build/setuptools"}},
+    options={"build": {"build_base": str(ROOT / "build" / "setuptools")},
+             "egg_info": {"egg_base": str(ROOT / "build" / "setuptools")}},
     zip_safe=False,
 )
