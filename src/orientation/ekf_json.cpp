@@ -72,9 +72,9 @@ class MemberReader {
     if (!rows.is_array() || rows.size() != 6) fail(name, "is not an array of 6 rows");
     Eigen::Matrix<double, 6, 6> m;
     for (int i = 0; i < 6; ++i) {
-      m.row(i) = numbers_of(rows[static_cast<std::size_t>(i)],
-                            name + "[" + std::to_string(i) + "]", 6)
-                     .transpose();
+      m.row(i) =
+          numbers_of(rows[static_cast<std::size_t>(i)], name + "[" + std::to_string(i) + "]", 6)
+              .transpose();
     }
     return m;
   }
@@ -147,8 +147,8 @@ State ekf_state_from_json(const nlohmann::json& json, const std::string& source)
   const MemberReader r(json, "", source);
   const nlohmann::json& version = r.member("version");
   if (version != kStateVersion) {
-    r.fail("version", "is " + version.dump() + "; this mova reads version " +
-                          std::to_string(kStateVersion));
+    r.fail("version",
+           "is " + version.dump() + "; this mova reads version " + std::to_string(kStateVersion));
   }
   State s;
   s.q_ns = r.quaternion("q_ns");

@@ -124,8 +124,7 @@ TEST(OrientationEkfJson, MalformedStateNamesTheMember) {
 
   nlohmann::json wrong_type = good;
   wrong_type["mag_reference"]["norm_uT"] = "48";
-  EXPECT_NE(error_of(wrong_type).find("'mag_reference.norm_uT' is not a number"),
-            std::string::npos)
+  EXPECT_NE(error_of(wrong_type).find("'mag_reference.norm_uT' is not a number"), std::string::npos)
       << error_of(wrong_type);
 
   nlohmann::json not_bool = good;
