@@ -17,6 +17,7 @@ void bind_io(pybind11::module_& m);
 void bind_signal(pybind11::module_& m);
 void bind_sim(pybind11::module_& m);
 void bind_orientation(pybind11::module_& m);
+void bind_ekf(pybind11::module_& m);
 void bind_tremor(pybind11::module_& m);
 void bind_calibration(pybind11::module_& m);
 void bind_joint(pybind11::module_& m);

@@ -12,6 +12,7 @@ PYBIND11_MODULE(_mova, m) {
   mova::python::bind_signal(m);
   mova::python::bind_sim(m);
   mova::python::bind_orientation(m);
+  mova::python::bind_ekf(m);
   mova::python::bind_tremor(m);
   mova::python::bind_calibration(m);
   mova::python::bind_joint(m);

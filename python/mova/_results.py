@@ -12,7 +12,7 @@ import copy
 import types
 from typing import Any, Dict, Optional
 
-__all__ = ["Result", "Recording"]
+__all__ = ["Result", "Recording", "OrientationEstimate"]
 
 
 class Result(Dict[str, Any]):
@@ -84,6 +84,33 @@ class Recording(types.SimpleNamespace):
 # make_result). Each gives its fields' units in its docstring.
 
 # --- orientation ---------------------------------------------------------------------------
+
+
+class OrientationEstimate(Result):
+    """estimate_orientation's result, one row per sample of the recording.
+
+    t_s (N,) [s]; q_ns (N, 4) [w, x, y, z], rotating sensor coordinates into the navigation frame;
+    gyr_bias (N, 3) [rad/s]; orientation_std_rad (N, 3) [rad], the std of the orientation error
+    about the navigation frame's axes; flags: dict of (N,) booleans (acc_used, mag_used,
+    mag_disturbed, at_rest, acc_saturated, gyr_saturated); init_q_ns (4,), init_gyr_bias (3,)
+    [rad/s], init_rest_s (begin, end) [s] or None; magnetometer (the use), smoothed, warnings,
+    report. ``to_dict()`` is the summary ``mova orient --json`` writes.
+    """
+
+    def to_pandas(self) -> Any:
+        """A DataFrame indexed by t_s: qw, qx, qy, qz, gyr_bias_{x,y,z}_rad_s,
+        orientation_std_{x,y,z}_rad and one boolean column per flag."""
+        pandas = _pandas()
+        columns: Dict[str, Any] = {}
+        for k, name in enumerate(("qw", "qx", "qy", "qz")):
+            columns[name] = self["q_ns"][:, k]
+        for k, axis in enumerate("xyz"):
+            columns[f"gyr_bias_{axis}_rad_s"] = self["gyr_bias"][:, k]
+        for k, axis in enumerate("xyz"):
+            columns[f"orientation_std_{axis}_rad"] = self["orientation_std_rad"][:, k]
+        columns.update(self["flags"])
+        return pandas.DataFrame(columns, index=pandas.Index(self["t_s"], name="t_s"))
+
 
 
 # --- io, statistics, signal, control -------------------------------------------------------
