@@ -1,4 +1,4 @@
-"""mova.estimate_orientation and mova.orientation_errors against SciPy, the simulator and the CLI."""
+"""mova.estimate_orientation and mova.orientation_errors against SciPy, the simulator, the CLI."""
 import json
 import os
 import pathlib
