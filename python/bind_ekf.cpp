@@ -420,13 +420,14 @@ void bind_ekf(py::module_& m) {
           "initialize",
           [](PyEkf& f, const py::object& q_ns, const py::object& gyr_bias,
              const py::object& covariance, const py::object& mag_reference) {
-            Ekf& ekf = idle(f);
+            const OrientationOptions& o = f.ekf.options();  // never changes: safe to read
             const Quat<double> q = read_quaternion(q_ns);
             const Eigen::Vector3d b = read3(gyr_bias, "gyr_bias", "rad/s");
             if (!b.allFinite()) throw ConfigError("gyr_bias must be finite [rad/s]");
-            const Mat6 P = covariance.is_none() ? default_covariance(ekf.options())
-                                                : read_covariance(covariance);
-            ekf.initialize(q, b, P, read_reference(mag_reference, ekf.options()));
+            const Mat6 P =
+                covariance.is_none() ? default_covariance(o) : read_covariance(covariance);
+            const MagneticReference ref = read_reference(mag_reference, o);
+            idle(f).initialize(q, b, P, ref);
           },
           arg("q_ns"), arg("gyr_bias") = py::make_tuple(0.0, 0.0, 0.0),
           arg("covariance") = py::none(), arg("mag_reference") = py::none(),
@@ -436,7 +437,10 @@ void bind_ekf(py::module_& m) {
           "MagneticReference or the field (3,) [µT] in the navigation frame; None: unknown).")
       .def(
           "reset_filters",
-          [](PyEkf& f, const py::object& acc) { idle(f).reset_filters(read3(acc, "acc", "m/s²")); },
+          [](PyEkf& f, const py::object& acc) {
+            const Eigen::Vector3d a = read3(acc, "acc", "m/s²");
+            idle(f).reset_filters(a);
+          },
           arg("acc"),
           "Restart the accelerometer low-pass on acc [m/s²] (as if the sensor had rested with "
           "it) and the rest detector, keeping the estimate; estimate_orientation does this with "
@@ -446,15 +450,16 @@ void bind_ekf(py::module_& m) {
           [](PyEkf& f, const py::handle& gyr, const py::handle& acc, const py::handle& dt,
              const py::handle& mag) {
             // The GIL stays held: releasing and taking it back costs about as much as the
-            // update itself.
-            Ekf& ekf = idle(f);
+            // update itself. The arguments are converted before the busy check, since a
+            // conversion may run Python code that lets another thread start update_batch.
             const Eigen::Vector3d g = read3(gyr, "gyr", "rad/s");
             const Eigen::Vector3d a = read3(acc, "acc", "m/s²");
             const double step = read_dt(dt);
             if (mag.is_none()) {
-              ekf.update(g, a, step);
+              idle(f).update(g, a, step);
             } else {
-              ekf.update(g, a, read3(mag, "mag", "µT"), step);
+              const Eigen::Vector3d m3 = read3(mag, "mag", "µT");
+              idle(f).update(g, a, m3, step);
             }
           },
           arg("gyr"), arg("acc"), arg("dt"), arg("mag") = py::none(),
@@ -465,7 +470,6 @@ void bind_ekf(py::module_& m) {
           "update_batch",
           [](PyEkf& f, const py::handle& gyr, const py::handle& acc, const py::handle& dt,
              const py::handle& mag) {
-            idle(f);
             const BatchInputs in(gyr, acc, dt, mag);
             const Eigen::Index n = in.rows();
             py::array_t<double> out({static_cast<py::ssize_t>(n), py::ssize_t{4}});
@@ -474,7 +478,7 @@ void bind_ekf(py::module_& m) {
             std::optional<Rows3Ref> m3;
             if (in.mag) m3.emplace(as_rows(*in.mag));
             {
-              const BusyFlag busy(f);
+              const BusyFlag busy(f);  // after the conversions, which may run Python code
               const py::gil_scoped_release release;
               run_batch(f.ekf, g, a, m3 ? &*m3 : nullptr, in.dt.data(), in.dt_per_sample, q);
             }
