@@ -59,7 +59,7 @@ def best_seconds(run, repeats):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trial", default=TRIAL, help="file name under $MOVA_DATA_DIR/broad")
-    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--repeats", type=int, default=15)
     parser.add_argument("--check", action="store_true", help="exit 1 if (b)/(a) > 1.10")
     args = parser.parse_args()
     gyr, acc, mag, dt, what = load(args.trial)
@@ -67,9 +67,12 @@ def main():
     options = mova.OrientationOptions(magnetometer="vector")
     us = 1e6 / n
 
-    cpp = min(_mova._ekf_loop_seconds(gyr, acc, dt, mag, repeats=args.repeats, options=options))
-    batch = best_seconds(
-        lambda: mova.OrientationEkf(options).update_batch(gyr, acc, dt, mag=mag), args.repeats)
+    # (a) and (b) alternate, so that a change in the machine's load affects both alike.
+    cpp, batch = float("inf"), float("inf")
+    for _ in range(args.repeats):
+        cpp = min(cpp, _mova._ekf_loop_seconds(gyr, acc, dt, mag, repeats=1, options=options)[0])
+        batch = min(batch, best_seconds(
+            lambda: mova.OrientationEkf(options).update_batch(gyr, acc, dt, mag=mag), 1))
 
     def rows_loop():
         ekf = mova.OrientationEkf(options)
