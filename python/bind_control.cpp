@@ -18,6 +18,7 @@
 #include "mova/control/multisine.hpp"
 #include "mova/control/noise.hpp"
 #include "mova/core/error.hpp"
+#include "result.hpp"
 
 namespace mova::python {
 namespace {
@@ -83,7 +84,11 @@ void bind_control(pybind11::module_& m) {
       "solve_care",
       [](const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
          const Eigen::MatrixXd& R) {
-        const control::CareSolution s = control::solve_care(A, B, Q, R);
+        control::CareSolution s;
+        {
+          py::gil_scoped_release release;  // iterative Schur method
+          s = control::solve_care(A, B, Q, R);
+        }
         py::dict out;
         out["P"] = s.P;
         out["K"] = s.K;
@@ -108,7 +113,12 @@ void bind_control(pybind11::module_& m) {
         o.channels = channels;
         o.invert_after_periods = invert_after_periods;
         o.seed = seed;
-        return multisine_dict(control::design_multisine(o));
+        control::Multisine design;
+        {
+          py::gil_scoped_release release;
+          design = control::design_multisine(o);
+        }
+        return multisine_dict(design);
       },
       py::arg("f_min_hz") = 0.05, py::arg("f_max_hz") = 5.0, py::arg("frequencies") = 27,
       py::arg("amplitude") = 10.0, py::arg("period_s") = 0.0, py::arg("channels") = 1,
@@ -134,8 +144,9 @@ void bind_control(pybind11::module_& m) {
         std::mt19937_64 rng(seed);
         return control::lowpass_noise(samples, channels, sample_time_s, o, rng);
       },
-      py::arg("samples"), py::arg("channels"), py::arg("sample_time_s"), py::arg("variance") = 5e-3,
-      py::arg("time_constant_s") = 1.0, py::arg("gain") = 1.0, py::arg("seed") = 1,
+      py::call_guard<py::gil_scoped_release>(), py::arg("samples"), py::arg("channels"),
+      py::arg("sample_time_s"), py::arg("variance") = 5e-3, py::arg("time_constant_s") = 1.0,
+      py::arg("gain") = 1.0, py::arg("seed") = 1,
       "White Gaussian noise through gain/(tau s + 1), discretised exactly (thesis 7.3): "
       "samples x channels, starting at 0.");
   m.def(
@@ -144,9 +155,17 @@ void bind_control(pybind11::module_& m) {
          const Eigen::VectorXd& f_hz, Eigen::Index segment_samples, double skip_s) {
         control::FrfOptions o;
         o.skip_s = skip_s;
-        const control::FrequencyResponse r =
-            control::estimate_frf(as_columns(d, "d"), as_columns(T, "T"), as_columns(phi, "phi"),
-                                  fs_hz, f_hz, segment_samples, o);
+        const Eigen::MatrixXd d_columns = as_columns(d, "d");
+        const Eigen::MatrixXd T_columns = as_columns(T, "T");
+        const Eigen::MatrixXd phi_columns = as_columns(phi, "phi");
+        control::FrequencyResponse r;
+        nlohmann::json json;
+        {
+          py::gil_scoped_release release;
+          r = control::estimate_frf(d_columns, T_columns, phi_columns, fs_hz, f_hz, segment_samples,
+                                    o);
+          json = control::to_json(r);
+        }
         const auto K = static_cast<py::ssize_t>(r.H.size());
         const py::ssize_t n = K > 0 ? static_cast<py::ssize_t>(r.H.front().rows()) : 0;
         py::array_t<std::complex<double>> H({K, n, n});
@@ -162,14 +181,15 @@ void bind_control(pybind11::module_& m) {
         out["H"] = H;
         out["condition"] = r.condition;
         // The arrays stay NumPy; the scalar shared with mova frf --json comes from its writer.
-        out["segments"] = to_python(control::to_json(r).at("segments"));
-        return out;
+        out["segments"] = to_python(json.at("segments"));
+        return make_result("FrequencyResponse", out, json);
       },
       py::arg("d"), py::arg("T"), py::arg("phi"), py::arg("fs_hz"), py::arg("f_hz"),
       py::arg("segment_samples"), py::arg("skip_s") = 0.0,
       "Joint input-output FRF (thesis 2.44) of the controller T = -H phi from the disturbance "
       "d: Welch csd with a boxcar window of segment_samples, no overlap, nfft = segment; "
-      "dict(f_hz (K), H (K x n x n complex), condition (of S_dphi), segments).");
+      "a mova.FrequencyResponse (a dict): f_hz (K), H (K x n x n complex), condition (of "
+      "S_dphi), segments; to_dict() is mova frf --json without its file keys.");
 }
 
 }  // namespace mova::python

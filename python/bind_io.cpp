@@ -7,11 +7,15 @@
 
 #include <regex>
 
+#include <nlohmann/json.hpp>
+
 #include "bindings.hpp"
 #include "mova/core/error.hpp"
 #include "mova/io/reader.hpp"
 #include "mova/io/timing.hpp"
+#include "mova/io/timing_json.hpp"
 #include "mova/io/writer.hpp"
+#include "result.hpp"
 
 namespace py = pybind11;
 
@@ -33,6 +37,8 @@ py::list streams_list(const Recording& recording) {
 
 py::object to_namespace(const Recording& recording) {
   const py::object simple_namespace = py::module_::import("types").attr("SimpleNamespace");
+  // A SimpleNamespace too (attribute access, from_object), with to_pandas().
+  const py::object recording_class = py::module_::import("mova._results").attr("Recording");
   py::list imus;
   for (const ImuSamples& imu : recording.imus) {
     imus.append(simple_namespace(
@@ -49,16 +55,16 @@ py::object to_namespace(const Recording& recording) {
   auto from_first = [&](const char* name) {
     return first.is_none() ? py::none() : py::object(first.attr(name));
   };
-  return simple_namespace(py::arg("t_s") = recording.t_s, py::arg("acc") = from_first("acc"),
-                          py::arg("gyr") = from_first("gyr"), py::arg("mag") = from_first("mag"),
-                          py::arg("imus") = imus, py::arg("extra") = extra,
-                          py::arg("nominal_rate_hz") = recording.nominal_rate_hz,
-                          py::arg("resampled") = recording.resampled,
-                          py::arg("source") = recording.provenance.source,
-                          py::arg("format") = recording.provenance.format,
-                          py::arg("notes") = with_python_names(recording.provenance.notes),
-                          py::arg("time_from_file") = recording.provenance.time_from_file,
-                          py::arg("streams") = streams_list(recording));
+  return recording_class(py::arg("t_s") = recording.t_s, py::arg("acc") = from_first("acc"),
+                         py::arg("gyr") = from_first("gyr"), py::arg("mag") = from_first("mag"),
+                         py::arg("imus") = imus, py::arg("extra") = extra,
+                         py::arg("nominal_rate_hz") = recording.nominal_rate_hz,
+                         py::arg("resampled") = recording.resampled,
+                         py::arg("source") = recording.provenance.source,
+                         py::arg("format") = recording.provenance.format,
+                         py::arg("notes") = with_python_names(recording.provenance.notes),
+                         py::arg("time_from_file") = recording.provenance.time_from_file,
+                         py::arg("streams") = streams_list(recording));
 }
 
 namespace {
@@ -229,18 +235,35 @@ void bind_io(pybind11::module_& m) {
   // mova.Error: every mova::Error (InputError, ConfigError, …) raised from any binding, with
   // the options named as Python names them.
   static py::exception<Error> error_type(m, "Error", PyExc_ValueError);
+  // mova.ArgumentError: an argument of the wrong type (pybind11's "incompatible function
+  // arguments", a failed cast); both a mova.Error and a TypeError, so that either catches it.
+  // Never freed: the translator may run until the interpreter's last call.
+  static PyObject* const argument_error = PyErr_NewExceptionWithDoc(
+      "mova.ArgumentError",
+      "An argument of the wrong type or shape: a mova.Error (ValueError) and a TypeError.",
+      py::make_tuple(error_type, py::handle(PyExc_TypeError)).ptr(), nullptr);
+  if (argument_error == nullptr) throw py::error_already_set();
+  m.attr("ArgumentError") = py::handle(argument_error);
   py::register_exception_translator([](std::exception_ptr thrown) {
     try {
       if (thrown) std::rethrow_exception(thrown);
     } catch (const Error& e) {
       PyErr_SetString(error_type.ptr(), with_python_names(e.what()).c_str());
+    } catch (const py::cast_error& e) {
+      PyErr_SetString(argument_error, e.what());
     }
   });
 
   m.def(
       "read_recording",
       [](const std::filesystem::path& path, const py::kwargs& kwargs) {
-        return to_namespace(io::read_recording(path, options_from_kwargs(kwargs)));
+        const io::ReadOptions options = options_from_kwargs(kwargs);
+        Recording recording;
+        {
+          py::gil_scoped_release release;  // parsing, gzip: seconds for long recordings
+          recording = io::read_recording(path, options);
+        }
+        return to_namespace(recording);
       },
       py::arg("path"),
       "Read a .csv/.csv.gz file or a phyphox / Sensor Logger export folder.\n\n"
@@ -248,15 +271,18 @@ void bind_io(pybind11::module_& m) {
       "resample (onto t0 + k / rate_hz, or the median rate rounded to 1 Hz), allow_gaps,\n"
       "max_gap_periods, delimiter, decimal_comma, max_decompressed_bytes (default 2 GiB),\n"
       "max_cell_bytes (default 1 MiB), from_s and to_s [s] (keep from_s <= t <= to_s),\n"
-      "accept_linear_acceleration.\n"
-      "Returns a namespace: t_s (N,) [s]; acc, gyr, mag (N, 3) of the first IMU in m/s², rad/s,\n"
-      "µT (or None); imus (list, one per sensor, with *_unit); extra (dict name -> (N,));\n"
-      "nominal_rate_hz, resampled, source, format, notes; time_from_file (False when the file\n"
-      "has no time column and t_s was made from rate_hz). Raises mova.Error on bad input.");
+      "accept_linear_acceleration. An unknown keyword is a mova.Error naming the valid ones.\n"
+      "Returns a mova.Recording (a types.SimpleNamespace with to_pandas()): t_s (N,) [s];\n"
+      "acc, gyr, mag (N, 3) of the first IMU in m/s², rad/s, µT (or None); imus (list, one per\n"
+      "sensor, with *_unit); extra (dict name -> (N,)); nominal_rate_hz, resampled, source,\n"
+      "format, notes; time_from_file (False when the file has no time column and t_s was made\n"
+      "from rate_hz). Raises mova.Error on bad input.");
   m.def(
       "write_recording_csv",
       [](const std::filesystem::path& path, const py::object& recording) {
-        io::write_recording_csv(path, from_object(recording));
+        const Recording rec = from_object(recording);
+        py::gil_scoped_release release;
+        io::write_recording_csv(path, rec);
       },
       py::arg("path"), py::arg("recording"),
       "Write a recording (as returned by read_recording, or any object with t_s and acc/gyr/mag\n"
@@ -265,7 +291,13 @@ void bind_io(pybind11::module_& m) {
   m.def(
       "resample",
       [](const py::object& recording, double rate_hz) {
-        return to_namespace(io::resample(from_object(recording), rate_hz));
+        const Recording rec = from_object(recording);
+        Recording out;
+        {
+          py::gil_scoped_release release;
+          out = io::resample(rec, rate_hz);
+        }
+        return to_namespace(out);
       },
       py::arg("recording"), py::arg("rate_hz"),
       "Linear interpolation of all channels and extra columns onto t0 + k / rate_hz.");
@@ -274,7 +306,14 @@ void bind_io(pybind11::module_& m) {
       [](const py::object& recording, double gap_periods) {
         io::TimingOptions options;
         options.gap_periods = gap_periods;
-        const io::TimingReport report = io::analyse_timing(from_object(recording), options);
+        const Recording rec = from_object(recording);
+        io::TimingReport report;
+        nlohmann::json json;
+        {
+          py::gil_scoped_release release;
+          report = io::analyse_timing(rec, options);
+          json = io::to_json(report);
+        }
         auto gaps_list = [](const std::vector<io::TimeGap>& gaps) {
           py::list list;
           for (const io::TimeGap& gap : gaps) {
@@ -292,25 +331,42 @@ void bind_io(pybind11::module_& m) {
               py::arg("regular") = s.regular, py::arg("longest_gap_s") = s.longest_gap_s(),
               py::arg("total_gap_s") = s.total_gap_s(), py::arg("gaps") = gaps_list(s.gaps)));
         }
-        return py::dict(py::arg("samples") = report.samples,
-                        py::arg("median_rate_hz") = report.median_rate_hz,
-                        py::arg("regular") = report.regular,
-                        py::arg("gaps") = gaps_list(report.gaps), py::arg("streams") = streams);
+        return make_result(
+            "TimingReport",
+            py::dict(py::arg("samples") = report.samples,
+                     py::arg("median_rate_hz") = report.median_rate_hz,
+                     py::arg("regular") = report.regular, py::arg("gaps") = gaps_list(report.gaps),
+                     py::arg("streams") = streams),
+            json);
       },
       py::arg("recording"), py::arg("gap_periods") = io::TimingOptions{}.gap_periods,
       "Timing of the recording's common time stamps and of each sensor stream (phone exports):\n"
-      "rate, regularity and gaps (steps longer than gap_periods median periods), as a dict.");
+      "rate, regularity and gaps (steps longer than gap_periods median periods), as a\n"
+      "mova.TimingReport (a dict: samples, median_rate_hz, regular, gaps, streams); to_dict()\n"
+      "is the \"timing\" block of mova info --json.");
   m.def(
       "crop",
       [](const py::object& recording, double from_s, double to_s) {
-        return to_namespace(io::crop(from_object(recording), from_s, to_s));
+        const Recording rec = from_object(recording);
+        Recording out;
+        {
+          py::gil_scoped_release release;
+          out = io::crop(rec, from_s, to_s);
+        }
+        return to_namespace(out);
       },
       py::arg("recording"), py::arg("from_s"), py::arg("to_s"),
       "The samples with from_s <= t <= to_s [s] (sensor streams too).");
   m.def(
       "drop_incomplete_samples",
       [](const py::object& recording) {
-        return to_namespace(io::drop_incomplete_samples(from_object(recording)));
+        const Recording rec = from_object(recording);
+        Recording out;
+        {
+          py::gil_scoped_release release;
+          out = io::drop_incomplete_samples(rec);
+        }
+        return to_namespace(out);
       },
       py::arg("recording"),
       "Leave out the samples in which a sensor is NaN (inside a gap of its own stream).");
@@ -321,11 +377,15 @@ void bind_io(pybind11::module_& m) {
         options.at_gaps = at_gaps;
         options.every_s = every_s;
         options.min_samples = min_samples;
-        py::list pieces;
-        for (const Recording& piece : io::split(from_object(recording), options)) {
-          pieces.append(to_namespace(piece));
+        const Recording rec = from_object(recording);
+        std::vector<Recording> pieces;
+        {
+          py::gil_scoped_release release;
+          pieces = io::split(rec, options);
         }
-        return pieces;
+        py::list out;
+        for (const Recording& piece : pieces) out.append(to_namespace(piece));
+        return out;
       },
       py::arg("recording"), py::arg("at_gaps") = true, py::arg("every_s") = 0.0,
       py::arg("min_samples") = 2,

@@ -4,22 +4,28 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <nlohmann/json.hpp>
+
 #include "bindings.hpp"
 #include "mova/core/plausibility.hpp"
+#include "result.hpp"
 
 namespace py = pybind11;
 
 namespace mova::python {
 namespace {
 
-// The option as the Python keyword that sets it (ReadOptions::gyr_unit → gyr_unit).
-py::dict to_dict(const Warning& w) {
+// The option as the Python keyword that sets it (ReadOptions::gyr_unit → gyr_unit); to_dict()
+// is the library's JSON of the warning in the same words.
+py::object to_result(Warning w) {
+  w.message = with_python_names(w.message);
+  w.option = with_python_names(w.option);
   py::dict d;
   d["code"] = w.code;
-  d["message"] = with_python_names(w.message);
-  d["option"] = with_python_names(w.option);
+  d["message"] = w.message;
+  d["option"] = w.option;
   d["value"] = w.value;
-  return d;
+  return make_result("PlausibilityWarning", d, to_json(w));
 }
 
 }  // namespace
@@ -28,17 +34,29 @@ void bind_plausibility(py::module_& m) {
   m.def(
       "check_plausibility",
       [](const py::object& recording) {
+        const Recording rec = from_object(recording);
+        std::vector<Warning> warnings;
+        {
+          py::gil_scoped_release release;
+          warnings = check_plausibility(rec);
+        }
         py::list out;
-        for (const Warning& w : check_plausibility(from_object(recording))) out.append(to_dict(w));
+        for (const Warning& w : warnings) out.append(to_result(w));
         return out;
       },
       py::arg("recording"),
       "Plausibility warnings of a recording (gyroscope unit, accelerometer norm at rest, "
-      "gyroscope bias): a list of dicts code, message, option, value.");
+      "gyroscope bias): a list of mova.PlausibilityWarning (dicts code, message, option, value; "
+      "to_dict() is the entry in the warnings of mova … --json).");
   m.def(
       "check_gyroscope_unit",
       [](const py::object& recording, std::size_t imu) {
-        const GyrUnitCheck c = check_gyroscope_unit(from_object(recording), {}, imu);
+        const Recording rec = from_object(recording);
+        GyrUnitCheck c;
+        {
+          py::gil_scoped_release release;
+          c = check_gyroscope_unit(rec, {}, imu);
+        }
         py::dict d;
         d["verdict"] = to_string(c.verdict);
         d["scale"] = c.scale;

@@ -35,11 +35,15 @@ signal::WelchOptions welch_options(const std::string& window, Eigen::Index npers
   return o;
 }
 
-// 1-D in → 1-D out, 2-D (N×k) in → column-wise 2-D out.
+// 1-D in → 1-D out, 2-D (N×k) in → column-wise 2-D out. f runs without the GIL (it must not
+// touch Python objects).
 template <typename F>
 py::object columnwise(const Eigen::MatrixXd& x, bool one_dimensional, F&& f) {
   Eigen::MatrixXd y(x.rows(), x.cols());
-  for (Eigen::Index c = 0; c < x.cols(); ++c) y.col(c) = f(Eigen::VectorXd(x.col(c)));
+  {
+    py::gil_scoped_release release;
+    for (Eigen::Index c = 0; c < x.cols(); ++c) y.col(c) = f(Eigen::VectorXd(x.col(c)));
+  }
   if (one_dimensional) return py::cast(Eigen::VectorXd(y.col(0)));
   return py::cast(y);
 }
@@ -79,7 +83,8 @@ void bind_signal(pybind11::module_& m) {
       [](const Eigen::VectorXd& x, const Eigen::VectorXd& t, int edge_order) {
         return signal::gradient(x, t, edge_order);
       },
-      py::arg("x"), py::arg("t"), py::arg("edge_order") = 1,
+      py::call_guard<py::gil_scoped_release>(), py::arg("x"), py::arg("t"),
+      py::arg("edge_order") = 1,
       "Numerical derivative at sample times t [s]; as numpy.gradient(x, t).");
   m.def(
       "central_difference",
@@ -93,7 +98,12 @@ void bind_signal(pybind11::module_& m) {
       "double_integrate",
       [](const py::array& a, double dt) {
         const bool one = is_1d(a);
-        const signal::DoubleIntegral r = signal::double_integrate(as_matrix(a), dt);
+        const Eigen::MatrixXd acc = as_matrix(a);
+        signal::DoubleIntegral r;
+        {
+          py::gil_scoped_release release;
+          r = signal::double_integrate(acc, dt);
+        }
         if (one) {
           return py::make_tuple(Eigen::VectorXd(r.velocity.col(0)),
                                 Eigen::VectorXd(r.position.col(0)));
@@ -150,7 +160,12 @@ void bind_signal(pybind11::module_& m) {
                             std::to_string(sos.cols()) +
                             ". Fix: pass the array returned by butterworth()");
         }
-        const Eigen::MatrixXd y = signal::sosfiltfilt(signal::Sos(sos), as_matrix(x));
+        const Eigen::MatrixXd samples = as_matrix(x);
+        Eigen::MatrixXd y;
+        {
+          py::gil_scoped_release release;
+          y = signal::sosfiltfilt(signal::Sos(sos), samples);
+        }
         if (is_1d(x)) return py::cast(Eigen::VectorXd(y.col(0)));
         return py::cast(y);
       },
@@ -162,8 +177,13 @@ void bind_signal(pybind11::module_& m) {
       [](const Eigen::VectorXd& x, double fs, const std::string& window, Eigen::Index nperseg,
          double overlap, Eigen::Index nfft, const std::string& detrend,
          const std::string& signal_detrend, const std::string& scaling) {
-        const signal::PowerSpectrum r = signal::welch(
-            x, fs, welch_options(window, nperseg, overlap, nfft, detrend, signal_detrend, scaling));
+        const signal::WelchOptions o =
+            welch_options(window, nperseg, overlap, nfft, detrend, signal_detrend, scaling);
+        signal::PowerSpectrum r;
+        {
+          py::gil_scoped_release release;
+          r = signal::welch(x, fs, o);
+        }
         return py::make_tuple(r.f_hz, r.psd);
       },
       py::arg("x"), py::arg("fs"), py::arg("window") = "hamming_symmetric", py::arg("nperseg") = 0,
@@ -175,9 +195,13 @@ void bind_signal(pybind11::module_& m) {
       [](const Eigen::VectorXd& x, const Eigen::VectorXd& y, double fs, const std::string& window,
          Eigen::Index nperseg, double overlap, Eigen::Index nfft, const std::string& detrend,
          const std::string& signal_detrend, const std::string& scaling) {
-        const signal::CrossSpectrum r = signal::csd(
-            x, y, fs,
-            welch_options(window, nperseg, overlap, nfft, detrend, signal_detrend, scaling));
+        const signal::WelchOptions o =
+            welch_options(window, nperseg, overlap, nfft, detrend, signal_detrend, scaling);
+        signal::CrossSpectrum r;
+        {
+          py::gil_scoped_release release;
+          r = signal::csd(x, y, fs, o);
+        }
         return py::make_tuple(r.f_hz, r.csd);
       },
       py::arg("x"), py::arg("y"), py::arg("fs"), py::arg("window") = "hamming_symmetric",

@@ -1,6 +1,48 @@
 """mova: inertial sensors for human movement analysis.
 
 Arrays are NumPy arrays in SI units (m/s², rad/s, s, Hz); quaternions are [w, x, y, z].
+
+Errors: every bad input or setting raises ``mova.Error`` (a ``ValueError``) with a message that
+names the Python argument or keyword. An argument of the wrong type or shape, which pybind11
+rejects before any C++ runs, raises ``mova.ArgumentError``: a ``mova.Error`` that is also a
+``TypeError``, so that ``except TypeError`` (what NumPy and SciPy raise for wrong types) and
+``except mova.Error`` both catch it.
 """
+import functools as _functools
+
+from . import _mova
 from ._mova import *  # noqa: F401,F403
-from ._mova import __version__  # noqa: F401
+from ._mova import ArgumentError, Error, __version__  # noqa: F401
+from .conversions import *  # noqa: F401,F403
+
+
+def _raises_mova_errors(function):
+    """function, with a TypeError raised by the extension itself (pybind11's "incompatible
+    function arguments", or a C++ argument check) re-raised as mova.ArgumentError."""
+
+    @_functools.wraps(function)
+    def call(*args, **kwargs):
+        try:
+            return function(*args, **kwargs)
+        except ArgumentError:
+            raise
+        except TypeError as error:
+            # Raised inside Python code the function called back (a frame below this one):
+            # not an argument mismatch of ours, left as it is.
+            if error.__traceback__ is not None and error.__traceback__.tb_next is not None:
+                raise
+            raise ArgumentError(str(error)) from None
+
+    return call
+
+
+def _wrap_module_functions():
+    builtin = type(_mova.read_recording)
+    for name in dir(_mova):
+        value = getattr(_mova, name)
+        if not name.startswith("_") and isinstance(value, builtin):
+            globals()[name] = _raises_mova_errors(value)
+
+
+_wrap_module_functions()
+del _wrap_module_functions

@@ -12,7 +12,7 @@ import copy
 import types
 from typing import Any, Dict, Optional
 
-__all__ = ["Result", "Recording"]
+__all__ = ["Result", "Recording", "TimingReport", "FrequencyResponse", "PlausibilityWarning"]
 
 
 class Result(Dict[str, Any]):
@@ -79,6 +79,27 @@ class Recording(types.SimpleNamespace):
     """A recording as read_recording returns it: t_s (N,) [s], acc (N, 3) [m/s²] specific force,
     gyr (N, 3) [rad/s], mag (N, 3) [µT] or None, and what the reader found (see its docstring)."""
 
+    def to_pandas(self) -> Any:
+        """A DataFrame indexed by t_s [s] with the columns write_recording_csv writes:
+        acc_x_m_s2 … gyr_z_rad_s, mag_x_uT … (acc1_…, acc2_… with several IMUs; the unit part
+        is the stored unit, e.g. counts), then the extra columns under their own names."""
+        pandas = _pandas()
+        imus = getattr(self, "imus", None) or [self]
+        columns: Dict[str, Any] = {}
+        for i, imu in enumerate(imus):
+            number = str(i + 1) if len(imus) > 1 else ""
+            for sensor, default_unit in (("acc", "m_s2"), ("gyr", "rad_s"), ("mag", "uT")):
+                samples = getattr(imu, sensor, None)
+                if samples is None:
+                    continue
+                unit = getattr(imu, sensor + "_unit", None) or default_unit
+                for axis, name in enumerate("xyz"):
+                    columns[f"{sensor}{number}_{name}_{unit}"] = samples[:, axis]
+        for name, values in (getattr(self, "extra", None) or {}).items():
+            columns[name] = values
+        index = pandas.Index(self.t_s, name="t_s")
+        return pandas.DataFrame(columns, index=index)
+
 
 # The result classes of each area follow, one section per area (bindings name them in
 # make_result). Each gives its fields' units in its docstring.
@@ -87,6 +108,34 @@ class Recording(types.SimpleNamespace):
 
 
 # --- io, statistics, signal, control -------------------------------------------------------
+
+
+class TimingReport(Result):
+    """timing_report(): samples, median_rate_hz [Hz], regular (bool), gaps [{sample, begin_s,
+    end_s, duration_s} in s] and streams [{sensor, source, samples, median_rate_hz, regular,
+    longest_gap_s, total_gap_s, gaps}]. to_dict() is the "timing" block of mova info --json."""
+
+
+class FrequencyResponse(Result):
+    """estimate_frf(): f_hz (K,) [Hz], H (K, n, n) complex (T = -H phi), condition (K,) of
+    S_dphi, segments (periods averaged). to_dict() is mova frf --json without its file keys."""
+
+    def to_pandas(self) -> Any:
+        """One row per frequency (index f_hz): H<i><j> (complex) and condition."""
+        pandas = _pandas()
+        H = self["H"]
+        columns: Dict[str, Any] = {}
+        for i in range(H.shape[1]):
+            for j in range(H.shape[2]):
+                columns[f"H{i + 1}{j + 1}"] = H[:, i, j]
+        columns["condition"] = self["condition"]
+        return pandas.DataFrame(columns, index=pandas.Index(self["f_hz"], name="f_hz"))
+
+
+class PlausibilityWarning(Result):
+    """A plausibility warning: code (stable identifier), message (naming Python keywords),
+    option (the keyword that would change it, or ""), value. to_dict() is its entry in the
+    warnings of mova … --json, with the Python wording."""
 
 
 # --- tremor, joint centre, calibration, balance, identification, simulation ----------------
