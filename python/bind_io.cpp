@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <cmath>
 #include <regex>
 
 #include <nlohmann/json.hpp>
@@ -69,9 +70,21 @@ py::object to_namespace(const Recording& recording) {
 
 namespace {
 
+// value as a T (an Eigen array), or a mova.Error saying what `what` must be.
+template <class T>
+T array_value(const py::handle& value, const std::string& what, const char* expected) {
+  try {
+    return value.cast<T>();
+  } catch (const py::cast_error&) {
+    throw ConfigError(what + " must be " + expected + ", got " +
+                      py::type::handle_of(value).attr("__name__").cast<std::string>() + " " +
+                      py::repr(value).cast<std::string>().substr(0, 60));
+  }
+}
+
 Samples3 to_samples(const py::handle& value, Eigen::Index n, const char* what) {
   if (value.is_none()) return {};
-  const auto matrix = value.cast<Eigen::MatrixXd>();
+  const auto matrix = array_value<Eigen::MatrixXd>(value, what, "an (N, 3) array of numbers");
   if (matrix.cols() != 3 || matrix.rows() != n) {
     throw ConfigError(std::string(what) +
                       " must be an N×3 array with N = len(t_s) = " + std::to_string(n) + ", got " +
@@ -80,46 +93,62 @@ Samples3 to_samples(const py::handle& value, Eigen::Index n, const char* what) {
   return matrix;
 }
 
+// value as a T, or a mova.Error naming the keyword and the type it needs.
+template <class T>
+T keyword_value(const py::handle& value, const std::string& name, const char* type) {
+  try {
+    return value.cast<T>();
+  } catch (const py::cast_error&) {
+    throw ConfigError("read_recording: " + name + " must be " + type + ", got " +
+                      py::repr(value).cast<std::string>());
+  }
+}
+
 io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
   io::ReadOptions options;
   for (const auto& [key, value] : kwargs) {
     const auto name = key.cast<std::string>();
+    const auto text = [&] { return keyword_value<std::string>(value, name, "a str"); };
+    const auto number = [&] { return keyword_value<double>(value, name, "a number"); };
+    const auto flag = [&] { return keyword_value<bool>(value, name, "True or False"); };
     if (name == "rename")
-      options.rename = value.cast<std::map<std::string, std::string>>();
+      options.rename = keyword_value<std::map<std::string, std::string>>(
+          value, name, "a dict {column name in the file: mova's name}");
     else if (name == "acc_unit")
-      options.acc_unit = value.cast<std::string>();
+      options.acc_unit = text();
     else if (name == "gyr_unit")
-      options.gyr_unit = value.cast<std::string>();
+      options.gyr_unit = text();
     else if (name == "mag_unit")
-      options.mag_unit = value.cast<std::string>();
+      options.mag_unit = text();
     else if (name == "rate_hz")
-      options.rate_hz = value.cast<double>();
+      options.rate_hz = number();
     else if (name == "resample")
-      options.resample = value.cast<bool>();
+      options.resample = flag();
     else if (name == "allow_gaps")
-      options.allow_gaps = value.cast<bool>();
+      options.allow_gaps = flag();
     else if (name == "from_s")
-      options.from_s = value.cast<double>();
+      options.from_s = number();
     else if (name == "to_s")
-      options.to_s = value.cast<double>();
+      options.to_s = number();
     else if (name == "max_gap_periods")
-      options.max_gap_periods = value.cast<double>();
+      options.max_gap_periods = number();
     else if (name == "decimal_comma")
-      options.decimal_comma = value.cast<bool>();
+      options.decimal_comma = flag();
     else if (name == "max_decompressed_bytes")
-      options.max_decompressed_bytes = value.cast<std::uint64_t>();
+      options.max_decompressed_bytes =
+          keyword_value<std::uint64_t>(value, name, "a non-negative int");
     else if (name == "max_cell_bytes")
-      options.max_cell_bytes = value.cast<std::size_t>();
+      options.max_cell_bytes = keyword_value<std::size_t>(value, name, "a non-negative int");
     else if (name == "accept_linear_acceleration")
-      options.accept_linear_acceleration = value.cast<bool>();
+      options.accept_linear_acceleration = flag();
     else if (name == "delimiter") {
-      const auto text = value.cast<std::string>();
-      if (text.size() != 1)
-        throw ConfigError("delimiter must be one character, got '" + text + "'");
-      options.delimiter = text[0];
+      const std::string character = text();
+      if (character.size() != 1)
+        throw ConfigError("delimiter must be one character, got '" + character + "'");
+      options.delimiter = character[0];
     } else {
       throw ConfigError("read_recording: unknown option '" + name +
-                        "'; known: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
+                        "'; valid: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
                         "allow_gaps, from_s, to_s, max_gap_periods, delimiter, decimal_comma, "
                         "max_decompressed_bytes, max_cell_bytes, accept_linear_acceleration");
     }
@@ -133,8 +162,22 @@ io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
 // optionally extra (dict name → array) and *_unit strings.
 Recording from_object(const py::object& object) {
   Recording recording;
-  recording.t_s = object.attr("t_s").cast<Eigen::VectorXd>();
+  if (!py::hasattr(object, "t_s")) {
+    throw ConfigError("the recording (a " +
+                      py::type::handle_of(object).attr("__name__").cast<std::string>() +
+                      ") has no t_s. Fix: pass what read_recording returns, or an object with "
+                      "t_s (N,) [s] and acc, gyr, mag (N, 3) arrays");
+  }
+  recording.t_s =
+      array_value<Eigen::VectorXd>(object.attr("t_s"), "t_s", "a 1-D array of time stamps [s]");
   const Eigen::Index n = recording.t_s.size();
+  // A sensor may be NaN (a gap of its own stream); a time stamp never is.
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (!std::isfinite(recording.t_s(k))) {
+      throw ConfigError("t_s[" + std::to_string(k) + "] = " + std::to_string(recording.t_s(k)) +
+                        " is not a finite time stamp. Fix: drop that sample (or give its time)");
+    }
+  }
   auto get = [](const py::handle& o, const char* name) {
     return py::hasattr(o, name) ? py::object(o.attr(name)) : py::object(py::none());
   };
@@ -169,6 +212,13 @@ Recording from_object(const py::object& object) {
       imu.mag_unit = MagUnit::kArbitrary;
     if (imu.has_acc() || imu.has_gyr() || imu.has_mag()) recording.imus.push_back(std::move(imu));
   }
+  // Where it came from, so that reports and messages name the file as the CLI's do.
+  for (const auto& [name, field] : {std::pair{"source", &recording.provenance.source},
+                                    std::pair{"format", &recording.provenance.format}}) {
+    if (const py::object value = get(object, name); py::isinstance<py::str>(value)) {
+      *field = value.cast<std::string>();
+    }
+  }
   if (const py::object streams = get(object, "streams"); !streams.is_none()) {
     for (const py::handle item : streams) {
       recording.streams.push_back(SensorStream{item.attr("sensor").cast<std::string>(),
@@ -178,7 +228,10 @@ Recording from_object(const py::object& object) {
   }
   if (const py::object extra = get(object, "extra"); !extra.is_none()) {
     for (const auto& [name, values] : extra.cast<py::dict>()) {
-      ExtraColumn column{name.cast<std::string>(), values.cast<Eigen::VectorXd>()};
+      const auto column_name = py::str(name).cast<std::string>();
+      ExtraColumn column{column_name,
+                         array_value<Eigen::VectorXd>(values, "extra['" + column_name + "']",
+                                                      "a 1-D array of numbers")};
       if (column.values.size() != n) {
         throw ConfigError(
             "extra['" + column.name + "'] has " + std::to_string(column.values.size()) +

@@ -15,17 +15,18 @@ namespace py = pybind11;
 namespace mova::python {
 namespace {
 
-// The option as the Python keyword that sets it (ReadOptions::gyr_unit → gyr_unit); to_dict()
-// is the library's JSON of the warning in the same words.
-py::object to_result(Warning w) {
-  w.message = with_python_names(w.message);
-  w.option = with_python_names(w.option);
+// The dict names the option as the Python keyword that sets it (ReadOptions::gyr_unit →
+// gyr_unit); to_dict() is the library's JSON of the warning, as in mova … --json: the option as
+// the library names it (the CLI adds the flag), the message in Python's words.
+py::object to_result(const Warning& w) {
   py::dict d;
   d["code"] = w.code;
-  d["message"] = w.message;
-  d["option"] = w.option;
+  d["message"] = with_python_names(w.message);
+  d["option"] = with_python_names(w.option);
   d["value"] = w.value;
-  return make_result("PlausibilityWarning", d, to_json(w));
+  Warning worded = w;
+  worded.message = with_python_names(w.message);
+  return make_result("PlausibilityWarning", d, to_json(worded));
 }
 
 }  // namespace

@@ -135,7 +135,8 @@ class FrequencyResponse(Result):
 class PlausibilityWarning(Result):
     """A plausibility warning: code (stable identifier), message (naming Python keywords),
     option (the keyword that would change it, or ""), value. to_dict() is its entry in the
-    warnings of mova … --json, with the Python wording."""
+    warnings of mova … --json: code, message (in Python's words), and the option as the library
+    names it ("ReadOptions::gyr_unit"; the CLI adds its flag) and value when there are any."""
 
 
 # --- tremor, joint centre, calibration, balance, identification, simulation ----------------
