@@ -27,8 +27,14 @@ namespace py = pybind11;
 
 // A 1-D array is one channel (N × 1); a 2-D one is N samples × channels.
 Eigen::MatrixXd as_columns(const py::array& a, const std::string& name) {
-  if (a.ndim() == 1) return py::cast<Eigen::VectorXd>(a);
-  if (a.ndim() == 2) return py::cast<Eigen::MatrixXd>(a);
+  try {
+    if (a.ndim() == 1) return py::cast<Eigen::VectorXd>(a);
+    if (a.ndim() == 2) return py::cast<Eigen::MatrixXd>(a);
+  } catch (const py::cast_error&) {
+    throw ConfigError(name + " must be an array of real numbers, got dtype " +
+                      py::str(a.dtype()).cast<std::string>() +
+                      ". Fix: convert it, e.g. numpy.asarray(" + name + ", dtype=float)");
+  }
   throw ConfigError(name + " must be a 1-D array or a 2-D array of N samples x channels, got " +
                     std::to_string(a.ndim()) + " dimensions. Fix: reshape the array");
 }

@@ -162,14 +162,17 @@ io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
 // optionally extra (dict name → array) and *_unit strings.
 Recording from_object(const py::object& object) {
   Recording recording;
-  if (!py::hasattr(object, "t_s")) {
+  py::object t_s;
+  try {
+    t_s = object.attr("t_s");
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_AttributeError)) throw;  // the object's own error, as it is
     throw ConfigError("the recording (a " +
                       py::type::handle_of(object).attr("__name__").cast<std::string>() +
                       ") has no t_s. Fix: pass what read_recording returns, or an object with "
                       "t_s (N,) [s] and acc, gyr, mag (N, 3) arrays");
   }
-  recording.t_s =
-      array_value<Eigen::VectorXd>(object.attr("t_s"), "t_s", "a 1-D array of time stamps [s]");
+  recording.t_s = array_value<Eigen::VectorXd>(t_s, "t_s", "a 1-D array of time stamps [s]");
   const Eigen::Index n = recording.t_s.size();
   // A sensor may be NaN (a gap of its own stream); a time stamp never is.
   for (Eigen::Index k = 0; k < n; ++k) {

@@ -51,8 +51,14 @@ py::object columnwise(const Eigen::MatrixXd& x, bool one_dimensional, F&& f) {
 bool is_1d(const py::array& a) { return a.ndim() == 1; }
 
 Eigen::MatrixXd as_matrix(const py::array& a) {
-  if (a.ndim() == 1) return py::cast<Eigen::VectorXd>(a);
-  if (a.ndim() == 2) return py::cast<Eigen::MatrixXd>(a);
+  try {
+    if (a.ndim() == 1) return py::cast<Eigen::VectorXd>(a);
+    if (a.ndim() == 2) return py::cast<Eigen::MatrixXd>(a);
+  } catch (const py::cast_error&) {
+    throw ConfigError("expected an array of real numbers, got dtype " +
+                      py::str(a.dtype()).cast<std::string>() +
+                      ". Fix: convert it, e.g. numpy.asarray(x, dtype=float)");
+  }
   throw ConfigError("expected a 1-D array or a 2-D array of N samples × k columns, got " +
                     std::to_string(a.ndim()) + " dimensions. Fix: reshape the array");
 }

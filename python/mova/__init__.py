@@ -10,22 +10,47 @@ rejects before any C++ runs, raises ``mova.ArgumentError``: a ``mova.Error`` tha
 """
 import functools as _functools
 
+import numpy as _np
+
 from . import _mova
 from ._mova import *  # noqa: F401,F403
 from ._mova import ArgumentError, Error, __version__  # noqa: F401
 from .conversions import *  # noqa: F401,F403
 
 
+_ndarray = _np.ndarray
+
+
+def _complex_argument(name, args, kwargs):
+    """The ArgumentError for a complex array among the arguments, or None. NumPy would drop the
+    imaginary part converting it to float64, with only a warning; no function of mova takes
+    one."""
+    for where, value in (*enumerate(args), *kwargs.items()):
+        if type(value) is _ndarray and value.dtype.kind == "c":
+            what = f"argument {where + 1}" if isinstance(where, int) else where
+            return ArgumentError(
+                f"{name}(): {what} is a complex array ({value.dtype}); mova takes real arrays. "
+                "Fix: pass its .real, .imag or abs()")
+    return None
+
+
 def _raises_mova_errors(function):
     """function, with a TypeError raised by the extension itself (pybind11's "incompatible
     function arguments", or a C++ argument check) re-raised as mova.ArgumentError."""
+    name = function.__name__
 
     @_functools.wraps(function)
     def call(*args, **kwargs):
+        # The common case costs a type test per argument; the error is built only when needed.
+        for value in args:
+            if type(value) is _ndarray and value.dtype.kind == "c":
+                raise _complex_argument(name, args, kwargs)
+        if kwargs:
+            for value in kwargs.values():
+                if type(value) is _ndarray and value.dtype.kind == "c":
+                    raise _complex_argument(name, args, kwargs)
         try:
             return function(*args, **kwargs)
-        except ArgumentError:
-            raise
         except TypeError as error:
             # Raised inside Python code the function called back (a frame below this one):
             # not an argument mismatch of ours, left as it is.
