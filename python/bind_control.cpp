@@ -100,7 +100,7 @@ void bind_control(pybind11::module_& m) {
         out["K"] = s.K;
         out["residual"] = s.residual;
         out["closed_loop_abscissa"] = s.closed_loop_abscissa;
-        return out;
+        return make_result("CareSolution", out);
       },
       py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"),
       "Stabilising solution of A^T P + P A - P B R^-1 B^T P + Q = 0 (thesis 2.41) by the "
@@ -124,7 +124,7 @@ void bind_control(pybind11::module_& m) {
           py::gil_scoped_release release;
           design = control::design_multisine(o);
         }
-        return multisine_dict(design);
+        return make_result("Multisine", multisine_dict(design));
       },
       py::arg("f_min_hz") = 0.05, py::arg("f_max_hz") = 5.0, py::arg("frequencies") = 27,
       py::arg("amplitude") = 10.0, py::arg("period_s") = 0.0, py::arg("channels") = 1,
@@ -158,9 +158,11 @@ void bind_control(pybind11::module_& m) {
   m.def(
       "estimate_frf",
       [](const py::array& d, const py::array& T, const py::array& phi, double fs_hz,
-         const Eigen::VectorXd& f_hz, Eigen::Index segment_samples, double skip_s) {
+         const Eigen::VectorXd& f_hz, Eigen::Index segment_samples, double skip_s,
+         const std::vector<double>& settle_after_s) {
         control::FrfOptions o;
         o.skip_s = skip_s;
+        o.settle_after_s = settle_after_s;
         const Eigen::MatrixXd d_columns = as_columns(d, "d");
         const Eigen::MatrixXd T_columns = as_columns(T, "T");
         const Eigen::MatrixXd phi_columns = as_columns(phi, "phi");
@@ -192,8 +194,11 @@ void bind_control(pybind11::module_& m) {
       },
       py::arg("d"), py::arg("T"), py::arg("phi"), py::arg("fs_hz"), py::arg("f_hz"),
       py::arg("segment_samples"), py::arg("skip_s") = 0.0,
+      py::arg("settle_after_s") = std::vector<double>{},
       "Joint input-output FRF (thesis 2.44) of the controller T = -H phi from the disturbance "
       "d: Welch csd with a boxcar window of segment_samples, no overlap, nfft = segment; "
+      "skip_s [s] leading samples left out, settle_after_s [s] times where the excitation "
+      "changes (the segments overlapping one period after each are left out); "
       "a mova.FrequencyResponse (a dict): f_hz (K), H (K x n x n complex), condition (of "
       "S_dphi), segments; to_dict() is mova frf --json without its file keys.");
 }

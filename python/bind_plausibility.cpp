@@ -67,7 +67,7 @@ void bind_plausibility(py::module_& m) {
         d["residual_deg"] = c.residual_deg;
         d["residual_unscaled_deg"] = c.residual_unscaled_deg;
         d["reason"] = c.reason;
-        return d;
+        return make_result("GyroscopeUnitCheck", d);
       },
       py::arg("recording"), py::arg("imu") = 0,
       "Whether the gyroscope's unit agrees with the turns the accelerometer (gravity) and an "

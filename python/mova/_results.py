@@ -12,7 +12,8 @@ import copy
 import types
 from typing import Any, Dict, Optional
 
-__all__ = ["Result", "Recording", "TimingReport", "FrequencyResponse", "PlausibilityWarning"]
+__all__ = ["Result", "Recording", "TimingReport", "FrequencyResponse", "PlausibilityWarning",
+           "CareSolution", "Multisine", "GyroscopeUnitCheck"]
 
 
 class Result(Dict[str, Any]):
@@ -130,6 +131,23 @@ class FrequencyResponse(Result):
                 columns[f"H{i + 1}{j + 1}"] = H[:, i, j]
         columns["condition"] = self["condition"]
         return pandas.DataFrame(columns, index=pandas.Index(self["f_hz"], name="f_hz"))
+
+
+class CareSolution(Result):
+    """solve_care(): P (n, n) stabilising solution, K = R⁻¹ BᵀP (m, n), residual (‖Riccati
+    residual‖_F / max(1, ‖Q‖_F)), closed_loop_abscissa (largest real part of eig(A - B K),
+    < 0). No JSON form."""
+
+
+class Multisine(Result):
+    """design_multisine(): f_hz (K,) [Hz], phase_rad (K, channels) [rad], amplitude, period_s
+    [s], invert_after_periods; what multisine_sample() takes. No JSON form."""
+
+
+class GyroscopeUnitCheck(Result):
+    """check_gyroscope_unit(): verdict, scale (the factor the stored gyroscope needs), intervals,
+    field_intervals, total_rotation_deg, residual_deg, residual_unscaled_deg [deg], reason. No
+    JSON form."""
 
 
 class PlausibilityWarning(Result):

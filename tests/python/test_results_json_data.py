@@ -112,14 +112,16 @@ def test_plausibility_warnings_are_those_of_mova_info(tmp_path, simulated):
         assert "--gyr-unit" in e["message"] and "--gyr-unit" not in g["message"]
 
 
-def test_estimate_frf_is_mova_frf(tmp_path):
+@pytest.mark.parametrize("settle", [[], [40.0]])
+def test_estimate_frf_is_mova_frf(tmp_path, settle):
     rec_path = tmp_path / "balance.csv"
     cli = find_cli()
     run = subprocess.run([str(cli), "simulate", "balance", "--seed", "3", "-o", str(rec_path)],
                          capture_output=True, text=True, check=False)
     assert run.returncode == 0, run.stderr
     table = tmp_path / "frf.csv"
-    expected = cli_json(tmp_path, "frf", rec_path, "-o", table, "--skip", "20")
+    settle_flags = ["--settle-after", *map(str, settle)] if settle else []
+    expected = cli_json(tmp_path, "frf", rec_path, "-o", table, "--skip", "20", *settle_flags)
     # frf's front-end keys: input, output (paths) and warnings (none here).
     assert expected.pop("input") == str(rec_path) and expected.pop("output") == str(table)
     assert expected.pop("warnings") == []
@@ -129,10 +131,12 @@ def test_estimate_frf_is_mova_frf(tmp_path):
     fs = rec.nominal_rate_hz
     f_hz = np.loadtxt(table, delimiter=",", skiprows=1, usecols=0)  # the excited lines it chose
     r = mova.estimate_frf(columns("d1_Nm", "d2_Nm"), columns("T1_Nm", "T2_Nm"),
-                          columns("phi1_rad", "phi2_rad"), fs, f_hz, round(20.0 * fs), 20.0)
+                          columns("phi1_rad", "phi2_rad"), fs, f_hz, round(20.0 * fs), 20.0,
+                          settle_after_s=settle)
     assert isinstance(r, mova._results.FrequencyResponse)
     assert r.to_dict() == expected
-    assert r["segments"] == r.segments == expected["segments"] == 3
+    # 80 s simulated, 20 s skipped: 3 periods of 20 s; the one starting at 40 s left out.
+    assert r["segments"] == r.segments == expected["segments"] == (2 if settle else 3)
     # The magnitudes of the CLI's table come from the same H.
     mags = np.loadtxt(table, delimiter=",", skiprows=1, usecols=1)
     np.testing.assert_allclose(np.abs(r.H[:, 0, 0]), mags, rtol=1e-12)
@@ -161,3 +165,16 @@ def test_recording_stays_a_namespace():
     assert isinstance(rec, types.SimpleNamespace)
     assert mova.crop(rec, 1.0, 2.0).t_s[0] >= 1.0
     assert isinstance(mova.split(rec)[0], mova._results.Recording)
+
+
+def test_results_without_a_json_form_are_typed_dicts():
+    care = mova.solve_care(-np.eye(2), np.eye(2), np.eye(2), np.eye(2))
+    assert isinstance(care, mova._results.CareSolution) and isinstance(care, dict)
+    # A = -I, B = Q = R = I: -2P - P^2 + I = 0, P = (sqrt(2) - 1) I (hand computation).
+    np.testing.assert_allclose(care.P, (np.sqrt(2.0) - 1.0) * np.eye(2), rtol=1e-12)
+    assert care.K is care["K"]
+    with pytest.raises(NotImplementedError):
+        care.to_dict()
+    design = mova.design_multisine(frequencies=5, period_s=20.0)
+    assert isinstance(design, mova._results.Multisine)
+    assert mova.multisine_sample(design, np.zeros(1)).shape == (1, 1)
