@@ -15,6 +15,7 @@ import numpy as _np
 from . import _mova
 from ._mova import *  # noqa: F401,F403
 from ._mova import ArgumentError, Error, __version__  # noqa: F401
+from ._results import Recording, Result  # noqa: F401  (for isinstance; results are dicts)
 from .conversions import *  # noqa: F401,F403
 
 

@@ -164,7 +164,8 @@ def test_recording_stays_a_namespace():
     import types
     assert isinstance(rec, types.SimpleNamespace)
     assert mova.crop(rec, 1.0, 2.0).t_s[0] >= 1.0
-    assert isinstance(mova.split(rec)[0], mova._results.Recording)
+    assert isinstance(mova.split(rec)[0], mova.Recording)
+    assert isinstance(mova.timing_report(rec), mova.Result)
 
 
 def test_results_without_a_json_form_are_typed_dicts():
