@@ -16,6 +16,7 @@
 #include "mova/io/timing.hpp"
 #include "mova/io/timing_json.hpp"
 #include "mova/io/writer.hpp"
+#include "options_binding.hpp"
 #include "result.hpp"
 
 namespace py = pybind11;
@@ -91,69 +92,6 @@ Samples3 to_samples(const py::handle& value, Eigen::Index n, const char* what) {
                       std::to_string(matrix.rows()) + "×" + std::to_string(matrix.cols()));
   }
   return matrix;
-}
-
-// value as a T, or a mova.Error naming the keyword and the type it needs.
-template <class T>
-T keyword_value(const py::handle& value, const std::string& name, const char* type) {
-  try {
-    return value.cast<T>();
-  } catch (const py::cast_error&) {
-    throw ConfigError("read_recording: " + name + " must be " + type + ", got " +
-                      py::repr(value).cast<std::string>());
-  }
-}
-
-io::ReadOptions options_from_kwargs(const py::kwargs& kwargs) {
-  io::ReadOptions options;
-  for (const auto& [key, value] : kwargs) {
-    const auto name = key.cast<std::string>();
-    const auto text = [&] { return keyword_value<std::string>(value, name, "a str"); };
-    const auto number = [&] { return keyword_value<double>(value, name, "a number"); };
-    const auto flag = [&] { return keyword_value<bool>(value, name, "True or False"); };
-    if (name == "rename")
-      options.rename = keyword_value<std::map<std::string, std::string>>(
-          value, name, "a dict {column name in the file: mova's name}");
-    else if (name == "acc_unit")
-      options.acc_unit = text();
-    else if (name == "gyr_unit")
-      options.gyr_unit = text();
-    else if (name == "mag_unit")
-      options.mag_unit = text();
-    else if (name == "rate_hz")
-      options.rate_hz = number();
-    else if (name == "resample")
-      options.resample = flag();
-    else if (name == "allow_gaps")
-      options.allow_gaps = flag();
-    else if (name == "from_s")
-      options.from_s = number();
-    else if (name == "to_s")
-      options.to_s = number();
-    else if (name == "max_gap_periods")
-      options.max_gap_periods = number();
-    else if (name == "decimal_comma")
-      options.decimal_comma = flag();
-    else if (name == "max_decompressed_bytes")
-      options.max_decompressed_bytes =
-          keyword_value<std::uint64_t>(value, name, "a non-negative int");
-    else if (name == "max_cell_bytes")
-      options.max_cell_bytes = keyword_value<std::size_t>(value, name, "a non-negative int");
-    else if (name == "accept_linear_acceleration")
-      options.accept_linear_acceleration = flag();
-    else if (name == "delimiter") {
-      const std::string character = text();
-      if (character.size() != 1)
-        throw ConfigError("delimiter must be one character, got '" + character + "'");
-      options.delimiter = character[0];
-    } else {
-      throw ConfigError("read_recording: unknown option '" + name +
-                        "'; valid: rename, acc_unit, gyr_unit, mag_unit, rate_hz, resample, "
-                        "allow_gaps, from_s, to_s, max_gap_periods, delimiter, decimal_comma, "
-                        "max_decompressed_bytes, max_cell_bytes, accept_linear_acceleration");
-    }
-  }
-  return options;
 }
 
 }  // namespace
@@ -310,20 +248,51 @@ void bind_io(pybind11::module_& m) {
     }
   });
 
+  OptionsClass<io::ReadOptions>(m, "ReadOptions",
+                                "Options of read_recording (the CLI's input flags), SI units")
+      .field("rename", &io::ReadOptions::rename,
+             "{column name in the file: mova's name}, e.g. {'ax': 'acc_x_m_s2'}")
+      .field("acc_unit", &io::ReadOptions::acc_unit,
+             "unit of the accelerometer columns when their names do not say it (m_s2, g, "
+             "counts)")
+      .field("gyr_unit", &io::ReadOptions::gyr_unit, "gyroscope unit (rad_s, deg_s, counts)")
+      .field("mag_unit", &io::ReadOptions::mag_unit, "magnetometer unit (uT, nT, mG, au)")
+      .field("rate_hz", &io::ReadOptions::rate_hz,
+             "[Hz] the rate of a file without time column, or the resampling rate; 0: none")
+      .field("resample", &io::ReadOptions::resample,
+             "interpolate onto t0 + k / rate_hz (or the median rate rounded to 1 Hz)")
+      .field("allow_gaps", &io::ReadOptions::allow_gaps,
+             "keep a recording with gaps (steps over max_gap_periods)")
+      .field("max_gap_periods", &io::ReadOptions::max_gap_periods,
+             "[median sample periods] longest accepted step, > 1")
+      .field("from_s", &io::ReadOptions::from_s, "[s] keep t >= from_s")
+      .field("to_s", &io::ReadOptions::to_s, "[s] keep t <= to_s")
+      .field("delimiter", &io::ReadOptions::delimiter,
+             "one character; '\\0': ',' unless the header has only ';' or tab")
+      .field("decimal_comma", &io::ReadOptions::decimal_comma, "numbers written 1,5")
+      .field("max_decompressed_bytes", &io::ReadOptions::max_decompressed_bytes,
+             "[bytes] largest .csv.gz content read (default 2 GiB)")
+      .field("max_cell_bytes", &io::ReadOptions::max_cell_bytes,
+             "[bytes] longest field (default 1 MiB)")
+      .field("accept_linear_acceleration", &io::ReadOptions::accept_linear_acceleration,
+             "read gravity-removed acceleration as the extra columns linear_acc_*")
+      .finish();
+
   m.def(
       "read_recording",
-      [](const std::filesystem::path& path, const py::kwargs& kwargs) {
-        const io::ReadOptions options = options_from_kwargs(kwargs);
+      [](const std::filesystem::path& path, const py::object& options, const py::kwargs& kwargs) {
+        const auto o = options_from<io::ReadOptions>(options, kwargs);
         Recording recording;
         {
           py::gil_scoped_release release;  // parsing, gzip: seconds for long recordings
-          recording = io::read_recording(path, options);
+          recording = io::read_recording(path, o);
         }
         return to_namespace(recording);
       },
-      py::arg("path"),
+      py::arg("path"), py::arg("options") = py::none(),
       "Read a .csv/.csv.gz file or a phyphox / Sensor Logger export folder.\n\n"
-      "Options (keywords): rename (dict), acc_unit, gyr_unit, mag_unit, rate_hz [Hz],\n"
+      "options: a ReadOptions or None; keywords change members of it: rename (dict), acc_unit, "
+      "gyr_unit, mag_unit, rate_hz [Hz],\n"
       "resample (onto t0 + k / rate_hz, or the median rate rounded to 1 Hz), allow_gaps,\n"
       "max_gap_periods, delimiter, decimal_comma, max_decompressed_bytes (default 2 GiB),\n"
       "max_cell_bytes (default 1 MiB), from_s and to_s [s] (keep from_s <= t <= to_s),\n"

@@ -31,7 +31,11 @@ void set_options(py::object& options, const py::dict& kwargs) {
     try {
       options.attr(name.c_str()) = value;
     } catch (py::error_already_set& e) {
-      if (!e.matches(PyExc_TypeError)) throw;
+      // A TypeError, or pybind11's ValueError for a str that is not one character (a char
+      // member); a mova.Error (a ValueError too: an enum's unknown name) says more as it is.
+      const bool wrong_value = e.matches(PyExc_ValueError) &&
+                               !e.matches(py::module_::import("mova._mova").attr("Error").ptr());
+      if (!e.matches(PyExc_TypeError) && !wrong_value) throw;
       throw ConfigError(type + "." + name + " must be a " +
                         py::type::handle_of(current).attr("__name__").cast<std::string>() +
                         ", got " + py::repr(value).cast<std::string>());

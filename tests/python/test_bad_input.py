@@ -116,8 +116,12 @@ CASES = {
     "shortest_arc zero": (lambda: mova.shortest_arc(np.zeros(3), np.ones(3)), ["a must be"]),
     "read_recording unknown keyword": (
         lambda: mova.read_recording("x.csv", rate=100), ["unknown option 'rate'", "rate_hz"]),
+    "read_recording delimiter": (
+        lambda: mova.read_recording("x.csv", delimiter=";;"), ["ReadOptions.delimiter must be"]),
+    "ReadOptions unknown enum-like name": (
+        lambda: mova.ReadOptions(speed=3), ["unknown option 'speed' of ReadOptions"]),
     "read_recording keyword type": (
-        lambda: mova.read_recording("x.csv", rate_hz="fast"), ["rate_hz must be a number"]),
+        lambda: mova.read_recording("x.csv", rate_hz="fast"), ["ReadOptions.rate_hz must be a float", "'fast'"]),
     "timing_report no t_s": (
         lambda: mova.timing_report(types.SimpleNamespace(acc=ACC)), ["no t_s"]),
     "timing_report t_s str": (

@@ -69,3 +69,19 @@ def test_a_crop_without_the_gap_reads_without_allow_gaps(gapped_export):
     assert np.isfinite(rec.gyr).all()
     cropped = mova.crop(mova.read_recording(folder, allow_gaps=True), 1.0, 2.0)
     assert cropped.t_s[0] == pytest.approx(1.0) and cropped.t_s[-1] == pytest.approx(2.0)
+
+
+def test_read_options_object_and_keywords(tmp_path):
+    t = np.arange(0.0, 4.0, 0.01)
+    path = tmp_path / "rec.csv"
+    mova.write_recording_csv(path, mova.Recording(t_s=t, acc=np.column_stack([t, t, t])))
+    options = mova.ReadOptions(from_s=1.0, to_s=3.0)
+    # The keyword changes a copy of options; options itself stays as it was.
+    both = mova.read_recording(path, options=options, to_s=2.0)
+    assert options.to_s == 3.0
+    keywords = mova.read_recording(path, from_s=1.0, to_s=2.0)
+    np.testing.assert_array_equal(both.t_s, keywords.t_s)
+    assert both.t_s[0] == pytest.approx(1.0) and both.t_s[-1] == pytest.approx(2.0)
+    np.testing.assert_array_equal(mova.read_recording(path, options=options).t_s,
+                                  t[(t >= 1.0) & (t <= 3.0)])
+    assert mova.ReadOptions(**options.to_dict()) == options
