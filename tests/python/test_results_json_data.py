@@ -179,3 +179,16 @@ def test_results_without_a_json_form_are_typed_dicts():
     design = mova.design_multisine(frequencies=5, period_s=20.0)
     assert isinstance(design, mova._results.Multisine)
     assert mova.multisine_sample(design, np.zeros(1)).shape == (1, 1)
+
+
+def test_frequency_response_to_pandas():
+    pytest.importorskip("pandas")
+    rng = np.random.default_rng(1)
+    d = rng.normal(size=(400, 1))
+    phi = d + 0.1 * rng.normal(size=(400, 1))
+    r = mova.estimate_frf(d, -2.0 * phi, phi, 10.0, np.array([1.0, 2.0]), 100)
+    frame = r.to_pandas()
+    assert frame.index.name == "f_hz" and list(frame.columns) == ["H11", "condition"]
+    # T = -2 phi exactly: H = 2 at every frequency (hand computation).
+    np.testing.assert_allclose(frame["H11"].to_numpy(), 2.0, rtol=1e-12)
+    np.testing.assert_array_equal(frame.index.to_numpy(), r.f_hz)
