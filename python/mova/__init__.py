@@ -59,6 +59,9 @@ def _raises_mova_errors(function):
                 raise
             raise ArgumentError(str(error)) from None
 
+    # Found as mova.<name> (pybind11 says PyCapsule.<name>), so that pickle and multiprocessing
+    # can send it by reference.
+    call.__module__, call.__qualname__ = __name__, name
     return call
 
 

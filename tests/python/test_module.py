@@ -1,5 +1,6 @@
 """The extension module loads and reports the library version; its module-level functions keep
 their names and docs through the wrapper that turns argument mismatches into mova.Error."""
+import pickle
 import re
 
 import mova
@@ -18,3 +19,8 @@ def test_functions_are_wrapped_with_their_names_and_docs():
         assert function.__wrapped__ is getattr(mova._mova, name)
     # What the wrapper passes on is the function's result.
     assert mova.quat_conj([1.0, 0.0, 0.0, 0.0]).tolist() == [1.0, -0.0, -0.0, -0.0]
+
+
+def test_wrapped_functions_pickle_by_name():
+    # multiprocessing sends functions by reference.
+    assert pickle.loads(pickle.dumps(mova.welch)) is mova.welch
