@@ -18,6 +18,7 @@
 #include "mova/control/multisine.hpp"
 #include "mova/control/noise.hpp"
 #include "mova/core/error.hpp"
+#include "result.hpp"
 
 namespace mova::python {
 namespace {
@@ -26,8 +27,14 @@ namespace py = pybind11;
 
 // A 1-D array is one channel (N × 1); a 2-D one is N samples × channels.
 Eigen::MatrixXd as_columns(const py::array& a, const std::string& name) {
-  if (a.ndim() == 1) return py::cast<Eigen::VectorXd>(a);
-  if (a.ndim() == 2) return py::cast<Eigen::MatrixXd>(a);
+  try {
+    if (a.ndim() == 1) return py::cast<Eigen::VectorXd>(a);
+    if (a.ndim() == 2) return py::cast<Eigen::MatrixXd>(a);
+  } catch (const py::cast_error&) {
+    throw ConfigError(name + " must be an array of real numbers, got dtype " +
+                      py::str(a.dtype()).cast<std::string>() +
+                      ". Fix: convert it, e.g. numpy.asarray(" + name + ", dtype=float)");
+  }
   throw ConfigError(name + " must be a 1-D array or a 2-D array of N samples x channels, got " +
                     std::to_string(a.ndim()) + " dimensions. Fix: reshape the array");
 }
@@ -83,13 +90,17 @@ void bind_control(pybind11::module_& m) {
       "solve_care",
       [](const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
          const Eigen::MatrixXd& R) {
-        const control::CareSolution s = control::solve_care(A, B, Q, R);
+        control::CareSolution s;
+        {
+          py::gil_scoped_release release;  // iterative Schur method
+          s = control::solve_care(A, B, Q, R);
+        }
         py::dict out;
         out["P"] = s.P;
         out["K"] = s.K;
         out["residual"] = s.residual;
         out["closed_loop_abscissa"] = s.closed_loop_abscissa;
-        return out;
+        return make_result("CareSolution", out);
       },
       py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"),
       "Stabilising solution of A^T P + P A - P B R^-1 B^T P + Q = 0 (thesis 2.41) by the "
@@ -108,7 +119,12 @@ void bind_control(pybind11::module_& m) {
         o.channels = channels;
         o.invert_after_periods = invert_after_periods;
         o.seed = seed;
-        return multisine_dict(control::design_multisine(o));
+        control::Multisine design;
+        {
+          py::gil_scoped_release release;
+          design = control::design_multisine(o);
+        }
+        return make_result("Multisine", multisine_dict(design));
       },
       py::arg("f_min_hz") = 0.05, py::arg("f_max_hz") = 5.0, py::arg("frequencies") = 27,
       py::arg("amplitude") = 10.0, py::arg("period_s") = 0.0, py::arg("channels") = 1,
@@ -134,19 +150,30 @@ void bind_control(pybind11::module_& m) {
         std::mt19937_64 rng(seed);
         return control::lowpass_noise(samples, channels, sample_time_s, o, rng);
       },
-      py::arg("samples"), py::arg("channels"), py::arg("sample_time_s"), py::arg("variance") = 5e-3,
-      py::arg("time_constant_s") = 1.0, py::arg("gain") = 1.0, py::arg("seed") = 1,
+      py::call_guard<py::gil_scoped_release>(), py::arg("samples"), py::arg("channels"),
+      py::arg("sample_time_s"), py::arg("variance") = 5e-3, py::arg("time_constant_s") = 1.0,
+      py::arg("gain") = 1.0, py::arg("seed") = 1,
       "White Gaussian noise through gain/(tau s + 1), discretised exactly (thesis 7.3): "
       "samples x channels, starting at 0.");
   m.def(
       "estimate_frf",
       [](const py::array& d, const py::array& T, const py::array& phi, double fs_hz,
-         const Eigen::VectorXd& f_hz, Eigen::Index segment_samples, double skip_s) {
+         const Eigen::VectorXd& f_hz, Eigen::Index segment_samples, double skip_s,
+         const std::vector<double>& settle_after_s) {
         control::FrfOptions o;
         o.skip_s = skip_s;
-        const control::FrequencyResponse r =
-            control::estimate_frf(as_columns(d, "d"), as_columns(T, "T"), as_columns(phi, "phi"),
-                                  fs_hz, f_hz, segment_samples, o);
+        o.settle_after_s = settle_after_s;
+        const Eigen::MatrixXd d_columns = as_columns(d, "d");
+        const Eigen::MatrixXd T_columns = as_columns(T, "T");
+        const Eigen::MatrixXd phi_columns = as_columns(phi, "phi");
+        control::FrequencyResponse r;
+        nlohmann::json json;
+        {
+          py::gil_scoped_release release;
+          r = control::estimate_frf(d_columns, T_columns, phi_columns, fs_hz, f_hz, segment_samples,
+                                    o);
+          json = control::to_json(r);
+        }
         const auto K = static_cast<py::ssize_t>(r.H.size());
         const py::ssize_t n = K > 0 ? static_cast<py::ssize_t>(r.H.front().rows()) : 0;
         py::array_t<std::complex<double>> H({K, n, n});
@@ -162,14 +189,18 @@ void bind_control(pybind11::module_& m) {
         out["H"] = H;
         out["condition"] = r.condition;
         // The arrays stay NumPy; the scalar shared with mova frf --json comes from its writer.
-        out["segments"] = to_python(control::to_json(r).at("segments"));
-        return out;
+        out["segments"] = to_python(json.at("segments"));
+        return make_result("FrequencyResponse", out, json);
       },
       py::arg("d"), py::arg("T"), py::arg("phi"), py::arg("fs_hz"), py::arg("f_hz"),
       py::arg("segment_samples"), py::arg("skip_s") = 0.0,
+      py::arg("settle_after_s") = std::vector<double>{},
       "Joint input-output FRF (thesis 2.44) of the controller T = -H phi from the disturbance "
       "d: Welch csd with a boxcar window of segment_samples, no overlap, nfft = segment; "
-      "dict(f_hz (K), H (K x n x n complex), condition (of S_dphi), segments).");
+      "skip_s [s] leading samples left out, settle_after_s [s] times where the excitation "
+      "changes (the segments overlapping one period after each are left out); "
+      "a mova.FrequencyResponse (a dict): f_hz (K), H (K x n x n complex), condition (of "
+      "S_dphi), segments; to_dict() is mova frf --json without its file keys.");
 }
 
 }  // namespace mova::python
