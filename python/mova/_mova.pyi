@@ -580,3 +580,166 @@ def write_recording_csv(path: Union[str, os.PathLike[str]], recording: Any) -> N
 def zero_order_hold(A: ArrayLike, B: ArrayLike, Ts: float) -> Tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Zero-order-hold discretisation (F, G) of dx/dt = A x + B u with step Ts [s]; as scipy.signal.cont2discrete((A, B, C, D), Ts, method='zoh')[:2]."""
 
+
+# --- Streaming orientation filter (issue 19, plan §2; python/bind_ekf.cpp) -----------------
+
+class OrientationOptions:
+    """Settings of the orientation EKF (C++ mova::orientation::OrientationOptions).
+
+    Every C++ member is an attribute and a keyword of the constructor; an unknown keyword is a
+    mova.Error naming the valid ones. Units are in the names (_s, _rad_s, _m_s2, _uT, _deg).
+    """
+
+    frame: str
+    """Navigation frame of q_ns: 'enu' (x east, y north, z up), 'nwu' or 'ned'."""
+    magnetometer: str
+    """'heading' (default), 'vector' (the thesis'), 'initial-heading' (Paper II) or 'none' (6D)."""
+    initial_pose: str
+    """Batch initialisation of estimate_orientation (the streaming filter uses initialize())."""
+    gravity_m_s2: float
+    init_rest_max_start_s: float
+    init_fallback_window_s: float
+    restart_after_gap_s: float
+    stationary: StationaryOptions
+    gyr_noise_density_rad_s_sqrt_hz: float
+    gyr_scale_uncertainty: float
+    gyr_midpoint: bool
+    estimate_bias: bool
+    bias_initial_std_rad_s: float
+    bias_random_walk_rad_s_sqrt_s: float
+    acc_gate_rel: float
+    acc_lowpass_tau_s: float
+    acc_noise_density_m_s2_sqrt_hz: float
+    rest_detection: bool
+    rest_gyr_deviation_max_rad_s: float
+    rest_gyr_max_rad_s: float
+    rest_acc_deviation_max_m_s2: float
+    rest_min_duration_s: float
+    rest_filter_tau_s: float
+    rest_gyr_noise_floor_rad_s: float
+    mag_heading_noise_density_rad_sqrt_hz: float
+    mag_noise_density_uT_sqrt_hz: float
+    mag_rejection: bool
+    mag_norm_tolerance_rel: float
+    mag_dip_tolerance_deg: float
+    mag_min_undisturbed_s: float
+    mag_new_reference_s: float
+    mag_new_reference_min_rate_rad_s: float
+    smooth: bool
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, then each keyword set as the attribute of the same name."""
+    @staticmethod
+    def thesis(**kwargs: Any) -> OrientationOptions:
+        """The plain filter of thesis 3.2, then the keywords."""
+    def validate(self) -> None:
+        """Raise mova.Error naming the first setting out of range."""
+    def to_dict(self) -> Dict[str, Any]:
+        """Every setting by name (enums as their names), as the CLI's JSON prints them."""
+
+class EkfUpdateInfo:
+    """What the last OrientationEkf.update() did (read-only)."""
+
+    @property
+    def gyr_valid(self) -> bool:
+        """The time update was applied (False for a NaN gyroscope sample)."""
+    @property
+    def acc_used(self) -> bool:
+        """The accelerometer update was applied (the gate passed)."""
+    @property
+    def mag_used(self) -> bool:
+        """The magnetometer update was applied."""
+    @property
+    def mag_disturbed(self) -> bool:
+        """The magnetometer sample was rejected as disturbed."""
+    @property
+    def at_rest(self) -> bool:
+        """Rest was detected; the bias was updated from the gyroscope."""
+
+class MagneticReference:
+    """The magnetic field the filter compares the magnetometer with."""
+
+    @property
+    def field_n(self) -> NDArray[np.float64]:
+        """(3,) [µT] m_n in the navigation frame; zero when unknown."""
+    @property
+    def norm_uT(self) -> float:
+        """[µT] |m_n|."""
+    @property
+    def dip_rad(self) -> float:
+        """[rad] angle of m_n below the horizontal."""
+    @property
+    def valid(self) -> bool:
+        """A reference is known (norm_uT > 0)."""
+
+class OrientationEkf:
+    """Streaming orientation EKF (thesis 3.2): one update() per sample, or update_batch().
+
+    q_ns is [w x y z] and maps sensor-frame vectors to the navigation frame of options.frame.
+    A filter pickles, copies and deep-copies with its options and state; a continuation from a
+    restored state is the same, bit for bit, as running straight through.
+    """
+
+    class State:
+        """Everything update() reads and writes between samples (copy it with state())."""
+
+        @property
+        def q_ns(self) -> NDArray[np.float64]:
+            """(4,) [w x y z] orientation."""
+        @property
+        def gyr_bias(self) -> NDArray[np.float64]:
+            """(3,) [rad/s] gyroscope-bias estimate."""
+        @property
+        def covariance(self) -> NDArray[np.float64]:
+            """(6, 6) covariance of [η; δb] [rad², rad²/s², rad²/s]."""
+        @property
+        def mag_reference(self) -> MagneticReference:
+            """The magnetic reference in use."""
+        def to_dict(self) -> Dict[str, Any]:
+            """Every member by name (the JSON of the library's ekf_json, version 1)."""
+
+    def __init__(self, options: Optional[OrientationOptions] = ..., **kwargs: Any) -> None:
+        """A filter, level and uncertain until initialize(); kwargs set options' members."""
+    def initialize(
+        self,
+        q_ns: ArrayLike,
+        gyr_bias: ArrayLike = ...,
+        covariance: Optional[ArrayLike] = ...,
+        mag_reference: Optional[MagneticReference] = ...,
+    ) -> None:
+        """Start from q_ns [w x y z] (normalised), gyr_bias (3,) [rad/s], a 6×6 covariance."""
+    def update(
+        self, gyr: ArrayLike, acc: ArrayLike, dt: float, mag: Optional[ArrayLike] = ...
+    ) -> None:
+        """One sample: gyr (3,) [rad/s], acc (3,) [m/s²] specific force, dt [s] ≥ 0 since the
+        previous sample (0 for the first), mag (3,) [µT] or None; all in the sensor frame."""
+    def update_batch(
+        self,
+        gyr: ArrayLike,
+        acc: ArrayLike,
+        dt: Union[float, ArrayLike],
+        mag: Optional[ArrayLike] = ...,
+    ) -> NDArray[np.float64]:
+        """update() for each row of gyr, acc (and mag), (N, 3) each, in C++ without the GIL;
+        dt [s] a float or (N,). Returns q_ns after each sample, (N, 4) [w x y z]."""
+    @property
+    def q_ns(self) -> NDArray[np.float64]:
+        """(4,) [w x y z] current orientation, sensor → navigation frame."""
+    @property
+    def gyr_bias(self) -> NDArray[np.float64]:
+        """(3,) [rad/s] current gyroscope-bias estimate."""
+    @property
+    def covariance(self) -> NDArray[np.float64]:
+        """(6, 6) covariance of [η; δb] (η in the navigation frame)."""
+    @property
+    def last(self) -> EkfUpdateInfo:
+        """What the last update did."""
+    @property
+    def mag_reference(self) -> MagneticReference:
+        """The magnetic reference in use."""
+    @property
+    def options(self) -> OrientationOptions:
+        """A copy of the settings."""
+    def state(self) -> OrientationEkf.State:
+        """A copy of the filter's state (a checkpoint)."""
+    def set_state(self, state: OrientationEkf.State) -> None:
+        """Continue from a state (of a filter with the same options)."""
