@@ -19,7 +19,7 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
-from typing import Optional
+from typing import Mapping, Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -40,8 +40,8 @@ def find_cli() -> Optional[str]:
     return os.environ.get("MOVA_CLI")
 
 
-def truth(recording: object, name: str) -> npt.NDArray[np.float64]:
-    extra = getattr(recording, "extra")
+def truth(extra: Mapping[str, npt.NDArray[np.float64]], name: str) -> npt.NDArray[np.float64]:
+    """The simulator's r1 or r2 [m] from the recording's truth columns (constant per row)."""
     return np.array([extra[f"true_{name}_{axis}_m"][0] for axis in "xyz"], dtype=np.float64)
 
 
@@ -60,7 +60,7 @@ def main() -> int:
     errors = []
     for name in ("r1", "r2"):
         estimate = np.asarray(result[name], dtype=np.float64)
-        true = truth(recording, name)
+        true = truth(recording.extra, name)
         errors.append(float(np.linalg.norm(estimate - true)))
         print(f"{name} estimated {np.round(1e3 * estimate, 1)} mm, "
               f"true {np.round(1e3 * true, 1)} mm")

@@ -9,13 +9,11 @@ need it, so ``import mova`` works without it.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Optional, Tuple
+import importlib
+from typing import Any, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
-
-if TYPE_CHECKING:  # SciPy is optional at run time
-    from scipy.spatial.transform import Rotation
 
 __all__ = [
     "STANDARD_GRAVITY_M_S2",
@@ -73,19 +71,20 @@ def xyzw_from_wxyz(q: npt.ArrayLike) -> FloatArray:
     return _quaternions(q, "q")[..., [1, 2, 3, 0]]
 
 
-def to_scipy_rotation(q: npt.ArrayLike) -> Rotation:
+# SciPy's Rotation is typed Any: SciPy 1.10 ships no type information.
+def to_scipy_rotation(q: npt.ArrayLike) -> Any:
     """A scipy.spatial.transform.Rotation of q [w x y z], shape (4,) or (N, 4).
 
     ``to_scipy_rotation(q_ns).apply(v_s)`` equals ``mova.rotation_matrix(q_ns) @ v_s``: SciPy's
     rotations act on vectors the way R(q) of (3.4) does. SciPy stores [x y z w]; the reordering
     is done here because SciPy 1.10 (Debian 12) has no ``scalar_first`` argument (SciPy 1.14).
     """
-    from scipy.spatial.transform import Rotation
+    # Imported by name at call time: SciPy stays optional, and type checkers need no SciPy.
+    rotation_class = importlib.import_module("scipy.spatial.transform").Rotation
+    return rotation_class.from_quat(xyzw_from_wxyz(q))
 
-    return Rotation.from_quat(xyzw_from_wxyz(q))
 
-
-def from_scipy_rotation(rotation: Rotation) -> FloatArray:
+def from_scipy_rotation(rotation: Any) -> FloatArray:
     """mova's [w x y z] of a SciPy Rotation: shape (4,) for one rotation, (N, 4) for several."""
     return wxyz_from_xyzw(rotation.as_quat())
 
