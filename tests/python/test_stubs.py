@@ -12,7 +12,11 @@ import pytest
 
 import mova._mova as ext
 
-STUB = Path(__file__).resolve().parents[2] / "python" / "mova" / "_mova.pyi"
+# The stub shipped beside the module (the installed package, or the build tree's copy), else
+# the source tree's.
+_SHIPPED = Path(ext.__file__).resolve().parent / "_mova.pyi"
+_SOURCE = Path(__file__).resolve().parents[2] / "python" / "mova" / "_mova.pyi"
+STUB = _SHIPPED if _SHIPPED.is_file() else _SOURCE
 
 # Stubs written for issue 19's API while other branches built it. Until those branches are
 # merged the module lacks these names; after the merge every one must exist (the skip message
