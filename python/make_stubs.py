@@ -91,6 +91,26 @@ RETURNS = {
     "zero_order_hold": f"Tuple[{FLOATS}, {FLOATS}]",
     "check_plausibility": "List[Dict[str, Any]]",
     "to_json": "Dict[str, Any]",
+    "to_dict": "Dict[str, Any]",
+}
+GENERIC = {"Any", "Dict[str, Any]", "List[Any]", "Tuple[Any, ...]"}
+# Arguments that a binding takes as a plain Python object (it converts them itself): their type,
+# by "function.argument" or by argument name alone. A None default adds Optional.
+ARGUMENTS = {
+    "gyr": "ArrayLike",
+    "acc": "ArrayLike",
+    "mag": "ArrayLike",
+    "q_ns": "ArrayLike",
+    "gyr_bias": "ArrayLike",
+    "covariance": "ArrayLike",
+    "mag_reference": "MagneticReference",
+    "update.dt": "float",
+    "update_batch.dt": "Union[float, ArrayLike]",
+    "estimate_orientation.options": "OrientationOptions",
+    "OrientationEkf.options": "OrientationOptions",
+    "detect_stationary.options": "StationaryOptions",
+    "allan_deviation.options": "AllanOptions",
+    "allan_deviation_per_axis.options": "AllanOptions",
 }
 WIDTH = 100
 # Special methods that pybind11 classes define and object lacks (stubtest reports them).
@@ -142,7 +162,16 @@ def python_type(text, result):
             "tuple": "Tuple[Any, ...]"}.get(text, text)
 
 
-def parse_signature(line, method):
+def argument_type(function_name, name, kind, has_default, default_text):
+    if kind not in ("Any", "handle"):
+        return kind
+    kind = ARGUMENTS.get(f"{function_name}.{name}", ARGUMENTS.get(name, "Any"))
+    if has_default and default_text.strip() == "None" and kind != "Any":
+        kind = f"Optional[{kind}]"
+    return kind
+
+
+def parse_signature(line, method, owner=""):
     match = re.match(r"^(\w+)\((.*)\)\s*->\s*(.+)$", line.strip())
     if not match:
         return None
@@ -157,13 +186,16 @@ def parse_signature(line, method):
             pname, rest = p.split(":", 1)
             if pname.strip() == "self" and method:
                 continue
-            ptype, default = (rest.split("=", 1)[0], " = ...") if "=" in rest else (rest, "")
-            out.append(f"{pname.strip()}: {python_type(ptype, False)}{default}")
+            ptype, _, default_text = rest.partition("=")
+            kind = argument_type(owner if name == "__init__" and owner else name, pname.strip(), python_type(ptype, False),
+                                 "=" in rest, default_text)
+            out.append(f"{pname.strip()}: {kind}{' = ...' if '=' in rest else ''}")
         else:
             out.append(p)
     result = python_type(result, True)
     for key, value in RETURNS.items():
-        if key == name or (key.startswith(name + "(") and line.startswith(key)):
+        if result in GENERIC and (
+                key == name or (key.startswith(name + "(") and line.startswith(key))):
             result = value
     return name, out, result
 
@@ -189,20 +221,20 @@ def definition(name, params, result, indent):
     return f"{indent}def {name}(\n{inner}{indent}) -> {result}:\n"
 
 
-def function(obj, indent="", method=False, static=False):
+def function(obj, indent="", method=False, static=False, owner=""):
     doc = obj.__doc__ or ""
     decorators = f"{indent}@staticmethod\n" if static else ""
     if "Overloaded function." in doc:
         out = ""
         for part in re.split(r"^\d+\. ", doc, flags=re.M)[1:]:
             first, _, rest = part.partition("\n")
-            parsed = parse_signature(first, method and not static)
+            parsed = parse_signature(first, method and not static, owner)
             if parsed:
                 out += f"{indent}@overload\n{decorators}{definition(*parsed, indent)}"
                 out += docstring(rest, indent + "    ")
         return out
     lines = doc.strip().splitlines()
-    parsed = parse_signature(lines[0], method and not static) if lines else None
+    parsed = parse_signature(lines[0], method and not static, owner) if lines else None
     if parsed is None:
         raise SystemExit(f"cannot read the signature of {obj!r}: {lines[:1]}")
     return decorators + definition(*parsed, indent) + docstring("\n".join(lines[1:]), indent + "    ")
@@ -227,7 +259,7 @@ def class_stub(name, cls, indent=""):
     body = docstring(cls.__doc__ or "", indent + "    ") if (cls.__doc__ or "").strip() else ""
     init = vars(cls).get("__init__")
     if init is not None and (init.__doc__ or "").lstrip().startswith(("__init__(", "Overloaded")):
-        body += function(init, indent + "    ", method=True)
+        body += function(init, indent + "    ", method=True, owner=name)
     for member, value in vars(cls).items():
         if member.startswith("_") and member not in DUNDERS:
             continue

@@ -61,6 +61,8 @@ class AllanDeviation:
         ...
     def brief_report(self, unit: str = ...) -> str:
         ...
+    def to_dict(self) -> Dict[str, Any]:
+        """One axis' block of "allan" in mova stats --allan --json."""
 
 class AllanOptions:
     """Options of allan_deviation"""
@@ -80,6 +82,9 @@ class AllanOptions:
         ...
     def validate(self) -> None:
         ...
+
+class ArgumentError(Error, TypeError):
+    """An argument of the wrong type or shape: a mova.Error (ValueError) and a TypeError."""
 
 class AxisStatistics:
     """Per-axis sample statistics, thesis (3.10)-(3.12)"""
@@ -106,6 +111,29 @@ class AxisStatistics:
         ...
     def brief_report(self, unit: str = ...) -> str:
         ...
+    def to_dict(self) -> Dict[str, Any]:
+        """
+        The block of one sensor in mova stats --json (samples, first_sample, end_sample, mean,
+        variance, std, covariance).
+        """
+
+class EkfUpdateInfo:
+    """What the last OrientationEkf.update did."""
+    @property
+    def gyr_valid(self) -> bool:
+        """time update applied (False for a NaN gyroscope sample)"""
+    @property
+    def acc_used(self) -> bool:
+        """accelerometer update applied (gate passed)"""
+    @property
+    def mag_used(self) -> bool:
+        """magnetometer update applied"""
+    @property
+    def mag_disturbed(self) -> bool:
+        """magnetometer sample rejected as disturbed"""
+    @property
+    def at_rest(self) -> bool:
+        """rest detected; bias updated from the gyroscope"""
 
 class Error(ValueError):
     ...
@@ -218,6 +246,31 @@ class Lava:
     def latent_gram(self) -> NDArray[np.float64]:
         """the latent residual Gram T (ngamma x ngamma)"""
 
+class MagneticReference:
+    """Reference of the magnetometer updates: the field in the navigation frame, norm and dip."""
+    def __init__(
+        self,
+        field_n: ArrayLike = ...,
+        norm_uT: float = ...,
+        dip_rad: float = ...,
+    ) -> None:
+        """
+        field_n (3,) [µT] in the navigation frame, its norm [µT] and dip below the horizontal [rad];
+        zero = unknown. OrientationEkf.initialize also takes field_n alone and works out the rest.
+        """
+    @property
+    def field_n(self) -> NDArray[np.float64]:
+        """[µT] (3,) navigation frame"""
+    @property
+    def norm_uT(self) -> float:
+        """[µT] |field_n|"""
+    @property
+    def dip_rad(self) -> float:
+        """[rad] angle below the horizontal"""
+    @property
+    def valid(self) -> bool:
+        """norm_uT > 0"""
+
 class ModelResponse:
     """A free-run simulation or one-step prediction."""
     @property
@@ -232,6 +285,218 @@ class ModelResponse:
     @property
     def diverged_at(self) -> int:
         """first sample whose output was not finite, -1 when none (NaN from there)"""
+
+class OrientationEkf:
+    """
+    Streaming orientation EKF (thesis 3.2, docs/orientation.md): feed samples one at a time with
+    update(), or many with update_batch() (a loop in C++, GIL released).
+
+    OrientationEkf(options=None, **kwargs): kwargs are OrientationOptions members. The filter starts
+    level with a unit covariance; call initialize() with a known pose. Units: gyr [rad/s], acc
+    [m/s²] (specific force), mag [µT], dt [s]; quaternions [w, x, y, z] rotate sensor coordinates
+    into the navigation frame.
+    """
+    def __init__(self, options: Optional[OrientationOptions] = ..., **kwargs: Any) -> None:
+        ...
+    class State:
+        """
+        Everything the filter carries between samples (orientation, bias, covariance, magnetometer
+        reference, the low-pass and detector memories): set_state() on a filter with the same
+        options continues bit for bit. Copyable and picklable (through the library's JSON, exact).
+        """
+        @property
+        def q_ns(self) -> NDArray[np.float64]:
+            """[w, x, y, z] (4,)"""
+        @property
+        def gyr_bias(self) -> NDArray[np.float64]:
+            """[rad/s] (3,)"""
+        @property
+        def covariance(self) -> NDArray[np.float64]:
+            ...
+        @property
+        def mag_reference(self) -> MagneticReference:
+            """MagneticReference in use"""
+        def to_dict(self) -> Dict[str, Any]:
+            """Every member as the library's JSON (orientation::to_json, "version": 1)."""
+        def to_json(self) -> str:
+            """The state as JSON text (exact: doubles in their shortest round-trip form)."""
+        @staticmethod
+        def from_json(text: str) -> OrientationEkf.State:
+            """The state that to_json() wrote; mova.Error naming a missing or bad member."""
+        def __copy__(self) -> OrientationEkf.State:
+            ...
+        def __deepcopy__(self, arg0: Dict[str, Any]) -> OrientationEkf.State:
+            ...
+    def initialize(
+        self,
+        q_ns: ArrayLike,
+        gyr_bias: ArrayLike = ...,
+        covariance: Optional[ArrayLike] = ...,
+        mag_reference: Optional[MagneticReference] = ...,
+    ) -> None:
+        """
+        Start from a known state: q_ns [w, x, y, z] (normalised), gyr_bias (3,) [rad/s], covariance
+        (6, 6) of [η; δb] (None: 10° tilt, 20° heading and the options' bias prior, as the batch
+        estimator without an initial rest), mag_reference (a MagneticReference or the field (3,)
+        [µT] in the navigation frame; None: unknown).
+        """
+    def reset_filters(self, acc: ArrayLike) -> None:
+        """
+        Restart the accelerometer low-pass on acc [m/s²] (as if the sensor had rested with it) and
+        the rest detector, keeping the estimate; estimate_orientation does this with the first
+        sample after initialising.
+        """
+    def update(
+        self,
+        gyr: ArrayLike,
+        acc: ArrayLike,
+        dt: float,
+        mag: Optional[ArrayLike] = ...,
+    ) -> None:
+        """
+        One sample: gyr (3,) [rad/s], acc (3,) [m/s²], dt [s] since the previous sample (0 for the
+        first), mag (3,) [µT] or None. A NaN gyr or acc sample is skipped (see last).
+        """
+    def update_batch(
+        self,
+        gyr: ArrayLike,
+        acc: ArrayLike,
+        dt: Union[float, ArrayLike],
+        mag: Optional[ArrayLike] = ...,
+    ) -> NDArray[np.float64]:
+        """
+        N samples at once, looped in C++ with the GIL released: gyr, acc (and mag) (N, 3) [rad/s,
+        m/s², µT] (C-contiguous float64 is read in place; anything else is copied once), dt a number
+        or (N,) [s]. Returns q_ns after each sample, (N, 4) [w x y z]; the same, bit for bit, as N
+        calls of update(). last describes the final sample.
+        """
+    @property
+    def q_ns(self) -> NDArray[np.float64]:
+        """current orientation [w, x, y, z] (a copy)"""
+    @property
+    def gyr_bias(self) -> NDArray[np.float64]:
+        """[rad/s] current gyroscope-bias estimate (a copy)"""
+    @property
+    def covariance(self) -> NDArray[np.float64]:
+        ...
+    @property
+    def mag_reference(self) -> MagneticReference:
+        """the MagneticReference in use (the filter may replace it, see the options)"""
+    @property
+    def last(self) -> EkfUpdateInfo:
+        """EkfUpdateInfo: what the last update did (reset by initialize and set_state)"""
+    @property
+    def options(self) -> OrientationOptions:
+        """the OrientationOptions (a copy: changing it does not change the filter)"""
+    def state(self) -> OrientationEkf.State:
+        """The state between samples (an OrientationEkf.State, a copy)."""
+    def set_state(self, state: OrientationEkf.State) -> None:
+        """
+        Continue from a state that state() returned, from this filter or one with the same options;
+        mova.Error naming the member when it is not one this filter can be in.
+        """
+    def __copy__(self) -> OrientationEkf:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> OrientationEkf:
+        ...
+
+class OrientationOptions:
+    """
+    Options of OrientationEkf and estimate_orientation (docs/orientation.md): the C++ members as
+    keywords, units in their names. OrientationOptions() is the project's best online 9D
+    configuration; OrientationOptions.thesis() the plain filter of thesis 3.2.
+    """
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    frame: str
+    """navigation frame of q_ns: 'enu', 'nwu' or 'ned'"""
+    magnetometer: str
+    """
+    'none' (6D), 'initial-heading' (Paper II), 'heading' (heading-only updates), 'vector' (the
+    thesis' full 3D update)
+    """
+    initial_pose: str
+    """
+    batch initialisation: 'stationary' (TRIAD on the initial rest) or 'identity' (the sensor's first
+    pose, Paper IV)
+    """
+    gravity_m_s2: float
+    """[m/s²] |g| read at rest, > 0"""
+    init_rest_max_start_s: float
+    """[s] the initial rest must start within this time of the first sample, >= 0"""
+    init_fallback_window_s: float
+    """[s] without an initial rest, the first this-long of samples are averaged, > 0"""
+    restart_after_gap_s: float
+    """[s] a longer time step restarts the filter after it, > 0"""
+    stationary: StationaryOptions
+    """StationaryOptions of the initial-rest detector (batch only); a dict sets members"""
+    gyr_noise_density_rad_s_sqrt_hz: float
+    """[rad/s/√Hz] gyroscope white-noise density, > 0"""
+    gyr_scale_uncertainty: float
+    """[-] relative gyroscope scale and misalignment uncertainty per sample, >= 0"""
+    gyr_midpoint: bool
+    """integrate the mean of the two samples that bound each step"""
+    estimate_bias: bool
+    """estimate the gyroscope bias as three more states"""
+    bias_initial_std_rad_s: float
+    """[rad/s] prior std of each bias component without an initial rest, > 0"""
+    bias_random_walk_rad_s_sqrt_s: float
+    """[rad/s/√s] bias random walk, >= 0"""
+    acc_gate_rel: float
+    """[-] accelerometer used when | |y| - |g| | <= gate·|g| (thesis 6.6.3), > 0"""
+    acc_lowpass_tau_s: float
+    """[s] low-pass of the specific force in the strapdown frame, >= 0 (0: raw samples)"""
+    acc_noise_density_m_s2_sqrt_hz: float
+    """[m/s²/√Hz] noise density of the accelerometer measurement, > 0"""
+    rest_detection: bool
+    """detect rest and update the bias from the gyroscope meanwhile"""
+    rest_gyr_deviation_max_rad_s: float
+    """[rad/s] rest: |gyr - low-passed gyr| below this, > 0"""
+    rest_gyr_max_rad_s: float
+    """[rad/s] rest: |low-passed gyr| below this, > 0"""
+    rest_acc_deviation_max_m_s2: float
+    """[m/s²] rest: |acc - low-passed acc| below this, > 0"""
+    rest_min_duration_s: float
+    """[s] rest is declared after this long below the thresholds, > 0"""
+    rest_filter_tau_s: float
+    """[s] time constant of the rest detector's low-pass, > 0"""
+    rest_gyr_noise_floor_rad_s: float
+    """[rad/s] floor of the per-sample gyroscope noise in the rest update, >= 0"""
+    mag_heading_noise_density_rad_sqrt_hz: float
+    """[rad/√Hz] noise density of the heading measurement ('heading'), > 0"""
+    mag_noise_density_uT_sqrt_hz: float
+    """[µT/√Hz] noise density of each magnetometer axis ('vector'), > 0"""
+    mag_rejection: bool
+    """reject magnetometer samples whose norm or dip disagree with the reference"""
+    mag_norm_tolerance_rel: float
+    """[-] disturbed when | |m| - ref | > tol·ref, > 0"""
+    mag_dip_tolerance_deg: float
+    """[deg] disturbed when |dip - ref dip| > tol, > 0"""
+    mag_min_undisturbed_s: float
+    """[s] updates resume once the field agrees for this long, >= 0"""
+    mag_new_reference_s: float
+    """
+    [s] a field that holds its own norm and dip this long while turning becomes the reference, > 0
+    """
+    mag_new_reference_min_rate_rad_s: float
+    """[rad/s] the sensor turns above this rate, >= 0"""
+    smooth: bool
+    """batch only: RTS smoother after the filter (offline, not causal)"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> OrientationOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> OrientationOptions:
+        ...
+    @staticmethod
+    def thesis(**kwargs: Any) -> OrientationOptions:
+        """
+        The plain filter of thesis 3.2 (raw accelerometer with the 5 % gate, 3 states, the full
+        magnetometer vector, no rest detection or disturbance rejection), with the members given as
+        keywords changed.
+        """
+    def validate(self) -> None:
+        """mova.Error naming the violated constraint and its value."""
 
 class StationaryOptions:
     """Options of detect_stationary (SI units)"""
@@ -303,14 +568,25 @@ class StationarySegment:
     @property
     def duration_s(self) -> float:
         ...
+    def to_dict(self) -> Dict[str, Any]:
+        """A segment as mova info --json writes it: begin_sample, end_sample, begin_s, end_s."""
 
-def allan_deviation(y: ArrayLike, rate_hz: float, options: AllanOptions = ...) -> AllanDeviation:
-    """Overlapping Allan deviation of y (N,) sampled at rate_hz [Hz]."""
+def allan_deviation(
+    y: ArrayLike,
+    rate_hz: float,
+    options: Optional[AllanOptions] = ...,
+    **kwargs: Any,
+) -> AllanDeviation:
+    """
+    Overlapping Allan deviation of y (N,) sampled at rate_hz [Hz]; options: an AllanOptions
+    or None, keywords (points_per_decade=…) change members of it.
+    """
 
 def allan_deviation_per_axis(
     samples: ArrayLike,
     rate_hz: float,
-    options: AllanOptions = ...,
+    options: Optional[AllanOptions] = ...,
+    **kwargs: Any,
 ) -> List[AllanDeviation]:
     """allan_deviation of each column of an (N,3) array; a list of three results."""
 
@@ -404,7 +680,8 @@ def check_gyroscope_unit(recording: Any, imu: int = ...) -> Dict[str, Any]:
 def check_plausibility(recording: Any) -> List[Dict[str, Any]]:
     """
     Plausibility warnings of a recording (gyroscope unit, accelerometer norm at rest, gyroscope
-    bias): a list of dicts code, message, option, value.
+    bias): a list of mova.PlausibilityWarning (dicts code, message, option, value; to_dict() is the
+    entry in the warnings of mova … --json).
     """
 
 def crop(recording: Any, from_s: float, to_s: float) -> _Recording:
@@ -454,9 +731,13 @@ def detect_stationary(
     t_s: ArrayLike,
     acc: Optional[ArrayLike] = ...,
     gyr: Optional[ArrayLike] = ...,
-    options: StationaryOptions = ...,
+    options: Optional[StationaryOptions] = ...,
+    **kwargs: Any,
 ) -> StationaryResult:
-    """Stationary segments from t_s (N,) [s], acc (N,3) [m/s^2] and/or gyr (N,3) [rad/s]."""
+    """
+    Stationary segments from t_s (N,) [s], acc (N,3) [m/s^2] and/or gyr (N,3) [rad/s].
+    options: a StationaryOptions, or None; keywords (window_s=…) change members of it.
+    """
 
 def detrend(x: ArrayLike, type: str = ..., bp: List[int] = ...) -> NDArray[np.float64]:
     """Remove a constant or (piecewise) linear trend; as scipy.signal.detrend (axis 0)."""
@@ -505,8 +786,9 @@ def estimate_frf(
 ) -> _Result:
     """
     Joint input-output FRF (thesis 2.44) of the controller T = -H phi from the disturbance d: Welch
-    csd with a boxcar window of segment_samples, no overlap, nfft = segment; dict(f_hz (K), H (K x n
-    x n complex), condition (of S_dphi), segments).
+    csd with a boxcar window of segment_samples, no overlap, nfft = segment; a
+    mova.FrequencyResponse (a dict): f_hz (K), H (K x n x n complex), condition (of S_dphi),
+    segments; to_dict() is mova frf --json without its file keys.
     """
 
 def estimate_joint_centre(
@@ -524,25 +806,26 @@ def estimate_joint_centre(
 
 def estimate_orientation(
     recording: Any,
+    options: Optional[OrientationOptions] = ...,
     *,
-    frame: str = ...,
-    magnetometer: Optional[str] = ...,
-    smooth: bool = ...,
-    thesis: bool = ...,
     imu: int = ...,
-    params: Dict[str, str] = ...,
+    thesis: bool = ...,
+    **kwargs: Any,
 ) -> _Result:
     """
-    Orientation of every sample (EKF with orientation-deviation states, thesis 3.2).
+    Orientation of every sample (EKF with orientation-deviation states, thesis 3.2), the
+    GIL released while it runs.
 
     recording: what read_recording returns (or any object with t_s, acc, gyr, mag).
-    frame: 'enu', 'nwu', 'ned'. magnetometer: 'heading' (the default's), 'vector' (the
-    thesis'), 'initial-heading' (Paper II), 'none' (6D); None keeps the preset's. smooth: RTS
-    smoother (offline).
-    thesis: the plain filter of thesis 3.2. params: {name: value} tuning options, as the
-    CLI's --param. Returns a dict: t_s, q_ns (N×4 [w x y z], sensor → navigation frame),
-    gyr_bias (N×3 rad/s), orientation_std_rad (N×3), flags (dict of boolean arrays),
-    init_q_ns, init_gyr_bias, init_rest_s, magnetometer, smoothed, warnings, report.
+    options: an OrientationOptions (None: the defaults); keywords set its members, e.g.
+    frame='ned', magnetometer='vector' ('none' for 6D, 'initial-heading' for Paper II),
+    smooth=True (RTS smoother, offline), acc_gate_rel=0.1. thesis=True starts from
+    OrientationOptions.thesis(). imu: which IMU of a two-IMU recording (0 or 1).
+    Returns an OrientationEstimate (a dict with attribute access): t_s, q_ns (N×4
+    [w x y z], sensor → navigation frame), gyr_bias (N×3 rad/s), orientation_std_rad (N×3),
+    flags (dict of boolean arrays), init_q_ns, init_gyr_bias, init_rest_s, magnetometer,
+    smoothed, warnings, report; to_dict() is what `mova orient --json` writes (without the
+    CLI's own keys), to_pandas() a table per sample.
     """
 
 def estimate_torque(
@@ -662,11 +945,12 @@ def read_recording(path: Union[str, os.PathLike[str]], **kwargs: Any) -> _Record
     resample (onto t0 + k / rate_hz, or the median rate rounded to 1 Hz), allow_gaps,
     max_gap_periods, delimiter, decimal_comma, max_decompressed_bytes (default 2 GiB),
     max_cell_bytes (default 1 MiB), from_s and to_s [s] (keep from_s <= t <= to_s),
-    accept_linear_acceleration.
-    Returns a namespace: t_s (N,) [s]; acc, gyr, mag (N, 3) of the first IMU in m/s², rad/s,
-    µT (or None); imus (list, one per sensor, with *_unit); extra (dict name -> (N,));
-    nominal_rate_hz, resampled, source, format, notes; time_from_file (False when the file
-    has no time column and t_s was made from rate_hz). Raises mova.Error on bad input.
+    accept_linear_acceleration. An unknown keyword is a mova.Error naming the valid ones.
+    Returns a mova.Recording (a types.SimpleNamespace with to_pandas()): t_s (N,) [s];
+    acc, gyr, mag (N, 3) of the first IMU in m/s², rad/s, µT (or None); imus (list, one per
+    sensor, with *_unit); extra (dict name -> (N,)); nominal_rate_hz, resampled, source,
+    format, notes; time_from_file (False when the file has no time column and t_s was made
+    from rate_hz). Raises mova.Error on bad input.
     """
 
 def resample(recording: Any, rate_hz: float) -> _Recording:
@@ -805,7 +1089,9 @@ def split(
 def timing_report(recording: Any, gap_periods: float = ...) -> _Result:
     """
     Timing of the recording's common time stamps and of each sensor stream (phone exports):
-    rate, regularity and gaps (steps longer than gap_periods median periods), as a dict.
+    rate, regularity and gaps (steps longer than gap_periods median periods), as a
+    mova.TimingReport (a dict: samples, median_rate_hz, regular, gaps, streams); to_dict()
+    is the "timing" block of mova info --json.
     """
 
 def trapezoid(y: ArrayLike, x: ArrayLike) -> float:
@@ -870,166 +1156,3 @@ def zero_order_hold(
     Zero-order-hold discretisation (F, G) of dx/dt = A x + B u with step Ts [s]; as
     scipy.signal.cont2discrete((A, B, C, D), Ts, method='zoh')[:2].
     """
-
-# Not in this build of the module (kept from the previous stub):
-
-class OrientationOptions:
-    """Settings of the orientation EKF (C++ mova::orientation::OrientationOptions).
-
-    Every C++ member is an attribute and a keyword of the constructor; an unknown keyword is a
-    mova.Error naming the valid ones. Units are in the names (_s, _rad_s, _m_s2, _uT, _deg).
-    """
-
-    frame: str
-    """Navigation frame of q_ns: 'enu' (x east, y north, z up), 'nwu' or 'ned'."""
-    magnetometer: str
-    """'heading' (default), 'vector' (the thesis'), 'initial-heading' (Paper II) or 'none' (6D)."""
-    initial_pose: str
-    """Batch initialisation of estimate_orientation (the streaming filter uses initialize())."""
-    gravity_m_s2: float
-    init_rest_max_start_s: float
-    init_fallback_window_s: float
-    restart_after_gap_s: float
-    stationary: StationaryOptions
-    gyr_noise_density_rad_s_sqrt_hz: float
-    gyr_scale_uncertainty: float
-    gyr_midpoint: bool
-    estimate_bias: bool
-    bias_initial_std_rad_s: float
-    bias_random_walk_rad_s_sqrt_s: float
-    acc_gate_rel: float
-    acc_lowpass_tau_s: float
-    acc_noise_density_m_s2_sqrt_hz: float
-    rest_detection: bool
-    rest_gyr_deviation_max_rad_s: float
-    rest_gyr_max_rad_s: float
-    rest_acc_deviation_max_m_s2: float
-    rest_min_duration_s: float
-    rest_filter_tau_s: float
-    rest_gyr_noise_floor_rad_s: float
-    mag_heading_noise_density_rad_sqrt_hz: float
-    mag_noise_density_uT_sqrt_hz: float
-    mag_rejection: bool
-    mag_norm_tolerance_rel: float
-    mag_dip_tolerance_deg: float
-    mag_min_undisturbed_s: float
-    mag_new_reference_s: float
-    mag_new_reference_min_rate_rad_s: float
-    smooth: bool
-    def __init__(self, **kwargs: Any) -> None:
-        """Defaults, then each keyword set as the attribute of the same name."""
-    @staticmethod
-    def thesis(**kwargs: Any) -> OrientationOptions:
-        """The plain filter of thesis 3.2, then the keywords."""
-    def validate(self) -> None:
-        """Raise mova.Error naming the first setting out of range."""
-    def to_dict(self) -> Dict[str, Any]:
-        """Every setting by name (enums as their names), as the CLI's JSON prints them."""
-
-class EkfUpdateInfo:
-    """What the last OrientationEkf.update() did (read-only)."""
-
-    @property
-    def gyr_valid(self) -> bool:
-        """The time update was applied (False for a NaN gyroscope sample)."""
-    @property
-    def acc_used(self) -> bool:
-        """The accelerometer update was applied (the gate passed)."""
-    @property
-    def mag_used(self) -> bool:
-        """The magnetometer update was applied."""
-    @property
-    def mag_disturbed(self) -> bool:
-        """The magnetometer sample was rejected as disturbed."""
-    @property
-    def at_rest(self) -> bool:
-        """Rest was detected; the bias was updated from the gyroscope."""
-
-class MagneticReference:
-    """The magnetic field the filter compares the magnetometer with."""
-
-    @property
-    def field_n(self) -> NDArray[np.float64]:
-        """(3,) [µT] m_n in the navigation frame; zero when unknown."""
-    @property
-    def norm_uT(self) -> float:
-        """[µT] |m_n|."""
-    @property
-    def dip_rad(self) -> float:
-        """[rad] angle of m_n below the horizontal."""
-    @property
-    def valid(self) -> bool:
-        """A reference is known (norm_uT > 0)."""
-
-class OrientationEkf:
-    """Streaming orientation EKF (thesis 3.2): one update() per sample, or update_batch().
-
-    q_ns is [w x y z] and maps sensor-frame vectors to the navigation frame of options.frame.
-    A filter pickles, copies and deep-copies with its options and state; a continuation from a
-    restored state is the same, bit for bit, as running straight through.
-    """
-
-    class State:
-        """Everything update() reads and writes between samples (copy it with state())."""
-
-        @property
-        def q_ns(self) -> NDArray[np.float64]:
-            """(4,) [w x y z] orientation."""
-        @property
-        def gyr_bias(self) -> NDArray[np.float64]:
-            """(3,) [rad/s] gyroscope-bias estimate."""
-        @property
-        def covariance(self) -> NDArray[np.float64]:
-            """(6, 6) covariance of [η; δb] [rad², rad²/s², rad²/s]."""
-        @property
-        def mag_reference(self) -> MagneticReference:
-            """The magnetic reference in use."""
-        def to_dict(self) -> Dict[str, Any]:
-            """Every member by name (the JSON of the library's ekf_json, version 1)."""
-
-    def __init__(self, options: Optional[OrientationOptions] = ..., **kwargs: Any) -> None:
-        """A filter, level and uncertain until initialize(); kwargs set options' members."""
-    def initialize(
-        self,
-        q_ns: ArrayLike,
-        gyr_bias: ArrayLike = ...,
-        covariance: Optional[ArrayLike] = ...,
-        mag_reference: Optional[MagneticReference] = ...,
-    ) -> None:
-        """Start from q_ns [w x y z] (normalised), gyr_bias (3,) [rad/s], a 6×6 covariance."""
-    def update(
-        self, gyr: ArrayLike, acc: ArrayLike, dt: float, mag: Optional[ArrayLike] = ...
-    ) -> None:
-        """One sample: gyr (3,) [rad/s], acc (3,) [m/s²] specific force, dt [s] ≥ 0 since the
-        previous sample (0 for the first), mag (3,) [µT] or None; all in the sensor frame."""
-    def update_batch(
-        self,
-        gyr: ArrayLike,
-        acc: ArrayLike,
-        dt: Union[float, ArrayLike],
-        mag: Optional[ArrayLike] = ...,
-    ) -> NDArray[np.float64]:
-        """update() for each row of gyr, acc (and mag), (N, 3) each, in C++ without the GIL;
-        dt [s] a float or (N,). Returns q_ns after each sample, (N, 4) [w x y z]."""
-    @property
-    def q_ns(self) -> NDArray[np.float64]:
-        """(4,) [w x y z] current orientation, sensor → navigation frame."""
-    @property
-    def gyr_bias(self) -> NDArray[np.float64]:
-        """(3,) [rad/s] current gyroscope-bias estimate."""
-    @property
-    def covariance(self) -> NDArray[np.float64]:
-        """(6, 6) covariance of [η; δb] (η in the navigation frame)."""
-    @property
-    def last(self) -> EkfUpdateInfo:
-        """What the last update did."""
-    @property
-    def mag_reference(self) -> MagneticReference:
-        """The magnetic reference in use."""
-    @property
-    def options(self) -> OrientationOptions:
-        """A copy of the settings."""
-    def state(self) -> OrientationEkf.State:
-        """A copy of the filter's state (a checkpoint)."""
-    def set_state(self, state: OrientationEkf.State) -> None:
-        """Continue from a state (of a filter with the same options)."""

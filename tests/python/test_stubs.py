@@ -26,6 +26,13 @@ PENDING_FROM_BRANCHES = {
     "OrientationOptions": "dev-h2 (python/bind_orientation.cpp)",
     "EkfUpdateInfo": "dev-h2 (python/bind_ekf.cpp)",
     "MagneticReference": "dev-h2 (python/bind_ekf.cpp)",
+    "ArgumentError": "dev-h3 (python/bind_io.cpp)",
+}
+# The same for members of classes the module already has.
+PENDING_MEMBERS = {
+    ("AllanDeviation", "to_dict"): "dev-h3 (python/bind_core.cpp)",
+    ("AxisStatistics", "to_dict"): "dev-h3 (python/bind_core.cpp)",
+    ("StationarySegment", "to_dict"): "dev-h3 (python/bind_core.cpp)",
 }
 
 
@@ -80,7 +87,7 @@ def test_every_stub_name_exists_in_the_module():
 
 
 def test_class_members_match():
-    problems = []
+    problems, pending = [], []
     for name, node in sorted(_stub_classes().items()):
         if not _public(name) or not hasattr(ext, name):
             continue
@@ -88,9 +95,15 @@ def test_class_members_match():
         stub = _stub_names(node.body)
         if runtime - stub:
             problems.append(f"{name}: no stub for {sorted(runtime - stub)}")
-        if stub - runtime:
-            problems.append(f"{name}: stubbed but absent at run time: {sorted(stub - runtime)}")
+        for member in sorted(stub - runtime):
+            if (name, member) in PENDING_MEMBERS:
+                pending.append(f"{name}.{member} from {PENDING_MEMBERS[name, member]}")
+            else:
+                problems.append(f"{name}: stubbed but absent at run time: {member}")
     assert not problems, "; ".join(problems)
+    if pending:
+        pytest.skip("stubbed but not in this build (expected until the merge): "
+                    + ", ".join(pending))
 
 
 def test_stub_is_complete_python_with_docstrings_for_functions():
