@@ -52,11 +52,11 @@ from numpy.typing import ArrayLike, NDArray
 
 # Pure-Python classes of the package (python/mova/_results.py) that the extension returns:
 # Recording (what read_recording and the simulators' recordings are: t_s (N,) [s]; acc, gyr,
-# mag (N, 3) in m/s², rad/s, µT, sensor frame, or None; imus; extra) and Result (a dict with
-# attribute access, to_dict() and to_pandas()). Imported under private names so that they are
-# not names of this module.
+# mag (N, 3) in m/s², rad/s, µT, sensor frame, or None; imus; extra) and the results (dicts
+# with attribute access, to_dict() and to_pandas(); their fields and units are in their
+# docstrings). Imported under private names so that they are not names of this module.
+from . import _results
 from ._results import Recording as _Recording
-from ._results import Result as _Result
 
 __version__: str
 '''
@@ -77,19 +77,25 @@ RETURNS = {
     "simulate_balance": "_Recording",
     "simulate_servo": "_Recording",
     "split": "List[_Recording]",
-    "estimate_orientation": "_Result",
-    "analyse_tremor": "_Result",
-    "estimate_joint_centre": "_Result",
-    "calibrate_accelerometer": "_Result",
-    "estimate_frf": "_Result",
-    "estimate_balance_torque": "_Result",
-    "timing_report": "_Result",
-    "simulate(scenario": "_Result",  # the scenario overload, not the model's
+    "estimate_orientation": "_results.OrientationEstimate",
+    "analyse_tremor": "_results.TremorAnalysis",
+    "tremor_spectra": "_results.TremorSpectra",
+    "estimate_joint_centre": "_results.JointCentreResult",
+    "calibrate_accelerometer": "_results.AccCalibration",
+    "estimate_frf": "_results.FrequencyResponse",
+    "design_multisine": "_results.Multisine",
+    "solve_care": "_results.CareSolution",
+    "estimate_balance_torque": "_results.BalanceTorque",
+    "estimate_torque": "_results.TorqueEstimate",
+    "timing_report": "_results.TimingReport",
+    "check_gyroscope_unit": "_results.GyroscopeUnitCheck",
+    "check_plausibility": "List[_results.PlausibilityWarning]",
+    "simulate(scenario": "_results.Simulation",  # the scenario overload, not the model's
+    "simulate_phone_task": "_results.Simulation",
     "double_integrate": f"Tuple[{FLOATS}, {FLOATS}]",
     "welch": f"Tuple[{FLOATS}, NDArray[Any]]",
     "csd": f"Tuple[{FLOATS}, NDArray[Any]]",
     "zero_order_hold": f"Tuple[{FLOATS}, {FLOATS}]",
-    "check_plausibility": "List[Dict[str, Any]]",
     "to_json": "Dict[str, Any]",
     "to_dict": "Dict[str, Any]",
 }
@@ -101,6 +107,7 @@ ARGUMENTS = {
     "acc": "ArrayLike",
     "mag": "ArrayLike",
     "q_ns": "ArrayLike",
+    "acc_n": "ArrayLike",
     "gyr_bias": "ArrayLike",
     "covariance": "ArrayLike",
     "mag_reference": "MagneticReference",
@@ -162,16 +169,20 @@ def python_type(text, result):
             "tuple": "Tuple[Any, ...]"}.get(text, text)
 
 
-def argument_type(function_name, name, kind, has_default, default_text):
+def argument_type(function_name, name, kind, has_default, default_text, doc=""):
     if kind not in ("Any", "handle"):
         return kind
     kind = ARGUMENTS.get(f"{function_name}.{name}", ARGUMENTS.get(name, "Any"))
+    # "options: a ScenarioOptions" in the docstring names the options class.
+    named = re.search(rf"\b{name}: (?:an? )?(\w+Options)\b", doc)
+    if kind == "Any" and named and hasattr(ext, named.group(1)):
+        kind = named.group(1)
     if has_default and default_text.strip() == "None" and kind != "Any":
         kind = f"Optional[{kind}]"
     return kind
 
 
-def parse_signature(line, method, owner=""):
+def parse_signature(line, method, owner="", doc=""):
     match = re.match(r"^(\w+)\((.*)\)\s*->\s*(.+)$", line.strip())
     if not match:
         return None
@@ -188,7 +199,7 @@ def parse_signature(line, method, owner=""):
                 continue
             ptype, _, default_text = rest.partition("=")
             kind = argument_type(owner if name == "__init__" and owner else name, pname.strip(), python_type(ptype, False),
-                                 "=" in rest, default_text)
+                                 "=" in rest, default_text, doc)
             out.append(f"{pname.strip()}: {kind}{' = ...' if '=' in rest else ''}")
         else:
             out.append(p)
@@ -225,16 +236,24 @@ def function(obj, indent="", method=False, static=False, owner=""):
     doc = obj.__doc__ or ""
     decorators = f"{indent}@staticmethod\n" if static else ""
     if "Overloaded function." in doc:
-        out = ""
+        overloads = []
         for part in re.split(r"^\d+\. ", doc, flags=re.M)[1:]:
             first, _, rest = part.partition("\n")
-            parsed = parse_signature(first, method and not static, owner)
+            parsed = parse_signature(first, method and not static, owner, rest)
             if parsed:
-                out += f"{indent}@overload\n{decorators}{definition(*parsed, indent)}"
-                out += docstring(rest, indent + "    ")
+                overloads.append((parsed, rest))
+        out = ""
+        for k, (parsed, rest) in enumerate(overloads):
+            text = definition(*parsed, indent)
+            if k == 0 and len({p[2] for p, _ in overloads}) > 1:
+                # mypy calls overloads with different results "overlapping" whenever a class
+                # could derive from both first-argument types (str and IdentifiedModel, say).
+                first_line, _, other_lines = text.partition("\n")
+                text = f"{first_line}  # type: ignore[misc]\n{other_lines}"
+            out += f"{indent}@overload\n{decorators}{text}" + docstring(rest, indent + "    ")
         return out
     lines = doc.strip().splitlines()
-    parsed = parse_signature(lines[0], method and not static, owner) if lines else None
+    parsed = parse_signature(lines[0], method and not static, owner, doc) if lines else None
     if parsed is None:
         raise SystemExit(f"cannot read the signature of {obj!r}: {lines[:1]}")
     return decorators + definition(*parsed, indent) + docstring("\n".join(lines[1:]), indent + "    ")

@@ -19,13 +19,44 @@ from numpy.typing import ArrayLike, NDArray
 
 # Pure-Python classes of the package (python/mova/_results.py) that the extension returns:
 # Recording (what read_recording and the simulators' recordings are: t_s (N,) [s]; acc, gyr,
-# mag (N, 3) in m/s², rad/s, µT, sensor frame, or None; imus; extra) and Result (a dict with
-# attribute access, to_dict() and to_pandas()). Imported under private names so that they are
-# not names of this module.
+# mag (N, 3) in m/s², rad/s, µT, sensor frame, or None; imus; extra) and the results (dicts
+# with attribute access, to_dict() and to_pandas(); their fields and units are in their
+# docstrings). Imported under private names so that they are not names of this module.
+from . import _results
 from ._results import Recording as _Recording
-from ._results import Result as _Result
 
 __version__: str
+
+class AccCalibrationOptions:
+    """Settings of calibrate_accelerometer (Paper I)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    gravity_m_s2: float
+    """[m/s²] local |g|, > 0"""
+    initial_rest: Any
+    """[s] (t0, t1) the initial rest; None: the first rest found"""
+    samples: str
+    """'auto' (still poses when there are >= 6 well-spread ones), 'all' or 'still'"""
+    initialise_from_poses: bool
+    """start from the ellipsoid fit of the poses (else from D = I, b = 0)"""
+    gyr_midpoint: bool
+    """integrate the gyroscope by the midpoint rule"""
+    gyr_scale_uncertainty: float
+    """relative gyroscope scale uncertainty in the process noise"""
+    stationary: StationaryOptions
+    """StationaryOptions: the rest detection"""
+    solver: GaussNewtonOptions
+    """GaussNewtonOptions"""
+    max_condition: float
+    """largest condition number of a trusted result"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> AccCalibrationOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> AccCalibrationOptions:
+        ...
+    def validate(self) -> None:
+        ...
 
 class AllanDeviation:
     """Overlapping Allan deviation of one axis"""
@@ -117,6 +148,67 @@ class AxisStatistics:
         variance, std, covariance).
         """
 
+class BalanceTorqueOptions:
+    """Torque estimation from two IMUs (Paper III); the body is Winter's for mass_kg, height_m"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    solver: TorqueEstimationOptions
+    """TorqueEstimationOptions (7.14)"""
+    acc_noise_variance_m2_s4: float
+    """[m²/s⁴] per-sample accelerometer variance, for the EKF"""
+    gyr_noise_variance_rad2_s2: float
+    """[rad²/s²] per-sample gyroscope variance, for the EKF"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> BalanceTorqueOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> BalanceTorqueOptions:
+        ...
+
+class BootstrapOptions:
+    """Bootstrap intervals over cycles"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    resamples: int
+    """number of resamples, >= 10"""
+    level: float
+    """coverage of the percentile intervals, in (0, 1)"""
+    seed: int
+    """seed of the resampling"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> BootstrapOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> BootstrapOptions:
+        ...
+    def validate(self) -> None:
+        ...
+
+class CycleOptions:
+    """How the lift-to-ear cycles are found at the rests"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    stationary: StationaryOptions
+    """the rest detection (StationaryOptions)"""
+    min_cycle_s: float
+    """[s] shortest cycle kept"""
+    max_cycle_s: float
+    """[s] longest cycle kept"""
+    max_pose_change_deg: float
+    """[deg] largest change of the resting pose across a cycle"""
+    held_threshold_sigma: float
+    """threshold of the held part, in noise standard deviations"""
+    rest_margin_s: float
+    """[s] margin kept off the rests"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> CycleOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> CycleOptions:
+        ...
+    def validate(self) -> None:
+        ...
+
 class EkfUpdateInfo:
     """What the last OrientationEkf.update did."""
     @property
@@ -137,6 +229,50 @@ class EkfUpdateInfo:
 
 class Error(ValueError):
     ...
+
+class FrequencyOptions:
+    """Tremor frequency from curvature extrema (8.15)-(8.17)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    half_window_samples: int
+    """[samples] half window of the extrema search; 0: from the rate"""
+    refine_peak_times: bool
+    """refine the extrema times by a parabola"""
+    histogram_bin_hz: float
+    """[Hz] histogram bin"""
+    histogram_max_hz: float
+    """[Hz] histogram range"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> FrequencyOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> FrequencyOptions:
+        ...
+    def validate(self) -> None:
+        ...
+
+class GaussNewtonOptions:
+    """The Gauss-Newton solver of the calibration (Paper I)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    derivatives: str
+    """'exact' (automatic differentiation) or 'finite-difference' (the thesis')"""
+    max_iterations: int
+    """iterations at most, >= 1"""
+    newton_decrement_tol: float
+    """stop when the Newton decrement is below this"""
+    min_step: float
+    """smallest line-search step"""
+    armijo_c1: float
+    """sufficient-decrease constant, (0, 1)"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> GaussNewtonOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> GaussNewtonOptions:
+        ...
+    def validate(self) -> None:
+        ...
 
 class IdentifiedModel:
     """An identified predictor y(t) = Theta phi(t) + Z gamma(t)."""
@@ -175,6 +311,64 @@ class IdentifiedModel:
         ...
     def to_json(self) -> Dict[str, Any]:
         """The model file's content as a dict (config, Theta, Z, nz, nonzero, basis, training)."""
+    def to_dict(self) -> Dict[str, Any]:
+        """As to_json(): `mova identify --json` without training.files and validation."""
+
+class JointDataOptions:
+    """Which samples of the two IMUs the estimator uses"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    threshold_rad_s: float
+    """[rad/s] samples where either gyroscope turns faster are used"""
+    remove_gyr_bias: bool
+    """subtract each gyroscope's bias at its first rest"""
+    orientations: bool
+    """estimate the orientations (needed by 'ls'; set for it)"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> JointDataOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> JointDataOptions:
+        ...
+    def validate(self) -> None:
+        ...
+
+class JointOptions:
+    """The joint-centre estimator (Paper II)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    method: str
+    """
+    'ls' (6.14), 'ss' (6.15), 'sa' (6.20, sub-gradient) or 'irls' (SA by reweighted Gauss-Newton)
+    """
+    starts: int
+    """random starts of the iterative methods, >= 1"""
+    start_std_m: float
+    """[m] std of each start's components"""
+    seed: int
+    """seed of the starts"""
+    initial_guess: NDArray[np.float64]
+    """[m] (6,) [r1; r2] first start; empty: zero"""
+    max_iterations: int
+    """Gauss-Newton / IRLS iterations"""
+    subgradient_iterations: int
+    """sub-gradient steps (sa)"""
+    step_tol_m: float
+    """[m] stop when a step is shorter"""
+    irls_delta: float
+    """[m/s²] smallest smoothing of IRLS"""
+    max_condition: float
+    """largest condition number of a well-conditioned result"""
+    max_std_m: float
+    """[m] largest std along the worst direction of a well-conditioned result"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> JointOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> JointOptions:
+        ...
+    def validate(self) -> None:
+        ...
 
 class LatentBasis:
     """
@@ -270,6 +464,25 @@ class MagneticReference:
     @property
     def valid(self) -> bool:
         """norm_uT > 0"""
+
+class MarkovOptions:
+    """The amplitude chain (8.18)-(8.30)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    state_radius_m: float
+    """[m] ring width r (8.20)"""
+    enlarge_until_irreducible: bool
+    """widen r until the chain is irreducible"""
+    max_state_radius_m: float
+    """[m] widest r tried, >= state_radius_m"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> MarkovOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> MarkovOptions:
+        ...
+    def validate(self) -> None:
+        ...
 
 class ModelResponse:
     """A free-run simulation or one-step prediction."""
@@ -498,6 +711,120 @@ class OrientationOptions:
     def validate(self) -> None:
         """mova.Error naming the violated constraint and its value."""
 
+class PosturalOptions:
+    """Postural tremor of a phone held with no cycle"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    band_low_hz: float
+    """[Hz] band-pass lower edge, > 0"""
+    band_high_hz: float
+    """[Hz] band-pass upper edge, < rate/2"""
+    band_order: int
+    """Butterworth order of each band edge"""
+    drift_cutoff_hz: float
+    """[Hz] drift high-pass after the double integration"""
+    drift_order: int
+    """Butterworth order of the drift filter"""
+    window_s: float
+    """[s] analysis window"""
+    edge_s: float
+    """[s] dropped at each end of a part"""
+    axis_window_s: float
+    """[s] window of the principal axes"""
+    min_window_s: float
+    """[s] shortest window analysed"""
+    gravity_m_s2: float
+    """[m/s²] |g| removed along +z"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> PosturalOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> PosturalOptions:
+        ...
+    def validate(self) -> None:
+        ...
+
+class ScenarioOptions:
+    """Settings of simulate(scenario)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    seed: int
+    """random seed (noise, random trajectories)"""
+    rate_hz: float
+    """[Hz] sampling rate, > 0"""
+    duration_s: float
+    """[s] 0: the scenario's default; otherwise >= its minimum"""
+    frame: str
+    """navigation frame: 'enu' or 'ned'"""
+    ideal_sensor: bool
+    """no noise, bias, gain error or saturation"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> ScenarioOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> ScenarioOptions:
+        ...
+    def validate(self) -> None:
+        ...
+
+class ServoOptions:
+    """Paper III's position servo (7.4); the disturbance keeps its multisine"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    motor_gain_rad_s_V: float
+    """[rad/(V s)] K, steady speed per volt"""
+    motor_time_constant_s: float
+    """[s] mechanical time constant of motor + disk"""
+    voltage_limit_V: float
+    """[V] the motor's input range ±"""
+    nonlinear: bool
+    """apply the dead zone + saturation (7.19)"""
+    dead_zone_V: float
+    """[V] u_min (7.19)"""
+    saturation_V: float
+    """[V] u_max (7.19)"""
+    sample_time_s: float
+    """[s] controller and recording Ts"""
+    step_s: float
+    """[s] RK4 step of the motor; must divide Ts"""
+    samples: int
+    """N (7.4.1)"""
+    reference_rad: float
+    """[rad] constant reference r"""
+    imu_radius_m: float
+    """[m] IMU distance from the axis"""
+    acc_noise_variance_m2_s4: float
+    """[m²/s⁴] per-sample accelerometer noise variance"""
+    gyr_noise_variance_rad2_s2: float
+    """[rad²/s²] per-sample gyroscope noise variance"""
+    seed: int
+    """phases of d and the IMU noise"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> ServoOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> ServoOptions:
+        ...
+    def validate(self) -> None:
+        ...
+
+class SpectralOptions:
+    """The tremor band of the spectra (8.1)-(8.3)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    band_low_hz: float
+    """[Hz] lower edge, >= 0"""
+    band_high_hz: float
+    """[Hz] upper edge, > band_low_hz and <= rate/2"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> SpectralOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> SpectralOptions:
+        ...
+    def validate(self) -> None:
+        ...
+
 class StationaryOptions:
     """Options of detect_stationary (SI units)"""
     def __init__(self, **kwargs: Any) -> None:
@@ -571,6 +898,93 @@ class StationarySegment:
     def to_dict(self) -> Dict[str, Any]:
         """A segment as mova info --json writes it: begin_sample, end_sample, begin_s, end_s."""
 
+class TorqueEstimationOptions:
+    """The inverse-dynamics problem (7.14)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    smoothing: float
+    """λ of (7.14), >= 0"""
+    window_samples: int
+    """0: one problem over the whole record; else the window length"""
+    overlap_samples: int
+    """overlap of consecutive windows"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> TorqueEstimationOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> TorqueEstimationOptions:
+        ...
+    def validate(self) -> None:
+        ...
+
+class TremorOptions:
+    """Everything analyse_tremor can be told (the orientation filter keeps its defaults)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    spectral: SpectralOptions
+    """SpectralOptions: the band (8.1)"""
+    resample_rate_hz: float
+    """[Hz] resample onto this rate first; 0: only irregular recordings"""
+    cycle_ranges: List[Tuple[float, float]]
+    """[(start_s, end_s), …] explicit cycles [s]; []: found at the rests"""
+    hands: List[str]
+    """hand order: ['right', 'left'] (blocks), one per cycle, or [] (unknown)"""
+    cycles: CycleOptions
+    """CycleOptions: segmentation"""
+    signal: TremorSignalOptions
+    """TremorSignalOptions (8.4)-(8.13)"""
+    frequency: FrequencyOptions
+    """FrequencyOptions (8.15)-(8.17)"""
+    markov: MarkovOptions
+    """MarkovOptions (8.18)-(8.30)"""
+    bootstrap: BootstrapOptions
+    """BootstrapOptions: intervals over cycles"""
+    amplitude_window_s: float
+    """[s] window of the moving RMS of the amplitude"""
+    postural: PosturalOptions
+    """PosturalOptions: a phone held throughout"""
+    postural_speed_m_s: float
+    """[m/s] voluntary speed separating kinetic from postural tremor"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> TremorOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> TremorOptions:
+        ...
+    def set_state_radius(self, state_radius_m: float) -> None:
+        """Ring width r [m] (8.20), raising max_state_radius_m when needed"""
+    def validate(self) -> None:
+        ...
+
+class TremorSignalOptions:
+    """The tremor signal of a cycle (8.4)-(8.13)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    voluntary_filter: str
+    """'butterworth' (zero-phase low-pass) or 'savgol' (the thesis')"""
+    voluntary_cutoff_hz: float
+    """[Hz] cut-off of the Butterworth voluntary filter"""
+    butterworth_order: int
+    """order of the Butterworth voluntary filter"""
+    lowest_tremor_frequency_hz: float
+    """[Hz] sets the Savitzky-Golay window"""
+    window_periods: float
+    """Savitzky-Golay window in periods of the lowest tremor frequency"""
+    gravity_m_s2: float
+    """[m/s²] |g| removed"""
+    min_voluntary_speed_m_s: float
+    """[m/s] below this the movement direction is held"""
+    max_step_deviation_rel: float
+    """largest relative deviation of a time step from the mean (else resampled)"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> TremorSignalOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> TremorSignalOptions:
+        ...
+    def validate(self) -> None:
+        ...
+
 def allan_deviation(
     y: ArrayLike,
     rate_hz: float,
@@ -592,28 +1006,28 @@ def allan_deviation_per_axis(
 
 def analyse_tremor(
     recording: Any,
-    *,
-    cycles: List[Tuple[float, float]] = ...,
-    hands: str = ...,
-    state_radius_mm: float = ...,
-    band: Tuple[float, float] = ...,
-    rate_hz: float = ...,
-    bootstrap: int = ...,
-    voluntary: str = ...,
-) -> _Result:
+    options: Optional[TremorOptions] = ...,
+    **kwargs: Any,
+) -> _results.TremorAnalysis:
     """
     The tremor analysis of a phone recording of Paper IV's task, as `mova tremor`.
 
-    cycles: [(start_s, end_s), …] or [] to find them at the rests; hands: 'right', 'left',
-    'right,left' (blocks) or one per cycle; state_radius_mm: ring width r (8.20); band: the
-    spectral tremor band [Hz]; rate_hz: resample onto it (0: only irregular recordings);
-    voluntary: 'butterworth' (zero-phase 2 Hz low-pass, the default) or 'savgol' (the thesis').
-    Returns a dict: spectral, rate_hz, resampled_hz, cycles, time_domain, all (pooled
-    severity: d_mean_mm, d_std_mm, d_95_mm, their *_ci, invariant_distribution,
-    frequency_hz, …), hands {'right': …, 'left': …}, signals (per analysed cycle, held
-    samples: t_s, p_t2d [m], amplitude_m, amplitude_rms_m, voluntary_velocity), warnings
-    ([{code, message}]), parts (contiguous parts between time gaps), postural (a phone held
-    with no cycle: amplitude_mm, rms_3d_mm, frequency_hz over the recording and windows
+    options: a TremorOptions (None: the defaults); keywords set its members (e.g.
+    markov={'enlarge_until_irreducible': False}, resample_rate_hz=100) or, as before and as
+    the CLI's flags: cycles=[(start_s, end_s), …] ([] or 'auto': found at the rests);
+    hands='right', 'left', 'right,left' (blocks) or one per cycle; state_radius_mm: ring
+    width r (8.20); band=(low_hz, high_hz): the spectral tremor band; rate_hz: resample onto
+    it (0: only irregular recordings); bootstrap: resamples for the intervals (default 1000);
+    voluntary: 'butterworth' (zero-phase 2 Hz low-pass, the default) or 'savgol' (the
+    thesis'). An unknown keyword is a mova.Error naming the valid ones.
+    Returns a TremorAnalysis (a dict with attribute access; to_dict() is `mova tremor
+    --json` without the file's keys; to_pandas() one row per hand): spectral, rate_hz,
+    resampled_hz, cycles, time_domain, all (pooled severity, a HandTremor: d_mean_mm,
+    d_std_mm, d_95_mm, their *_ci, invariant_distribution, frequency_hz, …), hands
+    {'right': …, 'left': …}, signals (per analysed cycle, held samples: t_s, p_t2d [m],
+    amplitude_m, amplitude_rms_m, voluntary_velocity), warnings ([{code, message}]), parts
+    (contiguous parts between time gaps), postural (a PosturalTremor for a phone held with
+    no cycle: amplitude_mm, rms_3d_mm, frequency_hz over the recording and windows
     [{t_start_s, t_end_s, amplitude_mm, rms_3d_mm, frequency_hz, axis_n}]; not the thesis'
     d_mean; None otherwise), report. Without a gyroscope only the spectra are computed
     (time_domain False, postural None).
@@ -648,28 +1062,24 @@ def butterworth(
 
 def calibrate_accelerometer(
     recording: Any,
-    gravity_m_s2: float = ...,
-    stationary: Optional[Tuple[float, float]] = ...,
-    samples: str = ...,
-    fd: bool = ...,
-    from_identity: bool = ...,
-    gyr_midpoint: bool = ...,
-    gyr_scale_uncertainty: float = ...,
-    max_iterations: int = ...,
-) -> _Result:
+    options: Optional[AccCalibrationOptions] = ...,
+    **kwargs: Any,
+) -> _results.AccCalibration:
     """
-    Accelerometer calibration through the EKF (Paper I): a dict with D, b, gyro_bias,
-    Sigma_acc, Sigma_gyr, covariance, iterations, cost, converged, static_norm_rms_error
-    (the names of `mova calibrate --json`), and status: 'ok', 'not-converged' or
-    'ill-conditioned' (then D, b are only the starting point) or 'inconsistent'; message says
-    why.
-    stationary=(t0, t1) gives the initial rest [s]; samples: 'auto', 'all', 'still'.
+    Accelerometer calibration through the EKF (Paper I): an AccCalibration (a dict) with D, b,
+    gyro_bias, Sigma_acc, Sigma_gyr, covariance, iterations, cost, converged,
+    static_norm_rms_error (the names of `mova calibrate --json`), and status: 'ok',
+    'not-converged' or 'ill-conditioned' (then D, b are only the starting point) or
+    'inconsistent'; message says why.
+    options: an AccCalibrationOptions; keywords set its members (gravity_m_s2, samples:
+    'auto', 'all', 'still', initial_rest=(t0, t1) [s], solver={'max_iterations': 20}, …) and,
+    as before, stationary=(t0, t1) (= initial_rest), fd, from_identity, max_iterations.
     """
 
 def central_difference(x: ArrayLike, dt: float) -> NDArray[np.float64]:
     """Thesis (6.8) symmetric difference, one-sided at the ends."""
 
-def check_gyroscope_unit(recording: Any, imu: int = ...) -> Dict[str, Any]:
+def check_gyroscope_unit(recording: Any, imu: int = ...) -> _results.GyroscopeUnitCheck:
     """
     Whether the gyroscope's unit agrees with the turns the accelerometer (gravity) and an
     undisturbed magnetometer (the field) show: verdict, scale (the factor the stored gyroscope
@@ -677,7 +1087,7 @@ def check_gyroscope_unit(recording: Any, imu: int = ...) -> Dict[str, Any]:
     constrained too), total_rotation_deg, residual_deg, residual_unscaled_deg, reason.
     """
 
-def check_plausibility(recording: Any) -> List[Dict[str, Any]]:
+def check_plausibility(recording: Any) -> List[_results.PlausibilityWarning]:
     """
     Plausibility warnings of a recording (gyroscope unit, accelerometer norm at rest, gyroscope
     bias): a list of mova.PlausibilityWarning (dicts code, message, option, value; to_dict() is the
@@ -721,7 +1131,7 @@ def design_multisine(
     channels: int = ...,
     invert_after_periods: int = ...,
     seed: int = ...,
-) -> Dict[str, Any]:
+) -> _results.Multisine:
     """
     Log-spaced multisine on the harmonics of 1/period with random phases (thesis 7.3/7.4):
     dict(f_hz, phase_rad (K x channels), amplitude, period_s, invert_after_periods).
@@ -763,16 +1173,15 @@ def drop_incomplete_samples(recording: Any) -> _Recording:
 
 def estimate_balance_torque(
     recording: Any,
-    smoothing: float = ...,
-    window: int = ...,
-    overlap: int = ...,
-    acc_variance: float = ...,
-    mass_kg: float = ...,
-    height_m: float = ...,
-) -> _Result:
+    options: Optional[BalanceTorqueOptions] = ...,
+    **kwargs: Any,
+) -> _results.BalanceTorque:
     """
-    States from the two IMUs and joint torques (as mova torque): dict(states N×4, torque N×2, input,
-    F, G, sample_time_s).
+    States from the two IMUs and joint torques (as mova torque): a BalanceTorque (states N×4 [rad,
+    rad/s], torque N×2 [N m], input, F, G, sample_time_s [s], windows, model_residual_rms). options:
+    a BalanceTorqueOptions; keywords set its members and, as before, smoothing=1e-4, window=0,
+    overlap=50, acc_variance=4.0 [m²/s⁴], mass_kg=75, height_m=1.80. to_dict() is the model keys of
+    `mova torque --json`.
     """
 
 def estimate_frf(
@@ -783,25 +1192,31 @@ def estimate_frf(
     f_hz: ArrayLike,
     segment_samples: int,
     skip_s: float = ...,
-) -> _Result:
+    settle_after_s: List[float] = ...,
+) -> _results.FrequencyResponse:
     """
     Joint input-output FRF (thesis 2.44) of the controller T = -H phi from the disturbance d: Welch
-    csd with a boxcar window of segment_samples, no overlap, nfft = segment; a
-    mova.FrequencyResponse (a dict): f_hz (K), H (K x n x n complex), condition (of S_dphi),
-    segments; to_dict() is mova frf --json without its file keys.
+    csd with a boxcar window of segment_samples, no overlap, nfft = segment; skip_s [s] leading
+    samples left out, settle_after_s [s] times where the excitation changes (the segments
+    overlapping one period after each are left out); a mova.FrequencyResponse (a dict): f_hz (K), H
+    (K x n x n complex), condition (of S_dphi), segments; to_dict() is mova frf --json without its
+    file keys.
     """
 
 def estimate_joint_centre(
     recording: Any,
-    method: str = ...,
-    threshold_rad_s: float = ...,
-    starts: int = ...,
-    seed: int = ...,
-) -> _Result:
+    options: Optional[JointOptions] = ...,
+    data_options: Optional[JointDataOptions] = ...,
+    **kwargs: Any,
+) -> _results.JointCentreResult:
     """
     Joint centre of two IMUs on two links (Paper II): r1, r2 [m] from the joint centre to each
     sensor in its own frame (the joint is at -r_i), with the excitation of the motion.
     recording needs imus = [sensor 1, sensor 2] (read_recording of acc1_/gyr1_/acc2_/gyr2_).
+    options: a JointOptions (None: its defaults with method='irls', as mova joint);
+    data_options: a JointDataOptions; keywords set the members of either (method='ls',
+    starts=5, seed=1, threshold_rad_s=1.2, …). Returns a JointCentreResult; to_dict() is
+    `mova joint --json` without file, threshold_rad_s, notes and warnings.
     """
 
 def estimate_orientation(
@@ -811,7 +1226,7 @@ def estimate_orientation(
     imu: int = ...,
     thesis: bool = ...,
     **kwargs: Any,
-) -> _Result:
+) -> _results.OrientationEstimate:
     """
     Orientation of every sample (EKF with orientation-deviation states, thesis 3.2), the
     GIL released while it runs.
@@ -833,11 +1248,14 @@ def estimate_torque(
     G: ArrayLike,
     y: ArrayLike,
     d: ArrayLike,
-    smoothing: float = ...,
-    window: int = ...,
-    overlap: int = ...,
-) -> Dict[str, Any]:
-    """Inverse dynamics (7.14)-(7.15): dict(input=u_hat, torque=u_hat - d, ...)."""
+    options: Optional[TorqueEstimationOptions] = ...,
+    **kwargs: Any,
+) -> _results.TorqueEstimate:
+    """
+    Inverse dynamics (7.14)-(7.15): a TorqueEstimate (input=u_hat, torque=u_hat - d, windows,
+    model_residual_rms). options: a TorqueEstimationOptions; keywords smoothing, window_samples (or
+    window), overlap_samples (or overlap).
+    """
 
 def euler_from_quat(q: ArrayLike) -> NDArray[np.float64]:
     """[φx, φy, φz] [rad] of the thesis' z-y-x sequence; φz = 0 at gimbal lock."""
@@ -987,23 +1405,22 @@ def sigmoid_nonlinearity(
     """Paper III's input nonlinearity (7.11)-(7.12), element-wise."""
 
 @overload
-def simulate(
+def simulate(  # type: ignore[misc]
     scenario: str,
-    *,
-    seed: int = ...,
-    rate_hz: float = ...,
-    duration_s: float = ...,
-    frame: str = ...,
-    ideal_sensor: bool = ...,
-) -> _Result:
+    options: Optional[ScenarioOptions] = ...,
+    **kwargs: Any,
+) -> _results.Simulation:
     """
-    Simulate a scenario (see scenario_names()). Returns a dict of arrays: t [s] (N), acc [m/s²], gyr
-    [rad/s], mag [µT] (N×3, measured), true_q (N×4 [w x y z], q_ns), true_gyr, true_acc (specific
-    force), true_mag, position [m], velocity [m/s], acc_bias, gyr_bias, mag_bias (N×3, the bias b of
-    each sample), mag_disturbed (N, 1 where a magnetic disturbance is present), and the constants
-    acc_gain, gyr_gain, mag_gain (3×3 D, so that y = D x + b + noise per sample, e.g. acc = true_acc
-    @ acc_gain.T + acc_bias + e), g_up_n, m_n, *_noise_std, rate_hz, frame, and extra_truth (dict of
-    the scenario's own truth columns, e.g. phone-to-ear's true_tremor_x_m, held, cycle, hand).
+    Simulate a scenario (see scenario_names()). options: a ScenarioOptions; keywords set its members
+    (seed=1, rate_hz=100, duration_s=0, frame='enu', ideal_sensor=False). Returns a Simulation, a
+    dict of arrays: t [s] (N), acc [m/s²], gyr [rad/s], mag [µT] (N×3, measured), true_q (N×4 [w x y
+    z], q_ns), true_gyr, true_acc (specific force), true_mag, position [m], velocity [m/s],
+    acc_bias, gyr_bias, mag_bias (N×3, the bias b of each sample), mag_disturbed (N, 1 where a
+    magnetic disturbance is present), and the constants acc_gain, gyr_gain, mag_gain (3×3 D, so that
+    y = D x + b + noise per sample, e.g. acc = true_acc @ acc_gain.T + acc_bias + e), g_up_n, m_n,
+    *_noise_std, rate_hz, frame, and extra_truth (dict of the scenario's own truth columns, e.g.
+    phone-to-ear's true_tremor_x_m, held, cycle, hand). to_dict() is `mova simulate --json` without
+    scenario, seed, rate_hz, samples, duration_s, frame and output.
     """
 @overload
 def simulate(model: IdentifiedModel, input: Any, output: Any, init: int) -> ModelResponse:
@@ -1040,7 +1457,7 @@ def simulate_phone_task(
     with_mag: bool = ...,
     noise_seed: int = ...,
     calibrated_acc: bool = ...,
-) -> Dict[str, Any]:
+) -> _results.Simulation:
     """
     Paper IV's task (phone lifted to the ear and back, cycles_per_hand per hand in hand_order) with
     a known tremor. right/left: dicts overriding amplitude_min_mm, amplitude_max_mm, frequency_hz,
@@ -1053,10 +1470,13 @@ def simulate_phone_task(
     hand (0, 1 right, 2 left), all N.
     """
 
-def simulate_servo(seed: int = ..., nonlinear: bool = ...) -> _Recording:
-    """Paper III's position servo (7.4) as a recording with phi_rad, dphi_rad_s, u_V, d_V, r_rad."""
+def simulate_servo(options: Optional[ServoOptions] = ..., **kwargs: Any) -> _Recording:
+    """
+    Paper III's position servo (7.4) as a recording with phi_rad, dphi_rad_s, u_V, d_V, r_rad.
+    options: a ServoOptions; keywords set its members (seed=1, nonlinear=False, …).
+    """
 
-def solve_care(A: ArrayLike, B: ArrayLike, Q: ArrayLike, R: ArrayLike) -> Dict[str, Any]:
+def solve_care(A: ArrayLike, B: ArrayLike, Q: ArrayLike, R: ArrayLike) -> _results.CareSolution:
     """
     Stabilising solution of A^T P + P A - P B R^-1 B^T P + Q = 0 (thesis 2.41) by the Hamiltonian
     Schur method: dict(P, K = R^-1 B^T P, residual, closed_loop_abscissa); P as
@@ -1086,7 +1506,7 @@ def split(
     sensor's gap left out) and/or every every_s seconds; a list of recordings.
     """
 
-def timing_report(recording: Any, gap_periods: float = ...) -> _Result:
+def timing_report(recording: Any, gap_periods: float = ...) -> _results.TimingReport:
     """
     Timing of the recording's common time stamps and of each sensor stream (phone exports):
     rate, regularity and gaps (steps longer than gap_periods median periods), as a
@@ -1100,17 +1520,16 @@ def trapezoid(y: ArrayLike, x: ArrayLike) -> float:
 def tremor_displacement(
     acc_n: ArrayLike,
     rate_hz: float,
-    *,
-    band: Tuple[float, float] = ...,
-    band_order: int = ...,
-    drift_cutoff_hz: float = ...,
-    drift_order: int = ...,
+    options: Optional[PosturalOptions] = ...,
+    **kwargs: Any,
 ) -> NDArray[np.float64]:
     """
     The held phone's tremor displacement [m] (N×3) from navigation-frame acceleration with
     gravity removed (acc_n, N×3 m/s², one contiguous regular part): linear detrend,
     zero-phase Butterworth band-pass (band_order high-pass and low-pass sections), then twice
     cumulative trapezoid, linear detrend and a zero-phase drift high-pass.
+    options: PosturalOptions; keywords: its members (band_order, drift_cutoff_hz, …) and
+    band=(low_hz, high_hz).
     """
 
 def tremor_spectra(
@@ -1118,14 +1537,16 @@ def tremor_spectra(
     rate_hz: float,
     *,
     gyr: Optional[ArrayLike] = ...,
-    band: Tuple[float, float] = ...,
-) -> Dict[str, Any]:
+    options: Optional[SpectralOptions] = ...,
+    **kwargs: Any,
+) -> _results.TremorSpectra:
     """
     Welch PSD of each axis with the thesis' settings (symmetric Hamming window of 2 s, 50 %
     overlap, nfft = max(256, next power of two), whole-signal linear detrend), the tremor
     power (trapezoid over the band, (8.1)) and the dominant frequency (8.2). acc: N×3 m/s²,
-    gyr: N×3 rad/s, regularly sampled at rate_hz. Returns {'acc_x': {f_hz, psd, power,
-    dominant_frequency_hz, unit}, …}.
+    gyr: N×3 rad/s, regularly sampled at rate_hz. options: SpectralOptions; keywords:
+    band_low_hz, band_high_hz or band=(low_hz, high_hz). Returns a TremorSpectra {'acc_x':
+    {f_hz, psd, power, dominant_frequency_hz, unit}, …}.
     """
 
 def welch(

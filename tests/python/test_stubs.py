@@ -21,18 +21,26 @@ STUB = _SHIPPED if _SHIPPED.is_file() else _SOURCE
 # Stubs written for issue 19's API while other branches built it. Until those branches are
 # merged the module lacks these names; after the merge every one must exist (the skip message
 # lists the ones still missing, and which branch should have brought them).
+_H2 = "dev-h2 (python/bind_ekf.cpp, bind_orientation.cpp)"
+_H3 = "dev-h3 (python/bind_io.cpp, bind_core.cpp)"
+_H4 = "dev-h4 (python/bind_tremor.cpp, bind_joint.cpp, bind_calibration.cpp, bind_balance.cpp, " \
+    "bind_sysid.cpp, bind_sim.cpp)"
 PENDING_FROM_BRANCHES = {
-    "OrientationEkf": "dev-h2 (python/bind_ekf.cpp)",
-    "OrientationOptions": "dev-h2 (python/bind_orientation.cpp)",
-    "EkfUpdateInfo": "dev-h2 (python/bind_ekf.cpp)",
-    "MagneticReference": "dev-h2 (python/bind_ekf.cpp)",
-    "ArgumentError": "dev-h3 (python/bind_io.cpp)",
+    **{name: _H2 for name in (
+        "OrientationEkf", "OrientationOptions", "EkfUpdateInfo", "MagneticReference")},
+    "ArgumentError": _H3,
+    **{name: _H4 for name in (
+        "AccCalibrationOptions", "BalanceTorqueOptions", "BootstrapOptions", "CycleOptions",
+        "FrequencyOptions", "GaussNewtonOptions", "JointDataOptions", "JointOptions",
+        "MarkovOptions", "PosturalOptions", "ScenarioOptions", "ServoOptions", "SpectralOptions",
+        "TorqueEstimationOptions", "TremorOptions", "TremorSignalOptions")},
 }
 # The same for members of classes the module already has.
 PENDING_MEMBERS = {
-    ("AllanDeviation", "to_dict"): "dev-h3 (python/bind_core.cpp)",
-    ("AxisStatistics", "to_dict"): "dev-h3 (python/bind_core.cpp)",
-    ("StationarySegment", "to_dict"): "dev-h3 (python/bind_core.cpp)",
+    ("AllanDeviation", "to_dict"): _H3,
+    ("AxisStatistics", "to_dict"): _H3,
+    ("StationarySegment", "to_dict"): _H3,
+    ("IdentifiedModel", "to_dict"): _H4,
 }
 
 
