@@ -61,7 +61,8 @@ if [[ -d examples/python ]]; then
   "$venv_python" -m mypy --config-file pyproject.toml --cache-dir build/mypy-cache examples/python
 fi
 if [[ -f python/stubtest-allowlist.txt ]]; then
-  "$venv_python" -m mypy.stubtest mova --allowlist python/stubtest-allowlist.txt
+  "$venv_python" -m mypy.stubtest mova --mypy-config-file pyproject.toml \
+    --allowlist python/stubtest-allowlist.txt
 fi
 echo "Python package stage: $((SECONDS - stage_start)) s"
 echo "== Python: the README's line works with the installed package"

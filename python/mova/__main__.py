@@ -3,4 +3,5 @@ import sys
 
 from ._cli import main
 
-sys.exit(main())
+if __name__ == "__main__":  # stubtest imports every submodule: running the CLI then would exit
+    sys.exit(main())

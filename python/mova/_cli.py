@@ -6,6 +6,7 @@ from ._package import cli_path
 
 
 def main() -> int:
+    """Runs the bundled CLI in place of this process; returns 2 (its usage error) if it can't."""
     try:
         path = cli_path()
     except FileNotFoundError as error:
@@ -18,5 +19,4 @@ def main() -> int:
     sys.stdout.flush()
     sys.stderr.flush()
     # argv[0] "mova": the CLI's usage lines then read `mova ...`, not the path inside the package.
-    os.execv(path, ["mova", *sys.argv[1:]])
-    return 0  # not reached: execv replaces this process or raises OSError
+    os.execv(path, ["mova", *sys.argv[1:]])  # replaces this process, or raises OSError
