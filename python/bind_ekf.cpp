@@ -315,7 +315,8 @@ State state_from_text(const std::string& text) {
 std::string vec_text(const Eigen::VectorXd& v) {
   std::string s = "[";
   for (Eigen::Index i = 0; i < v.size(); ++i) {
-    s += (i ? ", " : "") + py::repr(py::float_(v(i))).cast<std::string>();
+    if (i > 0) s += ", ";
+    s += py::repr(py::float_(v(i))).cast<std::string>();
   }
   return s + "]";
 }

@@ -19,7 +19,9 @@ void set_options(py::object& options, const py::dict& kwargs) {
     if (!fields.contains(py::str(name))) {
       std::string valid;
       for (const py::handle field : fields) {
-        valid += (valid.empty() ? "" : ", ") + field.cast<std::string>();
+        // Appended piece by piece: "literal" + std::string trips GCC 12's -Wstringop-overflow.
+        if (!valid.empty()) valid += ", ";
+        valid += field.cast<std::string>();
       }
       throw ConfigError("unknown option '" + name + "' of " + type + "; valid: " + valid);
     }
