@@ -8,8 +8,6 @@ import ast
 import inspect
 from pathlib import Path
 
-import pytest
-
 import mova._mova as ext
 
 # The stub shipped beside the module (the installed package, or the build tree's copy), else
@@ -17,31 +15,6 @@ import mova._mova as ext
 _SHIPPED = Path(ext.__file__).resolve().parent / "_mova.pyi"
 _SOURCE = Path(__file__).resolve().parents[2] / "python" / "mova" / "_mova.pyi"
 STUB = _SHIPPED if _SHIPPED.is_file() else _SOURCE
-
-# Stubs written for issue 19's API while other branches built it. Until those branches are
-# merged the module lacks these names; after the merge every one must exist (the skip message
-# lists the ones still missing, and which branch should have brought them).
-_H2 = "dev-h2 (python/bind_ekf.cpp, bind_orientation.cpp)"
-_H3 = "dev-h3 (python/bind_io.cpp, bind_core.cpp)"
-_H4 = "dev-h4 (python/bind_tremor.cpp, bind_joint.cpp, bind_calibration.cpp, bind_balance.cpp, " \
-    "bind_sysid.cpp, bind_sim.cpp)"
-PENDING_FROM_BRANCHES = {
-    **{name: _H2 for name in (
-        "OrientationEkf", "OrientationOptions", "EkfUpdateInfo", "MagneticReference")},
-    "ArgumentError": _H3,
-    **{name: _H4 for name in (
-        "AccCalibrationOptions", "BalanceTorqueOptions", "BootstrapOptions", "CycleOptions",
-        "FrequencyOptions", "GaussNewtonOptions", "JointDataOptions", "JointOptions",
-        "MarkovOptions", "PosturalOptions", "ScenarioOptions", "ServoOptions", "SpectralOptions",
-        "TorqueEstimationOptions", "TremorOptions", "TremorSignalOptions")},
-}
-# The same for members of classes the module already has.
-PENDING_MEMBERS = {
-    ("AllanDeviation", "to_dict"): _H3,
-    ("AxisStatistics", "to_dict"): _H3,
-    ("StationarySegment", "to_dict"): _H3,
-    ("IdentifiedModel", "to_dict"): _H4,
-}
 
 
 def _public(name):
@@ -84,18 +57,12 @@ def test_every_module_name_has_a_stub():
 
 
 def test_every_stub_name_exists_in_the_module():
-    extra = _stub_names(_stub_tree().body) - _runtime_names()
-    unexpected = sorted(extra - PENDING_FROM_BRANCHES.keys())
-    assert not unexpected, f"{STUB.name} declares names mova._mova does not have: {unexpected}"
-    if extra:
-        pytest.skip(
-            "stubbed but not in this build of mova._mova (expected until the merge): "
-            + ", ".join(f"{n} from {PENDING_FROM_BRANCHES[n]}" for n in sorted(extra))
-        )
+    extra = sorted(_stub_names(_stub_tree().body) - _runtime_names())
+    assert not extra, f"{STUB.name} declares names mova._mova does not have: {extra}"
 
 
 def test_class_members_match():
-    problems, pending = [], []
+    problems = []
     for name, node in sorted(_stub_classes().items()):
         if not _public(name) or not hasattr(ext, name):
             continue
@@ -103,15 +70,9 @@ def test_class_members_match():
         stub = _stub_names(node.body)
         if runtime - stub:
             problems.append(f"{name}: no stub for {sorted(runtime - stub)}")
-        for member in sorted(stub - runtime):
-            if (name, member) in PENDING_MEMBERS:
-                pending.append(f"{name}.{member} from {PENDING_MEMBERS[name, member]}")
-            else:
-                problems.append(f"{name}: stubbed but absent at run time: {member}")
+        if stub - runtime:
+            problems.append(f"{name}: stubbed but absent at run time: {sorted(stub - runtime)}")
     assert not problems, "; ".join(problems)
-    if pending:
-        pytest.skip("stubbed but not in this build (expected until the merge): "
-                    + ", ".join(pending))
 
 
 def test_stub_is_complete_python_with_docstrings_for_functions():
