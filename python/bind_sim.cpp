@@ -1,4 +1,7 @@
-// The simulator for Python: mova.simulate(scenario, ...) returns a dict of NumPy arrays.
+// The simulator for Python: mova.ScenarioOptions (keywords = the C++ member names),
+// mova.simulate(scenario, options=None, **kwargs) and mova.simulate_phone_task(...), which return a
+// mova._results.Simulation (a dict of NumPy arrays; to_dict() = sim::to_json, the sensor keys of
+// `mova simulate --json`). Both release the GIL while they simulate.
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
@@ -12,6 +15,9 @@
 #include "mova/core/error.hpp"
 #include "mova/sim/phone_task.hpp"
 #include "mova/sim/scenarios.hpp"
+#include "mova/sim/simulator_json.hpp"
+#include "options_binding.hpp"
+#include "result.hpp"
 
 namespace mova::python {
 namespace {
@@ -101,28 +107,41 @@ void bind_sim(pybind11::module_& m) {
         return out;
       },
       "List of (name, description) of the simulator's scenarios.");
+  OptionsClass<sim::ScenarioOptions>(m, "ScenarioOptions", "Settings of simulate(scenario)")
+      .field("seed", &sim::ScenarioOptions::seed, "random seed (noise, random trajectories)")
+      .field("rate_hz", &sim::ScenarioOptions::rate_hz, "[Hz] sampling rate, > 0")
+      .field("duration_s", &sim::ScenarioOptions::duration_s,
+             "[s] 0: the scenario's default; otherwise >= its minimum")
+      .enum_field("frame", &sim::ScenarioOptions::frame, "navigation frame: 'enu' or 'ned'")
+      .field("ideal_sensor", &sim::ScenarioOptions::ideal_sensor,
+             "no noise, bias, gain error or saturation")
+      .finish()
+      .def("validate", &sim::ScenarioOptions::validate);
   m.def(
       "simulate",
-      [](const std::string& scenario, std::uint64_t seed, double rate_hz, double duration_s,
-         const std::string& frame, bool ideal_sensor) {
-        sim::ScenarioOptions o;
-        o.seed = seed;
-        o.rate_hz = rate_hz;
-        o.duration_s = duration_s;
-        o.frame = parse_enum<NavFrame>(frame);
-        o.ideal_sensor = ideal_sensor;
-        return recording_dict(sim::simulate_scenario(scenario, o));
+      [](const std::string& scenario, const py::object& options, const py::kwargs& kwargs) {
+        const auto o = options_from<sim::ScenarioOptions>(options, kwargs);
+        o.validate();
+        std::optional<sim::SimulatedRecording> s;
+        {
+          py::gil_scoped_release release;
+          s = sim::simulate_scenario(scenario, o);
+        }
+        return make_result("Simulation", recording_dict(*s), sim::to_json(*s));
       },
-      arg("scenario"), py::kw_only(), arg("seed") = 1, arg("rate_hz") = 100.0,
-      arg("duration_s") = 0.0, arg("frame") = "enu", arg("ideal_sensor") = false,
-      "Simulate a scenario (see scenario_names()). Returns a dict of arrays: t [s] (N), acc "
+      arg("scenario"), arg("options") = py::none(),
+      "Simulate a scenario (see scenario_names()). options: a ScenarioOptions; keywords set its "
+      "members (seed=1, rate_hz=100, duration_s=0, frame='enu', ideal_sensor=False). Returns a "
+      "Simulation, a dict of arrays: t [s] (N), acc "
       "[m/s²], gyr [rad/s], mag [µT] (N×3, measured), true_q (N×4 [w x y z], q_ns), true_gyr, "
       "true_acc (specific force), true_mag, position [m], velocity [m/s], acc_bias, gyr_bias, "
       "mag_bias (N×3, the bias b of each sample), mag_disturbed (N, 1 where a magnetic "
       "disturbance is present), and the constants acc_gain, gyr_gain, mag_gain (3×3 D, so that "
       "y = D x + b + noise per sample, e.g. acc = true_acc @ acc_gain.T + acc_bias + e), g_up_n, "
       "m_n, *_noise_std, rate_hz, frame, and extra_truth (dict of the scenario's own truth "
-      "columns, e.g. phone-to-ear's true_tremor_x_m, held, cycle, hand).");
+      "columns, e.g. phone-to-ear's true_tremor_x_m, held, cycle, hand). to_dict() is "
+      "`mova simulate --json` without scenario, seed, rate_hz, samples, duration_s, frame and "
+      "output.");
   m.def(
       "simulate_phone_task",
       [](std::uint64_t seed, int cycles_per_hand, const std::vector<std::string>& hand_order,
@@ -149,7 +168,12 @@ void bind_sim(pybind11::module_& m) {
         }
         so.with_mag = with_mag;
         so.seed = noise_seed;
-        const sim::PhoneTaskRecording r = sim::simulate_phone_task(task, so);
+        std::optional<sim::PhoneTaskRecording> simulated;
+        {
+          py::gil_scoped_release release;
+          simulated = sim::simulate_phone_task(task, so);
+        }
+        const sim::PhoneTaskRecording& r = *simulated;
         py::dict d = recording_dict(r.sim);
         const sim::PhoneTaskTruth& t = r.task;
         Eigen::MatrixXd cycles(static_cast<Eigen::Index>(t.cycles.size()), 2);
@@ -169,7 +193,7 @@ void bind_sim(pybind11::module_& m) {
         d["held"] = t.held;
         d["cycle"] = t.cycle;
         d["hand"] = t.hand;
-        return d;
+        return make_result("Simulation", d, sim::to_json(r.sim));
       },
       py::kw_only(), arg("seed") = 1, arg("cycles_per_hand") = 3,
       arg("hand_order") = std::vector<std::string>{"right", "left"}, arg("right") = py::none(),

@@ -35,6 +35,9 @@ pybind11::object to_namespace(const Recording& recording);
 std::string with_python_names(std::string message);
 /// with_python_names of each message.
 std::vector<std::string> with_python_names(const std::vector<std::string>& messages);
+/// An (N, 3) array argument named `name` [unit] as Samples3 (N >= 2), or a mova.Error naming
+/// it and the shape it got; bind_tremor.cpp.
+Samples3 samples_arg(const pybind11::object& object, const char* name, const char* unit);
 /// A library JSON value (a result's to_json) as Python objects: dict, list, str, bool, int,
 /// float, None for null; numbers kept as they are. json_to_python.cpp.
 pybind11::object to_python(const nlohmann::json& j);

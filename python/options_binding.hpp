@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 
 #include <string>
+#include <utility>
 
 #include "mova/core/enum_names.hpp"
 
@@ -51,6 +52,14 @@ class OptionsClass {
     class_.def_property(
         name, [member](const T& o) { return std::string(enum_name(o.*member)); },
         [member](T& o, const std::string& value) { o.*member = parse_enum<E>(value); }, doc);
+    fields_.append(name);
+    return *this;
+  }
+
+  /// A member read and written through a getter and a setter (an optional, a pair, …).
+  template <class Getter, class Setter>
+  OptionsClass& property(const char* name, Getter&& getter, Setter&& setter, const char* doc) {
+    class_.def_property(name, std::forward<Getter>(getter), std::forward<Setter>(setter), doc);
     fields_.append(name);
     return *this;
   }

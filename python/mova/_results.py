@@ -90,3 +90,153 @@ class Recording(types.SimpleNamespace):
 
 
 # --- tremor, joint centre, calibration, balance, identification, simulation ----------------
+
+
+class TremorSpectra(Result):
+    """Welch spectra of each axis (tremor_spectra, TremorAnalysis.spectral): keys acc_x … acc_z
+    and, with a gyroscope, gyr_x … gyr_z, each {f_hz (F,) [Hz], psd (F,) [unit²/Hz], power
+    [unit²] over the band (8.1), dominant_frequency_hz [Hz] (8.2), unit ('m/s^2' or 'rad/s')}.
+    ``to_pandas()``: one row per frequency, one PSD column per axis."""
+
+    def to_pandas(self) -> Any:
+        pd = _pandas()
+        axes = list(self)
+        if not axes:
+            return pd.DataFrame()
+        f_hz = self[axes[0]]["f_hz"]
+        table = pd.DataFrame({f"{name}_psd": self[name]["psd"] for name in axes}, index=f_hz)
+        table.index.name = "f_hz"
+        return table
+
+
+class HandTremor(Result):
+    """The tremor severity of one hand, or of all cycles pooled (Paper IV): hand, cycles
+    (indices into TremorAnalysis.cycles), state_radius_mm [mm] (ring width r used, (8.20)),
+    d_mean_mm, d_std_mm, d_95_mm [mm] (8.27)-(8.30) and their 95 % intervals *_ci (low, high)
+    [mm] (None without a bootstrap), invariant_distribution (M,), transition_matrix (M, M),
+    frequency_hz [Hz] (mean of frequency_estimates_hz, (8.15)-(8.17)), kinetic_rms_mm and
+    postural_rms_mm [mm]. ``to_dict()`` is the severity's JSON (tremor::to_json)."""
+
+
+class PosturalTremor(Result):
+    """The postural tremor of a phone held with no cycle: amplitude_mm, rms_3d_mm [mm],
+    frequency_hz [Hz] over the recording, band_hz (low, high) [Hz], window_s [s] and windows
+    [{t_start_s, t_end_s [s], amplitude_mm, rms_3d_mm [mm], frequency_hz [Hz], axis_n (3,)}].
+    Not the thesis' d_mean. ``to_pandas()``: one row per window."""
+
+    def to_pandas(self) -> Any:
+        pd = _pandas()
+        columns = ["t_start_s", "t_end_s", "amplitude_mm", "rms_3d_mm", "frequency_hz"]
+        return pd.DataFrame([{c: w[c] for c in columns} for w in self["windows"]], columns=columns)
+
+
+class TremorAnalysis(Result):
+    """The tremor analysis of a phone recording (analyse_tremor, Paper IV; `mova tremor`):
+    spectral (TremorSpectra), rate_hz [Hz] analysed, resampled_hz [Hz] or None,
+    voluntary_filter, cycles [{start_s, end_s, held_start_s, held_end_s [s], hand}],
+    time_domain (False without a gyroscope), all (HandTremor of all cycles pooled, or None),
+    hands {'right': HandTremor, 'left': …}, signals (per analysed cycle, held samples: t_s [s],
+    p_t2d (N, 2) [m], amplitude_m [m], amplitude_rms_m [m], voluntary_velocity (N, 3) [m/s]),
+    warnings [{code, message}], parts, postural (PosturalTremor or None), report.
+    ``to_dict()`` is `mova tremor --json` without file, samples, notes, elapsed_s and the
+    recording's plausibility warnings. ``to_pandas()``: one row per hand ('right', 'left',
+    then 'all' pooled) with the severity in mm and the frequency in Hz."""
+
+    _SEVERITY = [
+        "cycles",
+        "d_mean_mm",
+        "d_mean_mm_ci",
+        "d_std_mm",
+        "d_std_mm_ci",
+        "d_95_mm",
+        "d_95_mm_ci",
+        "state_radius_mm",
+        "frequency_hz",
+        "kinetic_rms_mm",
+        "postural_rms_mm",
+    ]
+
+    def to_pandas(self) -> Any:
+        pd = _pandas()
+        rows = []
+        summaries = list(self["hands"].items())
+        if self["all"] is not None:
+            summaries.append(("all", self["all"]))
+        for hand, summary in summaries:
+            row: Dict[str, Any] = {"hand": hand}
+            for key in self._SEVERITY:
+                value = summary[key]
+                if key == "cycles":
+                    row["cycles"] = len(value)
+                elif key.endswith("_ci"):
+                    row[key[:-3] + "_low"] = None if value is None else value[0]
+                    row[key[:-3] + "_high"] = None if value is None else value[1]
+                else:
+                    row[key] = value
+            rows.append(row)
+        return pd.DataFrame(rows).set_index("hand") if rows else pd.DataFrame()
+
+
+class JointCentreResult(Result):
+    """The joint centre of two IMUs on two links (estimate_joint_centre, Paper II; `mova joint`):
+    method, r1, r2 (3,) [m] from the joint centre to each sensor in its own frame,
+    joint_in_sensor1, joint_in_sensor2 (3,) [m] (= -r_i), r_std (6,) [m] statistical std of
+    [r1; r2], worst_std [m] along the worst-determined direction, cost, samples_used,
+    excitation, excitation_sensor1, excitation_sensor2 [m/s² per m], condition,
+    well_conditioned, converged, iterations, start_costs, other_minima. ``to_dict()`` is
+    `mova joint --json` without file, threshold_rad_s, notes and warnings."""
+
+
+class AccCalibration(Result):
+    """An accelerometer calibration (calibrate_accelerometer, Paper I; `mova calibrate`): D (3, 3)
+    and b (3,) [m/s²] of y = D a + b (5.4), their std D_std, b_std, gyro_bias (3,) [rad/s],
+    Sigma_acc [m²/s⁴] and Sigma_gyr [rad²/s²] (3, 3), covariance (12, 12), status ('ok',
+    'not-converged', 'ill-conditioned', 'inconsistent') and message, iterations, cost,
+    converged, static_norm_rms_error [m/s²], still_poses, cost_history, initial_D, initial_b and
+    the other keys of the calibration file. ``to_dict()`` is `mova calibrate --json` without
+    file, gravity_m_s2, notes, elapsed_s and warnings (D, b as lists of rows)."""
+
+
+class BalanceTorque(Result):
+    """Balance torques by inverse dynamics (estimate_balance_torque, Paper III; `mova torque`):
+    states (N, 4) [phi1, phi2 rad, their rates rad/s], torque (N, 2) [N m] at ankle and hip,
+    input (N, 2) [N m], F (4, 4), G (4, 2) (the linearised plant (7.13) at Ts), sample_time_s
+    [s], windows, model_residual_rms. ``to_dict()`` is the model keys of `mova torque --json`
+    (sample_time_s, windows, model_residual_rms, F, G). ``to_pandas()``: one row per sample."""
+
+    def to_pandas(self) -> Any:
+        pd = _pandas()
+        n = len(self["states"])
+        t_s = [k * self["sample_time_s"] for k in range(n)]
+        columns = {"phi1_rad": self["states"][:, 0], "phi2_rad": self["states"][:, 1],
+                   "dphi1_rad_s": self["states"][:, 2], "dphi2_rad_s": self["states"][:, 3],
+                   "torque1_Nm": self["torque"][:, 0], "torque2_Nm": self["torque"][:, 1]}
+        table = pd.DataFrame(columns, index=t_s)
+        table.index.name = "t_s"
+        return table
+
+
+class TorqueEstimate(Result):
+    """Inverse dynamics (estimate_torque, (7.14)-(7.15)): input (N, m) û, torque (N, m) = û - d,
+    windows (problems solved), model_residual_rms (state units). No JSON form of its own."""
+
+
+class Simulation(Result):
+    """A simulated recording (simulate, simulate_phone_task; `mova simulate`): t (N,) [s], acc
+    [m/s²], gyr [rad/s], mag [µT] (N, 3) measured, true_q (N, 4) wxyz, true_* truth, position
+    [m], velocity [m/s], *_bias (N, 3), *_gain (3, 3), g_up_n [m/s²], m_n [µT], *_noise_std,
+    rate_hz [Hz], frame, extra_truth (and, for the phone task, cycles, hands, tremor_n, …).
+    ``to_dict()`` is `mova simulate --json` without scenario, seed, rate_hz, samples,
+    duration_s, frame and output. ``to_pandas()``: the measured samples indexed by t_s."""
+
+    def to_pandas(self) -> Any:
+        pd = _pandas()
+        columns: Dict[str, Any] = {}
+        for name, unit in (("acc", "m_s2"), ("gyr", "rad_s"), ("mag", "uT")):
+            values = self[name]
+            if values is not None and len(values):
+                for i, axis in enumerate("xyz"):
+                    columns[f"{name}_{axis}_{unit}"] = values[:, i]
+        table = pd.DataFrame(columns, index=self["t"])
+        table.index.name = "t_s"
+        return table
