@@ -132,8 +132,10 @@ void bind_sysid(pybind11::module_& m) {
       .def_static(
           "fit",
           [](const std::string& kind, int functions, const py::object& samples, double scale) {
-            return sysid::LatentBasis::fit(parse_enum<sysid::BasisKind>(kind), functions,
-                                           columns_of(samples, "samples"), scale);
+            const sysid::BasisKind basis_kind = parse_enum<sysid::BasisKind>(kind);
+            const MatrixXd rows = columns_of(samples, "samples");
+            py::gil_scoped_release release;
+            return sysid::LatentBasis::fit(basis_kind, functions, rows, scale);
           },
           py::arg("kind"), py::arg("functions"), py::arg("samples"), py::arg("scale") = 1.3,
           "Centre = the column means of samples (rows are samples), half-width = scale * the "
@@ -150,11 +152,14 @@ void bind_sysid(pybind11::module_& m) {
                                   std::to_string(rows.cols()) + ". Fix: one column per variable");
               MatrixXd out(rows.rows(), b.size());
               std::vector<bool> clamped(static_cast<std::size_t>(rows.rows()));
-              VectorXd gamma(b.size());
-              for (Index r = 0; r < rows.rows(); ++r) {
-                const VectorXd row = rows.row(r).transpose();
-                clamped[static_cast<std::size_t>(r)] = b.evaluate(row, gamma);
-                out.row(r) = gamma.transpose();
+              {
+                py::gil_scoped_release release;  // N rows of pure C++
+                VectorXd gamma(b.size());
+                for (Index r = 0; r < rows.rows(); ++r) {
+                  const VectorXd row = rows.row(r).transpose();
+                  clamped[static_cast<std::size_t>(r)] = b.evaluate(row, gamma);
+                  out.row(r) = gamma.transpose();
+                }
               }
               if (return_clamped) return py::make_tuple(out, clamped);
               return py::cast(out);
@@ -196,7 +201,11 @@ void bind_sysid(pybind11::module_& m) {
       .def(
           "to_json",
           [](const sysid::IdentifiedModel& model) { return json_to_python(sysid::to_json(model)); },
-          "The model file's content as a dict (config, Theta, Z, nz, nonzero, basis, training).");
+          "The model file's content as a dict (config, Theta, Z, nz, nonzero, basis, training).")
+      .def(
+          "to_dict",
+          [](const sysid::IdentifiedModel& model) { return to_python(sysid::to_json(model)); },
+          "As to_json(): `mova identify --json` without training.files and validation.");
 
   py::class_<sysid::ModelResponse>(m, "ModelResponse",
                                    "A free-run simulation or one-step prediction.")
