@@ -1,0 +1,87 @@
+"""The long calls release the GIL (issue 19, part 4): two calls in two Python threads overlap, so
+that they take less than 1.6 times one call (with the GIL held they would take 2 times).
+
+Each case is sized so that one call takes about 0.3-1 s on this project's machines. The best of
+3 tries is taken, so that one scheduler hiccup does not fail the test; it needs two free cores,
+and is skipped with fewer, or when MOVA_SKIP_TIMING_TESTS=1."""
+import os
+import threading
+import time
+import types
+
+import pytest
+
+import mova
+
+pytestmark = [
+    pytest.mark.skipif((os.cpu_count() or 1) < 2,
+                       reason="needs two cores to see two threads overlap"),
+    pytest.mark.skipif(os.environ.get("MOVA_SKIP_TIMING_TESTS") == "1",
+                       reason="MOVA_SKIP_TIMING_TESTS=1: timing tests skipped"),
+]
+
+
+def tremor_call():
+    sim = mova.simulate("phone-to-ear", seed=3)
+    rec = types.SimpleNamespace(t_s=sim["t"], acc=sim["acc"], gyr=sim["gyr"], mag=sim["mag"])
+    # The bootstrap over cycles dominates: 2e5 resamples take ~0.4 s.
+    return lambda: mova.analyse_tremor(rec, bootstrap=200000)
+
+
+def calibration_call():
+    sim = mova.simulate("poses", seed=2, rate_hz=400.0)  # 4× the samples: ~0.45 s
+    rec = types.SimpleNamespace(t_s=sim["t"], acc=sim["acc"], gyr=sim["gyr"])
+    return lambda: mova.calibrate_accelerometer(rec)
+
+
+def simulation_call():
+    return lambda: mova.simulate("random-motion", duration_s=600.0, rate_hz=200.0)
+
+
+CASES = {"analyse_tremor": tremor_call, "calibrate_accelerometer": calibration_call,
+         "simulate": simulation_call}
+
+
+def wall_one(call):
+    start = time.perf_counter()
+    call()
+    return time.perf_counter() - start
+
+
+def wall_two(call):
+    barrier = threading.Barrier(3)
+    errors = []
+
+    def work():
+        barrier.wait()
+        try:
+            call()
+        except Exception as error:  # noqa: BLE001 - reported below
+            errors.append(error)
+
+    threads = [threading.Thread(target=work) for _ in range(2)]
+    for t in threads:
+        t.start()
+    barrier.wait()
+    start = time.perf_counter()
+    for t in threads:
+        t.join()
+    elapsed = time.perf_counter() - start
+    assert not errors, errors
+    return elapsed
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_two_threads_overlap(name):
+    call = CASES[name]()
+    call()  # warm up (imports, first-touch allocations)
+    ratios = []
+    for _ in range(3):
+        one = wall_one(call)
+        two = wall_two(call)
+        ratios.append(two / one)
+        if two < 1.6 * one:
+            break
+    assert 0.1 < one < 5.0, f"one {name} call took {one:.3f} s; resize the case"
+    assert min(ratios) < 1.6, (f"two {name} calls in two threads took {min(ratios):.2f} × one "
+                               f"(best of {len(ratios)}): the GIL is not released")
