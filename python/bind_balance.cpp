@@ -209,9 +209,11 @@ void bind_balance(pybind11::module_& m) {
           set_options(s, solver);
           o.solver = s.cast<sysid::TorqueEstimationOptions>();
         }
-        o.body =
-            biomech::winter_double_pendulum(mass_kg.is_none() ? 75.0 : mass_kg.cast<double>(),
-                                            height_m.is_none() ? 1.80 : height_m.cast<double>());
+        o.body = biomech::winter_double_pendulum(
+            mass_kg.is_none() ? 75.0 : keyword_value<double>(mass_kg, "mass_kg", "a number [kg]"),
+            height_m.is_none() ? 1.80
+                               : keyword_value<double>(height_m, "height_m", "a number [m]"));
+        o.solver.validate();
         const Recording rec = from_object(recording);
         std::optional<balance::BalanceTorqueResult> r;
         {

@@ -78,10 +78,13 @@ calibration::AccCalibrationOptions calibration_options(const py::object& options
                       "; and stationary=(t0, t1), fd, from_identity, max_iterations");
   }
   if (!fd.is_none())
-    o.solver.derivatives = fd.cast<bool>() ? calibration::DerivativeMethod::kFiniteDifference
-                                           : calibration::DerivativeMethod::kExact;
-  if (!from_identity.is_none()) o.initialise_from_poses = !from_identity.cast<bool>();
-  if (!max_iterations.is_none()) o.solver.max_iterations = max_iterations.cast<int>();
+    o.solver.derivatives = keyword_value<bool>(fd, "fd", "True or False")
+                               ? calibration::DerivativeMethod::kFiniteDifference
+                               : calibration::DerivativeMethod::kExact;
+  if (!from_identity.is_none())
+    o.initialise_from_poses = !keyword_value<bool>(from_identity, "from_identity", "True or False");
+  if (!max_iterations.is_none())
+    o.solver.max_iterations = keyword_value<int>(max_iterations, "max_iterations", "an integer");
   o.validate();
   return o;
 }

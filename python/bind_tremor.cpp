@@ -157,13 +157,17 @@ tremor::TremorOptions tremor_options(const py::object& options, py::dict kwargs)
   try {
     o = options_from<tremor::TremorOptions>(options, kwargs);
   } catch (const ConfigError& e) {
-    throw ConfigError(std::string(e.what()) +
+    const std::string what = e.what();
+    if (what.find(" of TremorOptions;") == std::string::npos) throw;
+    throw ConfigError(what +
                       "; and, as mova tremor's flags: band, state_radius_mm, rate_hz, voluntary, "
                       "bootstrap as a number of resamples, cycles as [(start_s, end_s), …]");
   }
   if (!cycles.is_none() && !kwargs.contains("cycles")) o.cycle_ranges = ranges_arg(cycles);
   if (!hands.is_none()) o.hands = hands_arg(hands);
-  if (!state_radius_mm.is_none()) o.set_state_radius(1e-3 * state_radius_mm.cast<double>());
+  if (!state_radius_mm.is_none())
+    o.set_state_radius(1e-3 *
+                       keyword_value<double>(state_radius_mm, "state_radius_mm", "a number [mm]"));
   if (!band.is_none()) {
     const auto [low, high] = band_arg(band);
     o.spectral.band_low_hz = low;
@@ -175,11 +179,13 @@ tremor::TremorOptions tremor_options(const py::object& options, py::dict kwargs)
       o.postural.band_high_hz = high;
     }
   }
-  if (!rate_hz.is_none()) o.resample_rate_hz = rate_hz.cast<double>();
+  if (!rate_hz.is_none())
+    o.resample_rate_hz = keyword_value<double>(rate_hz, "rate_hz", "a number [Hz]");
   if (!bootstrap.is_none() && py::isinstance<py::int_>(bootstrap))
     o.bootstrap.resamples = bootstrap.cast<int>();
   if (!voluntary.is_none())
-    o.signal.voluntary_filter = parse_enum<tremor::VoluntaryFilter>(voluntary.cast<std::string>());
+    o.signal.voluntary_filter = parse_enum<tremor::VoluntaryFilter>(
+        keyword_value<std::string>(voluntary, "voluntary", "'butterworth' or 'savgol'"));
   o.validate();
   return o;
 }

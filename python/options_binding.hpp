@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "mova/core/enum_names.hpp"
+#include "mova/core/error.hpp"
 
 namespace mova::python {
 
@@ -17,6 +18,18 @@ namespace mova::python {
 /// must be one of its fields, a dict sets a nested options field member by member.
 /// options_binding.cpp.
 void set_options(pybind11::object& options, const pybind11::dict& kwargs);
+
+/// A keyword's value as V (a number, a bool), or a mova.Error naming the keyword and what it
+/// must be (`expected`, e.g. "a number [mm]").
+template <class V>
+V keyword_value(const pybind11::handle& value, const char* name, const char* expected) {
+  try {
+    return value.cast<V>();
+  } catch (const pybind11::cast_error&) {
+    throw ConfigError(std::string(name) + " must be " + expected + ", got " +
+                      pybind11::repr(value).cast<std::string>());
+  }
+}
 
 /// A copy of `options` (a T, or None for T's defaults) with `kwargs` set on it.
 template <class T>

@@ -139,3 +139,81 @@ def test_held_phone_gives_the_postural_amplitude_and_says_why_there_is_no_severi
     assert postural["amplitude_mm"] == pytest.approx(peak_mm, rel=0.1)
     assert postural["frequency_hz"] == pytest.approx(5.0, abs=0.2)
     assert len(postural["windows"]) == 6
+
+
+@pytest.fixture(scope="module")
+def phone_task():
+    sim = mova.simulate("phone-to-ear", seed=3)
+    return types.SimpleNamespace(t_s=sim["t"], acc=sim["acc"], gyr=sim["gyr"], mag=sim["mag"])
+
+
+def test_options_are_keywords_with_the_cpp_member_names(phone_task):
+    # The CLI-style keywords and the TremorOptions members give the same analysis.
+    by_alias = mova.analyse_tremor(phone_task, bootstrap=50, state_radius_mm=0.6, rate_hz=100)
+    options = mova.TremorOptions(bootstrap={"resamples": 50}, markov={"state_radius_m": 6e-4},
+                                 resample_rate_hz=100.0)
+    by_member = mova.analyse_tremor(phone_task, options=options)
+    assert by_alias.to_dict() == by_member.to_dict()
+    assert by_member.all.state_radius_mm == 0.6
+    # keywords override options, on a copy: `options` itself is unchanged
+    narrow = mova.analyse_tremor(phone_task, options=options, bootstrap={"level": 0.5})
+    assert options.bootstrap.level == 0.95
+    # A 50 % interval lies inside the 95 % one (same resamples, same seed).
+    lo50, hi50 = narrow.all.d_mean_mm_ci
+    lo95, hi95 = by_member.all.d_mean_mm_ci
+    assert lo95 <= lo50 < hi50 <= hi95 and (hi50 - lo50) < 0.8 * (hi95 - lo95)
+    # options classes: repr, ==, copy, pickle
+    import copy
+    import pickle
+    o = mova.TremorOptions(hands=["right", "left"], cycle_ranges=[(1.0, 2.0)])
+    assert pickle.loads(pickle.dumps(o)) == o and copy.deepcopy(o) == o
+    assert o.hands == ["right", "left"] and o.cycle_ranges == [(1.0, 2.0)]
+    assert "hands=['right', 'left']" in repr(o)
+
+
+def test_typed_result_and_its_table(phone_task):
+    r = mova.analyse_tremor(phone_task, bootstrap=30, hands="right,left")
+    assert isinstance(r, dict) and r.hands["right"].d_mean_mm == r["hands"]["right"]["d_mean_mm"]
+    with pytest.raises(AttributeError, match="fields: spectral"):
+        r.nope
+    pd = pytest.importorskip("pandas")
+    table = r.to_pandas()
+    assert isinstance(table, pd.DataFrame) and list(table.index) == ["right", "left", "all"]
+    for hand in ("right", "left"):
+        row = table.loc[hand]
+        assert row.d_mean_mm == r.hands[hand].d_mean_mm
+        assert row.d_mean_mm_low == r.hands[hand].d_mean_mm_ci[0]
+        assert row.cycles == 3  # the simulator's three cycles per hand
+    spectra = r.spectral.to_pandas()
+    np.testing.assert_array_equal(spectra["acc_x_psd"].to_numpy(), r.spectral["acc_x"]["psd"])
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda rec: mova.analyse_tremor(rec, foo=1), r"unknown option 'foo' of TremorOptions; "
+     r"valid: spectral, .*postural_speed_m_s; and, as mova tremor's flags: band"),
+    (lambda rec: mova.analyse_tremor(rec, markov={"nope": 1}),
+     r"unknown option 'nope' of MarkovOptions; valid: state_radius_m"),
+    (lambda rec: mova.analyse_tremor(rec, bootstrap="x"), r"TremorOptions.bootstrap must be"),
+    (lambda rec: mova.analyse_tremor(rec, state_radius_mm="x"), r"state_radius_mm must be a num"),
+    (lambda rec: mova.analyse_tremor(rec, band=(3,)), r"band must be \(low_hz, high_hz\)"),
+    (lambda rec: mova.analyse_tremor(rec, hands="middle"), r"unknown hand 'middle'"),
+    (lambda rec: mova.analyse_tremor(rec, voluntary="kalman"), r"kalman"),
+    (lambda rec: mova.analyse_tremor(types.SimpleNamespace(t_s=rec.t_s, acc=rec.acc[:, :2],
+                                                           gyr=rec.gyr)), r"acc must be an N×3"),
+    (lambda rec: mova.tremor_spectra(np.ones((100, 2), dtype=np.int64), 100.0),
+     r"acc must be an \(N, 3\) array .*got shape \(100, 2\)"),
+    (lambda rec: mova.tremor_spectra("abc", 100.0), r"acc must be .* got a str"),
+    (lambda rec: mova.tremor_spectra(rec.acc, 100.0, gyr=rec.gyr[:, 0]), r"gyr must be"),
+    (lambda rec: mova.tremor_displacement(np.ones((100, 3)), 100.0, bogus=2),
+     r"unknown option 'bogus' of PosturalOptions"),
+])
+def test_bad_input_is_a_mova_error_with_python_names(phone_task, call, message):
+    with pytest.raises(mova.Error, match=message):
+        call(phone_task)
+
+
+def test_nan_in_a_recording_names_the_column_and_sample(phone_task):
+    acc = phone_task.acc.copy()
+    acc[100, 1] = np.nan
+    with pytest.raises(mova.Error, match=r"acc_y.*100"):
+        mova.analyse_tremor(types.SimpleNamespace(t_s=phone_task.t_s, acc=acc, gyr=phone_task.gyr))
