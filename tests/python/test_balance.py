@@ -3,6 +3,7 @@ the linearised double pendulum (2.16)-(2.30) by finite differences of (2.19), it
 against scipy.signal.cont2discrete, the torque problem (7.14) against numpy.linalg.lstsq, and
 the input nonlinearity (7.11)-(7.12)."""
 import numpy as np
+import pytest
 import scipy.signal
 
 import mova
@@ -85,3 +86,45 @@ def test_balance_simulation_and_torque_from_python():
     servo = mova.simulate_servo(seed=2, nonlinear=True)
     u = servo.extra["u_V"]
     assert np.all((u == 0) | ((np.abs(u) >= 0.02 - 1e-12) & (np.abs(u) <= 0.8 + 1e-12)))
+
+
+def test_options_are_keywords_and_the_result_is_typed():
+    rec = mova.simulate_balance(seed=4, duration_s=20.0)
+    # The keywords of before (smoothing, window, overlap, acc_variance) name the members.
+    by_alias = mova.estimate_balance_torque(rec, smoothing=3e-4, window=500, overlap=40,
+                                            acc_variance=2.0)
+    options = mova.BalanceTorqueOptions(
+        solver={"smoothing": 3e-4, "window_samples": 500, "overlap_samples": 40},
+        acc_noise_variance_m2_s4=2.0)
+    by_member = mova.estimate_balance_torque(rec, options=options)
+    np.testing.assert_array_equal(by_alias.torque, by_member.torque)
+    assert type(by_member).__name__ == "BalanceTorque"
+    # 2001 samples in windows of 500 overlapping by 40 start at 0, 460, 920, 1380; the last takes
+    # the remaining 621 (<= 1.5 windows, src/sysid/inverse_dynamics.cpp): 4 problems
+    assert by_member.windows == 4 and by_member.to_dict()["windows"] == 4
+    np.testing.assert_array_equal(np.array(by_member.to_dict()["F"]), by_member.F)
+    pd = pytest.importorskip("pandas")
+    table = by_member.to_pandas()
+    np.testing.assert_array_equal(table["torque2_Nm"].to_numpy(), by_member.torque[:, 1])
+    assert table.index[1] == pytest.approx(by_member.sample_time_s)
+    # ServoOptions and TorqueEstimationOptions take their members as keywords
+    servo = mova.simulate_servo(samples=400, seed=2)
+    assert servo.t_s.shape == (400,)
+    same = mova.simulate_servo(options=mova.ServoOptions(samples=400, seed=2))
+    np.testing.assert_array_equal(servo.extra["phi_rad"], same.extra["phi_rad"])
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda rec: mova.estimate_balance_torque(rec, nope=1),
+     r"unknown option 'nope' of BalanceTorqueOptions; valid: solver, .*; and smoothing"),
+    (lambda rec: mova.estimate_balance_torque(rec, smoothing=-1.0), r"smoothing"),
+    (lambda rec: mova.estimate_balance_torque(rec, mass_kg="heavy"), r"mass_kg must be a number"),
+    (lambda rec: mova.simulate_servo(samples="x"), r"ServoOptions.samples must be"),
+    (lambda rec: mova.simulate_servo(step_s=0.003), r"step_s"),
+    (lambda rec: mova.estimate_torque(np.eye(2), np.eye(2), np.zeros((5, 2)), np.zeros((5, 2)),
+                                      lam=1.0), r"unknown option 'lam' of TorqueEstimationOptions"),
+])
+def test_bad_input_is_a_mova_error_with_python_names(call, message):
+    rec = mova.simulate_balance(seed=1, duration_s=5.0)
+    with pytest.raises(mova.Error, match=message):
+        call(rec)

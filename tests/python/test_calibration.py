@@ -82,3 +82,40 @@ def test_imu_tk_xsens_against_imu_tks_own_result():
     np.testing.assert_allclose(r["D"] @ r["D"].T, D_ref @ D_ref.T, atol=1e-3 * D_ref[0, 0] ** 2)
     # imu_tk's calibrated norms at its own static intervals (0.0011 m/s² rms); ours at ours.
     assert r["static_norm_rms_error"] < 0.0015
+
+
+def test_options_are_keywords_with_the_cpp_member_names():
+    rec = recording(mova.simulate("poses", seed=2))
+    # The keywords of before (fd, max_iterations) and the members they stand for agree.
+    by_alias = mova.calibrate_accelerometer(rec, fd=True, max_iterations=5)
+    options = mova.AccCalibrationOptions(solver={"derivatives": "finite-difference",
+                                                 "max_iterations": 5})
+    by_member = mova.calibrate_accelerometer(rec, options=options)
+    assert by_alias.to_dict() == by_member.to_dict()
+    assert type(by_member).__name__ == "AccCalibration" and by_member.iterations <= 5
+    # initial_rest (and its old spelling stationary=(t0, t1)) is a pair or None
+    o = mova.AccCalibrationOptions(initial_rest=(0.5, 4.0))
+    assert o.initial_rest == (0.5, 4.0) and mova.AccCalibrationOptions().initial_rest is None
+    a = mova.calibrate_accelerometer(rec, stationary=(0.5, 4.0))
+    b = mova.calibrate_accelerometer(rec, options=o)
+    np.testing.assert_array_equal(a.D, b.D)
+    # the to_dict() view is the calibration file's JSON: D as rows
+    np.testing.assert_array_equal(np.array(b.to_dict()["D"]), b.D)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda rec: mova.calibrate_accelerometer(rec, nope=1),
+     r"unknown option 'nope' of AccCalibrationOptions; valid: gravity_m_s2, .*; and stationary"),
+    (lambda rec: mova.calibrate_accelerometer(rec, samples="some"), r"unknown sample selection"),
+    (lambda rec: mova.calibrate_accelerometer(rec, initial_rest=(1,)), r"initial_rest must be"),
+    (lambda rec: mova.calibrate_accelerometer(rec, fd="x"), r"fd must be True or False"),
+    (lambda rec: mova.calibrate_accelerometer(rec, solver={"max_iterations": "many"}),
+     r"GaussNewtonOptions.max_iterations must be"),
+    (lambda rec: mova.calibrate_accelerometer(rec, gravity_m_s2=-9.8), r"gravity_m_s2"),
+    (lambda rec: mova.apply_calibration(np.ones((10, 2)), np.eye(3), np.zeros(3)),
+     r"acc must be an \(N, 3\) array .*got shape \(10, 2\)"),
+])
+def test_bad_input_is_a_mova_error_with_python_names(call, message):
+    rec = recording(mova.simulate("static", seed=1, duration_s=10.0))
+    with pytest.raises(mova.Error, match=message):
+        call(rec)

@@ -102,3 +102,32 @@ def test_phone_task_seed_and_errors():
     with pytest.raises(Exception, match="unknown key"):
         mova.simulate_phone_task(left={"amp": 1.0})
     assert "phone-to-ear" in dict(mova.scenario_names())
+
+
+def test_scenario_options_are_keywords_and_the_result_is_typed():
+    by_keywords = mova.simulate("static", seed=4, rate_hz=50.0, duration_s=5.0)
+    options = mova.ScenarioOptions(seed=4, rate_hz=50.0, duration_s=5.0)
+    by_options = mova.simulate("static", options=options)
+    assert np.array_equal(by_keywords.acc, by_options["acc"])
+    assert type(by_options).__name__ == "Simulation" and len(by_options.t) == 251
+    # to_dict() is the sensor description of `mova simulate --json`
+    j = by_options.to_dict()
+    np.testing.assert_array_equal(np.array(j["sensor"]["acc"]["gain"]), by_options.acc_gain)
+    np.testing.assert_array_equal(j["g_up_n"], by_options.g_up_n)
+    pd = pytest.importorskip("pandas")
+    table = by_options.to_pandas()
+    assert isinstance(table, pd.DataFrame) and table.index.name == "t_s"
+    np.testing.assert_array_equal(table["gyr_z_rad_s"].to_numpy(), by_options.gyr[:, 2])
+    task = mova.simulate_phone_task(seed=3, cycles_per_hand=1)
+    assert type(task).__name__ == "Simulation" and "noise_std" in task.to_dict()
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"seed": "x"}, r"ScenarioOptions.seed must be"),
+    ({"rate": 100.0}, r"unknown option 'rate' of ScenarioOptions; valid: seed, rate_hz"),
+    ({"rate_hz": -1.0}, r"rate_hz must be > 0"),
+    ({"frame": "xyz"}, r"xyz"),
+])
+def test_bad_scenario_options_are_mova_errors(kwargs, message):
+    with pytest.raises(mova.Error, match=message):
+        mova.simulate("static", **kwargs)

@@ -145,3 +145,18 @@ def test_errors_are_mova_errors():
         mova.model_from_json({"config": {}})
     with pytest.raises(mova.Error):
         mova.Lava(3, 4, 1).update(np.ones(2), np.ones(4), 1.0)
+
+
+def test_model_to_dict_is_the_model_files_json():
+    rng = np.random.default_rng(5)
+    u = rng.standard_normal(400)
+    y = scipy.signal.lfilter([0.0, 0.5], [1.0, -0.7], u)
+    model = mova.identify([(u, y)], na=1, nb=1, nk=1, basis="none")
+    assert model.to_dict() == model.to_json()
+    # Theta of the noise-free ARX y(t) = 0.7 y(t-1) + 0.5 u(t-1): the recursion's exact values
+    np.testing.assert_allclose(np.array(model.to_dict()["Theta"])[0, :2], [0.7, 0.5], atol=1e-6)
+    # LatentBasis.fit and evaluate run without the GIL and still give the same basis
+    v = rng.standard_normal((50, 2))
+    basis = mova.LatentBasis.fit("laplace", 3, v)
+    rows = basis.evaluate(v)
+    np.testing.assert_array_equal(rows[7], basis.evaluate(v[7]))
