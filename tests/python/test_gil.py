@@ -80,6 +80,7 @@ def test_two_threads_overlap(name):
         one = wall_one(call)
         two = wall_two(call)
         ratios.append(two / one)
+        print(f"{name}: one {one:.3f} s, two {two:.3f} s")
         if two < 1.6 * one:
             break
     assert 0.1 < one < 5.0, f"one {name} call took {one:.3f} s; resize the case"
