@@ -70,16 +70,57 @@ void bind_balance(pybind11::module_& m) {
       py::arg("threshold_rad") = 0.17453292519943295,
       "Paper III's input nonlinearity (7.11)-(7.12), element-wise.");
 
+  using sim::BalanceOptions;
+  OptionsClass<BalanceOptions>(m, "BalanceOptions",
+                               "Paper III's balance experiment (7.3); the body (Winter's), the "
+                               "controller, the disturbance multisine and the IMU mounts keep "
+                               "their defaults")
+      .field("linear_plant", &BalanceOptions::linear_plant,
+             "integrate the linearised pendulum (2.25) as Paper III (else the nonlinear (2.19))")
+      .field("duration_s", &BalanceOptions::duration_s, "[s] > 0 (7.3: 80 s)")
+      .field("sample_time_s", &BalanceOptions::sample_time_s, "[s] Ts of the recording")
+      .field("step_s", &BalanceOptions::step_s, "[s] RK4 step; must divide Ts")
+      .field("max_delay_s", &BalanceOptions::max_delay_s, "[s] length of the delay line")
+      .field("internal_noise_sample_time_s", &BalanceOptions::internal_noise_sample_time_s,
+             "[s] the internal noise is drawn and held at this period")
+      .field("acc_noise_variance_m2_s4", &BalanceOptions::acc_noise_variance_m2_s4,
+             "[m²/s⁴] per-sample accelerometer noise variance")
+      .field("gyr_noise_variance_rad2_s2", &BalanceOptions::gyr_noise_variance_rad2_s2,
+             "[rad²/s²] per-sample gyroscope noise variance")
+      .field("initial_phi_rad", &BalanceOptions::initial_phi_rad, "[rad] (2,) a lean at t = 0")
+      .field("fall_angle_rad", &BalanceOptions::fall_angle_rad,
+             "[rad] a segment beyond this has fallen: an error")
+      .field("seed", &BalanceOptions::seed, "phases of the disturbance, noise")
+      .finish()
+      .def("validate", &BalanceOptions::validate);
   m.def(
       "simulate_balance",
-      [](std::uint64_t seed, bool nonlinear, double duration_s, double amplitude_Nm,
-         bool nonlinear_plant) {
-        sim::BalanceOptions o;
-        o.seed = seed;
-        o.controller.nonlinear = nonlinear;
-        o.duration_s = duration_s;
-        o.disturbance.amplitude = amplitude_Nm;
-        o.linear_plant = !nonlinear_plant;
+      [](const py::object& options, const py::kwargs& kwargs) {
+        // The keywords of before (and of mova simulate balance's flags) besides the members:
+        // nonlinear (the controller's sigmoid input (7.11)), amplitude_Nm (of each disturbance
+        // component) and nonlinear_plant (= not linear_plant).
+        py::dict rest(kwargs);
+        auto pop = [&rest](const char* name) {
+          return rest.contains(name) ? py::object(rest.attr("pop")(name)) : py::object(py::none());
+        };
+        const py::object nonlinear = pop("nonlinear");
+        const py::object amplitude_Nm = pop("amplitude_Nm");
+        if (rest.contains("nonlinear_plant"))
+          rest["linear_plant"] =
+              !keyword_value<bool>(pop("nonlinear_plant"), "nonlinear_plant", "True or False");
+        BalanceOptions o;
+        try {
+          o = options_from<BalanceOptions>(options, rest);
+        } catch (const ConfigError& e) {
+          throw ConfigError(std::string(e.what()) +
+                            "; and nonlinear, amplitude_Nm, nonlinear_plant");
+        }
+        if (!nonlinear.is_none())
+          o.controller.nonlinear = keyword_value<bool>(nonlinear, "nonlinear", "True or False");
+        if (!amplitude_Nm.is_none())
+          o.disturbance.amplitude =
+              keyword_value<double>(amplitude_Nm, "amplitude_Nm", "a number [N m]");
+        o.validate();
         Recording rec;
         {
           py::gil_scoped_release release;
@@ -87,10 +128,11 @@ void bind_balance(pybind11::module_& m) {
         }
         return to_namespace(rec);
       },
-      py::arg("seed") = 1, py::arg("nonlinear") = false, py::arg("duration_s") = 80.0,
-      py::arg("amplitude_Nm") = 10.0, py::arg("nonlinear_plant") = false,
+      py::arg("options") = py::none(),
       "Paper III's balance experiment (7.3) as a recording: imus[0] legs, imus[1] trunk, extra "
-      "phi1_rad … d2_Nm (as mova simulate balance writes).");
+      "phi1_rad … d2_Nm (as mova simulate balance writes). options: a BalanceOptions; keywords "
+      "set its members (seed=1, duration_s=80, …) and, as before, nonlinear=False (the sigmoid "
+      "input), amplitude_Nm=10, nonlinear_plant=False.");
 
   using sim::ServoOptions;
   OptionsClass<ServoOptions>(m, "ServoOptions",

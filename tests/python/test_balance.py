@@ -107,6 +107,13 @@ def test_options_are_keywords_and_the_result_is_typed():
     table = by_member.to_pandas()
     np.testing.assert_array_equal(table["torque2_Nm"].to_numpy(), by_member.torque[:, 1])
     assert table.index[1] == pytest.approx(by_member.sample_time_s)
+    # BalanceOptions: members and the keywords of before
+    a = mova.simulate_balance(seed=3, duration_s=5.0, nonlinear_plant=True)
+    b = mova.simulate_balance(options=mova.BalanceOptions(seed=3, duration_s=5.0,
+                                                          linear_plant=False))
+    np.testing.assert_array_equal(a.imus[1].acc, b.imus[1].acc)
+    c = mova.simulate_balance(seed=3, duration_s=5.0)
+    assert not np.array_equal(a.imus[1].acc, c.imus[1].acc)  # the plant did change
     # ServoOptions and TorqueEstimationOptions take their members as keywords
     servo = mova.simulate_servo(samples=400, seed=2)
     assert servo.t_s.shape == (400,)
@@ -120,6 +127,9 @@ def test_options_are_keywords_and_the_result_is_typed():
     (lambda rec: mova.estimate_balance_torque(rec, smoothing=-1.0), r"smoothing"),
     (lambda rec: mova.estimate_balance_torque(rec, mass_kg="heavy"), r"mass_kg must be a number"),
     (lambda rec: mova.simulate_servo(samples="x"), r"ServoOptions.samples must be"),
+    (lambda rec: mova.simulate_balance(amplitude=3.0),
+     r"unknown option 'amplitude' of BalanceOptions; .*; and nonlinear, amplitude_Nm"),
+    (lambda rec: mova.simulate_balance(duration_s=-1.0), r"duration_s"),
     (lambda rec: mova.simulate_servo(step_s=0.003), r"step_s"),
     (lambda rec: mova.estimate_torque(np.eye(2), np.eye(2), np.zeros((5, 2)), np.zeros((5, 2)),
                                       lam=1.0), r"unknown option 'lam' of TorqueEstimationOptions"),
