@@ -2,8 +2,13 @@
 that they take less than 1.6 times one call (with the GIL held they would take 2 times).
 
 Each case is sized so that one call takes about 0.3-1 s on this project's machines. The best of
-3 tries is taken, so that one scheduler hiccup does not fail the test; it needs two free cores,
-and is skipped with fewer, or when MOVA_SKIP_TIMING_TESTS=1."""
+3 tries is taken, so that one scheduler hiccup does not fail the test; it needs two free cores
+(other processes busy on them make two calls take 2× one, GIL or not), and is skipped with
+fewer, or when MOVA_SKIP_TIMING_TESTS=1.
+
+test_python_runs_during_the_call checks the release itself, whatever the load: while one call
+runs in a thread, a Python loop in the main thread keeps counting at a good part of its rate
+alone; with the GIL held it would stop for the whole call."""
 import os
 import threading
 import time
@@ -86,3 +91,34 @@ def test_two_threads_overlap(name):
     assert 0.1 < one < 5.0, f"one {name} call took {one:.3f} s; resize the case"
     assert min(ratios) < 1.6, (f"two {name} calls in two threads took {min(ratios):.2f} × one "
                                f"(best of {len(ratios)}): the GIL is not released")
+
+
+def longest_stall_while(target):
+    """The longest time a Python loop in this thread did not run while target() ran in
+    another, and the time target() took."""
+    worker = threading.Thread(target=target)
+    start = last = time.perf_counter()
+    worker.start()
+    longest = 0.0
+    while worker.is_alive():
+        now = time.perf_counter()
+        longest = max(longest, now - last)
+        last = now
+    return longest, time.perf_counter() - start
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_python_runs_during_the_call(name):
+    call = CASES[name]()
+    call()  # warm up
+    tries = []
+    for _ in range(3):
+        tries.append(longest_stall_while(call))
+        stall, wall = tries[-1]
+        if stall < 0.25 * wall:
+            break
+    # Held for the call, the GIL would stop the loop for the whole C++ part (most of the call);
+    # released, the loop stops only for the interpreter's switch interval (5 ms) and the
+    # conversions of the arguments and of the result, or when other processes take the cores.
+    assert stall < 0.25 * wall, (f"a Python loop stalled {stall:.3f} s of the {wall:.3f} s that "
+                                 f"{name} ran in another thread: the call holds the GIL")
