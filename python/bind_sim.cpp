@@ -57,33 +57,6 @@ pybind11::dict recording_dict(const sim::SimulatedRecording& s) {
   return d;
 }
 
-/// A TremorProfile from a dict with any of its field names (others are an error).
-sim::TremorProfile profile_from(const pybind11::object& obj, sim::TremorProfile p,
-                                const char* name) {
-  namespace py = pybind11;
-  if (obj.is_none()) return p;
-  for (const auto& [key, value] : py::cast<py::dict>(obj)) {
-    const auto k = py::cast<std::string>(key);
-    const auto v = py::cast<double>(value);
-    if (k == "amplitude_min_mm") {
-      p.amplitude_min_mm = v;
-    } else if (k == "amplitude_max_mm") {
-      p.amplitude_max_mm = v;
-    } else if (k == "frequency_hz") {
-      p.frequency_hz = v;
-    } else if (k == "frequency_drift_hz") {
-      p.frequency_drift_hz = v;
-    } else if (k == "rotation_deg") {
-      p.rotation_deg = v;
-    } else {
-      throw ConfigError(std::string("simulate_phone_task: unknown key '") + k + "' in " + name +
-                        ". Fix: use amplitude_min_mm, amplitude_max_mm, frequency_hz, "
-                        "frequency_drift_hz or rotation_deg");
-    }
-  }
-  return p;
-}
-
 Hand hand_from(const std::string& s) {
   // Core's table spells the hands; the simulator needs a real one, not "unknown".
   const std::optional<Hand> hand = find_enum<Hand>(s);
@@ -142,32 +115,87 @@ void bind_sim(pybind11::module_& m) {
       "columns, e.g. phone-to-ear's true_tremor_x_m, held, cycle, hand). to_dict() is "
       "`mova simulate --json` without scenario, seed, rate_hz, samples, duration_s, frame and "
       "output.");
+  using sim::TremorProfile;
+  OptionsClass<TremorProfile>(m, "TremorProfile", "One hand's simulated tremor (Paper IV's task)")
+      .field("amplitude_min_mm", &TremorProfile::amplitude_min_mm,
+             "[mm] lowest envelope A, 0 < min <= max")
+      .field("amplitude_max_mm", &TremorProfile::amplitude_max_mm, "[mm] highest envelope A, <= 10")
+      .field("frequency_hz", &TremorProfile::frequency_hz, "[Hz] centre frequency f0, in [3, 12]")
+      .field("frequency_drift_hz", &TremorProfile::frequency_drift_hz,
+             "[Hz] f(t) drifts within f0 ± drift")
+      .field("rotation_deg", &TremorProfile::rotation_deg,
+             "[deg] amplitude of the rotational tremor angle, in [0, 10]")
+      .finish()
+      .def("validate", [](const TremorProfile& p) { p.validate(); });
+  using sim::PhoneTaskOptions;
+  OptionsClass<PhoneTaskOptions>(m, "PhoneTaskOptions",
+                                 "Paper IV's task: the phone lifted to the ear and back")
+      .field("cycles_per_hand", &PhoneTaskOptions::cycles_per_hand, "cycles per hand, [1, 100]")
+      .property(
+          "hand_order",
+          [](const PhoneTaskOptions& o) {
+            std::vector<std::string> out;
+            for (const Hand h : o.hand_order) out.push_back(to_string(h));
+            return out;
+          },
+          [](PhoneTaskOptions& o, const std::vector<std::string>& hands) {
+            o.hand_order.clear();
+            for (const std::string& h : hands) o.hand_order.push_back(hand_from(h));
+          },
+          "one block of cycles per entry: ['right', 'left']")
+      .field("right", &PhoneTaskOptions::right, "TremorProfile of the right hand (1-4 mm, 5.5 Hz)")
+      .field("left", &PhoneTaskOptions::left, "TremorProfile of the left hand (1.5-5 mm, 6 Hz)")
+      .field("cycle_min_s", &PhoneTaskOptions::cycle_min_s, "[s] shortest cycle, >= 2")
+      .field("cycle_max_s", &PhoneTaskOptions::cycle_max_s, "[s] longest cycle, <= 60")
+      .field("rest_s", &PhoneTaskOptions::rest_s, "[s] rest on the table between cycles")
+      .field("duration_s", &PhoneTaskOptions::duration_s,
+             "[s] 0: as the cycles need; longer: a longer final rest")
+      .field("seed", &PhoneTaskOptions::seed, "seed of the task (paths, durations, tremor)")
+      .finish()
+      .def("validate", &PhoneTaskOptions::validate);
   m.def(
       "simulate_phone_task",
-      [](std::uint64_t seed, int cycles_per_hand, const std::vector<std::string>& hand_order,
-         const py::object& right, const py::object& left, double cycle_min_s, double cycle_max_s,
-         double rest_s, double rate_hz, const std::string& frame, bool ideal_sensor, bool with_mag,
-         std::uint64_t noise_seed, bool calibrated_acc) {
-        sim::PhoneTaskOptions task;
-        task.seed = seed;
-        task.cycles_per_hand = cycles_per_hand;
-        task.hand_order.clear();
-        for (const std::string& h : hand_order) task.hand_order.push_back(hand_from(h));
-        task.right = profile_from(right, task.right, "right");
-        task.left = profile_from(left, task.left, "left");
-        task.cycle_min_s = cycle_min_s;
-        task.cycle_max_s = cycle_max_s;
-        task.rest_s = rest_s;
+      [](const py::object& options, const py::kwargs& kwargs) {
+        // The sensor's keywords are not PhoneTaskOptions members: rate_hz, frame, ideal_sensor,
+        // with_mag, noise_seed (the sensor noise's seed) and calibrated_acc.
+        py::dict rest(kwargs);
+        auto pop = [&rest](const char* name) {
+          return rest.contains(name) ? py::object(rest.attr("pop")(name)) : py::object(py::none());
+        };
+        const py::object rate_hz = pop("rate_hz");
+        const py::object frame = pop("frame");
+        const py::object ideal_sensor = pop("ideal_sensor");
+        const py::object with_mag = pop("with_mag");
+        const py::object noise_seed = pop("noise_seed");
+        const py::object calibrated_acc = pop("calibrated_acc");
+        PhoneTaskOptions task;
+        try {
+          task = options_from<PhoneTaskOptions>(options, rest);
+        } catch (const ConfigError& e) {
+          const std::string what = e.what();
+          if (what.find(" of PhoneTaskOptions;") == std::string::npos) throw;
+          throw ConfigError(what +
+                            "; and the sensor's: rate_hz, frame, ideal_sensor, with_mag, "
+                            "noise_seed, calibrated_acc");
+        }
+        task.validate();
         sim::SimulationOptions so;
-        so.rate_hz = rate_hz;
-        so.frame = parse_enum<NavFrame>(frame);
-        so.sensor = ideal_sensor ? sim::SensorModel::ideal() : sim::SensorModel::mems();
-        if (calibrated_acc) {  // as after Paper I's calibration: noise only
+        if (!rate_hz.is_none()) so.rate_hz = keyword_value<double>(rate_hz, "rate_hz", "a number");
+        if (!frame.is_none())
+          so.frame = parse_enum<NavFrame>(keyword_value<std::string>(frame, "frame", "a frame"));
+        const bool ideal =
+            !ideal_sensor.is_none() && keyword_value<bool>(ideal_sensor, "ideal_sensor", "a bool");
+        so.sensor = ideal ? sim::SensorModel::ideal() : sim::SensorModel::mems();
+        if (!calibrated_acc.is_none() &&
+            keyword_value<bool>(calibrated_acc, "calibrated_acc", "a bool")) {
+          // as after Paper I's calibration: noise only
           so.sensor.acc.bias.setZero();
           so.sensor.acc.gain.setIdentity();
         }
-        so.with_mag = with_mag;
-        so.seed = noise_seed;
+        so.with_mag = with_mag.is_none() || keyword_value<bool>(with_mag, "with_mag", "a bool");
+        so.seed = noise_seed.is_none()
+                      ? 1
+                      : keyword_value<std::uint64_t>(noise_seed, "noise_seed", "an integer");
         std::optional<sim::PhoneTaskRecording> simulated;
         {
           py::gil_scoped_release release;
@@ -195,19 +223,16 @@ void bind_sim(pybind11::module_& m) {
         d["hand"] = t.hand;
         return make_result("Simulation", d, sim::to_json(r.sim));
       },
-      py::kw_only(), arg("seed") = 1, arg("cycles_per_hand") = 3,
-      arg("hand_order") = std::vector<std::string>{"right", "left"}, arg("right") = py::none(),
-      arg("left") = py::none(), arg("cycle_min_s") = 3.0, arg("cycle_max_s") = 6.0,
-      arg("rest_s") = 4.0, arg("rate_hz") = 100.0, arg("frame") = "enu",
-      arg("ideal_sensor") = false, arg("with_mag") = true, arg("noise_seed") = 1,
-      arg("calibrated_acc") = false,
+      arg("options") = py::none(),
       "Paper IV's task (phone lifted to the ear and back, cycles_per_hand per hand in "
-      "hand_order) with a known tremor. right/left: dicts overriding amplitude_min_mm, "
-      "amplitude_max_mm, frequency_hz, frequency_drift_hz, rotation_deg (defaults 1-4 mm, "
-      "5.5±0.5 Hz, 1° right; 1.5-5 mm, 6±0.5 Hz, 1.5° left). seed: the task; noise_seed: the "
-      "sensor noise. calibrated_acc: no accelerometer bias or gain error (as after Paper I's "
-      "calibration), the noise kept. Returns simulate()'s dict plus cycles (n×2 [s] lift-off, "
-      "put-down), hands "
+      "hand_order) with a known tremor. options: a PhoneTaskOptions; keywords set its members "
+      "(seed, cycles_per_hand, hand_order, right, left — TremorProfile or dicts overriding "
+      "amplitude_min_mm, amplitude_max_mm, frequency_hz, frequency_drift_hz, rotation_deg; "
+      "defaults 1-4 mm, 5.5±0.5 Hz, 1° right; 1.5-5 mm, 6±0.5 Hz, 1.5° left — cycle_min_s, "
+      "cycle_max_s, rest_s, duration_s) and the sensor's: rate_hz=100, frame='enu', "
+      "ideal_sensor=False, with_mag=True, noise_seed=1 (the sensor noise), calibrated_acc=False "
+      "(no accelerometer bias or gain error, as after Paper I's calibration, the noise kept). "
+      "Returns a Simulation: simulate()'s keys plus cycles (n×2 [s] lift-off, put-down), hands "
       "(list of 'right'/'left'), tremor_n (N×3 [m], nav frame), voluntary_velocity_n (N×3 "
       "[m/s]), tremor_frequency_hz, tremor_envelope_m, projected_amplitude_m (|tremor| in the "
       "plane ⟂ voluntary velocity), held, cycle (0 or 1..n), hand (0, 1 right, 2 left), all N.");

@@ -99,8 +99,22 @@ def test_phone_task_seed_and_errors():
     assert np.array_equal(a["acc"], b["acc"]) and np.array_equal(a["tremor_n"], b["tremor_n"])
     with pytest.raises(Exception, match="frequency_hz"):
         mova.simulate_phone_task(right={"frequency_hz": 20.0})
-    with pytest.raises(Exception, match="unknown key"):
+    with pytest.raises(mova.Error, match="unknown option 'amp' of TremorProfile; valid: "
+                       "amplitude_min_mm"):
         mova.simulate_phone_task(left={"amp": 1.0})
+    with pytest.raises(mova.Error, match="unknown option 'cycles' of PhoneTaskOptions; .*; and "
+                       "the sensor's: rate_hz"):
+        mova.simulate_phone_task(cycles=2)
+    with pytest.raises(mova.Error, match="hand_order entry 'unknown' is not a hand"):
+        mova.simulate_phone_task(hand_order=["unknown"])
+    # PhoneTaskOptions and its TremorProfile are classes with the C++ member names
+    options = mova.PhoneTaskOptions(seed=3, cycles_per_hand=1,
+                                    right=mova.TremorProfile(frequency_hz=7.0))
+    c = mova.simulate_phone_task(options=options)
+    d = mova.simulate_phone_task(seed=3, cycles_per_hand=1, right={"frequency_hz": 7.0})
+    assert np.array_equal(c.acc, d.acc) and not np.array_equal(c.acc, a.acc)
+    right = c.tremor_frequency_hz[(c.hand == 1) & (c.held > 0)]
+    assert abs(right.mean() - 7.0) < 0.5  # the profile's f0 ± its drift
     assert "phone-to-ear" in dict(mova.scenario_names())
 
 
