@@ -17,6 +17,7 @@
 #include "mova/sysid/lava.hpp"
 #include "mova/sysid/model.hpp"
 #include "mova/sysid/regressors.hpp"
+#include "options_binding.hpp"
 
 namespace mova::python {
 namespace {
@@ -217,22 +218,61 @@ void bind_sysid(pybind11::module_& m) {
       .def_readonly("diverged_at", &sysid::ModelResponse::diverged_at,
                     "first sample whose output was not finite, -1 when none (NaN from there)");
 
+  OptionsClass<sysid::ArxOrders>(m, "ArxOrders", "The regressor phi(t) (7.3)")
+      .field("na", &sysid::ArxOrders::na, "past outputs, >= 0")
+      .field("nb", &sysid::ArxOrders::nb, "input lags, >= 0")
+      .field("nk", &sysid::ArxOrders::nk, "delay of the first input lag, >= 0")
+      .field("intercept", &sysid::ArxOrders::intercept, "the trailing 1")
+      .finish()
+      .def("validate", &sysid::ArxOrders::validate);
+  OptionsClass<sysid::LavaOptions>(m, "LavaOptions", "Options of recursive LAVA")
+      .field("sweeps", &sysid::LavaOptions::sweeps, "coordinate-descent passes over Z per sample")
+      .field("initial_covariance", &sysid::LavaOptions::initial_covariance,
+             "P(0) = initial_covariance * I of the least-squares part, > 0")
+      .finish()
+      .def("validate", &sysid::LavaOptions::validate);
+  using sysid::IdentificationOptions;
+  OptionsClass<IdentificationOptions>(m, "IdentificationOptions",
+                                      "The model structure and how to fit it (Paper III)")
+      .field("orders", &IdentificationOptions::orders, "ArxOrders: na, nb, nk, intercept")
+      .enum_field("basis", &IdentificationOptions::basis,
+                  "'laplace', 'fourier' or 'none' (the ARX model)")
+      .field("basis_functions", &IdentificationOptions::basis_functions,
+             "M per latent variable (n_gamma = M^D)")
+      .field("latent_lags", &IdentificationOptions::latent_lags, "lags in gamma, >= 1")
+      .field("domain_scale", &IdentificationOptions::domain_scale,
+             "basis half-width per latent variable / its largest deviation, >= 1")
+      .field("lava", &IdentificationOptions::lava, "LavaOptions: sweeps, initial_covariance")
+      .finish()
+      .def("validate", &IdentificationOptions::validate);
+
   m.def(
       "identify",
-      [](const std::vector<py::tuple>& train, int na, int nb, int nk, const std::string& basis,
-         int M, int latent_lags, double domain_scale, int sweeps, bool intercept,
-         double initial_covariance) {
-        sysid::IdentificationOptions o;
-        o.orders.na = na;
-        o.orders.nb = nb;
-        o.orders.nk = nk;
-        o.orders.intercept = intercept;
-        o.basis = parse_enum<sysid::BasisKind>(basis);
-        o.basis_functions = M;
-        o.latent_lags = latent_lags;
-        o.domain_scale = domain_scale;
-        o.lava.sweeps = sweeps;
-        o.lava.initial_covariance = initial_covariance;
+      [](const std::vector<py::tuple>& train, const py::object& options, const py::kwargs& kwargs) {
+        // The keywords of before (and of mova identify's flags) name nested members: na, nb, nk,
+        // intercept (orders), M (basis_functions), sweeps, initial_covariance (lava).
+        py::dict rest(kwargs);
+        py::dict orders;
+        py::dict lava;
+        for (const char* name : {"na", "nb", "nk", "intercept"})
+          if (rest.contains(name)) orders[name] = rest.attr("pop")(name);
+        for (const char* name : {"sweeps", "initial_covariance"})
+          if (rest.contains(name)) lava[name] = rest.attr("pop")(name);
+        if (rest.contains("M")) rest["basis_functions"] = rest.attr("pop")("M");
+        IdentificationOptions o;
+        try {
+          o = options_from<IdentificationOptions>(options, rest);
+        } catch (const ConfigError& e) {
+          const std::string what = e.what();
+          if (what.find(" of IdentificationOptions;") == std::string::npos) throw;
+          throw ConfigError(what + "; and na, nb, nk, intercept, M, sweeps, initial_covariance");
+        }
+        py::object nested = py::cast(o);
+        py::dict nested_kwargs;
+        if (py::len(orders) > 0) nested_kwargs["orders"] = orders;
+        if (py::len(lava) > 0) nested_kwargs["lava"] = lava;
+        set_options(nested, nested_kwargs);
+        o = nested.cast<IdentificationOptions>();
         std::vector<sysid::IdentificationData> data;
         for (std::size_t i = 0; i < train.size(); ++i) {
           if (train[i].size() != 2)
@@ -247,12 +287,12 @@ void bind_sysid(pybind11::module_& m) {
         py::gil_scoped_release release;
         return sysid::identify(data, o);
       },
-      py::arg("train"), py::arg("na"), py::arg("nb"), py::arg("nk") = 0,
-      py::arg("basis") = "laplace", py::arg("M") = 3, py::arg("latent_lags") = 1,
-      py::arg("domain_scale") = 1.3, py::arg("sweeps") = 3, py::arg("intercept") = true,
-      py::arg("initial_covariance") = 1e5,
+      py::arg("train"), py::arg("options") = py::none(),
       "Trains y(t) = Theta phi(t) + Z gamma(t) by recursive LAVA over the records [(input, "
-      "output), ...] (1-D arrays or N x channels). basis: 'laplace', 'fourier' or 'none' (ARX).");
+      "output), ...] (1-D arrays or N x channels). options: an IdentificationOptions; keywords "
+      "set its members (basis: 'laplace', 'fourier' or 'none' (ARX), basis_functions, "
+      "latent_lags, domain_scale, orders={...}, lava={...}) and, as mova identify's flags, na, nb, "
+      "nk, intercept, M, sweeps, initial_covariance.");
 
   m.def(
       "simulate",

@@ -160,3 +160,20 @@ def test_model_to_dict_is_the_model_files_json():
     basis = mova.LatentBasis.fit("laplace", 3, v)
     rows = basis.evaluate(v)
     np.testing.assert_array_equal(rows[7], basis.evaluate(v[7]))
+
+
+def test_identification_options_are_keywords_with_the_cpp_member_names():
+    rng = np.random.default_rng(6)
+    u = rng.standard_normal(300)
+    y = scipy.signal.lfilter([0.0, 0.5], [1.0, -0.7], u) + 0.01 * rng.standard_normal(300)
+    by_flags = mova.identify([(u, y)], na=1, nb=1, nk=1, M=4, sweeps=2)
+    options = mova.IdentificationOptions(orders={"na": 1, "nb": 1, "nk": 1}, basis_functions=4,
+                                         lava=mova.LavaOptions(sweeps=2))
+    by_members = mova.identify([(u, y)], options=options)
+    assert by_flags.to_dict() == by_members.to_dict()
+    assert by_members.to_dict()["config"]["M"] == 4 and by_members.to_dict()["config"]["sweeps"] == 2
+    with pytest.raises(mova.Error, match=r"unknown option 'order' of IdentificationOptions; "
+                       r"valid: orders, basis, .*; and na, nb"):
+        mova.identify([(u, y)], order=2)
+    with pytest.raises(mova.Error, match=r"ArxOrders.na must be"):
+        mova.identify([(u, y)], na="two")
