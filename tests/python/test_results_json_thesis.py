@@ -97,14 +97,10 @@ def test_tremor(work):
     assert_same(python, cli)
 
 
-def test_tremor_of_the_bundled_recording_with_its_warnings():
+def test_tremor_of_the_bundled_recording_with_its_warnings(tmp_path):
     data = pathlib.Path(__file__).resolve().parents[2] / "data" / "phone_rest_tremor_right_hand.csv"
-    out = pathlib.Path(os.environ.get("TMPDIR", "/tmp")) / f"mova_h4_{os.getpid()}.json"
-    try:
-        run("tremor", data, "--band", "4:9", "--json", out, cwd=data.parent)
-        cli = load(out, ["file", "samples", "notes", "elapsed_s"])
-    finally:
-        out.unlink(missing_ok=True)
+    run("tremor", data, "--band", "4:9", "--json", tmp_path / "t.json", cwd=tmp_path)
+    cli = load(tmp_path / "t.json", ["file", "samples", "notes", "elapsed_s"])
     r = mova.analyse_tremor(mova.read_recording(str(data)), band=(4, 9))
     # No gyroscope: spectra only, and the warnings (resampled, no_gyroscope) say so in both.
     assert [w["code"] for w in r.warnings] == ["resampled", "no_gyroscope"]
