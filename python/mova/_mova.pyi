@@ -117,6 +117,27 @@ class AllanOptions:
 class ArgumentError(Error, TypeError):
     """An argument of the wrong type or shape: a mova.Error (ValueError) and a TypeError."""
 
+class ArxOrders:
+    """The regressor phi(t) (7.3)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    na: int
+    """past outputs, >= 0"""
+    nb: int
+    """input lags, >= 0"""
+    nk: int
+    """delay of the first input lag, >= 0"""
+    intercept: bool
+    """the trailing 1"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> ArxOrders:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> ArxOrders:
+        ...
+    def validate(self) -> None:
+        ...
+
 class AxisStatistics:
     """Per-axis sample statistics, thesis (3.10)-(3.12)"""
     @property
@@ -147,6 +168,44 @@ class AxisStatistics:
         The block of one sensor in mova stats --json (samples, first_sample, end_sample, mean,
         variance, std, covariance).
         """
+
+class BalanceOptions:
+    """
+    Paper III's balance experiment (7.3); the body (Winter's), the controller, the disturbance
+    multisine and the IMU mounts keep their defaults
+    """
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    linear_plant: bool
+    """integrate the linearised pendulum (2.25) as Paper III (else the nonlinear (2.19))"""
+    duration_s: float
+    """[s] > 0 (7.3: 80 s)"""
+    sample_time_s: float
+    """[s] Ts of the recording"""
+    step_s: float
+    """[s] RK4 step; must divide Ts"""
+    max_delay_s: float
+    """[s] length of the delay line"""
+    internal_noise_sample_time_s: float
+    """[s] the internal noise is drawn and held at this period"""
+    acc_noise_variance_m2_s4: float
+    """[m²/s⁴] per-sample accelerometer noise variance"""
+    gyr_noise_variance_rad2_s2: float
+    """[rad²/s²] per-sample gyroscope noise variance"""
+    initial_phi_rad: NDArray[np.float64]
+    """[rad] (2,) a lean at t = 0"""
+    fall_angle_rad: float
+    """[rad] a segment beyond this has fallen: an error"""
+    seed: int
+    """phases of the disturbance, noise"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> BalanceOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> BalanceOptions:
+        ...
+    def validate(self) -> None:
+        ...
 
 class BalanceTorqueOptions:
     """Torque estimation from two IMUs (Paper III); the body is Winter's for mass_kg, height_m"""
@@ -270,6 +329,31 @@ class GaussNewtonOptions:
     def __copy__(self) -> GaussNewtonOptions:
         ...
     def __deepcopy__(self, arg0: Dict[str, Any]) -> GaussNewtonOptions:
+        ...
+    def validate(self) -> None:
+        ...
+
+class IdentificationOptions:
+    """The model structure and how to fit it (Paper III)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    orders: ArxOrders
+    """ArxOrders: na, nb, nk, intercept"""
+    basis: str
+    """'laplace', 'fourier' or 'none' (the ARX model)"""
+    basis_functions: int
+    """M per latent variable (n_gamma = M^D)"""
+    latent_lags: int
+    """lags in gamma, >= 1"""
+    domain_scale: float
+    """basis half-width per latent variable / its largest deviation, >= 1"""
+    lava: LavaOptions
+    """LavaOptions: sweeps, initial_covariance"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> IdentificationOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> IdentificationOptions:
         ...
     def validate(self) -> None:
         ...
@@ -439,6 +523,23 @@ class Lava:
     @property
     def latent_gram(self) -> NDArray[np.float64]:
         """the latent residual Gram T (ngamma x ngamma)"""
+
+class LavaOptions:
+    """Options of recursive LAVA"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    sweeps: int
+    """coordinate-descent passes over Z per sample"""
+    initial_covariance: float
+    """P(0) = initial_covariance * I of the least-squares part, > 0"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> LavaOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> LavaOptions:
+        ...
+    def validate(self) -> None:
+        ...
 
 class MagneticReference:
     """Reference of the magnetometer updates: the field in the navigation frame, norm and dip."""
@@ -711,6 +812,37 @@ class OrientationOptions:
     def validate(self) -> None:
         """mova.Error naming the violated constraint and its value."""
 
+class PhoneTaskOptions:
+    """Paper IV's task: the phone lifted to the ear and back"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    cycles_per_hand: int
+    """cycles per hand, [1, 100]"""
+    hand_order: List[str]
+    """one block of cycles per entry: ['right', 'left']"""
+    right: TremorProfile
+    """TremorProfile of the right hand (1-4 mm, 5.5 Hz)"""
+    left: TremorProfile
+    """TremorProfile of the left hand (1.5-5 mm, 6 Hz)"""
+    cycle_min_s: float
+    """[s] shortest cycle, >= 2"""
+    cycle_max_s: float
+    """[s] longest cycle, <= 60"""
+    rest_s: float
+    """[s] rest on the table between cycles"""
+    duration_s: float
+    """[s] 0: as the cycles need; longer: a longer final rest"""
+    seed: int
+    """seed of the task (paths, durations, tremor)"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> PhoneTaskOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> PhoneTaskOptions:
+        ...
+    def validate(self) -> None:
+        ...
+
 class PosturalOptions:
     """Postural tremor of a phone held with no cycle"""
     def __init__(self, **kwargs: Any) -> None:
@@ -742,6 +874,47 @@ class PosturalOptions:
     def __deepcopy__(self, arg0: Dict[str, Any]) -> PosturalOptions:
         ...
     def validate(self) -> None:
+        ...
+
+class ReadOptions:
+    """Options of read_recording (the CLI's input flags), SI units"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    rename: Dict[str, str]
+    """{column name in the file: mova's name}, e.g. {'ax': 'acc_x_m_s2'}"""
+    acc_unit: str
+    """unit of the accelerometer columns when their names do not say it (m_s2, g, counts)"""
+    gyr_unit: str
+    """gyroscope unit (rad_s, deg_s, counts)"""
+    mag_unit: str
+    """magnetometer unit (uT, nT, mG, au)"""
+    rate_hz: float
+    """[Hz] the rate of a file without time column, or the resampling rate; 0: none"""
+    resample: bool
+    """interpolate onto t0 + k / rate_hz (or the median rate rounded to 1 Hz)"""
+    allow_gaps: bool
+    """keep a recording with gaps (steps over max_gap_periods)"""
+    max_gap_periods: float
+    """[median sample periods] longest accepted step, > 1"""
+    from_s: float
+    """[s] keep t >= from_s"""
+    to_s: float
+    """[s] keep t <= to_s"""
+    delimiter: str
+    """one character; '\\0': ',' unless the header has only ';' or tab"""
+    decimal_comma: bool
+    """numbers written 1,5"""
+    max_decompressed_bytes: int
+    """[bytes] largest .csv.gz content read (default 2 GiB)"""
+    max_cell_bytes: int
+    """[bytes] longest field (default 1 MiB)"""
+    accept_linear_acceleration: bool
+    """read gravity-removed acceleration as the extra columns linear_acc_*"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> ReadOptions:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> ReadOptions:
         ...
 
 class ScenarioOptions:
@@ -953,6 +1126,29 @@ class TremorOptions:
         ...
     def set_state_radius(self, state_radius_m: float) -> None:
         """Ring width r [m] (8.20), raising max_state_radius_m when needed"""
+    def validate(self) -> None:
+        ...
+
+class TremorProfile:
+    """One hand's simulated tremor (Paper IV's task)"""
+    def __init__(self, **kwargs: Any) -> None:
+        """Defaults, with the members given as keywords changed."""
+    amplitude_min_mm: float
+    """[mm] lowest envelope A, 0 < min <= max"""
+    amplitude_max_mm: float
+    """[mm] highest envelope A, <= 10"""
+    frequency_hz: float
+    """[Hz] centre frequency f0, in [3, 12]"""
+    frequency_drift_hz: float
+    """[Hz] f(t) drifts within f0 ± drift"""
+    rotation_deg: float
+    """[deg] amplitude of the rotational tremor angle, in [0, 10]"""
+    def to_dict(self) -> Dict[str, Any]:
+        """The members as {name: value} (nested options as dicts)."""
+    def __copy__(self) -> TremorProfile:
+        ...
+    def __deepcopy__(self, arg0: Dict[str, Any]) -> TremorProfile:
+        ...
     def validate(self) -> None:
         ...
 
@@ -1274,20 +1470,15 @@ def gyroscope_bias(gyr: ArrayLike, begin: int, end: int) -> AxisStatistics:
 
 def identify(
     train: List[Tuple[Any, Any]],
-    na: int,
-    nb: int,
-    nk: int = ...,
-    basis: str = ...,
-    M: int = ...,
-    latent_lags: int = ...,
-    domain_scale: float = ...,
-    sweeps: int = ...,
-    intercept: bool = ...,
-    initial_covariance: float = ...,
+    options: Optional[IdentificationOptions] = ...,
+    **kwargs: Any,
 ) -> IdentifiedModel:
     """
     Trains y(t) = Theta phi(t) + Z gamma(t) by recursive LAVA over the records [(input, output),
-    ...] (1-D arrays or N x channels). basis: 'laplace', 'fourier' or 'none' (ARX).
+    ...] (1-D arrays or N x channels). options: an IdentificationOptions; keywords set its members
+    (basis: 'laplace', 'fourier' or 'none' (ARX), basis_functions, latent_lags, domain_scale,
+    orders={...}, lava={...}) and, as mova identify's flags, na, nb, nk, intercept, M, sweeps,
+    initial_covariance.
     """
 
 def log_q(q: ArrayLike) -> NDArray[np.float64]:
@@ -1355,11 +1546,16 @@ def quat_mul(p: ArrayLike, q: ArrayLike) -> NDArray[np.float64]:
 def quat_normalize(q: ArrayLike) -> NDArray[np.float64]:
     """q / |q|."""
 
-def read_recording(path: Union[str, os.PathLike[str]], **kwargs: Any) -> _Recording:
+def read_recording(
+    path: Union[str, os.PathLike[str]],
+    options: Optional[ReadOptions] = ...,
+    **kwargs: Any,
+) -> _Recording:
     """
     Read a .csv/.csv.gz file or a phyphox / Sensor Logger export folder.
 
-    Options (keywords): rename (dict), acc_unit, gyr_unit, mag_unit, rate_hz [Hz],
+    options: a ReadOptions or None; keywords change members of it: rename (dict), acc_unit,
+    gyr_unit, mag_unit, rate_hz [Hz],
     resample (onto t0 + k / rate_hz, or the median rate rounded to 1 Hz), allow_gaps,
     max_gap_periods, delimiter, decimal_comma, max_decompressed_bytes (default 2 GiB),
     max_cell_bytes (default 1 MiB), from_s and to_s [s] (keep from_s <= t <= to_s),
@@ -1429,45 +1625,30 @@ def simulate(model: IdentifiedModel, input: Any, output: Any, init: int) -> Mode
     own outputs are fed back.
     """
 
-def simulate_balance(
-    seed: int = ...,
-    nonlinear: bool = ...,
-    duration_s: float = ...,
-    amplitude_Nm: float = ...,
-    nonlinear_plant: bool = ...,
-) -> _Recording:
+def simulate_balance(options: Optional[BalanceOptions] = ..., **kwargs: Any) -> _Recording:
     """
     Paper III's balance experiment (7.3) as a recording: imus[0] legs, imus[1] trunk, extra phi1_rad
-    … d2_Nm (as mova simulate balance writes).
+    … d2_Nm (as mova simulate balance writes). options: a BalanceOptions; keywords set its members
+    (seed=1, duration_s=80, …) and, as before, nonlinear=False (the sigmoid input), amplitude_Nm=10,
+    nonlinear_plant=False.
     """
 
 def simulate_phone_task(
-    *,
-    seed: int = ...,
-    cycles_per_hand: int = ...,
-    hand_order: List[str] = ...,
-    right: Any = ...,
-    left: Any = ...,
-    cycle_min_s: float = ...,
-    cycle_max_s: float = ...,
-    rest_s: float = ...,
-    rate_hz: float = ...,
-    frame: str = ...,
-    ideal_sensor: bool = ...,
-    with_mag: bool = ...,
-    noise_seed: int = ...,
-    calibrated_acc: bool = ...,
+    options: Optional[PhoneTaskOptions] = ...,
+    **kwargs: Any,
 ) -> _results.Simulation:
     """
     Paper IV's task (phone lifted to the ear and back, cycles_per_hand per hand in hand_order) with
-    a known tremor. right/left: dicts overriding amplitude_min_mm, amplitude_max_mm, frequency_hz,
-    frequency_drift_hz, rotation_deg (defaults 1-4 mm, 5.5±0.5 Hz, 1° right; 1.5-5 mm, 6±0.5 Hz,
-    1.5° left). seed: the task; noise_seed: the sensor noise. calibrated_acc: no accelerometer bias
-    or gain error (as after Paper I's calibration), the noise kept. Returns simulate()'s dict plus
-    cycles (n×2 [s] lift-off, put-down), hands (list of 'right'/'left'), tremor_n (N×3 [m], nav
-    frame), voluntary_velocity_n (N×3 [m/s]), tremor_frequency_hz, tremor_envelope_m,
-    projected_amplitude_m (|tremor| in the plane ⟂ voluntary velocity), held, cycle (0 or 1..n),
-    hand (0, 1 right, 2 left), all N.
+    a known tremor. options: a PhoneTaskOptions; keywords set its members (seed, cycles_per_hand,
+    hand_order, right, left — TremorProfile or dicts overriding amplitude_min_mm, amplitude_max_mm,
+    frequency_hz, frequency_drift_hz, rotation_deg; defaults 1-4 mm, 5.5±0.5 Hz, 1° right; 1.5-5 mm,
+    6±0.5 Hz, 1.5° left — cycle_min_s, cycle_max_s, rest_s, duration_s) and the sensor's:
+    rate_hz=100, frame='enu', ideal_sensor=False, with_mag=True, noise_seed=1 (the sensor noise),
+    calibrated_acc=False (no accelerometer bias or gain error, as after Paper I's calibration, the
+    noise kept). Returns a Simulation: simulate()'s keys plus cycles (n×2 [s] lift-off, put-down),
+    hands (list of 'right'/'left'), tremor_n (N×3 [m], nav frame), voluntary_velocity_n (N×3 [m/s]),
+    tremor_frequency_hz, tremor_envelope_m, projected_amplitude_m (|tremor| in the plane ⟂ voluntary
+    velocity), held, cycle (0 or 1..n), hand (0, 1 right, 2 left), all N.
     """
 
 def simulate_servo(options: Optional[ServoOptions] = ..., **kwargs: Any) -> _Recording:
