@@ -28,24 +28,8 @@ def test_the_examples_are_all_here():
     ]
 
 
-def _cli_available():
-    cli_path = getattr(mova, "cli_path", None)
-    if cli_path is not None:
-        try:
-            return Path(cli_path()).is_file()
-        except OSError:
-            pass
-    return bool(os.environ.get("MOVA_CLI"))
-
-
 @pytest.mark.parametrize("script", SCRIPTS)
 def test_example_runs_to_an_ok_verdict(script, tmp_path):
-    if script == "streaming_orientation.py" and not hasattr(mova, "OrientationEkf"):
-        pytest.skip("mova.OrientationEkf is not in this build (issue 19's streaming filter, "
-                    "branch dev-h2): the example needs it")
-    if script == "joint_centre_paper2.py" and not _cli_available():
-        pytest.skip("the joint-centre example simulates two IMUs with the mova command-line "
-                    "tool: neither mova.cli_path() nor $MOVA_CLI gives it")
     env = dict(os.environ)
     # The child must import the same mova as this test, wherever it came from.
     package_parent = str(Path(mova.__file__).resolve().parents[1])

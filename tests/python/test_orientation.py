@@ -1,7 +1,5 @@
 """mova.estimate_orientation and mova.orientation_errors against SciPy, the simulator, the CLI."""
 import json
-import os
-import pathlib
 import re
 import subprocess
 import types
@@ -13,6 +11,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import mova
+from oracle_support import mova_cli
 
 
 def to_scipy(q_wxyz):
@@ -107,13 +106,6 @@ def test_to_pandas_has_one_row_per_sample():
     assert df["acc_used"].dtype == bool and np.array_equal(df["at_rest"], r.flags["at_rest"])
 
 
-def cli_path():
-    """The built CLI: $MOVA_CLI, else the build tree the module was imported from."""
-    if os.environ.get("MOVA_CLI"):
-        return pathlib.Path(os.environ["MOVA_CLI"])
-    return pathlib.Path(mova.__file__).resolve().parents[2] / "apps" / "mova" / "mova"
-
-
 # Keys `mova orient --json` adds that only a command line has (the input and output files, the
 # recording's notes, the thesis flag it was given, the time it took).
 CLI_ONLY_KEYS = {"file", "output", "notes", "thesis_filter", "elapsed_s"}
@@ -130,9 +122,7 @@ def python_wording(message):
     (["--no-mag"], {"magnetometer": "none"}),
 ])
 def test_to_dict_is_the_cli_json(tmp_path, cli_args, kwargs):
-    cli = cli_path()
-    if not cli.exists():
-        pytest.skip(f"no mova CLI at {cli} (set MOVA_CLI)")
+    cli = mova_cli()
     # Random motion from 6 s on: no initial rest, and a field the reference disagrees with, so
     # that the library warns (the warnings are compared too).
     s = mova.simulate("random-motion", seed=3)

@@ -7,7 +7,6 @@ code computes both), except for the wording of warning messages (CLI flags vs Py
 of which only the codes are compared.
 """
 import json
-import os
 import pathlib
 import subprocess
 
@@ -15,28 +14,15 @@ import numpy as np
 import pytest
 
 import mova
+from oracle_support import mova_cli
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 PHONE = REPO / "data" / "phone_rest_tremor_right_hand.csv"
 
 
-def find_cli():
-    if os.environ.get("MOVA_CLI"):
-        return pathlib.Path(os.environ["MOVA_CLI"])
-    try:
-        return pathlib.Path(mova.cli_path())  # the bundled tool of an installed package
-    except (AttributeError, OSError):
-        pass
-    # The build tree the module was loaded from: <build>/python/mova/_mova*.so.
-    built = pathlib.Path(mova._mova.__file__).resolve().parents[2] / "apps" / "mova" / "mova"
-    if built.is_file():
-        return built
-    pytest.skip("no mova command-line tool: set MOVA_CLI to it")
-
-
 def cli_json(tmp_path, *args):
     out = tmp_path / "out.json"
-    run = subprocess.run([str(find_cli()), *map(str, args), "--json", str(out)],
+    run = subprocess.run([str(mova_cli()), *map(str, args), "--json", str(out)],
                          capture_output=True, text=True, check=False)
     assert run.returncode == 0, run.stderr
     return json.loads(out.read_text())
@@ -50,7 +36,7 @@ def warning_codes(warnings):
 def simulated(tmp_path_factory):
     """A recording with accelerometer and gyroscope, 5 s of rest first, regular at 100 Hz."""
     path = tmp_path_factory.mktemp("sim") / "random.csv"
-    run = subprocess.run([str(find_cli()), "simulate", "random-motion", "--seed", "5",
+    run = subprocess.run([str(mova_cli()), "simulate", "random-motion", "--seed", "5",
                           "--duration", "30", "--rate", "100", "-o", str(path)],
                          capture_output=True, text=True, check=False)
     assert run.returncode == 0, run.stderr
@@ -115,7 +101,7 @@ def test_plausibility_warnings_are_those_of_mova_info(tmp_path, simulated):
 @pytest.mark.parametrize("settle", [[], [40.0]])
 def test_estimate_frf_is_mova_frf(tmp_path, settle):
     rec_path = tmp_path / "balance.csv"
-    cli = find_cli()
+    cli = mova_cli()
     run = subprocess.run([str(cli), "simulate", "balance", "--seed", "3", "-o", str(rec_path)],
                          capture_output=True, text=True, check=False)
     assert run.returncode == 0, run.stderr

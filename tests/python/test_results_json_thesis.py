@@ -8,7 +8,6 @@ file, timings, output paths, the recording's notes and plausibility warnings, th
 echoed back) and compares exactly. Warning messages name CLI flags in one and Python keywords in
 the other, so they are compared with those names masked; their codes exactly."""
 import json
-import os
 import pathlib
 import re
 import subprocess
@@ -17,22 +16,11 @@ import numpy as np
 import pytest
 
 import mova
-
-
-def cli_path():
-    if os.environ.get("MOVA_CLI"):
-        return pathlib.Path(os.environ["MOVA_CLI"])
-    # build/<dir>/python/mova/__init__.py → build/<dir>/apps/mova/mova
-    return pathlib.Path(mova.__file__).resolve().parents[2] / "apps" / "mova" / "mova"
-
-
-CLI = cli_path()
-pytestmark = pytest.mark.skipif(not CLI.exists(), reason=f"the mova CLI is not built ({CLI}); "
-                                "set MOVA_CLI to it")
+from oracle_support import mova_cli
 
 
 def run(*args, cwd):
-    done = subprocess.run([str(CLI), *map(str, args)], cwd=cwd, capture_output=True, text=True)
+    done = subprocess.run([str(mova_cli()), *map(str, args)], cwd=cwd, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
 
 
