@@ -38,9 +38,10 @@ void set_options(py::object& options, const py::dict& kwargs) {
       const bool wrong_value = e.matches(PyExc_ValueError) &&
                                !e.matches(py::module_::import("mova._mova").attr("Error").ptr());
       if (!e.matches(PyExc_TypeError) && !wrong_value) throw;
-      throw ConfigError(type + "." + name + " must be a " +
+      throw ConfigError(type + "." + name + " must be of type " +
                         py::type::handle_of(current).attr("__name__").cast<std::string>() +
-                        ", got " + py::repr(value).cast<std::string>());
+                        " (like its default, " + py::repr(current).cast<std::string>() +
+                        "), got " + py::repr(value).cast<std::string>());
     }
   }
 }

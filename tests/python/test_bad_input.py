@@ -122,7 +122,7 @@ CASES = {
         lambda: mova.ReadOptions(speed=3), ["unknown option 'speed' of ReadOptions"]),
     "read_recording keyword type": (
         lambda: mova.read_recording("x.csv", rate_hz="fast"),
-        ["ReadOptions.rate_hz must be a float", "'fast'"]),
+        ["ReadOptions.rate_hz must be of type float", "'fast'"]),
     "timing_report no t_s": (
         lambda: mova.timing_report(types.SimpleNamespace(acc=ACC)), ["no t_s"]),
     "timing_report t_s str": (

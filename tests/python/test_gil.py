@@ -14,6 +14,7 @@ import threading
 import time
 import types
 
+import numpy as np
 import pytest
 
 import mova
@@ -43,8 +44,22 @@ def simulation_call():
     return lambda: mova.simulate("random-motion", duration_s=600.0, rate_hz=200.0)
 
 
+def orientation_call():
+    sim = mova.simulate("random-motion", duration_s=1200.0, rate_hz=200.0)  # EKF + RTS: ~0.4 s
+    rec = types.SimpleNamespace(t_s=sim["t"], acc=sim["acc"], gyr=sim["gyr"], mag=sim["mag"])
+    return lambda: mova.estimate_orientation(rec, smooth=True)
+
+
+def streaming_batch_call():
+    sim = mova.simulate("random-motion", duration_s=600.0, rate_hz=200.0)
+    gyr, acc, mag = (np.tile(sim[k], (20, 1)) for k in ("gyr", "acc", "mag"))  # 2.4e6 samples
+    # A filter per call: one filter is not to be shared by two threads (it refuses).
+    return lambda: mova.OrientationEkf().update_batch(gyr, acc, 0.005, mag=mag)
+
+
 CASES = {"analyse_tremor": tremor_call, "calibrate_accelerometer": calibration_call,
-         "simulate": simulation_call}
+         "simulate": simulation_call, "estimate_orientation": orientation_call,
+         "OrientationEkf.update_batch": streaming_batch_call}
 
 
 def wall_one(call):

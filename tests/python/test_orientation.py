@@ -72,7 +72,7 @@ def test_smoothed_and_six_d_run_and_bad_options_raise():
         mova.estimate_orientation(rec, no_such_option=1)
     with pytest.raises(mova.Error, match="unknown magnetometer use 'compass'"):
         mova.estimate_orientation(rec, magnetometer="compass")
-    with pytest.raises(mova.Error, match="OrientationOptions.acc_gate_rel must be a float"):
+    with pytest.raises(mova.Error, match="OrientationOptions.acc_gate_rel must be of type float"):
         mova.estimate_orientation(rec, acc_gate_rel="wide")
     with pytest.raises(mova.Error, match="thesis=True or options, not both"):
         mova.estimate_orientation(rec, thesis, thesis=True)
