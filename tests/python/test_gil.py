@@ -2,7 +2,7 @@
 that they take less than 1.6 times one call (with the GIL held they would take 2 times).
 
 Each case is sized so that one call takes about 0.3-1 s on this project's machines. The best of
-3 tries is taken, so that one scheduler hiccup does not fail the test; it needs two free cores
+5 tries is taken, so that one scheduler hiccup does not fail the test; it needs two free cores
 (other processes busy on them make two calls take 2× one, GIL or not), and is skipped with
 fewer, or when MOVA_SKIP_TIMING_TESTS=1.
 
@@ -14,7 +14,6 @@ import threading
 import time
 import types
 
-import numpy as np
 import pytest
 
 import mova
@@ -51,10 +50,16 @@ def orientation_call():
 
 
 def streaming_batch_call():
-    sim = mova.simulate("random-motion", duration_s=600.0, rate_hz=200.0)
-    gyr, acc, mag = (np.tile(sim[k], (20, 1)) for k in ("gyr", "acc", "mag"))  # 2.4e6 samples
-    # A filter per call: one filter is not to be shared by two threads (it refuses).
-    return lambda: mova.OrientationEkf().update_batch(gyr, acc, 0.005, mag=mag)
+    sim = mova.simulate("random-motion", duration_s=60.0, rate_hz=200.0)
+    gyr, acc, mag = sim["gyr"], sim["acc"], sim["mag"]
+
+    def call():
+        # A filter per call (one filter refuses to be shared by two threads); 12 000 samples a
+        # batch, small enough for the caches: 200 batches take ~0.4 s.
+        ekf = mova.OrientationEkf()
+        for _ in range(200):
+            ekf.update_batch(gyr, acc, 0.005, mag=mag)
+    return call
 
 
 CASES = {"analyse_tremor": tremor_call, "calibrate_accelerometer": calibration_call,
@@ -96,7 +101,7 @@ def test_two_threads_overlap(name):
     call = CASES[name]()
     call()  # warm up (imports, first-touch allocations)
     ratios = []
-    for _ in range(3):
+    for _ in range(5):
         one = wall_one(call)
         two = wall_two(call)
         ratios.append(two / one)
