@@ -15,7 +15,6 @@
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +24,7 @@
 #include "mova/core/frames.hpp"
 #include "mova/orientation/ekf.hpp"
 #include "mova/orientation/ekf_json.hpp"
+#include "mova/orientation/estimate.hpp"
 #include "options_binding.hpp"
 
 namespace mova::python {
@@ -270,23 +270,6 @@ Mat6 read_covariance(const py::handle& obj) {
   return P;
 }
 
-// The default initial covariance: the batch estimator's without an initial rest (10° of tilt,
-// 20° of heading, the bias prior of the options; estimate.cpp's initialise()).
-Mat6 default_covariance(const OrientationOptions& o) {
-  constexpr double kDeg = std::numbers::pi / 180.0;
-  const Eigen::Vector3d up = up_n(o.frame);
-  const Eigen::Matrix3d vertical = up * up.transpose();
-  Mat6 P = Mat6::Zero();
-  const double tilt = 10.0 * kDeg, heading = 20.0 * kDeg;
-  P.topLeftCorner<3, 3>() =
-      tilt * tilt * (Eigen::Matrix3d::Identity() - vertical) + heading * heading * vertical;
-  if (o.estimate_bias) {
-    P.bottomRightCorner<3, 3>().diagonal().setConstant(o.bias_initial_std_rad_s *
-                                                       o.bias_initial_std_rad_s);
-  }
-  return P;
-}
-
 // A MagneticReference, or a field m_n [µT] in the navigation frame it is made from.
 MagneticReference read_reference(const py::handle& obj, const OrientationOptions& o) {
   if (obj.is_none()) return {};
@@ -425,16 +408,17 @@ void bind_ekf(py::module_& m) {
             const Quat<double> q = read_quaternion(q_ns);
             const Eigen::Vector3d b = read3(gyr_bias, "gyr_bias", "rad/s");
             if (!b.allFinite()) throw ConfigError("gyr_bias must be finite [rad/s]");
-            const Mat6 P =
-                covariance.is_none() ? default_covariance(o) : read_covariance(covariance);
+            const Mat6 P = covariance.is_none() ? orientation::initial_covariance(o, false)
+                                                : read_covariance(covariance);
             const MagneticReference ref = read_reference(mag_reference, o);
             idle(f).initialize(q, b, P, ref);
           },
           arg("q_ns"), arg("gyr_bias") = py::make_tuple(0.0, 0.0, 0.0),
           arg("covariance") = py::none(), arg("mag_reference") = py::none(),
           "Start from a known state: q_ns [w, x, y, z] (normalised), gyr_bias (3,) [rad/s], "
-          "covariance (6, 6) of [η; δb] (None: 10° tilt, 20° heading and the options' bias "
-          "prior, as the batch estimator without an initial rest), mag_reference (a "
+          "covariance (6, 6) of [η; δb] (None: 10° tilt, 20° heading (0.1° without a "
+          "magnetometer) and the options' bias prior, the batch estimator's start without an "
+          "initial rest), mag_reference (a "
           "MagneticReference or the field (3,) [µT] in the navigation frame; None: unknown).")
       .def(
           "reset_filters",

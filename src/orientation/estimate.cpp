@@ -157,6 +157,26 @@ Prepared prepare(const Recording& rec, const ImuSamples& imu, const OrientationO
   return p;
 }
 
+}  // namespace
+
+Mat6 initial_covariance(const OrientationOptions& o, bool after_rest) {
+  const bool heading_observed = o.magnetometer != MagnetometerUse::kNone;
+  const double tilt_std = (after_rest ? 1.0 : 10.0) * kDeg;
+  const double heading_std = (heading_observed ? (after_rest ? 5.0 : 20.0) : 0.1) * kDeg;
+  const Eigen::Vector3d up = up_n(o.frame);
+  const Eigen::Matrix3d vertical = up * up.transpose();
+  Mat6 P = Mat6::Zero();
+  P.topLeftCorner<3, 3>() = tilt_std * tilt_std * (Eigen::Matrix3d::Identity() - vertical) +
+                            heading_std * heading_std * vertical;
+  if (o.estimate_bias) {
+    P.bottomRightCorner<3, 3>().diagonal().setConstant(o.bias_initial_std_rad_s *
+                                                       o.bias_initial_std_rad_s);
+  }
+  return P;
+}
+
+namespace {
+
 // Initial state: TRIAD on the initial rest, or on the first samples with a wide prior.
 void initialise(const Recording& rec, const ImuSamples& imu, Prepared& p, OrientationInit& init,
                 Mat6& P0) {
@@ -214,14 +234,8 @@ void initialise(const Recording& rec, const ImuSamples& imu, Prepared& p, Orient
   const Eigen::Quaterniond q0 = triad(acc_mean, triad_mag ? &mag_mean : nullptr, o.frame);
   init.q_ns = to_wxyz(q0);
 
-  const Eigen::Vector3d up = up_n(o.frame);
-  const Eigen::Matrix3d vertical = up * up.transpose();
-  const Eigen::Matrix3d horizontal = Eigen::Matrix3d::Identity() - vertical;
-  P0.setZero();
-  double tilt_std = 10.0 * kDeg, heading_std = triad_mag ? 20.0 * kDeg : 0.1 * kDeg;
+  P0 = initial_covariance(p.options, init.rest.has_value());
   if (init.rest) {
-    tilt_std = 1.0 * kDeg;
-    if (triad_mag) heading_std = 5.0 * kDeg;
     // The gyroscope bias (3.30): the rest mean, whether or not the filter refines it.
     const Samples3 g = imu.gyr.middleRows(begin, count);
     init.gyr_bias = g.colwise().mean().transpose();
@@ -234,18 +248,12 @@ void initialise(const Recording& rec, const ImuSamples& imu, Prepared& p, Orient
       }
     }
   }
-  if (o.estimate_bias && !init.rest) {
-    P0.bottomRightCorner<3, 3>().diagonal().setConstant(o.bias_initial_std_rad_s *
-                                                        o.bias_initial_std_rad_s);
-  }
-  P0.topLeftCorner<3, 3>() =
-      tilt_std * tilt_std * horizontal + heading_std * heading_std * vertical;
 
   if (triad_mag) {
     MagneticReference& ref = init.mag_ref;
     ref.field_n = rotate<double>(q0, mag_mean);
     ref.norm_uT = ref.field_n.norm();
-    ref.dip_rad = std::asin(std::clamp(-ref.field_n.dot(up) / ref.norm_uT, -1.0, 1.0));
+    ref.dip_rad = std::asin(std::clamp(-ref.field_n.dot(up_n(o.frame)) / ref.norm_uT, -1.0, 1.0));
     if (std::abs(ref.dip_rad) > 85.0 * kDeg) {
       p.warnings.push_back("the magnetic field is nearly vertical (dip " +
                            fixed(ref.dip_rad / kDeg, 1) +

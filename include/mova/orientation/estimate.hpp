@@ -36,6 +36,14 @@ struct OrientationInit {
   MagneticReference mag_ref;  ///< magnetometer reference (invalid without one)
 };
 
+/// @brief The covariance of the deviation states [η; δb] (thesis 3.2) a filter starts from: the
+/// tilt and heading std about the horizontal and vertical axes of o.frame, 1° and 5° after an
+/// initial rest, 10° and 20° without one, 0.1° of heading when o.magnetometer is kNone (the
+/// heading is then relative to the start); o.bias_initial_std_rad_s on the bias when
+/// o.estimate_bias (estimate_orientation replaces it by the rest's own spread after a rest).
+[[nodiscard]] Eigen::Matrix<double, 6, 6> initial_covariance(const OrientationOptions& o,
+                                                             bool after_rest);
+
 /// @brief Result of estimate_orientation().
 struct OrientationResult {
   Eigen::VectorXd t_s;           ///< [s] N time stamps (the recording's)
