@@ -8,7 +8,8 @@
 #      venv (build/venv), and the Python tests (SciPy oracle tests, package, examples) run from
 #      outside the source tree against that install, mypy over examples/python and stubtest;
 #      then the BROAD orientation gate (bench/broad_eval.py --check), the calibration Monte
-#      Carlo gate (mova_calibration_mc --check) and the tremor gates;
+#      Carlo gate (mova_calibration_mc --check), the tremor gates and the Python streaming filter's
+#      overhead gate (bench/python_ekf_overhead.py --check);
 #   2. the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer;
 #   3. the libFuzzer targets of fuzz/ (readers and loaders), 30 s each under ASan + UBSan;
 #   4. install, then build and run examples/consumer against the installed package.
@@ -78,6 +79,8 @@ build/release/bench/mova_joint_mc --runs 100 --sta-runs 4 --check | grep -E "^(l
 echo "== Tremor: severity recovered on the simulated task; CloudUPDRS spectra vs UPDRS scores"
 "$venv_python" bench/tremor_sim_eval.py --seeds 5 --check | tail -2
 "$venv_python" bench/cloudupdrs_eval.py | grep -E "^tremor items|within one task"
+echo "== Python streaming filter: update_batch within 10 % of the C++ loop on a BROAD trial"
+"$venv_python" bench/python_ekf_overhead.py --check | tail -5
 
 echo "== ASan + UBSan build: unit tests"
 # -O1 -g1 (ASan's advice): the same checks, line numbers in reports, and templates that
