@@ -54,6 +54,9 @@ pybind11::dict recording_dict(const sim::SimulatedRecording& s) {
   py::dict extra;
   for (const ExtraColumn& c : s.extra_truth) extra[py::str(c.name)] = c.values;
   d["extra_truth"] = extra;
+  // The recording as a real sensor would give it (every IMU: two-link has imus[0] and imus[1]),
+  // ready for estimate_orientation, estimate_joint_centre, ...
+  d["recording"] = to_namespace(s.recording);
   return d;
 }
 
@@ -112,7 +115,9 @@ void bind_sim(pybind11::module_& m) {
       "disturbance is present), and the constants acc_gain, gyr_gain, mag_gain (3×3 D, so that "
       "y = D x + b + noise per sample, e.g. acc = true_acc @ acc_gain.T + acc_bias + e), g_up_n, "
       "m_n, *_noise_std, rate_hz, frame, and extra_truth (dict of the scenario's own truth "
-      "columns, e.g. phone-to-ear's true_tremor_x_m, held, cycle, hand). to_dict() is "
+      "columns, e.g. phone-to-ear's true_tremor_x_m, held, cycle, hand), and recording (the "
+      "Recording a real sensor would give, every IMU in recording.imus: two-link has two). "
+      "to_dict() is "
       "`mova simulate --json` without scenario, seed, rate_hz, samples, duration_s, frame and "
       "output.");
   using sim::TremorProfile;

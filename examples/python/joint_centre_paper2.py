@@ -1,25 +1,19 @@
 #!/usr/bin/env python3
 """Paper II: the joint centre between two IMUs on two links joined by a spherical joint.
 
-The recording comes from the simulator's 'two-link' scenario, written by the mova command-line
-tool (``mova simulate two-link``: the Python simulate() returns the first IMU only) and read
-back with mova.read_recording, which gives both sensors in ``recording.imus``. The file holds
-the truth too (columns true_r1_*_m, true_r2_*_m: the vectors from the joint centre to each
-sensor in its own frame). mova.estimate_joint_centre (Paper II, IRLS) estimates r1 and r2;
-the script exits 1 if either is more than 10 mm from the truth.
+The recording comes from the simulator's 'two-link' scenario: mova.simulate gives it as
+``sim["recording"]``, both sensors in ``recording.imus``, and the truth in ``sim["extra_truth"]``
+(true_r1_*_m, true_r2_*_m: the vectors from the joint centre to each sensor in its own frame).
+mova.estimate_joint_centre (Paper II, IRLS) estimates r1 and r2; the script exits 1 if either is
+more than 10 mm from the truth.
 
-The command-line tool is found with mova.cli_path() (installed package) or $MOVA_CLI.
 Run: python3 examples/python/joint_centre_paper2.py   (about 1 s)
 """
 
 from __future__ import annotations
 
-import os
-import subprocess
 import sys
-import tempfile
-from pathlib import Path
-from typing import Mapping, Optional
+from typing import Mapping
 
 import numpy as np
 import numpy.typing as npt
@@ -29,38 +23,19 @@ import mova
 TOLERANCE_M = 0.010
 
 
-def find_cli() -> Optional[str]:
-    """The mova executable: the one the package ships, else $MOVA_CLI."""
-    cli_path = getattr(mova, "cli_path", None)
-    if cli_path is not None:
-        try:
-            return str(cli_path())
-        except (FileNotFoundError, OSError):
-            pass
-    return os.environ.get("MOVA_CLI")
-
-
 def truth(extra: Mapping[str, npt.NDArray[np.float64]], name: str) -> npt.NDArray[np.float64]:
     """The simulator's r1 or r2 [m] from the recording's truth columns (constant per row)."""
     return np.array([extra[f"true_{name}_{axis}_m"][0] for axis in "xyz"], dtype=np.float64)
 
 
 def main() -> int:
-    cli = find_cli()
-    if cli is None:
-        print("verdict: FAILED (the mova command-line tool was not found: install the package "
-              "or set MOVA_CLI to build/release/apps/mova/mova)")
-        return 2
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "two_link.csv"
-        subprocess.run([cli, "simulate", "two-link", "--seed", "1", "--duration", "30",
-                        "--output", str(path)], check=True, stdout=subprocess.DEVNULL)
-        recording = mova.read_recording(path)
+    sim = mova.simulate("two-link", seed=1, duration_s=30.0)
+    recording = sim["recording"]
     result = mova.estimate_joint_centre(recording)
     errors = []
     for name in ("r1", "r2"):
         estimate = np.asarray(result[name], dtype=np.float64)
-        true = truth(recording.extra, name)
+        true = truth(sim["extra_truth"], name)
         errors.append(float(np.linalg.norm(estimate - true)))
         print(f"{name} estimated {np.round(1e3 * estimate, 1)} mm, "
               f"true {np.round(1e3 * true, 1)} mm")
