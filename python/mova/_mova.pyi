@@ -650,9 +650,9 @@ class OrientationEkf:
     ) -> None:
         """
         Start from a known state: q_ns [w, x, y, z] (normalised), gyr_bias (3,) [rad/s], covariance
-        (6, 6) of [η; δb] (None: 10° tilt, 20° heading and the options' bias prior, as the batch
-        estimator without an initial rest), mag_reference (a MagneticReference or the field (3,)
-        [µT] in the navigation frame; None: unknown).
+        (6, 6) of [η; δb] (None: 10° tilt, 20° heading (0.1° without a magnetometer) and the
+        options' bias prior, the batch estimator's start without an initial rest), mag_reference (a
+        MagneticReference or the field (3,) [µT] in the navigation frame; None: unknown).
         """
     def reset_filters(self, acc: ArrayLike) -> None:
         """
@@ -1615,8 +1615,9 @@ def simulate(  # type: ignore[misc]
     magnetic disturbance is present), and the constants acc_gain, gyr_gain, mag_gain (3×3 D, so that
     y = D x + b + noise per sample, e.g. acc = true_acc @ acc_gain.T + acc_bias + e), g_up_n, m_n,
     *_noise_std, rate_hz, frame, and extra_truth (dict of the scenario's own truth columns, e.g.
-    phone-to-ear's true_tremor_x_m, held, cycle, hand). to_dict() is `mova simulate --json` without
-    scenario, seed, rate_hz, samples, duration_s, frame and output.
+    phone-to-ear's true_tremor_x_m, held, cycle, hand), and recording (the Recording a real sensor
+    would give, every IMU in recording.imus: two-link has two). to_dict() is `mova simulate --json`
+    without scenario, seed, rate_hz, samples, duration_s, frame and output.
     """
 @overload
 def simulate(model: IdentifiedModel, input: Any, output: Any, init: int) -> ModelResponse:
