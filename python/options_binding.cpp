@@ -40,8 +40,8 @@ void set_options(py::object& options, const py::dict& kwargs) {
       if (!e.matches(PyExc_TypeError) && !wrong_value) throw;
       throw ConfigError(type + "." + name + " must be of type " +
                         py::type::handle_of(current).attr("__name__").cast<std::string>() +
-                        " (like its default, " + py::repr(current).cast<std::string>() +
-                        "), got " + py::repr(value).cast<std::string>());
+                        " (like its default, " + py::repr(current).cast<std::string>() + "), got " +
+                        py::repr(value).cast<std::string>());
     }
   }
 }
