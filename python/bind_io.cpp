@@ -125,18 +125,24 @@ Recording from_object(const py::object& object) {
   std::vector<py::object> imus;
   if (const py::object list = get(object, "imus"); !list.is_none()) {
     for (const py::handle item : list) imus.push_back(py::reinterpret_borrow<py::object>(item));
-  } else {
-    imus.push_back(object);
   }
-  for (const py::object& item : imus) {
+  if (imus.empty()) imus.push_back(object);
+  for (std::size_t i = 0; i < imus.size(); ++i) {
+    const py::object& item = imus[i];
+    // The first sensor is the recording's own acc, gyr, mag (and units, when set there):
+    // `rec.acc = calibrated` or `rec.mag = None` is what gets analysed, whatever imus[0] holds.
+    auto first_or_item = [&](const char* name) {
+      return i == 0 && py::hasattr(object, name) ? py::object(object.attr(name)) : get(item, name);
+    };
+    const std::string prefix = i == 0 ? "" : "imus[" + std::to_string(i) + "].";
     ImuSamples imu;
-    imu.acc = to_samples(get(item, "acc"), n, "acc");
-    imu.gyr = to_samples(get(item, "gyr"), n, "gyr");
-    imu.mag = to_samples(get(item, "mag"), n, "mag");
+    imu.acc = to_samples(first_or_item("acc"), n, (prefix + "acc").c_str());
+    imu.gyr = to_samples(first_or_item("gyr"), n, (prefix + "gyr").c_str());
+    imu.mag = to_samples(first_or_item("mag"), n, (prefix + "mag").c_str());
     // Only the stored units: a recording holds SI values or raw counts / arbitrary units, so
     // any other unit string (e.g. "g") would silently mislabel the numbers.
     auto unit = [&](const char* name, std::string_view physical, std::string_view raw) {
-      const py::object value = get(item, name);
+      const py::object value = first_or_item(name);
       if (value.is_none()) return false;
       const auto text = value.cast<std::string>();
       if (text == raw) return true;

@@ -78,7 +78,12 @@ def _pandas() -> Any:
 
 class Recording(types.SimpleNamespace):
     """A recording as read_recording returns it: t_s (N,) [s], acc (N, 3) [m/s²] specific force,
-    gyr (N, 3) [rad/s], mag (N, 3) [µT] or None, and what the reader found (see its docstring)."""
+    gyr (N, 3) [rad/s], mag (N, 3) [µT] or None, and what the reader found (see its docstring).
+
+    acc, gyr and mag are the first sensor's, and what the analyses use for it: assign them
+    (``rec.acc = calibrated``, ``rec.mag = None``, and ``rec.gyr_unit = 'rad_s'`` after
+    converting counts) to analyse something else. imus lists every sensor; imus[1:] are the
+    others (imus[0] is only a view of the first as read)."""
 
     def to_pandas(self) -> Any:
         """A DataFrame indexed by t_s [s] with the columns write_recording_csv writes:
@@ -89,11 +94,16 @@ class Recording(types.SimpleNamespace):
         columns: Dict[str, Any] = {}
         for i, imu in enumerate(imus):
             number = str(i + 1) if len(imus) > 1 else ""
+
+            def field(name: str, i: int = i, imu: Any = imu) -> Any:
+                # The first sensor's arrays and units are the recording's own, as for analyses.
+                return getattr(self if i == 0 and hasattr(self, name) else imu, name, None)
+
             for sensor, default_unit in (("acc", "m_s2"), ("gyr", "rad_s"), ("mag", "uT")):
-                samples = getattr(imu, sensor, None)
+                samples = field(sensor)
                 if samples is None:
                     continue
-                unit = getattr(imu, sensor + "_unit", None) or default_unit
+                unit = field(sensor + "_unit") or default_unit
                 for axis, name in enumerate("xyz"):
                     columns[f"{sensor}{number}_{name}_{unit}"] = samples[:, axis]
         for name, values in (getattr(self, "extra", None) or {}).items():

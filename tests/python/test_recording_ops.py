@@ -1,6 +1,8 @@
 """Per-sensor gaps of a phone export against NumPy: inside its own contiguous runs each sensor is
 numpy.interp of its samples onto the accelerometer's time stamps; inside its gaps it is NaN,
 where numpy.interp would have bridged the gap."""
+import types
+
 import numpy as np
 import pytest
 
@@ -85,3 +87,26 @@ def test_read_options_object_and_keywords(tmp_path):
     np.testing.assert_array_equal(mova.read_recording(path, options=options).t_s,
                                   t[(t >= 1.0) & (t <= 3.0)])
     assert mova.ReadOptions(**options.to_dict()) == options
+
+
+def test_the_first_sensor_is_the_recordings_own_arrays(tmp_path):
+    # What a user assigns to rec.acc / rec.gyr / rec.mag is what gets analysed and written, as
+    # for a plain namespace with the same arrays (before, a hidden copy in imus[0] was used).
+    sim = mova.simulate("random-motion", seed=2, duration_s=20.0)
+    path = tmp_path / "motion.csv"
+    mova.write_recording_csv(path, sim["recording"])
+    rec = mova.read_recording(path)
+    raw = mova.estimate_orientation(rec)
+    rec.acc = mova.apply_calibration(rec.acc, np.diag([1.05, 0.95, 1.0]), [0.3, -0.2, 0.1])
+    plain = types.SimpleNamespace(t_s=rec.t_s, acc=rec.acc, gyr=rec.gyr, mag=rec.mag)
+    edited = mova.estimate_orientation(rec)
+    assert np.array_equal(edited.q_ns, mova.estimate_orientation(plain).q_ns)
+    assert np.abs(edited.q_ns - raw.q_ns).max() > 1e-3  # the calibration changed the answer
+    rec.mag = None
+    assert mova.estimate_orientation(rec).magnetometer == "none"
+    out = tmp_path / "edited.csv"
+    mova.write_recording_csv(out, rec)
+    again = mova.read_recording(out)
+    assert again.mag is None and np.allclose(again.acc, rec.acc, rtol=1e-12, atol=0)
+    pytest.importorskip("pandas")
+    assert np.array_equal(rec.to_pandas()["acc_x_m_s2"].to_numpy(), rec.acc[:, 0])
