@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -164,10 +165,11 @@ Rows3Ref as_rows(const py::array_t<double, py::array::c_style>& a) {
 }
 
 // The loop update_batch runs and _ekf_loop_seconds times: one update per row, q_ns (wxyz) of
-// each into `out` (N×4, row-major). dt has N values or one for all. Pure C++: runs without the
+// each into `out` (N×4, row-major). dt has N values or one for all. Stops at the first row whose
+// orientation is not finite and returns it (N when there is none). Pure C++: runs without the
 // GIL.
-void run_batch(Ekf& ekf, const Rows3Ref& gyr, const Rows3Ref& acc, const Rows3Ref* mag,
-               const double* dt, bool dt_per_sample, double* out) {
+Eigen::Index run_batch(Ekf& ekf, const Rows3Ref& gyr, const Rows3Ref& acc, const Rows3Ref* mag,
+                       const double* dt, bool dt_per_sample, double* out) {
   const Eigen::Index n = gyr.rows();
   for (Eigen::Index k = 0; k < n; ++k) {
     const double step = dt[dt_per_sample ? k : 0];
@@ -177,12 +179,34 @@ void run_batch(Ekf& ekf, const Rows3Ref& gyr, const Rows3Ref& acc, const Rows3Re
       ekf.update(gyr.row(k).transpose(), acc.row(k).transpose(), step);
     }
     const auto& q = ekf.q_ns();
+    if (!q.coeffs().allFinite()) return k;
     double* row = out + 4 * k;
     row[0] = q.w();
     row[1] = q.x();
     row[2] = q.y();
     row[3] = q.z();
   }
+  return n;
+}
+
+std::string vec_text(const Eigen::VectorXd& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (i > 0) s += ", ";
+    s += py::repr(py::float_(v(i))).cast<std::string>();
+  }
+  return s + "]";
+}
+
+// A NaN sample is skipped by the filter; a finite but impossible one (|gyr| = 1e200 rad/s, a
+// unit mix-up) can still make the orientation overflow, and every later one with it.
+Error not_finite(const std::string& sample, const Eigen::Vector3d& gyr, const Eigen::Vector3d& acc,
+                 const std::optional<Eigen::Vector3d>& mag) {
+  return Error("the orientation is not finite after " + sample + " (gyr = " + vec_text(gyr) +
+               " rad/s, acc = " + vec_text(acc) + " m/s²" +
+               (mag ? ", mag = " + vec_text(*mag) + " µT" : std::string()) +
+               "): a value no sensor measures. Fix: check the units, drop or clip that sample, "
+               "then initialize() or set_state() the filter again (it is unusable now)");
 }
 
 // The inputs of update_batch, converted and checked with the GIL held.
@@ -267,6 +291,17 @@ Mat6 read_covariance(const py::handle& obj) {
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j) P(i, j) = a.at(i, j);
   if (!P.allFinite()) throw ConfigError("covariance must be finite");
+  const double asymmetry = (P - P.transpose()).cwiseAbs().maxCoeff();
+  if (asymmetry > 1e-12 * std::max(1.0, P.cwiseAbs().maxCoeff())) {
+    throw ConfigError("covariance must be symmetric, got |P - Pᵀ| up to " +
+                      py::repr(py::float_(asymmetry)).cast<std::string>());
+  }
+  const double smallest =
+      Eigen::SelfAdjointEigenSolver<Mat6>(P, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  if (smallest < 0.0) {
+    throw ConfigError("covariance must be positive semi-definite, got an eigenvalue of " +
+                      py::repr(py::float_(smallest)).cast<std::string>());
+  }
   return P;
 }
 
@@ -293,15 +328,6 @@ State state_from_text(const std::string& text) {
                      "give what OrientationEkf.State.to_json() returned");
   }
   return orientation::ekf_state_from_json(j);
-}
-
-std::string vec_text(const Eigen::VectorXd& v) {
-  std::string s = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    if (i > 0) s += ", ";
-    s += py::repr(py::float_(v(i))).cast<std::string>();
-  }
-  return s + "]";
 }
 
 void bind_state(py::class_<PyEkf>& ekf_class) {
@@ -440,12 +466,15 @@ void bind_ekf(py::module_& m) {
             const Eigen::Vector3d g = read3(gyr, "gyr", "rad/s");
             const Eigen::Vector3d a = read3(acc, "acc", "m/s²");
             const double step = read_dt(dt);
-            if (mag.is_none()) {
-              idle(f).update(g, a, step);
+            std::optional<Eigen::Vector3d> m3;
+            if (!mag.is_none()) m3 = read3(mag, "mag", "µT");
+            Ekf& ekf = idle(f);
+            if (m3) {
+              ekf.update(g, a, *m3, step);
             } else {
-              const Eigen::Vector3d m3 = read3(mag, "mag", "µT");
-              idle(f).update(g, a, m3, step);
+              ekf.update(g, a, step);
             }
+            if (!ekf.q_ns().coeffs().allFinite()) throw not_finite("this sample", g, a, m3);
           },
           arg("gyr"), arg("acc"), arg("dt"), arg("mag") = py::none(),
           "One sample: gyr (3,) [rad/s], acc (3,) [m/s²], dt [s] since the previous sample (0 "
@@ -462,10 +491,16 @@ void bind_ekf(py::module_& m) {
             const Rows3Ref g = as_rows(in.gyr), a = as_rows(in.acc);
             std::optional<Rows3Ref> m3;
             if (in.mag) m3.emplace(as_rows(*in.mag));
+            Eigen::Index bad = n;
             {
               const BusyFlag busy(f);  // after the conversions, which may run Python code
               const py::gil_scoped_release release;
-              run_batch(f.ekf, g, a, m3 ? &*m3 : nullptr, in.dt.data(), in.dt_per_sample, q);
+              bad = run_batch(f.ekf, g, a, m3 ? &*m3 : nullptr, in.dt.data(), in.dt_per_sample, q);
+            }
+            if (bad < n) {
+              throw not_finite(
+                  "row " + std::to_string(bad), g.row(bad).transpose(), a.row(bad).transpose(),
+                  m3 ? std::optional<Eigen::Vector3d>(m3->row(bad).transpose()) : std::nullopt);
             }
             return out;
           },

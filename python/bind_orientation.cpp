@@ -12,6 +12,7 @@
 
 #include "bindings.hpp"
 #include "mova/core/error.hpp"
+#include "mova/orientation/ekf.hpp"
 #include "mova/orientation/estimate.hpp"
 #include "mova/orientation/estimate_json.hpp"
 #include "options_binding.hpp"
@@ -154,6 +155,16 @@ void bind_orientation(py::module_& m) {
           json = orientation::summary_to_json(r);
           json["warnings"] = with_python_names(r.warnings);
         }
+        // As `mova orient` refuses to write it: an impossible input value (a finite 1e200 rad/s)
+        // can overflow the filter, and every later orientation with it.
+        for (Eigen::Index k = 0; k < r.q_ns.rows(); ++k) {
+          if (r.q_ns.row(k).allFinite()) continue;
+          throw Error("the orientation is not finite from sample " + std::to_string(k) +
+                      " (t_s = " + py::repr(py::float_(r.t_s(k))).cast<std::string>() +
+                      " s) on: the input holds a value no sensor measures there (check "
+                      "recording.gyr, acc and mag near that sample and their units; drop or clip "
+                      "it)");
+        }
         py::dict d;
         d["t_s"] = r.t_s;
         d["q_ns"] = r.q_ns;
@@ -165,6 +176,10 @@ void bind_orientation(py::module_& m) {
         d["init_rest_s"] =
             r.init.rest ? py::object(py::make_tuple(r.init.rest->begin_s, r.init.rest->end_s))
                         : py::object(py::none());
+        // What OrientationEkf.initialize(init_q_ns, init_gyr_bias, mag_reference=...) needs to
+        // start where this estimate started.
+        d["init_mag_reference"] =
+            r.init.mag_ref.valid() ? py::cast(r.init.mag_ref) : py::object(py::none());
         d["magnetometer"] = to_string(r.options.magnetometer);
         d["smoothed"] = r.smoothed;
         d["warnings"] = with_python_names(r.warnings);
@@ -182,7 +197,8 @@ void bind_orientation(py::module_& m) {
       "OrientationOptions.thesis(). imu: which IMU of a two-IMU recording (0 or 1).\n"
       "Returns an OrientationEstimate (a dict with attribute access): t_s, q_ns (N×4\n"
       "[w x y z], sensor → navigation frame), gyr_bias (N×3 rad/s), orientation_std_rad (N×3),\n"
-      "flags (dict of boolean arrays), init_q_ns, init_gyr_bias, init_rest_s, magnetometer,\n"
+      "flags (dict of boolean arrays), init_q_ns, init_gyr_bias, init_rest_s,\n"
+      "init_mag_reference (the MagneticReference it started from, or None), magnetometer,\n"
       "smoothed, warnings, report; to_dict() is what `mova orient --json` writes (without the\n"
       "CLI's own keys), to_pandas() a table per sample.");
   m.def(

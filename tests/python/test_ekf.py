@@ -205,3 +205,43 @@ def test_batch_agrees_with_estimate_orientation_from_its_initial_state(sim):
     up_true = to_scipy(sim["true_q"]).apply(up, inverse=True)
     incl_deg = np.degrees(np.arccos(np.clip(np.sum(up_est * up_true, axis=1), -1, 1)))
     assert 0.05 < np.sqrt(np.mean(incl_deg**2)) < 2.0  # a real estimate, with MEMS errors
+
+
+def test_an_impossible_sample_that_overflows_the_filter_is_an_error(sim):
+    # NaN is skipped, but a finite 1e200 rad/s (no gyroscope measures it) overflows the
+    # orientation; before this check every later quaternion came back NaN without a word.
+    gyr = sim["gyr"].copy()
+    gyr[1500, 0] = 1e200
+    with pytest.raises(mova.Error, match=r"not finite after row 1500 \(gyr = \[1e\+200"):
+        mova.OrientationEkf().update_batch(gyr, sim["acc"], 0.01, mag=sim["mag"])
+    with pytest.raises(mova.Error, match="not finite after this sample"):
+        mova.OrientationEkf().update([1e300, 0, 0], [0, 0, 9.81], 0.01)
+    rec = types.SimpleNamespace(t_s=sim["t"], acc=sim["acc"], gyr=gyr, mag=sim["mag"])
+    with pytest.raises(mova.Error, match=r"not finite from sample 1500 \(t_s = "):
+        mova.estimate_orientation(rec)
+
+
+@pytest.mark.parametrize("covariance, message", [
+    (-np.eye(6), "positive semi-definite, got an eigenvalue of -1.0"),
+    (np.eye(6) + np.triu(np.ones((6, 6)), 1), "symmetric"),
+])
+def test_initialize_refuses_a_covariance_that_is_not_one(covariance, message):
+    with pytest.raises(mova.Error, match=message):
+        mova.OrientationEkf().initialize([1, 0, 0, 0], covariance=covariance)
+    mova.OrientationEkf().initialize([1, 0, 0, 0], covariance=np.diag([1e-4] * 3 + [1e-6] * 3))
+
+
+def test_started_like_the_estimate_with_its_field_the_9d_filter_follows_it(sim):
+    # The heading needs the field the batch estimator found at the initial rest
+    # (init_mag_reference); without it the filter learns the field on the way and is 2° off
+    # here. With it, the rest differs only in the bias block of the initial covariance.
+    rec = types.SimpleNamespace(t_s=sim["t"], acc=sim["acc"], gyr=sim["gyr"], mag=sim["mag"])
+    est = mova.estimate_orientation(rec)
+    assert est.magnetometer == "heading" and est.init_mag_reference is not None
+    ekf = mova.OrientationEkf()
+    ekf.initialize(est.init_q_ns, gyr_bias=est.init_gyr_bias,
+                   mag_reference=est.init_mag_reference)
+    ekf.reset_filters(sim["acc"][0])
+    q = ekf.update_batch(sim["gyr"], sim["acc"], sim["dt"], mag=sim["mag"])
+    angle = np.degrees(2 * np.arccos(np.clip(np.abs(np.sum(q * est.q_ns, axis=1)), 0, 1)))
+    assert angle.max() < 0.3, angle.max()  # measured 0.09°
