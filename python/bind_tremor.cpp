@@ -386,8 +386,10 @@ Samples3 samples_arg(const py::object& object, const char* name, const char* uni
     std::string got =
         a ? "shape (" : "a " + py::type::handle_of(object).attr("__name__").cast<std::string>();
     if (a) {
-      for (py::ssize_t i = 0; i < a.ndim(); ++i)
-        got += (i ? ", " : "") + std::to_string(a.shape(i));
+      for (py::ssize_t i = 0; i < a.ndim(); ++i) {
+        if (i > 0) got += ", ";  // appended piece by piece: GCC 12's false -Wstringop-overflow
+        got += std::to_string(a.shape(i));
+      }
       got += a.ndim() == 1 ? ",)" : ")";
     }
     throw ConfigError(std::string(name) + " must be an (N, 3) array of numbers [" + unit +

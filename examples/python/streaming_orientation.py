@@ -6,7 +6,7 @@ translation; a MEMS sensor with gyroscope bias, accelerometer and magnetometer) 
 streaming filter the way a live sensor would be:
 
 1. the filter starts from the batch estimator's initial pose (mova.estimate_orientation's
-   init_q_ns, init_gyr_bias: the rest at the start);
+   init_q_ns, init_gyr_bias and init_mag_reference: the rest at the start);
 2. the first half goes through update() one sample at a time, as from a sensor callback;
 3. the filter is pickled there (a checkpoint: options and state), and the second half goes
    once through update() and once, from the unpickled checkpoint, through update_batch(),
@@ -55,7 +55,8 @@ def main() -> int:
     batch = mova.estimate_orientation(
         SimpleNamespace(t_s=sim["t"], acc=acc, gyr=gyr, mag=mag), frame="enu")
     ekf = mova.OrientationEkf(mova.OrientationOptions(frame="enu"))
-    ekf.initialize(batch["init_q_ns"], batch["init_gyr_bias"])
+    ekf.initialize(batch["init_q_ns"], batch["init_gyr_bias"],
+                   mag_reference=batch["init_mag_reference"])
 
     q = np.empty((n, 4))
     for k in range(half):

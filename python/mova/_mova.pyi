@@ -1434,7 +1434,8 @@ def estimate_orientation(
     OrientationOptions.thesis(). imu: which IMU of a two-IMU recording (0 or 1).
     Returns an OrientationEstimate (a dict with attribute access): t_s, q_ns (N×4
     [w x y z], sensor → navigation frame), gyr_bias (N×3 rad/s), orientation_std_rad (N×3),
-    flags (dict of boolean arrays), init_q_ns, init_gyr_bias, init_rest_s, magnetometer,
+    flags (dict of boolean arrays), init_q_ns, init_gyr_bias, init_rest_s,
+    init_mag_reference (the MagneticReference it started from, or None), magnetometer,
     smoothed, warnings, report; to_dict() is what `mova orient --json` writes (without the
     CLI's own keys), to_pandas() a table per sample.
     """

@@ -99,7 +99,7 @@ Eigen::VectorXd SavitzkyGolay::apply(const Eigen::Ref<const Eigen::VectorXd>& x)
   if (options_.mode == SavgolMode::kInterp) {
     detail::require_length(n, w, "the signal to smooth (Savitzky-Golay, mode 'interp')",
                            "shorten window_length to at most the signal length, or use mode "
-                           "kMirror/kNearest");
+                           "'mirror' or 'nearest'");
   } else {
     detail::require_length(n, 1, "the signal to smooth", "pass a non-empty signal");
   }
