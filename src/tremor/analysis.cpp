@@ -545,11 +545,12 @@ std::string TremorAnalysis::brief_report() const {
       r += buf;
       if (s.markov.available) {
         std::snprintf(buf, sizeof buf,
-                      "  %-10s 95%% intervals: d_mean [%.2f, %.2f], d_std [%.2f, %.2f], d_95 "
+                      "  %-10s %.0f%% intervals: d_mean [%.2f, %.2f], d_std [%.2f, %.2f], d_95 "
                       "[%.2f, %.2f] mm\n",
-                      "", 1e3 * s.markov.d_mean_m.low, 1e3 * s.markov.d_mean_m.high,
-                      1e3 * s.markov.d_std_m.low, 1e3 * s.markov.d_std_m.high,
-                      1e3 * s.markov.d_95_m.low, 1e3 * s.markov.d_95_m.high);
+                      "", 100.0 * s.markov.level, 1e3 * s.markov.d_mean_m.low,
+                      1e3 * s.markov.d_mean_m.high, 1e3 * s.markov.d_std_m.low,
+                      1e3 * s.markov.d_std_m.high, 1e3 * s.markov.d_95_m.low,
+                      1e3 * s.markov.d_95_m.high);
         r += buf;
       }
     };

@@ -54,7 +54,7 @@ nlohmann::json to_json(const TremorSummary& s) {
   j["d_mean_mm_ci"] = resolved ? mm_interval(s.markov, s.markov.d_mean_m) : nullptr;
   j["d_std_mm_ci"] = resolved ? mm_interval(s.markov, s.markov.d_std_m) : nullptr;
   j["d_95_mm_ci"] = resolved ? mm_interval(s.markov, s.markov.d_95_m) : nullptr;
-  j["ci_level"] = 0.95;
+  j["ci_level"] = s.markov.level;
   j["bootstrap_resamples"] = s.markov.resamples_used;
   j["invariant_distribution"] = json_array(m.invariant_distribution.transpose());
   j["states"] = m.states;

@@ -389,6 +389,7 @@ MarkovBootstrapResult bootstrap_markov_parameters(
   validate_amplitudes(amplitude_per_cycle_m);
   const CyclePointers all = pointers(amplitude_per_cycle_m);
   MarkovBootstrapResult out;
+  out.level = bootstrap.level;
   out.estimate = estimate_validated(all, options);
   out.d_mean_m = out.d_std_m = out.d_95_m = Interval{kNaN, kNaN};
   const std::size_t cycles = all.size();

@@ -162,6 +162,9 @@ def test_options_are_keywords_with_the_cpp_member_names(phone_task):
     lo50, hi50 = narrow.all.d_mean_mm_ci
     lo95, hi95 = by_member.all.d_mean_mm_ci
     assert lo95 <= lo50 < hi50 <= hi95 and (hi50 - lo50) < 0.8 * (hi95 - lo95)
+    # ... and says so (the JSON and the report had 95 % whatever the level)
+    assert narrow.to_dict()["ci_level"] == 0.5 and by_member.to_dict()["ci_level"] == 0.95
+    assert "50% intervals" in narrow.report and "95% intervals" in by_member.report
     # options classes: repr, ==, copy, pickle
     import copy
     import pickle

@@ -139,6 +139,7 @@ struct MarkovBootstrapResult {
   Interval d_mean_m;                  ///< [m] interval of d_mean (8.27)
   Interval d_std_m;                   ///< [m] interval of d_std (8.28)
   Interval d_95_m;                    ///< [m] interval of d_95 (8.29)
+  double level = 0.95;                ///< coverage of the intervals (BootstrapOptions::level)
   int resamples_used = 0;             ///< resamples whose chain was irreducible
   int resamples_rejected = 0;         ///< resamples whose chain was reducible at the radius used
   std::vector<std::string> warnings;  ///< what the caller should know
