@@ -67,14 +67,12 @@ CASES = {"analyse_tremor": tremor_call, "calibrate_accelerometer": calibration_c
          "OrientationEkf.update_batch": streaming_batch_call}
 
 
-def wall_one(call):
-    start = time.perf_counter()
-    call()
-    return time.perf_counter() - start
-
-
-def wall_two(call):
-    barrier = threading.Barrier(3)
+def wall_threads(call, count):
+    """Wall time of `count` calls, each in a thread of its own, started together. One call is
+    timed in a thread too: a new thread's allocations fault in fresh pages (glibc gives it an
+    arena of its own), which the warmed-up main thread would not pay, so the two-thread time is
+    compared with like."""
+    barrier = threading.Barrier(count + 1)
     errors = []
 
     def work():
@@ -84,7 +82,7 @@ def wall_two(call):
         except Exception as error:  # noqa: BLE001 - reported below
             errors.append(error)
 
-    threads = [threading.Thread(target=work) for _ in range(2)]
+    threads = [threading.Thread(target=work) for _ in range(count)]
     for t in threads:
         t.start()
     barrier.wait()
@@ -102,8 +100,8 @@ def test_two_threads_overlap(name):
     call()  # warm up (imports, first-touch allocations)
     ratios = []
     for _ in range(5):
-        one = wall_one(call)
-        two = wall_two(call)
+        one = wall_threads(call, 1)
+        two = wall_threads(call, 2)
         ratios.append(two / one)
         print(f"{name}: one {one:.3f} s, two {two:.3f} s")
         if two < 1.6 * one:
