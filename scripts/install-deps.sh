@@ -11,6 +11,10 @@ packages=(
   # the Python package (pyproject.toml, scripts/install-python.sh) and its checks in
   # scripts/test.sh: mypy over examples/python, pandas for to_pandas()
   python3-setuptools python3-wheel python3-pip python3-venv python3-mypy python3-pandas
+  # mova-batch (python/mova/batch.py): Dask distributed for cohorts, tqdm for its progress bar
+  python3-dask python3-distributed python3-tqdm
+  # the CSV reader's number parser
+  libfast-float-dev
   # scripts/fuzz.sh: clang 14 and its runtime libraries, which hold libFuzzer
   # (libclang_rt.fuzzer, the one -fsanitize=fuzzer links; libfuzzer-14-dev's libFuzzer.a is a
   # standalone copy that clang does not use) and ASan/UBSan; clang only recommends them.
