@@ -30,6 +30,13 @@ include(MovaWarnings)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+# fast_float (header-only; Debian libfast-float-dev) parses the numbers of CSV files.
+find_path(FAST_FLOAT_INCLUDE_DIR fast_float/fast_float.h)
+if(NOT FAST_FLOAT_INCLUDE_DIR)
+  message(FATAL_ERROR "fast_float/fast_float.h not found: install libfast-float-dev "
+                      "(scripts/install-deps.sh does), or give -DFAST_FLOAT_INCLUDE_DIR=<dir>")
+endif()
 # Ceres' Jets differentiate Paper I's likelihood through the EKF; they are used inside the
 # library's sources only, so its installed headers and consumers do not need Ceres.
 find_package(Ceres 2 REQUIRED)
@@ -44,7 +51,9 @@ target_include_directories(mova PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(mova PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+target_link_libraries(mova PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                      PRIVATE ZLIB::ZLIB Threads::Threads)
+target_include_directories(mova SYSTEM PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
 target_include_directories(mova SYSTEM PRIVATE
   $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 mova_set_warnings(mova)

@@ -17,6 +17,7 @@
 #include "mova/core/frames.hpp"
 #include "mova/io/reader.hpp"
 #include "mova/io/timing.hpp"
+#include "text_source.hpp"
 #include "text_table.hpp"
 
 namespace mova::io {
@@ -473,42 +474,115 @@ Recording merge_sensor_lines(Recording all, const std::array<std::vector<Eigen::
 
 namespace detail {
 
-Recording read_csv_table(std::string_view text, Table table, const std::string& format,
-                         const ReadOptions& options) {
-  const std::string source = table.source;
-  const std::size_t n_columns = table.names.size();
+// A chunk's first block showed a multi-rate file (sensors on lines of their own): it is merged
+// only when read whole, so RecordingStream reads it so.
+struct NotStreamable {};
+
+// The CSV reader in two steps: the constructor recognises the columns from the header (names,
+// units, time column, layout); convert() turns the rows in `table` into samples. read_csv
+// converts the whole file at once; RecordingStream converts chunk after chunk (`streaming`),
+// keeping what the first chunk decided (an inferred unit, the time's origin and unit, the
+// columns dropped for holding no numbers).
+class CsvConverter {
+ public:
+  CsvConverter(Table header, const std::string& format, const ReadOptions& options);
+  // Parses rows into `table` as this header needs.
+  RowReader row_reader() {
+    // A decimal comma cannot be told from a separator in a comma-separated file; with any other
+    // separator (phyphox's tab and semicolon exports, European spreadsheets) "1,5" is 1.5.
+    return RowReader(table, options.decimal_comma || table.delimiter != ',', integer_columns,
+                     options.max_cell_bytes);
+  }
+  // The samples of the rows in `table`; `rows_before` counts the data rows of earlier chunks
+  // (for a stream: the sample index in messages, t = k / rate without a time column).
+  Recording convert(Eigen::Index rows_before);
+
+  Table table;
+  bool streaming = false;
+  // The time column as the file names it (messages).
+  [[nodiscard]] std::string time_name() const {
+    return time_column ? file_names[*time_column] : std::string("t");
+  }
+  [[nodiscard]] bool has_time_column() const { return time_column.has_value(); }
+
+ private:
+  [[nodiscard]] std::string quoted_name(std::size_t column) const;
+  [[nodiscard]] Location header_location(std::size_t column) const;
+
+  std::string source;
+  std::string format;
+  ReadOptions options;
+  std::size_t n_columns = 0;
   // The names as written in the file, for every message and Location; table.names become the
   // names after ReadOptions::rename (what the columns are recognised and stored as).
-  const std::vector<std::string> file_names = table.names;
-  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on the operator+ chain.
-  auto quoted_name = [&](std::size_t column) {
-    std::string quoted = "'";
-    quoted += shortened_cell(file_names[column]);
-    quoted += "'";
-    if (table.names[column] != file_names[column]) {
-      quoted += " (read as '";
-      quoted += shortened_cell(table.names[column]);
-      quoted += "')";
-    }
-    return quoted;
-  };
-  auto header_location = [&](std::size_t column) {
-    return Location{source,
-                    table.header_line,
-                    static_cast<std::int64_t>(column + 1),
-                    shortened_cell(file_names[column]),
-                    {}};
-  };
+  std::vector<std::string> file_names;
+  std::vector<std::string> header_notes;
+  std::vector<ColumnRole> roles;
+  Layout layout;
+  std::optional<std::size_t> time_column;
+  std::vector<std::size_t> integer_columns;
+  // Sensor columns: slot[imu][sensor][axis] = column.
+  std::array<std::array<std::array<std::optional<std::size_t>, 3>, 3>, 2> slot{};
+  std::array<std::array<const Unit*, 3>, 2> unit_of{};
+  std::array<std::array<bool, 3>, 2> unit_to_infer{};  // a vendor name without a unit (AccX)
+  int n_imus = 0;
+  // What the first convert() decided, kept for the chunks after it.
+  bool converted = false;
+  std::array<std::array<const Unit*, 3>, 2> inferred{};
+  std::array<std::array<double, 3>, 2> inferred_sign{};
+  double per_second = 1.0;
+  std::string unit_words;
+  bool first_exact = false;
+  std::int64_t first_int = 0;
+  double first_value = 0.0;
+  std::vector<bool> dropped;  // extra columns without a number in the first chunk
+};
 
-  Recording recording;
-  recording.provenance.source = source;
-  recording.provenance.format = format;
-  auto& notes = recording.provenance.notes;
+// Reads chunks of `text` into `head` until it holds a non-blank line (or the file ends), and
+// returns the header read_header finds there.
+Table first_lines(TextSource& text, std::string& head, const std::filesystem::path& path,
+                  const ReadOptions& options) {
+  std::string chunk;
+  auto has_line = [&] {
+    return std::any_of(head.begin(), head.end(),
+                       [](char c) { return c != ' ' && c != '\t' && c != '\n' && c != '\r'; });
+  };
+  while (!has_line() && text.next(chunk)) head += chunk;
+  return read_header(head, path.string(), options.delimiter);
+}
+
+std::string CsvConverter::quoted_name(std::size_t column) const {
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on the operator+ chain.
+  std::string quoted = "'";
+  quoted += shortened_cell(file_names[column]);
+  quoted += "'";
+  if (table.names[column] != file_names[column]) {
+    quoted += " (read as '";
+    quoted += shortened_cell(table.names[column]);
+    quoted += "')";
+  }
+  return quoted;
+}
+
+Location CsvConverter::header_location(std::size_t column) const {
+  return Location{source, table.header_line, static_cast<std::int64_t>(column + 1),
+                  shortened_cell(file_names[column]), {}};
+}
+
+CsvConverter::CsvConverter(Table header, const std::string& file_format,
+                           const ReadOptions& read_options)
+    : table(std::move(header)),
+      source(table.source),
+      format(file_format),
+      options(read_options),
+      n_columns(table.names.size()),
+      file_names(table.names) {
+  auto& notes = header_notes;
 
   // ---- recognise the columns ----
   std::map<std::string, std::string> rename;
   for (const auto& [from, to] : options.rename) rename[to_lower(trim_field(from))] = to;
-  std::vector<ColumnRole> roles(n_columns);
+  roles.assign(n_columns, {});
   std::vector<std::string> lower_names(n_columns);
   std::vector<bool> named_by_user(n_columns, false);
   // pandas' to_csv writes its index as a first column without a name.
@@ -525,7 +599,7 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       named_by_user[c] = true;
     }
   }
-  const Layout layout =
+  layout =
       recognise_layout(table, file_names, lower_names, named_by_user, options, notes);
   for (std::size_t c = 0; c < n_columns; ++c) roles[c] = classify_column(lower_names[c]);
   // A hash of the names seen: linear in the number of columns, where a pairwise comparison
@@ -549,7 +623,6 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   }
 
   // The time column: the best-ranked of the time names; the others become extra columns.
-  std::optional<std::size_t> time_column;
   for (std::size_t c = 0; c < n_columns; ++c) {
     if (roles[c].kind != ColumnKind::kTime) continue;
     if (time_column && roles[*time_column].time_rank == roles[c].time_rank) {
@@ -569,9 +642,6 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   }
 
   // Sensor columns: slot[imu][sensor][axis] = column.
-  std::array<std::array<std::array<std::optional<std::size_t>, 3>, 3>, 2> slot{};
-  std::array<std::array<const Unit*, 3>, 2> unit_of{};
-  std::array<std::array<bool, 3>, 2> unit_to_infer{};  // a vendor name without a unit (AccX)
   bool plain = false;
   bool numbered = false;
   for (std::size_t c = 0; c < n_columns; ++c) {
@@ -635,7 +705,6 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
                      Location{source, table.header_line, {}, {}, {}},
                      "number every sensor column (acc1_…, acc2_…) or none of them");
   }
-  int n_imus = 0;
   for (int imu = 0; imu < 2; ++imu) {
     for (std::size_t sensor = 0; sensor < 3; ++sensor) {
       const auto& axes = slot[static_cast<std::size_t>(imu)][sensor];
@@ -682,28 +751,34 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
                        "name the first sensor's columns acc1_…, gyr1_…");
     }
   }
-
-  // ---- the numbers ----
-  std::vector<std::size_t> integer_columns;
   if (time_column && roles[*time_column].time_rank > 0) integer_columns.push_back(*time_column);
-  // A decimal comma cannot be told from a separator in a comma-separated file; with any other
-  // separator (phyphox's tab and semicolon exports, European spreadsheets) "1,5" is 1.5.
-  read_rows(text, table, options.decimal_comma || table.delimiter != ',', integer_columns,
-            options.max_cell_bytes);
+  dropped.assign(n_columns, false);
+}
+
+Recording CsvConverter::convert(Eigen::Index rows_before) {
+  const bool first = !converted;
+  converted = true;
+  Recording recording;
+  recording.provenance.source = source;
+  recording.provenance.format = format;
+  auto& notes = recording.provenance.notes;
+  notes = header_notes;
   const auto n = static_cast<Eigen::Index>(table.rows());
-  if (n == 0) {
+  if (!first && n == 0) return recording;  // a later chunk of blank lines
+  if (first && n == 0) {
     throw InputError("the file has a header but no data lines",
                      Location{source, table.header_line, {}, {}, {}},
                      "export the recording again; it needs at least two samples");
   }
-  if (n < 2) {
+  if (first && n < 2) {
     throw InputError("the file has only one sample",
                      Location{source, table.line_of_row[0], {}, {}, 0},
                      "a recording needs at least two samples");
   }
   auto cell_location = [&](std::size_t column, std::int64_t row) {
     return Location{source, table.line_of_row[static_cast<std::size_t>(row)],
-                    static_cast<std::int64_t>(column + 1), shortened_cell(file_names[column]), row};
+                    static_cast<std::int64_t>(column + 1), shortened_cell(file_names[column]),
+                    rows_before + row};
   };
   auto bad_value = [&](const BadCell& bad) {
     return bad.text.empty() ? std::string("empty value")
@@ -734,6 +809,17 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   // A file that logs each sensor at its own rate leaves the other sensors' cells empty on a
   // row: the rows where a sensor's three cells are filled are its stream, read as an export's
   // file would be (merge_streams). A row with one or two of the three filled is an error.
+  if (streaming) {
+    // A sensor column with empty cells: a multi-rate file, merged only when read whole.
+    for (std::size_t c = 0; c < n_columns; ++c) {
+      const ColumnKind kind = roles[c].kind;
+      const bool sensor =
+          kind == ColumnKind::kAcc || kind == ColumnKind::kGyr || kind == ColumnKind::kMag;
+      if (!sensor || !table.first_empty[c]) continue;
+      if (first) throw NotStreamable{};
+      require_numeric(c);
+    }
+  }
   std::array<std::array<std::vector<Eigen::Index>, 3>, 2> own_rows;  // empty: every row
   std::optional<std::size_t> first_sparse;  // a column of the first sensor with empty cells
   for (std::size_t imu = 0; imu < 2; ++imu) {
@@ -796,9 +882,14 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
     } else {
       // Divided, not multiplied by 1e-3 / 1e-9 (not exact in binary): the result is the
       // correctly rounded quotient.
-      double per_second = rank == 1 ? 1e3 : 1e9;
-      std::string unit_words = rank == 1 ? "ms" : "ns";
-      if (layout.inferred_time == c) {
+      if (first) {
+        per_second = rank == 1 ? 1e3 : 1e9;
+        unit_words = rank == 1 ? "ms" : "ns";
+        first_exact = table.ints_exact[0];
+        first_int = table.ints[0][0];
+        first_value = values[0];
+      }
+      if (first && layout.inferred_time == c) {
         // No unit in the name: phone and IMU rates are 1 Hz–1 kHz, so the median step tells s
         // (< 1), ms (1–1000), µs (10³–10⁶) and ns (≥ 10⁶) apart.
         // Positive steps only: the sensors of a multi-rate file may share a stamp.
@@ -820,13 +911,13 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
                         "=t_s, =timestamp_ms or =timestamp_ns)");
       }
       // Subtract in integers when possible: epoch nanoseconds exceed double's 2^53.
-      if (table.ints_exact[0]) {
-        const std::int64_t first = table.ints[0][0];
+      if (first_exact && table.ints_exact[0]) {
         for (Eigen::Index k = 0; k < n; ++k) {
           std::int64_t diff = 0;
-          if (__builtin_sub_overflow(table.ints[0][static_cast<std::size_t>(k)], first, &diff)) {
+          if (__builtin_sub_overflow(table.ints[0][static_cast<std::size_t>(k)], first_int,
+                                     &diff)) {
             throw InputError("the time stamp is more than 2^63 units away from the first one (" +
-                                 std::to_string(first) + ")",
+                                 std::to_string(first_int) + ")",
                              cell_location(c, k),
                              "repair the time stamp; it cannot belong to the same recording");
           }
@@ -834,17 +925,16 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
         }
       } else {
         for (Eigen::Index k = 0; k < n; ++k) {
-          recording.t_s(k) = (values[static_cast<std::size_t>(k)] - values[0]) / per_second;
+          recording.t_s(k) = (values[static_cast<std::size_t>(k)] - first_value) / per_second;
         }
       }
-      const std::string first_text =
-          table.ints_exact[0] ? std::to_string(table.ints[0][0]) : fmt(values[0]);
+      const std::string first_text = first_exact ? std::to_string(first_int) : fmt(first_value);
       notes.push_back("time from '" + table.names[c] + "' in " + unit_words +
                       ", made relative to the first sample (its stamp " + first_text + " " +
                       unit_words + " is t = 0)");
     }
     // A multi-rate file's stamps are checked per sensor stream (below).
-    if (!multi_rate) {
+    if (!multi_rate && !streaming) {
       const double median_dt =
           check_time_stamps(recording.t_s, source, table.line_of_row, file_names[c],
                             options.max_gap_periods, options.allow_gaps);
@@ -857,8 +947,9 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
           "'); ask for resampling (ReadOptions::resample) to interpolate onto that rate");
     }
   } else if (options.rate_hz > 0.0) {
-    recording.t_s =
-        Eigen::VectorXd::LinSpaced(n, 0.0, static_cast<double>(n - 1)) / options.rate_hz;
+    recording.t_s = Eigen::VectorXd::LinSpaced(n, static_cast<double>(rows_before),
+                                               static_cast<double>(rows_before + n - 1)) /
+                    options.rate_hz;
     recording.nominal_rate_hz = options.rate_hz;
     recording.provenance.time_from_file = false;
     notes.push_back("no time column: t = k / " + fmt(options.rate_hz) + " Hz (stated rate)");
@@ -879,7 +970,10 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
       const std::string who = std::string(sensor_word(static_cast<ColumnKind>(sensor + 2))) +
                               (n_imus == 2 ? std::to_string(imu + 1) : "");
       double sign = 1.0;
-      if (unit_to_infer[imu][sensor]) {
+      if (unit_to_infer[imu][sensor] && inferred[imu][sensor] != nullptr) {
+        unit = inferred[imu][sensor];  // from the first chunk
+        sign = inferred_sign[imu][sensor];
+      } else if (unit_to_infer[imu][sensor]) {
         const std::array<std::size_t, 3> columns{*slot[imu][sensor][0], *slot[imu][sensor][1],
                                                  *slot[imu][sensor][2]};
         for (const std::size_t c : columns) require_numeric(c, multi_rate);
@@ -893,6 +987,8 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
                           " in g: Sensor Logger on iOS without \"Standardise Units & Frames\", "
                           "whose sign is the opposite of the specific force; negated");
         }
+        inferred[imu][sensor] = unit;
+        inferred_sign[imu][sensor] = sign;
       }
       Samples3 matrix(n, 3);
       for (std::size_t axis = 0; axis < 3; ++axis) {
@@ -985,8 +1081,9 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
 
   // Extra columns.
   for (std::size_t c = 0; c < n_columns; ++c) {
-    if (roles[c].kind != ColumnKind::kExtra || layout.consumed[c]) continue;
-    if (table.bad_count[c] == n) {
+    if (roles[c].kind != ColumnKind::kExtra || layout.consumed[c] || dropped[c]) continue;
+    if (first && table.bad_count[c] == n) {
+      dropped[c] = true;
       notes.push_back("column '" + table.names[c] + "' dropped: it holds no numbers");
       continue;
     }
@@ -1005,10 +1102,54 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
   return recording;
 }
 
+Recording read_csv_table(std::string_view text, Table table, const std::string& format,
+                         const ReadOptions& options) {
+  CsvConverter converter(std::move(table), format, options);
+  RowReader rows = converter.row_reader();
+  rows.add(text);
+  rows.finish();
+  return converter.convert(0);
+}
+
+// Inflates the rest of `text`, throwing its error if it has one.
+void throw_source_error_first(TextSource& text) {
+  std::string chunk;
+  while (text.next(chunk)) {
+  }
+}
+
 Recording read_csv_file(const std::filesystem::path& path, const ReadOptions& options) {
-  const LoadedText loaded = load_text(path, options.max_decompressed_bytes);
-  return read_csv_table(loaded.text, read_header(loaded.text, path.string(), options.delimiter),
-                        loaded.gzip ? "csv.gz" : "csv", options);
+  TextSource text(path, options.max_decompressed_bytes);
+  try {
+    std::string head;
+    CsvConverter converter(first_lines(text, head, path, options),
+                           text.gzip() ? "csv.gz" : "csv", options);
+    RowReader rows = converter.row_reader();
+    // A plain file's size tells roughly how many rows it holds: reserved once, the columns need
+    // not grow by doubling (which would need half as much again for a moment).
+    if (!text.gzip() && !head.empty()) {
+      std::error_code ec;
+      const auto size = std::filesystem::file_size(path, ec);
+      const auto lines = std::count(head.begin(), head.end(), '\n');
+      if (!ec && lines > 1) {
+        rows.reserve(static_cast<std::size_t>(static_cast<double>(size) /
+                                                  static_cast<double>(head.size()) *
+                                                  static_cast<double>(lines) * 1.02 +
+                                              16));
+      }
+    }
+    rows.add(head);
+    head = std::string();
+    std::string chunk;
+    while (text.next(chunk)) rows.add(chunk);
+    rows.finish();
+    return converter.convert(0);
+  } catch (const InputError&) {
+    // A damaged or oversized .gz is reported as such, as when the file was inflated before
+    // parsing: its broken text would otherwise be reported as a malformed table.
+    throw_source_error_first(text);
+    throw;
+  }
 }
 
 }  // namespace detail

@@ -1,6 +1,6 @@
 #include "text_table.hpp"
 
-#include <zlib.h>
+#include <fast_float/fast_float.h>
 
 #include <algorithm>
 #include <array>
@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "column_names.hpp"
+#include "text_source.hpp"
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
 
@@ -41,100 +42,6 @@ std::string read_rest(std::FILE* file, std::size_t max_bytes) {
     if (got == 0) break;
     text.append(buffer.data(), got);
   }
-  return text;
-}
-
-bool all_zero(const unsigned char* data, std::size_t size) {
-  return std::all_of(data, data + size, [](unsigned char c) { return c == 0; });
-}
-
-// Inflate with the raw zlib stream API (not gzread) so that a file that ends before the gzip
-// trailer is reported instead of silently yielding a shorter table. Concatenated members are
-// valid gzip; zero bytes after the last member (tape or block padding) are ignored, as gzip -t
-// does.
-std::string load_gzip(std::FILE* file, const std::filesystem::path& path, std::uint64_t max_bytes) {
-  z_stream stream{};
-  // 15 + 32: a zlib or gzip header, detected automatically.
-  if (inflateInit2(&stream, 15 + 32) != Z_OK) {
-    throw Error("zlib could not be initialised while reading '" + path.string() + "'");
-  }
-  std::string text;
-  std::vector<unsigned char> in_buffer(1 << 18);
-  std::array<unsigned char, 1 << 18> out_buffer{};
-  int status = Z_OK;
-  bool padding = false;
-  auto damaged = [&](const std::string& what) {
-    inflateEnd(&stream);
-    throw InputError(what, Location{path.string(), {}, {}, {}, {}},
-                     "the .gz file is incomplete or corrupt: copy or download it again, or "
-                     "check it with 'gzip -t'");
-  };
-  // Checked before each append, so that a small file that inflates to gigabytes (a "gzip bomb",
-  // or a damaged one) stops at the limit instead of filling the memory.
-  auto append = [&](std::size_t produced) {
-    if (text.size() + produced > max_bytes) {
-      inflateEnd(&stream);
-      throw InputError("the .gz file inflates to more than " + std::to_string(max_bytes) +
-                           " bytes (the limit, ReadOptions::max_decompressed_bytes)",
-                       Location{path.string(), {}, {}, {}, {}},
-                       "if the recording really is this large, raise the limit "
-                       "(ReadOptions::max_decompressed_bytes) or split it; otherwise the file "
-                       "is damaged or not a recording");
-    }
-    // Text never holds a zero byte: a stream of them (the usual gzip bomb) or a binary file
-    // fails in its first block instead of at the size limit.
-    if (const void* zero = std::memchr(out_buffer.data(), 0, produced); zero != nullptr) {
-      const auto offset =
-          text.size() +
-          static_cast<std::size_t>(static_cast<const unsigned char*>(zero) - out_buffer.data());
-      inflateEnd(&stream);
-      throw InputError("the .gz file holds binary data, not text (a zero byte at byte " +
-                           std::to_string(offset) + " of its content)",
-                       Location{path.string(), {}, {}, {}, {}},
-                       "give a gzip-compressed CSV in UTF-8 (or ASCII) text; a UTF-16 export "
-                       "must be saved again as UTF-8");
-    }
-    text.append(reinterpret_cast<const char*>(out_buffer.data()), produced);
-  };
-  while (true) {
-    const std::size_t got = std::fread(in_buffer.data(), 1, in_buffer.size(), file);
-    if (got == 0) break;
-    stream.next_in = in_buffer.data();
-    stream.avail_in = static_cast<uInt>(got);
-    while (stream.avail_in > 0) {
-      if (status == Z_STREAM_END) {
-        if (padding || stream.next_in[0] == 0) {
-          if (!all_zero(stream.next_in, stream.avail_in)) {
-            damaged("data after the zero padding that follows the compressed stream");
-          }
-          padding = true;
-          stream.avail_in = 0;
-          break;
-        }
-        // A further gzip member follows.
-        inflateReset(&stream);
-      }
-      stream.next_out = out_buffer.data();
-      stream.avail_out = static_cast<uInt>(out_buffer.size());
-      status = inflate(&stream, Z_NO_FLUSH);
-      if (status != Z_OK && status != Z_STREAM_END) {
-        damaged(std::string("the compressed data are damaged (zlib: ") +
-                (stream.msg != nullptr ? stream.msg : "error") + ")");
-      }
-      append(out_buffer.size() - stream.avail_out);
-    }
-  }
-  // Drain output that did not fit in the last call.
-  while (status == Z_OK) {
-    stream.next_out = out_buffer.data();
-    stream.avail_out = static_cast<uInt>(out_buffer.size());
-    status = inflate(&stream, Z_NO_FLUSH);
-    const std::size_t produced = out_buffer.size() - stream.avail_out;
-    append(produced);
-    if (produced == 0) break;
-  }
-  if (status != Z_STREAM_END) damaged("the compressed stream ends early (truncated .gz)");
-  inflateEnd(&stream);
   return text;
 }
 
@@ -203,31 +110,30 @@ std::string header_name(std::string_view raw) {
 bool parse_double(std::string_view field, bool decimal_comma, double& out, bool& out_of_range) {
   out_of_range = false;
   if (field.empty()) return false;
-  std::string copy;
-  if (decimal_comma && field.find(',') != std::string_view::npos) {
-    copy.assign(field);
-    std::replace(copy.begin(), copy.end(), ',', '.');
-    field = copy;
-  }
   const char* first = field.data();
   const char* last = first + field.size();
   if (*first == '+') {  // from_chars rejects a leading '+', spreadsheets write it
     ++first;
     if (first == last || *first == '+' || *first == '-') return false;  // "+-1" is no number
   }
-  const auto [end, error] = std::from_chars(first, last, out);
-  if (end != last) return false;
-  if (error == std::errc{}) return true;
-  if (error != std::errc::result_out_of_range) return false;
-  // from_chars leaves `out` alone when out of range; strtod tells underflow (±0 or a subnormal,
-  // accepted as strtod accepts it) from overflow (±HUGE_VAL).
-  const std::string terminated(first, last);
-  const double value = std::strtod(terminated.c_str(), nullptr);
-  if (std::isinf(value)) {
-    out_of_range = true;
-    return false;
+  // fast_float (the from_chars of the C++17 standard, ~1.3× std::from_chars of GCC 12 here):
+  // correctly rounded like strtod, nan and inf(inity) accepted, an underflow gives ±0 or the
+  // subnormal strtod gives. A decimal comma is its decimal point when the cell has a comma, so
+  // that "1.5" still reads in a ';' file, as strtod on the comma-replaced cell did.
+  const char point = decimal_comma && std::memchr(first, ',', static_cast<std::size_t>(last - first))
+                         ? ','
+                         : '.';
+  const fast_float::parse_options format(fast_float::chars_format::general, point);
+  const auto result = fast_float::from_chars_advanced(first, last, out, format);
+  if (result.ptr != last || result.ec != std::errc{}) return false;
+  if (std::isinf(out)) {
+    // fast_float gives ±inf for an overflow; only "inf" and "infinity" are an infinity.
+    const char c = *first == '-' ? (first + 1 < last ? first[1] : '\0') : *first;
+    if (c != 'i' && c != 'I') {
+      out_of_range = true;
+      return false;
+    }
   }
-  out = value;
   return true;
 }
 
@@ -343,32 +249,12 @@ std::string shortened_cell(std::string_view cell) {
 }
 
 LoadedText load_text(const std::filesystem::path& path, std::uint64_t max_decompressed_bytes) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(
-        "no such file", Location{path.string(), {}, {}, {}, {}},
-        "check the path; a recording is a .csv or .csv.gz file or an app-export folder");
-  }
-  const File file = open_file(path);
-  std::array<unsigned char, 2> magic{};
-  const std::size_t got = std::fread(magic.data(), 1, magic.size(), file.get());
-  std::rewind(file.get());
-  // By content, not by name: a gzip file named .csv is read too.
-  if (got == 2 && magic[0] == 0x1f && magic[1] == 0x8b)
-    return {load_gzip(file.get(), path, max_decompressed_bytes), true};
-  if (to_lower(path.extension().string()) == ".gz") {
-    if (got == 0) {
-      throw InputError("the .gz file is empty", Location{path.string(), {}, {}, {}, {}},
-                       "the .gz file is incomplete: copy or download it again");
-    }
-    std::string plain = path.stem().string();
-    throw InputError("the file is named .gz but is not gzip data",
-                     Location{path.string(), {}, {}, {}, {}},
-                     "not gzip data: rename it to '" + plain +
-                         "' if it is plain text (e.g. .csv), "
-                         "or compress it with gzip");
-  }
-  return {read_rest(file.get(), std::numeric_limits<std::size_t>::max()), false};
+  TextSource source(path, max_decompressed_bytes);
+  LoadedText loaded;
+  loaded.gzip = source.gzip();
+  std::string chunk;
+  while (source.next(chunk)) loaded.text += chunk;
+  return loaded;
 }
 
 std::string load_head(const std::filesystem::path& path, std::size_t max_bytes) {
@@ -419,65 +305,94 @@ Table read_header(std::string_view text, const std::string& source, char delimit
   return table;
 }
 
-void read_rows(std::string_view text, Table& table, bool decimal_comma,
-               const std::vector<std::size_t>& integer_columns, std::size_t max_cell_bytes) {
-  if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
-  const std::size_t n_columns = table.names.size();
-  // Reserve from the line count so that the columns rarely reallocate, but never more rows than
-  // the text can hold: a data row of c columns takes at least c bytes (c − 1 separators and a
-  // line break), so blank lines cannot inflate the reservation.
-  const auto n_lines =
-      std::min(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1,
-               text.size() / std::max<std::size_t>(n_columns, 1) + 1);
-  table.values.assign(n_columns, {});
-  for (auto& column : table.values) column.reserve(n_lines);
-  table.first_bad.assign(n_columns, std::nullopt);
-  table.first_empty.assign(n_columns, std::nullopt);
-  table.bad_count.assign(n_columns, 0);
-  table.empty.assign(n_columns, {});
-  std::vector<int> integer_slot(n_columns, -1);
+RowReader::RowReader(Table& table, bool decimal_comma,
+                     const std::vector<std::size_t>& integer_columns, std::size_t max_cell_bytes)
+    : table_(table),
+      decimal_comma_(decimal_comma),
+      max_cell_bytes_(max_cell_bytes),
+      n_columns_(table.names.size()) {
+  table.values.assign(n_columns_, {});
+  table.first_bad.assign(n_columns_, std::nullopt);
+  table.first_empty.assign(n_columns_, std::nullopt);
+  table.bad_count.assign(n_columns_, 0);
+  table.empty.assign(n_columns_, {});
+  table.line_of_row.clear();
+  integer_slot_.assign(n_columns_, -1);
   table.ints.assign(integer_columns.size(), {});
   table.ints_exact.assign(integer_columns.size(), true);
   for (std::size_t k = 0; k < integer_columns.size(); ++k) {
-    integer_slot.at(integer_columns[k]) = static_cast<int>(k);
-    table.ints[k].reserve(n_lines);
+    integer_slot_.at(integer_columns[k]) = static_cast<int>(k);
   }
-  table.line_of_row.reserve(n_lines);
+}
 
+void RowReader::reserve(std::size_t rows) {
+  for (auto& column : table_.values) column.reserve(rows);
+  for (auto& column : table_.ints) column.reserve(rows);
+  table_.line_of_row.reserve(rows);
+}
+
+void RowReader::clear_rows(std::int64_t rows_before) {
+  rows_before_ = rows_before;
+  for (auto& column : table_.values) column.clear();
+  for (auto& column : table_.ints) column.clear();
+  for (auto& column : table_.empty) column.clear();
+  table_.line_of_row.clear();
+  table_.first_bad.assign(n_columns_, std::nullopt);
+  table_.first_empty.assign(n_columns_, std::nullopt);
+  table_.bad_count.assign(n_columns_, 0);
+  table_.ints_exact.assign(table_.ints.size(), true);
+}
+
+void RowReader::add(std::string_view text) {
+  if (line_number_ == 0 && text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") {
+    text.remove_prefix(3);
+  }
+  Table& table = table_;
+  const std::size_t n_columns = n_columns_;
+  // Grow the columns by this chunk's lines at most once, but never by more rows than the text
+  // can hold: a data row of c columns takes at least c bytes (c − 1 separators and a line
+  // break), so blank lines cannot inflate the reservation.
+  const std::size_t rows_now = table.line_of_row.size();
+  const auto chunk_lines =
+      std::min(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1,
+               text.size() / std::max<std::size_t>(n_columns, 1) + 1);
+  if (table.line_of_row.capacity() < rows_now + chunk_lines) {
+    reserve(std::max(rows_now + chunk_lines, table.line_of_row.capacity() * 3 / 2));
+  }
   std::size_t pos = 0;
-  std::int64_t line_number = 0;
-  while (pos < text.size() && line_number < table.header_line) {
+  while (pos < text.size() && line_number_ < table.header_line) {
     next_line(text, pos);
-    ++line_number;
+    ++line_number_;
   }
   while (pos < text.size()) {
     const std::string_view line = next_line(text, pos);
-    ++line_number;
+    ++line_number_;
+    const std::int64_t line_number = line_number_;
     if (is_blank(line)) continue;
     const auto row = static_cast<std::int64_t>(table.line_of_row.size());
     const std::size_t n_fields =
         for_each_field(line, table.delimiter, [&](std::size_t index, std::string_view raw) {
           if (index >= n_columns) return;
-          if (raw.size() > max_cell_bytes) {
+          if (raw.size() > max_cell_bytes_) {
             throw InputError(
                 "a cell of " + std::to_string(raw.size()) + " bytes, longer than the limit of " +
-                    std::to_string(max_cell_bytes) + " (ReadOptions::max_cell_bytes): '" +
+                    std::to_string(max_cell_bytes_) + " (ReadOptions::max_cell_bytes): '" +
                     shortened_cell(raw) + "'",
                 Location{table.source, line_number, static_cast<std::int64_t>(index + 1),
-                         index < table.names.size() ? table.names[index] : "", row},
+                         index < table.names.size() ? table.names[index] : "",
+                         rows_before_ + row},
                 "the file is damaged or not a table of numbers; if the cell is "
                 "genuine, raise the limit (ReadOptions::max_cell_bytes)");
           }
           const std::string_view field = trim_field(raw);
           double value = 0.0;
           bool out_of_range = false;
-          if (!parse_double(field, decimal_comma, value, out_of_range)) {
+          if (!parse_double(field, decimal_comma_, value, out_of_range)) {
             value = std::numeric_limits<double>::quiet_NaN();
             if (field.empty()) {
               std::vector<bool>& empty = table.empty[index];
-              if (empty.empty()) {
+              if (!table.first_empty[index]) {
                 table.first_empty[index] = BadCell{line_number, row, "", false};
-                empty.reserve(n_lines);
               }
               empty.resize(static_cast<std::size_t>(row) + 1, false);
               empty.back() = true;
@@ -488,7 +403,7 @@ void read_rows(std::string_view text, Table& table, bool decimal_comma,
             ++table.bad_count[index];
           }
           table.values[index].push_back(value);
-          if (const int slot = integer_slot[index]; slot >= 0) {
+          if (const int slot = integer_slot_[index]; slot >= 0) {
             std::int64_t integer = 0;
             if (!parse_integer(field, integer)) {
               table.ints_exact[static_cast<std::size_t>(slot)] = false;
@@ -500,16 +415,26 @@ void read_rows(std::string_view text, Table& table, bool decimal_comma,
       throw InputError(
           "the line has " + std::to_string(n_fields) + " fields, the header has " +
               std::to_string(n_columns),
-          Location{table.source, line_number, {}, {}, row},
+          Location{table.source, line_number, {}, {}, rows_before_ + row},
           "every line needs one value per header column, separated by '" +
               std::string(table.delimiter == '\t' ? "\\t" : std::string(1, table.delimiter)) +
               "'; remove the extra or fill in the missing values");
     }
     table.line_of_row.push_back(line_number);
   }
-  for (std::vector<bool>& empty : table.empty) {
-    if (!empty.empty()) empty.resize(table.rows(), false);
+}
+
+void RowReader::finish() {
+  for (std::vector<bool>& empty : table_.empty) {
+    if (!empty.empty()) empty.resize(table_.rows(), false);
   }
+}
+
+void read_rows(std::string_view text, Table& table, bool decimal_comma,
+               const std::vector<std::size_t>& integer_columns, std::size_t max_cell_bytes) {
+  RowReader reader(table, decimal_comma, integer_columns, max_cell_bytes);
+  reader.add(text);
+  reader.finish();
 }
 
 double median(std::vector<double> values) {

@@ -95,10 +95,40 @@ struct Table {
 /// line breaks.
 Table read_header(std::string_view text, const std::string& source, char delimiter);
 
-/// Parse the data rows of `text` into `table` (which read_header filled). Columns whose index is
-/// in `integer_columns` are also parsed as 64-bit integers into table.ints (exact for epoch ns).
-/// Ragged rows and cells longer than `max_cell_bytes` throw InputError with the line;
-/// non-numeric cells are NaN, recorded in first_bad (or first_empty and empty when empty).
+/// Parses the data rows of a table chunk by chunk (whole lines, in file order, from the file's
+/// start: the lines up to the header are skipped) into `table`, which read_header filled.
+/// Columns whose index is in `integer_columns` are also parsed as 64-bit integers into
+/// table.ints (exact for epoch ns). Ragged rows and cells longer than `max_cell_bytes` throw
+/// InputError with the line; non-numeric cells are NaN, recorded in first_bad (or first_empty
+/// and empty when empty).
+class RowReader {
+ public:
+  RowReader(Table& table, bool decimal_comma, const std::vector<std::size_t>& integer_columns,
+            std::size_t max_cell_bytes);
+  /// The rows of the next lines.
+  void add(std::string_view text);
+  /// Completes table.empty to the rows read.
+  void finish();
+  /// Room for `rows` rows in every column.
+  void reserve(std::size_t rows);
+  /// Forgets the rows read so far (keeping the line count and the columns' capacity), so that
+  /// the table holds the rows of the next chunks only; `rows_before` counts the data rows
+  /// forgotten so far, for the sample index of messages.
+  void clear_rows(std::int64_t rows_before);
+  /// The 1-based number of the last line read (0 before any).
+  [[nodiscard]] std::int64_t line_number() const { return line_number_; }
+
+ private:
+  Table& table_;
+  bool decimal_comma_;
+  std::size_t max_cell_bytes_;
+  std::size_t n_columns_;
+  std::vector<int> integer_slot_;
+  std::int64_t line_number_ = 0;
+  std::int64_t rows_before_ = 0;
+};
+
+/// The data rows of `text`, the whole file, with a RowReader.
 void read_rows(std::string_view text, Table& table, bool decimal_comma,
                const std::vector<std::size_t>& integer_columns, std::size_t max_cell_bytes);
 
