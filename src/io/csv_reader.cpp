@@ -1160,3 +1160,405 @@ Recording read_csv(const std::filesystem::path& path, const ReadOptions& options
 }
 
 }  // namespace mova::io
+
+namespace mova::io::detail {
+
+namespace {
+
+// The sample values of a recording as one matrix, a column per channel: each IMU's
+// accelerometer, gyroscope and magnetometer (those present), then the extra columns.
+Eigen::MatrixXd channel_matrix(const Recording& recording) {
+  Eigen::Index m = static_cast<Eigen::Index>(recording.extra.size());
+  for (const ImuSamples& imu : recording.imus) {
+    for (const Samples3* sensor : {&imu.acc, &imu.gyr, &imu.mag}) m += sensor->rows() > 0 ? 3 : 0;
+  }
+  Eigen::MatrixXd values(recording.size(), m);
+  Eigen::Index c = 0;
+  for (const ImuSamples& imu : recording.imus) {
+    for (const Samples3* sensor : {&imu.acc, &imu.gyr, &imu.mag}) {
+      if (sensor->rows() == 0) continue;
+      values.middleCols(c, 3) = *sensor;
+      c += 3;
+    }
+  }
+  for (const ExtraColumn& column : recording.extra) values.col(c++) = column.values;
+  return values;
+}
+
+// A recording shaped as `shape` (IMUs, the sensors it has samples of, units, extra names,
+// provenance) holding `values` (channel_matrix's columns) at `t`.
+Recording from_channels(const Recording& shape, Eigen::VectorXd t, const Eigen::MatrixXd& values) {
+  Recording out;
+  out.t_s = std::move(t);
+  out.imus.resize(shape.imus.size());
+  Eigen::Index c = 0;
+  for (std::size_t i = 0; i < shape.imus.size(); ++i) {
+    const ImuSamples& from = shape.imus[i];
+    ImuSamples& imu = out.imus[i];
+    imu.acc_unit = from.acc_unit;
+    imu.gyr_unit = from.gyr_unit;
+    imu.mag_unit = from.mag_unit;
+    for (const auto& [source, target] :
+         {std::pair{&from.acc, &imu.acc}, std::pair{&from.gyr, &imu.gyr},
+          std::pair{&from.mag, &imu.mag}}) {
+      if (source->rows() == 0) continue;
+      *target = values.middleCols(c, 3);
+      c += 3;
+    }
+  }
+  for (const ExtraColumn& column : shape.extra) {
+    out.extra.push_back(ExtraColumn{column.name, values.col(c++)});
+  }
+  out.provenance = shape.provenance;
+  return out;
+}
+
+// The fewest samples of a stream's first chunk (which decides the layout).
+constexpr std::size_t kFirstChunkRows = 1000;
+
+// The upper bound of resampled samples (as resample() has it).
+constexpr double kMaxStreamedResampled = 1e9;
+constexpr double kMaxStreamedUpsampling = 1000.0;
+
+}  // namespace
+
+struct CsvStream::Impl {
+  ReadOptions options;
+  std::string source;
+  std::unique_ptr<TextSource> text;
+  std::optional<CsvConverter> converter;
+  std::optional<RowReader> rows;
+  Eigen::Index rows_before = 0;  // data rows of the chunks converted so far
+  std::vector<std::string> notes;
+  std::optional<Recording> pending;  // the first chunk's samples, read by open()
+  bool text_done = false;
+  bool finished = false;
+  double median_dt = 0.0;  // [s] of the first chunk: the gap check's period
+  double nominal_rate_hz = 0.0;
+  bool have_prev = false;  // the last sample read (time order across chunks)
+  double prev_t = 0.0;
+  // Cropping.
+  bool cropped = false;
+  Eigen::Index total = 0;  // samples read
+  Eigen::Index kept = 0;   // samples inside from_s .. to_s
+  Eigen::Index first_kept = -1;
+  Eigen::Index last_kept = -1;
+  double first_t = 0.0;  // span of the samples read, for the crop's message
+  double last_t = 0.0;
+  // The last kept sample (gap check and interpolation bracket across chunks).
+  double prev_kept_t = 0.0;
+  Eigen::RowVectorXd prev_kept_values;
+  Recording shape;  // the last kept sample: the layout of the resampled tail
+  // Resampling.
+  double fs = 0.0;
+  double t0 = 0.0;
+  Eigen::Index next_k = 0;
+
+  // Reads the next chunk into the table; false at the end of the text.
+  bool read_chunk() {
+    std::string chunk;
+    try {
+      if (!text->next(chunk)) return false;
+      rows->clear_rows(rows_before);
+      rows->add(chunk);
+      rows->finish();
+    } catch (const InputError&) {
+      throw_source_error_first(*text);
+      throw;
+    }
+    return true;
+  }
+
+  [[noreturn]] void time_error(const std::string& what, Eigen::Index k, std::string_view fix) {
+    const auto& lines = converter->table.line_of_row;
+    throw InputError(what,
+                     Location{source, lines[static_cast<std::size_t>(k)], {},
+                              converter->time_name(), rows_before + k},
+                     std::string(fix));
+  }
+
+  // Time order within the chunk and across its start.
+  void check_order(const Recording& part) {
+    if (!converter->has_time_column()) return;
+    const std::string what = " in the time column";
+    for (Eigen::Index k = 0; k < part.size(); ++k) {
+      const double t = part.t_s(k);
+      if (!std::isfinite(t)) {
+        time_error("non-finite time stamp (" + format_number(t, 9) + ")" + what, k,
+                   kTimeOrderFix);
+      }
+      const double before = k > 0 ? part.t_s(k - 1) : prev_t;
+      if ((k > 0 || have_prev) && !(t > before)) {
+        time_error(std::string(t == before ? "repeated" : "decreasing") + " time stamp (" +
+                       format_number(t, 9) + " s after " + format_number(before, 9) + " s)" +
+                       what + ": time stamps must increase strictly",
+                   k, kTimeOrderFix);
+      }
+    }
+    have_prev = part.size() > 0 || have_prev;
+    if (part.size() > 0) prev_t = part.t_s(part.size() - 1);
+  }
+
+  // Gaps between the kept samples [lo, hi) of the chunk and the kept sample before them.
+  void check_gaps(const Recording& part, Eigen::Index lo, Eigen::Index hi) {
+    if (!converter->has_time_column()) return;
+    const double resample_gap = TimingOptions{}.gap_periods;
+    for (Eigen::Index k = lo; k < hi; ++k) {
+      if (k == lo && kept == 0) continue;
+      const double before = k > lo ? part.t_s(k - 1) : prev_kept_t;
+      const double dt = part.t_s(k) - before;
+      if (!options.allow_gaps && dt > options.max_gap_periods * median_dt) {
+        char what[220];
+        std::snprintf(what, sizeof what,
+                      "a gap of %.6g s in the time stamps, from %.3f s to %.3f s (%.3g median "
+                      "sample periods of the file's first block; the first gap found)",
+                      dt, before, part.t_s(k), dt / median_dt);
+        time_error(what, k, kGapFix);
+      }
+      if (options.resample && dt > resample_gap * median_dt) {
+        time_error("cannot resample across a gap of " + format_number(dt, 6) + " s (from " +
+                       format_number(before, 6) + " s to " + format_number(part.t_s(k), 6) +
+                       " s): the interpolated samples would be invented",
+                   k, "split the recording at its gaps (io::split) and resample each part");
+      }
+    }
+  }
+
+  // The grid points t0 + k / fs up to `t_end` (inclusive), interpolated linearly between the
+  // kept sample before the chunk and the chunk's samples, as interpolate_rows does.
+  Recording resample_part(const Recording& part) {
+    const Eigen::MatrixXd values = channel_matrix(part);
+    const Eigen::Index n = part.size();
+    const bool bracket = kept > part.size();  // a kept sample before this chunk
+    auto t_at = [&](Eigen::Index j) { return j < 0 ? prev_kept_t : part.t_s(j); };
+    auto v_at = [&](Eigen::Index j, Eigen::Index c) {
+      return j < 0 ? prev_kept_values(c) : values(j, c);
+    };
+    std::vector<double> grid;
+    const double t_last = part.t_s(n - 1);
+    for (Eigen::Index k = next_k;; ++k) {
+      const double x = t0 + static_cast<double>(k) / fs;
+      if (x > t_last) break;
+      grid.push_back(x);
+    }
+    Eigen::MatrixXd out(static_cast<Eigen::Index>(grid.size()), values.cols());
+    Eigen::Index j = bracket ? -1 : 0;
+    const Eigen::Index last = n - 1;
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      const double x = grid[i];
+      const auto row = static_cast<Eigen::Index>(i);
+      while (j < last && t_at(j + 1) <= x) ++j;
+      if (j == last) {
+        out.row(row) = values.row(last);
+        continue;
+      }
+      // Same operation order as numpy.interp (and interpolate_rows).
+      const double dx = t_at(j + 1) - t_at(j);
+      for (Eigen::Index c = 0; c < values.cols(); ++c) {
+        const double slope = (v_at(j + 1, c) - v_at(j, c)) / dx;
+        out(row, c) = slope * (x - t_at(j)) + v_at(j, c);
+        if (x == t_at(j)) out(row, c) = v_at(j, c);
+      }
+    }
+    next_k += static_cast<Eigen::Index>(grid.size());
+    limit_resampled();
+    Recording resampled = from_channels(
+        part, Eigen::Map<const Eigen::VectorXd>(grid.data(), static_cast<Eigen::Index>(grid.size())),
+        out);
+    prev_kept_values = values.row(last);
+    return resampled;
+  }
+
+  void limit_resampled() const {
+    const double limit = std::min(kMaxStreamedResampled,
+                                  std::max(1e6, kMaxStreamedUpsampling * static_cast<double>(kept)));
+    if (static_cast<double>(next_k) > limit) {
+      throw ConfigError("resampling at " + fmt(fs) + " Hz gives more than " +
+                        format_number(limit, 6) + " samples (the larger of 1e6 and " +
+                        format_number(kMaxStreamedUpsampling, 6) + " × the " +
+                        std::to_string(kept) + " samples read, at most " +
+                        format_number(kMaxStreamedResampled, 6) +
+                        "). Fix: choose a rate (ReadOptions::rate_hz) of at most " +
+                        format_number(kMaxStreamedUpsampling / median_dt, 6) + " Hz");
+    }
+  }
+
+  // The chunk's samples checked, cropped and resampled (possibly none).
+  Recording process(Recording part) {
+    const bool first = total == 0;
+    check_order(part);
+    if (first) {
+      if (converter->has_time_column()) {
+        median_dt = time_steps(part.t_s, options.max_gap_periods).median_dt;
+        nominal_rate_hz = 1.0 / median_dt;
+      } else {
+        nominal_rate_hz = options.rate_hz;
+        median_dt = 1.0 / options.rate_hz;
+      }
+      first_t = part.t_s(0);
+    }
+    const Eigen::Index n = part.size();
+    if (n > 0) last_t = part.t_s(n - 1);
+    const double* t = part.t_s.data();
+    const auto lo = static_cast<Eigen::Index>(std::lower_bound(t, t + n, options.from_s) - t);
+    const auto hi = static_cast<Eigen::Index>(std::upper_bound(t, t + n, options.to_s) - t);
+    check_gaps(part, lo, std::max(lo, hi));
+    part.nominal_rate_hz = nominal_rate_hz;
+    part.provenance.notes = notes;
+    if (hi > lo) {
+      if (first_kept < 0) first_kept = total + lo;
+      last_kept = total + hi - 1;
+    }
+    total += n;
+    if (hi <= lo) return slice_samples(part, 0, 0);
+    if (lo > 0 || hi < n) part = slice_samples(part, lo, hi);
+    const bool first_kept_chunk = kept == 0;
+    kept += part.size();
+    const double last_kept_t = part.t_s(part.size() - 1);
+    shape = slice_samples(part, part.size() - 1, part.size());
+    Recording out;
+    if (options.resample) {
+      if (first_kept_chunk) {
+        t0 = part.t_s(0);
+        fs = options.rate_hz > 0.0 ? options.rate_hz
+                                   : std::max(1.0, std::round(1.0 / median_dt));
+      }
+      out = resample_part(part);
+      out.nominal_rate_hz = fs;
+      out.resampled = true;
+    } else {
+      prev_kept_values.resize(0);
+      out = std::move(part);
+    }
+    prev_kept_t = last_kept_t;
+    return out;
+  }
+
+  // The checks and notes that need the end; the resampled samples after the last chunk.
+  Recording finish() {
+    Recording tail;
+    if (cropped && kept < 2) {
+      throw InputError("the time range " + format_number(options.from_s, 6) + " .. " +
+                           format_number(options.to_s, 6) + " s holds " + std::to_string(kept) +
+                           " sample(s); the recording spans " + format_number(first_t, 6) +
+                           " .. " + format_number(last_t, 6) + " s",
+                       Location{source, {}, {}, "t_s", {}},
+                       "choose a range (ReadOptions::from_s and ReadOptions::to_s) inside the "
+                       "recording, with at least two samples");
+    }
+    if (cropped && (first_kept > 0 || last_kept < total - 1)) {
+      char note[160];
+      std::snprintf(note, sizeof note,
+                    "cropped to %.6g .. %.6g s: samples %ld to %ld of %ld kept", options.from_s,
+                    options.to_s, static_cast<long>(first_kept), static_cast<long>(last_kept),
+                    static_cast<long>(total));
+      notes.emplace_back(note);
+    }
+    if (options.resample) {
+      // The grid's last points, within resample()'s tolerance of the last sample: the last
+      // sample's values (the grid stops there).
+      const double t_end = prev_kept_t;
+      const double count = std::floor((t_end - t0) * fs * (1.0 + 1e-12)) + 1.0;
+      if (!(count >= 2.0)) {
+        const double span = t_end - t0;
+        throw ConfigError("resampling at " + fmt(fs) + " Hz over the recording's span of " +
+                          format_number(span, 6) + " s gives " + format_number(count, 6) +
+                          " sample; at least 2 are needed. Fix: choose a rate "
+                          "(ReadOptions::rate_hz) above " +
+                          format_number(1.0 / span, 6) + " Hz");
+      }
+      const auto n = static_cast<Eigen::Index>(count);
+      if (n > next_k) {
+        Eigen::VectorXd t(n - next_k);
+        Eigen::MatrixXd values(n - next_k, prev_kept_values.size());
+        for (Eigen::Index k = next_k; k < n; ++k) {
+          t(k - next_k) = std::min(t0 + static_cast<double>(k) / fs, t_end);
+          values.row(k - next_k) = prev_kept_values;
+        }
+        tail = from_channels(shape, std::move(t), values);
+        tail.nominal_rate_hz = fs;
+        tail.resampled = true;
+        next_k = n;
+      }
+      char note[160];
+      std::snprintf(note, sizeof note,
+                    "resampled by linear interpolation onto t0 + k / %.6g Hz (%ld samples, "
+                    "from %ld)",
+                    fs, static_cast<long>(next_k), static_cast<long>(kept));
+      notes.emplace_back(note);
+    }
+    tail.provenance.notes = notes;
+    return tail;
+  }
+};
+
+CsvStream::CsvStream(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+CsvStream::~CsvStream() = default;
+
+std::unique_ptr<CsvStream> CsvStream::open(const std::filesystem::path& path,
+                                           const ReadOptions& options, std::size_t chunk_bytes) {
+  auto impl = std::make_unique<Impl>();
+  Impl& s = *impl;
+  s.options = options;
+  s.source = path.string();
+  s.cropped = std::isfinite(options.from_s) || std::isfinite(options.to_s);
+  s.text = std::make_unique<TextSource>(path, options.max_decompressed_bytes, chunk_bytes);
+  try {
+    std::string head;
+    s.converter.emplace(first_lines(*s.text, head, path, options),
+                        s.text->gzip() ? "csv.gz" : "csv", options);
+    s.converter->streaming = true;
+    s.rows.emplace(s.converter->row_reader());
+    s.rows->add(head);
+    // The first chunk decides the layout: at least kFirstChunkRows samples (or the whole file),
+    // however small the chunks, so that its medians are those of many samples.
+    std::string chunk;
+    while (s.converter->table.rows() < kFirstChunkRows && s.text->next(chunk)) {
+      s.rows->add(chunk);
+    }
+    s.rows->finish();
+  } catch (const InputError&) {
+    throw_source_error_first(*s.text);
+    throw;
+  }
+  Recording first;
+  try {
+    first = s.converter->convert(0);
+  } catch (const NotStreamable&) {
+    return nullptr;
+  }
+  s.notes = first.provenance.notes;
+  const auto n = first.size();
+  s.pending = s.process(std::move(first));
+  s.rows_before = n;
+  return std::unique_ptr<CsvStream>(new CsvStream(std::move(impl)));
+}
+
+bool CsvStream::next(Recording& part) {
+  Impl& s = *impl_;
+  while (true) {
+    if (s.pending) {
+      part = std::move(*s.pending);
+      s.pending.reset();
+      if (part.size() > 0) return true;
+      continue;
+    }
+    if (s.finished) break;
+    if (!s.text_done && s.read_chunk()) {
+      Recording converted = s.converter->convert(s.rows_before);
+      const auto n = converted.size();
+      s.pending = s.process(std::move(converted));
+      s.rows_before += n;
+      continue;
+    }
+    s.text_done = true;
+    s.finished = true;
+    s.pending = s.finish();
+  }
+  part = Recording{};
+  return false;
+}
+
+const std::vector<std::string>& CsvStream::notes() const { return impl_->notes; }
+
+}  // namespace mova::io::detail

@@ -496,10 +496,7 @@ TimeSteps time_steps(const Eigen::VectorXd& t, double gap_periods) {
 double check_time_stamps(const Eigen::VectorXd& t, const std::string& source,
                          const std::vector<std::int64_t>& lines, const std::string& column_name,
                          double max_gap_periods, bool allow_gaps) {
-  require_increasing(t, "the time column",
-                     "repair or remove this line: time stamps must be finite and increase "
-                     "strictly; sort the file by time, remove duplicated lines, or split the "
-                     "recording where the clock was reset",
+  require_increasing(t, "the time column", kTimeOrderFix,
                      Location{source, {}, {}, column_name, {}}, lines);
   const TimeSteps steps = time_steps(t, max_gap_periods);
   if (!allow_gaps && !steps.gaps.empty()) {

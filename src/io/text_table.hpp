@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -165,6 +166,11 @@ inline constexpr std::string_view kGapFix =
     "ReadOptions::to_s), or write each segment to a file of its own (io::split); "
     "io::analyse_timing lists the gaps of every sensor";
 
+/// What to do about time stamps that are not finite or do not increase strictly.
+inline constexpr std::string_view kTimeOrderFix =
+    "repair or remove this line: time stamps must be finite and increase strictly; sort the "
+    "file by time, remove duplicated lines, or split the recording where the clock was reset";
+
 /// Check that `t` (column `column_name` of `source`) is finite, strictly increasing and, unless
 /// `allow_gaps`, without gaps longer than `max_gap_periods` median periods. `lines` (may be
 /// empty) maps the sample index to the file line for the message. Returns the median step [s].
@@ -179,5 +185,35 @@ Recording read_csv_table(std::string_view text, Table table, const std::string& 
 
 /// read_csv without validating `options`.
 Recording read_csv_file(const std::filesystem::path& path, const ReadOptions& options);
+
+/// The CSV reader chunk by chunk, RecordingStream's body for a CSV file: the header and the
+/// first chunk of text decide the layout (units inferred from a median norm, the time column's
+/// unit, the columns dropped for holding no numbers, the median period for the gap check and
+/// the nominal rate); every chunk is then converted alike, its time stamps checked against the
+/// previous chunk's, cropped to ReadOptions::from_s .. to_s and, with ReadOptions::resample,
+/// interpolated onto t0 + k / fs on the fly (the bracket carried across chunks).
+class CsvStream {
+ public:
+  /// nullptr when the file must be read whole: its first chunk shows a multi-rate file (each
+  /// sensor on lines of its own, merged onto one time base).
+  /// @throws InputError / ConfigError as read_recording, for what the header and first chunk show
+  static std::unique_ptr<CsvStream> open(const std::filesystem::path& path,
+                                         const ReadOptions& options, std::size_t chunk_bytes);
+  ~CsvStream();
+  CsvStream(const CsvStream&) = delete;
+  CsvStream& operator=(const CsvStream&) = delete;
+
+  /// The next samples (at least one) into `part`; false, `part` empty, at the end (after the
+  /// checks that need the end: the crop's and the resampling's sample counts).
+  bool next(Recording& part);
+  /// The notes so far (complete once next() has returned false).
+  [[nodiscard]] const std::vector<std::string>& notes() const;
+
+  struct Impl;
+
+ private:
+  explicit CsvStream(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace mova::io::detail
