@@ -23,6 +23,11 @@ target_compile_definitions(mova_sysid_benchmarks PRIVATE
   MOVA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 mova_set_warnings(mova_sysid_benchmarks)
 
+# Reading speed and memory: RecordingStream or read_recording over a file (bench/read_speed.py).
+add_executable(mova_read_speed_driver read_speed_driver.cpp)
+target_link_libraries(mova_read_speed_driver PRIVATE mova::mova)
+mova_set_warnings(mova_read_speed_driver)
+
 # One executable for all Google Benchmark suites: bench/<area>_bench.cpp.
 file(GLOB MOVA_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 if(NOT MOVA_BENCH_SOURCES)

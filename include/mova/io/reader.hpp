@@ -103,6 +103,12 @@ struct ReadOptions {
 /// Recording::extra (NaN allowed); an entirely non-numeric one is dropped with a note. A file
 /// without sensor columns loads as a recording with only extra columns (for system
 /// identification data).
+///
+/// The text is read (and inflated) on a second thread and parsed chunk by chunk: the whole
+/// text is never in memory. io::RecordingStream reads such a file block by block; there the
+/// first chunk decides what the whole file decides here (an inferred unit, the median period
+/// of the gap check and the nominal rate): docs/file-formats.md, Reading speed and reading in
+/// blocks.
 /// @param path `.csv` or `.csv.gz`
 /// @param options see ReadOptions
 [[nodiscard]] Recording read_csv(const std::filesystem::path& path,

@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""Reading speed of a .csv.gz against zcat, in one run (issue: `mova info` on a .csv.gz within
+1.3 × the time of `zcat FILE > /dev/null`), and the plain-CSV parse speed in MB/s of text.
+
+The commands are run alternately, N rounds, and the best time of each is kept (the least
+disturbed by other work on the machine). Timed: `zcat FILE > /dev/null`, `mova info FILE`, and
+RecordingStream through bench/read_speed_driver.cpp (the block reader alone). The plain-CSV
+speed is the driver over the text that zcat gives, written to a temporary file.
+
+    python3 bench/read_speed.py --build build/release [--file F.csv.gz] [--rounds 5] [--check]
+
+Without a file, the largest of MOVA_DATA_DIR/broad/*.csv.gz (BROAD); without one, a message
+and exit 0. --check exits 1 when `mova info` takes more than --limit (1.3) × zcat or the
+plain CSV parses slower than --min-mb-s (200).
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def best_time(command: list[str], stdout=subprocess.DEVNULL) -> float:
+    start = time.perf_counter()
+    subprocess.run(command, stdout=stdout, stderr=subprocess.DEVNULL, check=True)
+    return time.perf_counter() - start
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--build", default="build/release", help="the build folder")
+    parser.add_argument("--file", help=".csv.gz to read (default: the largest BROAD file)")
+    parser.add_argument("--rounds", type=int, default=5, help="rounds; the best is kept")
+    parser.add_argument("--limit", type=float, default=1.3, help="mova info / zcat at most")
+    parser.add_argument("--min-mb-s", type=float, default=200.0, help="plain CSV MB/s at least")
+    parser.add_argument("--check", action="store_true", help="exit 1 when a target is missed")
+    args = parser.parse_args()
+
+    path = args.file
+    if path is None:
+        data = os.environ.get("MOVA_DATA_DIR", os.path.join(os.path.dirname(__file__), "..",
+                                                            "..", "shared", "data"))
+        files = sorted(glob.glob(os.path.join(data, "broad", "*.csv.gz")), key=os.path.getsize)
+        if not files:
+            print("read_speed: no BROAD recordings (MOVA_DATA_DIR/broad/*.csv.gz): skipped")
+            return 0
+        path = files[-1]
+    mova = os.path.join(args.build, "apps", "mova", "mova")
+    driver = os.path.join(args.build, "bench", "mova_read_speed_driver")
+    for program in (mova, driver):
+        if not os.access(program, os.X_OK):
+            print(f"read_speed: {program} not built (configure with -DMOVA_BUILD_BENCH=ON)",
+                  file=sys.stderr)
+            return 2
+
+    with tempfile.TemporaryDirectory() as tmp:
+        plain = os.path.join(tmp, "plain.csv")
+        with open(plain, "wb") as out:
+            subprocess.run(["zcat", path], stdout=out, check=True)
+        text_mb = os.path.getsize(plain) / 1e6
+        commands = {
+            "zcat": ["zcat", path],
+            "mova info": [mova, "info", path],
+            "stream .csv.gz": [driver, path],
+            "stream .csv": [driver, plain],
+        }
+        best = {name: float("inf") for name in commands}
+        for _ in range(args.rounds):
+            for name, command in commands.items():
+                best[name] = min(best[name], best_time(command))
+
+    print(f"{os.path.basename(path)}: {text_mb:.1f} MB of text, best of {args.rounds} rounds")
+    for name, seconds in best.items():
+        print(f"  {name:15s} {seconds * 1e3:8.1f} ms  ({seconds / best['zcat']:.2f} × zcat)")
+    ratio = best["mova info"] / best["zcat"]
+    mb_s = text_mb / best["stream .csv"]
+    print(f"mova info / zcat = {ratio:.2f} (target <= {args.limit}); "
+          f"plain CSV {mb_s:.0f} MB/s of text (target >= {args.min_mb_s:.0f}, "
+          f"process start and the thread included)")
+    if args.check and (ratio > args.limit or mb_s < args.min_mb_s):
+        print("read_speed: a target is missed", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
