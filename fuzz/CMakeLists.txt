@@ -24,6 +24,7 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
 
 get_filename_component(MOVA_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." ABSOLUTE)
 set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined
@@ -36,7 +37,8 @@ add_library(mova_fuzz_lib STATIC ${core_io_sources}
   "${MOVA_ROOT}/src/sysid/model.cpp" "${MOVA_ROOT}/src/sysid/regressors.cpp"
   "${MOVA_ROOT}/src/sysid/lava.cpp" "${MOVA_ROOT}/src/calibration/calibration_file.cpp")
 target_include_directories(mova_fuzz_lib PUBLIC "${MOVA_ROOT}/include" "${MOVA_ROOT}/apps/mova")
-target_link_libraries(mova_fuzz_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ZLIB::ZLIB)
+target_link_libraries(mova_fuzz_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ZLIB::ZLIB
+  Threads::Threads)
 target_compile_options(mova_fuzz_lib PUBLIC -fsanitize=fuzzer-no-link ${sanitizers})
 target_compile_options(mova_fuzz_lib PRIVATE ${warnings})
 

@@ -10,12 +10,14 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "fuzz_support.hpp"
 #include "mova/core/error.hpp"
 #include "mova/io/reader.hpp"
+#include "mova/io/recording_stream.hpp"
 #include "mova/io/timing.hpp"
 #include "mova/io/writer.hpp"
 
@@ -69,6 +71,47 @@ void check_round_trip(const mova::Recording& rec, bool allow_gaps) {
   }
 }
 
+bool same_recording(const mova::Recording& a, const mova::Recording& b) {
+  bool ok = same(a.t_s, b.t_s) && a.imus.size() == b.imus.size() &&
+            a.extra.size() == b.extra.size() && a.nominal_rate_hz == b.nominal_rate_hz;
+  for (std::size_t i = 0; ok && i < a.imus.size(); ++i) {
+    ok = same(a.imus[i].acc, b.imus[i].acc) && same(a.imus[i].gyr, b.imus[i].gyr) &&
+         same(a.imus[i].mag, b.imus[i].mag);
+  }
+  for (std::size_t i = 0; ok && i < a.extra.size(); ++i) {
+    ok = a.extra[i].name == b.extra[i].name && same(a.extra[i].values, b.extra[i].values);
+  }
+  return ok;
+}
+
+// RecordingStream's promise: a file whose first chunk is the whole file (fewer than 1000 lines)
+// is read as read_recording reads it, in blocks of 3 samples from text chunks of 64 bytes.
+void check_stream(const std::filesystem::path& path, const mova::io::ReadOptions& options,
+                  const mova::Recording& whole) {
+  std::vector<mova::Recording> blocks;
+  std::vector<std::string> notes;
+  try {
+    mova::io::RecordingStream stream(path, options, 3, 64);
+    mova::Recording block;
+    while (stream.next(block)) blocks.push_back(block);
+    notes = stream.notes();
+  } catch (const mova::Error& e) {
+    std::fprintf(stderr, "RecordingStream refuses what read_recording reads: %s\n", e.what());
+    std::abort();
+  }
+  Eigen::Index at = 0;
+  bool ok = notes == whole.provenance.notes;
+  for (const mova::Recording& block : blocks) {
+    ok = ok && at + block.size() <= whole.size() &&
+         same_recording(block, mova::io::slice_samples(whole, at, at + block.size()));
+    at += block.size();
+  }
+  if (!ok || at != whole.size()) {
+    std::fprintf(stderr, "RecordingStream's blocks are not read_recording's samples\n");
+    std::abort();
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -102,5 +145,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   // Not inside the try: a recording that was read must be written and read back without error.
   check_round_trip(rec, options.allow_gaps);
+  if ((flags & 2) != 0 && std::count(bytes.begin(), bytes.end(), '\n') < 1000) {
+    check_stream(path, options, rec);
+  }
   return 0;
 }
