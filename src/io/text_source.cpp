@@ -62,9 +62,16 @@ struct TextSource::Shared {
   }
 
   void read_plain() {
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    std::uintmax_t done = 0;
     while (true) {
-      std::string chunk(chunk_bytes, '\0');
+      // No more than the file holds (and one byte to see its end): a small file costs little.
+      const std::uintmax_t left = ec || done >= size ? 1 : size - done + 1;
+      std::string chunk(static_cast<std::size_t>(std::min<std::uintmax_t>(chunk_bytes, left)),
+                        '\0');
       const std::size_t got = std::fread(chunk.data(), 1, chunk.size(), file.get());
+      done += got;
       if (got == 0) return;
       chunk.resize(got);
       if (!push(std::move(chunk))) return;
@@ -89,16 +96,19 @@ struct TextSource::Shared {
                        "check it with 'gzip -t'");
     };
     std::vector<unsigned char> in(1 << 18);
-    std::string out(chunk_bytes, '\0');
-    std::size_t filled = 0;      // bytes of `out` holding text
-    std::uint64_t total = 0;     // bytes inflated before `out`
+    // Inflated into `buffer`, appended to `out` (reserved, not filled: a small file touches
+    // only the memory it needs).
+    std::vector<unsigned char> buffer(std::min<std::size_t>(chunk_bytes, 1 << 18));
+    std::string out;
+    out.reserve(chunk_bytes);
+    std::uint64_t total = 0;  // bytes inflated before `out`
     int status = Z_OK;
     bool padding = false;
     // Checked as the text grows, so that a small file that inflates to gigabytes (a "gzip
     // bomb", or a damaged one) stops at the limit instead of filling the memory.
     auto produced = [&](std::size_t bytes) {
-      const auto* first = reinterpret_cast<const unsigned char*>(out.data()) + filled;
-      if (total + filled + bytes > max_bytes) {
+      const unsigned char* first = buffer.data();
+      if (total + out.size() + bytes > max_bytes) {
         throw InputError("the .gz file inflates to more than " + std::to_string(max_bytes) +
                              " bytes (the limit, ReadOptions::max_decompressed_bytes)",
                          file_location(path),
@@ -110,7 +120,7 @@ struct TextSource::Shared {
       // fails in its first chunk instead of at the size limit.
       if (const void* zero = std::memchr(first, 0, bytes); zero != nullptr) {
         const std::uint64_t offset =
-            total + filled +
+            total + out.size() +
             static_cast<std::uint64_t>(static_cast<const unsigned char*>(zero) - first);
         throw InputError("the .gz file holds binary data, not text (a zero byte at byte " +
                              std::to_string(offset) + " of its content)",
@@ -118,27 +128,27 @@ struct TextSource::Shared {
                          "give a gzip-compressed CSV in UTF-8 (or ASCII) text; a UTF-16 export "
                          "must be saved again as UTF-8");
       }
-      filled += bytes;
+      out.append(reinterpret_cast<const char*>(first), bytes);
     };
     // Hands `out` on when full (or at the end); false when the consumer has gone.
     auto hand_on = [&](bool last) {
-      if (filled == 0 || (!last && filled < out.size())) return true;
-      out.resize(filled);
-      total += filled;
-      filled = 0;
+      // Handed on before the next inflation could grow it past its reserved size.
+      if (out.empty() || (!last && out.size() + buffer.size() <= chunk_bytes)) return true;
+      total += out.size();
       const bool wanted = push(std::move(out));
-      out.assign(chunk_bytes, '\0');
+      out = std::string();
+      out.reserve(chunk_bytes);
       return wanted;
     };
     auto inflate_some = [&] {
-      stream.next_out = reinterpret_cast<unsigned char*>(out.data()) + filled;
-      stream.avail_out = static_cast<uInt>(out.size() - filled);
+      stream.next_out = buffer.data();
+      stream.avail_out = static_cast<uInt>(buffer.size());
       status = inflate(&stream, Z_NO_FLUSH);
       if (status != Z_OK && status != Z_STREAM_END && status != Z_BUF_ERROR) {
         damaged(std::string("the compressed data are damaged (zlib: ") +
                 (stream.msg != nullptr ? stream.msg : "error") + ")");
       }
-      const std::size_t bytes = out.size() - filled - stream.avail_out;
+      const std::size_t bytes = buffer.size() - stream.avail_out;
       produced(bytes);
       return bytes;
     };
