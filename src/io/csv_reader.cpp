@@ -1255,8 +1255,9 @@ struct CsvStream::Impl {
   Eigen::Index next_k = 0;
 
   // Reads the next chunk into the table; false at the end of the text.
+  std::string chunk;  // the text of the chunk last read (its memory is reused)
+
   bool read_chunk() {
-    std::string chunk;
     try {
       if (!text->next(chunk)) return false;
       rows->clear_rows(rows_before);
@@ -1342,12 +1343,16 @@ struct CsvStream::Impl {
       grid.push_back(x);
     }
     Eigen::MatrixXd out(static_cast<Eigen::Index>(grid.size()), values.cols());
+    // A table of time stamps only (no sensor, no extra column): nothing to interpolate (and
+    // no row of an empty matrix to take).
+    const bool no_channels = values.cols() == 0;
     Eigen::Index j = bracket ? -1 : 0;
     const Eigen::Index last = n - 1;
     for (std::size_t i = 0; i < grid.size(); ++i) {
       const double x = grid[i];
       const auto row = static_cast<Eigen::Index>(i);
       while (j < last && t_at(j + 1) <= x) ++j;
+      if (no_channels) continue;
       if (j == last) {
         out.row(row) = values.row(last);
         continue;
@@ -1365,7 +1370,11 @@ struct CsvStream::Impl {
     Recording resampled = from_channels(
         part, Eigen::Map<const Eigen::VectorXd>(grid.data(), static_cast<Eigen::Index>(grid.size())),
         out);
-    prev_kept_values = values.row(last);
+    if (no_channels) {
+      prev_kept_values.resize(0);
+    } else {
+      prev_kept_values = values.row(last);
+    }
     return resampled;
   }
 
@@ -1473,7 +1482,7 @@ struct CsvStream::Impl {
         Eigen::MatrixXd values(n - next_k, prev_kept_values.size());
         for (Eigen::Index k = next_k; k < n; ++k) {
           t(k - next_k) = std::min(t0 + static_cast<double>(k) / fs, t_end);
-          values.row(k - next_k) = prev_kept_values;
+          if (prev_kept_values.size() > 0) values.row(k - next_k) = prev_kept_values;
         }
         tail = from_channels(shape, std::move(t), values);
         tail.nominal_rate_hz = fs;

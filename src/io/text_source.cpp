@@ -51,6 +51,28 @@ struct TextSource::Shared {
   std::exception_ptr error;
   std::thread thread;
 
+  std::deque<std::string> spare;  // chunks the consumer is done with, for their memory
+
+  // The text on its way to the consumer: appended to `out`, handed on in chunks of whole lines
+  // (the part after the last line break starts the next chunk), so that the consumer never
+  // copies or splits. Buffers come back through `spare`: no page faults, no zero-filling.
+  std::string out;
+  std::uint64_t handed_on = 0;  // bytes handed on before `out`
+
+  std::string fresh_buffer() {
+    std::string buffer;
+    {
+      const std::lock_guard lock(mutex);
+      if (!spare.empty()) {
+        buffer = std::move(spare.front());
+        spare.pop_front();
+      }
+    }
+    buffer.clear();
+    buffer.reserve(chunk_bytes);
+    return buffer;
+  }
+
   // Hands a chunk to the consumer, waiting while the queue is full; false when it has gone.
   bool push(std::string chunk) {
     std::unique_lock lock(mutex);
@@ -61,21 +83,37 @@ struct TextSource::Shared {
     return true;
   }
 
-  void read_plain() {
-    std::error_code ec;
-    const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    std::uintmax_t done = 0;
-    while (true) {
-      // No more than the file holds (and one byte to see its end): a small file costs little.
-      const std::uintmax_t left = ec || done >= size ? 1 : size - done + 1;
-      std::string chunk(static_cast<std::size_t>(std::min<std::uintmax_t>(chunk_bytes, left)),
-                        '\0');
-      const std::size_t got = std::fread(chunk.data(), 1, chunk.size(), file.get());
-      done += got;
-      if (got == 0) return;
-      chunk.resize(got);
-      if (!push(std::move(chunk))) return;
+  // Hands on the whole lines of `out` once it is full (`last`: everything); false when the
+  // consumer has gone. A line longer than a chunk stays until its end arrives.
+  bool hand_on(std::size_t next_append, bool last) {
+    if (out.empty() || (!last && out.size() + next_append <= chunk_bytes)) return true;
+    std::size_t end = out.size() - 1;
+    if (!last) {
+      end = out.rfind('\n');
+      if (end == std::string::npos) {
+        out.reserve(out.size() * 2);
+        return true;
+      }
     }
+    std::string next = fresh_buffer();
+    next.append(out, end + 1);
+    out.resize(end + 1);
+    handed_on += out.size();
+    const bool wanted = push(std::move(out));
+    out = std::move(next);
+    return wanted;
+  }
+
+  void read_plain() {
+    std::vector<char> buffer(std::min<std::size_t>(chunk_bytes, 1 << 18));
+    out = fresh_buffer();
+    while (true) {
+      const std::size_t got = std::fread(buffer.data(), 1, buffer.size(), file.get());
+      if (got == 0) break;
+      out.append(buffer.data(), got);
+      if (!hand_on(buffer.size(), false)) return;
+    }
+    hand_on(0, true);
   }
 
   // Inflate with the raw zlib stream API (not gzread) so that a file that ends before the gzip
@@ -99,16 +137,14 @@ struct TextSource::Shared {
     // Inflated into `buffer`, appended to `out` (reserved, not filled: a small file touches
     // only the memory it needs).
     std::vector<unsigned char> buffer(std::min<std::size_t>(chunk_bytes, 1 << 18));
-    std::string out;
-    out.reserve(chunk_bytes);
-    std::uint64_t total = 0;  // bytes inflated before `out`
+    out = fresh_buffer();
     int status = Z_OK;
     bool padding = false;
     // Checked as the text grows, so that a small file that inflates to gigabytes (a "gzip
     // bomb", or a damaged one) stops at the limit instead of filling the memory.
     auto produced = [&](std::size_t bytes) {
       const unsigned char* first = buffer.data();
-      if (total + out.size() + bytes > max_bytes) {
+      if (handed_on + out.size() + bytes > max_bytes) {
         throw InputError("the .gz file inflates to more than " + std::to_string(max_bytes) +
                              " bytes (the limit, ReadOptions::max_decompressed_bytes)",
                          file_location(path),
@@ -120,7 +156,7 @@ struct TextSource::Shared {
       // fails in its first chunk instead of at the size limit.
       if (const void* zero = std::memchr(first, 0, bytes); zero != nullptr) {
         const std::uint64_t offset =
-            total + out.size() +
+            handed_on + out.size() +
             static_cast<std::uint64_t>(static_cast<const unsigned char*>(zero) - first);
         throw InputError("the .gz file holds binary data, not text (a zero byte at byte " +
                              std::to_string(offset) + " of its content)",
@@ -129,16 +165,6 @@ struct TextSource::Shared {
                          "must be saved again as UTF-8");
       }
       out.append(reinterpret_cast<const char*>(first), bytes);
-    };
-    // Hands `out` on when full (or at the end); false when the consumer has gone.
-    auto hand_on = [&](bool last) {
-      // Handed on before the next inflation could grow it past its reserved size.
-      if (out.empty() || (!last && out.size() + buffer.size() <= chunk_bytes)) return true;
-      total += out.size();
-      const bool wanted = push(std::move(out));
-      out = std::string();
-      out.reserve(chunk_bytes);
-      return wanted;
     };
     auto inflate_some = [&] {
       stream.next_out = buffer.data();
@@ -174,16 +200,16 @@ struct TextSource::Shared {
         if (status == Z_BUF_ERROR && stream.avail_out != 0) {
           damaged("the compressed data are damaged (zlib: no progress)");
         }
-        if (!hand_on(false)) return;
+        if (!hand_on(buffer.size(), false)) return;
       }
     }
     // Drain output that did not fit in the last call.
     while (status == Z_OK || status == Z_BUF_ERROR) {
-      if (!hand_on(false)) return;
+      if (!hand_on(buffer.size(), false)) return;
       if (inflate_some() == 0) break;
     }
     if (status != Z_STREAM_END) damaged("the compressed stream ends early (truncated .gz)");
-    hand_on(true);
+    hand_on(0, true);
   }
 
   void run() {
@@ -250,38 +276,23 @@ TextSource::~TextSource() {
 bool TextSource::gzip() const { return shared_->gzip; }
 
 bool TextSource::next(std::string& chunk) {
-  chunk.clear();
-  while (!done_) {
-    std::string raw;
-    {
-      std::unique_lock lock(shared_->mutex);
-      shared_->changed.wait(lock, [&] { return !shared_->queue.empty() || shared_->finished; });
-      if (!shared_->queue.empty()) {
-        raw = std::move(shared_->queue.front());
-        shared_->queue.pop_front();
-        shared_->changed.notify_all();
-      } else if (shared_->error) {
-        done_ = true;
-        std::rethrow_exception(shared_->error);
-      } else {
-        done_ = true;
-      }
-    }
-    if (done_) break;
-    // Whole lines only: the part after the last line break waits for the next raw chunk.
-    const std::size_t last_break = raw.rfind('\n');
-    if (last_break == std::string::npos) {
-      carry_ += raw;
-      continue;
-    }
-    chunk = std::move(carry_);
-    chunk.append(raw, 0, last_break + 1);
-    carry_.assign(raw, last_break + 1);
+  std::unique_lock lock(shared_->mutex);
+  // The previous chunk's memory goes back to the reading thread.
+  if (chunk.capacity() > 0 && shared_->spare.size() < kQueuedChunks) {
+    shared_->spare.push_back(std::move(chunk));
+  }
+  chunk = std::string();
+  if (done_) return false;
+  shared_->changed.wait(lock, [&] { return !shared_->queue.empty() || shared_->finished; });
+  if (!shared_->queue.empty()) {
+    chunk = std::move(shared_->queue.front());
+    shared_->queue.pop_front();
+    shared_->changed.notify_all();
     return true;
   }
-  chunk = std::move(carry_);
-  carry_.clear();
-  return !chunk.empty();
+  done_ = true;
+  if (shared_->error) std::rethrow_exception(shared_->error);
+  return false;
 }
 
 }  // namespace mova::io::detail

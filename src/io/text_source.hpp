@@ -33,13 +33,13 @@ class TextSource {
   /// Whether the file is gzip data.
   [[nodiscard]] bool gzip() const;
 
-  /// The next chunk of whole lines into `chunk` (replaced); false, `chunk` empty, at the end.
+  /// The next chunk of whole lines into `chunk` (replaced: its memory is reused for a later
+  /// chunk); false, `chunk` empty, at the end.
   bool next(std::string& chunk);
 
  private:
   struct Shared;
   std::unique_ptr<Shared> shared_;
-  std::string carry_;  // the start of a line whose end is in the next raw chunk
   bool done_ = false;
 };
 

@@ -278,6 +278,18 @@ TEST(RecordingStream, ResamplingAsItGoesEqualsResamplingTheWholeRecording) {
   expect_stream_equals_whole(dir / "jitter.csv", options, 1e-12);
 }
 
+TEST(RecordingStream, TimeStampsOnlyResampleToo) {
+  // A fuzz finding (fuzz/corpus/csv_reader/finding_stream_resample_no_channels): a table of
+  // time stamps without any other column took a row of an empty matrix when resampled.
+  const TempDir dir;
+  std::string text = "t_s\n";
+  for (int k = 0; k < 1500; ++k) text += std::to_string(0.01 * k + 0.002 * (k % 3)) + "\n";
+  test::write_text(dir / "times.csv", text);
+  ReadOptions options;
+  options.resample = true;
+  expect_stream_equals_whole(dir / "times.csv", options, 1e-12);
+}
+
 TEST(RecordingStream, MultiRateFileIsReadWholeAndHandedOutInBlocks) {
   const TempDir dir;
   std::string text = "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s\n";
