@@ -5,7 +5,9 @@
 The commands are run alternately, N rounds, and the best time of each is kept (the least
 disturbed by other work on the machine). Timed: `zcat FILE > /dev/null`, `mova info FILE`, and
 RecordingStream through bench/read_speed_driver.cpp (the block reader alone). The plain-CSV
-speed is the driver over the text that zcat gives, written to a temporary file.
+speed is the driver over the text that zcat gives, written to a temporary file. The CPU time
+(user + system, all threads) is printed beside the wall-clock time: on a machine shared with
+other work the wall-clock ratio is mostly the scheduler's.
 
     python3 bench/read_speed.py --build build/release [--file F.csv.gz] [--rounds 5] [--check]
 
@@ -19,16 +21,22 @@ from __future__ import annotations
 import argparse
 import glob
 import os
+import resource
 import subprocess
 import sys
 import tempfile
 import time
 
 
-def best_time(command: list[str], stdout=subprocess.DEVNULL) -> float:
+def run_timed(command: list[str]) -> tuple[float, float]:
+    """Wall-clock and CPU (user + system, all threads) seconds of one run."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    subprocess.run(command, stdout=stdout, stderr=subprocess.DEVNULL, check=True)
-    return time.perf_counter() - start
+    subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
 
 
 def main() -> int:
@@ -70,13 +78,18 @@ def main() -> int:
             "stream .csv": [driver, plain],
         }
         best = {name: float("inf") for name in commands}
+        best_cpu = {name: float("inf") for name in commands}
         for _ in range(args.rounds):
             for name, command in commands.items():
-                best[name] = min(best[name], best_time(command))
+                wall, cpu = run_timed(command)
+                best[name] = min(best[name], wall)
+                best_cpu[name] = min(best_cpu[name], cpu)
 
-    print(f"{os.path.basename(path)}: {text_mb:.1f} MB of text, best of {args.rounds} rounds")
+    print(f"{os.path.basename(path)}: {text_mb:.1f} MB of text, best of {args.rounds} rounds "
+          f"(load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
     for name, seconds in best.items():
-        print(f"  {name:15s} {seconds * 1e3:8.1f} ms  ({seconds / best['zcat']:.2f} × zcat)")
+        print(f"  {name:15s} {seconds * 1e3:8.1f} ms wall ({seconds / best['zcat']:.2f} × zcat), "
+              f"{best_cpu[name] * 1e3:8.1f} ms CPU ({best_cpu[name] / best_cpu['zcat']:.2f} × zcat)")
     ratio = best["mova info"] / best["zcat"]
     mb_s = text_mb / best["stream .csv"]
     print(f"mova info / zcat = {ratio:.2f} (target <= {args.limit}); "
