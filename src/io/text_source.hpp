@@ -19,8 +19,9 @@ namespace mova::io::detail {
 /// (damaged or truncated compressed data, more than `max_decompressed_bytes`, a zero byte in
 /// gzip text) are thrown by next() after the chunks that preceded them, as InputError naming
 /// the file. zlib rather than libdeflate: libdeflate inflates whole buffers only (the whole
-/// file and its whole text in memory), zlib streams; measured on a BROAD .csv.gz (9.6 MB of
-/// text) zlib inflates at ~95 MB/s, three times `zcat`, and runs beside the parser.
+/// file and its whole text in memory), zlib streams. Measured in CPU time on a BROAD .csv.gz
+/// (9.8 MB of text): zlib 25 ms, libdeflate 11 ms, the parser 60–80 ms; on this thread zlib is
+/// hidden behind the parser, so the faster inflater would not shorten a read.
 class TextSource {
  public:
   /// @throws InputError: no such file, cannot be opened, named .gz but not gzip data, empty .gz
