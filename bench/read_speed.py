@@ -4,16 +4,20 @@
 
 The commands are run alternately, N rounds, and the best time of each is kept (the least
 disturbed by other work on the machine). Timed: `zcat FILE > /dev/null`, `mova info FILE`, and
-RecordingStream through bench/read_speed_driver.cpp (the block reader alone). The plain-CSV
-speed is the driver over the text that zcat gives, written to a temporary file. The CPU time
+RecordingStream through bench/read_speed_driver.cpp (the block reader alone), on the .csv.gz
+and on its text uncompressed. The plain-CSV speed is the driver over an hour at 100 Hz from
+bench/long_recording.py (36 MB of text; the short BROAD text is dominated by the process's
+start). The CPU time
 (user + system, all threads) is printed beside the wall-clock time: on a machine shared with
 other work the wall-clock ratio is mostly the scheduler's.
 
     python3 bench/read_speed.py --build build/release [--file F.csv.gz] [--rounds 5] [--check]
+        [--cpu]
 
 Without a file, the largest of MOVA_DATA_DIR/broad/*.csv.gz (BROAD); without one, a message
 and exit 0. --check exits 1 when `mova info` takes more than --limit (1.3) × zcat or the
-plain CSV parses slower than --min-mb-s (200).
+plain CSV parses slower than --min-mb-s (200); with --cpu the targets are judged on CPU time
+(a machine shared with other work).
 """
 
 from __future__ import annotations
@@ -47,6 +51,7 @@ def main() -> int:
     parser.add_argument("--limit", type=float, default=1.3, help="mova info / zcat at most")
     parser.add_argument("--min-mb-s", type=float, default=200.0, help="plain CSV MB/s at least")
     parser.add_argument("--check", action="store_true", help="exit 1 when a target is missed")
+    parser.add_argument("--cpu", action="store_true", help="judge the targets on CPU time")
     args = parser.parse_args()
 
     path = args.file
@@ -71,11 +76,17 @@ def main() -> int:
         with open(plain, "wb") as out:
             subprocess.run(["zcat", path], stdout=out, check=True)
         text_mb = os.path.getsize(plain) / 1e6
+        hour = os.path.join(tmp, "hour.csv")
+        subprocess.run([sys.executable, os.path.join(os.path.dirname(__file__),
+                                                     "long_recording.py"),
+                        "--hours", "1", "-o", hour], stdout=subprocess.DEVNULL, check=True)
+        hour_mb = os.path.getsize(hour) / 1e6
         commands = {
             "zcat": ["zcat", path],
             "mova info": [mova, "info", path],
             "stream .csv.gz": [driver, path],
             "stream .csv": [driver, plain],
+            "stream 1 h .csv": [driver, hour],
         }
         best = {name: float("inf") for name in commands}
         best_cpu = {name: float("inf") for name in commands}
@@ -90,11 +101,14 @@ def main() -> int:
     for name, seconds in best.items():
         print(f"  {name:15s} {seconds * 1e3:8.1f} ms wall ({seconds / best['zcat']:.2f} × zcat), "
               f"{best_cpu[name] * 1e3:8.1f} ms CPU ({best_cpu[name] / best_cpu['zcat']:.2f} × zcat)")
-    ratio = best["mova info"] / best["zcat"]
-    mb_s = text_mb / best["stream .csv"]
-    print(f"mova info / zcat = {ratio:.2f} (target <= {args.limit}); "
-          f"plain CSV {mb_s:.0f} MB/s of text (target >= {args.min_mb_s:.0f}, "
-          f"process start and the thread included)")
+    judged = best_cpu if args.cpu else best
+    ratio = judged["mova info"] / judged["zcat"]
+    stream_ratio = judged["stream .csv.gz"] / judged["zcat"]
+    mb_s = hour_mb / judged["stream 1 h .csv"]
+    clock = "CPU" if args.cpu else "wall-clock"
+    print(f"{clock}: mova info / zcat = {ratio:.2f}, RecordingStream / zcat = {stream_ratio:.2f} "
+          f"(target <= {args.limit}); plain CSV {mb_s:.0f} MB/s of text ({hour_mb:.0f} MB, "
+          f"target >= {args.min_mb_s:.0f}, the process's start included)")
     if args.check and (ratio > args.limit or mb_s < args.min_mb_s):
         print("read_speed: a target is missed", file=sys.stderr)
         return 1
