@@ -805,6 +805,12 @@ Recording CsvConverter::convert(Eigen::Index rows_before) {
     }
   };
 
+  // Read whole, a column's numbers are freed once converted: the peak memory is the table and
+  // one sensor's samples, not the table and the whole recording. (A stream reuses them.)
+  auto release = [&](std::size_t column) {
+    if (!streaming) std::vector<double>().swap(table.values[column]);
+  };
+
   // ---- sensors with rows of their own (a multi-rate file) ----
   // A file that logs each sensor at its own rate leaves the other sensors' cells empty on a
   // row: the rows where a sensor's three cells are filled are its stream, read as an export's
@@ -940,6 +946,8 @@ Recording CsvConverter::convert(Eigen::Index rows_before) {
                             options.max_gap_periods, options.allow_gaps);
       recording.nominal_rate_hz = 1.0 / median_dt;
     }
+    release(c);
+    if (!streaming && !table.ints.empty()) std::vector<std::int64_t>().swap(table.ints[0]);
     if (options.rate_hz > 0.0 && !options.resample) {
       notes.push_back(
           "the stated rate " + fmt(options.rate_hz) +
@@ -1010,6 +1018,7 @@ Recording CsvConverter::convert(Eigen::Index rows_before) {
           }
           matrix(k, static_cast<Eigen::Index>(axis)) = sign * v * unit->scale;
         }
+        release(c);
       }
       const bool overridden = !(sensor == 0   ? options.acc_unit
                                 : sensor == 1 ? options.gyr_unit
@@ -1063,6 +1072,10 @@ Recording CsvConverter::convert(Eigen::Index rows_before) {
     }
     recording.imus[0].acc = std::move(force);
     recording.imus[0].acc_unit = AccUnit::kMetersPerSecond2;
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      release(motion->user[axis]);
+      release(motion->gravity[axis]);
+    }
     notes.push_back(
         "iOS CoreMotion device motion: the accelerometer is the specific force −(userAcceleration "
         "+ gravity)" +
@@ -1094,6 +1107,7 @@ Recording CsvConverter::convert(Eigen::Index rows_before) {
     }
     recording.extra.push_back(
         ExtraColumn{table.names[c], Eigen::Map<const Eigen::VectorXd>(table.values[c].data(), n)});
+    release(c);
   }
   if (multi_rate) {
     return merge_sensor_lines(std::move(recording), own_rows[0], table.line_of_row,
