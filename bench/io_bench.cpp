@@ -63,15 +63,16 @@ const std::filesystem::path& plain_csv() {
   static const std::filesystem::path path = [] {
     auto file = std::filesystem::temp_directory_path() / "mova_io_bench_plain.csv";
     std::FILE* out = std::fopen(file.c_str(), "w");
-    std::fputs("t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,"
-               "mag_x_uT,mag_y_uT,mag_z_uT\n",
-               out);
+    std::fputs(
+        "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,"
+        "mag_x_uT,mag_y_uT,mag_z_uT\n",
+        out);
     for (int k = 0; k < 500000; ++k) {
       const double t = 0.01 * k;
-      std::fprintf(out, "%.2f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.5g,%.5g,%.5g\n", t,
-                   0.3 * std::sin(t), -0.2 * std::cos(2 * t), 9.81 + 0.1 * std::sin(3 * t),
-                   0.5 * std::sin(1.3 * t), 0.02 * std::cos(t), -0.25 + 1e-3 * std::sin(7 * t),
-                   20 + std::sin(t), -3.5 + std::cos(0.1 * t), 40 - std::cos(t));
+      std::fprintf(out, "%.2f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.5g,%.5g,%.5g\n", t, 0.3 * std::sin(t),
+                   -0.2 * std::cos(2 * t), 9.81 + 0.1 * std::sin(3 * t), 0.5 * std::sin(1.3 * t),
+                   0.02 * std::cos(t), -0.25 + 1e-3 * std::sin(7 * t), 20 + std::sin(t),
+                   -3.5 + std::cos(0.1 * t), 40 - std::cos(t));
     }
     std::fclose(out);
     return file;
@@ -102,8 +103,14 @@ void plain_csv_stream(benchmark::State& state) {
                           static_cast<std::int64_t>(state.iterations()));
 }
 
-BENCHMARK(plain_csv_whole)->Name("io/plain_csv_whole")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(plain_csv_stream)->Name("io/plain_csv_stream")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(plain_csv_whole)
+    ->Name("io/plain_csv_whole")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(plain_csv_stream)
+    ->Name("io/plain_csv_stream")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void data_missing(benchmark::State& state) {
   for (auto _ : state) {

@@ -565,8 +565,11 @@ std::string CsvConverter::quoted_name(std::size_t column) const {
 }
 
 Location CsvConverter::header_location(std::size_t column) const {
-  return Location{source, table.header_line, static_cast<std::int64_t>(column + 1),
-                  shortened_cell(file_names[column]), {}};
+  return Location{source,
+                  table.header_line,
+                  static_cast<std::int64_t>(column + 1),
+                  shortened_cell(file_names[column]),
+                  {}};
 }
 
 CsvConverter::CsvConverter(Table header, const std::string& file_format,
@@ -599,8 +602,7 @@ CsvConverter::CsvConverter(Table header, const std::string& file_format,
       named_by_user[c] = true;
     }
   }
-  layout =
-      recognise_layout(table, file_names, lower_names, named_by_user, options, notes);
+  layout = recognise_layout(table, file_names, lower_names, named_by_user, options, notes);
   for (std::size_t c = 0; c < n_columns; ++c) roles[c] = classify_column(lower_names[c]);
   // A hash of the names seen: linear in the number of columns, where a pairwise comparison
   // is quadratic and a hostile header has hundreds of thousands (docs/file-formats.md, Limits).
@@ -1136,8 +1138,8 @@ Recording read_csv_file(const std::filesystem::path& path, const ReadOptions& op
   TextSource text(path, options.max_decompressed_bytes);
   try {
     std::string head;
-    CsvConverter converter(first_lines(text, head, path, options),
-                           text.gzip() ? "csv.gz" : "csv", options);
+    CsvConverter converter(first_lines(text, head, path, options), text.gzip() ? "csv.gz" : "csv",
+                           options);
     RowReader rows = converter.row_reader();
     // A plain file's size tells roughly how many rows it holds: reserved once, the columns need
     // not grow by doubling (which would need half as much again for a moment).
@@ -1146,10 +1148,10 @@ Recording read_csv_file(const std::filesystem::path& path, const ReadOptions& op
       const auto size = std::filesystem::file_size(path, ec);
       const auto lines = std::count(head.begin(), head.end(), '\n');
       if (!ec && lines > 1) {
-        rows.reserve(static_cast<std::size_t>(static_cast<double>(size) /
-                                                  static_cast<double>(head.size()) *
-                                                  static_cast<double>(lines) * 1.02 +
-                                              16));
+        rows.reserve(
+            static_cast<std::size_t>(static_cast<double>(size) / static_cast<double>(head.size()) *
+                                         static_cast<double>(lines) * 1.02 +
+                                     16));
       }
     }
     rows.add(head);
@@ -1287,8 +1289,11 @@ struct CsvStream::Impl {
   [[noreturn]] void time_error(const std::string& what, Eigen::Index k, std::string_view fix) {
     const auto& lines = converter->table.line_of_row;
     throw InputError(what,
-                     Location{source, lines[static_cast<std::size_t>(k)], {},
-                              converter->time_name(), rows_before + k},
+                     Location{source,
+                              lines[static_cast<std::size_t>(k)],
+                              {},
+                              converter->time_name(),
+                              rows_before + k},
                      std::string(fix));
   }
 
@@ -1299,14 +1304,13 @@ struct CsvStream::Impl {
     for (Eigen::Index k = 0; k < part.size(); ++k) {
       const double t = part.t_s(k);
       if (!std::isfinite(t)) {
-        time_error("non-finite time stamp (" + format_number(t, 9) + ")" + what, k,
-                   kTimeOrderFix);
+        time_error("non-finite time stamp (" + format_number(t, 9) + ")" + what, k, kTimeOrderFix);
       }
       const double before = k > 0 ? part.t_s(k - 1) : prev_t;
       if ((k > 0 || have_prev) && !(t > before)) {
         time_error(std::string(t == before ? "repeated" : "decreasing") + " time stamp (" +
-                       format_number(t, 9) + " s after " + format_number(before, 9) + " s)" +
-                       what + ": time stamps must increase strictly",
+                       format_number(t, 9) + " s after " + format_number(before, 9) + " s)" + what +
+                       ": time stamps must increase strictly",
                    k, kTimeOrderFix);
       }
     }
@@ -1382,7 +1386,8 @@ struct CsvStream::Impl {
     next_k += static_cast<Eigen::Index>(grid.size());
     limit_resampled();
     Recording resampled = from_channels(
-        part, Eigen::Map<const Eigen::VectorXd>(grid.data(), static_cast<Eigen::Index>(grid.size())),
+        part,
+        Eigen::Map<const Eigen::VectorXd>(grid.data(), static_cast<Eigen::Index>(grid.size())),
         out);
     if (no_channels) {
       prev_kept_values.resize(0);
@@ -1393,8 +1398,8 @@ struct CsvStream::Impl {
   }
 
   void limit_resampled() const {
-    const double limit = std::min(kMaxStreamedResampled,
-                                  std::max(1e6, kMaxStreamedUpsampling * static_cast<double>(kept)));
+    const double limit = std::min(
+        kMaxStreamedResampled, std::max(1e6, kMaxStreamedUpsampling * static_cast<double>(kept)));
     if (static_cast<double>(next_k) > limit) {
       throw ConfigError("resampling at " + fmt(fs) + " Hz gives more than " +
                         format_number(limit, 6) + " samples (the larger of 1e6 and " +
@@ -1443,8 +1448,7 @@ struct CsvStream::Impl {
     if (options.resample) {
       if (first_kept_chunk) {
         t0 = part.t_s(0);
-        fs = options.rate_hz > 0.0 ? options.rate_hz
-                                   : std::max(1.0, std::round(1.0 / median_dt));
+        fs = options.rate_hz > 0.0 ? options.rate_hz : std::max(1.0, std::round(1.0 / median_dt));
       }
       out = resample_part(part);
       out.nominal_rate_hz = fs;
@@ -1463,18 +1467,17 @@ struct CsvStream::Impl {
     if (cropped && kept < 2) {
       throw InputError("the time range " + format_number(options.from_s, 6) + " .. " +
                            format_number(options.to_s, 6) + " s holds " + std::to_string(kept) +
-                           " sample(s); the recording spans " + format_number(first_t, 6) +
-                           " .. " + format_number(last_t, 6) + " s",
+                           " sample(s); the recording spans " + format_number(first_t, 6) + " .. " +
+                           format_number(last_t, 6) + " s",
                        Location{source, {}, {}, "t_s", {}},
                        "choose a range (ReadOptions::from_s and ReadOptions::to_s) inside the "
                        "recording, with at least two samples");
     }
     if (cropped && (first_kept > 0 || last_kept < total - 1)) {
       char note[160];
-      std::snprintf(note, sizeof note,
-                    "cropped to %.6g .. %.6g s: samples %ld to %ld of %ld kept", options.from_s,
-                    options.to_s, static_cast<long>(first_kept), static_cast<long>(last_kept),
-                    static_cast<long>(total));
+      std::snprintf(note, sizeof note, "cropped to %.6g .. %.6g s: samples %ld to %ld of %ld kept",
+                    options.from_s, options.to_s, static_cast<long>(first_kept),
+                    static_cast<long>(last_kept), static_cast<long>(total));
       notes.emplace_back(note);
     }
     if (options.resample) {

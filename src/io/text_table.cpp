@@ -14,9 +14,9 @@
 #include <memory>
 
 #include "column_names.hpp"
-#include "text_source.hpp"
 #include "mova/core/checks.hpp"
 #include "mova/core/error.hpp"
+#include "text_source.hpp"
 
 namespace mova::io::detail {
 
@@ -120,9 +120,8 @@ bool parse_double(std::string_view field, bool decimal_comma, double& out, bool&
   // correctly rounded like strtod, nan and inf(inity) accepted, an underflow gives ±0 or the
   // subnormal strtod gives. A decimal comma is its decimal point when the cell has a comma, so
   // that "1.5" still reads in a ';' file, as strtod on the comma-replaced cell did.
-  const char point = decimal_comma && std::memchr(first, ',', static_cast<std::size_t>(last - first))
-                         ? ','
-                         : '.';
+  const char point =
+      decimal_comma && std::memchr(first, ',', static_cast<std::size_t>(last - first)) ? ',' : '.';
   const fast_float::parse_options format(fast_float::chars_format::general, point);
   const auto result = fast_float::from_chars_advanced(first, last, out, format);
   if (result.ptr != last || result.ec != std::errc{}) return false;
@@ -379,8 +378,7 @@ void RowReader::add(std::string_view text) {
                     std::to_string(max_cell_bytes_) + " (ReadOptions::max_cell_bytes): '" +
                     shortened_cell(raw) + "'",
                 Location{table.source, line_number, static_cast<std::int64_t>(index + 1),
-                         index < table.names.size() ? table.names[index] : "",
-                         rows_before_ + row},
+                         index < table.names.size() ? table.names[index] : "", rows_before_ + row},
                 "the file is damaged or not a table of numbers; if the cell is "
                 "genuine, raise the limit (ReadOptions::max_cell_bytes)");
           }
@@ -496,8 +494,8 @@ TimeSteps time_steps(const Eigen::VectorXd& t, double gap_periods) {
 double check_time_stamps(const Eigen::VectorXd& t, const std::string& source,
                          const std::vector<std::int64_t>& lines, const std::string& column_name,
                          double max_gap_periods, bool allow_gaps) {
-  require_increasing(t, "the time column", kTimeOrderFix,
-                     Location{source, {}, {}, column_name, {}}, lines);
+  require_increasing(t, "the time column", kTimeOrderFix, Location{source, {}, {}, column_name, {}},
+                     lines);
   const TimeSteps steps = time_steps(t, max_gap_periods);
   if (!allow_gaps && !steps.gaps.empty()) {
     const TimeGap& gap = steps.gaps.front();

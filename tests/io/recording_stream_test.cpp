@@ -205,8 +205,9 @@ TEST(RecordingStream, DecimalCommaWithSemicolonsEqualsTheWholeRead) {
 
 TEST(RecordingStream, TwoImusEqualTheWholeRead) {
   const TempDir dir;
-  std::string text = "t_s,acc1_x_g,acc1_y_g,acc1_z_g,gyr1_x_deg_s,gyr1_y_deg_s,gyr1_z_deg_s,"
-                     "acc2_x_g,acc2_y_g,acc2_z_g,gyr2_x_deg_s,gyr2_y_deg_s,gyr2_z_deg_s\n";
+  std::string text =
+      "t_s,acc1_x_g,acc1_y_g,acc1_z_g,gyr1_x_deg_s,gyr1_y_deg_s,gyr1_z_deg_s,"
+      "acc2_x_g,acc2_y_g,acc2_z_g,gyr2_x_deg_s,gyr2_y_deg_s,gyr2_z_deg_s\n";
   for (int k = 0; k < 1320; ++k) {
     const double t = 0.005 * k;
     char line[300];
@@ -248,16 +249,16 @@ TEST(RecordingStream, CropEqualsTheWholeRead) {
   options.to_s = 200.0;
   const std::string message =
       input_error_message([&] { static_cast<void>(read_all(dir / "crop.csv", options, 7, 301)); });
-  EXPECT_NE(message.find("holds 0 sample(s); the recording spans 0 .. 24.99 s"),
-            std::string::npos)
+  EXPECT_NE(message.find("holds 0 sample(s); the recording spans 0 .. 24.99 s"), std::string::npos)
       << message;
 }
 
 TEST(RecordingStream, ResamplingAsItGoesEqualsResamplingTheWholeRecording) {
   const TempDir dir;
   // Jittered stamps (±1 ms around 100 Hz) and an extra column: interpolation does something.
-  std::string text = "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,"
-                     "pressure\n";
+  std::string text =
+      "t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,"
+      "pressure\n";
   for (int k = 0; k < 2600; ++k) {
     const double t = 0.01 * k + 0.001 * std::sin(1.7 * k);
     char line[300];
@@ -371,8 +372,7 @@ TEST(RecordingStream, GapsAcrossChunkBoundariesAreCaught) {
   for (const std::size_t chunk : kChunks) {
     const std::string message =
         input_error_message([&] { static_cast<void>(read_all(dir / "gap.csv", allow, 9, chunk)); });
-    EXPECT_NE(message.find("cannot resample across a gap of 0.51 s"), std::string::npos)
-        << message;
+    EXPECT_NE(message.find("cannot resample across a gap of 0.51 s"), std::string::npos) << message;
   }
 }
 
