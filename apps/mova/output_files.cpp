@@ -72,6 +72,62 @@ std::string first_non_finite(const nlohmann::json& value, const std::string& whe
   return {};
 }
 
+// The first non-finite value of `table` in a column that must be finite: a CommandFailure naming
+// the column and the row (counted from `first_row`).
+void require_finite_rows(const Eigen::Ref<const Eigen::MatrixXd>& table,
+                         const std::vector<std::string>& names, const std::vector<bool>& finite,
+                         Eigen::Index first_row, const fs::path& path,
+                         const std::string& likely_cause) {
+  const bool has_time = !names.empty() && names.front() == "t_s";
+  for (Eigen::Index c = 0; c < table.cols(); ++c) {
+    const auto column = static_cast<std::size_t>(c);
+    if (!finite.empty() && (column >= finite.size() || !finite[column])) continue;
+    for (Eigen::Index r = 0; r < table.rows(); ++r) {
+      if (std::isfinite(table(r, c))) continue;
+      const std::string name = column < names.size() ? names[column] : std::to_string(c + 1);
+      not_finite("column '" + name + "' is " + number(table(r, c)) + " at row " +
+                     std::to_string(first_row + r) +
+                     (has_time && c > 0 ? " (t = " + number(table(r, 0)) + " s)" : std::string()),
+                 path, likely_cause);
+    }
+  }
+}
+
+// The time stamps, sensor samples and the extra columns named in `finite_extra` of `recording`
+// are finite, else a CommandFailure naming the first other (its sample counted from
+// `first_sample`).
+void require_finite_recording(const Recording& recording,
+                              const std::vector<std::string>& finite_extra,
+                              Eigen::Index first_sample, const fs::path& path,
+                              const std::string& likely_cause) {
+  auto require = [&](const Eigen::Ref<const Eigen::MatrixXd>& values, const std::string& what) {
+    for (Eigen::Index c = 0; c < values.cols(); ++c) {
+      for (Eigen::Index r = 0; r < values.rows(); ++r) {
+        if (std::isfinite(values(r, c))) continue;
+        not_finite(
+            what + " is " + number(values(r, c)) + " at sample " +
+                std::to_string(first_sample + r) +
+                (values.cols() > 1 ? " (axis " + std::string(1, static_cast<char>('x' + c)) + ")"
+                                   : std::string()),
+            path, likely_cause);
+      }
+    }
+  };
+  require(recording.t_s, "the time stamp");
+  for (std::size_t i = 0; i < recording.imus.size(); ++i) {
+    const ImuSamples& imu = recording.imus[i];
+    const std::string number_of = recording.imus.size() > 1 ? std::to_string(i + 1) : "";
+    require(imu.acc, "acc" + number_of);
+    require(imu.gyr, "gyr" + number_of);
+    require(imu.mag, "mag" + number_of);
+  }
+  for (const std::string& name : finite_extra) {
+    if (const ExtraColumn* column = recording.find_extra(name)) {
+      require(column->values, "column '" + name + "'");
+    }
+  }
+}
+
 }  // namespace
 
 void OutputFiles::add_input(const fs::path& path) {
@@ -157,51 +213,75 @@ void OutputFiles::stage_json(const std::optional<fs::path>& path, const nlohmann
 void OutputFiles::stage_table(const fs::path& path, const std::vector<std::string>& names,
                               const Eigen::Ref<const Eigen::MatrixXd>& table,
                               const std::string& likely_cause, const std::vector<bool>& finite) {
-  const bool has_time = !names.empty() && names.front() == "t_s";
-  for (Eigen::Index c = 0; c < table.cols(); ++c) {
-    const auto column = static_cast<std::size_t>(c);
-    if (!finite.empty() && (column >= finite.size() || !finite[column])) continue;
-    for (Eigen::Index r = 0; r < table.rows(); ++r) {
-      if (std::isfinite(table(r, c))) continue;
-      const std::string name = column < names.size() ? names[column] : std::to_string(c + 1);
-      not_finite("column '" + name + "' is " + number(table(r, c)) + " at row " +
-                     std::to_string(r) +
-                     (has_time && c > 0 ? " (t = " + number(table(r, 0)) + " s)" : std::string()),
-                 path, likely_cause);
-    }
-  }
+  require_finite_rows(table, names, finite, 0, path, likely_cause);
   stage(path, io::csv_table_text(names, table));
 }
 
 void OutputFiles::stage_recording(const fs::path& path, const Recording& recording,
                                   const std::string& likely_cause,
                                   const std::vector<std::string>& finite_extra) {
-  auto require = [&](const Eigen::Ref<const Eigen::MatrixXd>& values, const std::string& what) {
-    for (Eigen::Index c = 0; c < values.cols(); ++c) {
-      for (Eigen::Index r = 0; r < values.rows(); ++r) {
-        if (std::isfinite(values(r, c))) continue;
-        not_finite(
-            what + " is " + number(values(r, c)) + " at sample " + std::to_string(r) +
-                (values.cols() > 1 ? " (axis " + std::string(1, static_cast<char>('x' + c)) + ")"
-                                   : std::string()),
-            path, likely_cause);
-      }
-    }
-  };
-  require(recording.t_s, "the time stamp");
-  for (std::size_t i = 0; i < recording.imus.size(); ++i) {
-    const ImuSamples& imu = recording.imus[i];
-    const std::string number_of = recording.imus.size() > 1 ? std::to_string(i + 1) : "";
-    require(imu.acc, "acc" + number_of);
-    require(imu.gyr, "gyr" + number_of);
-    require(imu.mag, "mag" + number_of);
-  }
-  for (const std::string& name : finite_extra) {
-    if (const ExtraColumn* column = recording.find_extra(name)) {
-      require(column->values, "column '" + name + "'");
-    }
-  }
+  require_finite_recording(recording, finite_extra, 0, path, likely_cause);
   stage(path, io::recording_csv_text(recording));
+}
+
+OutputFiles::StreamedTable::StreamedTable(io::StreamedOutput& file, std::vector<std::string> names,
+                                          std::string cause, std::vector<bool> finite)
+    : file_(file), names_(std::move(names)), cause_(std::move(cause)), finite_(std::move(finite)) {}
+
+void OutputFiles::StreamedTable::write(const Eigen::Ref<const Eigen::MatrixXd>& rows) {
+  if (rows.cols() != static_cast<Eigen::Index>(names_.size())) {
+    throw InternalError("a streamed table of " + std::to_string(names_.size()) +
+                        " columns was given " + std::to_string(rows.cols()));
+  }
+  require_finite_rows(rows, names_, finite_, rows_, file_.destination(), cause_);
+  io::append_csv_rows(file_.buffer(), rows);
+  file_.flush_if_full();
+  rows_ += rows.rows();
+}
+
+OutputFiles::StreamedRecording::StreamedRecording(io::StreamedOutput& file,
+                                                  std::vector<std::string> names,
+                                                  std::string cause,
+                                                  std::vector<std::string> finite_extra)
+    : file_(file),
+      names_(std::move(names)),
+      cause_(std::move(cause)),
+      finite_extra_(std::move(finite_extra)) {}
+
+void OutputFiles::StreamedRecording::write(const Recording& block) {
+  if (io::recording_csv_names(block) != names_) {
+    throw InternalError("a block of a streamed recording has other columns than its first");
+  }
+  require_finite_recording(block, finite_extra_, samples_, file_.destination(), cause_);
+  io::append_recording_rows(file_.buffer(), block);
+  file_.flush_if_full();
+  samples_ += block.size();
+}
+
+OutputFiles::StreamedTable& OutputFiles::stream_table(const fs::path& path,
+                                                      const std::vector<std::string>& names,
+                                                      const std::string& likely_cause,
+                                                      const std::vector<bool>& finite) {
+  (void)registered(path);
+  const std::string header = io::csv_header_text(names);
+  io::StreamedOutput& file = transaction_.add_streamed(path);
+  file.write(header);
+  tables_.push_back(std::unique_ptr<StreamedTable>(
+      new StreamedTable(file, names, likely_cause, finite)));
+  return *tables_.back();
+}
+
+OutputFiles::StreamedRecording& OutputFiles::stream_recording(
+    const fs::path& path, const Recording& layout, const std::string& likely_cause,
+    const std::vector<std::string>& finite_extra) {
+  (void)registered(path);
+  std::vector<std::string> names = io::recording_csv_names(layout);
+  const std::string header = io::csv_header_text(names);
+  io::StreamedOutput& file = transaction_.add_streamed(path);
+  file.write(header);
+  recordings_.push_back(std::unique_ptr<StreamedRecording>(
+      new StreamedRecording(file, std::move(names), likely_cause, finite_extra)));
+  return *recordings_.back();
 }
 
 void OutputFiles::commit() { transaction_.commit(); }

@@ -13,9 +13,19 @@
 //
 // A result with a non-finite number where a finite one is promised is a CommandFailure (exit 1)
 // thrown while staging, so nothing is written.
+//
+// An output too long to hold in memory (a quaternion per sample of a day) is streamed: its
+// rows go block by block into its temporary beside the destination, which commit() renames
+// into place with the others; when the command fails or throws before commit() (a non-finite
+// row late in the file included), the temporary is removed and no output appears:
+//
+//   OutputFiles::StreamedTable& q = outputs.stream_table(output, names, cause);
+//   while (...) q.write(block_rows);
+//   outputs.commit();
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -59,6 +69,58 @@ class OutputFiles {
                        const std::string& likely_cause,
                        const std::vector<std::string>& finite_extra = {});
 
+  /// A CSV table written block by block (see the top of this file).
+  class StreamedTable {
+   public:
+    /// Appends `rows` (one column per name), checked as stage_table checks a table; the row
+    /// numbers of a message count from the table's first row.
+    void write(const Eigen::Ref<const Eigen::MatrixXd>& rows);
+    /// Rows written so far.
+    [[nodiscard]] Eigen::Index rows() const { return rows_; }
+
+   private:
+    friend class OutputFiles;
+    StreamedTable(io::StreamedOutput& file, std::vector<std::string> names, std::string cause,
+                  std::vector<bool> finite);
+    io::StreamedOutput& file_;
+    std::vector<std::string> names_;
+    std::string cause_;
+    std::vector<bool> finite_;
+    Eigen::Index rows_ = 0;
+  };
+
+  /// A recording written block by block, with the header and layout of write_recording_csv.
+  class StreamedRecording {
+   public:
+    /// Appends the samples of `block` (the layout of the recording given to stream_recording),
+    /// checked as stage_recording checks a recording; sample numbers count from the first.
+    void write(const Recording& block);
+    /// Samples written so far.
+    [[nodiscard]] Eigen::Index samples() const { return samples_; }
+
+   private:
+    friend class OutputFiles;
+    StreamedRecording(io::StreamedOutput& file, std::vector<std::string> names, std::string cause,
+                      std::vector<std::string> finite_extra);
+    io::StreamedOutput& file_;
+    std::vector<std::string> names_;
+    std::string cause_;
+    std::vector<std::string> finite_extra_;
+    Eigen::Index samples_ = 0;
+  };
+
+  /// Opens the streamed table `path` (an output added before): the header now, the rows
+  /// through write(); `finite` as for stage_table.
+  StreamedTable& stream_table(const std::filesystem::path& path,
+                              const std::vector<std::string>& names,
+                              const std::string& likely_cause,
+                              const std::vector<bool>& finite = {});
+  /// Opens the streamed recording `path` with the layout (IMUs, sensors, units, extra columns)
+  /// of `layout` (e.g. the first block); `finite_extra` as for stage_recording.
+  StreamedRecording& stream_recording(const std::filesystem::path& path, const Recording& layout,
+                                      const std::string& likely_cause,
+                                      const std::vector<std::string>& finite_extra = {});
+
   /// Writes every staged output (temporaries first, then the renames) and clears the stage.
   void commit();
 
@@ -71,6 +133,8 @@ class OutputFiles {
 
   std::vector<std::filesystem::path> inputs_;
   std::vector<Output> outputs_;
+  std::vector<std::unique_ptr<StreamedTable>> tables_;
+  std::vector<std::unique_ptr<StreamedRecording>> recordings_;
   io::FileTransaction transaction_;
 };
 

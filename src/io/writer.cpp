@@ -84,48 +84,77 @@ struct Temporary {
   std::filesystem::path destination;
 };
 
-// Writes, flushes and closes a temporary beside `path`; on failure it is removed.
-Temporary write_temporary(const std::filesystem::path& path, std::string_view content) {
+// A temporary beside `path`, opened for writing; the permissions it must get on completion.
+struct OpenTemporary {
+  Temporary temporary;
+  int fd = -1;
+  bool replacing = false;
+  mode_t mode = 0;
+};
+
+OpenTemporary open_temporary(const std::filesystem::path& path) {
   const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
   // Replacing a file keeps its permissions (a 0600 file stays private); a new file gets
   // 0666 minus the umask, as any output file would.
   struct stat existing {};
-  const bool replacing = ::stat(path.c_str(), &existing) == 0 && S_ISREG(existing.st_mode);
+  OpenTemporary open;
+  open.replacing = ::stat(path.c_str(), &existing) == 0 && S_ISREG(existing.st_mode);
+  open.mode = existing.st_mode & 07777;
   // O_EXCL with a unique name instead of mkstemp: no change of the process-wide umask needed.
   static std::atomic<unsigned> counter{0};
-  std::string temporary;
-  int fd = -1;
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    temporary = (folder / temporary_name(path, counter.fetch_add(1))).string();
-    fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) break;
+  for (int attempt = 0; attempt < 100 && open.fd < 0; ++attempt) {
+    open.temporary.path = (folder / temporary_name(path, counter.fetch_add(1))).string();
+    open.fd = ::open(open.temporary.path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (open.fd < 0 && errno != EEXIST) break;
   }
-  if (fd < 0) fail(path, "cannot create a temporary file beside the output", errno);
-  auto abandon = [&](const std::string& what) {
-    const int error = errno;
-    ::close(fd);
-    ::unlink(temporary.c_str());
-    fail(path, what, error);
-  };
+  if (open.fd < 0) fail(path, "cannot create a temporary file beside the output", errno);
+  open.temporary.destination = path;
+  return open;
+}
+
+// Closes and removes the temporary, then throws `what` with the error of the failed call.
+[[noreturn]] void abandon(OpenTemporary& open, const std::string& what) {
+  const int error = errno;
+  if (open.fd >= 0) ::close(open.fd);
+  open.fd = -1;
+  ::unlink(open.temporary.path.c_str());
+  fail(open.temporary.destination, what, error);
+}
+
+void write_all(OpenTemporary& open, std::string_view content) {
   std::size_t written = 0;
   while (written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+    const ssize_t n = ::write(open.fd, content.data() + written, content.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
-      abandon("cannot write the output");
+      abandon(open, "cannot write the output");
     }
     written += static_cast<std::size_t>(n);
   }
-  if (replacing && ::fchmod(fd, existing.st_mode & 07777) != 0) {
-    abandon("cannot give the output the permissions of the file it replaces");
+}
+
+// Gives the temporary its permissions, flushes it to disk and closes it; on failure it is
+// removed.
+Temporary complete(OpenTemporary& open) {
+  if (open.replacing && ::fchmod(open.fd, open.mode) != 0) {
+    abandon(open, "cannot give the output the permissions of the file it replaces");
   }
-  if (::fsync(fd) != 0) abandon("cannot flush the output to disk");
+  if (::fsync(open.fd) != 0) abandon(open, "cannot flush the output to disk");
+  const int fd = open.fd;
+  open.fd = -1;
   if (::close(fd) != 0) {
     const int error = errno;
-    ::unlink(temporary.c_str());
-    fail(path, "cannot close the output", error);
+    ::unlink(open.temporary.path.c_str());
+    fail(open.temporary.destination, "cannot close the output", error);
   }
-  return {temporary, path};
+  return open.temporary;
+}
+
+// Writes, flushes and closes a temporary beside `path`; on failure it is removed.
+Temporary write_temporary(const std::filesystem::path& path, std::string_view content) {
+  OpenTemporary open = open_temporary(path);
+  write_all(open, content);
+  return complete(open);
 }
 
 void move_into_place(const Temporary& temporary) {
@@ -170,22 +199,92 @@ int remove_stale_temporaries(const std::filesystem::path& destination) {
   return removed;
 }
 
+// Bytes are collected up to this size before they are written: few system calls, little
+// memory.
+constexpr std::size_t kStreamBufferBytes = std::size_t{1} << 20;
+
+struct StreamedOutput::Impl {
+  OpenTemporary open;
+  std::string buffer;
+  bool completed = false;
+
+  void flush() {
+    write_all(open, buffer);
+    buffer.clear();
+  }
+  ~Impl() {
+    if (open.fd >= 0) ::close(open.fd);
+    // Not renamed into place by a commit: the temporary goes.
+    if (!open.temporary.path.empty()) ::unlink(open.temporary.path.c_str());
+  }
+};
+
+StreamedOutput::StreamedOutput(const std::filesystem::path& destination)
+    : impl_(std::make_unique<Impl>()) {
+  remove_stale_temporaries(destination);
+  impl_->open = open_temporary(destination);
+}
+
+StreamedOutput::~StreamedOutput() = default;
+
+void StreamedOutput::write(std::string_view bytes) {
+  MOVA_ENSURE(impl_->open.fd >= 0, "StreamedOutput::write after the output was completed");
+  impl_->buffer += bytes;
+  if (impl_->buffer.size() >= kStreamBufferBytes) impl_->flush();
+}
+
+std::string& StreamedOutput::buffer() {
+  MOVA_ENSURE(impl_->open.fd >= 0, "StreamedOutput::buffer after the output was completed");
+  return impl_->buffer;
+}
+
+void StreamedOutput::flush_if_full() {
+  if (impl_->buffer.size() >= kStreamBufferBytes) impl_->flush();
+}
+
+const std::filesystem::path& StreamedOutput::destination() const {
+  return impl_->open.temporary.destination;
+}
+
+const std::string& StreamedOutput::temporary_path() const { return impl_->open.temporary.path; }
+
+FileTransaction::FileTransaction() = default;
+FileTransaction::~FileTransaction() = default;
+FileTransaction::FileTransaction(FileTransaction&&) noexcept = default;
+FileTransaction& FileTransaction::operator=(FileTransaction&&) noexcept = default;
+
 void FileTransaction::add(std::filesystem::path path, std::string content) {
   files_.emplace_back(std::move(path), std::move(content));
+}
+
+StreamedOutput& FileTransaction::add_streamed(const std::filesystem::path& path) {
+  streamed_.push_back(std::unique_ptr<StreamedOutput>(new StreamedOutput(path)));
+  return *streamed_.back();
 }
 
 void FileTransaction::commit() {
   std::vector<std::pair<std::filesystem::path, std::string>> files;
   files.swap(files_);
+  std::vector<std::unique_ptr<StreamedOutput>> streamed;
+  streamed.swap(streamed_);
   std::vector<Temporary> temporaries;
   try {
+    for (const std::unique_ptr<StreamedOutput>& output : streamed) {
+      StreamedOutput::Impl& impl = *output->impl_;
+      impl.flush();
+      temporaries.push_back(complete(impl.open));
+    }
     for (const auto& [path, content] : files) {
       remove_stale_temporaries(path);
       temporaries.push_back(write_temporary(path, content));
     }
   } catch (...) {
     for (const Temporary& temporary : temporaries) ::unlink(temporary.path.c_str());
-    throw;
+    throw;  // the streamed outputs' destructors remove the rest
+  }
+  // From here on the temporaries are this function's: the streamed outputs must not remove them.
+  for (const std::unique_ptr<StreamedOutput>& output : streamed) {
+    output->impl_->open.temporary.path.clear();
   }
   for (std::size_t i = 0; i < temporaries.size(); ++i) {
     try {
@@ -206,14 +305,8 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   transaction.commit();
 }
 
-std::string csv_table_text(const std::vector<std::string>& names,
-                           const Eigen::Ref<const Eigen::MatrixXd>& columns) {
-  if (static_cast<Eigen::Index>(names.size()) != columns.cols()) {
-    throw ConfigError("write_csv_table: " + std::to_string(names.size()) + " names for " +
-                      std::to_string(columns.cols()) + " columns; give one name per column");
-  }
+std::string csv_header_text(const std::vector<std::string>& names) {
   std::string out;
-  out.reserve(static_cast<std::size_t>(columns.size()) * 20 + 256);
   for (std::size_t c = 0; c < names.size(); ++c) {
     if (names[c].find_first_of("\n\r") != std::string::npos) {
       throw ConfigError("write_csv_table: the column name '" + names[c] +
@@ -231,13 +324,29 @@ std::string csv_table_text(const std::vector<std::string>& names,
     }
   }
   out += '\n';
-  for (Eigen::Index r = 0; r < columns.rows(); ++r) {
-    for (Eigen::Index c = 0; c < columns.cols(); ++c) {
+  return out;
+}
+
+void append_csv_rows(std::string& out, const Eigen::Ref<const Eigen::MatrixXd>& rows) {
+  for (Eigen::Index r = 0; r < rows.rows(); ++r) {
+    for (Eigen::Index c = 0; c < rows.cols(); ++c) {
       if (c > 0) out += ',';
-      append_number(out, columns(r, c));
+      append_number(out, rows(r, c));
     }
     out += '\n';
   }
+}
+
+std::string csv_table_text(const std::vector<std::string>& names,
+                           const Eigen::Ref<const Eigen::MatrixXd>& columns) {
+  if (static_cast<Eigen::Index>(names.size()) != columns.cols()) {
+    throw ConfigError("write_csv_table: " + std::to_string(names.size()) + " names for " +
+                      std::to_string(columns.cols()) + " columns; give one name per column");
+  }
+  std::string out;
+  out.reserve(static_cast<std::size_t>(columns.size()) * 20 + 256);
+  out += csv_header_text(names);
+  append_csv_rows(out, columns);
   return out;
 }
 
@@ -246,10 +355,9 @@ void write_csv_table(const std::filesystem::path& path, const std::vector<std::s
   write_file_atomically(path, csv_table_text(names, columns));
 }
 
-std::string recording_csv_text(const Recording& recording) {
+std::vector<std::string> recording_csv_names(const Recording& recording) {
   const Eigen::Index n = recording.size();
   std::vector<std::string> names{"t_s"};
-  std::vector<const Samples3*> blocks;
   const bool numbered = recording.imus.size() > 1;
   for (std::size_t i = 0; i < recording.imus.size(); ++i) {
     const ImuSamples& imu = recording.imus[i];
@@ -268,7 +376,6 @@ std::string recording_csv_text(const Recording& recording) {
       for (const char axis : {'x', 'y', 'z'}) {
         names.push_back(std::string(prefix) + number + "_" + axis + "_" + std::string(suffix));
       }
-      blocks.push_back(samples);
     }
   }
   // Every extra column must come back from read_csv as that extra column: the reader's own
@@ -305,15 +412,53 @@ std::string recording_csv_text(const Recording& recording) {
     }
     names.push_back(column.name);
   }
-  Eigen::MatrixXd table(n, static_cast<Eigen::Index>(names.size()));
-  table.col(0) = recording.t_s;
-  Eigen::Index c = 1;
-  for (const Samples3* block : blocks) {
-    table.middleCols(c, 3) = *block;
-    c += 3;
+  return names;
+}
+
+void append_recording_rows(std::string& out, const Recording& recording) {
+  std::vector<const Samples3*> blocks;
+  for (const ImuSamples& imu : recording.imus) {
+    for (const Samples3* samples : {&imu.acc, &imu.gyr, &imu.mag}) {
+      if (samples->rows() > 0) blocks.push_back(samples);
+    }
   }
-  for (const ExtraColumn& column : recording.extra) table.col(c++) = column.values;
-  return csv_table_text(names, table);
+  const Eigen::Index n = recording.size();
+  for (const Samples3* block : blocks) {
+    if (block->rows() != n) {
+      throw ConfigError("write_recording_csv: a sensor has " + std::to_string(block->rows()) +
+                        " rows for " + std::to_string(n) + " time stamps");
+    }
+  }
+  for (const ExtraColumn& column : recording.extra) {
+    if (column.values.size() != n) {
+      throw ConfigError("write_recording_csv: extra column '" + column.name + "' has " +
+                        std::to_string(column.values.size()) + " values for " +
+                        std::to_string(n) + " time stamps");
+    }
+  }
+  for (Eigen::Index r = 0; r < n; ++r) {
+    append_number(out, recording.t_s(r));
+    for (const Samples3* block : blocks) {
+      for (Eigen::Index c = 0; c < 3; ++c) {
+        out += ',';
+        append_number(out, (*block)(r, c));
+      }
+    }
+    for (const ExtraColumn& column : recording.extra) {
+      out += ',';
+      append_number(out, column.values(r));
+    }
+    out += '\n';
+  }
+}
+
+std::string recording_csv_text(const Recording& recording) {
+  const std::vector<std::string> names = recording_csv_names(recording);
+  std::string out;
+  out.reserve(names.size() * static_cast<std::size_t>(recording.size()) * 20 + 256);
+  out += csv_header_text(names);
+  append_recording_rows(out, recording);
+  return out;
 }
 
 void write_recording_csv(const std::filesystem::path& path, const Recording& recording) {

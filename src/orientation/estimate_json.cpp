@@ -16,7 +16,7 @@ using detail::json_array;
 
 nlohmann::json summary_to_json(const OrientationResult& r) {
   nlohmann::json out;
-  out["samples"] = r.q_ns.rows();
+  out["samples"] = r.row_count;
   out["frame"] = std::string(to_string(r.options.frame));
   out["magnetometer"] = to_string(r.options.magnetometer);
   out["smoothed"] = r.smoothed;
@@ -30,19 +30,20 @@ nlohmann::json summary_to_json(const OrientationResult& r) {
   }
   out["init"] = init;
   const auto share = [&r](OrientationFlag f) {
-    return static_cast<double>(r.count(f)) / static_cast<double>(r.flags.size());
+    return static_cast<double>(r.count(f)) / static_cast<double>(r.row_count);
   };
   out["share_acc_used"] = share(kAccUsed);
   out["share_mag_used"] = share(kMagUsed);
   out["share_mag_disturbed"] = share(kMagDisturbed);
   out["share_at_rest"] = share(kAtRest);
-  out["final_gyr_bias_rad_s"] = json_array(r.gyr_bias.bottomRows<1>().transpose());
+  out["final_gyr_bias_rad_s"] = json_array(r.final_gyr_bias);
   auto segments = nlohmann::json::array();
-  for (const io::SampleSpan& span : r.segments) {
+  for (std::size_t i = 0; i < r.segments.size(); ++i) {
+    const io::SampleSpan& span = r.segments[i];
     segments.push_back({{"first_row", span.begin},
                         {"rows", span.size()},
-                        {"t_begin_s", r.t_s(span.begin)},
-                        {"t_end_s", r.t_s(span.end - 1)}});
+                        {"t_begin_s", r.segment_times_s[i][0]},
+                        {"t_end_s", r.segment_times_s[i][1]}});
   }
   out["segments"] = segments;
   out["warnings"] = r.warnings;

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <string_view>
@@ -26,12 +27,27 @@ namespace mova::io {
 ///
 /// Before writing, temporaries of earlier runs that were killed are removed: a file
 /// `.NAME.tmp-PID-N` beside a destination NAME whose process PID no longer runs.
+class StreamedOutput;
+
 class FileTransaction {
  public:
+  FileTransaction();
+  /// Removes the temporaries of streamed outputs not committed (a failed or abandoned command).
+  ~FileTransaction();
+  FileTransaction(FileTransaction&&) noexcept;
+  FileTransaction& operator=(FileTransaction&&) noexcept;
+
   /// @brief Add an output; nothing is written before commit().
   /// @param path destination; its folder must exist
   /// @param content the bytes to write
   void add(std::filesystem::path path, std::string content);
+
+  /// @brief Add an output written piece by piece (an output too large to hold in memory): its
+  ///        temporary is created now (stale temporaries of killed runs removed first), the
+  ///        StreamedOutput's bytes go into it as they come, and commit() flushes it and renames
+  ///        it into place with the others. Without commit() it is removed.
+  /// @throws mova::InputError when the temporary cannot be created
+  StreamedOutput& add_streamed(const std::filesystem::path& path);
 
   /// @brief Write every output (see the class) and forget them.
   /// @throws mova::InputError naming the file and the system's reason
@@ -44,6 +60,33 @@ class FileTransaction {
 
  private:
   std::vector<std::pair<std::filesystem::path, std::string>> files_;
+  std::vector<std::unique_ptr<StreamedOutput>> streamed_;
+};
+
+/// @brief The temporary file of one streamed output of a FileTransaction (see add_streamed).
+class StreamedOutput {
+ public:
+  ~StreamedOutput();
+  StreamedOutput(const StreamedOutput&) = delete;
+  StreamedOutput& operator=(const StreamedOutput&) = delete;
+
+  /// @brief Append bytes (buffered; written to the temporary in pieces of about 1 MB).
+  /// @throws mova::InputError naming the file when writing fails (the temporary is removed)
+  void write(std::string_view bytes);
+  /// @brief The pending bytes, for formatting into directly; call flush_if_full() after.
+  [[nodiscard]] std::string& buffer();
+  /// @brief Writes the pending bytes when they are more than the buffer size.
+  void flush_if_full();
+  /// @brief Where the output goes on commit.
+  [[nodiscard]] const std::filesystem::path& destination() const;
+  /// @brief The temporary being written (empty once committed).
+  [[nodiscard]] const std::string& temporary_path() const;
+
+ private:
+  friend class FileTransaction;
+  explicit StreamedOutput(const std::filesystem::path& destination);
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// @brief Remove temporaries of killed runs beside `destination` (see FileTransaction).
@@ -60,6 +103,21 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 /// @brief The text write_csv_table writes.
 [[nodiscard]] std::string csv_table_text(const std::vector<std::string>& names,
                                          const Eigen::Ref<const Eigen::MatrixXd>& columns);
+
+/// @brief The header line of csv_table_text (with its newline).
+/// @throws mova::ConfigError for a name with a line break
+[[nodiscard]] std::string csv_header_text(const std::vector<std::string>& names);
+
+/// @brief Appends `rows` as csv_table_text formats its rows (one line each).
+void append_csv_rows(std::string& out, const Eigen::Ref<const Eigen::MatrixXd>& rows);
+
+/// @brief The column names write_recording_csv writes for `recording` (its layout: IMUs,
+///        sensors, units, extra columns); a streamed recording's blocks share them.
+/// @throws mova::ConfigError as write_recording_csv for columns it cannot write
+[[nodiscard]] std::vector<std::string> recording_csv_names(const Recording& recording);
+
+/// @brief Appends the samples of `recording` as write_recording_csv formats its rows.
+void append_recording_rows(std::string& out, const Recording& recording);
 
 /// @brief The text write_recording_csv writes.
 [[nodiscard]] std::string recording_csv_text(const Recording& recording);

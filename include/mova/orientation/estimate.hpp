@@ -4,6 +4,7 @@
 ///        optionally, the RTS smoother (docs/orientation.md).
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -59,6 +60,15 @@ struct OrientationResult {
   /// The contiguous segments, as row ranges of this result: the filter restarted at the start
   /// of each (one segment for a recording without time gaps).
   std::vector<io::SampleSpan> segments;
+
+  /// The summary, also when the rows were streamed (OrientationStream) and the per-sample
+  /// members above are empty:
+  Eigen::Index row_count = 0;  ///< rows of the result
+  /// Rows whose flags contain bit b (flag 1 << b), for count().
+  std::array<std::size_t, 8> flag_counts{};
+  Eigen::Vector3d final_gyr_bias = Eigen::Vector3d::Zero();  ///< [rad/s] bias of the last row
+  /// [s] times of the first and last row of each segment.
+  std::vector<std::array<double, 2>> segment_times_s;
 
   /// @brief Number of samples whose flags contain `flag`.
   [[nodiscard]] std::size_t count(OrientationFlag flag) const;
