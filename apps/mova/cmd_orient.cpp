@@ -30,10 +30,12 @@ constexpr Eigen::Index kBlockSamples = Eigen::Index{1} << 16;
 // a bounded subset until check_plausibility can be fed block by block.
 constexpr Eigen::Index kPlausibilitySamples = Eigen::Index{1} << 19;
 
-// Appends the samples of `block` to `to` (the same layout), at most up to `max` samples.
+// Appends the time stamps and sensor samples of `block` to `to` (the same layout), at most up
+// to `max` samples. The extra columns are left out: the plausibility checks do not read them.
 void append_samples(Recording& to, const Recording& block, Eigen::Index max) {
   if (to.size() == 0) {
     to = io::slice_samples(block, 0, std::min(block.size(), max));
+    to.extra.clear();
     return;
   }
   const Eigen::Index n = std::min(block.size(), max - to.size());
@@ -50,7 +52,6 @@ void append_samples(Recording& to, const Recording& block, Eigen::Index max) {
     grow(to.imus[i].gyr, block.imus[i].gyr);
     grow(to.imus[i].mag, block.imus[i].mag);
   }
-  for (std::size_t c = 0; c < to.extra.size(); ++c) grow(to.extra[c].values, block.extra[c].values);
 }
 
 // The notes of the reader and of the blocks, each once, in the order they came.

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <nlohmann/json.hpp>
 #include <algorithm>
 #include <string>
 #include <vector>

@@ -76,7 +76,9 @@ struct OrientationResult {
   [[nodiscard]] std::string brief_report() const;
 };
 
-/// @brief Orientation of every sample of IMU `imu_index` of a recording.
+/// @brief Orientation of every sample of IMU `imu_index` of a recording (OrientationStream of
+///        mova/orientation/stream.hpp fed the recording as one block: a recording read block by
+///        block gets the same result from it).
 ///
 /// Initialisation (options.initial_pose): TRIAD on the mean of the first stationary segment
 /// when it starts within options.init_rest_max_start_s (the segment's mean gyroscope is the
