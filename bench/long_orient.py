@@ -45,11 +45,13 @@ def peak_rss_mb(command: list[str]) -> tuple[float, float]:
     return int(match.group(1)) / 1024.0, wall
 
 
-def measure(mova: str, hours: float, rate: float, folder: Path) -> dict[str, dict[str, float]]:
-    recording = folder / f"rec_{hours:g}h.csv"
-    subprocess.run([sys.executable, str(HERE / "long_recording.py"), "--hours", str(hours),
-                    "--rate", str(rate), "-o", str(recording)], check=True,
-                   stdout=subprocess.DEVNULL)
+def measure(mova: str, hours: float, rate: float, folder: Path, only: list[str] | None = None,
+            given: Path | None = None) -> dict[str, dict[str, float]]:
+    recording = given if given is not None else folder / f"rec_{hours:g}h.csv"
+    if given is None:
+        subprocess.run([sys.executable, str(HERE / "long_recording.py"), "--hours", str(hours),
+                        "--rate", str(rate), "-o", str(recording)], check=True,
+                       stdout=subprocess.DEVNULL)
     commands = {
         "orient": [mova, "orient", str(recording), "-o", str(folder / "q.csv")],
         "orient --smooth": [mova, "orient", str(recording), "--smooth", "-o",
@@ -58,12 +60,14 @@ def measure(mova: str, hours: float, rate: float, folder: Path) -> dict[str, dic
     }
     out: dict[str, dict[str, float]] = {}
     for name, command in commands.items():
+        if only and name not in only:
+            continue
         rss, wall = peak_rss_mb(command)
         out[name] = {"hours": hours, "peak_rss_mb": rss, "wall_s": wall,
                      "rss_mb_per_hour": rss / hours, "wall_s_per_hour": wall / hours}
         print(f"{hours:6g} h  {name:16s} peak RSS {rss:9.1f} MB ({rss / hours:7.1f} MB/h)  "
               f"wall {wall:8.1f} s ({wall / hours:6.1f} s/h)", flush=True)
-    for name in ("q.csv", "qs.csv", "r.csv", recording.name):
+    for name in ("q.csv", "qs.csv", "r.csv") + (() if given else (recording.name,)):
         (folder / name).unlink(missing_ok=True)
     return out
 
@@ -78,6 +82,11 @@ def main() -> int:
     parser.add_argument("--check", action="store_true", help="exit 1 when a limit is exceeded")
     parser.add_argument("--json", type=Path, help="write the figures as JSON to this file")
     parser.add_argument("--tmp", type=Path, help="folder for the recording (default: system's)")
+    parser.add_argument("--recording", type=Path,
+                        help="use this recording of --hours hours instead of writing one")
+    parser.add_argument("--only", action="append",
+                        choices=["orient", "orient --smooth", "resample"],
+                        help="run only this command (repeatable)")
     args = parser.parse_args()
 
     failures: list[str] = []
@@ -85,8 +94,8 @@ def main() -> int:
     with tempfile.TemporaryDirectory(prefix="mova-long-orient-", dir=args.tmp) as tmp:
         folder = Path(tmp)
         if args.short:
-            small = measure(args.mova, 1.0, args.rate, folder)
-            large = measure(args.mova, 3.0, args.rate, folder)
+            small = measure(args.mova, 1.0, args.rate, folder, args.only)
+            large = measure(args.mova, 3.0, args.rate, folder, args.only)
             report["runs"] = {"1h": small, "3h": large}
             for name in small:
                 growth = (large[name]["peak_rss_mb"] - small[name]["peak_rss_mb"]) / 2.0
@@ -99,7 +108,7 @@ def main() -> int:
                 if name != "orient --smooth" and large[name]["peak_rss_mb"] > LIMIT_ONLINE_MB:
                     failures.append(f"{name}: {large[name]['peak_rss_mb']:.0f} MB at 3 h")
         else:
-            runs = measure(args.mova, args.hours, args.rate, folder)
+            runs = measure(args.mova, args.hours, args.rate, folder, args.only, args.recording)
             report["runs"] = {f"{args.hours:g}h": runs}
             for name, figures in runs.items():
                 if name == "orient --smooth":

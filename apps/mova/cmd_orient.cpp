@@ -143,7 +143,7 @@ struct OrientCommand {
           table->write(block);
         },
         folder);
-    Recording first;            // the start of the recording: plausibility, provenance
+    Recording first;  // the start of the recording: plausibility, provenance
     std::vector<std::string> notes;
     Recording block;
     bool surveyed = false;
@@ -166,7 +166,8 @@ struct OrientCommand {
       while (stream.next(block)) estimate.filter(prepared(std::move(block)));
     }
     const orientation::OrientationResult r = estimate.finish();
-    if (table == nullptr) table = &outputs.stream_table(output, {"t_s", "qw", "qx", "qy", "qz"}, cause);
+    if (table == nullptr)
+      table = &outputs.stream_table(output, {"t_s", "qw", "qx", "qy", "qz"}, cause);
     const double elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -175,7 +176,8 @@ struct OrientCommand {
     const bool bias_flagged = std::any_of(warnings.begin(), warnings.end(), [](const Warning& w) {
       return w.code == "gyr_bias_large";
     });
-    if (auto w = check_gyroscope_bias(r.final_gyr_bias, "the filter's final gyroscope bias estimate");
+    if (auto w =
+            check_gyroscope_bias(r.final_gyr_bias, "the filter's final gyroscope bias estimate");
         w && !bias_flagged) {
       warnings.push_back(*w);
     }

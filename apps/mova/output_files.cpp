@@ -240,8 +240,7 @@ void OutputFiles::StreamedTable::write(const Eigen::Ref<const Eigen::MatrixXd>& 
 }
 
 OutputFiles::StreamedRecording::StreamedRecording(io::StreamedOutput& file,
-                                                  std::vector<std::string> names,
-                                                  std::string cause,
+                                                  std::vector<std::string> names, std::string cause,
                                                   std::vector<std::string> finite_extra)
     : file_(file),
       names_(std::move(names)),
@@ -266,8 +265,8 @@ OutputFiles::StreamedTable& OutputFiles::stream_table(const fs::path& path,
   const std::string header = io::csv_header_text(names);
   io::StreamedOutput& file = transaction_.add_streamed(path);
   file.write(header);
-  tables_.push_back(std::unique_ptr<StreamedTable>(
-      new StreamedTable(file, names, likely_cause, finite)));
+  tables_.push_back(
+      std::unique_ptr<StreamedTable>(new StreamedTable(file, names, likely_cause, finite)));
   return *tables_.back();
 }
 

@@ -432,8 +432,8 @@ void append_recording_rows(std::string& out, const Recording& recording) {
   for (const ExtraColumn& column : recording.extra) {
     if (column.values.size() != n) {
       throw ConfigError("write_recording_csv: extra column '" + column.name + "' has " +
-                        std::to_string(column.values.size()) + " values for " +
-                        std::to_string(n) + " time stamps");
+                        std::to_string(column.values.size()) + " values for " + std::to_string(n) +
+                        " time stamps");
     }
   }
   for (Eigen::Index r = 0; r < n; ++r) {

@@ -298,11 +298,10 @@ bool decide_start(SegmentSurvey& s, const OrientationOptions& o, bool forced) {
   StartFacts& f = s.start;
   f = StartFacts{};
   if (n >= 2) {
-    const StationaryResult rest = detect_stationary(t, rows_of(s.start_acc, 0, s.start_t.size()),
-                                                    rows_of(s.start_gyr, 0, s.start_t.size()),
-                                                    o.stationary);
-    if (!rest.segments.empty() &&
-        rest.segments.front().begin_s - t(0) <= o.init_rest_max_start_s) {
+    const StationaryResult rest =
+        detect_stationary(t, rows_of(s.start_acc, 0, s.start_t.size()),
+                          rows_of(s.start_gyr, 0, s.start_t.size()), o.stationary);
+    if (!rest.segments.empty() && rest.segments.front().begin_s - t(0) <= o.init_rest_max_start_s) {
       if (!forced && !(rest.segments.front().end_s < t(n - 1) - margin)) return false;
       f.rest = rest.segments.front();
     }
@@ -584,9 +583,9 @@ struct OrientationStream::Impl {
   std::string source;
 
   // Survey.
-  int pass = 0;                       // survey passes ended
-  bool surveying = false;             // inside a pass
-  Eigen::Index samples = 0;           // of the recording (pass 1), seen in this pass
+  int pass = 0;              // survey passes ended
+  bool surveying = false;    // inside a pass
+  Eigen::Index samples = 0;  // of the recording (pass 1), seen in this pass
   double t_previous = 0.0;
   std::map<double, Eigen::Index> steps;                     // each distinct step, how often
   std::vector<std::pair<Eigen::Index, double>> candidates;  // steps > restart_after_gap_s
@@ -632,7 +631,7 @@ struct OrientationStream::Impl {
   bool end_survey();
   void filter(const Recording& block);
   void begin_segment(const SegmentPlan& plan, const Recording& block, Eigen::Index k);
-  void end_segment(const SegmentPlan& plan);
+  void end_segment();
   void emit_row(double t, const Eigen::Vector4d& q, const Eigen::Vector3d& b,
                 const Eigen::Vector3d& sd, std::uint8_t f, bool segment_start);
   void flush_rows();
@@ -777,8 +776,8 @@ void OrientationStream::Impl::begin_segment(const SegmentPlan& plan, const Recor
   ekf->initialize(from_wxyz<double>(plan.init.q_ns), plan.init.gyr_bias, plan.P0,
                   plan.init.mag_ref);
   ekf->reset_filters(imu.acc.row(k).transpose());
-  with_mag = imu.has_mag() &&
-             (o.magnetometer == MagnetometerUse::kHeading || o.magnetometer == MagnetometerUse::kVector);
+  with_mag = imu.has_mag() && (o.magnetometer == MagnetometerUse::kHeading ||
+                               o.magnetometer == MagnetometerUse::kVector);
   counts = SegmentCounts{};
   check_t.clear();
   check_acc.clear();
@@ -788,8 +787,7 @@ void OrientationStream::Impl::begin_segment(const SegmentPlan& plan, const Recor
   unit_check_layout = io::slice_samples(block, 0, 0);
 }
 
-void OrientationStream::Impl::end_segment(const SegmentPlan& plan) {
-  const OrientationOptions& o = plan.options;
+void OrientationStream::Impl::end_segment() {
   const auto n = static_cast<double>(counts.rows);
   std::vector<std::string>& w = post_warnings[segment];
   const double acc_share = static_cast<double>(count_of(counts.flags, kAccUsed)) / n;
@@ -826,7 +824,6 @@ void OrientationStream::Impl::end_segment(const SegmentPlan& plan) {
                   " % of the samples: the heading rests on the gyroscope there");
     }
   }
-  (void)o;
   segment_counts[segment] = counts;
   ekf.reset();
 }
@@ -933,7 +930,7 @@ void OrientationStream::Impl::filter(const Recording& block) {
       const Eigen::Vector3d sd = ekf->covariance().diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
       emit_row(t, q, b, sd, f, first);
     }
-    if (filtered == plan.end - 1) end_segment(plan);
+    if (filtered == plan.end - 1) end_segment();
   }
   flush_rows();
 }
@@ -983,8 +980,9 @@ void OrientationStream::Impl::smooth_all() {
       const Eigen::Vector3d gyr_next = Eigen::Map<const Eigen::Vector3d>(after.data() + 29);
       const double dt_next = after[32];
       const Eigen::Vector3d rate =
-          o.gyr_midpoint ? Eigen::Vector3d(0.5 * (gyr_k.transpose() + gyr_next.transpose()).transpose())
-                         : gyr_next;
+          o.gyr_midpoint
+              ? Eigen::Vector3d(0.5 * (gyr_k.transpose() + gyr_next.transpose()).transpose())
+              : gyr_next;
       OrientationEkf<double>::predict(o, rate, dt_next, q_pred, b_k, P_pred);
       Mat6 F = Mat6::Identity();
       F.topRightCorner<3, 3>() = -dt_next * rotation_matrix(q_pred);
@@ -1021,8 +1019,9 @@ void OrientationStream::Impl::smooth_all() {
     if (plans[s].left_out) continue;
     for (Eigen::Index k = 0; k < segment_counts[s].rows; ++k) {
       const double* r = rows_in.previous();
-      emit_row(r[0], Eigen::Map<const Eigen::Vector4d>(r + 1), Eigen::Map<const Eigen::Vector3d>(r + 5),
-               Eigen::Map<const Eigen::Vector3d>(r + 8), static_cast<std::uint8_t>(r[11]), k == 0);
+      emit_row(r[0], Eigen::Map<const Eigen::Vector4d>(r + 1),
+               Eigen::Map<const Eigen::Vector3d>(r + 5), Eigen::Map<const Eigen::Vector3d>(r + 8),
+               static_cast<std::uint8_t>(r[11]), k == 0);
       if (static_cast<Eigen::Index>(row_t.size()) == kRowsPerBlock) flush_rows();
     }
   }

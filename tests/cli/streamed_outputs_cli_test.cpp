@@ -35,8 +35,7 @@ TEST(StreamedOutputsCli, ANonFiniteRowInALateBlockLeavesNoOutputAndNoTemporary) 
   const test::TempDir dir;
   const fs::path rec = dir / "rec.csv";
   // 800 s at 100 Hz: more samples than one block (65536) of the command.
-  ASSERT_EQ(mova("simulate random-motion --duration 800 --seed 2 -o " + quoted(rec), dir)
-                .exit_code,
+  ASSERT_EQ(mova("simulate random-motion --duration 800 --seed 2 -o " + quoted(rec), dir).exit_code,
             0);
   // A gyroscope value no sensor measures at sample 70000 (in the second block) overflows the
   // filter: the quaternion of that row is NaN.

@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
-#include <nlohmann/json.hpp>
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -87,8 +87,8 @@ TEST(OrientationStream, AnyBlockSizeGivesTheWholeRecordingResult) {
   ASSERT_EQ(whole.row_count, rec.size());
   ASSERT_TRUE(whole.init.rest.has_value());  // the scenario starts at rest: the rest path is used
   EXPECT_GT(whole.count(kAccUsed), 0U);
-  for (const Eigen::Index block : {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000},
-                                   rec.size()}) {
+  for (const Eigen::Index block :
+       {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000}, rec.size()}) {
     SCOPED_TRACE("block " + std::to_string(block));
     expect_same(streamed(rec, o, block), whole);
   }
@@ -144,10 +144,9 @@ TEST(OrientationStream, AGapAcrossABlockBoundaryRestartsOnce) {
   const OrientationResult whole = estimate_orientation(rec);
   ASSERT_EQ(whole.segments.size(), 2U);
   EXPECT_EQ(whole.segments[1].begin, after);
-  const auto restarts = std::count_if(whole.warnings.begin(), whole.warnings.end(),
-                                      [](const std::string& w) {
-                                        return w.find("restarted after a gap") != std::string::npos;
-                                      });
+  const auto restarts = std::count_if(
+      whole.warnings.begin(), whole.warnings.end(),
+      [](const std::string& w) { return w.find("restarted after a gap") != std::string::npos; });
   EXPECT_EQ(restarts, 1);
   // Blocks that end just before the gap, and blocks that start in the middle of the segment
   // before it and end after it.
