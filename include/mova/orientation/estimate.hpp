@@ -4,6 +4,7 @@
 ///        optionally, the RTS smoother (docs/orientation.md).
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -60,13 +61,24 @@ struct OrientationResult {
   /// of each (one segment for a recording without time gaps).
   std::vector<io::SampleSpan> segments;
 
+  /// The summary, also when the rows were streamed (OrientationStream) and the per-sample
+  /// members above are empty:
+  Eigen::Index row_count = 0;  ///< rows of the result
+  /// Rows whose flags contain bit b (flag 1 << b), for count().
+  std::array<std::size_t, 8> flag_counts{};
+  Eigen::Vector3d final_gyr_bias = Eigen::Vector3d::Zero();  ///< [rad/s] bias of the last row
+  /// [s] times of the first and last row of each segment.
+  std::vector<std::array<double, 2>> segment_times_s;
+
   /// @brief Number of samples whose flags contain `flag`.
   [[nodiscard]] std::size_t count(OrientationFlag flag) const;
   /// @brief A few lines: configuration, initialisation, update counts, final bias.
   [[nodiscard]] std::string brief_report() const;
 };
 
-/// @brief Orientation of every sample of IMU `imu_index` of a recording.
+/// @brief Orientation of every sample of IMU `imu_index` of a recording (OrientationStream of
+///        mova/orientation/stream.hpp fed the recording as one block: a recording read block by
+///        block gets the same result from it).
 ///
 /// Initialisation (options.initial_pose): TRIAD on the mean of the first stationary segment
 /// when it starts within options.init_rest_max_start_s (the segment's mean gyroscope is the
