@@ -64,6 +64,7 @@ class Task:
     analyses: Tuple[Tuple[str, str], ...]  # (name, options as canonical JSON)
     read_options: str  # canonical JSON
     resume: bool
+    plausibility: bool  # the recording's plausibility warnings in each result (check_plausibility)
 
 
 @dataclass
@@ -239,7 +240,7 @@ def _check(check: Callable[[], None], what: str) -> None:
 
 
 def make_plan(source: str, analyses: Sequence[str], options: Sequence[str], out: Path,
-              resume: bool) -> Plan:
+              resume: bool, plausibility: bool = False) -> Plan:
     entries, metadata_columns, base = read_manifest(source)
     per_analysis, read = parse_options(options, analyses)
     items: List[Item] = []
@@ -266,7 +267,8 @@ def make_plan(source: str, analyses: Sequence[str], options: Sequence[str], out:
         task = Task(
             id=identifier, path=absolute, folder=str(out / "recordings" / identifier),
             analyses=tuple((name, _canonical(recording_options[name])) for name in analyses),
-            read_options=_canonical(read), resume=resume)
+            read_options=_canonical(read), resume=resume,
+            plausibility=plausibility or "info" in analyses)
         items.append(Item(identifier, given, metadata, task))
     return Plan(items, metadata_columns, list(analyses), out)
 
@@ -293,12 +295,23 @@ def fingerprint(path: str) -> Dict[str, Any]:
     return {"size": size, "mtime_ns": mtime_ns, "sha256": digest.hexdigest()}
 
 
+def _file_mode() -> int:
+    """The mode open() would give a new file (mkstemp's is 0600)."""
+    umask = os.umask(0o022)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
+_FILE_MODE = _file_mode()
+
+
 def write_atomically(path: Path, text: str) -> None:
     """Writes text to path through a temporary file in the same folder and os.replace: a
     reader (or a killed run) sees the old file or the new one, never half of one."""
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        os.fchmod(handle, _FILE_MODE)
         with os.fdopen(handle, "w", encoding="utf-8", newline="") as file:
             file.write(text)
             file.flush()
@@ -314,6 +327,12 @@ def write_atomically(path: Path, text: str) -> None:
 
 def record_path(folder: str, analysis: str) -> Path:
     return Path(folder) / f"{analysis}.json"
+
+
+def record_options(task: Task, analysis_options: str) -> Dict[str, Any]:
+    """What a record's result depends on besides its input: compared by --resume."""
+    return {"read": json.loads(task.read_options), "analysis": json.loads(analysis_options),
+            "plausibility": task.plausibility}
 
 
 def _load_record(path: Path) -> Optional[Dict[str, Any]]:
@@ -362,7 +381,7 @@ def run_task(task: Task) -> Dict[str, str]:
         inputs, input_error = None, error
     todo: List[Tuple[str, Dict[str, Any], Dict[str, Any]]] = []
     for name, options_json in task.analyses:
-        options = {"read": read_options, "analysis": json.loads(options_json)}
+        options = record_options(task, options_json)
         if task.resume and _up_to_date(_load_record(record_path(task.folder, name)), inputs,
                                        options):
             outcome[name] = "skipped"
@@ -379,7 +398,8 @@ def run_task(task: Task) -> Dict[str, str]:
     else:
         try:
             recording = mova.read_recording(task.path, **read_options)
-            warnings = [warning.to_dict() for warning in mova.check_plausibility(recording)]
+            if task.plausibility:
+                warnings = [warning.to_dict() for warning in mova.check_plausibility(recording)]
         except Exception as error:  # noqa: BLE001 - every error is a row of errors.csv
             read_error = _error("read", _classify(error), error)
             if read_error["exit_class"] == EXIT_INTERNAL:
@@ -409,7 +429,7 @@ def record_lost_task(task: Task, error: BaseException) -> Dict[str, str]:
     ran it, e.g. out of memory): an internal error, retried by --resume."""
     outcome = {}
     for name, options_json in task.analyses:
-        options = {"read": json.loads(task.read_options), "analysis": json.loads(options_json)}
+        options = record_options(task, options_json)
         record: Dict[str, Any] = {
             "format": RECORD_FORMAT, "id": task.id, "path": task.path, "analysis": name,
             "input": None, "options": options, "mova_version": MOVA_VERSION, "rows": [],
@@ -506,6 +526,24 @@ class Cluster:
             self.local.close(timeout=30)
 
 
+# The environment Dask's nanny gives the worker processes it starts, less MALLOC_TRIM_THRESHOLD_:
+# setting it turns off glibc's dynamic mmap threshold, so that every array of more than 128 KiB
+# is mmap'd and unmapped afresh, which made a 10-minute tremor analysis 3.7 times slower (0.86 s
+# against 0.23 s, bench/batch_bench.py).
+_SLOW_MALLOC = "MALLOC_TRIM_THRESHOLD_"
+
+
+def _worker_environment() -> Dict[str, Any]:
+    dask = importlib.import_module("dask")
+    environment = dict(dask.config.get("distributed.nanny.pre-spawn-environ", default={}))
+    environment.pop(_SLOW_MALLOC, None)
+    return environment
+
+
+def _slow_malloc() -> bool:
+    return _SLOW_MALLOC in os.environ
+
+
 def start_cluster(workers: int, scheduler: Optional[str], memory_limit: str) -> Cluster:
     """A local cluster of single-threaded worker processes (each analysis is single-threaded
     C++ that releases the GIL; processes keep one recording's memory apart from another's),
@@ -514,10 +552,19 @@ def start_cluster(workers: int, scheduler: Optional[str], memory_limit: str) -> 
     if scheduler:
         client = distributed.Client(scheduler, timeout="20s")
         count = len(client.scheduler_info()["workers"])
-        return Cluster(client, None, f"scheduler {scheduler} with {count} workers")
-    local = distributed.LocalCluster(
-        n_workers=workers, threads_per_worker=1, processes=True, memory_limit=memory_limit,
-        silence_logs=logging.ERROR, dashboard_address=":0" if _dashboard_possible() else None)
+        description = f"scheduler {scheduler} with {count} workers"
+        slow = sum(client.run(_slow_malloc).values()) if count else 0
+        if slow:
+            description += (f"; {slow} of them run with {_SLOW_MALLOC} set (by a nanny), which "
+                            "slows the analyses down several times: start them with "
+                            "--no-nanny (docs/batch.md)")
+        return Cluster(client, None, description)
+    dask = importlib.import_module("dask")
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": _worker_environment()}):
+        local = distributed.LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, memory_limit=memory_limit,
+            silence_logs=logging.ERROR,
+            dashboard_address=":0" if _dashboard_possible() else None)
     client = distributed.Client(local, timeout="20s")
     limits = {info["memory_limit"] for info in client.scheduler_info()["workers"].values()}
     limit = ", ".join(f"{value / 2**30:.1f} GiB" for value in sorted(limits)) or "none"
@@ -605,8 +652,7 @@ def collect(plan: Plan) -> Tables:
         meta = {names[k]: v for k, v in item.metadata.items()}
         for name, options_json in item.task.analyses:
             record = _load_record(record_path(item.task.folder, name))
-            options = {"read": json.loads(item.task.read_options),
-                       "analysis": json.loads(options_json)}
+            options = record_options(item.task, options_json)
             if record is None or record.get("options") != options:
                 tables.missing.append(f"{item.path} ({name})")
                 continue
@@ -722,6 +768,9 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--option", action="append", default=[], metavar="[ANALYSIS.]NAME=VALUE",
                         help="an option of an analysis (tremor.hand=right, orient.frame=ned) or "
                              "of the reader (read.acc_unit=g); VALUE is JSON or text")
+    parser.add_argument("--plausibility", action="store_true",
+                        help="add the recording's plausibility warnings (units, bias; as `mova "
+                             "info`) to every result; always on with the info analysis")
     parser.add_argument("--quiet", action="store_true", help="no progress, only the summary")
     return parser
 
@@ -746,7 +795,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             raise UsageError("--scheduler runs on that cluster's workers: drop --workers")
         if args.out.exists() and not args.out.is_dir():
             raise UsageError(f"--out {args.out} is a file, not a folder")
-        plan = make_plan(args.source, analyses, args.option, args.out, args.resume)
+        plan = make_plan(args.source, analyses, args.option, args.out, args.resume,
+                         args.plausibility)
     except UsageError as error:
         say(f"error: {error}")
         return EXIT_BAD_INPUT
