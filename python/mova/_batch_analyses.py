@@ -8,7 +8,7 @@ result (exit code 1), anything else is an internal error (exit code 3).
 """
 import math
 from dataclasses import dataclass
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
+from typing import Any, Callable, Dict, List, Optional
 
 import mova
 
@@ -29,7 +29,7 @@ class _NotARecording:
     it looks at the recording, and then refuses this object for having no t_s."""
 
 
-def _probe(function: Callable[..., Any], options: Mapping[str, Any]) -> None:
+def _probe(function: Callable[..., Any], options: Dict[str, Any]) -> None:
     """Raises mova.Error when function refuses one of options (a name or a value)."""
     try:
         function(_NotARecording(), **options)
@@ -64,7 +64,7 @@ def _require_finite(result: Json, cause: str) -> None:
         raise MethodFailure(f"the result holds a non-finite number at {where}: {cause}")
 
 
-def _interval(row: Row, name: str, interval: Optional[Sequence[float]]) -> None:
+def _interval(row: Row, name: str, interval: Optional[List[float]]) -> None:
     row[f"{name}_low"] = None if interval is None else interval[0]
     row[f"{name}_high"] = None if interval is None else interval[1]
 
@@ -79,7 +79,7 @@ def _with_warnings(result: Json, warnings: List[Json]) -> Json:
 # --- info ----------------------------------------------------------------------------------
 
 
-def _info_check(options: Mapping[str, Any]) -> None:
+def _info_check(options: Dict[str, Any]) -> None:
     unknown = sorted(set(options) - {"gap_periods"})
     if unknown:
         raise mova.Error(f"unknown option '{unknown[0]}' of info; valid: gap_periods")
@@ -90,7 +90,7 @@ def _info_check(options: Mapping[str, Any]) -> None:
                              "give the gap threshold in sample periods, e.g. gap_periods=5")
 
 
-def _info_run(recording: Any, options: Mapping[str, Any], warnings: List[Json]) -> Json:
+def _info_run(recording: Any, options: Dict[str, Any], warnings: List[Json]) -> Json:
     timing = mova.timing_report(recording, **options).to_dict()
     stationary = []
     for imu in recording.imus:
@@ -133,7 +133,7 @@ def _info_rows(result: Json) -> List[Row]:
 # --- orient --------------------------------------------------------------------------------
 
 
-def _orient_run(recording: Any, options: Mapping[str, Any], warnings: List[Json]) -> Json:
+def _orient_run(recording: Any, options: Dict[str, Any], warnings: List[Json]) -> Json:
     result = _with_warnings(mova.estimate_orientation(recording, **options).to_dict(), warnings)
     _require_finite(result, "the sensor values are far outside an IMU's (check the units)")
     return result
@@ -157,7 +157,7 @@ _TREMOR_CAUSE = ("the sample rate or the sensor values are far outside a phone's
                  "units)")
 
 
-def _tremor_run(recording: Any, options: Mapping[str, Any], warnings: List[Json]) -> Json:
+def _tremor_run(recording: Any, options: Dict[str, Any], warnings: List[Json]) -> Json:
     result = _with_warnings(mova.analyse_tremor(recording, **options).to_dict(), warnings)
     _require_finite(result, _TREMOR_CAUSE)
     return result
@@ -199,7 +199,7 @@ def _tremor_rows(result: Json) -> List[Row]:
 # --- calibrate -----------------------------------------------------------------------------
 
 
-def _calibrate_run(recording: Any, options: Mapping[str, Any], warnings: List[Json]) -> Json:
+def _calibrate_run(recording: Any, options: Dict[str, Any], warnings: List[Json]) -> Json:
     result = _with_warnings(mova.calibrate_accelerometer(recording, **options).to_dict(),
                             warnings)
     if result["status"] != "ok":  # as mova calibrate: exit 1 (the file written but for
@@ -224,7 +224,7 @@ def _calibrate_rows(result: Json) -> List[Row]:
 # --- joint ---------------------------------------------------------------------------------
 
 
-def _joint_run(recording: Any, options: Mapping[str, Any], warnings: List[Json]) -> Json:
+def _joint_run(recording: Any, options: Dict[str, Any], warnings: List[Json]) -> Json:
     estimate = mova.estimate_joint_centre(recording, **options)
     result = _with_warnings(estimate.to_dict(), warnings)
     if not estimate["well_conditioned"]:  # as mova joint
@@ -258,8 +258,8 @@ class Analysis:
     """An analysis of mova-batch: the CLI command of this name, called in-process."""
 
     name: str
-    check: Callable[[Mapping[str, Any]], None]  # raises mova.Error for a bad option
-    run: Callable[[Any, Mapping[str, Any], List[Json]], Json]  # the JSON, or raises
+    check: Callable[[Dict[str, Any]], None]  # raises mova.Error for a bad option
+    run: Callable[[Any, Dict[str, Any], List[Json]], Json]  # the JSON, or raises
     rows: Callable[[Json], List[Row]]  # the headline rows of that JSON
     keywords: str  # where the options are documented
 
@@ -280,6 +280,6 @@ ANALYSES: Dict[str, Analysis] = {
 }
 
 
-def check_read_options(options: Mapping[str, Any]) -> None:
+def check_read_options(options: Dict[str, Any]) -> None:
     """Raises mova.Error for an option read_recording does not have (names and types)."""
     mova.ReadOptions(**options)

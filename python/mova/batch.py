@@ -12,6 +12,7 @@ docs/batch.md describes the manifest, the outputs and --resume.
 """
 import argparse
 import csv
+import dataclasses
 import glob
 import hashlib
 import importlib
@@ -28,15 +29,15 @@ import tempfile
 import time
 import traceback
 import uuid
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import mova
 
-from ._mova import __version__ as MOVA_VERSION
 from ._batch_analyses import (ANALYSES, EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_INTERNAL,
                               MethodFailure, check_read_options)
+from ._mova import __version__ as MOVA_VERSION
 
 RECORD_FORMAT = "mova-batch/1"
 # Columns that results.csv and errors.csv write themselves; a manifest column of the same
@@ -177,7 +178,7 @@ def _cli_spelling(analysis: str, name: str, value: Any) -> Tuple[str, Any]:
     return name, value
 
 
-def parse_options(given: Sequence[str], analyses: Sequence[str]
+def parse_options(given: List[str], analyses: List[str]
                   ) -> Tuple[Dict[str, Dict[str, Any]], Dict[str, Any]]:
     """--option [ANALYSIS.]NAME=VALUE → the keywords of each analysis, and read_recording's
     (`read.NAME`). An unqualified NAME goes to every analysis run (and to the reader) that has
@@ -239,7 +240,7 @@ def _check(check: Callable[[], None], what: str) -> None:
         raise UsageError(f"{what}: {error}") from None
 
 
-def make_plan(source: str, analyses: Sequence[str], options: Sequence[str], out: Path,
+def make_plan(source: str, analyses: List[str], options: List[str], out: Path,
               resume: bool, plausibility: bool = False) -> Plan:
     entries, metadata_columns, base = read_manifest(source)
     per_analysis, read = parse_options(options, analyses)
@@ -464,7 +465,7 @@ class Progress:
                 self.bar = tqdm.tqdm(total=total, file=self.stream, unit="rec",
                                      dynamic_ncols=True)
 
-    def update(self, outcome: Mapping[str, str]) -> None:
+    def update(self, outcome: Dict[str, str]) -> None:
         self.done += 1
         if "failed" in outcome.values():
             self.failed += 1
@@ -495,7 +496,7 @@ class Progress:
 # --- engines ----------------------------------------------------------------------------------
 
 
-def run_serial(tasks: Sequence[Task], progress: Progress) -> Dict[str, Dict[str, str]]:
+def run_serial(tasks: List[Task], progress: Progress) -> Dict[str, Dict[str, str]]:
     outcomes = {}
     for task in tasks:
         outcomes[task.id] = run_task(task)
@@ -572,7 +573,7 @@ def start_cluster(workers: int, scheduler: Optional[str], memory_limit: str) -> 
                                   f"memory limit {limit} each")
 
 
-def run_on_cluster(cluster: Cluster, tasks: Sequence[Task],
+def run_on_cluster(cluster: Cluster, tasks: List[Task],
                    progress: Progress) -> Dict[str, Dict[str, str]]:
     """Each task on a worker, as they become free; a worker that dies has its recording run
     again on another (Dask's allowed-failures), and a recording that kills every worker it
@@ -594,7 +595,7 @@ def run_on_cluster(cluster: Cluster, tasks: Sequence[Task],
     return outcomes
 
 
-def run_dask(tasks: Sequence[Task], progress: Progress, workers: int, scheduler: Optional[str],
+def run_dask(tasks: List[Task], progress: Progress, workers: int, scheduler: Optional[str],
              memory_limit: str, say: Callable[[str], None]) -> Dict[str, Dict[str, str]]:
     cluster = start_cluster(workers, scheduler, memory_limit)
     try:
@@ -620,7 +621,7 @@ def _cell(value: Any) -> str:
     return str(value)
 
 
-def _csv_text(columns: Sequence[str], rows: Sequence[Mapping[str, Any]]) -> str:
+def _csv_text(columns: List[str], rows: List[Dict[str, Any]]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(columns)
@@ -629,17 +630,17 @@ def _csv_text(columns: Sequence[str], rows: Sequence[Mapping[str, Any]]) -> str:
     return buffer.getvalue()
 
 
-def _metadata_names(columns: Sequence[str]) -> Dict[str, str]:
+def _metadata_names(columns: List[str]) -> Dict[str, str]:
     return {name: (f"manifest_{name}" if name in _OWN_COLUMNS else name) for name in columns}
 
 
 @dataclass
 class Tables:
-    results: List[Dict[str, Any]] = field(default_factory=list)
-    result_columns: List[str] = field(default_factory=list)
-    jsonl: List[str] = field(default_factory=list)
-    errors: List[Dict[str, Any]] = field(default_factory=list)
-    missing: List[str] = field(default_factory=list)
+    results: List[Dict[str, Any]] = dataclasses.field(default_factory=list)
+    result_columns: List[str] = dataclasses.field(default_factory=list)
+    jsonl: List[str] = dataclasses.field(default_factory=list)
+    errors: List[Dict[str, Any]] = dataclasses.field(default_factory=list)
+    missing: List[str] = dataclasses.field(default_factory=list)
 
 
 def collect(plan: Plan) -> Tables:
@@ -775,7 +776,7 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: Optional[Sequence[str]] = None) -> int:
+def main(argv: Optional[List[str]] = None) -> int:
     args = _parser().parse_args(argv)
 
     def say(message: str) -> None:
