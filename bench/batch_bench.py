@@ -18,6 +18,7 @@ import json
 import math
 import os
 import shutil
+import subprocess
 import sys
 import tempfile
 import time
@@ -76,31 +77,45 @@ def main() -> int:
                              "machine shared with other work)")
     parser.add_argument("--check", action="store_true", help="exit 1 if a gate fails")
     parser.add_argument("--json", type=Path, help="write the figures here")
+    parser.add_argument("--make-only", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.make_only:  # in a process of its own, so that the timed one starts afresh
+        make_recordings(args.make_only, args.recordings, args.minutes)
+        return 0
 
     scratch = Path(tempfile.mkdtemp(prefix="mova-batch-bench-"))
     try:
         data = args.dir or scratch / "data"
         start = time.perf_counter()
-        paths = make_recordings(data, args.recordings, args.minutes)
+        subprocess.run([sys.executable, __file__, "--make-only", str(data), "--recordings",
+                        str(args.recordings), "--minutes", str(args.minutes)], check=True,
+                       timeout=3600)
+        paths = make_recordings(data, args.recordings, args.minutes)  # all there: their paths
         size_mb = sum(p.stat().st_size for p in paths) / 1e6
         print(f"{len(paths)} recordings of {args.minutes:g} min ({size_mb:.0f} MB of CSV) ready "
               f"in {time.perf_counter() - start:.1f} s; {os.cpu_count()} cores")
         pattern = str(data / "recording*.csv")
 
-        direct_s = math.inf
-        for _ in range(args.repeat):
+        direct_loop(paths[:2])  # the first calls fault in the library's pages
+
+        def direct() -> float:
             start = time.perf_counter()
-            expected = direct_loop(paths)
-            direct_s = min(direct_s, time.perf_counter() - start)
-        per_recording_s = direct_s / len(paths)
-        print(f"direct loop (read_recording + analyse_tremor): {direct_s:.2f} s, "
-              f"{1e3 * per_recording_s:.1f} ms per recording")
+            if direct_loop(paths) != expected:
+                failures.append("the direct loop changed its numbers")
+            elapsed = time.perf_counter() - start
+            print(f"direct loop (read_recording + analyse_tremor): {elapsed:.2f} s, "
+                  f"{1e3 * elapsed / len(paths):.1f} ms per recording")
+            return elapsed
+
+        failures: List[str] = []
+        expected = direct_loop(paths)
+        # Timed before and after the batch runs, and the fastest kept: the first pass reads the
+        # files into the page cache, and the machine's other work changes under a long run.
+        direct_s = min(direct() for _ in range(args.repeat))
 
         figures: Dict[str, Any] = {"recordings": len(paths), "minutes": args.minutes,
                                    "megabytes": size_mb, "cores": os.cpu_count(),
                                    "direct_s": direct_s}
-        failures = []
 
         def run(name: str, workers: int) -> float:
             return min(run_once(name, workers) for _ in range(args.repeat))
@@ -127,11 +142,9 @@ def main() -> int:
                     cluster.close()
             if batch_numbers(plan) != expected:
                 failures.append(f"{name}: the batch's d_mean differs from the direct loop's")
-            overhead = (elapsed - direct_s) / len(paths)
             print(f"mova-batch {name}: {elapsed:.2f} s ({len(paths) / elapsed:.1f} rec/s"
-                  + (f", cluster started in {startup:.1f} s" if workers else "") + ")"
-                  + (f"; overhead {1e3 * overhead:+.1f} ms per recording" if workers <= 1
-                     else ""))
+                  + (f"; the cluster started in {startup:.1f} s before" if workers else "")
+                  + ")")
             figures[f"{name}_s"] = elapsed
             figures[f"{name}_startup_s"] = startup
             shutil.rmtree(out, ignore_errors=True)
@@ -140,11 +153,17 @@ def main() -> int:
         serial_s = run("serial", 0)
         one_s = run("1-worker", 1)
         two_s = run("2-workers", 2)
+        direct_s = min(direct_s, direct())
+        per_recording_s = direct_s / len(paths)
+        figures["direct_s"] = direct_s
         speedup = one_s / two_s
         overhead_s = (one_s - direct_s) / len(paths)
         figures.update(speedup=speedup, overhead_per_recording_s=overhead_s,
                        serial_overhead_per_recording_s=(serial_s - direct_s) / len(paths))
-        print(f"speed-up of 2 workers over 1: {speedup:.2f}")
+        print(f"speed-up of 2 workers over 1: {speedup:.2f}; overhead per recording against "
+              f"the direct loop ({1e3 * per_recording_s:.1f} ms): serial "
+              f"{1e3 * (serial_s - direct_s) / len(paths):+.1f} ms, 1 worker "
+              f"{1e3 * overhead_s:+.1f} ms")
         limit_s = MAX_OVERHEAD_SHARE * per_recording_s + MAX_OVERHEAD_FIXED_S
         if args.check:
             if speedup < MIN_SPEEDUP:

@@ -11,6 +11,7 @@ docs/batch.md describes the manifest, the outputs and --resume.
 `import mova` does not import Dask: only this module does, and only when it runs a cluster.
 """
 import argparse
+import contextlib
 import csv
 import dataclasses
 import glob
@@ -31,7 +32,7 @@ import traceback
 import uuid
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, Iterator, List, Optional, TextIO, Tuple
 
 import mova
 
@@ -306,15 +307,17 @@ def _file_mode() -> int:
 _FILE_MODE = _file_mode()
 
 
-def write_atomically(path: Path, text: str) -> None:
-    """Writes text to path through a temporary file in the same folder and os.replace: a
-    reader (or a killed run) sees the old file or the new one, never half of one."""
+@contextlib.contextmanager
+def atomic_writer(path: Path) -> Iterator[TextIO]:
+    """A text file that appears at path, complete, only when the block ends without an error:
+    written to a temporary file in the same folder, then os.replace'd. A reader (or a killed
+    run) sees the old file or the new one, never half of one."""
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         os.fchmod(handle, _FILE_MODE)
         with os.fdopen(handle, "w", encoding="utf-8", newline="") as file:
-            file.write(text)
+            yield file
             file.flush()
             os.fsync(file.fileno())
         os.replace(temporary, path)
@@ -324,6 +327,11 @@ def write_atomically(path: Path, text: str) -> None:
         except FileNotFoundError:
             pass
         raise
+
+
+def write_atomically(path: Path, text: str) -> None:
+    with atomic_writer(path) as file:
+        file.write(text)
 
 
 def record_path(folder: str, analysis: str) -> Path:
@@ -638,13 +646,13 @@ def _metadata_names(columns: List[str]) -> Dict[str, str]:
 class Tables:
     results: List[Dict[str, Any]] = dataclasses.field(default_factory=list)
     result_columns: List[str] = dataclasses.field(default_factory=list)
-    jsonl: List[str] = dataclasses.field(default_factory=list)
     errors: List[Dict[str, Any]] = dataclasses.field(default_factory=list)
     missing: List[str] = dataclasses.field(default_factory=list)
 
 
-def collect(plan: Plan) -> Tables:
-    """The rows of the tables, from the records on disk, in the manifest's order."""
+def collect(plan: Plan, jsonl: Optional[TextIO] = None) -> Tables:
+    """The rows of the tables, from the records on disk, in the manifest's order; the lines of
+    results.jsonl go straight to jsonl (they hold the full results: too big to keep)."""
     tables = Tables()
     names = _metadata_names(plan.metadata_columns)
     head = ["id", "path", *names.values(), "analysis", "hand"]
@@ -667,8 +675,9 @@ def collect(plan: Plan) -> Tables:
                 full = {**base, **row}
                 tables.results.append(full)
                 headline.extend(k for k in row if k != "hand" and k not in headline)
-                tables.jsonl.append(json.dumps({**full, "result": record["result"]},
-                                               allow_nan=False))
+                if jsonl is not None:
+                    jsonl.write(json.dumps({**full, "result": record["result"]},
+                                           allow_nan=False) + "\n")
     tables.result_columns = head + headline
     return tables
 
@@ -724,10 +733,10 @@ def summary_rows(plan: Plan, tables: Tables) -> Tuple[List[str], List[Dict[str, 
 
 def write_tables(plan: Plan) -> Tables:
     """results.csv, results.jsonl, errors.csv and summary.csv, each written atomically."""
-    tables = collect(plan)
     out = plan.out
+    with atomic_writer(out / "results.jsonl") as jsonl:
+        tables = collect(plan, jsonl)
     write_atomically(out / "results.csv", _csv_text(tables.result_columns, tables.results))
-    write_atomically(out / "results.jsonl", "".join(line + "\n" for line in tables.jsonl))
     names = _metadata_names(plan.metadata_columns)
     error_columns = ["id", "path", *names.values(), "analysis", "stage", "exit_class",
                      "error_type", "message"]
