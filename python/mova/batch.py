@@ -205,33 +205,38 @@ def parse_options(given: List[str], analyses: List[str]
             per_analysis[scope][option] = converted
             _check(lambda: ANALYSES[scope].check({option: converted}), f"--option '{text}'")
         else:
-            taken = []
+            taken, refusals = [], []
             for analysis in analyses:
                 option, converted = _cli_spelling(analysis, name, value)
-                if _accepts(lambda: ANALYSES[analysis].check({option: converted})):
+                refusal = _refusal(lambda: ANALYSES[analysis].check({option: converted}))
+                if refusal is None:
                     per_analysis[analysis][option] = converted
                     taken.append(analysis)
-            if _accepts(lambda: check_read_options({name: value})):
+                else:
+                    refusals.append(f"{analysis}: {refusal}")
+            refusal = _refusal(lambda: check_read_options({name: value}))
+            if refusal is None:
                 read[name] = value
                 taken.append("read")
+            else:
+                refusals.append(f"read: {refusal}")
             if not taken:
-                raise UsageError(
-                    f"--option '{text}': no analysis of this batch ({', '.join(analyses)}) nor "
-                    f"read_recording takes '{name}' with this value. Their options: "
-                    + "; ".join(f"{a}: {ANALYSES[a].keywords}" for a in analyses)
-                    + "; read: help(mova.read_recording)")
+                raise UsageError(f"--option '{text}': no analysis of this batch "
+                                 f"({', '.join(analyses)}) nor read_recording takes '{name}' "
+                                 f"with this value. They said: {' | '.join(refusals)}")
     for analysis in analyses:  # together, as a combination may be refused
         _check(lambda: ANALYSES[analysis].check(per_analysis[analysis]), f"the {analysis} options")
     _check(lambda: check_read_options(read), "the read options")
     return per_analysis, read
 
 
-def _accepts(check: Callable[[], None]) -> bool:
+def _refusal(check: Callable[[], None]) -> Optional[str]:
+    """The message of the error check raises, or None."""
     try:
         check()
-    except (mova.Error, TypeError):
-        return False
-    return True
+    except (mova.Error, TypeError) as error:
+        return str(error)
+    return None
 
 
 def _check(check: Callable[[], None], what: str) -> None:
@@ -267,7 +272,7 @@ def make_plan(source: str, analyses: List[str], options: List[str], out: Path,
                 checked_hands[hand] = hand
             recording_options["tremor"]["hands"] = hand
         task = Task(
-            id=identifier, path=absolute, folder=str(out / "recordings" / identifier),
+            id=identifier, path=absolute, folder=str(out.resolve() / "recordings" / identifier),
             analyses=tuple((name, _canonical(recording_options[name])) for name in analyses),
             read_options=_canonical(read), resume=resume,
             plausibility=plausibility or "info" in analyses)
@@ -817,7 +822,6 @@ def main(argv: Optional[List[str]] = None) -> int:
         except ImportError:
             say(f"error: {_INSTALL_DASK}")
             return EXIT_BAD_INPUT
-    plan.out.mkdir(parents=True, exist_ok=True)
     tasks = [item.task for item in plan.items]
     say(f"{len(tasks)} recordings × {', '.join(analyses)} → {plan.out}"
         + (" (resuming)" if args.resume else ""))
