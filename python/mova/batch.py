@@ -388,11 +388,16 @@ def run_task(task: Task) -> Dict[str, str]:
     read_options = json.loads(task.read_options)
     for stale in Path(task.folder).glob(".*.tmp"):  # left by a run killed while writing
         stale.unlink(missing_ok=True)
+    inputs: Optional[Dict[str, Any]] = None
+    input_error: Optional[OSError] = None
     try:
-        inputs: Optional[Dict[str, Any]] = fingerprint(task.path)
-        input_error = None
+        inputs = fingerprint(task.path)
+    except FileNotFoundError:
+        input_error = FileNotFoundError(
+            f"{task.path}: no such file or folder. Fix: correct its path in the manifest "
+            "(relative to the manifest's folder)")
     except OSError as error:
-        inputs, input_error = None, error
+        input_error = error
     todo: List[Tuple[str, Dict[str, Any], Dict[str, Any]]] = []
     for name, options_json in task.analyses:
         options = record_options(task, options_json)

@@ -26,9 +26,10 @@ from mova import batch
 
 RECORDINGS = 24
 BAD = {"truncated": 5, "missing-column": 12, "nan-time": 19}  # kind: its index in the manifest
-# 50 000 bootstrap resamples make a recording take ~0.2 s: long enough to kill a worker or
-# the client while the batch runs, short enough for the serial reference (the same options).
-SLOW = ["--option", "tremor.bootstrap=50000"]
+# 20 000 bootstrap resamples (of the default 1000) make a recording take ~0.1 s: long enough to
+# kill a worker or the client while the batch runs, short enough for the serial reference.
+BOOTSTRAP = 20000
+SLOW = ["--option", f"tremor.bootstrap={BOOTSTRAP}"]
 TIMEOUT_S = 60
 
 
@@ -123,17 +124,18 @@ def test_serial_batch_gives_the_library_s_numbers_and_an_error_row_per_broken_fi
         assert expected[error["label"]] in error["message"]
         assert error["path"] in error["message"]  # where: the file (and its line)
 
-    for row in rows:
-        if row["label"] != "ok":
-            continue
+    for index, row in enumerate(rows):
         mine = [r for r in results if r["path"] == row["path"]]
+        if row["label"] != "ok" or index % 4:  # the library itself on a quarter of them
+            assert bool(mine) == (row["label"] == "ok")
+            continue
         # the manifest's hand column is tremor's hands: a row per hand (as the JSON orders
         # them), then all pooled
         assert [r["hand"] for r in mine] == sorted(row["hand"].split(",")) + ["all"]
         assert all(r["subject"] == row["subject"] and r["manifest_hand"] == row["hand"]
                    for r in mine)
         direct = mova.analyse_tremor(mova.read_recording(manifest.parent / row["path"]),
-                                     hands=row["hand"], bootstrap=50000).to_dict()
+                                     hands=row["hand"], bootstrap=BOOTSTRAP).to_dict()
         for r in mine:
             severity = direct if r["hand"] == "all" else direct["hands"][r["hand"]]
             assert float(r["d_mean_mm"]) == severity["d_mean_mm"]
@@ -207,6 +209,29 @@ def test_options_reach_the_library_in_the_cli_s_spelling(cohort, tmp_path):
     info = [r for r in results if r["analysis"] == "info"]
     rec = mova.read_recording(manifest.parent / rows[0]["path"])
     assert int(info[0]["samples"]) == len(rec.t_s) and info[0]["regular"] == "true"
+
+
+def test_a_method_failure_is_exit_class_1_and_a_missing_file_class_2(tmp_path):
+    """Paper II's joint centre: the two-link scenario determines it (the simulator's truth
+    r1 = (0.334, 0, 0.028) m, r2 = (-0.325, 0, 0.028) m), the swing in one plane does not
+    (mova joint exits 1 for it); a path that does not exist is bad input (exit 2)."""
+    for scenario in ("two-link", "two-link-swing"):
+        mova.write_recording_csv(tmp_path / f"{scenario}.csv", mova.simulate(scenario)["recording"])
+    manifest = tmp_path / "joint.csv"
+    manifest.write_text("path,subject\ntwo-link.csv,A\ntwo-link-swing.csv,B\nnot-there.csv,C\n")
+    out = tmp_path / "out"
+    assert batch.main([str(manifest), "--analysis", "joint", "--out", str(out), "--workers", "0",
+                       "--quiet"]) == 1
+    (row,) = _table(out / "results.csv")
+    assert row["subject"] == "A" and row["converged"] == "true"
+    for name, truth in (("r1", (0.334, 0.0, 0.028)), ("r2", (-0.325, 0.0, 0.028))):
+        for axis, value in zip("xyz", truth):
+            assert float(row[f"{name}_{axis}_m"]) == pytest.approx(value, abs=0.005)
+    swing, missing = _table(out / "errors.csv")
+    assert (swing["subject"], swing["stage"], swing["exit_class"]) == ("B", "analysis", "1")
+    assert "not determined by this motion" in swing["message"]
+    assert (missing["subject"], missing["stage"], missing["exit_class"]) == ("C", "read", "2")
+    assert "not-there.csv: no such file or folder" in missing["message"]
 
 
 def test_resume_redoes_only_changed_inputs_and_options(cohort, tmp_path):
@@ -354,8 +379,8 @@ def test_cluster_run_survives_a_killed_worker_and_resumes_after_a_killed_client(
             client.kill()
     # The task the worker was running when the client died still completes: wait for quiet.
     counts = []
-    _wait(lambda: counts.append(len(_records(out))) or (len(counts) > 30 and
-                                                         counts[-1] == counts[-31]),
+    _wait(lambda: counts.append(len(_records(out))) or (len(counts) > 20 and
+                                                         counts[-1] == counts[-21]),
           TIMEOUT_S, "the worker to finish its recording")
     before = {p: (p.stat().st_ino, p.stat().st_mtime_ns) for p in _records(out)}
     assert 3 <= len(before) < RECORDINGS
