@@ -490,7 +490,7 @@ class Progress:
         elif outcome and all(state == "skipped" for state in outcome.values()):
             self.skipped += 1
         if self.bar is not None:
-            self.bar.set_postfix(failed=self.failed, skipped=self.skipped, refresh=False)
+            self.bar.set_postfix(failed=self.failed, unchanged=self.skipped, refresh=False)
             self.bar.update(1)
             return
         now = time.monotonic()
@@ -765,8 +765,8 @@ def _parser() -> argparse.ArgumentParser:
         description="Run mova's analyses over many recordings (a manifest or a glob), on a "
                     "local Dask cluster or an existing one. See docs/batch.md.",
         epilog="Exit codes: 0 every recording analysed; 1 some recordings failed (errors.csv "
-               "says why); 2 bad command line, manifest or option (nothing was run); 3 "
-               "internal error.")
+               "says why); 2 bad command line, manifest or option (nothing was run); 3 an "
+               "internal error, or a worker that died on a recording (errors.csv).")
     parser.add_argument("source", metavar="MANIFEST_OR_GLOB",
                         help="a CSV manifest with a path column (and metadata columns such as "
                              "subject,session,date,hand,label), or a quoted glob of recordings")
@@ -856,6 +856,10 @@ def main(argv: Optional[List[str]] = None) -> int:
         say(f"{len(tables.missing)} recording analyses have no result yet: run again with "
             "--resume")
         return 130 if interrupted else EXIT_INTERNAL
+    if any(error["exit_class"] == EXIT_INTERNAL for error in tables.errors):
+        say("some recordings failed with an internal error (exit class 3 in errors.csv): please "
+            "report it, with the traceback in the recording's record")
+        return EXIT_INTERNAL
     return EXIT_FAILURE if tables.errors else 0
 
 
