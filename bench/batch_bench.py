@@ -10,12 +10,13 @@ numbers exactly.
     PYTHONPATH=build/release/python /usr/bin/python3 bench/batch_bench.py --recordings 20 --check
 
 The recordings are written under --dir (a temporary folder by default, removed at the end);
-an existing --dir with the recordings already there is reused. --check exits 1 when a gate
-fails (see GATES); it needs two cores that are not busy with other work.
+an existing --dir with the recordings already there is reused. --check exits 1 when a batch's
+numbers differ from the loop's or, on an otherwise idle machine, when a timing gate (below)
+fails.
 """
 import argparse
+import concurrent.futures
 import json
-import math
 import os
 import shutil
 import subprocess
@@ -25,8 +26,15 @@ import time
 from pathlib import Path
 from typing import Any, Dict, List
 
-import mova
-from mova import batch
+# One BLAS/OpenMP thread in this process and the direct loop's, as in Dask's workers
+# (distributed.nanny.pre-spawn-environ): NumPy's OpenBLAS threads made the loop up to twice as
+# slow on a busy machine, which would count as a negative overhead of the batch. Set before
+# NumPy is imported (by mova), which reads them then.
+for _variable in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
+
+import mova  # noqa: E402
+from mova import batch  # noqa: E402
 
 # Gates of --check, for 10-minute recordings on 2 cores:
 # - 2 workers against 1: the ideal is 2; the client and the scheduler share the cores with the
@@ -36,6 +44,10 @@ from mova import batch
 #   10-minute CSV (11 MB at ~0.5 GB/s: ~20 ms), the JSON record, Dask's round trip (a few ms).
 #   0.35 × the direct time per recording (~150 ms) + 10 ms fails a batch that reads a file twice
 #   or re-parses its records.
+# Both timings are checked only when the machine was otherwise idle (load average below half
+# the cores) as the bench started: on cores busy with other work two workers do not get two
+# cores, and the times of one run against another vary by a factor of two (measured here with
+# a load average of 6 on 2 cores); the numbers are checked in any case.
 MIN_SPEEDUP = 1.5
 MAX_OVERHEAD_SHARE = 0.35
 MAX_OVERHEAD_FIXED_S = 0.010
@@ -78,9 +90,22 @@ def main() -> int:
     parser.add_argument("--check", action="store_true", help="exit 1 if a gate fails")
     parser.add_argument("--json", type=Path, help="write the figures here")
     parser.add_argument("--make-only", type=Path, help=argparse.SUPPRESS)
+    parser.add_argument("--direct-only", type=Path, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.make_only:  # in a process of its own, so that the timed one starts afresh
         make_recordings(args.make_only, args.recordings, args.minutes)
+        return 0
+    if args.direct_only:
+        # In a thread, as a Dask worker runs its tasks: the same loop ran up to twice as fast
+        # in a thread as in the main thread here (glibc gives threads their own malloc arena),
+        # which would count against the batch.
+        with concurrent.futures.ThreadPoolExecutor(1) as thread:
+            paths = make_recordings(args.direct_only, args.recordings, args.minutes)
+            thread.submit(direct_loop, paths[:2]).result()  # faults in the library's pages
+            start = time.perf_counter()
+            numbers = thread.submit(direct_loop, paths).result()
+            elapsed_s = time.perf_counter() - start
+        print(json.dumps({"elapsed_s": elapsed_s, "d_mean_mm": numbers}))
         return 0
 
     scratch = Path(tempfile.mkdtemp(prefix="mova-batch-bench-"))
@@ -92,29 +117,37 @@ def main() -> int:
                        timeout=3600)
         paths = make_recordings(data, args.recordings, args.minutes)  # all there: their paths
         size_mb = sum(p.stat().st_size for p in paths) / 1e6
+        cores = os.cpu_count() or 1
+        load = os.getloadavg()[0]
         print(f"{len(paths)} recordings of {args.minutes:g} min ({size_mb:.0f} MB of CSV) ready "
-              f"in {time.perf_counter() - start:.1f} s; {os.cpu_count()} cores")
+              f"in {time.perf_counter() - start:.1f} s; {cores} cores, load average {load:.1f}")
         pattern = str(data / "recording*.csv")
 
-        direct_loop(paths[:2])  # the first calls fault in the library's pages
+        failures: List[str] = []
+        expected: Dict[str, Any] = {}
 
         def direct() -> float:
-            start = time.perf_counter()
-            if direct_loop(paths) != expected:
+            """The loop in a fresh process of its own, as the batch's workers are, in a
+            thread as theirs."""
+            done = subprocess.run(
+                [sys.executable, __file__, "--direct-only", str(data), "--recordings",
+                 str(args.recordings), "--minutes", str(args.minutes)], check=True,
+                capture_output=True, text=True, timeout=3600)
+            measured = json.loads(done.stdout)
+            if expected and measured["d_mean_mm"] != expected:
                 failures.append("the direct loop changed its numbers")
-            elapsed = time.perf_counter() - start
+            expected.update(measured["d_mean_mm"])
+            elapsed = float(measured["elapsed_s"])
             print(f"direct loop (read_recording + analyse_tremor): {elapsed:.2f} s, "
                   f"{1e3 * elapsed / len(paths):.1f} ms per recording")
             return elapsed
 
-        failures: List[str] = []
-        expected = direct_loop(paths)
-        # Timed before and after the batch runs, and the fastest kept: the first pass reads the
-        # files into the page cache, and the machine's other work changes under a long run.
+        # Timed before and after the batch runs, and the fastest kept: the machine's other
+        # work changes under a long run.
         direct_s = min(direct() for _ in range(args.repeat))
 
         figures: Dict[str, Any] = {"recordings": len(paths), "minutes": args.minutes,
-                                   "megabytes": size_mb, "cores": os.cpu_count(),
+                                   "megabytes": size_mb, "cores": cores, "load": load,
                                    "direct_s": direct_s}
 
         def run(name: str, workers: int) -> float:
@@ -166,9 +199,13 @@ def main() -> int:
               f"{1e3 * overhead_s:+.1f} ms")
         limit_s = MAX_OVERHEAD_SHARE * per_recording_s + MAX_OVERHEAD_FIXED_S
         if args.check:
-            if speedup < MIN_SPEEDUP:
+            busy = load >= 0.5 * cores
+            if busy:
+                print(f"timings not checked: the load average was {load:.1f} on {cores} cores "
+                      "(other work on them)")
+            if not busy and speedup < MIN_SPEEDUP:
                 failures.append(f"speed-up {speedup:.2f} < {MIN_SPEEDUP}")
-            if overhead_s > limit_s:
+            if not busy and overhead_s > limit_s:
                 failures.append(f"overhead {1e3 * overhead_s:.1f} ms per recording > "
                                 f"{1e3 * limit_s:.1f} ms ({MAX_OVERHEAD_SHARE} × the direct "
                                 f"{1e3 * per_recording_s:.1f} ms + "
@@ -176,10 +213,11 @@ def main() -> int:
         if args.json:
             args.json.write_text(json.dumps(figures, indent=2) + "\n")
         for failure in failures:
-            print(f"FAIL: {failure}", file=sys.stderr)
+            print(f"FAIL: {failure}", flush=True)
         if args.check and not failures:
-            print(f"check passed: speed-up >= {MIN_SPEEDUP}, overhead <= "
-                  f"{1e3 * limit_s:.1f} ms per recording, numbers identical")
+            print("check passed: numbers identical" + ("" if busy else
+                  f", speed-up >= {MIN_SPEEDUP}, overhead <= {1e3 * limit_s:.1f} ms per "
+                  "recording"))
         return 1 if failures else 0
     finally:
         shutil.rmtree(scratch, ignore_errors=True)

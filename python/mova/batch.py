@@ -864,4 +864,8 @@ def main(argv: Optional[List[str]] = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # `python -m mova.batch`: the functions sent to the workers must be mova.batch's, which they
+    # import, not this __main__ module's (which cloudpickle would send by value with each task).
+    from mova.batch import main as batch_main
+
+    sys.exit(batch_main())
