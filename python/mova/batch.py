@@ -107,7 +107,7 @@ def _looks_like_manifest(argument: str) -> bool:
     """A manifest is an existing file whose header row has a `path` column (a recording never
     has one); anything else is a glob of recordings."""
     candidate = Path(argument)
-    if not candidate.is_file() or candidate.suffix.lower() not in (".csv", ".tsv", ".txt"):
+    if not candidate.is_file() or candidate.suffix.lower() not in (".csv", ".txt"):
         return False
     with open(candidate, newline="", encoding="utf-8-sig") as file:
         header: List[str] = next(csv.reader([file.readline()]), [])
