@@ -11,6 +11,7 @@ docs/batch.md describes the manifest, the outputs and --resume.
 `import mova` does not import Dask: only this module does, and only when it runs a cluster.
 """
 import argparse
+import concurrent.futures
 import contextlib
 import csv
 import dataclasses
@@ -515,10 +516,15 @@ class Progress:
 
 
 def run_serial(tasks: List[Task], progress: Progress) -> Dict[str, Dict[str, str]]:
+    """The tasks one after the other, in a thread of this process as a Dask worker runs them:
+    the same analyses took twice as long in the main thread (bench/batch_bench.py: 0.25-0.35 s
+    against 0.13-0.16 s per 10-minute recording; glibc's main malloc arena against a thread's).
+    Ctrl-C stops after the recording in flight."""
     outcomes = {}
-    for task in tasks:
-        outcomes[task.id] = run_task(task)
-        progress.update(outcomes[task.id])
+    with concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="mova-batch") as thread:
+        for task in tasks:
+            outcomes[task.id] = thread.submit(run_task, task).result()
+            progress.update(outcomes[task.id])
     return outcomes
 
 
