@@ -30,10 +30,11 @@ import sys
 import tempfile
 import time
 import traceback
+import typing
 import uuid
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Dict, Iterator, List, Optional, TextIO, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import mova
 
@@ -314,7 +315,7 @@ _FILE_MODE = _file_mode()
 
 
 @contextlib.contextmanager
-def atomic_writer(path: Path) -> Iterator[TextIO]:
+def atomic_writer(path: Path) -> typing.Iterator[typing.TextIO]:
     """A text file that appears at path, complete, only when the block ends without an error:
     written to a temporary file in the same folder, then os.replace'd. A reader (or a killed
     run) sees the old file or the new one, never half of one."""
@@ -666,7 +667,7 @@ class Tables:
     missing: List[str] = dataclasses.field(default_factory=list)
 
 
-def collect(plan: Plan, jsonl: Optional[TextIO] = None) -> Tables:
+def collect(plan: Plan, jsonl: Optional[typing.TextIO] = None) -> Tables:
     """The rows of the tables, from the records on disk, in the manifest's order; the lines of
     results.jsonl go straight to jsonl (they hold the full results: too big to keep)."""
     tables = Tables()
@@ -872,6 +873,6 @@ def main(argv: Optional[List[str]] = None) -> int:
 if __name__ == "__main__":
     # `python -m mova.batch`: the functions sent to the workers must be mova.batch's, which they
     # import, not this __main__ module's (which cloudpickle would send by value with each task).
-    from mova.batch import main as batch_main
+    from mova.batch import main as _main
 
-    sys.exit(batch_main())
+    sys.exit(_main())
