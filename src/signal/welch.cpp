@@ -24,7 +24,8 @@ struct Plan {
   double scale = 0.0;  // applied to conj(X)·Y of each windowed segment
 };
 
-Plan make_plan(Eigen::Index n, double fs_hz, const WelchOptions& o) {
+// Segment length, overlap, FFT size, window and scale resolved from the options and the rate.
+Plan resolve_plan(double fs_hz, const WelchOptions& o) {
   o.validate();
   if (!(std::isfinite(fs_hz) && fs_hz > 0.0)) {
     throw ConfigError("the sampling rate fs_hz must be finite and > 0, got " +
@@ -48,6 +49,13 @@ Plan make_plan(Eigen::Index n, double fs_hz, const WelchOptions& o) {
                       ") must be at least the segment length (" + std::to_string(p.length) +
                       "). Fix: raise nfft or set it to 0 for the default");
   }
+  p.window = make_window(o.window, p.length);
+  p.scale = o.scaling == SpectralScaling::kDensity ? 1.0 / (fs_hz * p.window.squaredNorm())
+                                                   : 1.0 / (p.window.sum() * p.window.sum());
+  return p;
+}
+
+void require_one_segment(Eigen::Index n, const Plan& p, double fs_hz) {
   if (n < p.length) {
     throw InputError("the signal has " + std::to_string(n) +
                          " samples, shorter than one Welch segment of " + std::to_string(p.length) +
@@ -57,11 +65,12 @@ Plan make_plan(Eigen::Index n, double fs_hz, const WelchOptions& o) {
                      "record for longer or choose a shorter segment_samples (the frequency "
                      "resolution becomes fs/segment_samples)");
   }
-  const Eigen::Index step = p.length - p.overlap;
-  p.segments = (n - p.length) / step + 1;
-  p.window = make_window(o.window, p.length);
-  p.scale = o.scaling == SpectralScaling::kDensity ? 1.0 / (fs_hz * p.window.squaredNorm())
-                                                   : 1.0 / (p.window.sum() * p.window.sum());
+}
+
+Plan make_plan(Eigen::Index n, double fs_hz, const WelchOptions& o) {
+  Plan p = resolve_plan(fs_hz, o);
+  require_one_segment(n, p, fs_hz);
+  p.segments = (n - p.length) / (p.length - p.overlap) + 1;
   return p;
 }
 
@@ -73,10 +82,16 @@ class SegmentTransform {
     fft_.SetFlag(Eigen::FFT<double>::HalfSpectrum);
   }
 
+  // Segment s of x (segments of L samples, L − overlap apart).
   const std::vector<std::complex<double>>& operator()(const Eigen::VectorXd& x, Eigen::Index s,
                                                       DetrendType segment_detrend) {
+    return (*this)(x.segment(s * (plan_.length - plan_.overlap), plan_.length), segment_detrend);
+  }
+
+  // One segment of L samples: detrended (segment_detrend), windowed, zero-padded, transformed.
+  const std::vector<std::complex<double>>& operator()(
+      const Eigen::Ref<const Eigen::VectorXd>& segment, DetrendType segment_detrend) {
     Eigen::Map<Eigen::VectorXd> head(buffer_.data(), plan_.length);
-    const auto segment = x.segment(s * (plan_.length - plan_.overlap), plan_.length);
     if (segment_detrend == DetrendType::kNone) {
       head = segment.cwiseProduct(plan_.window);
     } else {
@@ -180,22 +195,109 @@ Eigen::VectorXd make_window(WindowType type, Eigen::Index length) {
   return w;
 }
 
-PowerSpectrum welch(const Eigen::Ref<const Eigen::VectorXd>& x, double fs_hz,
-                    const WelchOptions& options) {
-  const Plan p = make_plan(x.size(), fs_hz, options);
-  const Eigen::VectorXd xs = prepare(x, options.signal_detrend, "the signal for Welch's method");
-  SegmentTransform transform(p);
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(p.nfft / 2 + 1);
-  for (Eigen::Index s = 0; s < p.segments; ++s) {
-    const auto& spectrum = transform(xs, s, options.segment_detrend);
-    for (Eigen::Index k = 0; k < sum.size(); ++k)
-      sum(k) += std::norm(spectrum[static_cast<std::size_t>(k)]);
+struct WelchAccumulator::Impl {
+  Impl(double fs, const WelchOptions& o)
+      : fs_hz(fs), options(o), plan(resolve_plan(fs, o)), transform(plan),
+        sum(Eigen::VectorXd::Zero(plan.nfft / 2 + 1)) {
+    carry.reserve(static_cast<std::size_t>(plan.length));
+  }
+  double fs_hz;
+  WelchOptions options;
+  Plan plan;
+  SegmentTransform transform;
+  std::vector<double> carry;  // samples of the segment under way, fewer than L between calls
+  Eigen::VectorXd sum;        // Σ over the finished segments of |X_s(k)|²
+  Eigen::Index samples = 0;
+};
+
+WelchAccumulator::WelchAccumulator(double fs_hz, const WelchOptions& options) {
+  if (options.signal_detrend != DetrendType::kNone) {
+    throw ConfigError(
+        "a Welch accumulator cannot remove a trend of the whole signal (signal_detrend): the "
+        "trend needs every sample. Fix: remove it before adding the samples (LinearTrendFit "
+        "gives the line in a first pass) and set signal_detrend to none");
+  }
+  impl_ = std::make_unique<Impl>(fs_hz, options);
+}
+WelchAccumulator::~WelchAccumulator() = default;
+WelchAccumulator::WelchAccumulator(WelchAccumulator&&) noexcept = default;
+WelchAccumulator& WelchAccumulator::operator=(WelchAccumulator&&) noexcept = default;
+
+void WelchAccumulator::add(const Eigen::Ref<const Eigen::VectorXd>& block) {
+  Impl& m = *impl_;
+  require_finite(block, "the signal for Welch's method", detail::kMissingSamplesFix, std::nullopt,
+                 m.samples);
+  const auto length = static_cast<std::size_t>(m.plan.length);
+  const auto step = static_cast<std::size_t>(m.plan.length - m.plan.overlap);
+  for (Eigen::Index k = 0; k < block.size(); ++k) {
+    m.carry.push_back(block(k));
+    if (m.carry.size() < length) continue;
+    const auto& spectrum = m.transform(
+        Eigen::Map<const Eigen::VectorXd>(m.carry.data(), m.plan.length),
+        m.options.segment_detrend);
+    for (Eigen::Index b = 0; b < m.sum.size(); ++b)
+      m.sum(b) += std::norm(spectrum[static_cast<std::size_t>(b)]);
+    ++m.plan.segments;
+    // The next segment starts `step` samples later: keep its first L − step samples.
+    m.carry.erase(m.carry.begin(), m.carry.begin() + static_cast<std::ptrdiff_t>(step));
+  }
+  m.samples += block.size();
+}
+
+void WelchAccumulator::restart() { impl_->carry.clear(); }
+
+Eigen::Index WelchAccumulator::segments() const { return impl_->plan.segments; }
+Eigen::Index WelchAccumulator::samples() const { return impl_->samples; }
+Eigen::Index WelchAccumulator::segment_samples() const { return impl_->plan.length; }
+
+PowerSpectrum WelchAccumulator::result() const {
+  const Impl& m = *impl_;
+  if (m.plan.segments == 0) require_one_segment(m.samples, m.plan, m.fs_hz);
+  if (m.plan.segments == 0) {
+    throw InputError("no contiguous stretch of the signal (" + std::to_string(m.samples) +
+                         " samples in all) is as long as one Welch segment of " +
+                         std::to_string(m.plan.length) + " samples",
+                     Location{}, "record for longer between the breaks or choose a shorter "
+                                 "segment_samples");
   }
   PowerSpectrum out;
-  out.psd = sum * (p.scale / static_cast<double>(p.segments));
-  fold_one_sided(out.psd, p.nfft);
-  describe_plan(p, fs_hz, out);
+  out.psd = m.sum * (m.plan.scale / static_cast<double>(m.plan.segments));
+  fold_one_sided(out.psd, m.plan.nfft);
+  describe_plan(m.plan, m.fs_hz, out);
   return out;
+}
+
+void LinearTrendFit::add(const Eigen::Ref<const Eigen::VectorXd>& block) {
+  require_finite(block, "the signal to detrend", detail::kMissingSamplesFix, std::nullopt, n_);
+  if (n_ == 0 && block.size() > 0) reference_ = block(0);
+  for (Eigen::Index k = 0; k < block.size(); ++k) {
+    const double d = block(k) - reference_;
+    sum_ += d;
+    sum_k_ += static_cast<double>(n_ + k) * d;
+  }
+  n_ += block.size();
+}
+
+double LinearTrendFit::at(Eigen::Index k) const {
+  if (type_ == DetrendType::kNone || n_ == 0) return 0.0;
+  const auto n = static_cast<double>(n_);
+  const double mean_offset = sum_ / n;
+  if (type_ == DetrendType::kConstant || n_ == 1) return reference_ + mean_offset;
+  // detrend()'s line about the centre u = k − (N−1)/2: slope = Σ u (x − mean) / Σ u², with
+  // Σ u (x − mean) = Σ k (x − ref) − (N−1)/2 · Σ (x − ref) and Σ u² = N (N² − 1) / 12.
+  const double centre = 0.5 * (n - 1.0);
+  const double slope = (sum_k_ - centre * sum_) / (n * (n * n - 1.0) / 12.0);
+  return reference_ + mean_offset + slope * (static_cast<double>(k) - centre);
+}
+
+PowerSpectrum welch(const Eigen::Ref<const Eigen::VectorXd>& x, double fs_hz,
+                    const WelchOptions& options) {
+  WelchOptions per_segment = options;
+  per_segment.signal_detrend = DetrendType::kNone;
+  WelchAccumulator accumulator(fs_hz, per_segment);
+  require_one_segment(x.size(), resolve_plan(fs_hz, options), fs_hz);
+  accumulator.add(prepare(x, options.signal_detrend, "the signal for Welch's method"));
+  return accumulator.result();
 }
 
 CrossSpectrum csd(const Eigen::Ref<const Eigen::VectorXd>& x,

@@ -36,8 +36,12 @@ void SpectralOptions::validate() const {
   welch.validate();
 }
 
-SpectralResult tremor_spectra(const ImuSamples& imu, double rate_hz,
-                              const SpectralOptions& options) {
+namespace {
+
+constexpr std::array<const char*, 6> kAxisNames{"acc_x", "acc_y", "acc_z",
+                                                "gyr_x", "gyr_y", "gyr_z"};
+
+void check_rate_and_band(double rate_hz, const SpectralOptions& options) {
   options.validate();
   if (!std::isfinite(rate_hz) || rate_hz <= 0.0) {
     throw ConfigError("the sampling rate must be finite and > 0, got " + format_number(rate_hz) +
@@ -49,6 +53,11 @@ SpectralResult tremor_spectra(const ImuSamples& imu, double rate_hz,
                       " Hz of this recording. Fix: lower the band's upper edge "
                       "(SpectralOptions::band_high_hz)");
   }
+}
+
+// An accelerometer in m/s², a gyroscope (if any) in rad/s, every sample finite; `first_sample`
+// is the index of the block's first sample in the recording.
+void check_samples(const ImuSamples& imu, Eigen::Index first_sample) {
   if (!imu.has_acc()) {
     throw InputError("the recording has no accelerometer", Location{},
                      "spectral tremor analysis needs acc_x, acc_y, acc_z");
@@ -60,34 +69,115 @@ SpectralResult tremor_spectra(const ImuSamples& imu, double rate_hz,
                      "the columns in SI units "
                      "(acc in m/s^2, gyr in rad/s): the tremor power is reported in SI units");
   }
+  const auto finite = [first_sample](const Samples3& samples, const char* sensor) {
+    require_finite(samples,
+                   std::string("the ") + (sensor[0] == 'a' ? "accelerometer" : "gyroscope"),
+                   "remove or interpolate the bad samples before the spectral analysis",
+                   std::string(sensor) + "_", first_sample);
+  };
+  finite(imu.acc, "acc");
+  if (imu.has_gyr()) finite(imu.gyr, "gyr");
+}
 
+// Band power (8.1) and dominant frequency (8.2) of one axis's spectrum.
+AxisSpectrum finish_axis(std::size_t axis, signal::PowerSpectrum spectrum,
+                         const SpectralOptions& options) {
+  AxisSpectrum a;
+  a.name = kAxisNames[axis];
+  a.unit = axis < 3 ? "m/s^2" : "rad/s";
+  a.spectrum = std::move(spectrum);
+  a.power = signal::band_power(a.spectrum.f_hz, a.spectrum.psd, options.band_low_hz,
+                               options.band_high_hz);
+  // A flat zero spectrum (a constant axis) has no dominant frequency.
+  a.dominant_frequency_hz =
+      a.power > 0.0 ? signal::dominant_frequency(a.spectrum.f_hz, a.spectrum.psd,
+                                                 options.band_low_hz, options.band_high_hz)
+                    : std::numeric_limits<double>::quiet_NaN();
+  return a;
+}
+
+// Column `axis` (0-5: acc x-z, gyr x-z) of a block.
+auto axis_column(const ImuSamples& imu, std::size_t axis) {
+  const auto c = static_cast<Eigen::Index>(axis % 3);
+  return axis < 3 ? imu.acc.col(c) : imu.gyr.col(c);
+}
+
+}  // namespace
+
+SpectralResult tremor_spectra(const ImuSamples& imu, double rate_hz,
+                              const SpectralOptions& options) {
+  check_rate_and_band(rate_hz, options);
+  check_samples(imu, 0);
   SpectralResult out;
   out.rate_hz = rate_hz;
   out.band_low_hz = options.band_low_hz;
   out.band_high_hz = options.band_high_hz;
-  const auto add = [&](const Samples3& samples, const char* sensor, const char* unit) {
-    static constexpr std::array<char, 3> kAxes{'x', 'y', 'z'};
-    require_finite(samples,
-                   std::string("the ") + (sensor[0] == 'a' ? "accelerometer" : "gyroscope"),
-                   "remove or interpolate the bad samples before the spectral analysis",
-                   std::string(sensor) + "_");
-    for (int axis = 0; axis < 3; ++axis) {
-      AxisSpectrum a;
-      a.name = std::string(sensor) + "_" + kAxes[static_cast<std::size_t>(axis)];
-      a.unit = unit;
-      a.spectrum = signal::welch(samples.col(axis), rate_hz, options.welch);
-      a.power = signal::band_power(a.spectrum.f_hz, a.spectrum.psd, options.band_low_hz,
-                                   options.band_high_hz);
-      // A flat zero spectrum (a constant axis) has no dominant frequency.
-      a.dominant_frequency_hz =
-          a.power > 0.0 ? signal::dominant_frequency(a.spectrum.f_hz, a.spectrum.psd,
-                                                     options.band_low_hz, options.band_high_hz)
-                        : std::numeric_limits<double>::quiet_NaN();
-      out.axes.push_back(std::move(a));
+  const std::size_t axes = imu.has_gyr() ? 6 : 3;
+  for (std::size_t axis = 0; axis < axes; ++axis) {
+    out.axes.push_back(finish_axis(
+        axis, signal::welch(axis_column(imu, axis), rate_hz, options.welch), options));
+  }
+  return out;
+}
+
+TremorSpectraStream::TremorSpectraStream(double rate_hz, bool has_gyr,
+                                         const SpectralOptions& options)
+    : rate_hz_(rate_hz), has_gyr_(has_gyr), options_(options) {
+  check_rate_and_band(rate_hz, options);
+  signal::WelchOptions per_segment = options.welch;
+  per_segment.signal_detrend = signal::DetrendType::kNone;
+  const std::size_t axes = has_gyr ? 6 : 3;
+  for (std::size_t axis = 0; axis < axes; ++axis) {
+    trends_.emplace_back(options.welch.signal_detrend);
+    spectra_.emplace_back(rate_hz, per_segment);
+  }
+}
+
+void TremorSpectraStream::add_to_trend(const ImuSamples& block) {
+  check_samples(block, trend_samples_);
+  if (block.has_gyr() != has_gyr_) {
+    throw InputError("a block of the recording has " +
+                         std::string(block.has_gyr() ? "a" : "no") +
+                         " gyroscope, unlike the first", Location{},
+                     "give blocks of one recording");
+  }
+  for (std::size_t axis = 0; axis < trends_.size(); ++axis) {
+    trends_[axis].add(axis_column(block, axis));
+  }
+  trend_samples_ += block.acc.rows();
+}
+
+void TremorSpectraStream::add(const ImuSamples& block) {
+  if (samples_ + block.acc.rows() > trend_samples_) {
+    throw InputError("the second pass over the recording has more samples (" +
+                         std::to_string(samples_ + block.acc.rows()) + ") than the first (" +
+                         std::to_string(trend_samples_) + ")",
+                     Location{}, "give the same blocks to add_to_trend() and then to add()");
+  }
+  Eigen::VectorXd detrended(block.acc.rows());
+  for (std::size_t axis = 0; axis < spectra_.size(); ++axis) {
+    const auto column = axis_column(block, axis);
+    for (Eigen::Index k = 0; k < block.acc.rows(); ++k) {
+      detrended(k) = column(k) - trends_[axis].at(samples_ + k);
     }
-  };
-  add(imu.acc, "acc", "m/s^2");
-  if (imu.has_gyr()) add(imu.gyr, "gyr", "rad/s");
+    spectra_[axis].add(detrended);
+  }
+  samples_ += block.acc.rows();
+}
+
+SpectralResult TremorSpectraStream::result() const {
+  if (samples_ != trend_samples_) {
+    throw InputError("the second pass over the recording has " + std::to_string(samples_) +
+                         " samples, the first " + std::to_string(trend_samples_),
+                     Location{}, "give the same blocks to add_to_trend() and then to add()");
+  }
+  SpectralResult out;
+  out.rate_hz = rate_hz_;
+  out.band_low_hz = options_.band_low_hz;
+  out.band_high_hz = options_.band_high_hz;
+  for (std::size_t axis = 0; axis < spectra_.size(); ++axis) {
+    out.axes.push_back(finish_axis(axis, spectra_[axis].result(), options_));
+  }
   return out;
 }
 

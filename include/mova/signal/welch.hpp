@@ -4,7 +4,9 @@
 /// power (thesis (8.1)) and dominant frequency (thesis (8.2)); docs/tremor.md gives the defaults.
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "mova/core/enum_names.hpp"
 #include "mova/signal/detrend.hpp"
@@ -91,6 +93,74 @@ struct CrossSpectrum {
 /// @param length number of samples L ≥ 1
 /// @return L window values (dimensionless)
 [[nodiscard]] Eigen::VectorXd make_window(WindowType type, Eigen::Index length);
+
+/// @brief Welch's PSD estimate of a signal fed in blocks of any length, in memory that does not
+///        grow with the signal: the samples of the segment under way are carried across blocks
+///        (at most one segment), each finished segment is detrended (segment_detrend), windowed
+///        and transformed as welch() does, and its periodogram is added to a running sum.
+///
+/// welch() is this accumulator fed with the whole signal, so the two agree to the last bit for
+/// any split into blocks. A whole-signal trend (WelchOptions::signal_detrend) needs the whole
+/// signal: remove it before feeding (LinearTrendFit gives it in a first pass over the blocks).
+class WelchAccumulator {
+ public:
+  /// @param fs_hz sampling rate [Hz], > 0
+  /// @param options Welch options; signal_detrend must be kNone (see the class comment)
+  /// @throws ConfigError for bad options or a signal_detrend other than kNone
+  WelchAccumulator(double fs_hz, const WelchOptions& options = {});
+  ~WelchAccumulator();
+  WelchAccumulator(WelchAccumulator&&) noexcept;
+  WelchAccumulator& operator=(WelchAccumulator&&) noexcept;
+
+  /// @brief Adds the next samples of the signal [unit]; finite.
+  /// @throws InputError naming the sample (counted from the first one added) if one is not
+  ///         finite
+  void add(const Eigen::Ref<const Eigen::VectorXd>& block);
+
+  /// @brief A break in the signal (a time gap): the samples carried so far are dropped, so that
+  ///        no segment spans the break; the running sum is kept.
+  void restart();
+
+  /// @brief Segments averaged so far.
+  [[nodiscard]] Eigen::Index segments() const;
+  /// @brief Samples added so far.
+  [[nodiscard]] Eigen::Index samples() const;
+  /// @brief Segment length L [samples].
+  [[nodiscard]] Eigen::Index segment_samples() const;
+
+  /// @brief The averaged one-sided periodogram of every segment finished so far.
+  /// @throws InputError if no segment is complete (the signal is shorter than one segment)
+  [[nodiscard]] PowerSpectrum result() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// @brief The least-squares line through a signal fed in blocks (a first pass), as detrend()
+///        with DetrendType::kLinear removes it (or its mean, for kConstant): the line
+///        mean + slope · (k − (N−1)/2) at sample k. Equal to detrend()'s to rounding
+///        (the sums are taken about the first sample, so an offset such as gravity costs no
+///        precision).
+class LinearTrendFit {
+ public:
+  /// @param type kNone (the line is zero), kConstant (the mean) or kLinear
+  explicit LinearTrendFit(DetrendType type = DetrendType::kLinear) : type_(type) {}
+  /// @brief Adds the next samples (finite).
+  void add(const Eigen::Ref<const Eigen::VectorXd>& block);
+  /// @brief Samples added so far.
+  [[nodiscard]] Eigen::Index samples() const { return n_; }
+  /// @brief The line's value at sample k (counted from the first sample added), once every
+  ///        sample has been added.
+  [[nodiscard]] double at(Eigen::Index k) const;
+
+ private:
+  DetrendType type_;
+  Eigen::Index n_ = 0;
+  double reference_ = 0.0;  // the first sample
+  double sum_ = 0.0;        // Σ (x_k − reference)
+  double sum_k_ = 0.0;      // Σ k (x_k − reference)
+};
 
 /// @brief Welch PSD estimate, thesis (8.3); equals `scipy.signal.welch(x, fs, window=w,
 /// nperseg=L, noverlap=floor(fraction·L), nfft=nfft, detrend=..., scaling=...)` with mean

@@ -55,4 +55,45 @@ struct SpectralResult {
 [[nodiscard]] SpectralResult tremor_spectra(const ImuSamples& imu, double rate_hz,
                                             const SpectralOptions& options = {});
 
+/// @brief tremor_spectra() of a recording read in blocks (io::RecordingStream), in memory that
+///        does not grow with its length: per axis a LinearTrendFit and a WelchAccumulator
+///        (nfft/2 + 1 sums and at most one segment of samples).
+///
+/// The whole signal's trend (the thesis' linear detrend, welch.signal_detrend) needs every
+/// sample, so the blocks are given twice: first to add_to_trend(), then, in the same order, to
+/// add(). The result equals tremor_spectra() of the concatenated blocks to rounding (the line is
+/// fitted from running sums instead of detrend()'s two passes over an array; measured ≤ 1e-12
+/// relative to the largest PSD value, tests/tremor/spectral_stream_test.cpp).
+class TremorSpectraStream {
+ public:
+  /// @param rate_hz [Hz] the (regular) sampling rate, finite and > 0
+  /// @param has_gyr whether the blocks have a gyroscope (every block alike)
+  /// @param options band and Welch settings (validated)
+  /// @throws ConfigError for bad options, a bad rate or a band above fs/2
+  TremorSpectraStream(double rate_hz, bool has_gyr, const SpectralOptions& options = {});
+
+  /// @brief First pass: the next block's samples enter the trend of each axis.
+  /// @throws InputError as tremor_spectra() for raw counts, no accelerometer or non-finite
+  ///         samples (the sample counted from the first block)
+  void add_to_trend(const ImuSamples& block);
+  /// @brief Second pass: the next block, detrended by the first pass's line, enters the
+  ///        spectra. Call after every block went through add_to_trend().
+  /// @throws InputError if more samples arrive than the first pass saw
+  void add(const ImuSamples& block);
+
+  /// @brief The spectra, once the second pass is complete.
+  /// @throws InputError if the second pass saw fewer samples than the first, or the recording
+  ///         is shorter than one Welch segment
+  [[nodiscard]] SpectralResult result() const;
+
+ private:
+  double rate_hz_;
+  bool has_gyr_;
+  SpectralOptions options_;
+  std::vector<signal::LinearTrendFit> trends_;
+  std::vector<signal::WelchAccumulator> spectra_;
+  Eigen::Index trend_samples_ = 0;
+  Eigen::Index samples_ = 0;
+};
+
 }  // namespace mova::tremor
