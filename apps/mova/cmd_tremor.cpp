@@ -16,8 +16,10 @@
 #include "command.hpp"
 #include "input_options.hpp"
 #include "mova/core/error.hpp"
+#include "mova/io/recording_stream.hpp"
 #include "mova/tremor/analysis.hpp"
 #include "mova/tremor/analysis_json.hpp"
+#include "mova/tremor/analysis_stream.hpp"
 #include "output_files.hpp"
 #include "report.hpp"
 
@@ -37,9 +39,14 @@ struct AnalysisFlags {
   std::string band = "3:12";
   int bootstrap = 1000;
   std::string voluntary = "butterworth";
+  bool spectra_only = false;
 
   void add_to(CLI::App* sub, bool with_cycles) {
     if (with_cycles) {
+      sub->add_flag("--spectra-only", spectra_only,
+                    "only the spectra (8.1)-(8.3): no cycles, severity or postural tremor; a "
+                    "regular recording without gaps is then read in blocks, in memory that does "
+                    "not grow with its length (so is one without a gyroscope)");
       sub->add_option("--cycles", cycles,
                       "movement cycles: auto (between the rests on the table) or START:END,… in "
                       "seconds");
@@ -87,16 +94,17 @@ struct AnalysisFlags {
     o.set_state_radius(1e-3 * state_radius_mm);
     o.bootstrap.resamples = bootstrap;
     o.signal.voluntary_filter = parse_enum<tremor::VoluntaryFilter>(voluntary);
+    o.spectra_only = spectra_only;
     o.validate();
     return o;
   }
 };
 
 // The library's keys (tremor::to_json) and the recording's; the warnings name the CLI's flags.
-nlohmann::json analysis_json(const Recording& rec, const TremorAnalysis& a) {
+nlohmann::json analysis_json(const Recording& rec, Eigen::Index samples, const TremorAnalysis& a) {
   nlohmann::json out = tremor::to_json(a);
   out["file"] = rec.provenance.source;
-  out["samples"] = rec.size();
+  out["samples"] = samples;
   for (nlohmann::json& w : out["warnings"]) {
     w["message"] = with_cli_flags(w["message"].get<std::string>());
   }
@@ -151,16 +159,41 @@ struct TremorCommand {
     outputs.add_output(json_path, "--json");
     outputs.add_output(signal_path, "-o");
     outputs.check();
-    const Recording rec = input.read(InputOptions::Mag::kUnlessGapped);
-    const auto start = std::chrono::steady_clock::now();
-    const TremorAnalysis a = tremor::analyse_tremor(rec, options);
+    auto start = std::chrono::steady_clock::now();
+    // Only the spectra (asked for, or no gyroscope): a regular recording is read in blocks, in
+    // memory that does not grow with its length; else (or when it needs resampling, has gaps,
+    // missing samples …) the whole recording is read and analysed.
+    tremor::StreamedRecording seen;
+    std::optional<TremorAnalysis> streamed;
+    if (!input.resample) {
+      streamed = tremor::analyse_tremor_spectra_streamed(
+          [this] { return io::RecordingStream(input.path, input.read_options()); }, options,
+          &seen);
+    }
+    Recording rec;
+    Eigen::Index samples = 0;
+    std::vector<Warning> warnings;
+    TremorAnalysis a;
+    if (streamed) {
+      // The plausibility checks look at the first block (65536 samples, 11 min at 100 Hz).
+      rec = std::move(seen.first_block);
+      rec.provenance.notes = seen.notes;
+      samples = seen.samples;
+      warnings = plausibility_warnings(rec);
+      a = std::move(*streamed);
+    } else {
+      rec = input.read(InputOptions::Mag::kUnlessGapped);
+      start = std::chrono::steady_clock::now();  // the analysis, as before the streamed path
+      samples = rec.size();
+      a = tremor::analyse_tremor(rec, options);
+      warnings = plausibility_warnings(rec);
+    }
     const double elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << rec.provenance.source << "\n" << with_cli_flags(a.brief_report());
     print_notes(rec);
-    const std::vector<Warning> warnings = plausibility_warnings(rec);
     print_warnings(warnings);
-    nlohmann::json out = analysis_json(rec, a);
+    nlohmann::json out = analysis_json(rec, samples, a);
     add_warnings_json(out, warnings, "tremor");
     out["elapsed_s"] = elapsed_s;
     outputs.stage_json(json_path, out, kTremorCause);

@@ -18,9 +18,7 @@ namespace mova::tremor {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// A step longer than this many median periods is a gap (the readers' default,
-// io::TimingOptions::gap_periods): nothing is computed across it.
-constexpr double kGapPeriods = 5.0;
+using detail::kGapPeriods;
 
 void warn(TremorAnalysis& out, const char* code, std::string message) {
   out.warnings.push_back(TremorWarning{code, std::move(message)});
@@ -370,7 +368,7 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
        {std::pair{&input.imu().acc, "acc_"}, std::pair{&input.imu().gyr, "gyr_"}}) {
     for (Eigen::Index k = 0; k < samples->rows(); ++k) {
       for (Eigen::Index c = 0; c < samples->cols(); ++c) {
-        if (!(std::abs((*samples)(k, c)) > 1e150)) continue;
+        if (!(std::abs((*samples)(k, c)) > detail::kOverflowLimit)) continue;
         throw InputError(
             "the value " + mova::detail::number((*samples)(k, c)) +
                 " is too large to analyse (its square overflows a double)",
@@ -387,22 +385,17 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
       (checked.imu().gyr.colwise().maxCoeff() - checked.imu().gyr.colwise().minCoeff())
               .maxCoeff() == 0.0) {
     checked.imu().gyr.resize(0, 3);
-    warn(out, "gyroscope_constant",
-         "the gyroscope reads the same value at every sample (disconnected or not recorded): it "
-         "is treated as absent");
+    warn(out, "gyroscope_constant", detail::kGyroscopeConstantMessage);
   }
   const std::vector<Recording> parts = regular_parts(checked, options, out);
   out.spectral = pooled_spectra(parts, out.rate_hz, options.spectral, out);
 
+  if (options.spectra_only) {
+    warn(out, "spectra_only", detail::kSpectraOnlyMessage);
+    return out;
+  }
   if (!checked.imu().has_gyr()) {
-    warn(out, "no_gyroscope",
-         "no gyroscope: only the spectral analysis is possible; d_mean, d_std, d_95, the tremor "
-         "frequency and the postural displacement amplitude are not computed. The time-domain "
-         "tremor signal (8.4) needs the phone's orientation at every sample to remove gravity "
-         "from the acceleration: on its way to the ear the phone turns by tens of degrees, and "
-         "from the accelerometer alone that turn of gravity (up to 9.8 m/s^2) cannot be told "
-         "apart from the movement; in a held phone a tilt tremor of 1 degree alone puts 0.17 "
-         "m/s^2 of gravity into the band");
+    warn(out, "no_gyroscope", detail::kNoGyroscopeMessage);
     return out;
   }
 

@@ -120,15 +120,22 @@ SpectralResult tremor_spectra(const ImuSamples& imu, double rate_hz,
   return out;
 }
 
-TremorSpectraStream::TremorSpectraStream(double rate_hz, bool has_gyr,
-                                         const SpectralOptions& options)
-    : rate_hz_(rate_hz), has_gyr_(has_gyr), options_(options) {
-  check_rate_and_band(rate_hz, options);
-  signal::WelchOptions per_segment = options.welch;
-  per_segment.signal_detrend = signal::DetrendType::kNone;
+TremorSpectraStream::TremorSpectraStream(bool has_gyr, const SpectralOptions& options)
+    : has_gyr_(has_gyr), options_(options) {
+  options.validate();
   const std::size_t axes = has_gyr ? 6 : 3;
   for (std::size_t axis = 0; axis < axes; ++axis) {
     trends_.emplace_back(options.welch.signal_detrend);
+  }
+}
+
+void TremorSpectraStream::begin_spectra(double rate_hz) {
+  check_rate_and_band(rate_hz, options_);
+  rate_hz_ = rate_hz;
+  signal::WelchOptions per_segment = options_.welch;
+  per_segment.signal_detrend = signal::DetrendType::kNone;
+  spectra_.clear();
+  for (std::size_t axis = 0; axis < trends_.size(); ++axis) {
     spectra_.emplace_back(rate_hz, per_segment);
   }
 }
@@ -148,6 +155,11 @@ void TremorSpectraStream::add_to_trend(const ImuSamples& block) {
 }
 
 void TremorSpectraStream::add(const ImuSamples& block) {
+  if (spectra_.empty()) {
+    throw ConfigError(
+        "TremorSpectraStream::add() before begin_spectra(). Fix: give every block to "
+        "add_to_trend(), then call begin_spectra(rate_hz), then give the blocks again to add()");
+  }
   if (samples_ + block.acc.rows() > trend_samples_) {
     throw InputError("the second pass over the recording has more samples (" +
                          std::to_string(samples_ + block.acc.rows()) + ") than the first (" +
@@ -166,6 +178,9 @@ void TremorSpectraStream::add(const ImuSamples& block) {
 }
 
 SpectralResult TremorSpectraStream::result() const {
+  if (spectra_.empty()) {
+    throw ConfigError("TremorSpectraStream::result() before begin_spectra(). Fix: see add()");
+  }
   if (samples_ != trend_samples_) {
     throw InputError("the second pass over the recording has " + std::to_string(samples_) +
                          " samples, the first " + std::to_string(trend_samples_),

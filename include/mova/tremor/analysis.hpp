@@ -51,6 +51,10 @@ struct TremorOptions {
   /// [m/s] voluntary speed that separates kinetic tremor (moving to or from the ear) from
   /// postural tremor (holding the phone still, at the ear), > 0.
   double postural_speed_m_s = 0.05;
+  /// Only the spectra (8.1)–(8.3): no cycles, orientation, time-domain severity or postural
+  /// tremor (warning `spectra_only`). A regular recording without gaps is then analysed in
+  /// memory that does not grow with its length (analyse_tremor_spectra_streamed()).
+  bool spectra_only = false;
 
   /// @brief Ring width r of the chain (8.20) [m]; the enlargement may then go at least as far
   ///        (MarkovOptions requires max_state_radius_m ≥ state_radius_m).
@@ -62,7 +66,7 @@ struct TremorOptions {
 /// @brief Something the user should know about the analysis.
 struct TremorWarning {
   /// Stable identifier for tools: resampled, gaps, short_part, gyroscope_constant,
-  /// no_gyroscope, no_magnetometer, orientation, cycles, no_cycles, no_rest_before_cycle,
+  /// spectra_only, no_gyroscope, no_magnetometer, orientation, cycles, no_cycles, no_rest_before_cycle,
   /// cycle_left_out, no_cycle_analysed, severity, postural (docs/tremor.md).
   std::string code;
   std::string message;  ///< in plain words

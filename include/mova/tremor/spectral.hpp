@@ -60,25 +60,31 @@ struct SpectralResult {
 ///        (nfft/2 + 1 sums and at most one segment of samples).
 ///
 /// The whole signal's trend (the thesis' linear detrend, welch.signal_detrend) needs every
-/// sample, so the blocks are given twice: first to add_to_trend(), then, in the same order, to
-/// add(). The result equals tremor_spectra() of the concatenated blocks to rounding (the line is
-/// fitted from running sums instead of detrend()'s two passes over an array; measured ≤ 1e-12
-/// relative to the largest PSD value, tests/tremor/spectral_stream_test.cpp).
+/// sample, so the blocks are given twice: first to add_to_trend(), then, after
+/// begin_spectra() with the rate (known once the time stamps have been seen), in the same order
+/// to add(). The result equals tremor_spectra() of the concatenated blocks to rounding (the line
+/// is fitted from running sums instead of detrend()'s passes over an array; ≤ 1e-12 of the
+/// largest PSD value, tests/tremor/spectral_stream_test.cpp).
 class TremorSpectraStream {
  public:
-  /// @param rate_hz [Hz] the (regular) sampling rate, finite and > 0
   /// @param has_gyr whether the blocks have a gyroscope (every block alike)
   /// @param options band and Welch settings (validated)
-  /// @throws ConfigError for bad options, a bad rate or a band above fs/2
-  TremorSpectraStream(double rate_hz, bool has_gyr, const SpectralOptions& options = {});
+  /// @throws ConfigError for bad options
+  TremorSpectraStream(bool has_gyr, const SpectralOptions& options = {});
 
   /// @brief First pass: the next block's samples enter the trend of each axis.
   /// @throws InputError as tremor_spectra() for raw counts, no accelerometer or non-finite
-  ///         samples (the sample counted from the first block)
+  ///         samples (the sample counted from the first block), or a block whose gyroscope
+  ///         differs from the first's
   void add_to_trend(const ImuSamples& block);
+  /// @brief Ends the first pass.
+  /// @param rate_hz [Hz] the (regular) sampling rate, finite and > 0
+  /// @throws ConfigError for a bad rate or a band above fs/2
+  void begin_spectra(double rate_hz);
   /// @brief Second pass: the next block, detrended by the first pass's line, enters the
-  ///        spectra. Call after every block went through add_to_trend().
-  /// @throws InputError if more samples arrive than the first pass saw
+  ///        spectra.
+  /// @throws InputError if more samples arrive than the first pass saw; ConfigError before
+  ///         begin_spectra()
   void add(const ImuSamples& block);
 
   /// @brief The spectra, once the second pass is complete.
@@ -87,7 +93,7 @@ class TremorSpectraStream {
   [[nodiscard]] SpectralResult result() const;
 
  private:
-  double rate_hz_;
+  double rate_hz_ = 0.0;
   bool has_gyr_;
   SpectralOptions options_;
   std::vector<signal::LinearTrendFit> trends_;
