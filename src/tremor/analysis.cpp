@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -41,8 +43,21 @@ double step_irregularity(const Eigen::VectorXd& t) {
   return worst;
 }
 
-// Resample when asked or when the stamps are irregular; say so in the warnings.
-Recording regular_recording(const Recording& rec, const TremorOptions& o, TremorAnalysis& out) {
+// The contiguous parts that are analysed: the recording itself when it is one regular part
+// (no copy), else resampled copies.
+struct Parts {
+  std::vector<Recording> resampled;     // the parts' storage when resampled
+  std::vector<const Recording*> parts;  // the parts, in time order
+
+  [[nodiscard]] std::size_t size() const { return parts.size(); }
+  [[nodiscard]] auto begin() const { return parts.begin(); }
+  [[nodiscard]] auto end() const { return parts.end(); }
+};
+
+// Resample when asked or when the stamps are irregular; say so in the warnings. nullopt: the
+// recording is regular as it is.
+std::optional<Recording> regular_recording(const Recording& rec, const TremorOptions& o,
+                                           TremorAnalysis& out) {
   const double irregular = step_irregularity(rec.t_s);
   const bool needed = irregular > o.signal.max_step_deviation_rel;
   const double rate_now =
@@ -50,7 +65,7 @@ Recording regular_recording(const Recording& rec, const TremorOptions& o, Tremor
   const bool same_rate = std::abs(rate_now - o.resample_rate_hz) <= 1e-6 * rate_now;
   if (!needed && (o.resample_rate_hz == 0.0 || same_rate)) {
     out.rate_hz = rate_now;
-    return rec;
+    return std::nullopt;
   }
   const io::TimingReport timing = io::analyse_timing(rec);
   const double rate =
@@ -89,6 +104,27 @@ Eigen::VectorXd moving_rms(const Eigen::VectorXd& x, Eigen::Index window) {
   return out;
 }
 
+// Samples [begin, end) of a recording (one IMU; extra columns and streams are not needed
+// here), copied row range by row range, never the whole recording.
+Recording slice_recording(const Recording& rec, detail::IndexRange r) {
+  Recording part;
+  const Eigen::Index n = r.end - r.begin;
+  part.t_s = rec.t_s.segment(r.begin, n);
+  const ImuSamples& from = rec.imu();
+  ImuSamples& to = part.imus.emplace_back();
+  to.acc_unit = from.acc_unit;
+  to.gyr_unit = from.gyr_unit;
+  to.mag_unit = from.mag_unit;
+  for (auto [source, target] : {std::pair{&from.acc, &to.acc}, std::pair{&from.gyr, &to.gyr},
+                                std::pair{&from.mag, &to.mag}}) {
+    if (source->rows() > 0) *target = source->middleRows(r.begin, n);
+  }
+  part.nominal_rate_hz = rec.nominal_rate_hz;
+  part.resampled = rec.resampled;
+  part.provenance = rec.provenance;
+  return part;
+}
+
 // Orientation (the EKF) of every sample from the first rest that precedes the first
 // cycle: the navigation frame is set by that pose (thesis 8.4). Samples before that rest belong
 // to no cycle; they get the first estimate.
@@ -110,15 +146,10 @@ Quaternions orientation_from_first_rest(const Recording& rec,
         "start the recording with the phone lying still on the table for about 2 s, or begin "
         "the first of the cycles given (TremorOptions::cycle_ranges) earlier");
   }
-  Recording cropped = rec;
   const Eigen::Index b = rest->begin;
   const Eigen::Index n = rec.size() - b;
-  cropped.t_s = rec.t_s.tail(n).eval();
-  for (Samples3* m : {&cropped.imu().acc, &cropped.imu().gyr, &cropped.imu().mag}) {
-    if (m->rows() > 0) *m = m->bottomRows(n).eval();
-  }
-  cropped.extra.clear();
-  const orientation::OrientationResult q = orientation::estimate_orientation(cropped, options);
+  const orientation::OrientationResult q =
+      orientation::estimate_orientation(slice_recording(rec, {b, rec.size()}), options);
   for (const std::string& w : q.warnings) warn(out, "orientation", w);
   Quaternions all(rec.size(), 4);
   all.topRows(b).rowwise() = q.q_ns.row(0);
@@ -165,21 +196,6 @@ TremorSummary summarise(Hand hand, const std::vector<const CycleSignal*>& member
   return s;
 }
 
-// Samples [begin, end) of a recording (one IMU; extra columns are not needed here).
-Recording slice_recording(const Recording& rec, detail::IndexRange r) {
-  Recording part;
-  const Eigen::Index n = r.end - r.begin;
-  part.t_s = rec.t_s.segment(r.begin, n);
-  part.imus.push_back(rec.imu());
-  for (Samples3* m : {&part.imu().acc, &part.imu().gyr, &part.imu().mag}) {
-    if (m->rows() > 0) *m = m->middleRows(r.begin, n).eval();
-  }
-  part.nominal_rate_hz = rec.nominal_rate_hz;
-  part.resampled = rec.resampled;
-  part.provenance = rec.provenance;
-  return part;
-}
-
 // The message of an InputError without its fix: where the fix names the task's cycles (record
 // rests, give cycle ranges) it leads nowhere for a phone that is held throughout.
 std::string without_fix(const InputError& e) {
@@ -195,10 +211,18 @@ std::string part_name(const Recording& part) {
 // The contiguous parts of the recording, each regular: one part is resampled only when needed
 // (as the thesis' method assumes one period); several parts are all resampled onto one rate, so
 // that their spectra share one frequency grid.
-std::vector<Recording> regular_parts(const Recording& rec, const TremorOptions& o,
-                                     TremorAnalysis& out) {
+Parts regular_parts(const Recording& rec, const TremorOptions& o, TremorAnalysis& out) {
   const std::vector<detail::IndexRange> ranges = detail::contiguous_parts(rec.t_s, kGapPeriods);
-  if (ranges.size() == 1) return {regular_recording(rec, o, out)};
+  Parts result;
+  if (ranges.size() == 1) {
+    if (std::optional<Recording> regular = regular_recording(rec, o, out)) {
+      result.resampled.push_back(std::move(*regular));
+      result.parts.push_back(&result.resampled.front());
+    } else {
+      result.parts.push_back(&rec);
+    }
+    return result;
+  }
   const double rate =
       o.resample_rate_hz > 0.0 ? o.resample_rate_hz : io::default_resample_rate_hz(rec);
   double longest = 0.0;
@@ -218,26 +242,27 @@ std::vector<Recording> regular_parts(const Recording& rec, const TremorOptions& 
            format(" contiguous parts, each resampled onto %.0f Hz; no spectrum, cycle or window "
                   "spans a gap",
                   rate));
-  std::vector<Recording> parts;
   for (const detail::IndexRange& r : ranges) {
     if (r.end - r.begin < 2) continue;  // one sample between two gaps: nothing to analyse
-    parts.push_back(io::resample(slice_recording(rec, r), rate));
+    result.resampled.push_back(io::resample(slice_recording(rec, r), rate));
   }
+  for (const Recording& part : result.resampled) result.parts.push_back(&part);
   out.resampled_hz = rate;
   out.rate_hz = rate;
-  out.parts = parts.size();
-  return parts;
+  out.parts = result.parts.size();
+  return result;
 }
 
 // Welch's segments pooled over the parts: the average of every segment's periodogram, so each
 // part weighs by its number of segments, and no segment spans a gap (8.1)–(8.3). A part
 // shorter than one segment is left out with a warning.
-SpectralResult pooled_spectra(const std::vector<Recording>& parts, double rate_hz,
-                              const SpectralOptions& o, TremorAnalysis& out) {
+SpectralResult pooled_spectra(const Parts& parts, double rate_hz, const SpectralOptions& o,
+                              TremorAnalysis& out) {
   const Eigen::Index segment =
       o.welch.segment_samples > 0 ? o.welch.segment_samples : std::lround(2.0 * rate_hz);
   std::vector<SpectralResult> spectra;
-  for (const Recording& part : parts) {
+  for (const Recording* p : parts) {
+    const Recording& part = *p;
     if (part.size() < segment) {
       warn(out, "short_part",
            part_name(part) + format(" is shorter than one Welch segment (%.2f s): left out of "
@@ -297,15 +322,16 @@ std::vector<TimeRange> ranges_in(const Recording& part, const std::vector<TimeRa
 
 // The postural tremor of the held phone over every part: orientation of each part by the
 // EKF, then postural_tremor().
-PosturalResult postural_over_parts(const std::vector<Recording>& parts,
+PosturalResult postural_over_parts(const Parts& parts,
                                    const orientation::OrientationOptions& orientation,
                                    const TremorOptions& o, TremorAnalysis& out) {
   std::vector<PosturalPart> inputs;
-  for (const Recording& part : parts) {
-    const orientation::OrientationResult q = orientation::estimate_orientation(part, orientation);
+  for (const Recording* p : parts) {
+    const Recording& part = *p;
+    orientation::OrientationResult q = orientation::estimate_orientation(part, orientation);
     const std::string where = parts.size() > 1 ? part_name(part) + ": " : std::string();
     for (const std::string& w : q.warnings) warn(out, "orientation", where + w);
-    inputs.push_back(PosturalPart{part.t_s, part.imu().acc, q.q_ns});
+    inputs.push_back(PosturalPart{part.t_s, part.imu().acc, std::move(q.q_ns)});
   }
   PosturalResult r = postural_tremor(inputs, out.rate_hz, o.postural);
   for (const std::string& w : r.warnings) warn(out, "postural", w);
@@ -379,15 +405,23 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
   }
   TremorAnalysis out;
   out.voluntary_filter = options.signal.voluntary_filter;
-  Recording checked = input;
-  if (checked.imus.size() > 1) checked.imus.resize(1);
-  if (checked.imu().has_gyr() &&
-      (checked.imu().gyr.colwise().maxCoeff() - checked.imu().gyr.colwise().minCoeff())
-              .maxCoeff() == 0.0) {
-    checked.imu().gyr.resize(0, 3);
-    warn(out, "gyroscope_constant", detail::kGyroscopeConstantMessage);
+  // IMU 0 with a gyroscope that reads something; a copy only when the input has more (a
+  // constant gyroscope, a second IMU), so that a long recording is held once.
+  const bool gyr_constant =
+      input.imu().has_gyr() &&
+      (input.imu().gyr.colwise().maxCoeff() - input.imu().gyr.colwise().minCoeff()).maxCoeff() ==
+          0.0;
+  Recording adjusted;
+  if (input.imus.size() > 1 || gyr_constant) {
+    adjusted = input;
+    adjusted.imus.resize(1);
+    if (gyr_constant) {
+      adjusted.imu().gyr.resize(0, 3);
+      warn(out, "gyroscope_constant", detail::kGyroscopeConstantMessage);
+    }
   }
-  const std::vector<Recording> parts = regular_parts(checked, options, out);
+  const Recording& checked = adjusted.imus.empty() ? input : adjusted;
+  const Parts parts = regular_parts(checked, options, out);
   out.spectral = pooled_spectra(parts, out.rate_hz, options.spectral, out);
 
   if (options.spectra_only) {
@@ -413,7 +447,8 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
   const auto window =
       std::max<Eigen::Index>(1, std::lround(options.amplitude_window_s * out.rate_hz) | 1);
   Eigen::Index offset = 0;
-  for (const Recording& part : parts) {
+  for (const Recording* p : parts) {
+    const Recording& part = *p;
     const Eigen::Index part_offset = offset;
     offset += part.size();
     const std::string where = parts.size() > 1 ? " in " + part_name(part) : std::string();
