@@ -148,9 +148,12 @@ Quaternions orientation_from_first_rest(const Recording& rec,
   }
   const Eigen::Index b = rest->begin;
   const Eigen::Index n = rec.size() - b;
-  const orientation::OrientationResult q =
-      orientation::estimate_orientation(slice_recording(rec, {b, rec.size()}), options);
+  // From the first sample when the recording starts at rest (the task's usual start): no copy.
+  orientation::OrientationResult q =
+      b == 0 ? orientation::estimate_orientation(rec, options)
+             : orientation::estimate_orientation(slice_recording(rec, {b, rec.size()}), options);
   for (const std::string& w : q.warnings) warn(out, "orientation", w);
+  if (b == 0) return std::move(q.q_ns);
   Quaternions all(rec.size(), 4);
   all.topRows(b).rowwise() = q.q_ns.row(0);
   all.bottomRows(n) = q.q_ns;

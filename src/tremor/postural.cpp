@@ -38,16 +38,13 @@ void require_positive(double value, const char* name) {
                                  "use the default (PosturalOptions{})");
 }
 
-// One integration step of the chain: cumulative trapezoid from 0, linear detrend, drift
-// high-pass (the integral of a band-limited signal drifts by its unknown initial value and by
-// whatever noise is left below the band).
-Eigen::MatrixXd integrate_without_drift(const Eigen::MatrixXd& x, double rate_hz,
+// One integration step of the chain, on one axis: cumulative trapezoid from 0, linear detrend,
+// drift high-pass (the integral of a band-limited signal drifts by its unknown initial value
+// and by whatever noise is left below the band).
+Eigen::VectorXd integrate_without_drift(const Eigen::VectorXd& x, double rate_hz,
                                         const signal::Sos& drift) {
-  Eigen::MatrixXd integral(x.rows(), x.cols());
-  for (Eigen::Index c = 0; c < x.cols(); ++c) {
-    integral.col(c) = signal::cumulative_trapezoid(x.col(c), 1.0 / rate_hz);
-  }
-  return signal::sosfiltfilt(drift, signal::detrend_columns(integral));
+  const Eigen::VectorXd integral = signal::cumulative_trapezoid(x, 1.0 / rate_hz);
+  return signal::sosfiltfilt(drift, signal::detrend(integral, signal::DetrendType::kLinear));
 }
 
 // The largest eigenvalue of the covariance of the rows of x (N×3), and its eigenvector.
@@ -172,10 +169,16 @@ Eigen::MatrixXd tremor_displacement(const Eigen::Ref<const Eigen::MatrixXd>& acc
                          std::to_string(needed) + ")",
                      Location{}, "record the phone held for several seconds without a gap");
   }
-  const Eigen::MatrixXd banded =
-      signal::sosfiltfilt(band, signal::detrend_columns(acc_n, signal::DetrendType::kLinear));
-  const Eigen::MatrixXd velocity = integrate_without_drift(banded, rate_hz, drift);
-  return integrate_without_drift(velocity, rate_hz, drift);
+  // Axis by axis (each filter works on one column at a time anyway), so that a long part
+  // holds one axis's intermediate signals, not three.
+  Eigen::MatrixXd displacement(acc_n.rows(), acc_n.cols());
+  for (Eigen::Index c = 0; c < acc_n.cols(); ++c) {
+    const Eigen::VectorXd banded =
+        signal::sosfiltfilt(band, signal::detrend(acc_n.col(c), signal::DetrendType::kLinear));
+    const Eigen::VectorXd velocity = integrate_without_drift(banded, rate_hz, drift);
+    displacement.col(c) = integrate_without_drift(velocity, rate_hz, drift);
+  }
+  return displacement;
 }
 
 PosturalResult postural_tremor(const std::vector<PosturalPart>& parts, double rate_hz,
