@@ -23,6 +23,11 @@ target_compile_definitions(mova_sysid_benchmarks PRIVATE
   MOVA_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 mova_set_warnings(mova_sysid_benchmarks)
 
+# Peak memory of the streamed tremor spectra over HOURS of blocks (docs/tremor.md, "Memory").
+add_executable(mova_tremor_spectra_memory tremor_spectra_memory.cpp)
+target_link_libraries(mova_tremor_spectra_memory PRIVATE mova::mova)
+mova_set_warnings(mova_tremor_spectra_memory)
+
 # One executable for all Google Benchmark suites: bench/<area>_bench.cpp.
 file(GLOB MOVA_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 if(NOT MOVA_BENCH_SOURCES)

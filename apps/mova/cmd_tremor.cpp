@@ -167,8 +167,7 @@ struct TremorCommand {
     std::optional<TremorAnalysis> streamed;
     if (!input.resample) {
       streamed = tremor::analyse_tremor_spectra_streamed(
-          [this] { return io::RecordingStream(input.path, input.read_options()); }, options,
-          &seen);
+          [this] { return io::RecordingStream(input.path, input.read_options()); }, options, &seen);
     }
     Recording rec;
     Eigen::Index samples = 0;

@@ -197,7 +197,10 @@ Eigen::VectorXd make_window(WindowType type, Eigen::Index length) {
 
 struct WelchAccumulator::Impl {
   Impl(double fs, const WelchOptions& o)
-      : fs_hz(fs), options(o), plan(resolve_plan(fs, o)), transform(plan),
+      : fs_hz(fs),
+        options(o),
+        plan(resolve_plan(fs, o)),
+        transform(plan),
         sum(Eigen::VectorXd::Zero(plan.nfft / 2 + 1)) {
     carry.reserve(static_cast<std::size_t>(plan.length));
   }
@@ -232,9 +235,9 @@ void WelchAccumulator::add(const Eigen::Ref<const Eigen::VectorXd>& block) {
   for (Eigen::Index k = 0; k < block.size(); ++k) {
     m.carry.push_back(block(k));
     if (m.carry.size() < length) continue;
-    const auto& spectrum = m.transform(
-        Eigen::Map<const Eigen::VectorXd>(m.carry.data(), m.plan.length),
-        m.options.segment_detrend);
+    const auto& spectrum =
+        m.transform(Eigen::Map<const Eigen::VectorXd>(m.carry.data(), m.plan.length),
+                    m.options.segment_detrend);
     for (Eigen::Index b = 0; b < m.sum.size(); ++b)
       m.sum(b) += std::norm(spectrum[static_cast<std::size_t>(b)]);
     ++m.plan.segments;
@@ -257,8 +260,9 @@ PowerSpectrum WelchAccumulator::result() const {
     throw InputError("no contiguous stretch of the signal (" + std::to_string(m.samples) +
                          " samples in all) is as long as one Welch segment of " +
                          std::to_string(m.plan.length) + " samples",
-                     Location{}, "record for longer between the breaks or choose a shorter "
-                                 "segment_samples");
+                     Location{},
+                     "record for longer between the breaks or choose a shorter "
+                     "segment_samples");
   }
   PowerSpectrum out;
   out.psd = m.sum * (m.plan.scale / static_cast<double>(m.plan.segments));

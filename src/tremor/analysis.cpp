@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../core/option_checks.hpp"

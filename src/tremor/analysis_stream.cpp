@@ -60,7 +60,8 @@ std::optional<TremorAnalysis> analyse_tremor_spectra_streamed(const RecordingStr
   if (has_gyr && !options.spectra_only) return std::nullopt;  // the time domain needs it all
   Recording first_block = block;
   StepStatistics steps;
-  Eigen::RowVector3d gyr_min = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::RowVector3d gyr_min =
+      Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::RowVector3d gyr_max = -gyr_min;
   TremorSpectraStream spectra(has_gyr, options.spectral);
   do {
@@ -86,8 +87,7 @@ std::optional<TremorAnalysis> analyse_tremor_spectra_streamed(const RecordingStr
                                     std::abs(steps.min_step_s - mean_step) / mean_step);
   if (irregular > options.signal.max_step_deviation_rel) return std::nullopt;
   const double rate_hz = static_cast<double>(n - 1) / (steps.last_s - steps.first_s);
-  const bool same_rate =
-      std::abs(rate_hz - options.resample_rate_hz) <= 1e-6 * rate_hz;
+  const bool same_rate = std::abs(rate_hz - options.resample_rate_hz) <= 1e-6 * rate_hz;
   if (options.resample_rate_hz != 0.0 && !same_rate) return std::nullopt;
   if (steps.max_step_s > detail::kGapPeriods * steps.min_step_s) return std::nullopt;
   const Eigen::Index segment = options.spectral.welch.segment_samples > 0

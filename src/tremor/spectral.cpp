@@ -114,8 +114,8 @@ SpectralResult tremor_spectra(const ImuSamples& imu, double rate_hz,
   out.band_high_hz = options.band_high_hz;
   const std::size_t axes = imu.has_gyr() ? 6 : 3;
   for (std::size_t axis = 0; axis < axes; ++axis) {
-    out.axes.push_back(finish_axis(
-        axis, signal::welch(axis_column(imu, axis), rate_hz, options.welch), options));
+    out.axes.push_back(
+        finish_axis(axis, signal::welch(axis_column(imu, axis), rate_hz, options.welch), options));
   }
   return out;
 }
@@ -143,10 +143,9 @@ void TremorSpectraStream::begin_spectra(double rate_hz) {
 void TremorSpectraStream::add_to_trend(const ImuSamples& block) {
   check_samples(block, trend_samples_);
   if (block.has_gyr() != has_gyr_) {
-    throw InputError("a block of the recording has " +
-                         std::string(block.has_gyr() ? "a" : "no") +
-                         " gyroscope, unlike the first", Location{},
-                     "give blocks of one recording");
+    throw InputError("a block of the recording has " + std::string(block.has_gyr() ? "a" : "no") +
+                         " gyroscope, unlike the first",
+                     Location{}, "give blocks of one recording");
   }
   for (std::size_t axis = 0; axis < trends_.size(); ++axis) {
     trends_[axis].add(axis_column(block, axis));

@@ -28,8 +28,8 @@ Eigen::VectorXd test_signal() {
   Eigen::VectorXd x(1234);
   for (Eigen::Index k = 0; k < x.size(); ++k) {
     const auto n = static_cast<double>(k);
-    x(k) = std::sin(2 * kPi * 5 * n / kFs) + 0.3 * std::cos(2 * kPi * 11.3 * n / kFs) +
-           0.01 * n + 9.81 + 0.2 * std::sin(0.7 * n * n / 1234.0);
+    x(k) = std::sin(2 * kPi * 5 * n / kFs) + 0.3 * std::cos(2 * kPi * 11.3 * n / kFs) + 0.01 * n +
+           9.81 + 0.2 * std::sin(0.7 * n * n / 1234.0);
   }
   return x;
 }
@@ -104,8 +104,8 @@ TEST(WelchAccumulator, BlocksOfAnyLengthEqualScipyAndTheWholeSignalWelch) {
   const PowerSpectrum whole = welch(x, kFs, thesis_options());
   expect_reference(whole, kThesisReference);
   EXPECT_EQ(whole.segments, 11);  // (1234 - 200) / 100 + 1
-  for (const Eigen::Index block : {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000},
-                                   x.size()}) {
+  for (const Eigen::Index block :
+       {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000}, x.size()}) {
     const PowerSpectrum s = streamed(detrended, block, per_segment);
     expect_reference(s, kThesisReference);
     EXPECT_EQ(s.segments, whole.segments);
@@ -117,8 +117,8 @@ TEST(WelchAccumulator, BlocksOfAnyLengthEqualScipyAndTheWholeSignalWelch) {
   // Per-segment linear detrend, Hann, an overlap that does not divide the segment.
   const PowerSpectrum whole_segments = welch(x, kFs, segment_detrend_options());
   expect_reference(whole_segments, kSegmentDetrendReference);
-  for (const Eigen::Index block : {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000},
-                                   x.size()}) {
+  for (const Eigen::Index block :
+       {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000}, x.size()}) {
     const PowerSpectrum s = streamed(x, block, segment_detrend_options());
     expect_reference(s, kSegmentDetrendReference);
     EXPECT_EQ(s.segments, whole_segments.segments);
@@ -160,7 +160,8 @@ TEST(WelchAccumulator, RefusesTooShortNonFiniteAndWholeSignalTrend) {
     accumulator.add(bad);
     ADD_FAILURE() << "a NaN was accepted";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.where().sample, std::optional<std::int64_t>{202});  // counted from the first sample added
+    EXPECT_EQ(e.where().sample,
+              std::optional<std::int64_t>{202});  // counted from the first sample added
   }
   EXPECT_THROW(WelchAccumulator(kFs, thesis_options()), ConfigError);
   EXPECT_THROW(WelchAccumulator(-1.0), ConfigError);

@@ -66,8 +66,8 @@ TEST(TremorSpectraStream, BlocksOfAnyLengthEqualTheWholeRecordingSpectra) {
   const double rate_hz = 100.0;
   const tremor::SpectralResult whole = tremor::tremor_spectra(rec.imu(), rate_hz);
   ASSERT_EQ(whole.axes.size(), 6u);
-  for (const Eigen::Index block : {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000},
-                                   rec.size()}) {
+  for (const Eigen::Index block :
+       {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000}, rec.size()}) {
     tremor::TremorSpectraStream stream(true);
     for (Eigen::Index k = 0; k < rec.size(); k += block) {
       stream.add_to_trend(rows(rec.imu(), k, std::min(block, rec.size() - k)));
@@ -87,7 +87,7 @@ TEST(TremorSpectraStream, RefusesPassesThatDoNotMatch) {
   stream.add_to_trend(rows(rec.imu(), 0, 1000));
   stream.begin_spectra(100.0);
   stream.add(rows(rec.imu(), 0, 600));
-  EXPECT_THROW(static_cast<void>(stream.result()), InputError);  // 600 of 1000 samples
+  EXPECT_THROW(static_cast<void>(stream.result()), InputError);   // 600 of 1000 samples
   EXPECT_THROW(stream.add(rows(rec.imu(), 0, 600)), InputError);  // 1200 of 1000
   EXPECT_THROW(tremor::TremorSpectraStream(true).begin_spectra(20.0), ConfigError);  // band > fs/2
 }
