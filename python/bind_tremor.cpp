@@ -364,6 +364,8 @@ void bind_options(py::module_& m) {
       .field("frequency", &TremorOptions::frequency, "FrequencyOptions (8.15)-(8.17)")
       .field("markov", &TremorOptions::markov, "MarkovOptions (8.18)-(8.30)")
       .field("bootstrap", &TremorOptions::bootstrap, "BootstrapOptions: intervals over cycles")
+      .field("spectra_only", &TremorOptions::spectra_only,
+             "only the spectra (8.1)-(8.3): no cycles, severity or postural tremor")
       .field("amplitude_window_s", &TremorOptions::amplitude_window_s,
              "[s] window of the moving RMS of the amplitude")
       .field("postural", &TremorOptions::postural, "PosturalOptions: a phone held throughout")

@@ -1112,6 +1112,8 @@ class TremorOptions:
     """MarkovOptions (8.18)-(8.30)"""
     bootstrap: BootstrapOptions
     """BootstrapOptions: intervals over cycles"""
+    spectra_only: bool
+    """only the spectra (8.1)-(8.3): no cycles, severity or postural tremor"""
     amplitude_window_s: float
     """[s] window of the moving RMS of the amplitude"""
     postural: PosturalOptions

@@ -174,6 +174,16 @@ def test_options_are_keywords_with_the_cpp_member_names(phone_task):
     assert "hands=['right', 'left']" in repr(o)
 
 
+def test_spectra_only_gives_the_same_spectra_and_no_time_domain(phone_task):
+    # TremorOptions.spectra_only stops after the spectra: the same numbers as the whole
+    # analysis (the same code), no cycle, no severity, and a warning that says so.
+    whole = mova.analyse_tremor(phone_task, bootstrap=50).to_dict()
+    only = mova.analyse_tremor(phone_task, spectra_only=True).to_dict()
+    assert only["spectral"] == whole["spectral"]
+    assert only["cycles"] == [] and only["d_mean_mm"] is None and only["postural"] is None
+    assert [w["code"] for w in only["warnings"]] == ["spectra_only"]
+
+
 def test_typed_result_and_its_table(phone_task):
     r = mova.analyse_tremor(phone_task, bootstrap=30, hands="right,left")
     assert isinstance(r, dict) and r.hands["right"].d_mean_mm == r["hands"]["right"]["d_mean_mm"]
