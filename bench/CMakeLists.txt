@@ -28,6 +28,11 @@ add_executable(mova_read_speed_driver read_speed_driver.cpp)
 target_link_libraries(mova_read_speed_driver PRIVATE mova::mova)
 mova_set_warnings(mova_read_speed_driver)
 
+# Peak memory of the streamed tremor spectra over HOURS of blocks (docs/tremor.md, "Memory").
+add_executable(mova_tremor_spectra_memory tremor_spectra_memory.cpp)
+target_link_libraries(mova_tremor_spectra_memory PRIVATE mova::mova)
+mova_set_warnings(mova_tremor_spectra_memory)
+
 # One executable for all Google Benchmark suites: bench/<area>_bench.cpp.
 file(GLOB MOVA_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 if(NOT MOVA_BENCH_SOURCES)
