@@ -46,58 +46,6 @@ void require_time_stamps(const Recording& recording) {
 // Nine significant digits: a rate or a span read from time stamps, without their rounding noise.
 std::string number(double value) { return format_number(value, 9); }
 
-// Length of the longest run of identical consecutive samples in `column` whose value is not
-// one of `excluded` (0 when no value repeats).
-Eigen::Index longest_hold(const Eigen::Ref<const Eigen::VectorXd>& column, double excluded_a,
-                          double excluded_b) {
-  Eigen::Index longest = 0;
-  for (Eigen::Index k = 0; k < column.size();) {
-    Eigen::Index end = k + 1;
-    while (end < column.size() && column(end) == column(k)) ++end;
-    if (end - k > 1 && column(k) != excluded_a && column(k) != excluded_b) {
-      longest = std::max(longest, end - k);
-    }
-    k = end;
-  }
-  return longest;
-}
-
-// Length of the longest run of `value` in `column`.
-Eigen::Index longest_run_of(const Eigen::Ref<const Eigen::VectorXd>& column, double value) {
-  Eigen::Index longest = 0;
-  Eigen::Index run = 0;
-  for (Eigen::Index k = 0; k < column.size(); ++k) {
-    run = column(k) == value ? run + 1 : 0;
-    longest = std::max(longest, run);
-  }
-  return longest;
-}
-
-void find_saturation(const Samples3& samples, std::size_t imu, std::string_view sensor,
-                     double min_range, std::size_t min_run, std::vector<SaturationRun>& out) {
-  if (samples.rows() == 0) return;
-  const ClippingLevels levels = clipping_levels(samples, min_range, min_run);
-  for (Eigen::Index axis = 0; axis < 3; ++axis) {
-    const auto column = samples.col(axis);
-    for (const double level : {levels.upper(axis), levels.lower(axis)}) {
-      if (!std::isfinite(level)) continue;
-      for (Eigen::Index k = 0; k < column.size();) {
-        if (column(k) != level) {
-          ++k;
-          continue;
-        }
-        Eigen::Index end = k;
-        while (end < column.size() && column(end) == level) ++end;
-        if (end - k >= static_cast<Eigen::Index>(min_run)) {
-          out.push_back(SaturationRun{
-              imu, std::string(sensor) + "_" + static_cast<char>('x' + axis), k, end - k, level});
-        }
-        k = end;
-      }
-    }
-  }
-}
-
 std::string span_text(const TimeGap& gap) {
   char text[64];
   std::snprintf(text, sizeof text, "%.3f–%.3f s", gap.begin_s, gap.end_s);
@@ -157,29 +105,161 @@ void TimingOptions::validate() const {
                  static_cast<double>(saturation_min_run), "use e.g. 3 samples");
 }
 
+namespace {
+
+constexpr std::size_t kMaxDistinctSteps = std::size_t{1} << 18;
+
+// The same messages as require_increasing, with the sample's index in the whole stream.
+void check_next_stamp(double t, double previous, bool first, Eigen::Index sample) {
+  auto fail = [&](const std::string& message) {
+    throw InputError(message, Location{{}, {}, {}, "t_s", sample},
+                     "sort the samples by time, drop duplicated samples, or split the recording "
+                     "where the clock was reset");
+  };
+  if (!std::isfinite(t)) fail("non-finite time stamp (" + number(t) + ") in the time stamps");
+  if (!first && !(t > previous)) {
+    fail(std::string(t == previous ? "repeated" : "decreasing") + " time stamp (" + number(t) +
+         " s after " + number(previous) + " s) in the time stamps: time stamps must increase "
+         "strictly");
+  }
+}
+
+}  // namespace
+
+StreamTimingAccumulator::StreamTimingAccumulator(const TimingOptions& options)
+    : options_(options) {
+  options_.validate();
+}
+
+void StreamTimingAccumulator::add(const Eigen::Ref<const Eigen::VectorXd>& t_s, bool skip_seen) {
+  for (Eigen::Index k = 0; k < t_s.size(); ++k) {
+    const double t = t_s(k);
+    if (skip_seen && samples_ > 0 && t <= last_s_) continue;
+    check_next_stamp(t, last_s_, samples_ == 0, samples_);
+    if (samples_ == 0) {
+      first_s_ = t;
+    } else {
+      add_step(t - last_s_, samples_, last_s_, t);
+    }
+    last_s_ = t;
+    ++samples_;
+  }
+}
+
+void StreamTimingAccumulator::add_step(double dt, Eigen::Index sample, double begin_s,
+                                       double end_s) {
+  const Eigen::Index steps = sample;  // steps so far, this one included
+  min_dt_ = steps == 1 ? dt : std::min(min_dt_, dt);
+  max_dt_ = steps == 1 ? dt : std::max(max_dt_, dt);
+  const double key = quantum_ == 0.0 ? dt : std::round(dt / quantum_) * quantum_;
+  if (last_count_ != nullptr && key == last_key_) {
+    ++*last_count_;
+  } else {
+    last_count_ = &++counts_[key];
+    last_key_ = key;
+  }
+  if (dt > candidate_threshold_) candidates_.push_back(Candidate{sample, dt, begin_s, end_s});
+  if (counts_.size() > kMaxDistinctSteps) coarsen();
+  if (steps >= next_refresh_) refresh_threshold();
+}
+
+// Every gap is longer than gap_periods final median periods; kept are the steps longer than
+// half that many periods of the median so far, which the final median is unlikely to undercut
+// by half (the median of the first steps is only checked later, once 1024 are in).
+void StreamTimingAccumulator::refresh_threshold() {
+  candidate_threshold_ = 0.5 * options_.gap_periods * median_step();
+  std::erase_if(candidates_,
+                [this](const Candidate& c) { return !(c.dt > candidate_threshold_); });
+  next_refresh_ *= 2;
+}
+
+void StreamTimingAccumulator::coarsen() {
+  if (quantum_ == 0.0) quantum_ = std::ldexp(1.0, std::ilogb(median_step()) - 30);
+  while (counts_.size() > kMaxDistinctSteps / 2) {
+    quantum_ *= 2.0;
+    std::unordered_map<double, Eigen::Index> merged;
+    for (const auto& [dt, count] : counts_) merged[std::round(dt / quantum_) * quantum_] += count;
+    counts_ = std::move(merged);
+  }
+  last_count_ = nullptr;
+}
+
+// The median of the steps counted: the middle one, or the mean of the two middle ones, as
+// detail::median gives for the list of steps.
+double StreamTimingAccumulator::median_step() const {
+  std::vector<std::pair<double, Eigen::Index>> sorted(counts_.begin(), counts_.end());
+  std::sort(sorted.begin(), sorted.end());
+  Eigen::Index total = 0;
+  for (const auto& entry : sorted) total += entry.second;
+  MOVA_ENSURE(total > 0, "median of no steps");
+  const Eigen::Index mid = total / 2;  // 0-based rank of the upper middle step
+  auto at_rank = [&](Eigen::Index rank) {
+    Eigen::Index seen = 0;
+    for (const auto& [dt, count] : sorted) {
+      seen += count;
+      if (rank < seen) return dt;
+    }
+    return sorted.back().first;
+  };
+  const double upper = at_rank(mid);
+  if (total % 2 == 1) return upper;
+  return 0.5 * (at_rank(mid - 1) + upper);
+}
+
+StreamTiming StreamTimingAccumulator::finish(std::string sensor, std::string source) const {
+  MOVA_ENSURE(samples_ >= 2, "StreamTimingAccumulator::finish needs two time stamps");
+  StreamTiming timing;
+  timing.sensor = std::move(sensor);
+  timing.source = std::move(source);
+  timing.samples = samples_;
+  timing.first_s = first_s_;
+  timing.last_s = last_s_;
+  timing.median_dt_s = median_step();
+  timing.min_dt_s = min_dt_;
+  timing.max_dt_s = max_dt_;
+  timing.median_rate_hz = 1.0 / timing.median_dt_s;
+  const double gap_dt = options_.gap_periods * timing.median_dt_s;
+  // Regularity of the steps between gaps: a gap is reported as one, not as irregularity.
+  timing.regular = true;
+  for (const auto& entry : counts_) {
+    const double d = entry.first;
+    if (!(std::abs(d - timing.median_dt_s) <= options_.regular_tolerance * timing.median_dt_s ||
+          d > gap_dt)) {
+      timing.regular = false;
+    }
+  }
+  if (quantum_ != 0.0) {
+    // Counted on a grid: the extremes are exact, and decide for the steps they are.
+    for (const double d : {min_dt_, max_dt_}) {
+      if (!(std::abs(d - timing.median_dt_s) <= options_.regular_tolerance * timing.median_dt_s ||
+            d > gap_dt)) {
+        timing.regular = false;
+      }
+    }
+  }
+  for (const Candidate& c : candidates_) {
+    if (c.dt > gap_dt) timing.gaps.push_back(TimeGap{c.sample, c.dt, c.begin_s, c.end_s});
+  }
+  return timing;
+}
+
+Eigen::Index StreamTimingAccumulator::gaps_not_located() const {
+  if (samples_ < 2 || quantum_ != 0.0) return 0;
+  const double gap_dt = options_.gap_periods * median_step();
+  Eigen::Index longer = 0;
+  for (const auto& [dt, count] : counts_) longer += dt > gap_dt ? count : 0;
+  Eigen::Index kept = 0;
+  for (const Candidate& c : candidates_) kept += c.dt > gap_dt ? 1 : 0;
+  return longer - kept;
+}
+
 StreamTiming analyse_stream(const Eigen::VectorXd& t_s, std::string sensor, std::string source,
                             const TimingOptions& options) {
   options.validate();
   MOVA_ENSURE(t_s.size() >= 2, "analyse_stream needs two time stamps");
-  detail::TimeSteps steps = detail::time_steps(t_s, options.gap_periods);
-  const std::vector<double>& dt = steps.dt;
-  StreamTiming timing;
-  timing.sensor = std::move(sensor);
-  timing.source = std::move(source);
-  timing.samples = t_s.size();
-  timing.first_s = t_s(0);
-  timing.last_s = t_s(t_s.size() - 1);
-  timing.median_dt_s = steps.median_dt;
-  timing.min_dt_s = *std::min_element(dt.begin(), dt.end());
-  timing.max_dt_s = *std::max_element(dt.begin(), dt.end());
-  timing.median_rate_hz = 1.0 / timing.median_dt_s;
-  // Regularity of the steps between gaps: a gap is reported as one, not as irregularity.
-  timing.regular = std::all_of(dt.begin(), dt.end(), [&](double d) {
-    return std::abs(d - timing.median_dt_s) <= options.regular_tolerance * timing.median_dt_s ||
-           d > options.gap_periods * timing.median_dt_s;
-  });
-  timing.gaps = std::move(steps.gaps);
-  return timing;
+  StreamTimingAccumulator accumulator(options);
+  accumulator.add(t_s);
+  return accumulator.finish(std::move(sensor), std::move(source));
 }
 
 double StreamTiming::longest_gap_s() const {
@@ -218,10 +298,167 @@ std::string StreamTiming::summary_line() const {
   return out.str();
 }
 
-TimingReport analyse_timing(const Recording& recording, const TimingOptions& options) {
-  options.validate();
-  require_time_stamps(recording);
-  StreamTiming merged = analyse_stream(recording.t_s, "all", recording.provenance.source, options);
+ClippingAccumulator::ClippingAccumulator(double min_range, std::size_t min_run)
+    : min_range_(min_range), min_run_(min_run) {
+  MOVA_ENSURE(min_run >= 2, "ClippingAccumulator: min_run >= 2");
+}
+
+void ClippingAccumulator::close(Axis& axis, const Run& run, std::size_t min_run) {
+  if (run.length == 0) return;
+  if (run.value == axis.hi) {
+    axis.hi_longest = std::max(axis.hi_longest, run.length);
+    if (run.length >= static_cast<Eigen::Index>(min_run)) axis.hi_runs.push_back(run);
+  }
+  if (run.value == axis.lo) {
+    axis.lo_longest = std::max(axis.lo_longest, run.length);
+    if (run.length >= static_cast<Eigen::Index>(min_run)) axis.lo_runs.push_back(run);
+  }
+  if (run.length < 2) return;
+  // The three values held longest, one entry each: the longest hold of any value but the two
+  // final extremes is among them. A value dropped here was held for no longer than the three
+  // kept, whose shortest only grows, so a later, longer run of it re-enters with its longest.
+  for (Run& hold : axis.holds) {
+    if (hold.value == run.value) {
+      hold.length = std::max(hold.length, run.length);
+      return;
+    }
+  }
+  if (axis.holds.size() < 3) {
+    axis.holds.push_back(run);
+    return;
+  }
+  auto shortest = std::min_element(axis.holds.begin(), axis.holds.end(),
+                                   [](const Run& a, const Run& b) { return a.length < b.length; });
+  if (run.length > shortest->length) *shortest = run;
+}
+
+void ClippingAccumulator::add(const Eigen::Ref<const Samples3>& samples) {
+  for (Eigen::Index a = 0; a < 3; ++a) {
+    Axis& axis = axes_[static_cast<std::size_t>(a)];
+    for (Eigen::Index k = 0; k < samples.rows(); ++k) {
+      const double x = samples(k, a);
+      if (axis.open.length > 0 && x == axis.open.value) {
+        ++axis.open.length;
+        continue;
+      }
+      close(axis, axis.open, min_run_);
+      // A new extreme: the runs at the old one are not at the channel's extreme.
+      if (x > axis.hi) {
+        axis.hi = x;
+        axis.hi_longest = 0;
+        axis.hi_runs.clear();
+      }
+      if (x < axis.lo) {
+        axis.lo = x;
+        axis.lo_longest = 0;
+        axis.lo_runs.clear();
+      }
+      axis.open = Run{x, samples_ + k, 1};
+    }
+  }
+  samples_ += samples.rows();
+}
+
+std::vector<ClippingAccumulator::Axis> ClippingAccumulator::closed() const {
+  std::vector<Axis> axes = axes_;
+  for (Axis& axis : axes) {
+    close(axis, axis.open, min_run_);
+    axis.open.length = 0;
+  }
+  return axes;
+}
+
+ClippingLevels ClippingAccumulator::levels() const {
+  ClippingLevels levels;
+  if (samples_ == 0) return levels;
+  const std::vector<Axis> axes = closed();
+  for (Eigen::Index a = 0; a < 3; ++a) {
+    const Axis& axis = axes[static_cast<std::size_t>(a)];
+    // A constant channel (a sensor at rest, an unused axis) says nothing about clipping.
+    if (axis.hi == axis.lo) continue;
+    Eigen::Index hold = 0;
+    for (const Run& run : axis.holds) {
+      if (run.value != axis.hi && run.value != axis.lo) hold = std::max(hold, run.length);
+    }
+    const Eigen::Index required = std::max<Eigen::Index>(static_cast<Eigen::Index>(min_run_),
+                                                         hold + 1);
+    if (axis.hi != 0.0 && std::abs(axis.hi) >= min_range_ && axis.hi_longest >= required) {
+      levels.upper(a) = axis.hi;
+    }
+    if (axis.lo != 0.0 && std::abs(axis.lo) >= min_range_ && axis.lo_longest >= required) {
+      levels.lower(a) = axis.lo;
+    }
+  }
+  return levels;
+}
+
+std::vector<SaturationRun> ClippingAccumulator::runs(std::size_t imu,
+                                                     std::string_view sensor) const {
+  std::vector<SaturationRun> out;
+  if (samples_ == 0) return out;
+  const ClippingLevels clip = levels();
+  const std::vector<Axis> axes = closed();
+  for (Eigen::Index a = 0; a < 3; ++a) {
+    const Axis& axis = axes[static_cast<std::size_t>(a)];
+    const std::string channel = std::string(sensor) + "_" + static_cast<char>('x' + a);
+    if (std::isfinite(clip.upper(a))) {
+      for (const Run& run : axis.hi_runs) {
+        out.push_back(SaturationRun{imu, channel, run.first, run.length, run.value});
+      }
+    }
+    if (std::isfinite(clip.lower(a))) {
+      for (const Run& run : axis.lo_runs) {
+        out.push_back(SaturationRun{imu, channel, run.first, run.length, run.value});
+      }
+    }
+  }
+  return out;
+}
+
+TimingAccumulator::TimingAccumulator(const TimingOptions& options)
+    : options_(options), merged_(options) {}
+
+void TimingAccumulator::add(const Recording& block) {
+  if (!started_) {
+    started_ = true;
+    source_ = block.provenance.source;
+    for (const SensorStream& stream : block.streams) {
+      stream_names_.emplace_back(stream.sensor, stream.source);
+      streams_.emplace_back(options_);
+    }
+    for (std::size_t i = 0; i < block.imus.size(); ++i) {
+      const ImuSamples& imu = block.imus[i];
+      // Raw counts have no known range: no floor then.
+      const double acc_floor = imu.acc_unit == AccUnit::kCounts ? 0.0 : kMinAccRange_m_s2;
+      const double gyr_floor = imu.gyr_unit == GyrUnit::kCounts ? 0.0 : kMinGyrRange_rad_s;
+      const std::size_t run = options_.saturation_min_run;
+      if (imu.has_acc()) channels_.push_back({i, "acc", ClippingAccumulator(acc_floor, run)});
+      if (imu.has_gyr()) channels_.push_back({i, "gyr", ClippingAccumulator(gyr_floor, run)});
+      if (imu.has_mag()) channels_.push_back({i, "mag", ClippingAccumulator(0.0, run)});
+    }
+  }
+  MOVA_ENSURE(block.streams.size() == streams_.size(),
+              "TimingAccumulator: every block has the streams of the first");
+  merged_.add(block.t_s);
+  for (std::size_t s = 0; s < streams_.size(); ++s) {
+    streams_[s].add(block.streams[s].t_s, /*skip_seen=*/true);
+  }
+  for (Channel& channel : channels_) {
+    const ImuSamples& imu = block.imus.at(channel.imu);
+    const Samples3& samples = channel.sensor == "acc"   ? imu.acc
+                              : channel.sensor == "gyr" ? imu.gyr
+                                                        : imu.mag;
+    channel.clipping.add(samples);
+  }
+}
+
+TimingReport TimingAccumulator::finish() const {
+  if (merged_.samples() < 2) {
+    throw InputError("the recording has " + std::to_string(merged_.samples()) + " sample(s)",
+                     Location{source_, {}, {}, {}, {}},
+                     "a time analysis needs at least two samples");
+  }
+  StreamTiming merged = merged_.finish("all", source_);
   TimingReport report;
   report.samples = merged.samples;
   report.median_dt_s = merged.median_dt_s;
@@ -230,24 +467,34 @@ TimingReport analyse_timing(const Recording& recording, const TimingOptions& opt
   report.median_rate_hz = merged.median_rate_hz;
   report.regular = merged.regular;
   report.gaps = merged.gaps;
-  if (recording.streams.empty()) {
+  if (streams_.empty()) {
     report.streams.push_back(std::move(merged));
   } else {
-    for (const SensorStream& stream : recording.streams) {
-      if (stream.t_s.size() < 2) continue;  // cropped to one sample: nothing to time
-      report.streams.push_back(analyse_stream(stream.t_s, stream.sensor, stream.source, options));
+    for (std::size_t s = 0; s < streams_.size(); ++s) {
+      if (streams_[s].samples() < 2) continue;  // cropped to one sample: nothing to time
+      report.streams.push_back(streams_[s].finish(stream_names_[s].first, stream_names_[s].second));
     }
   }
-  for (std::size_t i = 0; i < recording.imus.size(); ++i) {
-    const ImuSamples& imu = recording.imus[i];
-    // Raw counts have no known range: no floor then.
-    const double acc_floor = imu.acc_unit == AccUnit::kCounts ? 0.0 : kMinAccRange_m_s2;
-    const double gyr_floor = imu.gyr_unit == GyrUnit::kCounts ? 0.0 : kMinGyrRange_rad_s;
-    find_saturation(imu.acc, i, "acc", acc_floor, options.saturation_min_run, report.saturation);
-    find_saturation(imu.gyr, i, "gyr", gyr_floor, options.saturation_min_run, report.saturation);
-    find_saturation(imu.mag, i, "mag", 0.0, options.saturation_min_run, report.saturation);
+  for (const Channel& channel : channels_) {
+    for (SaturationRun& run : channel.clipping.runs(channel.imu, channel.sensor)) {
+      report.saturation.push_back(std::move(run));
+    }
   }
   return report;
+}
+
+Eigen::Index TimingAccumulator::gaps_not_located() const {
+  Eigen::Index missed = merged_.gaps_not_located();
+  for (const StreamTimingAccumulator& stream : streams_) missed += stream.gaps_not_located();
+  return missed;
+}
+
+TimingReport analyse_timing(const Recording& recording, const TimingOptions& options) {
+  options.validate();
+  require_time_stamps(recording);
+  TimingAccumulator accumulator(options);
+  accumulator.add(recording);
+  return accumulator.finish();
 }
 
 std::string TimingReport::brief_report() const {
@@ -288,24 +535,9 @@ double ClippingLevels::largest_magnitude() const {
 
 ClippingLevels clipping_levels(const Samples3& samples, double min_range, std::size_t min_run) {
   MOVA_ENSURE(min_run >= 2, "clipping_levels: min_run >= 2");
-  ClippingLevels levels;
-  if (samples.rows() == 0) return levels;
-  for (Eigen::Index axis = 0; axis < 3; ++axis) {
-    const auto column = samples.col(axis);
-    const double hi = column.maxCoeff();
-    const double lo = column.minCoeff();
-    // A constant channel (a sensor at rest, an unused axis) says nothing about clipping.
-    if (hi == lo) continue;
-    const Eigen::Index required = std::max<Eigen::Index>(static_cast<Eigen::Index>(min_run),
-                                                         longest_hold(column, hi, lo) + 1);
-    if (hi != 0.0 && std::abs(hi) >= min_range && longest_run_of(column, hi) >= required) {
-      levels.upper(axis) = hi;
-    }
-    if (lo != 0.0 && std::abs(lo) >= min_range && longest_run_of(column, lo) >= required) {
-      levels.lower(axis) = lo;
-    }
-  }
-  return levels;
+  ClippingAccumulator accumulator(min_range, min_run);
+  accumulator.add(samples);
+  return accumulator.levels();
 }
 
 std::vector<bool> clipped_samples(const Samples3& samples, const ClippingLevels& levels) {

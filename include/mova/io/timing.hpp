@@ -14,6 +14,8 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "mova/core/gravity.hpp"
@@ -132,6 +134,130 @@ struct TimingReport {
 /// @param sensor, source for the report and messages
 [[nodiscard]] StreamTiming analyse_stream(const Eigen::VectorXd& t_s, std::string sensor,
                                           std::string source, const TimingOptions& options = {});
+
+/// @brief analyse_stream in a single pass: time stamps fed in order, block by block, in memory
+///        that does not grow with the recording's length.
+///
+/// Kept: the count of each distinct step value (a recording at a steady clock has a handful;
+/// the median, the shortest and longest step and the regularity come exactly from it), and
+/// the steps longer than 2.5 median periods of the stamps seen so far (the candidates for the
+/// gaps, 40 bytes each). Beyond 2^18 distinct step values (a jittery clock with nanosecond
+/// stamps) the counts are merged onto a grid of step values whose spacing doubles as needed
+/// (at most 2^-30 of the median step before the first doubling): the median is then exact to
+/// that spacing, and exact() is false. A gap is missed only if the median step of the first
+/// half of the stamps seen at some point was more than twice the final one (the rate rose
+/// more than twofold); gaps_not_located() then counts them.
+class StreamTimingAccumulator {
+ public:
+  explicit StreamTimingAccumulator(const TimingOptions& options = {});
+
+  /// @brief Adds time stamps that follow those added before.
+  /// @param t_s [s] finite, strictly increasing, and after the last stamp added
+  /// @param skip_seen leave out the stamps not after the last one added (the blocks of a
+  ///        RecordingStream repeat a sensor stream's stamp just outside each end)
+  /// @throws mova::InputError for a non-finite, repeated or decreasing stamp (with the sample)
+  void add(const Eigen::Ref<const Eigen::VectorXd>& t_s, bool skip_seen = false);
+
+  [[nodiscard]] Eigen::Index samples() const { return samples_; }
+  /// @brief The timing of the stamps added; at least two.
+  [[nodiscard]] StreamTiming finish(std::string sensor, std::string source) const;
+  [[nodiscard]] bool exact() const { return quantum_ == 0.0; }
+  /// @brief Steps longer than gap_periods median periods that were not kept (see the class).
+  [[nodiscard]] Eigen::Index gaps_not_located() const;
+
+ private:
+  struct Candidate {
+    Eigen::Index sample;
+    double dt, begin_s, end_s;
+  };
+  void add_step(double dt, Eigen::Index sample, double begin_s, double end_s);
+  void refresh_threshold();
+  void coarsen();
+  [[nodiscard]] double median_step() const;
+
+  TimingOptions options_;
+  Eigen::Index samples_ = 0;
+  double first_s_ = 0.0;
+  double last_s_ = 0.0;
+  double min_dt_ = 0.0;
+  double max_dt_ = 0.0;
+  std::unordered_map<double, Eigen::Index> counts_;  // step value → how often it occurs
+  Eigen::Index* last_count_ = nullptr;  // the count of the last step value (steps repeat)
+  double last_key_ = 0.0;
+  double quantum_ = 0.0;  // 0: the counts are exact
+  std::vector<Candidate> candidates_;
+  double candidate_threshold_ = 0.0;  // [s] steps longer than this are kept
+  Eigen::Index next_refresh_ = 1024;  // [steps] when the threshold is next updated
+};
+
+/// @brief The saturation rule of clipping_levels in a single pass over one 3-axis channel,
+///        with the runs at the clipping levels (find_saturation): per axis the current extremes
+///        and the runs held at them (at least min_run samples; those at an extreme that is
+///        later exceeded are dropped), and the three longest-held other values.
+class ClippingAccumulator {
+ public:
+  explicit ClippingAccumulator(double min_range = 0.0, std::size_t min_run = 3);
+  /// @param samples M×3, finite; their first row is sample `samples_added()` of the channel
+  void add(const Eigen::Ref<const Samples3>& samples);
+  [[nodiscard]] Eigen::Index samples_added() const { return samples_; }
+  [[nodiscard]] ClippingLevels levels() const;
+  /// @brief The runs at the clipping levels, as find_saturation lists them (axis by axis,
+  ///        upper level first, in sample order), labelled with `imu` and `sensor`.
+  [[nodiscard]] std::vector<SaturationRun> runs(std::size_t imu, std::string_view sensor) const;
+
+ private:
+  struct Run {
+    double value = 0.0;
+    Eigen::Index first = 0;
+    Eigen::Index length = 0;
+  };
+  struct Axis {
+    double hi = -std::numeric_limits<double>::infinity();
+    double lo = std::numeric_limits<double>::infinity();
+    Run open;                     // the run in progress (length 0 before the first sample)
+    Eigen::Index hi_longest = 0;  // longest closed run at hi
+    Eigen::Index lo_longest = 0;
+    std::vector<Run> hi_runs;  // closed runs at hi of at least min_run samples
+    std::vector<Run> lo_runs;
+    std::vector<Run> holds;  // the <= 3 values with the longest runs (length > 1), one each
+  };
+  static void close(Axis& axis, const Run& run, std::size_t min_run);
+  [[nodiscard]] std::vector<Axis> closed() const;  // the axes with their open run closed
+
+  double min_range_;
+  std::size_t min_run_;
+  Eigen::Index samples_ = 0;
+  std::vector<Axis> axes_ = std::vector<Axis>(3);
+};
+
+/// @brief analyse_timing in a single pass over the blocks of a recording (a RecordingStream's,
+///        or the whole recording as one block), in memory that does not grow with its length
+///        (see StreamTimingAccumulator and ClippingAccumulator).
+class TimingAccumulator {
+ public:
+  explicit TimingAccumulator(const TimingOptions& options = {});
+  /// @brief The next block: the same IMUs, sensors and streams as the first.
+  void add(const Recording& block);
+  [[nodiscard]] Eigen::Index samples() const { return merged_.samples(); }
+  /// @throws mova::InputError with fewer than two samples
+  [[nodiscard]] TimingReport finish() const;
+  /// @brief Gaps that could not be located, over all streams (see StreamTimingAccumulator).
+  [[nodiscard]] Eigen::Index gaps_not_located() const;
+
+ private:
+  TimingOptions options_;
+  std::string source_;
+  StreamTimingAccumulator merged_;
+  std::vector<std::pair<std::string, std::string>> stream_names_;  // sensor, source
+  std::vector<StreamTimingAccumulator> streams_;
+  struct Channel {
+    std::size_t imu;
+    std::string sensor;
+    ClippingAccumulator clipping;
+  };
+  std::vector<Channel> channels_;
+  bool started_ = false;
+};
 
 /// @brief Throws mova::InputError when any stream of the recording (or its common time
 ///        stamps) has a gap: names the sensor, its file, the time span of the first gap, how
