@@ -5,13 +5,31 @@
 #include "command.hpp"
 #include "input_options.hpp"
 #include "mova/core/stationary.hpp"
+#include "mova/core/stationary_detector.hpp"
 #include "mova/io/timing.hpp"
 #include "mova/io/timing_json.hpp"
 #include "output_files.hpp"
+#include "streamed_input.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
 namespace {
+
+// Rest detection of the IMUs with SI units, its window set from the rate of the first block
+// (the whole recording's mean rate when it is one block, as detect_stationary has it).
+void start_detectors(const Recording& first, bool whole,
+                     std::vector<std::optional<StationaryDetector>>& detectors) {
+  const Eigen::Index n = first.size();
+  const double rate_hz = static_cast<double>(n - 1) / (first.t_s(n - 1) - first.t_s(0));
+  for (std::size_t i = 0; i < first.imus.size(); ++i) {
+    const ImuSamples& imu = first.imus[i];
+    const bool counts = (imu.has_acc() && imu.acc_unit == AccUnit::kCounts) ||
+                        (imu.has_gyr() && imu.gyr_unit == GyrUnit::kCounts);
+    if (counts || (!imu.has_acc() && !imu.has_gyr())) continue;
+    detectors[i].emplace(StationaryOptions{}, rate_hz, imu.has_acc(), imu.has_gyr(),
+                         whole ? n : 0);
+  }
+}
 
 struct InfoCommand {
   InputOptions input;
@@ -29,19 +47,47 @@ struct InfoCommand {
     // Nor does it need the specific force: gravity-removed acceleration is listed as extra
     // columns (linear_acc_*) with a note.
     lenient.accept_linear_acceleration = true;
-    const Recording rec = lenient.read();
-    const io::TimingReport timing = io::analyse_timing(rec);
+    // Read block by block (memory does not grow with the length, see docs): the timing, the
+    // rest detection and the sample count are accumulated; the plausibility checks look at the
+    // first kPlausibilitySamples samples.
+    CompleteBlocks blocks(lenient.read_options(), lenient.path);
+    Recording rec = blocks.first();  // the header: IMUs, units, extra columns, provenance
+    io::TimingAccumulator timing_accumulator;
+    std::vector<std::optional<StationaryDetector>> detectors(rec.imus.size());
+    Recording prefix = io::slice_samples(rec, 0, 0);
+    double first_s = 0.0, last_s = 0.0;
+    Recording block;
+    while (blocks.next(block)) {
+      if (block.size() == 0) continue;
+      if (timing_accumulator.samples() == 0) {
+        first_s = block.t_s(0);
+        if (block.size() >= 2) start_detectors(block, blocks.first_is_whole(), detectors);
+      }
+      last_s = block.t_s(block.size() - 1);
+      timing_accumulator.add(block);
+      for (std::size_t i = 0; i < detectors.size(); ++i) {
+        if (!detectors[i]) continue;
+        const ImuSamples& imu = block.imus[i];
+        detectors[i]->add(block.t_s, imu.acc, imu.gyr);
+      }
+      add_to_prefix(prefix, block);
+    }
+    const io::TimingReport timing = timing_accumulator.finish();
+    rec.provenance.notes = blocks.notes();
+    if (timing.samples > prefix.size()) rec.provenance.notes.push_back(prefix_note(prefix));
+    const Eigen::Index samples = timing.samples;
+    const double duration_s = samples < 2 ? 0.0 : last_s - first_s;
 
     nlohmann::json out;
     out["file"] = rec.provenance.source;
     out["format"] = rec.provenance.format;
-    out["samples"] = rec.size();
-    out["duration_s"] = rec.duration_s();
+    out["samples"] = samples;
+    out["duration_s"] = duration_s;
     out["nominal_rate_hz"] = rec.nominal_rate_hz;
     out["notes"] = rec.provenance.notes;
 
     std::cout << rec.provenance.source << " (" << rec.provenance.format << ")\n"
-              << "  " << rec.size() << " samples over " << fixed(rec.duration_s(), 3) << " s\n";
+              << "  " << samples << " samples over " << fixed(duration_s, 3) << " s\n";
     auto sensors = nlohmann::json::array();
     for (std::size_t i = 0; i < rec.imus.size(); ++i) {
       const ImuSamples& imu = rec.imus[i];
@@ -88,7 +134,7 @@ struct InfoCommand {
         segments_json.push_back({{"imu", i + 1}, {"segments", nullptr}, {"reason", why}});
         continue;
       }
-      const StationaryResult rest = detect_stationary(rec, {}, i);
+      const StationaryResult rest = detectors[i]->finish();
       std::cout << "  stationary segments of IMU " << i + 1 << " (" << rest.segments.size() << ", "
                 << fixed(rest.stationary_duration_s(), 1) << " s in all):\n"
                 << indent(rest.brief_report(), "    ");
@@ -98,7 +144,7 @@ struct InfoCommand {
     }
     out["stationary"] = segments_json;
     print_notes(rec);
-    const std::vector<Warning> warnings = plausibility_warnings(rec);
+    const std::vector<Warning> warnings = plausibility_warnings(prefix);
     print_warnings(warnings);
     add_warnings_json(out, warnings);
     outputs.stage_json(json_path, out,

@@ -9,9 +9,12 @@
 #include "mova/core/allan.hpp"
 #include "mova/core/error.hpp"
 #include "mova/core/stationary.hpp"
+#include "mova/core/stationary_detector.hpp"
+#include "mova/core/statistics_accumulator.hpp"
 #include "mova/core/statistics.hpp"
 #include "mova/io/timing.hpp"
 #include "output_files.hpp"
+#include "streamed_input.hpp"
 #include "report.hpp"
 
 namespace mova::cli {
@@ -45,35 +48,76 @@ struct StatsCommand {
     // columns linear_acc_* (noted), and the gyroscope and magnetometer as usual.
     InputOptions accepting = input;
     accepting.accept_linear_acceleration = true;
-    Recording rec = accepting.read();
-    const io::SampleSpan range{0, rec.size()};  // cropped by --from/--to on reading
+    // Read block by block (memory does not grow with the length, see docs): the per-axis sums,
+    // the timing and the rest detection are accumulated; --allan keeps the samples (the
+    // Allan deviation needs all of them), else the plausibility checks look at the first
+    // kPlausibilitySamples samples.
+    CompleteBlocks blocks(accepting.read_options(), accepting.path);
+    Recording rec = blocks.first();  // the header: IMUs, units, extra columns, provenance
+    std::vector<std::vector<AxisStatisticsAccumulator>> sums(rec.imus.size());
+    for (std::size_t i = 0; i < rec.imus.size(); ++i) {
+      sums[i].resize(channels_of(rec.imus[i]).size());
+    }
+    std::vector<std::optional<StationaryDetector>> rests(rec.imus.size());
+    io::TimingAccumulator timing_accumulator;
+    Recording kept = io::slice_samples(rec, 0, 0);  // the prefix, or with --allan all
+    double first_s = 0.0, last_s = 0.0;
+    Recording block;
+    while (blocks.next(block)) {
+      if (block.size() == 0) continue;
+      if (timing_accumulator.samples() == 0) {
+        first_s = block.t_s(0);
+        if (block.size() >= 2) start_rest_detection(block, blocks.first_is_whole(), rests);
+      }
+      last_s = block.t_s(block.size() - 1);
+      timing_accumulator.add(block);
+      for (std::size_t i = 0; i < block.imus.size(); ++i) {
+        const std::vector<Channel> channels = channels_of(block.imus[i]);
+        for (std::size_t c = 0; c < channels.size(); ++c) sums[i][c].add(*channels[c].samples);
+        if (rests[i]) rests[i]->add(block.t_s, block.imus[i].acc, block.imus[i].gyr);
+      }
+      if (allan) {
+        append_samples(kept, block);
+      } else {
+        add_to_prefix(kept, block);
+      }
+    }
+    const Eigen::Index samples = timing_accumulator.samples();
+    rec.provenance.notes = blocks.notes();
+    if (samples > kept.size()) rec.provenance.notes.push_back(prefix_note(kept));
+    if (samples < 2) {
+      // As axis_statistics refuses it.
+      (void)AxisStatisticsAccumulator().result();
+    }
+    const io::SampleSpan range{0, samples};  // cropped by --from/--to on reading
     nlohmann::json out;
     out["file"] = rec.provenance.source;
-    out["from_s"] = rec.t_s(range.begin);
-    out["to_s"] = rec.t_s(range.end - 1);
+    out["from_s"] = first_s;
+    out["to_s"] = last_s;
     std::cout << rec.provenance.source << ": samples " << range.begin << "–" << range.end - 1
-              << " (" << fixed(rec.t_s(range.begin), 3) << "–" << fixed(rec.t_s(range.end - 1), 3)
-              << " s)\n";
+              << " (" << fixed(first_s, 3) << "–" << fixed(last_s, 3) << " s)\n";
 
     auto imus = nlohmann::json::array();
     for (std::size_t i = 0; i < rec.imus.size(); ++i) {
       nlohmann::json imu_json;
       std::cout << "IMU " << i + 1 << " — mean, std per axis (x, y, z), thesis (3.10)–(3.12):\n";
-      for (const Channel& channel : channels_of(rec.imus[i])) {
-        const AxisStatistics stats = axis_statistics(*channel.samples, range.begin, range.end);
-        std::cout << "  " << channel.name << ": " << stats.brief_report(channel.unit) << "\n";
-        imu_json[channel.name] = to_json(stats);
+      const std::vector<Channel> channels = channels_of(rec.imus[i]);
+      for (std::size_t c = 0; c < channels.size(); ++c) {
+        const AxisStatistics stats = sums[i][c].result();
+        std::cout << "  " << channels[c].name << ": " << stats.brief_report(channels[c].unit)
+                  << "\n";
+        imu_json[channels[c].name] = to_json(stats);
       }
-      imu_json["gyroscope_bias"] = gyroscope_bias_json(rec, i, range);
+      imu_json["gyroscope_bias"] = gyroscope_bias_json(rec.imus[i], rests[i]);
       imus.push_back(imu_json);
     }
     out["imus"] = imus;
-    if (allan) out["allan"] = allan_json(rec, range);
+    if (allan) out["allan"] = allan_json(kept, range, timing_accumulator.finish());
     out["notes"] = rec.provenance.notes;
     print_notes(rec);
-    std::vector<Warning> warnings = plausibility_warnings(rec);
+    std::vector<Warning> warnings = plausibility_warnings(kept);
     if (allan) {
-      for (Warning& w : check_allan_input(rec, range.begin, range.end)) warnings.push_back(w);
+      for (Warning& w : check_allan_input(kept, range.begin, range.end)) warnings.push_back(w);
     }
     print_warnings(warnings);
     add_warnings_json(out, warnings);
@@ -83,28 +127,39 @@ struct StatsCommand {
     outputs.commit();
   }
 
-  // Gyroscope bias (3.30) over the longest stationary segment inside the range.
-  static nlohmann::json gyroscope_bias_json(const Recording& rec, std::size_t i,
-                                            const io::SampleSpan& range) {
-    const ImuSamples& imu = rec.imus[i];
+  // Rest detection for the gyroscope bias of each IMU with a gyroscope in SI units, its window
+  // set from the rate of the first block (the whole recording's mean rate when it is one
+  // block, as detect_stationary has it).
+  static void start_rest_detection(const Recording& first, bool whole,
+                                   std::vector<std::optional<StationaryDetector>>& rests) {
+    const Eigen::Index n = first.size();
+    const double rate_hz = static_cast<double>(n - 1) / (first.t_s(n - 1) - first.t_s(0));
+    for (std::size_t i = 0; i < first.imus.size(); ++i) {
+      const ImuSamples& imu = first.imus[i];
+      if (!imu.has_gyr() || imu.gyr_unit == GyrUnit::kCounts ||
+          (imu.has_acc() && imu.acc_unit == AccUnit::kCounts)) {
+        continue;
+      }
+      rests[i].emplace(StationaryOptions{}, rate_hz, imu.has_acc(), true, whole ? n : 0,
+                       /*keep_per_sample=*/false, /*track_gyr_statistics=*/true);
+    }
+  }
+
+  // Gyroscope bias (3.30) over the longest stationary segment of the range.
+  static nlohmann::json gyroscope_bias_json(const ImuSamples& imu,
+                                            std::optional<StationaryDetector>& rest_detector) {
     if (!imu.has_gyr()) return nullptr;
-    if (imu.gyr_unit == GyrUnit::kCounts || (imu.has_acc() && imu.acc_unit == AccUnit::kCounts)) {
+    if (!rest_detector) {
       std::cout << "  gyroscope bias: not estimated: raw counts cannot be tested for rest\n";
       return nullptr;
     }
-    const Eigen::Index count = range.end - range.begin;
-    const Samples3 acc =
-        imu.has_acc() ? Samples3(imu.acc.middleRows(range.begin, count)) : Samples3(0, 3);
-    const StationaryResult rest = detect_stationary(rec.t_s.segment(range.begin, count), acc,
-                                                    imu.gyr.middleRows(range.begin, count));
+    const StationaryResult rest = rest_detector->finish();
     auto longest = rest.longest();
     if (!longest) {
       std::cout << "  gyroscope bias: not estimated: no stationary segment of at least 1 s\n";
       return nullptr;
     }
-    longest->begin += range.begin;  // sample indices of the whole recording
-    longest->end += range.begin;
-    const AxisStatistics bias = gyroscope_bias(imu.gyr, longest->begin, longest->end);
+    const AxisStatistics& bias = *rest_detector->longest_gyr_statistics();
     std::cout << "  gyroscope bias (3.30) over the rest at " << fixed(longest->begin_s, 2) << "–"
               << fixed(longest->end_s, 2) << " s: " << bias.brief_report("rad/s") << "\n";
     nlohmann::json json = to_json(bias);
@@ -112,8 +167,8 @@ struct StatsCommand {
     return json;
   }
 
-  static nlohmann::json allan_json(const Recording& rec, const io::SampleSpan& range) {
-    const io::TimingReport timing = io::analyse_timing(rec);
+  static nlohmann::json allan_json(const Recording& rec, const io::SampleSpan& range,
+                                   const io::TimingReport& timing) {
     const double rate_hz = timing.median_rate_hz;
     if (!timing.gaps.empty()) {
       io::require_contiguous(rec, "the Allan deviation");

@@ -1,8 +1,11 @@
 #include "mova/core/stationary.hpp"
+#include "mova/core/stationary_detector.hpp"
+#include "mova/core/statistics_accumulator.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <string>
 
 #include "mova/core/checks.hpp"
@@ -16,67 +19,107 @@ namespace {
 // up, rarely enough that the exact recomputation (one window) costs < 1 % for windows ≲ 40.
 constexpr Eigen::Index kReseedInterval = 4096;
 
-struct MovingMeanStd {
-  Eigen::VectorXd mean;
-  Eigen::VectorXd std;
-};
+/// Sliding-window mean and unbiased variance of a signal fed sample by sample; the window
+/// around sample i is [max(0, i - half), min(n, i + half + 1)), so sample i's statistics are
+/// known once sample i + half is in (or the signal has ended). Memory: the window.
+class SlidingMeanStd {
+ public:
+  explicit SlidingMeanStd(Eigen::Index window) : half_(window / 2), window_(window) {
+    MOVA_ENSURE(window >= 3 && window % 2 == 1, "moving window must be odd and >= 3");
+  }
 
-/// Sliding-window mean and unbiased variance; the window around sample i is
-/// [max(0, i - half), min(n, i + half + 1)).
-MovingMeanStd moving_mean_std(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index window) {
-  MOVA_ENSURE(window >= 3 && window % 2 == 1, "moving window must be odd and >= 3");
-  const Eigen::Index n = x.size();
-  const Eigen::Index half = window / 2;
-  MovingMeanStd out{Eigen::VectorXd(n), Eigen::VectorXd(n)};
+  void push(double x) {
+    buffer_.push_back(x);
+    ++received_;
+  }
+
+  /// The statistics of the next samples that are known (all of them once `ended`): out(mean,
+  /// std) for each, in order.
+  template <class Out>
+  void drain(bool ended, Out&& out) {
+    const Eigen::Index n = received_;
+    while (next_ < n && (ended || next_ + half_ + 1 <= n)) {
+      step(next_, ended ? n : next_ + half_ + 1);
+      const auto count = static_cast<double>(hi_ - lo_);
+      out(ref_ + mean_, count > 1.0 ? std::sqrt(std::max(m2_, 0.0) / (count - 1.0)) : 0.0);
+      ++next_;
+    }
+    // Drop the samples before the window (in chunks, so that it costs nothing per sample).
+    if (lo_ - base_ > 8192) {
+      buffer_.erase(buffer_.begin(), buffer_.begin() + (lo_ - base_));
+      base_ = lo_;
+    }
+  }
+
+ private:
+  double x(Eigen::Index k) const { return buffer_[static_cast<std::size_t>(k - base_)]; }
+
   // Welford's update works on x - ref, with ref the window mean at the last re-seed: a large
   // common offset (gravity, 1e4 counts) then never enters the rounding of the running sums.
-  double ref = 0.0;
-  double mean = 0.0;  // mean of x - ref over the window
-  double m2 = 0.0;
-  Eigen::Index lo = 0;
-  Eigen::Index hi = 0;  // current window is [lo, hi)
-  const double inv_window = 1.0 / static_cast<double>(window);
-  auto reseed = [&](Eigen::Index new_lo, Eigen::Index new_hi) {
-    lo = new_lo;
-    hi = new_hi;
-    const auto seg = x.segment(lo, hi - lo);
-    ref = seg.mean();
-    const double residual = (seg.array() - ref).sum() / static_cast<double>(hi - lo);
-    mean = residual;
-    m2 = (seg.array() - ref - residual).square().sum();
-  };
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Index want_lo = std::max<Eigen::Index>(0, i - half);
-    const Eigen::Index want_hi = std::min(n, i + half + 1);
+  void reseed(Eigen::Index new_lo, Eigen::Index new_hi) {
+    lo_ = new_lo;
+    hi_ = new_hi;
+    const auto count = static_cast<double>(hi_ - lo_);
+    double sum = 0.0;
+    for (Eigen::Index k = lo_; k < hi_; ++k) sum += x(k);
+    ref_ = sum / count;
+    double residual = 0.0;
+    for (Eigen::Index k = lo_; k < hi_; ++k) residual += x(k) - ref_;
+    residual /= count;
+    mean_ = residual;
+    m2_ = 0.0;
+    for (Eigen::Index k = lo_; k < hi_; ++k) {
+      const double d = x(k) - ref_ - residual;
+      m2_ += d * d;
+    }
+  }
+
+  void step(Eigen::Index i, Eigen::Index want_hi) {
+    const Eigen::Index want_lo = std::max<Eigen::Index>(0, i - half_);
     if (i % kReseedInterval == 0) {
       reseed(want_lo, want_hi);
-    } else if (want_lo == lo + 1 && want_hi == hi + 1) {
+    } else if (want_lo == lo_ + 1 && want_hi == hi_ + 1) {
       // Interior: one sample in, one out, the count stays; the combined Welford step needs a
       // multiplication instead of two divisions.
-      const double v_in = x[hi++] - ref;
-      const double v_out = x[lo++] - ref;
-      const double old_mean = mean;
-      mean += (v_in - v_out) * inv_window;
-      m2 += (v_in - v_out) * (v_in - mean + v_out - old_mean);
+      const double v_in = x(hi_++) - ref_;
+      const double v_out = x(lo_++) - ref_;
+      const double old_mean = mean_;
+      mean_ += (v_in - v_out) * inv_window();
+      m2_ += (v_in - v_out) * (v_in - mean_ + v_out - old_mean);
     } else {
-      while (hi < want_hi) {  // Welford add
-        const double v = x[hi++] - ref;
-        const double d = v - mean;
-        mean += d / static_cast<double>(hi - lo);
-        m2 += d * (v - mean);
+      while (hi_ < want_hi) {  // Welford add
+        const double v = x(hi_++) - ref_;
+        const double d = v - mean_;
+        mean_ += d / static_cast<double>(hi_ - lo_);
+        m2_ += d * (v - mean_);
       }
-      while (lo < want_lo) {  // Welford remove (the add step run backwards)
-        const double v = x[lo++] - ref;
-        const double d = v - mean;
-        mean -= d / static_cast<double>(hi - lo);
-        m2 -= d * (v - mean);
+      while (lo_ < want_lo) {  // Welford remove (the add step run backwards)
+        const double v = x(lo_++) - ref_;
+        const double d = v - mean_;
+        mean_ -= d / static_cast<double>(hi_ - lo_);
+        m2_ -= d * (v - mean_);
       }
     }
-    const auto count = static_cast<double>(hi - lo);
-    out.mean[i] = ref + mean;
-    out.std[i] = count > 1.0 ? std::sqrt(std::max(m2, 0.0) / (count - 1.0)) : 0.0;
   }
-  return out;
+
+  double inv_window() const { return 1.0 / static_cast<double>(window_); }
+
+  Eigen::Index half_;
+  Eigen::Index window_;
+  std::vector<double> buffer_;  // buffer_[k - base_] = sample k
+  Eigen::Index base_ = 0;
+  Eigen::Index received_ = 0;
+  Eigen::Index next_ = 0;  // the next sample whose statistics are due
+  Eigen::Index lo_ = 0;
+  Eigen::Index hi_ = 0;  // current window is [lo_, hi_)
+  double ref_ = 0.0;
+  double mean_ = 0.0;  // mean of x - ref_ over the window
+  double m2_ = 0.0;
+};
+
+// |gyr| of one sample, written out so that a block and the whole recording give the same bits.
+double norm3(const Eigen::Ref<const Samples3>& m, Eigen::Index k) {
+  return std::sqrt(m(k, 0) * m(k, 0) + m(k, 1) * m(k, 1) + m(k, 2) * m(k, 2));
 }
 
 }  // namespace
@@ -104,7 +147,12 @@ Eigen::VectorXd moving_std(const Eigen::Ref<const Eigen::VectorXd>& x,
                       std::to_string(window_samples));
   }
   require_finite(x, "the signal", "interpolate or drop the missing samples");
-  return moving_mean_std(x, window_samples).std;
+  SlidingMeanStd sliding(window_samples);
+  Eigen::VectorXd out(x.size());
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) sliding.push(x[i]);
+  sliding.drain(true, [&](double, double std) { out[k++] = std; });
+  return out;
 }
 
 StationaryResult detect_stationary(const Eigen::VectorXd& t_s,
@@ -136,59 +184,239 @@ StationaryResult detect_stationary(const Eigen::VectorXd& t_s,
   require_finite(acc, "the accelerometer", kFix, "acc_");
   require_finite(gyr, "the gyroscope", kFix, "gyr_");
 
-  r.rate_hz = static_cast<double>(n - 1) / (t_s[n - 1] - t_s[0]);
+  const double rate_hz = static_cast<double>(n - 1) / (t_s[n - 1] - t_s[0]);
+  StationaryDetector detector(options, rate_hz, r.used_acc, r.used_gyr, n,
+                              /*keep_per_sample=*/true);
+  detector.add(t_s, acc, gyr);
+  return detector.finish();
+}
+
+struct StationaryDetector::Impl {
+  StationaryOptions options;
+  StationaryResult result;
+  bool keep_per_sample = false;
+  bool track_gyr = false;
+  Eigen::Index max_gap = 0;
+  std::optional<SlidingMeanStd> gyr_norm;
+  std::vector<SlidingMeanStd> acc_axes;
+  // Samples received whose rest decision is not made yet (the window's second half).
+  std::deque<double> t_pending;
+  std::deque<Eigen::Vector3d> gyr_pending;
+  Eigen::Index received = 0;
+  Eigen::Index decided = 0;  // samples with a rest decision
+  double last_t = 0.0;
+  std::vector<double> gyr_mean_out, gyr_std_out, acc_var_out;
+  std::vector<double> per_sample_gyr_std, per_sample_acc_std;
+  // The run of rest in progress, and the last run (merged runs), not yet final.
+  bool in_run = false;
+  Eigen::Index run_begin = 0;
+  double run_begin_s = 0.0;
+  bool have_last = false;
+  StationarySegment last;
+  double previous_t = 0.0;  // time stamp of the sample decided last
+  // Gyroscope statistics: of the last run, of the samples since its end, of the longest.
+  AxisStatisticsAccumulator last_gyr, since_gyr;
+  std::optional<AxisStatistics> longest_gyr;
+  Eigen::Index longest_count = -1;
+  bool finished = false;
+
+  void emit(const StationarySegment& s, const AxisStatisticsAccumulator& gyr) {
+    if (!(s.duration_s() >= options.min_duration_s)) return;
+    result.segments.push_back(s);
+    if (track_gyr && s.count() > longest_count) {
+      longest_count = s.count();
+      longest_gyr = gyr.result();  // thesis (3.30)
+    }
+  }
+
+  // Rest decision for the next sample (`decided`), at time t with gyroscope row g.
+  void decide(bool rest, double t, const Eigen::Vector3d& g) {
+    const Eigen::Index i = decided;
+    if (rest && !in_run) {
+      in_run = true;
+      run_begin = i;
+      run_begin_s = t;
+      // A run that starts farther than the merge gap from the last one leaves it final.
+      if (!(have_last && i - last.end <= max_gap)) {
+        if (have_last) emit(last, last_gyr);
+        have_last = false;
+        since_gyr = AxisStatisticsAccumulator(i);
+      }
+    } else if (!rest && in_run) {
+      close_run(i);
+    }
+    if (track_gyr) since_gyr.add_one(g);
+    previous_t = t;
+    ++decided;
+  }
+
+  // The run [run_begin, end) ends: merged into the last run or the new last run.
+  void close_run(Eigen::Index end) {
+    in_run = false;
+    if (have_last && run_begin - last.end <= max_gap) {
+      last.end = end;
+      last.end_s = previous_t;
+      if (track_gyr) last_gyr.merge(since_gyr);
+    } else {
+      last = StationarySegment{run_begin, end, run_begin_s, previous_t};
+      have_last = true;
+      if (track_gyr) last_gyr = since_gyr;
+    }
+    since_gyr = AxisStatisticsAccumulator(end);
+  }
+
+  void drain(bool ended) {
+    gyr_mean_out.clear();
+    gyr_std_out.clear();
+    acc_var_out.clear();
+    if (gyr_norm) {
+      gyr_norm->drain(ended, [&](double mean, double std) {
+        gyr_mean_out.push_back(mean);
+        gyr_std_out.push_back(std);
+      });
+    }
+    for (std::size_t a = 0; a < acc_axes.size(); ++a) {
+      std::size_t k = 0;
+      acc_axes[a].drain(ended, [&](double, double std) {
+        // The spread of the specific-force vector, √(Σ_axes moving variance): unlike the
+        // spread of |acc| it also sees a rotation, which turns gravity without changing its
+        // norm.
+        if (a == 0) acc_var_out.push_back(0.0);
+        acc_var_out[k++] += std * std;
+      });
+    }
+    const std::size_t count = gyr_norm ? gyr_std_out.size() : acc_var_out.size();
+    for (std::size_t k = 0; k < count; ++k) {
+      bool rest = true;
+      if (gyr_norm) {
+        rest = gyr_std_out[k] < options.gyr_norm_std_max_rad_s &&
+               gyr_mean_out[k] < options.gyr_norm_mean_max_rad_s;
+        if (keep_per_sample) per_sample_gyr_std.push_back(gyr_std_out[k]);
+      }
+      if (!acc_axes.empty()) {
+        const double spread = std::sqrt(acc_var_out[k]);
+        rest = rest && spread < options.acc_std_max_m_s2;
+        if (keep_per_sample) per_sample_acc_std.push_back(spread);
+      }
+      const double t = t_pending.front();
+      t_pending.pop_front();
+      Eigen::Vector3d g = Eigen::Vector3d::Zero();
+      if (!gyr_pending.empty()) {
+        g = gyr_pending.front();
+        gyr_pending.pop_front();
+      }
+      decide(rest, t, g);
+    }
+  }
+};
+
+StationaryDetector::StationaryDetector(const StationaryOptions& options, double rate_hz,
+                                       bool use_acc, bool use_gyr, Eigen::Index expected_samples,
+                                       bool keep_per_sample, bool track_gyr_statistics)
+    : impl_(std::make_unique<Impl>()) {
+  options.validate();
+  if (!use_acc && !use_gyr) {
+    throw InputError("neither accelerometer nor gyroscope samples given", Location{},
+                     "pass at least one of acc and gyr");
+  }
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) {
+    throw InputError("the sample rate for rest detection must be finite and > 0 Hz, got " +
+                         std::to_string(rate_hz),
+                     Location{}, "give strictly increasing, finite time stamps");
+  }
+  Impl& d = *impl_;
+  d.options = options;
+  d.keep_per_sample = keep_per_sample;
+  d.track_gyr = track_gyr_statistics && use_gyr;
+  StationaryResult& r = d.result;
+  r.used_acc = use_acc;
+  r.used_gyr = use_gyr;
+  r.rate_hz = rate_hz;
   // Clamped in floating point first: a window or gap longer than the recording means "all of
   // it", and the conversion to an integer must not overflow.
-  const double samples = static_cast<double>(n);
-  const double half_window = std::min(options.window_s * r.rate_hz / 2.0, samples);
+  const double samples = expected_samples > 0 ? static_cast<double>(expected_samples) : 1e15;
+  const double half_window = std::min(options.window_s * rate_hz / 2.0, samples);
   r.window_samples = std::max<Eigen::Index>(2 * std::llround(half_window) + 1, 3);
-
-  std::vector<char> rest(static_cast<std::size_t>(n), 1);
-  if (r.used_gyr) {
-    const MovingMeanStd g = moving_mean_std(gyr.rowwise().norm(), r.window_samples);
-    r.gyr_norm_std = g.std;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      rest[i] = rest[i] && g.std[i] < options.gyr_norm_std_max_rad_s &&
-                g.mean[i] < options.gyr_norm_mean_max_rad_s;
-    }
-  }
-  if (r.used_acc) {
-    // The spread of the specific-force vector, √(Σ_axes moving variance): unlike the spread of
-    // |acc| it also sees a rotation, which turns gravity without changing its norm.
-    r.acc_std = Eigen::VectorXd::Zero(n);
-    for (int j = 0; j < 3; ++j) {
-      r.acc_std += moving_mean_std(acc.col(j), r.window_samples).std.array().square().matrix();
-    }
-    r.acc_std = r.acc_std.cwiseSqrt();
-    for (Eigen::Index i = 0; i < n; ++i) {
-      rest[i] = rest[i] && r.acc_std[i] < options.acc_std_max_m_s2;
-    }
-  }
-
   // A disturbance of d samples leaves a gap of d + window - 1 samples in the mask.
-  const auto max_gap =
-      std::llround(std::min(options.max_gap_s * r.rate_hz, samples)) + r.window_samples - 1;
-  std::vector<StationarySegment> runs;
-  for (Eigen::Index i = 0; i < n;) {
-    if (!rest[i]) {
-      ++i;
-      continue;
+  d.max_gap =
+      std::llround(std::min(options.max_gap_s * rate_hz, samples)) + r.window_samples - 1;
+  if (use_gyr) d.gyr_norm.emplace(r.window_samples);
+  if (use_acc) d.acc_axes.assign(3, SlidingMeanStd(r.window_samples));
+}
+
+StationaryDetector::~StationaryDetector() = default;
+StationaryDetector::StationaryDetector(StationaryDetector&&) noexcept = default;
+StationaryDetector& StationaryDetector::operator=(StationaryDetector&&) noexcept = default;
+
+void StationaryDetector::add(const Eigen::Ref<const Eigen::VectorXd>& t_s,
+                             const Eigen::Ref<const Samples3>& acc,
+                             const Eigen::Ref<const Samples3>& gyr) {
+  Impl& d = *impl_;
+  MOVA_ENSURE(!d.finished, "StationaryDetector::add after finish");
+  const Eigen::Index m = t_s.size();
+  const bool use_acc = !d.acc_axes.empty();
+  const bool use_gyr = d.gyr_norm.has_value();
+  for (const auto& [samples, used] : {std::pair{&acc, use_acc}, std::pair{&gyr, use_gyr}}) {
+    if ((used && samples->rows() != m) || (!used && samples->rows() != 0)) {
+      throw InputError("sensor has " + std::to_string(samples->rows()) +
+                           " samples but there are " + std::to_string(m) + " time stamps",
+                       Location{}, "pass acc and gyr with one row per time stamp (or 0 rows)");
     }
-    Eigen::Index j = i;
-    while (j < n && rest[j]) ++j;
-    if (!runs.empty() && i - runs.back().end <= max_gap) {
-      runs.back().end = j;
-    } else {
-      runs.push_back(StationarySegment{i, j});
-    }
-    i = j;
   }
-  for (auto& s : runs) {
-    s.begin_s = t_s[s.begin];
-    s.end_s = t_s[s.end - 1];
-    if (s.duration_s() >= options.min_duration_s) r.segments.push_back(s);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const double t = t_s[k];
+    const double before = k > 0 ? t_s[k - 1] : d.last_t;
+    if (!std::isfinite(t) || (d.received + k > 0 && !(t > before))) {
+      throw InputError("time stamp " + std::to_string(t) + " s is not finite or not after the one "
+                           "before it (" + std::to_string(before) + " s)",
+                       Location{{}, {}, {}, "t_s", d.received + k},
+                       "sort the samples and drop duplicated time stamps");
+    }
+  }
+  constexpr const char* kFix = "interpolate or drop the missing samples before detecting rest";
+  if (use_acc) require_finite(acc, "the accelerometer", kFix, "acc_", d.received);
+  if (use_gyr) require_finite(gyr, "the gyroscope", kFix, "gyr_", d.received);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    d.t_pending.push_back(t_s[k]);
+    if (use_gyr) {
+      d.gyr_norm->push(norm3(gyr, k));
+      if (d.track_gyr) d.gyr_pending.emplace_back(gyr.row(k).transpose());
+    }
+    if (use_acc) {
+      for (int a = 0; a < 3; ++a) d.acc_axes[static_cast<std::size_t>(a)].push(acc(k, a));
+    }
+  }
+  if (m > 0) d.last_t = t_s[m - 1];
+  d.received += m;
+  d.drain(false);
+}
+
+StationaryResult StationaryDetector::finish() {
+  Impl& d = *impl_;
+  MOVA_ENSURE(!d.finished, "StationaryDetector::finish twice");
+  if (d.received < 2) {
+    throw InputError("fewer than 2 samples", Location{}, "give a longer recording");
+  }
+  d.drain(true);
+  if (d.in_run) d.close_run(d.received);
+  if (d.have_last) d.emit(d.last, d.last_gyr);
+  d.finished = true;
+  StationaryResult r = std::move(d.result);
+  if (d.keep_per_sample) {
+    if (r.used_gyr) {
+      r.gyr_norm_std = Eigen::Map<const Eigen::VectorXd>(
+          d.per_sample_gyr_std.data(), static_cast<Eigen::Index>(d.per_sample_gyr_std.size()));
+    }
+    if (r.used_acc) {
+      r.acc_std = Eigen::Map<const Eigen::VectorXd>(
+          d.per_sample_acc_std.data(), static_cast<Eigen::Index>(d.per_sample_acc_std.size()));
+    }
   }
   return r;
+}
+
+const std::optional<AxisStatistics>& StationaryDetector::longest_gyr_statistics() const {
+  return impl_->longest_gyr;
 }
 
 StationaryResult detect_stationary(const Recording& rec, const StationaryOptions& options,
