@@ -39,7 +39,7 @@ class SlidingMeanStd {
   void drain(bool ended, Out&& out) {
     const Eigen::Index n = received_;
     while (next_ < n && (ended || next_ + half_ + 1 <= n)) {
-      step(next_, ended ? n : next_ + half_ + 1);
+      step(next_, std::min(n, next_ + half_ + 1));
       const auto count = static_cast<double>(hi_ - lo_);
       out(ref_ + mean_, count > 1.0 ? std::sqrt(std::max(m2_, 0.0) / (count - 1.0)) : 0.0);
       ++next_;
