@@ -34,27 +34,11 @@ std::string AxisStatistics::brief_report(const std::string& unit) const {
 AxisStatistics axis_statistics(const Eigen::Ref<const Samples3>& samples, Eigen::Index begin,
                                Eigen::Index end) {
   check_range(samples.rows(), begin, end);
-  const auto block = samples.middleRows(begin, end - begin);
-  require_finite(block, "the sample range",
-                 "remove or interpolate the missing samples, or choose a range without them", "",
-                 begin);
-  AxisStatistics s;
-  s.begin = begin;
-  s.end = end;
-  s.count = end - begin;
-  const auto n = static_cast<double>(s.count);
-  // thesis (3.10)
-  const Eigen::Vector3d mean0 = block.colwise().sum().transpose() / n;
-  // thesis (3.12), corrected two-pass: the sum of deviations (zero in exact arithmetic) removes
-  // the rounding error left in mean0.
-  const Samples3 dev = block.rowwise() - mean0.transpose();
-  const Eigen::Vector3d sum_dev = dev.colwise().sum().transpose();
-  const Eigen::Vector3d sum_sq = dev.colwise().squaredNorm().transpose();
-  s.mean = mean0 + sum_dev / n;
-  s.variance = ((sum_sq.array() - sum_dev.array().square() / n) / (n - 1.0)).max(0.0).matrix();
-  s.covariance = s.variance.asDiagonal();  // thesis (3.11): axes assumed independent
-  s.std = s.variance.cwiseSqrt();
-  return s;
+  // One code path with the single-pass form (long recordings read in blocks): sums in
+  // double-double, so (3.10) and (3.12) are those of exact arithmetic, rounded once.
+  AxisStatisticsAccumulator accumulator(begin);
+  accumulator.add(samples.middleRows(begin, end - begin));
+  return accumulator.result();
 }
 
 AxisStatistics axis_statistics(const Eigen::Ref<const Samples3>& samples) {

@@ -1,5 +1,5 @@
-// AxisStatisticsAccumulator fed in blocks against axis_statistics (corrected two-pass) and a
-// long-double two-pass reference.
+// AxisStatisticsAccumulator fed in blocks against a long-double two-pass reference, and against
+// axis_statistics (which runs on it: one code path) for the block-size invariance.
 
 #include <gtest/gtest.h>
 
