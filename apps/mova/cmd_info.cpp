@@ -9,8 +9,8 @@
 #include "mova/io/timing.hpp"
 #include "mova/io/timing_json.hpp"
 #include "output_files.hpp"
-#include "streamed_input.hpp"
 #include "report.hpp"
+#include "streamed_input.hpp"
 
 namespace mova::cli {
 namespace {
@@ -26,8 +26,7 @@ void start_detectors(const Recording& first, bool whole,
     const bool counts = (imu.has_acc() && imu.acc_unit == AccUnit::kCounts) ||
                         (imu.has_gyr() && imu.gyr_unit == GyrUnit::kCounts);
     if (counts || (!imu.has_acc() && !imu.has_gyr())) continue;
-    detectors[i].emplace(StationaryOptions{}, rate_hz, imu.has_acc(), imu.has_gyr(),
-                         whole ? n : 0);
+    detectors[i].emplace(StationaryOptions{}, rate_hz, imu.has_acc(), imu.has_gyr(), whole ? n : 0);
   }
 }
 

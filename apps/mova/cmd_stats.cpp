@@ -10,12 +10,12 @@
 #include "mova/core/error.hpp"
 #include "mova/core/stationary.hpp"
 #include "mova/core/stationary_detector.hpp"
-#include "mova/core/statistics_accumulator.hpp"
 #include "mova/core/statistics.hpp"
+#include "mova/core/statistics_accumulator.hpp"
 #include "mova/io/timing.hpp"
 #include "output_files.hpp"
-#include "streamed_input.hpp"
 #include "report.hpp"
+#include "streamed_input.hpp"
 
 namespace mova::cli {
 namespace {

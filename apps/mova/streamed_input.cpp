@@ -94,8 +94,8 @@ void CompleteBlocks::close_span(Missing& m) const {
   m.open = false;
   if (++m.spans <= 3) {
     char span[64];
-    std::snprintf(span, sizeof span, "%s%.3f–%.3f s", m.listed.empty() ? "" : ", ",
-                  m.open_begin_s, m.last_missing_s);
+    std::snprintf(span, sizeof span, "%s%.3f–%.3f s", m.listed.empty() ? "" : ", ", m.open_begin_s,
+                  m.last_missing_s);
     m.listed += span;
   }
 }
@@ -168,10 +168,9 @@ void append_samples(Recording& to, const Recording& block) {
   to.t_s.conservativeResize(n + m);
   to.t_s.tail(m) = block.t_s;
   for (std::size_t i = 0; i < to.imus.size(); ++i) {
-    for (const auto& [into, from] :
-         {std::pair{&to.imus[i].acc, &block.imus[i].acc},
-          std::pair{&to.imus[i].gyr, &block.imus[i].gyr},
-          std::pair{&to.imus[i].mag, &block.imus[i].mag}}) {
+    for (const auto& [into, from] : {std::pair{&to.imus[i].acc, &block.imus[i].acc},
+                                     std::pair{&to.imus[i].gyr, &block.imus[i].gyr},
+                                     std::pair{&to.imus[i].mag, &block.imus[i].mag}}) {
       if (into->rows() == 0 && from->rows() == 0) continue;
       into->conservativeResize(n + m, 3);
       into->bottomRows(m) = *from;

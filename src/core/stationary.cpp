@@ -338,8 +338,7 @@ StationaryDetector::StationaryDetector(const StationaryOptions& options, double 
   const double half_window = std::min(options.window_s * rate_hz / 2.0, samples);
   r.window_samples = std::max<Eigen::Index>(2 * std::llround(half_window) + 1, 3);
   // A disturbance of d samples leaves a gap of d + window - 1 samples in the mask.
-  d.max_gap =
-      std::llround(std::min(options.max_gap_s * rate_hz, samples)) + r.window_samples - 1;
+  d.max_gap = std::llround(std::min(options.max_gap_s * rate_hz, samples)) + r.window_samples - 1;
   if (use_gyr) d.gyr_norm.emplace(r.window_samples);
   if (use_acc) d.acc_axes.assign(3, SlidingMeanStd(r.window_samples));
 }
@@ -358,8 +357,8 @@ void StationaryDetector::add(const Eigen::Ref<const Eigen::VectorXd>& t_s,
   const bool use_gyr = d.gyr_norm.has_value();
   for (const auto& [samples, used] : {std::pair{&acc, use_acc}, std::pair{&gyr, use_gyr}}) {
     if ((used && samples->rows() != m) || (!used && samples->rows() != 0)) {
-      throw InputError("sensor has " + std::to_string(samples->rows()) +
-                           " samples but there are " + std::to_string(m) + " time stamps",
+      throw InputError("sensor has " + std::to_string(samples->rows()) + " samples but there are " +
+                           std::to_string(m) + " time stamps",
                        Location{}, "pass acc and gyr with one row per time stamp (or 0 rows)");
     }
   }
@@ -367,8 +366,10 @@ void StationaryDetector::add(const Eigen::Ref<const Eigen::VectorXd>& t_s,
     const double t = t_s[k];
     const double before = k > 0 ? t_s[k - 1] : d.last_t;
     if (!std::isfinite(t) || (d.received + k > 0 && !(t > before))) {
-      throw InputError("time stamp " + std::to_string(t) + " s is not finite or not after the one "
-                           "before it (" + std::to_string(before) + " s)",
+      throw InputError("time stamp " + std::to_string(t) +
+                           " s is not finite or not after the one "
+                           "before it (" +
+                           std::to_string(before) + " s)",
                        Location{{}, {}, {}, "t_s", d.received + k},
                        "sort the samples and drop duplicated time stamps");
     }

@@ -117,8 +117,8 @@ void AxisStatisticsAccumulator::merge(const AxisStatisticsAccumulator& next) {
               "AxisStatisticsAccumulator::merge: the ranges must be adjacent");
   if (count_ == 0) begin_ = next.begin_;
   for (int a = 0; a < 3; ++a) {
-    DoubleDouble s =
-        dd_add(DoubleDouble{sum_hi_(a), sum_lo_(a)}, DoubleDouble{next.sum_hi_(a), next.sum_lo_(a)});
+    DoubleDouble s = dd_add(DoubleDouble{sum_hi_(a), sum_lo_(a)},
+                            DoubleDouble{next.sum_hi_(a), next.sum_lo_(a)});
     sum_hi_(a) = s.hi;
     sum_lo_(a) = s.lo;
     s = dd_add(DoubleDouble{sq_hi_(a), sq_lo_(a)}, DoubleDouble{next.sq_hi_(a), next.sq_lo_(a)});
@@ -140,8 +140,8 @@ AxisStatistics AxisStatisticsAccumulator::result() const {
     const DoubleDouble mean = dd_div(sum, n);  // thesis (3.10)
     s.mean(a) = mean.hi + mean.lo;
     // thesis (3.12): (Σx² − (Σx)²/N) / (N − 1), the cancellation carried in double-double.
-    const DoubleDouble deviation =
-        dd_add(DoubleDouble{sq_hi_(a), sq_lo_(a)}, dd_mul(dd_mul(sum, mean), DoubleDouble{-1.0, 0.0}));
+    const DoubleDouble deviation = dd_add(DoubleDouble{sq_hi_(a), sq_lo_(a)},
+                                          dd_mul(dd_mul(sum, mean), DoubleDouble{-1.0, 0.0}));
     const DoubleDouble variance = dd_div(deviation, n - 1.0);
     s.variance(a) = std::max(variance.hi + variance.lo, 0.0);
   }

@@ -119,15 +119,15 @@ void check_next_stamp(double t, double previous, bool first, Eigen::Index sample
   if (!std::isfinite(t)) fail("non-finite time stamp (" + number(t) + ") in the time stamps");
   if (!first && !(t > previous)) {
     fail(std::string(t == previous ? "repeated" : "decreasing") + " time stamp (" + number(t) +
-         " s after " + number(previous) + " s) in the time stamps: time stamps must increase "
+         " s after " + number(previous) +
+         " s) in the time stamps: time stamps must increase "
          "strictly");
   }
 }
 
 }  // namespace
 
-StreamTimingAccumulator::StreamTimingAccumulator(const TimingOptions& options)
-    : options_(options) {
+StreamTimingAccumulator::StreamTimingAccumulator(const TimingOptions& options) : options_(options) {
   options_.validate();
 }
 
@@ -168,8 +168,7 @@ void StreamTimingAccumulator::add_step(double dt, Eigen::Index sample, double be
 // by half (the median of the first steps is only checked later, once 1024 are in).
 void StreamTimingAccumulator::refresh_threshold() {
   candidate_threshold_ = 0.5 * options_.gap_periods * median_step();
-  std::erase_if(candidates_,
-                [this](const Candidate& c) { return !(c.dt > candidate_threshold_); });
+  std::erase_if(candidates_, [this](const Candidate& c) { return !(c.dt > candidate_threshold_); });
   next_refresh_ *= 2;
 }
 
@@ -380,8 +379,8 @@ ClippingLevels ClippingAccumulator::levels() const {
     for (const Run& run : axis.holds) {
       if (run.value != axis.hi && run.value != axis.lo) hold = std::max(hold, run.length);
     }
-    const Eigen::Index required = std::max<Eigen::Index>(static_cast<Eigen::Index>(min_run_),
-                                                         hold + 1);
+    const Eigen::Index required =
+        std::max<Eigen::Index>(static_cast<Eigen::Index>(min_run_), hold + 1);
     if (axis.hi != 0.0 && std::abs(axis.hi) >= min_range_ && axis.hi_longest >= required) {
       levels.upper(a) = axis.hi;
     }

@@ -52,8 +52,8 @@ TEST(StationaryDetector, BlocksGiveTheWholeRecordingsSegments) {
   EXPECT_NEAR(whole.segments[2].begin_s, 40.0 + 0.25, 0.05);
   EXPECT_EQ(whole.segments[2].end, 6000);
   const double rate = 5999.0 / (s.t(5999) - s.t(0));
-  for (const Eigen::Index block : {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000},
-                                   Eigen::Index{6000}}) {
+  for (const Eigen::Index block :
+       {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000}, Eigen::Index{6000}}) {
     SCOPED_TRACE("block " + std::to_string(block));
     StationaryDetector detector({}, rate, true, true, 6000, /*keep_per_sample=*/true,
                                 /*track_gyr_statistics=*/true);

@@ -45,8 +45,8 @@ TEST(AxisStatisticsAccumulator, BlocksGiveTheTwoPassStatistics) {
     const AxisStatistics two_pass = axis_statistics(x);
     Eigen::Vector3d ref_mean, ref_var;
     long_double_reference(x, ref_mean, ref_var);
-    for (const Eigen::Index block : {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000},
-                                     x.rows()}) {
+    for (const Eigen::Index block :
+         {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000}, x.rows()}) {
       SCOPED_TRACE("offset " + std::to_string(offset) + ", block " + std::to_string(block));
       AxisStatisticsAccumulator accumulator;
       for (Eigen::Index b = 0; b < x.rows(); b += block) {

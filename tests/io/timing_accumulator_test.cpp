@@ -93,8 +93,8 @@ TEST(TimingAccumulator, BlocksGiveTheWholeRecordingsTiming) {
   const Reference want = reference_timing(r.t_s);
   ASSERT_EQ(want.gaps.size(), 3u);
   EXPECT_EQ(want.gaps[0].sample, 1000);
-  for (const Eigen::Index block : {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000},
-                                   r.size()}) {
+  for (const Eigen::Index block :
+       {Eigen::Index{1}, Eigen::Index{7}, Eigen::Index{1000}, r.size()}) {
     SCOPED_TRACE("block " + std::to_string(block));
     const TimingReport report = in_blocks(r, block);
     ASSERT_EQ(report.streams.size(), 1u);
@@ -139,8 +139,9 @@ TEST(TimingAccumulator, SensorStreamsOfBlocksAreCountedOnce) {
     const TimingReport report = in_blocks(r, block);
     ASSERT_EQ(report.streams.size(), 2u);
     EXPECT_EQ(report.streams[1].samples, static_cast<Eigen::Index>(union_t.size()));
-    expect_matches(report.streams[1], reference_timing(Eigen::Map<const Eigen::VectorXd>(
-                                          union_t.data(), static_cast<Eigen::Index>(union_t.size()))));
+    expect_matches(report.streams[1],
+                   reference_timing(Eigen::Map<const Eigen::VectorXd>(
+                       union_t.data(), static_cast<Eigen::Index>(union_t.size()))));
     expect_matches(report.streams[0], reference_timing(r.t_s));
   }
 }

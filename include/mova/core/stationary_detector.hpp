@@ -29,9 +29,9 @@ class StationaryDetector {
   ///        of that sensor, or 0 rows for the other
   /// @param expected_samples the recording's length when known (a window longer than the
   ///        recording is clamped to it, as in detect_stationary), else 0
-  StationaryDetector(const StationaryOptions& options, double rate_hz, bool use_acc,
-                     bool use_gyr, Eigen::Index expected_samples = 0,
-                     bool keep_per_sample = false, bool track_gyr_statistics = false);
+  StationaryDetector(const StationaryOptions& options, double rate_hz, bool use_acc, bool use_gyr,
+                     Eigen::Index expected_samples = 0, bool keep_per_sample = false,
+                     bool track_gyr_statistics = false);
   ~StationaryDetector();
   StationaryDetector(StationaryDetector&&) noexcept;
   StationaryDetector& operator=(StationaryDetector&&) noexcept;
