@@ -30,8 +30,9 @@ struct AxisStatistics {
 /// @brief Sample mean (3.10), unbiased per-axis variance (3.12) and diagonal Σ (3.11) of rows
 ///        [begin, end) of `samples`.
 ///
-/// Uses the corrected two-pass algorithm (mean first, then squared deviations with the
-/// rounding-error correction term), so a large common offset such as gravity or raw-count
+/// Runs on AxisStatisticsAccumulator (statistics_accumulator.hpp): the sums of the samples and
+/// of their squares in double-double arithmetic, so the mean and the variance are those of
+/// exact arithmetic rounded once, and a large common offset such as gravity or raw-count
 /// offsets of ~32768 does not cancel digits away.
 /// @param samples N×3 signal, one sample per row, any unit
 /// @param begin first row (0-based), 0 ≤ begin
