@@ -1355,6 +1355,9 @@ struct CsvStream::Impl {
     };
     std::vector<double> grid;
     const double t_last = part.t_s(n - 1);
+    // Counted in double first, as resample() does: an absurd rate is refused before its grid
+    // is made (at 1e300 Hz, t0 + k / fs never passes t_last).
+    limit_resampled(std::floor((t_last - t0) * fs) + 1.0);
     for (Eigen::Index k = next_k;; ++k) {
       const double x = t0 + static_cast<double>(k) / fs;
       if (x > t_last) break;
@@ -1384,7 +1387,6 @@ struct CsvStream::Impl {
       }
     }
     next_k += static_cast<Eigen::Index>(grid.size());
-    limit_resampled();
     Recording resampled = from_channels(
         part,
         Eigen::Map<const Eigen::VectorXd>(grid.data(), static_cast<Eigen::Index>(grid.size())),
@@ -1397,10 +1399,11 @@ struct CsvStream::Impl {
     return resampled;
   }
 
-  void limit_resampled() const {
+  // Throws ConfigError when `count` grid samples (from t0) are more than allowed.
+  void limit_resampled(double count) const {
     const double limit = std::min(
         kMaxStreamedResampled, std::max(1e6, kMaxStreamedUpsampling * static_cast<double>(kept)));
-    if (static_cast<double>(next_k) > limit) {
+    if (!(count <= limit)) {
       throw ConfigError("resampling at " + fmt(fs) + " Hz gives more than " +
                         format_number(limit, 6) + " samples (the larger of 1e6 and " +
                         format_number(kMaxStreamedUpsampling, 6) + " × the " +
