@@ -7,8 +7,8 @@ For each duration it writes (or reuses) the recording under --workdir, runs both
 `/usr/bin/time -v` and reports the peak RSS; the growth per hour is the slope between the
 shortest and the longest duration. With --check it exits 1 unless the whole analysis grows by at
 most 40 MB per hour of 100 Hz data and the spectra-only run by at most 2 MB per hour with a
-peak of at most 200 MB (issue 20; these hold once io::RecordingStream reads in blocks: with a
-body that reads the whole file first, the reader's own memory dominates both).
+peak of at most 200 MB (issue 20). The whole analysis (held phone) measured 38.7 MB per hour
+(80 MB for 1 h, 196 MB for 4 h; docs/tremor.md, "Memory").
 
     python3 bench/long_memory_tremor.py --hours 1,4 --mova build/release/apps/mova/mova --check
 """

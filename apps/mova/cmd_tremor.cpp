@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "command.hpp"
 #include "input_options.hpp"
@@ -117,28 +118,52 @@ constexpr const char* kTremorCause =
     "the sample rate (--rate) or the sensor values are far outside a phone's (check the units, "
     "--acc-unit/--gyr-unit)";
 
-// One row per sample of every analysed cycle: the tremor signal for plotting.
-void stage_signal_csv(OutputFiles& outputs, const std::filesystem::path& path,
-                      const TremorAnalysis& a) {
-  Eigen::Index rows = 0;
-  for (const auto& s : a.signals) rows += s.signal.t_s.size();
-  Eigen::MatrixXd table(rows, 9);
-  Eigen::Index r = 0;
+// One row per sample of every analysed cycle: the tremor signal for plotting, streamed cycle by
+// cycle (no table of every cycle sample is staged beside the signals).
+void stream_signal_csv(OutputFiles& outputs, const std::filesystem::path& path,
+                       const TremorAnalysis& a) {
+  // amplitude_rms_mm is NaN outside the held part of a cycle.
+  OutputFiles::StreamedTable& table =
+      outputs.stream_table(path,
+                           {"t_s", "cycle", "hand", "held", "tremor_x_mm", "tremor_y_mm",
+                            "amplitude_mm", "amplitude_rms_mm", "voluntary_speed_m_s"},
+                           kTremorCause, {true, true, true, true, true, true, true, false, true});
   for (const auto& s : a.signals) {
     const tremor::TremorSignal& ts = s.signal;
-    for (Eigen::Index k = 0; k < ts.t_s.size(); ++k, ++r) {
+    Eigen::MatrixXd rows(ts.t_s.size(), 9);
+    for (Eigen::Index k = 0; k < ts.t_s.size(); ++k) {
       const bool held = k >= s.held_offset && k < s.held_offset + s.held_count;
-      table.row(r) << ts.t_s(k), static_cast<double>(s.cycle + 1),
+      rows.row(k) << ts.t_s(k), static_cast<double>(s.cycle + 1),
           static_cast<double>(a.cycles[s.cycle].hand), held ? 1.0 : 0.0, 1e3 * ts.p_t2d(k, 0),
           1e3 * ts.p_t2d(k, 1), 1e3 * ts.amplitude_m(k),
           held ? 1e3 * s.amplitude_rms_m(k - s.held_offset) : std::nan(""), ts.v_v.row(k).norm();
     }
+    table.write(rows);
   }
-  // amplitude_rms_mm is NaN outside the held part of a cycle.
-  outputs.stage_table(path,
-                      {"t_s", "cycle", "hand", "held", "tremor_x_mm", "tremor_y_mm", "amplitude_mm",
-                       "amplitude_rms_mm", "voluntary_speed_m_s"},
-                      table, kTremorCause, {true, true, true, true, true, true, true, false, true});
+}
+
+// The samples the plausibility checks look at: a recording of up to 65536 samples (11 min at
+// 100 Hz) whole, a longer one's first 65536, as the block-read path does (their moving means
+// over the whole of a long recording would hold ~145 bytes per sample beside it).
+Recording plausibility_sample(const Recording& rec) {
+  constexpr Eigen::Index kSamples = Eigen::Index{1} << 16;
+  if (rec.size() <= kSamples) return rec;
+  Recording head;
+  head.t_s = rec.t_s.head(kSamples);
+  for (const ImuSamples& imu : rec.imus) {
+    ImuSamples& to = head.imus.emplace_back();
+    to.acc_unit = imu.acc_unit;
+    to.gyr_unit = imu.gyr_unit;
+    to.mag_unit = imu.mag_unit;
+    for (auto [from, into] : {std::pair{&imu.acc, &to.acc}, std::pair{&imu.gyr, &to.gyr},
+                              std::pair{&imu.mag, &to.mag}}) {
+      if (from->rows() > 0) *into = from->topRows(kSamples);
+    }
+  }
+  head.nominal_rate_hz = rec.nominal_rate_hz;
+  head.resampled = rec.resampled;
+  head.provenance = rec.provenance;
+  return head;
 }
 
 struct TremorCommand {
@@ -184,8 +209,16 @@ struct TremorCommand {
       rec = input.read(InputOptions::Mag::kUnlessGapped);
       start = std::chrono::steady_clock::now();  // the analysis, as before the streamed path
       samples = rec.size();
-      a = tremor::analyse_tremor(rec, options);
-      warnings = plausibility_warnings(rec);
+      warnings = plausibility_warnings(plausibility_sample(rec));
+      // Given away: the analysis releases the sensor samples once it has used them (a long
+      // recording's columns and the postural chain are then not held at once); the report
+      // needs only the provenance.
+      Recording analysed = std::move(rec);
+      rec = Recording{};
+      rec.provenance = analysed.provenance;
+      TremorOptions lean = options;
+      lean.keep_signal_intermediates = false;  // -o and the summaries use none of them
+      a = tremor::analyse_tremor(std::move(analysed), lean);
     }
     const double elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -198,7 +231,7 @@ struct TremorCommand {
     outputs.stage_json(json_path, out, kTremorCause);
     // Without a cycle the spectra (and, with a gyroscope, the postural amplitude) are the
     // result: exit 0, the warnings say why there is no severity.
-    if (signal_path && a.time_domain) stage_signal_csv(outputs, *signal_path, a);
+    if (signal_path && a.time_domain) stream_signal_csv(outputs, *signal_path, a);
     outputs.commit();
     if (signal_path && a.time_domain) {
       std::cout << "wrote " << signal_path->string() << "\n";

@@ -94,6 +94,12 @@ Recording InputOptions::read(Mag mag) const {
           "samples inside them (this command needs it only for the heading)");
     }
   }
+  // A complete recording is returned as it is: drop_incomplete_samples() would return a copy
+  // (a second 80 bytes per sample of a long recording).
+  const bool complete = std::all_of(rec.imus.begin(), rec.imus.end(), [](const ImuSamples& imu) {
+    return imu.acc.allFinite() && imu.gyr.allFinite() && imu.mag.allFinite();
+  });
+  if (complete) return rec;
   return io::drop_incomplete_samples(rec);
 }
 

@@ -13,6 +13,7 @@
 #include "mova/core/error.hpp"
 #include "mova/io/timing.hpp"
 #include "mova/orientation/estimate.hpp"
+#include "mova/orientation/stream.hpp"
 #include "mova/signal/welch.hpp"
 #include "parts.hpp"
 
@@ -125,6 +126,41 @@ Recording slice_recording(const Recording& rec, detail::IndexRange r) {
   return part;
 }
 
+// Rows of the orientation filter's blocks: a few MB, whatever the recording's length.
+constexpr Eigen::Index kOrientationBlock = 65536;
+
+// The orientation (the EKF, orientation::OrientationStream: the result of
+// estimate_orientation()) of samples [begin, end of rec) of one contiguous part, fed to it in
+// blocks; each quaternion goes to use(k, q_row) with k the sample of rec, so that no whole
+// OrientationResult (89 bytes per sample, twice while it is assembled) is held. Its warnings
+// go to out, after `where`.
+template <class Use>
+void stream_orientation(const Recording& rec, Eigen::Index begin,
+                        const orientation::OrientationOptions& options, const std::string& where,
+                        TremorAnalysis& out, Use&& use) {
+  const Eigen::Index n = rec.size();
+  Eigen::Index cursor = begin;
+  orientation::OrientationStream stream(
+      options, 0, [&rec, &cursor, n, &use](const orientation::OrientationRows& rows) {
+        for (Eigen::Index i = 0; i < rows.size(); ++i) {
+          // Rows arrive in time order; a left-out sample has none.
+          while (cursor < n && rec.t_s(cursor) < rows.t_s(i)) ++cursor;
+          if (cursor < n && rec.t_s(cursor) == rows.t_s(i)) use(cursor++, rows.q_ns.row(i));
+        }
+      });
+  const auto each_block = [&](const auto& feed) {
+    for (Eigen::Index b = begin; b < n; b += kOrientationBlock) {
+      feed(slice_recording(rec, {b, std::min(n, b + kOrientationBlock)}));
+    }
+  };
+  do {
+    each_block([&stream](const Recording& block) { stream.survey(block); });
+  } while (!stream.end_survey());
+  each_block([&stream](const Recording& block) { stream.filter(block); });
+  const orientation::OrientationResult summary = stream.finish();
+  for (const std::string& w : summary.warnings) warn(out, "orientation", where + w);
+}
+
 // Orientation (the EKF) of every sample from the first rest that precedes the first
 // cycle: the navigation frame is set by that pose (thesis 8.4). Samples before that rest belong
 // to no cycle; they get the first estimate.
@@ -147,16 +183,13 @@ Quaternions orientation_from_first_rest(const Recording& rec,
         "the first of the cycles given (TremorOptions::cycle_ranges) earlier");
   }
   const Eigen::Index b = rest->begin;
-  const Eigen::Index n = rec.size() - b;
-  // From the first sample when the recording starts at rest (the task's usual start): no copy.
-  orientation::OrientationResult q =
-      b == 0 ? orientation::estimate_orientation(rec, options)
-             : orientation::estimate_orientation(slice_recording(rec, {b, rec.size()}), options);
-  for (const std::string& w : q.warnings) warn(out, "orientation", w);
-  if (b == 0) return std::move(q.q_ns);
+  // Only the quaternions are kept (not the whole OrientationResult); the samples before the
+  // rest get its first estimate.
   Quaternions all(rec.size(), 4);
-  all.topRows(b).rowwise() = q.q_ns.row(0);
-  all.bottomRows(n) = q.q_ns;
+  all.setConstant(kNaN);
+  stream_orientation(rec, b, options, "", out,
+                     [&all](Eigen::Index k, const auto& q) { all.row(k) = q; });
+  if (b > 0) all.topRows(b).rowwise() = all.row(b);
   return all;
 }
 
@@ -324,19 +357,34 @@ std::vector<TimeRange> ranges_in(const Recording& part, const std::vector<TimeRa
 }
 
 // The postural tremor of the held phone over every part: orientation of each part by the
-// EKF, then postural_tremor().
-PosturalResult postural_over_parts(const Parts& parts,
+// EKF, its navigation-frame acceleration, then the postural chain (PosturalAccumulator). With
+// `owned` (the analysed recording, given away by the caller) each part's sensor samples are
+// released once its acceleration is made: the chain's filters then run without them.
+PosturalResult postural_over_parts(Parts& parts, Recording* owned,
                                    const orientation::OrientationOptions& orientation,
                                    const TremorOptions& o, TremorAnalysis& out) {
-  std::vector<PosturalPart> inputs;
+  if (owned != nullptr && parts.resampled.size() == parts.size()) {
+    owned->imus.clear();  // every part is a resampled copy
+  }
+  PosturalAccumulator chain(out.rate_hz, o.postural);
   for (const Recording* p : parts) {
     const Recording& part = *p;
-    orientation::OrientationResult q = orientation::estimate_orientation(part, orientation);
     const std::string where = parts.size() > 1 ? part_name(part) + ": " : std::string();
-    for (const std::string& w : q.warnings) warn(out, "orientation", where + w);
-    inputs.push_back(PosturalPart{part.t_s, part.imu().acc, std::move(q.q_ns)});
+    const Samples3& acc = part.imu().acc;
+    Eigen::MatrixXd acc_n = Eigen::MatrixXd::Constant(part.size(), 3, kNaN);
+    stream_orientation(
+        part, 0, orientation, where, out, [&acc_n, &acc, &o](Eigen::Index k, const auto& q) {
+          acc_n.row(k) = navigation_acceleration(q.transpose(), acc.row(k).transpose(),
+                                                 o.postural.gravity_m_s2)
+                             .transpose();
+        });
+    if (owned == p) owned->imus.clear();
+    for (Recording& r : parts.resampled) {
+      if (&r == p) r.imus.clear();
+    }
+    chain.add(part.t_s, acc_n);
   }
-  PosturalResult r = postural_tremor(inputs, out.rate_hz, o.postural);
+  PosturalResult r = chain.finish();
   for (const std::string& w : r.warnings) warn(out, "postural", w);
   if (r.windows.empty()) {
     warn(out, "postural", "no part is long enough for a postural window: no amplitude");
@@ -380,7 +428,11 @@ void TremorOptions::validate() const {
                                  "use e.g. 0.05 m/s");
 }
 
-TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& options) {
+namespace {
+
+// analyse_tremor() of `input`; `owned` is input itself when the caller gave it away (its
+// sensor samples may then be released once used), else nullptr.
+TremorAnalysis analyse(const Recording& input, Recording* owned, const TremorOptions& options) {
   options.validate();
   if (input.imus.empty() || !input.imu().has_acc()) {
     throw InputError("the recording has no accelerometer",
@@ -416,7 +468,12 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
           0.0;
   Recording adjusted;
   if (input.imus.size() > 1 || gyr_constant) {
-    adjusted = input;
+    if (owned != nullptr) {
+      adjusted = std::move(*owned);  // given away: moved, not copied
+      owned = &adjusted;
+    } else {
+      adjusted = input;
+    }
     adjusted.imus.resize(1);
     if (gyr_constant) {
       adjusted.imu().gyr.resize(0, 3);
@@ -424,7 +481,7 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
     }
   }
   const Recording& checked = adjusted.imus.empty() ? input : adjusted;
-  const Parts parts = regular_parts(checked, options, out);
+  Parts parts = regular_parts(checked, options, out);
   out.spectral = pooled_spectra(parts, out.rate_hz, options.spectral, out);
 
   if (options.spectra_only) {
@@ -508,6 +565,12 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
       if (!analysed) continue;
       cs.amplitude_rms_m =
           moving_rms(cs.signal.amplitude_m.segment(cs.held_offset, cs.held_count), window);
+      if (!options.keep_signal_intermediates) {
+        for (Samples3* m : {&cs.signal.acc_n, &cs.signal.p_hat, &cs.signal.p_v, &cs.signal.p_t3d,
+                            &cs.signal.normals}) {
+          m->resize(0, 3);
+        }
+      }
       for (const std::string& w : cs.signal.warnings) {
         warn(out, "cycles", cycle_name(c, i) + ": " + w);
       }
@@ -515,6 +578,11 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
     }
   }
   if (!out.cycles.empty()) assign_hands(out.cycles, options.hands);
+  if (owned != nullptr && !out.signals.empty()) {
+    // Given away and no postural chain to come: the summaries need only the cycles' signals.
+    owned->imus.clear();
+    for (Recording& r : parts.resampled) r.imus.clear();
+  }
 
   if (out.signals.empty()) {
     if (!out.cycles.empty()) {
@@ -522,7 +590,7 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
            "no cycle could be analysed in the time domain (see above); the postural tremor of "
            "the held phone is given instead");
     }
-    out.postural = postural_over_parts(parts, orientation, options, out);
+    out.postural = postural_over_parts(parts, owned, orientation, options, out);
     return out;
   }
 
@@ -547,6 +615,16 @@ TremorAnalysis analyse_tremor(const Recording& input, const TremorOptions& optio
   for (const TremorSummary& s : out.hands) report(s);
   out.time_domain = true;
   return out;
+}
+
+}  // namespace
+
+TremorAnalysis analyse_tremor(const Recording& rec, const TremorOptions& options) {
+  return analyse(rec, nullptr, options);
+}
+
+TremorAnalysis analyse_tremor(Recording&& rec, const TremorOptions& options) {
+  return analyse(rec, &rec, options);
 }
 
 std::string TremorAnalysis::brief_report() const {

@@ -144,8 +144,11 @@ void PosturalOptions::validate() const {
   require_positive(gravity_m_s2, "gravity_m_s2");
 }
 
-Eigen::MatrixXd tremor_displacement(const Eigen::Ref<const Eigen::MatrixXd>& acc_n, double rate_hz,
-                                    const PosturalOptions& options) {
+namespace {
+
+// tremor_displacement() on acc_n itself: each column is replaced by its displacement once it is
+// computed (the arithmetic of the copy, without a second N×3 matrix).
+void displacement_in_place(Eigen::MatrixXd& acc_n, double rate_hz, const PosturalOptions& options) {
   options.validate();
   if (!(std::isfinite(rate_hz) && rate_hz > 2.0 * options.band_high_hz)) {
     throw ConfigError("the postural tremor band ends at " + format_number(options.band_high_hz) +
@@ -171,37 +174,113 @@ Eigen::MatrixXd tremor_displacement(const Eigen::Ref<const Eigen::MatrixXd>& acc
   }
   // Axis by axis (each filter works on one column at a time anyway), so that a long part
   // holds one axis's intermediate signals, not three.
-  Eigen::MatrixXd displacement(acc_n.rows(), acc_n.cols());
   for (Eigen::Index c = 0; c < acc_n.cols(); ++c) {
     const Eigen::VectorXd banded =
         signal::sosfiltfilt(band, signal::detrend(acc_n.col(c), signal::DetrendType::kLinear));
     const Eigen::VectorXd velocity = integrate_without_drift(banded, rate_hz, drift);
-    displacement.col(c) = integrate_without_drift(velocity, rate_hz, drift);
+    acc_n.col(c) = integrate_without_drift(velocity, rate_hz, drift);
   }
+}
+
+}  // namespace
+
+Eigen::MatrixXd tremor_displacement(const Eigen::Ref<const Eigen::MatrixXd>& acc_n, double rate_hz,
+                                    const PosturalOptions& options) {
+  Eigen::MatrixXd displacement = acc_n;
+  displacement_in_place(displacement, rate_hz, options);
   return displacement;
+}
+
+Eigen::Vector3d navigation_acceleration(const Eigen::Ref<const Eigen::Vector4d>& q_ns,
+                                        const Eigen::Ref<const Eigen::Vector3d>& acc_s,
+                                        double gravity_m_s2) {
+  const Eigen::Quaterniond q(q_ns(0), q_ns(1), q_ns(2), q_ns(3));
+  return q.normalized() * Eigen::Vector3d(acc_s) - Eigen::Vector3d(0.0, 0.0, gravity_m_s2);
+}
+
+PosturalAccumulator::PosturalAccumulator(double rate_hz, const PosturalOptions& options)
+    : rate_hz_(rate_hz), options_(options) {
+  options_.validate();
+  result_.band_low_hz = options_.band_low_hz;
+  result_.band_high_hz = options_.band_high_hz;
+  result_.window_s = options_.window_s;
+  edge_ = static_cast<Eigen::Index>(std::lround(options_.edge_s * rate_hz_));
+  min_window_ = static_cast<Eigen::Index>(std::ceil(options_.min_window_s * rate_hz_));
+  target_ = std::max<Eigen::Index>(1, std::lround(options_.window_s * rate_hz_));
+  // One FFT length for every window (so that their periodograms add up): at least 8 times the
+  // longest window (equal windows of a part are shorter than 1.5 target).
+  nfft_ = 256;
+  while (nfft_ < 8 * (target_ + target_ / 2 + 1)) nfft_ *= 2;
+}
+
+bool PosturalAccumulator::long_enough(const Eigen::Ref<const Eigen::VectorXd>& t_s) {
+  const Eigen::Index n = t_s.size();
+  if (n == 0) return false;
+  if (n - 2 * edge_ >= min_window_) return true;
+  result_.warnings.push_back("the part " + seconds(t_s(0)) + "-" + seconds(t_s(n - 1)) +
+                             " is too short for a postural window (" +
+                             seconds(options_.min_window_s + 2.0 * options_.edge_s) +
+                             " needed): left out");
+  return false;
+}
+
+void PosturalAccumulator::add(const Eigen::Ref<const Eigen::VectorXd>& t_s,
+                              Eigen::MatrixXd& acc_n) {
+  const Eigen::Index n = t_s.size();
+  if (acc_n.rows() != n || acc_n.cols() != 3) {
+    throw InputError("a postural part has " + std::to_string(n) + " time stamps and " +
+                         std::to_string(acc_n.rows()) + "×" + std::to_string(acc_n.cols()) +
+                         " navigation-frame accelerations",
+                     Location{}, "give one 3-D acceleration per time stamp");
+  }
+  if (!long_enough(t_s)) return;
+  analyse_part(t_s, acc_n);
+}
+
+void PosturalAccumulator::analyse_part(const Eigen::Ref<const Eigen::VectorXd>& t_s,
+                                       Eigen::MatrixXd& acc_n) {
+  displacement_in_place(acc_n, rate_hz_, options_);
+  const Eigen::MatrixXd& d = acc_n;
+  const Eigen::Index usable = t_s.size() - 2 * edge_;
+  const Eigen::Index count = std::max<Eigen::Index>(
+      1, std::lround(static_cast<double>(usable) / static_cast<double>(target_)));
+  for (Eigen::Index w = 0; w < count; ++w) {
+    const Eigen::Index b = edge_ + w * usable / count;
+    const Eigen::Index e = edge_ + (w + 1) * usable / count;
+    const WindowSpectrum ws =
+        analyse_window(d.middleRows(b, e - b), t_s.segment(b, e - b), rate_hz_, nfft_, options_);
+    const double weight = static_cast<double>(ws.window.samples);
+    if (summed_psd_.size() == 0) {
+      summed_psd_ = Eigen::VectorXd::Zero(ws.spectrum.psd.size());
+      f_hz_ = ws.spectrum.f_hz;
+    }
+    summed_psd_ += weight * ws.spectrum.psd;
+    amplitude_sq_ += weight * ws.window.amplitude_m * ws.window.amplitude_m;
+    rms_sq_ += weight * ws.window.rms_3d_m * ws.window.rms_3d_m;
+    total_ += ws.window.samples;
+    result_.windows.push_back(ws.window);
+  }
+}
+
+PosturalResult PosturalAccumulator::finish() {
+  PosturalResult out = std::move(result_);
+  result_ = PosturalResult{};
+  if (total_ == 0) {
+    out.amplitude_m = out.rms_3d_m = out.frequency_hz = kNaN;
+    return out;
+  }
+  out.amplitude_m = std::sqrt(amplitude_sq_ / static_cast<double>(total_));
+  out.rms_3d_m = std::sqrt(rms_sq_ / static_cast<double>(total_));
+  out.frequency_hz = summed_psd_.maxCoeff() > 0.0
+                         ? signal::dominant_frequency(f_hz_, summed_psd_, options_.band_low_hz,
+                                                      options_.band_high_hz)
+                         : kNaN;
+  return out;
 }
 
 PosturalResult postural_tremor(const std::vector<PosturalPart>& parts, double rate_hz,
                                const PosturalOptions& options) {
-  options.validate();
-  PosturalResult out;
-  out.band_low_hz = options.band_low_hz;
-  out.band_high_hz = options.band_high_hz;
-  out.window_s = options.window_s;
-  const auto edge = static_cast<Eigen::Index>(std::lround(options.edge_s * rate_hz));
-  const auto min_window = static_cast<Eigen::Index>(std::ceil(options.min_window_s * rate_hz));
-  const auto target = std::max<Eigen::Index>(1, std::lround(options.window_s * rate_hz));
-  // One FFT length for every window (so that their periodograms add up): at least 8 times the
-  // longest window (equal windows of a part are shorter than 1.5 target).
-  Eigen::Index nfft = 256;
-  while (nfft < 8 * (target + target / 2 + 1)) nfft *= 2;
-
-  Eigen::VectorXd summed_psd;
-  Eigen::VectorXd f_hz;
-  double amplitude_sq = 0.0;
-  double rms_sq = 0.0;
-  Eigen::Index total = 0;
-  const Eigen::Vector3d g_up(0.0, 0.0, options.gravity_m_s2);
+  PosturalAccumulator accumulator(rate_hz, options);
   for (const PosturalPart& part : parts) {
     const Eigen::Index n = part.t_s.size();
     if (part.acc_s.rows() != n || part.q_ns.rows() != n) {
@@ -210,54 +289,17 @@ PosturalResult postural_tremor(const std::vector<PosturalPart>& parts, double ra
                            std::to_string(part.q_ns.rows()) + " orientation samples",
                        Location{}, "give one orientation and one acceleration per time stamp");
     }
-    if (n == 0) continue;
-    const Eigen::Index usable = n - 2 * edge;
-    if (usable < min_window) {
-      out.warnings.push_back("the part " + seconds(part.t_s(0)) + "-" + seconds(part.t_s(n - 1)) +
-                             " is too short for a postural window (" +
-                             seconds(options.min_window_s + 2.0 * options.edge_s) +
-                             " needed): left out");
-      continue;
-    }
+    if (!accumulator.long_enough(part.t_s)) continue;
     require_finite(part.q_ns, "the orientation", "estimate it again", std::nullopt);
     Eigen::MatrixXd acc_n(n, 3);
     for (Eigen::Index k = 0; k < n; ++k) {
-      const Eigen::Quaterniond q(part.q_ns(k, 0), part.q_ns(k, 1), part.q_ns(k, 2),
-                                 part.q_ns(k, 3));
-      acc_n.row(k) =
-          (q.normalized() * Eigen::Vector3d(part.acc_s.row(k).transpose()) - g_up).transpose();
+      acc_n.row(k) = navigation_acceleration(part.q_ns.row(k).transpose(),
+                                             part.acc_s.row(k).transpose(), options.gravity_m_s2)
+                         .transpose();
     }
-    const Eigen::MatrixXd d = tremor_displacement(acc_n, rate_hz, options);
-    const Eigen::Index count = std::max<Eigen::Index>(
-        1, std::lround(static_cast<double>(usable) / static_cast<double>(target)));
-    for (Eigen::Index w = 0; w < count; ++w) {
-      const Eigen::Index b = edge + w * usable / count;
-      const Eigen::Index e = edge + (w + 1) * usable / count;
-      const WindowSpectrum ws = analyse_window(d.middleRows(b, e - b), part.t_s.segment(b, e - b),
-                                               rate_hz, nfft, options);
-      const double weight = static_cast<double>(ws.window.samples);
-      if (summed_psd.size() == 0) {
-        summed_psd = Eigen::VectorXd::Zero(ws.spectrum.psd.size());
-        f_hz = ws.spectrum.f_hz;
-      }
-      summed_psd += weight * ws.spectrum.psd;
-      amplitude_sq += weight * ws.window.amplitude_m * ws.window.amplitude_m;
-      rms_sq += weight * ws.window.rms_3d_m * ws.window.rms_3d_m;
-      total += ws.window.samples;
-      out.windows.push_back(ws.window);
-    }
+    accumulator.add(part.t_s, acc_n);
   }
-  if (total == 0) {
-    out.amplitude_m = out.rms_3d_m = out.frequency_hz = kNaN;
-    return out;
-  }
-  out.amplitude_m = std::sqrt(amplitude_sq / static_cast<double>(total));
-  out.rms_3d_m = std::sqrt(rms_sq / static_cast<double>(total));
-  out.frequency_hz =
-      summed_psd.maxCoeff() > 0.0
-          ? signal::dominant_frequency(f_hz, summed_psd, options.band_low_hz, options.band_high_hz)
-          : kNaN;
-  return out;
+  return accumulator.finish();
 }
 
 }  // namespace mova::tremor

@@ -55,6 +55,11 @@ struct TremorOptions {
   /// tremor (warning `spectra_only`). A regular recording without gaps is then analysed in
   /// memory that does not grow with its length (analyse_tremor_spectra_streamed()).
   bool spectra_only = false;
+  /// false: each cycle's TremorSignal keeps only what the summaries and `mova tremor -o` use
+  /// (t_s, v_v, p_t2d, amplitude_m, warnings); acc_n, p_hat, p_v, p_t3d and normals are
+  /// released once the cycle is analysed (112 of its 176 bytes per sample), for long
+  /// recordings. The results do not change.
+  bool keep_signal_intermediates = true;
 
   /// @brief Ring width r of the chain (8.20) [m]; the enlargement may then go at least as far
   ///        (MarkovOptions requires max_state_radius_m ≥ state_radius_m).
@@ -66,8 +71,8 @@ struct TremorOptions {
 /// @brief Something the user should know about the analysis.
 struct TremorWarning {
   /// Stable identifier for tools: resampled, gaps, short_part, gyroscope_constant,
-  /// spectra_only, no_gyroscope, no_magnetometer, orientation, cycles, no_cycles, no_rest_before_cycle,
-  /// cycle_left_out, no_cycle_analysed, severity, postural (docs/tremor.md).
+  /// spectra_only, no_gyroscope, no_magnetometer, orientation, cycles, no_cycles,
+  /// no_rest_before_cycle, cycle_left_out, no_cycle_analysed, severity, postural (docs/tremor.md).
   std::string code;
   std::string message;  ///< in plain words
 };
@@ -138,5 +143,11 @@ struct TremorAnalysis {
 ///         bad options
 [[nodiscard]] TremorAnalysis analyse_tremor(const Recording& rec,
                                             const TremorOptions& options = {});
+
+/// @brief analyse_tremor() of a recording given away: the same result, in less memory for a
+///        long one. Its sensor samples are released as soon as they are used (a held phone's
+///        once its navigation-frame acceleration is made), so the recording's columns and the
+///        postural chain are not held at once (docs/tremor.md, "Memory").
+[[nodiscard]] TremorAnalysis analyse_tremor(Recording&& rec, const TremorOptions& options = {});
 
 }  // namespace mova::tremor

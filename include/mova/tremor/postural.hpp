@@ -111,6 +111,56 @@ struct PosturalPart {
   Quaternions q_ns;     ///< N×4 [w x y z] sensor → navigation frame (up = +z)
 };
 
+/// @brief The navigation-frame acceleration of one sample, gravity removed:
+///        R(q_ns) acc_s − [0 0 |g|] (q_ns [w x y z] is normalised first).
+[[nodiscard]] Eigen::Vector3d navigation_acceleration(
+    const Eigen::Ref<const Eigen::Vector4d>& q_ns, const Eigen::Ref<const Eigen::Vector3d>& acc_s,
+    double gravity_m_s2);
+
+/// @brief postural_tremor() one part at a time, from each part's navigation-frame acceleration
+///        (navigation_acceleration()): a long recording's sensor samples and orientation need
+///        not be held with it. The same result as postural_tremor() on the same parts.
+///
+///     PosturalAccumulator chain(rate_hz, options);
+///     for (each part) chain.add(part_t_s, part_acc_n);  // acc_n is overwritten
+///     PosturalResult r = chain.finish();
+class PosturalAccumulator {
+ public:
+  /// @param rate_hz [Hz] sampling rate of every part
+  /// @param options settings (validated here)
+  /// @throws ConfigError for bad options
+  PosturalAccumulator(double rate_hz, const PosturalOptions& options = {});
+
+  /// @brief false, with a warning in the result, for a part too short for one window (after
+  ///        edge_s at both ends); false without a warning for an empty part.
+  [[nodiscard]] bool long_enough(const Eigen::Ref<const Eigen::VectorXd>& t_s);
+
+  /// @brief One contiguous part: its windows. acc_n [m/s²] (N×3, gravity removed) is
+  ///        overwritten by the displacement (tremor_displacement()) to save a copy.
+  /// @throws InputError for mismatched sizes, non-finite samples, a part too short for the
+  ///         filters' padding; ConfigError for a band above fs/2
+  void add(const Eigen::Ref<const Eigen::VectorXd>& t_s, Eigen::MatrixXd& acc_n);
+
+  /// @brief The windows and the pooled amplitude and frequency of every part added.
+  [[nodiscard]] PosturalResult finish();
+
+ private:
+  void analyse_part(const Eigen::Ref<const Eigen::VectorXd>& t_s, Eigen::MatrixXd& acc_n);
+
+  double rate_hz_;
+  PosturalOptions options_;
+  PosturalResult result_;
+  Eigen::Index edge_ = 0;
+  Eigen::Index min_window_ = 0;
+  Eigen::Index target_ = 1;
+  Eigen::Index nfft_ = 256;
+  Eigen::VectorXd summed_psd_;
+  Eigen::VectorXd f_hz_;
+  double amplitude_sq_ = 0.0;
+  double rms_sq_ = 0.0;
+  Eigen::Index total_ = 0;
+};
+
 /// @brief Postural tremor amplitude and frequency per window and over all parts: per part,
 ///        acc_n = R(q_ns) acc_s − [0 0 |g|], tremor_displacement(), edge_s cut at both ends, the
 ///        rest split into round(L / window_s) (at least 1) equal windows.
