@@ -202,6 +202,41 @@ TEST(TremorAnalysis, ARecordingThatStartsMidMovementUsesTheFirstRest) {
   EXPECT_NEAR(a.cycles[0].held_start_s - 1000.0, s.task.cycles[1].start_s, 0.1);
 }
 
+// The CLI's way: the recording given away (its sensor columns released once the cycles are
+// analysed) and only the cycles' t, v_v, p_t2d and amplitude kept; the severity, frequency and
+// signals are those of the whole analysis, exactly.
+TEST(TremorAnalysis, AGivenAwayRecordingWithLeanSignalsGivesTheSameResult) {
+  const sim::PhoneTaskRecording s = simulate(2);
+  tremor::TremorOptions o;
+  o.bootstrap.resamples = 50;
+  const tremor::TremorAnalysis a = tremor::analyse_tremor(s.sim.recording, o);
+  ASSERT_TRUE(a.time_domain);
+  tremor::TremorOptions lean = o;
+  lean.keep_signal_intermediates = false;
+  Recording given = s.sim.recording;
+  const tremor::TremorAnalysis b = tremor::analyse_tremor(std::move(given), lean);
+  EXPECT_TRUE(given.imus.empty());
+  ASSERT_TRUE(b.time_domain);
+  ASSERT_EQ(b.signals.size(), a.signals.size());
+  for (std::size_t i = 0; i < a.signals.size(); ++i) {
+    const tremor::TremorSignal& full = a.signals[i].signal;
+    const tremor::TremorSignal& kept = b.signals[i].signal;
+    EXPECT_GT(full.acc_n.rows(), 0);
+    EXPECT_EQ(kept.acc_n.rows(), 0);
+    EXPECT_EQ(kept.p_t3d.rows(), 0);
+    EXPECT_EQ(kept.t_s, full.t_s);
+    EXPECT_EQ(kept.p_t2d, full.p_t2d);
+    EXPECT_EQ(kept.v_v, full.v_v);
+    EXPECT_EQ(b.signals[i].amplitude_rms_m, a.signals[i].amplitude_rms_m);
+  }
+  EXPECT_EQ(b.all->markov.estimate.d_mean_m, a.all->markov.estimate.d_mean_m);
+  EXPECT_EQ(b.all->markov.estimate.d_95_m, a.all->markov.estimate.d_95_m);
+  EXPECT_EQ(b.all->markov.d_mean_m.low, a.all->markov.d_mean_m.low);
+  EXPECT_EQ(b.all->frequency.mean_hz, a.all->frequency.mean_hz);
+  EXPECT_EQ(b.all->kinetic_rms_m, a.all->kinetic_rms_m);
+  EXPECT_EQ(b.warnings.size(), a.warnings.size());
+}
+
 TEST(TremorAnalysis, RecoversTheTrueSeverityOfEachHand) {
   const sim::PhoneTaskRecording s = simulate(1);
   tremor::TremorOptions o;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "mova/core/error.hpp"
+#include "mova/orientation/estimate.hpp"
 #include "mova/sim/held_phone.hpp"
 #include "mova/tremor/analysis.hpp"
 
@@ -106,6 +107,68 @@ TEST(PosturalTremor, HeldPhoneRecoversTheTrueAmplitudeAndFrequency) {
       EXPECT_GE(w.t_end_s - w.t_start_s, 9.0);
     }
   }
+}
+
+// A held phone of 700 s (70 000 samples: the analysis filters the orientation in two blocks of
+// 65 536 and keeps only the navigation-frame acceleration) gives what postural_tremor() gives on
+// the whole estimate_orientation() result; and a recording given away (analyse_tremor(&&),
+// which releases its sensor columns once used) gives the same again.
+TEST(PosturalTremor, TheOrientationInBlocksAndAGivenAwayRecordingGiveTheWholeResult) {
+  sim::HeldPhoneOptions held;
+  held.duration_s = 700.0;
+  held.tremor_amplitude_mm = 1.0;
+  held.tremor_frequency_hz = 6.0;
+  held.seed = 7;
+  sim::SimulationOptions so;
+  so.seed = 107;
+  const Recording rec = sim::simulate_held_phone(held, so).recording;
+  ASSERT_GT(rec.size(), Eigen::Index{1} << 16);
+  const tremor::TremorOptions o;
+  const tremor::TremorAnalysis a = tremor::analyse_tremor(rec, o);
+  ASSERT_TRUE(a.postural.has_value());
+  const orientation::OrientationResult q = orientation::estimate_orientation(rec, o.orientation);
+  const tremor::PosturalResult whole = tremor::postural_tremor(
+      {tremor::PosturalPart{rec.t_s, rec.imu().acc, q.q_ns}}, a.rate_hz, o.postural);
+  ASSERT_EQ(a.postural->windows.size(), whole.windows.size());
+  ASSERT_EQ(whole.windows.size(), 70u);            // 698 s after the 1 s edges, windows of ~10 s
+  EXPECT_NEAR(1e3 * whole.amplitude_m, 1.0, 0.1);  // the simulator's tremor
+  EXPECT_NEAR(a.postural->amplitude_m, whole.amplitude_m, 1e-12 * whole.amplitude_m);
+  EXPECT_NEAR(a.postural->rms_3d_m, whole.rms_3d_m, 1e-12 * whole.rms_3d_m);
+  EXPECT_EQ(a.postural->frequency_hz, whole.frequency_hz);
+  for (std::size_t w = 0; w < whole.windows.size(); ++w) {
+    EXPECT_NEAR(a.postural->windows[w].amplitude_m, whole.windows[w].amplitude_m,
+                1e-12 * whole.amplitude_m)
+        << w;
+  }
+  Recording given = rec;
+  const tremor::TremorAnalysis b = tremor::analyse_tremor(std::move(given), o);
+  EXPECT_TRUE(given.imus.empty());  // released once used
+  ASSERT_TRUE(b.postural.has_value());
+  EXPECT_EQ(b.postural->amplitude_m, a.postural->amplitude_m);
+  EXPECT_EQ(b.postural->frequency_hz, a.postural->frequency_hz);
+  EXPECT_EQ(b.warnings.size(), a.warnings.size());
+}
+
+// PosturalAccumulator overwrites acc_n with the displacement tremor_displacement() gives, and
+// refuses a size that does not match the time stamps.
+TEST(PosturalTremor, TheAccumulatorWorksInPlaceAndChecksSizes) {
+  const Eigen::Index n = 2000;
+  Eigen::MatrixXd acc(n, 3);
+  Eigen::VectorXd t(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    t(k) = 0.01 * static_cast<double>(k);
+    acc.row(k) << std::sin(2.0 * kPi * 5.0 * t(k)), std::cos(2.0 * kPi * 7.0 * t(k)), 0.1;
+  }
+  const Eigen::MatrixXd expected = tremor::tremor_displacement(acc, 100.0);
+  tremor::PosturalAccumulator chain(100.0);
+  Eigen::MatrixXd in_place = acc;
+  chain.add(t, in_place);
+  EXPECT_EQ((in_place - expected).cwiseAbs().maxCoeff(), 0.0);
+  const tremor::PosturalResult r = chain.finish();
+  EXPECT_EQ(r.windows.size(), 2u);        // 18 s after the 1 s edges: two windows of 9 s
+  EXPECT_NEAR(r.frequency_hz, 5.0, 0.1);  // the larger displacement: 1/w^2 favours 5 Hz
+  Eigen::MatrixXd short_rows = acc.topRows(10);
+  EXPECT_THROW(chain.add(t, short_rows), InputError);
 }
 
 TEST(PosturalTremor, NoSpectrumOrWindowSpansAGap) {
