@@ -8,8 +8,9 @@
 #      venv (build/venv), and the Python tests (SciPy oracle tests, package, examples) run from
 #      outside the source tree against that install, mypy over examples/python and stubtest;
 #      then the BROAD orientation gate (bench/broad_eval.py --check), the calibration Monte
-#      Carlo gate (mova_calibration_mc --check), the tremor gates and the Python streaming filter's
-#      overhead gate (bench/python_ekf_overhead.py --check);
+#      Carlo gate (mova_calibration_mc --check), the tremor gates, the Python streaming filter's
+#      overhead gate (bench/python_ekf_overhead.py --check), the memory of the streaming
+#      commands on 24 h (bench/long_memory.py), the reading speed and mova-batch's benchmark;
 #   2. the unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer;
 #   3. the libFuzzer targets of fuzz/ (readers and loaders), 30 s each under ASan + UBSan;
 #   4. install, then build and run examples/consumer against the installed package.
@@ -81,6 +82,18 @@ echo "== Tremor: severity recovered on the simulated task; CloudUPDRS spectra vs
 "$venv_python" bench/cloudupdrs_eval.py | grep -E "^tremor items|within one task"
 echo "== Python streaming filter: update_batch within 10 % of the C++ loop on a BROAD trial"
 "$venv_python" bench/python_ekf_overhead.py --check | tail -5
+echo "== Long recordings: peak memory of the streaming commands on 1 h and 24 h at 100 Hz"
+# ~2.5 GB of disk in build/long while it runs (the 24 h CSV, the smoother's temporaries).
+"$python_exe" bench/long_memory.py --mova build/release/apps/mova/mova --hours 1,24 \
+  --dir build/long --check \
+  --only "info,stats,orient,orient --smooth,resample,tremor --spectra-only,tremor" | tail -4
+echo "== Reading speed: mova info on a BROAD .csv.gz against zcat, plain CSV in MB/s"
+# The issue's 1.3 x zcat is not met yet on BROAD's 10 MB files (docs/long-recordings.md); the
+# gates here are regression gates (3.0 x and 213-262 MB/s were measured when they landed).
+"$python_exe" bench/read_speed.py --build "$release_dir" --rounds 5 --check --limit 4 --min-mb-s 150 |
+  tail -2
+echo "== mova-batch: 20 simulated recordings through tremor, directly, serially, 1 and 2 workers"
+"$venv_python" bench/batch_bench.py --recordings 20 --check | tail -4
 
 echo "== ASan + UBSan build: unit tests"
 # -O1 -g1 (ASan's advice): the same checks, line numbers in reports, and templates that

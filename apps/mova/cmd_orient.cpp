@@ -20,15 +20,15 @@
 #include "mova/orientation/stream.hpp"
 #include "output_files.hpp"
 #include "report.hpp"
+#include "streamed_input.hpp"
 
 namespace mova::cli {
 namespace {
 
 // Samples per block read: a few MB of a 100 Hz recording.
 constexpr Eigen::Index kBlockSamples = Eigen::Index{1} << 16;
-// The plausibility warnings are made on the recording's first samples (about 87 min at 100 Hz):
-// a bounded subset until check_plausibility can be fed block by block.
-constexpr Eigen::Index kPlausibilitySamples = Eigen::Index{1} << 19;
+// The plausibility warnings are made on the recording's first kPlausibilitySamples (as mova
+// info's): a bounded subset until check_plausibility can be fed block by block.
 
 // Appends the time stamps and sensor samples of `block` to `to` (the same layout), at most up
 // to `max` samples. The extra columns are left out: the plausibility checks do not read them.

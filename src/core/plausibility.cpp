@@ -323,16 +323,35 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
       field_directions(imu, std::max<Eigen::Index>(half, 1), o.field_norm_tolerance);
   // The field direction can be used between i and j when it is known at both and the dip (its
   // angle to gravity) stayed put; then the turn of the two directions that is larger counts.
+  // The dip of each sample once (NaN where the field is not known): the interval search below
+  // compares many pairs, and the arc tangents dominated `mova info`'s time.
+  Eigen::VectorXd dip(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    dip(k) = north.row(k).allFinite() ? angle_deg(up.row(k).transpose(), north.row(k).transpose())
+                                      : std::numeric_limits<double>::quiet_NaN();
+  }
   const auto field_usable = [&](Eigen::Index i, Eigen::Index j) {
-    if (!north.row(i).allFinite() || !north.row(j).allFinite()) return false;
-    const double dip_i = angle_deg(up.row(i).transpose(), north.row(i).transpose());
-    const double dip_j = angle_deg(up.row(j).transpose(), north.row(j).transpose());
-    return std::abs(dip_i - dip_j) <= o.max_dip_change_deg;
+    if (std::isnan(dip(i)) || std::isnan(dip(j))) return false;
+    return std::abs(dip(i) - dip(j)) <= o.max_dip_change_deg;
   };
   const auto turn = [&](Eigen::Index i, Eigen::Index j) {
     const double gravity = angle_deg(up.row(i).transpose(), up.row(j).transpose());
     if (!field_usable(i, j)) return gravity;
     return std::max(gravity, angle_deg(north.row(i).transpose(), north.row(j).transpose()));
+  };
+
+  // A cheap test that skips the arc tangents for the many pairs that have clearly turned less
+  // than min_interval_rotation_deg: a · b > |a| |b| cos(θ − 1e-6°) puts the angle below θ by
+  // far more than its rounding, so the search finds the same intervals. NaN never passes.
+  const double cos_below = o.min_interval_rotation_deg > 1e-3
+                               ? std::cos((o.min_interval_rotation_deg - 1e-6) / kDegPerRad)
+                               : 2.0;  // (never below)
+  const auto surely_below = [&](const auto& a, const auto& b) {
+    return a.dot(b) > cos_below * a.norm() * b.norm();
+  };
+  const auto turn_surely_below = [&](Eigen::Index i, Eigen::Index j) {
+    return surely_below(up.row(i), up.row(j)) &&
+           (!field_usable(i, j) || surely_below(north.row(i), north.row(j)));
   };
 
   // Non-overlapping intervals: from each anchor, the first quiet instant within max_interval_s
@@ -343,7 +362,9 @@ GyrUnitCheck check_gyroscope_unit(const Recording& rec, const PlausibilityOption
     const Eigen::Index i = quiet[a];
     std::size_t b = a + 1;
     for (; b < quiet.size() && rec.t_s(quiet[b]) - rec.t_s(i) <= o.max_interval_s; ++b) {
-      if (turn(i, quiet[b]) >= o.min_interval_rotation_deg) break;
+      if (!turn_surely_below(i, quiet[b]) && turn(i, quiet[b]) >= o.min_interval_rotation_deg) {
+        break;
+      }
     }
     if (b < quiet.size() && rec.t_s(quiet[b]) - rec.t_s(i) <= o.max_interval_s) {
       const Eigen::Index j = quiet[b];
