@@ -515,8 +515,8 @@ class RecordFile {
   static constexpr std::size_t kPendingDoubles = std::size_t{1} << 17;
   [[noreturn]] static void fail(const std::string& what) {
     throw InputError(what + " (" + std::strerror(errno) + ")", Location{},
-                     "free disk space in the temporary folder (for `mova orient --smooth`, the "
-                     "output's folder: about 370 bytes per sample)");
+                     "free disk space where the smoother's temporary files go (OrientationStream's "
+                     "scratch_folder: about 370 bytes per sample)");
   }
   int fd_ = -1;
   std::size_t width_;
