@@ -27,6 +27,10 @@ double resident_mb() {
 
 TEST(StreamingMemory, AccumulatorsDoNotGrowWithTheRecording) {
   if (std::isnan(resident_mb())) GTEST_SKIP() << "no /proc/self/status";
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer keeps freed memory in quarantine, so the resident set says "
+                  "nothing about the accumulators (the Release build runs this test)";
+#endif
   constexpr Eigen::Index kBlock = 65536;
   constexpr double kRate = 100.0;
   std::mt19937 rng(1);
