@@ -10,15 +10,14 @@ command has run; the recordings are deleted at the end unless --keep.
     python3 bench/long_memory.py --mova build/release/apps/mova/mova --hours 1,4
 
 --check exits 1 unless, at the longest duration of 24 h or more, every constant-memory command
-peaks at ≤ 200 MB, and, with two or more durations, every command whose memory grows by design
-grows by ≤ 40 MB per hour of data (issue 20's targets). `tremor` (time domain) and
-`stats --allan` are reported, not checked: they miss that target today (docs/long-recordings.md).
+peaks at ≤ 200 MB (issue 20's target). With two or more durations the growth per hour is
+printed too. `tremor` (time domain) and `stats --allan` are reported, not checked: they keep
+what grows with the recording and miss issue 20's 40 MB per hour today (docs/long-recordings.md).
 """
 
 from __future__ import annotations
 
 import argparse
-import os
 import re
 import subprocess
 import sys
@@ -28,9 +27,8 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 CONSTANT_PEAK_MB = 200.0  # at 24 h or more
-GROWING_MB_PER_HOUR = 40.0
 
-# name → (arguments after REC, output file or None, kind: "constant", "growing" or "report")
+# name → (arguments after REC, output file or None, kind: "constant" or "report")
 COMMANDS: dict[str, tuple[list[str], str | None, str]] = {
     "info": (["--json", "{out}"], "info.json", "constant"),
     "stats": (["--json", "{out}"], "stats.json", "constant"),
@@ -38,7 +36,7 @@ COMMANDS: dict[str, tuple[list[str], str | None, str]] = {
     "orient --smooth": (["--smooth", "-o", "{out}"], "q.csv", "constant"),
     "resample": (["--rate", "50", "-o", "{out}"], "r.csv", "constant"),
     "tremor --spectra-only": (["--spectra-only", "--json", "{out}"], "t.json", "constant"),
-    # Grows ~60 MB per hour (24 h: 1.46 GB): issue 20's 40 MB/h is not met yet.
+    # Grows ~60 MB per hour (24 h: 1.46 GB).
     "tremor": (["--json", "{out}"], "t.json", "report"),
     "stats --allan": (["--allan"], None, "report"),
 }
@@ -112,8 +110,6 @@ def main() -> int:
             growth = (peaks[name][longest] - peaks[name][hours[0]]) / (longest - hours[0])
             print(f"{name:22s} grows {growth:7.2f} MB per hour between {hours[0]:g} and "
                   f"{longest:g} h")
-            if kind == "growing" and growth > GROWING_MB_PER_HOUR:
-                failures.append(f"{name} grows {growth:.1f} MB/h > {GROWING_MB_PER_HOUR:g}")
         if kind == "constant" and longest >= 24 and peaks[name][longest] > CONSTANT_PEAK_MB:
             failures.append(f"{name} peaks at {peaks[name][longest]:.1f} MB at {longest:g} h "
                             f"> {CONSTANT_PEAK_MB:g}")
